@@ -1,0 +1,21 @@
+# The executables: sorter (GUI) and sorter-cli (command line).
+qt_add_executable(sorter WIN32 main.cpp)
+target_link_libraries(sorter PRIVATE sorter_ui Qt6::Widgets sorter_warnings)
+target_compile_definitions(sorter PRIVATE SORTER_VERSION="${PROJECT_VERSION}")
+
+add_library(sorter_cli_commands STATIC
+  cli/CliSupport.h cli/CliSupport.cpp
+  cli/Commands.h
+  cli/Models.h cli/Models.cpp
+  cli/KinematicsCommands.cpp
+  cli/CameraCommands.cpp
+)
+target_include_directories(sorter_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sorter_cli_commands PUBLIC sorter_core Qt6::Core PRIVATE sorter_warnings)
+
+qt_add_executable(sorter-cli cli/CliMain.cpp)
+target_link_libraries(sorter-cli PRIVATE sorter_cli_commands sorter_warnings)
+target_compile_definitions(sorter-cli PRIVATE SORTER_VERSION="${PROJECT_VERSION}")
+set_target_properties(sorter-cli PROPERTIES MACOSX_BUNDLE OFF)
+
+install(TARGETS sorter sorter-cli RUNTIME DESTINATION bin)

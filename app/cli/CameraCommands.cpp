@@ -1,0 +1,226 @@
+// sorter-cli locate and grade.
+#include "Commands.h"
+
+#include "CliSupport.h"
+#include "Models.h"
+#include "core/FruitGeometry.h"
+#include "core/Grading.h"
+#include "core/io/GradeTableFile.h"
+
+#include <QJsonArray>
+#include <QJsonObject>
+
+namespace sorter::cli {
+namespace {
+
+QString colorName(const Rgb& c) {
+    if (c == kSmallColor)
+        return QStringLiteral("red");
+    if (c == kMediumColor)
+        return QStringLiteral("green");
+    if (c == kLargeColor)
+        return QStringLiteral("blue");
+    if (c == kUngradedColor)
+        return QStringLiteral("yellow");
+    return QStringLiteral("#%1%2%3")
+        .arg(c.r, 2, 16, QLatin1Char('0'))
+        .arg(c.g, 2, 16, QLatin1Char('0'))
+        .arg(c.b, 2, 16, QLatin1Char('0'));
+}
+
+QString pointText(const Eigen::Vector3d& p) {
+    return QStringLiteral("(%1, %2, %3)")
+        .arg(formatNumber(p.x(), 4), formatNumber(p.y(), 4), formatNumber(p.z(), 4));
+}
+
+bool insideImage(const CameraModel& cam, double u, double v) {
+    // Pixel centres are at integer coordinates: the image covers [-0.5, size - 0.5].
+    return u >= -0.5 && v >= -0.5 && u <= cam.imageWidth - 0.5 && v <= cam.imageHeight - 0.5;
+}
+
+} // namespace
+
+int runLocate(const QStringList& args) {
+    Command cmd(
+        QStringLiteral("locate"),
+        QStringLiteral("sorter-cli locate U V [--height MM] [--camera-height MM] [--size WxH] "
+                       "[--json]"),
+        args);
+    addCameraOptions(cmd);
+    cmd.addOption({QStringLiteral("height"),
+                   QStringLiteral("Height of the target plane above the table in mm (default 0)."),
+                   QStringLiteral("MM")});
+    if (!cmd.parse(2, 2))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    int code = kExitOk;
+    const auto camera = cameraFromOptions(cmd, code);
+    if (!camera)
+        return code;
+    const auto u = cmd.number(cmd.positional()[0], QStringLiteral("U"));
+    const auto v = u ? cmd.number(cmd.positional()[1], QStringLiteral("V")) : std::nullopt;
+    const auto height = v ? cmd.optionNumber(QStringLiteral("height"), 0.0) : std::nullopt;
+    if (!height)
+        return kExitUsage;
+    if (!insideImage(*camera, *u, *v))
+        return cmd.failure(QStringLiteral("pixel (%1, %2) is outside the %3 x %4 image")
+                               .arg(*u)
+                               .arg(*v)
+                               .arg(camera->imageWidth)
+                               .arg(camera->imageHeight));
+    const auto p = camera->pixelToTable(*u, *v, *height);
+    if (!p)
+        return cmd.failure(
+            QStringLiteral("the ray through pixel (%1, %2) does not meet the plane %3 mm "
+                           "above the table (is the plane above the camera?)")
+                .arg(*u)
+                .arg(*v)
+                .arg(*height));
+    const Eigen::Vector2d sensor = camera->pixelToSensorMm(*u, *v);
+    QJsonObject o{{QStringLiteral("pixel"), QJsonArray{*u, *v}},
+                  {QStringLiteral("height_mm"), *height},
+                  {QStringLiteral("table_mm"), toJson(*p)},
+                  {QStringLiteral("sensor_mm"), toJson(sensor)},
+                  {QStringLiteral("camera_height_mm"), camera->heightAboveTableMm()}};
+    return cmd.success(o, QStringLiteral("pixel (%1, %2) at %3 mm above the table: %4 mm\n")
+                              .arg(*u)
+                              .arg(*v)
+                              .arg(*height)
+                              .arg(pointText(*p)));
+}
+
+int runGrade(const QStringList& args) {
+    Command cmd(
+        QStringLiteral("grade"),
+        QStringLiteral("sorter-cli grade --pixels N [--mode paper|physical] [--g MM2] [--m MM2] "
+                       "[--at U,V] [--grade-table FILE] [--height-ratio R] [--camera-height MM] "
+                       "[--size WxH] [--json]"),
+        args);
+    addCameraOptions(cmd);
+    cmd.addOption({QStringLiteral("pixels"), QStringLiteral("Pixel count N of the fruit's blob."),
+                   QStringLiteral("N")});
+    cmd.addOption({QStringLiteral("mode"),
+                   QStringLiteral("paper (sensor area, eq. (19), default) or physical (diameter)."),
+                   QStringLiteral("MODE")});
+    cmd.addOption({QStringLiteral("g"), QStringLiteral("Paper threshold G in mm^2 (default 0.05)."),
+                   QStringLiteral("MM2")});
+    cmd.addOption({QStringLiteral("m"), QStringLiteral("Paper threshold M in mm^2 (default 0.07)."),
+                   QStringLiteral("MM2")});
+    cmd.addOption(
+        {QStringLiteral("at"),
+         QStringLiteral("Centroid of the blob in px (physical mode; default the principal "
+                        "point)."),
+         QStringLiteral("U,V")});
+    cmd.addOption({QStringLiteral("grade-table"),
+                   QStringLiteral("Grade table file (physical mode; default three classes)."),
+                   QStringLiteral("FILE")});
+    cmd.addOption(
+        {QStringLiteral("height-ratio"),
+         QStringLiteral("Height of the fruit's centre over its equatorial radius (default 1, "
+                        "a sphere)."),
+         QStringLiteral("R")});
+    if (!cmd.parse(0, 0))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    if (!cmd.isSet(QStringLiteral("pixels")))
+        return cmd.usageError(QStringLiteral("--pixels N is required"));
+    const auto pixels = cmd.number(cmd.value(QStringLiteral("pixels")), QStringLiteral("--pixels"));
+    if (!pixels)
+        return kExitUsage;
+    if (*pixels <= 0)
+        return cmd.usageError(QStringLiteral("--pixels must be a positive pixel count"));
+    const QString mode = cmd.isSet(QStringLiteral("mode")) ? cmd.value(QStringLiteral("mode"))
+                                                           : QStringLiteral("paper");
+    if (mode != QLatin1String("paper") && mode != QLatin1String("physical"))
+        return cmd.usageError(QStringLiteral("--mode must be paper or physical"));
+    int code = kExitOk;
+    const auto camera = cameraFromOptions(cmd, code);
+    if (!camera)
+        return code;
+
+    const double s = sensorAreaMm2(*pixels, camera->pixelPitchXMm, camera->pixelPitchYMm);
+    QJsonObject o{{QStringLiteral("mode"), mode},
+                  {QStringLiteral("pixels"), *pixels},
+                  {QStringLiteral("sensor_area_mm2"), s}};
+
+    if (mode == QLatin1String("paper")) {
+        PaperThresholds t;
+        const auto g = cmd.optionNumber(QStringLiteral("g"), t.gMm2);
+        const auto m = g ? cmd.optionNumber(QStringLiteral("m"), t.mMm2) : std::nullopt;
+        if (!m)
+            return kExitUsage;
+        t = {*g, *m};
+        if (const std::string bad = t.validate(); !bad.empty())
+            return cmd.usageError(QString::fromStdString(bad));
+        const SizeClass c = gradeBySensorArea(s, t);
+        const Rgb rgb = colorOf(c);
+        o.insert(QStringLiteral("grade"), QString::fromLatin1(toString(c)));
+        o.insert(QStringLiteral("color"), colorName(rgb));
+        o.insert(QStringLiteral("color_rgb"), QJsonArray{rgb.r, rgb.g, rgb.b});
+        o.insert(QStringLiteral("thresholds_mm2"),
+                 QJsonObject{{QStringLiteral("G"), t.gMm2}, {QStringLiteral("M"), t.mMm2}});
+        return cmd.success(
+            o, QStringLiteral("%1 px -> S = %2 mm^2 -> %3 (%4)\n")
+                   .arg(*pixels)
+                   .arg(formatNumber(s, 6), QString::fromLatin1(toString(c)), colorName(rgb)));
+    }
+
+    GradeTable table = GradeTable::threeClass();
+    if (cmd.isSet(QStringLiteral("grade-table"))) {
+        const Result<GradeTable> loaded =
+            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
+        if (!loaded)
+            return cmd.failure(QString::fromStdString(loaded.error()));
+        table = loaded.value();
+    }
+    Eigen::Vector2d at(camera->cx, camera->cy);
+    if (cmd.isSet(QStringLiteral("at"))) {
+        const QStringList parts = cmd.value(QStringLiteral("at")).split(QLatin1Char(','));
+        if (parts.size() != 2)
+            return cmd.usageError(QStringLiteral("--at takes the centroid as U,V"));
+        for (int i = 0; i < 2; ++i) {
+            const auto v = cmd.number(parts[i].trimmed(), QStringLiteral("--at"));
+            if (!v)
+                return kExitUsage;
+            at[i] = *v;
+        }
+        if (!insideImage(*camera, at.x(), at.y()))
+            return cmd.failure(QStringLiteral("centroid (%1, %2) is outside the %3 x %4 image")
+                                   .arg(at.x())
+                                   .arg(at.y())
+                                   .arg(camera->imageWidth)
+                                   .arg(camera->imageHeight));
+    }
+    const auto ratio = cmd.optionNumber(QStringLiteral("height-ratio"), 1.0);
+    if (!ratio)
+        return kExitUsage;
+    if (*ratio <= 0 || *ratio > 2)
+        return cmd.usageError(QStringLiteral("--height-ratio must be in (0, 2]"));
+    const auto fruit = measureFruitPixels(*camera, at, *pixels, *ratio);
+    if (!fruit)
+        return cmd.failure(
+            QStringLiteral("no fruit resting on the table images as %1 px at (%2, %3): "
+                           "check --pixels, --at and --camera-height")
+                .arg(*pixels)
+                .arg(at.x())
+                .arg(at.y()));
+    const int index = table.classify(fruit->diameterMm);
+    const QString name = index >= 0 ? QString::fromStdString(table.grades[index].name)
+                                    : QStringLiteral("out_of_grade");
+    const Rgb rgb = index >= 0 ? table.grades[index].color : kUngradedColor;
+    o.insert(QStringLiteral("grade"), name);
+    o.insert(QStringLiteral("color"), colorName(rgb));
+    o.insert(QStringLiteral("color_rgb"), QJsonArray{rgb.r, rgb.g, rgb.b});
+    o.insert(QStringLiteral("diameter_mm"), fruit->diameterMm);
+    o.insert(QStringLiteral("table_mm"), toJson(fruit->centreTableMm));
+    o.insert(QStringLiteral("equator_depth_mm"), fruit->equatorDepthMm);
+    o.insert(QStringLiteral("grade_table"), QString::fromStdString(table.name));
+    o.insert(QStringLiteral("centroid_px"), toJson(at));
+    return cmd.success(
+        o, QStringLiteral("%1 px at (%2, %3) -> diameter %4 mm, centre %5 mm -> %6 (%7)\n")
+               .arg(*pixels)
+               .arg(at.x())
+               .arg(at.y())
+               .arg(formatNumber(fruit->diameterMm, 3), pointText(fruit->centreTableMm), name,
+                    colorName(rgb)));
+}
+
+} // namespace sorter::cli

@@ -1,0 +1,62 @@
+// sorter-cli: every core function of the cell, scriptable; text by default, one JSON object with
+// --json.
+#include "CliSupport.h"
+#include "Commands.h"
+
+#include <QCoreApplication>
+
+#include <cstdio>
+
+namespace {
+
+struct Subcommand {
+    const char* name;
+    const char* summary;
+    int (*run)(const QStringList&);
+};
+
+const Subcommand kCommands[] = {
+    {"fk", "forward kinematics: joint angles (deg) to T_base_tool", sorter::cli::runFk},
+    {"ik", "inverse kinematics: position (mm) and pitch (deg) to every joint solution",
+     sorter::cli::runIk},
+    {"locate", "pixel to table point (mm) through the camera model", sorter::cli::runLocate},
+    {"grade", "grade a blob by pixel count (paper area or physical diameter)",
+     sorter::cli::runGrade},
+};
+
+void printUsage(FILE* stream) {
+    std::fprintf(stream, "usage: sorter-cli COMMAND [ARGS...] [--json]\n\ncommands:\n");
+    for (const Subcommand& c : kCommands)
+        std::fprintf(stream, "  %-8s %s\n", c.name, c.summary);
+    std::fprintf(stream, "\nsorter-cli COMMAND --help shows a command's options.\n"
+                         "Exit codes: 0 success, 1 reported failure, 2 bad usage.\n");
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    QCoreApplication app(argc, argv);
+    QCoreApplication::setApplicationName(QStringLiteral("sorter-cli"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(SORTER_VERSION));
+    const QStringList args = QCoreApplication::arguments();
+    if (args.size() < 2) {
+        printUsage(stderr);
+        return sorter::cli::kExitUsage;
+    }
+    const QString name = args[1];
+    if (name == QLatin1String("--help") || name == QLatin1String("-h") ||
+        name == QLatin1String("help")) {
+        printUsage(stdout);
+        return sorter::cli::kExitOk;
+    }
+    if (name == QLatin1String("--version")) {
+        std::printf("sorter-cli %s\n", SORTER_VERSION);
+        return sorter::cli::kExitOk;
+    }
+    for (const Subcommand& c : kCommands)
+        if (name == QLatin1String(c.name))
+            return c.run(args.mid(2));
+    std::fprintf(stderr, "sorter-cli: unknown command '%s'\n\n", qPrintable(name));
+    printUsage(stderr);
+    return sorter::cli::kExitUsage;
+}

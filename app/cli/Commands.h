@@ -1,0 +1,13 @@
+// The sorter-cli subcommands; each takes the arguments after its name and returns the exit code.
+#pragma once
+
+#include <QStringList>
+
+namespace sorter::cli {
+
+int runFk(const QStringList& args);
+int runIk(const QStringList& args);
+int runLocate(const QStringList& args);
+int runGrade(const QStringList& args);
+
+} // namespace sorter::cli

@@ -1,0 +1,65 @@
+// Building models from sorter-cli options.
+#include "Models.h"
+
+#include "core/io/ArmModelFile.h"
+
+#include <QRegularExpression>
+
+namespace sorter::cli {
+
+void addArmOptions(Command& cmd) {
+    cmd.addOption({QStringLiteral("arm"),
+                   QStringLiteral("Arm model file (YAML); default: the paper's Table 1 arm."),
+                   QStringLiteral("FILE")});
+}
+
+void addCameraOptions(Command& cmd) {
+    cmd.addOption({QStringLiteral("camera-height"),
+                   QStringLiteral("Camera height above the table in mm (default %1).")
+                       .arg(CameraModel::kDefaultHeightMm),
+                   QStringLiteral("MM")});
+    cmd.addOption(
+        {QStringLiteral("size"),
+         QStringLiteral("Frame size the camera delivers, e.g. 1000x750 (default 4000x3000)."),
+         QStringLiteral("WxH")});
+}
+
+std::optional<ArmModel> armFromOptions(Command& cmd, int& exitCode) {
+    if (!cmd.isSet(QStringLiteral("arm")))
+        return ArmModel::paper();
+    const Result<ArmModel> arm = loadArmModel(cmd.value(QStringLiteral("arm")).toStdString());
+    if (!arm) {
+        exitCode = cmd.failure(QString::fromStdString(arm.error()));
+        return std::nullopt;
+    }
+    return arm.value();
+}
+
+std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode) {
+    const auto height =
+        cmd.optionNumber(QStringLiteral("camera-height"), CameraModel::kDefaultHeightMm);
+    if (!height) {
+        exitCode = kExitUsage;
+        return std::nullopt;
+    }
+    if (*height <= 0) {
+        exitCode =
+            cmd.usageError(QStringLiteral("--camera-height must be positive (mm above the table)"));
+        return std::nullopt;
+    }
+    CameraModel camera = CameraModel::paper(*height);
+    if (cmd.isSet(QStringLiteral("size"))) {
+        static const QRegularExpression re(QStringLiteral(R"(^(\d{1,5})[xX](\d{1,5})$)"));
+        const auto m = re.match(cmd.value(QStringLiteral("size")));
+        const int w = m.hasMatch() ? m.captured(1).toInt() : 0;
+        const int h = m.hasMatch() ? m.captured(2).toInt() : 0;
+        if (w < 16 || h < 16) {
+            exitCode = cmd.usageError(QStringLiteral("--size must be WIDTHxHEIGHT, e.g. 1000x750"));
+            return std::nullopt;
+        }
+        camera = camera.scaledTo(w, h);
+    }
+    return camera;
+}
+
+} // namespace sorter::cli

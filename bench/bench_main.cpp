@@ -1,0 +1,4 @@
+// sorter-bench entry point.
+#include <benchmark/benchmark.h>
+
+BENCHMARK_MAIN();

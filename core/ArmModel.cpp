@@ -1,0 +1,80 @@
+// The paper's arm (Table 1) and the structural checks the closed-form IK relies on.
+#include "ArmModel.h"
+
+#include "Angles.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace sorter {
+
+ArmModel ArmModel::paper() {
+    ArmModel m;
+    m.name = "paper";
+    // Table 1: a = [0, 80, 91.92, 112.36] mm, d = [95, 0, 0, 0] mm, alpha = [+90, 0, 0, +90] deg.
+    m.dh[0] = {0.0, 95.0, degToRad(90.0), 0.0};
+    m.dh[1] = {80.0, 0.0, 0.0, 0.0};
+    m.dh[2] = {91.92, 0.0, 0.0, 0.0};
+    m.dh[3] = {112.36, 0.0, degToRad(90.0), 0.0};
+    for (auto& l : m.limits)
+        l = {degToRad(-90.0), degToRad(90.0)};
+    m.servoCount = 5;
+    // A fruit is best taken from above (pitch -90); down to 45 deg the fingers still close around
+    // it.
+    m.pitchSearchMinRad = degToRad(-90.0);
+    m.pitchSearchMaxRad = degToRad(-45.0);
+    m.pitchSearchStepRad = degToRad(1.0);
+    return m;
+}
+
+std::string ArmModel::validate() const {
+    std::ostringstream err;
+    for (int i = 0; i < kArmJoints; ++i) {
+        const DhRow& r = dh[i];
+        if (!std::isfinite(r.aMm) || !std::isfinite(r.dMm) || !std::isfinite(r.alphaRad) ||
+            !std::isfinite(r.thetaOffsetRad)) {
+            err << "D-H row " << i + 1 << " has a value that is not a number";
+            return err.str();
+        }
+        const JointLimit& l = limits[i];
+        if (!std::isfinite(l.minRad) || !std::isfinite(l.maxRad) || l.minRad > l.maxRad) {
+            err << "joint " << i + 1 << " limits are not an interval (min must be <= max)";
+            return err.str();
+        }
+        if (l.maxRad - l.minRad > 2.0 * std::numbers::pi + 1e-12 ||
+            l.minRad < -2 * std::numbers::pi || l.maxRad > 2 * std::numbers::pi) {
+            err << "joint " << i + 1
+                << " limits must lie within [-360, 360] deg and span at most 360 deg";
+            return err.str();
+        }
+    }
+    if (servoCount < kArmJoints || servoCount > 32)
+        return "servo count must be between 4 and 32";
+    if (!std::isfinite(pitchSearchMinRad) || !std::isfinite(pitchSearchMaxRad) ||
+        pitchSearchMinRad > pitchSearchMaxRad)
+        return "pitch search range is not an interval (min must be <= max)";
+    if (!std::isfinite(pitchSearchStepRad) || pitchSearchStepRad <= 0)
+        return "pitch search step must be a positive angle";
+    if (!supportsClosedFormIk())
+        return "arm is not of the supported class: joint 1 must yaw the arm (alpha1 = +90 deg), "
+               "joints 2-4 must form a planar chain (alpha2 = alpha3 = 0, d2 = d3 = d4 = 0, a2, a3 "
+               "> 0)";
+    return {};
+}
+
+bool ArmModel::supportsClosedFormIk() const {
+    constexpr double tol = 1e-12;
+    return std::abs(dh[0].alphaRad - degToRad(90.0)) < tol && std::abs(dh[1].alphaRad) < tol &&
+           std::abs(dh[2].alphaRad) < tol && std::abs(dh[1].dMm) < tol &&
+           std::abs(dh[2].dMm) < tol && std::abs(dh[3].dMm) < tol && dh[1].aMm > 0 &&
+           dh[2].aMm > 0 && dh[3].aMm >= 0;
+}
+
+double ArmModel::wristReachMaxMm() const {
+    return dh[1].aMm + dh[2].aMm;
+}
+double ArmModel::wristReachMinMm() const {
+    return std::abs(dh[1].aMm - dh[2].aMm);
+}
+
+} // namespace sorter

@@ -1,0 +1,100 @@
+// Grading by sensor area (paper) and by diameter (physical).
+#include "Grading.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace sorter {
+
+const char* toString(GradingMode mode) {
+    return mode == GradingMode::Paper ? "paper" : "physical";
+}
+
+const char* toString(SizeClass c) {
+    switch (c) {
+    case SizeClass::Small:
+        return "small";
+    case SizeClass::Medium:
+        return "medium";
+    case SizeClass::Large:
+        return "large";
+    }
+    return "unknown";
+}
+
+Rgb colorOf(SizeClass c) {
+    switch (c) {
+    case SizeClass::Small:
+        return kSmallColor;
+    case SizeClass::Medium:
+        return kMediumColor;
+    case SizeClass::Large:
+        return kLargeColor;
+    }
+    return kUngradedColor;
+}
+
+std::string PaperThresholds::validate() const {
+    if (!std::isfinite(gMm2) || !std::isfinite(mMm2) || gMm2 <= 0)
+        return "thresholds G and M must be positive numbers (mm^2)";
+    if (gMm2 > mMm2)
+        return "threshold G must not exceed M";
+    return {};
+}
+
+double sensorAreaMm2(double pixelCount, double dxMm, double dyMm) {
+    return pixelCount * dxMm * dyMm; // eq. (19)
+}
+
+SizeClass gradeBySensorArea(double s, const PaperThresholds& t) {
+    if (s < t.gMm2)
+        return SizeClass::Small;
+    if (s <= t.mMm2)
+        return SizeClass::Medium;
+    return SizeClass::Large;
+}
+
+GradeTable GradeTable::threeClass(double smallBelowMm, double largeAboveMm) {
+    GradeTable t;
+    t.name = "three-class";
+    const double inf = std::numeric_limits<double>::infinity();
+    t.grades = {{"small", 0.0, smallBelowMm, kSmallColor},
+                {"medium", smallBelowMm, largeAboveMm, kMediumColor},
+                {"large", largeAboveMm, inf, kLargeColor}};
+    return t;
+}
+
+std::string GradeTable::validate() const {
+    if (grades.empty())
+        return "grade table has no grades";
+    std::ostringstream err;
+    for (std::size_t i = 0; i < grades.size(); ++i) {
+        const Grade& g = grades[i];
+        if (g.name.empty()) {
+            err << "grade " << i + 1 << " has no name";
+            return err.str();
+        }
+        if (std::isnan(g.minMm) || std::isnan(g.maxMm) || g.minMm < 0 || !(g.maxMm > g.minMm)) {
+            err << "grade '" << g.name << "': need 0 <= min_mm < max_mm";
+            return err.str();
+        }
+        if (i > 0 && g.minMm < grades[i - 1].maxMm) {
+            err << "grade '" << g.name << "' overlaps grade '" << grades[i - 1].name
+                << "' (grades must be sorted by size and must not overlap)";
+            return err.str();
+        }
+    }
+    return {};
+}
+
+int GradeTable::classify(double d) const {
+    if (!std::isfinite(d))
+        return -1;
+    for (std::size_t i = 0; i < grades.size(); ++i)
+        if (d >= grades[i].minMm && d < grades[i].maxMm)
+            return static_cast<int>(i);
+    return -1;
+}
+
+} // namespace sorter

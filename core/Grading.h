@@ -1,0 +1,62 @@
+// Size grading: the paper's sensor-area thresholds (eq. (19)) and a physical mode by equatorial
+// diameter with a grade table.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sorter {
+
+enum class GradingMode { Paper, Physical };
+const char* toString(GradingMode mode); // "paper" / "physical"
+
+struct Rgb {
+    std::uint8_t r = 0, g = 0, b = 0;
+    bool operator==(const Rgb&) const = default;
+};
+// The overlay colours of the paper (Fig. 13): small red, medium green, large blue.
+inline constexpr Rgb kSmallColor{255, 0, 0};
+inline constexpr Rgb kMediumColor{0, 255, 0};
+inline constexpr Rgb kLargeColor{0, 0, 255};
+inline constexpr Rgb kUngradedColor{255, 255, 0};
+
+enum class SizeClass { Small, Medium, Large };
+const char* toString(SizeClass c); // "small" / "medium" / "large"
+Rgb colorOf(SizeClass c);
+
+// Paper mode: S = N dx dy in mm^2 on the sensor, eq. (19); S < G small, G <= S <= M medium, S > M
+// large.
+struct PaperThresholds {
+    double gMm2 = 0.05;
+    double mMm2 = 0.07;
+    std::string validate() const; // empty when usable
+};
+double sensorAreaMm2(double pixelCount, double dxMm, double dyMm);
+SizeClass gradeBySensorArea(double sensorAreaMm2, const PaperThresholds& thresholds);
+
+// Physical mode: a table of grades by equatorial diameter, each holding minMm <= D < maxMm (max may
+// be infinite). Only paper mode keeps the paper's closed medium interval G <= S <= M.
+struct Grade {
+    std::string name;
+    double minMm = 0;
+    double maxMm = 0;
+    Rgb color;
+};
+
+struct GradeTable {
+    std::string name;
+    std::vector<Grade> grades; // sorted by minMm, non-overlapping
+
+    // small / medium / large with the paper's colours and diameter thresholds that match the
+    // paper's G and M on the optical axis at the default camera height (see
+    // CameraModel::kDefaultHeightMm).
+    static GradeTable threeClass(double smallBelowMm = 50.0, double largeAboveMm = 59.0);
+
+    std::string validate() const; // empty when usable
+    // Index of the grade that holds `diameterMm`, or -1 when it is outside every grade.
+    int classify(double diameterMm) const;
+};
+
+} // namespace sorter

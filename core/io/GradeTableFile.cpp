@@ -1,0 +1,79 @@
+// Reading and writing grade tables with cv::FileStorage. An open upper end is written as max_mm: -1
+// (YAML has no portable infinity through cv::FileStorage).
+#include "GradeTableFile.h"
+
+#include "AtomicFile.h"
+#include "YamlNodes.h"
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace sorter {
+
+Result<GradeTable> loadGradeTable(const std::string& path) {
+    cv::FileStorage fs;
+    std::string err;
+    if (!yaml::openForRead(path, fs, err))
+        return Result<GradeTable>::failure(err);
+    try {
+        GradeTable t;
+        const cv::FileNode root = fs.root();
+        if (!yaml::text(root, "name", t.name, path, err))
+            return Result<GradeTable>::failure(err);
+        const cv::FileNode grades = root["grades"];
+        if (!grades.isSeq() || grades.size() == 0)
+            return Result<GradeTable>::failure(path + ": 'grades' must be a non-empty list");
+        int i = 0;
+        for (const cv::FileNode& g : grades) {
+            const std::string where = path + ": grade " + std::to_string(++i);
+            if (!g.isMap())
+                return Result<GradeTable>::failure(where + ": must be a mapping");
+            Grade grade;
+            std::vector<double> rgb;
+            if (!yaml::text(g, "name", grade.name, where, err) ||
+                !yaml::number(g, "min_mm", grade.minMm, where, err) ||
+                !yaml::number(g, "max_mm", grade.maxMm, where, err) ||
+                !yaml::numbers(g["color"], 3, rgb, where + ": color", err))
+                return Result<GradeTable>::failure(err);
+            if (grade.maxMm == -1)
+                grade.maxMm = std::numeric_limits<double>::infinity();
+            for (double c : rgb)
+                if (c < 0 || c > 255 || c != std::floor(c))
+                    return Result<GradeTable>::failure(
+                        where + ": color must be three integers 0-255 (R, G, B)");
+            grade.color = {static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]),
+                           static_cast<std::uint8_t>(rgb[2])};
+            t.grades.push_back(grade);
+        }
+        if (const std::string invalid = t.validate(); !invalid.empty())
+            return Result<GradeTable>::failure(path + ": " + invalid);
+        return Result<GradeTable>::success(t);
+    } catch (const cv::Exception& e) {
+        return Result<GradeTable>::failure(path + ": malformed file: " + e.msg);
+    }
+}
+
+std::string gradeTableToYaml(const GradeTable& table) {
+    cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    fs << "name" << table.name;
+    fs << "grades"
+       << "[";
+    for (const Grade& g : table.grades)
+        fs << "{:"
+           << "name" << g.name << "min_mm" << g.minMm << "max_mm"
+           << (std::isinf(g.maxMm) ? -1.0 : g.maxMm) << "color"
+           << "[:" << int(g.color.r) << int(g.color.g) << int(g.color.b) << "]"
+           << "}";
+    fs << "]";
+    return fs.releaseAndGetString();
+}
+
+std::string saveGradeTable(const GradeTable& table, const std::string& path) {
+    if (const std::string invalid = table.validate(); !invalid.empty())
+        return "not saving an invalid grade table: " + invalid;
+    return writeFileAtomically(path, gradeTableToYaml(table));
+}
+
+} // namespace sorter

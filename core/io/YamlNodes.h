@@ -1,0 +1,26 @@
+// Checked reads from cv::FileStorage nodes: every missing key or wrong type becomes a message that
+// names the file and the key, never a silent default.
+#pragma once
+
+#include <opencv2/core/persistence.hpp>
+
+#include <string>
+#include <vector>
+
+namespace sorter::yaml {
+
+// Opens a YAML/JSON/XML file for reading; on failure returns false and says why in `error`.
+bool openForRead(const std::string& path, cv::FileStorage& fs, std::string& error);
+
+// Reads a required number. On failure sets `error` to "<where>: <key> ..." and returns false.
+bool number(const cv::FileNode& parent, const char* key, double& out, const std::string& where,
+            std::string& error);
+bool integer(const cv::FileNode& parent, const char* key, int& out, const std::string& where,
+             std::string& error);
+bool text(const cv::FileNode& parent, const char* key, std::string& out, const std::string& where,
+          std::string& error);
+// A sequence of exactly `count` numbers (count < 0: any length >= 1).
+bool numbers(const cv::FileNode& node, int count, std::vector<double>& out,
+             const std::string& where, std::string& error);
+
+} // namespace sorter::yaml

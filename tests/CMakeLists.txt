@@ -1,0 +1,30 @@
+# One Qt Test executable per area, mirroring the source folders.
+function(sorter_add_test name source label)
+  qt_add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE Qt6::Test sorter_warnings ${ARGN})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS ${label})
+endfunction()
+
+sorter_add_test(tst_kinematics core/tst_kinematics.cpp unit sorter_core)
+sorter_add_test(tst_cameramodel core/tst_cameramodel.cpp unit sorter_core opencv_calib3d)
+sorter_add_test(tst_grading core/tst_grading.cpp unit sorter_core)
+sorter_add_test(tst_configfiles core/tst_configfiles.cpp unit sorter_core Qt6::Core)
+target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
+
+sorter_add_test(tst_cli app/tst_cli.cpp integration Qt6::Core sorter_core)
+target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
+                           SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
+add_dependencies(tst_cli sorter-cli)
+
+sorter_add_test(tst_mainwindow ui/tst_mainwindow.cpp gui sorter_ui)
+set_tests_properties(tst_mainwindow PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+# The real binary on a real X server: starts, shows its window, exits cleanly.
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_test(NAME sorter_starts_under_xvfb
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1366x768x24" $<TARGET_FILE:sorter> --quit-after 800)
+set_tests_properties(sorter_starts_under_xvfb PROPERTIES LABELS gui TIMEOUT 60)
+add_test(NAME sorter_starts_offscreen COMMAND $<TARGET_FILE:sorter> --quit-after 300)
+set_tests_properties(sorter_starts_offscreen PROPERTIES LABELS gui ENVIRONMENT QT_QPA_PLATFORM=offscreen
+                     TIMEOUT 60)

@@ -1,0 +1,269 @@
+// sorter-cli as scripts use it: the real executable, its JSON keys, its exit codes (0, 1, 2).
+#include "core/Angles.h"
+#include "core/Kinematics.h"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace sorter;
+
+namespace {
+
+struct Run {
+    int exitCode = -1;
+    QByteArray out, err;
+    QJsonObject json() const {
+        QJsonParseError e{};
+        const QJsonDocument d = QJsonDocument::fromJson(out, &e);
+        if (e.error != QJsonParseError::NoError || !d.isObject())
+            qWarning("not one JSON object: %s", out.constData());
+        return d.object();
+    }
+};
+
+Run cli(const QStringList& args) {
+    QProcess p;
+    p.start(QStringLiteral(SORTER_CLI), args);
+    if (!p.waitForFinished(30000))
+        qFatal("sorter-cli did not finish");
+    Run r;
+    r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+    r.out = p.readAllStandardOutput();
+    r.err = p.readAllStandardError();
+    return r;
+}
+
+Eigen::Vector3d vec3(const QJsonValue& v) {
+    const QJsonArray a = v.toArray();
+    return {a[0].toDouble(), a[1].toDouble(), a[2].toDouble()};
+}
+
+} // namespace
+
+class TestCli : public QObject {
+    Q_OBJECT
+  private slots:
+    void fkPrintsTheTransform();
+    void fkTextIsReadable();
+    void ikSolutionsReproduceTheTarget();
+    void ikUnreachableExitsOneWithReason();
+    void ikJointLimitListsSolutions();
+    void ikPitchSearchIsReported();
+    void locateMapsPixelsToTheTable();
+    void locateOutsideImageFails();
+    void gradePaperMode();
+    void gradePhysicalMode();
+    void gradeWithGradeTableFile();
+    void badUsageExitsTwo_data();
+    void badUsageExitsTwo();
+    void brokenArmFileIsAReportedFailure();
+    void helpExitsZero();
+};
+
+void TestCli::fkPrintsTheTransform() {
+    const Run r = cli({"fk", "-33", "42", "-47", "29", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    const QJsonArray T = o.value("T_base_tool").toArray();
+    QCOMPARE(T.size(), 4);
+    for (const QJsonValue& row : T)
+        QCOMPARE(row.toArray().size(), 4);
+    QVERIFY((vec3(o.value("position_mm")) - Eigen::Vector3d(212.7437, -138.1574, 186.2200))
+                .cwiseAbs()
+                .maxCoeff() < 1e-4);
+    QVERIFY(std::abs(T[1].toArray()[2].toDouble() + 0.2215) < 1e-4); // a_y, the paper's typo
+    QCOMPARE(T[3].toArray()[3].toDouble(), 1.0);
+}
+
+void TestCli::fkTextIsReadable() {
+    const Run r = cli({"fk", "13", "42", "26", "47"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.out.contains("T_base_tool"));
+    QVERIFY(r.out.contains("position:"));
+}
+
+void TestCli::ikSolutionsReproduceTheTarget() {
+    const Run r = cli({"ik", "150", "-40", "30", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    const QJsonArray sols = o.value("solutions").toArray();
+    QVERIFY(sols.size() >= 2);
+    QVERIFY(o.value("chosen").isDouble());
+    const QJsonObject chosen = sols[o.value("chosen").toInt()].toObject();
+    QCOMPARE(chosen.value("elbow").toString(), QStringLiteral("up"));
+    QCOMPARE(chosen.value("within_limits").toBool(), true);
+    for (const QJsonValue& v : sols) {
+        const QJsonObject s = v.toObject();
+        QVERIFY(s.contains("pitch_deg") && s.contains("elbow") && s.contains("within_limits"));
+        const QJsonArray q = s.value("joints_deg").toArray();
+        QCOMPARE(q.size(), 4);
+        const JointVector jv(degToRad(q[0].toDouble()), degToRad(q[1].toDouble()),
+                             degToRad(q[2].toDouble()), degToRad(q[3].toDouble()));
+        // JSON carries the shortest round-trip decimal of each double: exact.
+        QVERIFY(
+            (forwardKinematics(ArmModel::paper(), jv).translation() - Eigen::Vector3d(150, -40, 30))
+                .norm() < 1e-9);
+        QCOMPARE(s.value("pitch_deg").toDouble(), -90.0);
+    }
+}
+
+void TestCli::ikUnreachableExitsOneWithReason() {
+    const Run r = cli({"ik", "400", "0", "0", "--json"});
+    QCOMPARE(r.exitCode, 1);
+    const QJsonObject o = r.json();
+    QVERIFY(o.value("error").toString().contains(QLatin1String("out of reach")));
+    QCOMPARE(o.value("reason").toString(), QStringLiteral("out_of_reach"));
+    QVERIFY(o.value("chosen").isNull());
+    QVERIFY(!r.out.contains("nan") && !r.out.contains("NaN"));
+    const Run text = cli({"ik", "400", "0", "0"});
+    QCOMPARE(text.exitCode, 1);
+    QVERIFY(text.err.contains("out of reach"));
+}
+
+void TestCli::ikJointLimitListsSolutions() {
+    // Behind the base: joint 1 would have to turn past its +-90 deg.
+    const Run r = cli({"ik", "-120", "0", "120", "--pitch", "0", "--exact-pitch", "--json"});
+    QCOMPARE(r.exitCode, 1);
+    const QJsonObject o = r.json();
+    QCOMPARE(o.value("reason").toString(), QStringLiteral("joint_limit"));
+    QVERIFY(o.value("error").toString().contains(QLatin1String("joint")));
+    QVERIFY(!o.value("solutions").toArray().isEmpty());
+    for (const QJsonValue& s : o.value("solutions").toArray())
+        QCOMPARE(s.toObject().value("within_limits").toBool(), false);
+}
+
+void TestCli::ikPitchSearchIsReported() {
+    const Run r = cli({"ik", "190", "0", "30", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    QCOMPARE(o.value("pitch_adjusted").toBool(), true);
+    QVERIFY(o.value("pitch_deg").toDouble() > -90 && o.value("pitch_deg").toDouble() <= -45);
+    QCOMPARE(cli({"ik", "190", "0", "30", "--exact-pitch", "--json"}).exitCode, 1);
+}
+
+void TestCli::locateMapsPixelsToTheTable() {
+    const Run centre = cli({"locate", "1980.104", "1485.479", "--json"});
+    QCOMPARE(centre.exitCode, 0);
+    QVERIFY(vec3(centre.json().value("table_mm")).norm() < 1e-9);
+    const Run raised = cli({"locate", "0", "0", "--height", "30", "--json"});
+    QCOMPARE(raised.exitCode, 0);
+    const Eigen::Vector3d p = vec3(raised.json().value("table_mm"));
+    QVERIFY(p.x() < -400 && p.y() > 300); // top-left pixel: -x, +y
+    QCOMPARE(p.z(), 30.0);
+    const Run lower = cli({"locate", "0", "0", "--camera-height", "500", "--json"});
+    QVERIFY(std::abs(vec3(lower.json().value("table_mm")).x()) < std::abs(p.x()));
+    const Run scaled = cli({"locate", "494.651", "370.99475", "--size", "1000x750", "--json"});
+    QVERIFY(vec3(scaled.json().value("table_mm")).head<2>().norm() < 1e-3);
+}
+
+void TestCli::locateOutsideImageFails() {
+    const Run r = cli({"locate", "5000", "10", "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("outside")));
+}
+
+void TestCli::gradePaperMode() {
+    // The paper's s3, s2, s1 as pixel counts of 1.12 um pixels.
+    const double px = 1.12e-3 * 1.12e-3;
+    const std::pair<double, QString> cases[] = {
+        {0.0450, "small"}, {0.0638, "medium"}, {0.0836, "large"}};
+    const QString colors[] = {"red", "green", "blue"};
+    int i = 0;
+    for (const auto& [s, grade] : cases) {
+        const Run r = cli({"grade", "--pixels", QString::number(s / px, 'f', 3), "--json"});
+        QCOMPARE(r.exitCode, 0);
+        const QJsonObject o = r.json();
+        QCOMPARE(o.value("grade").toString(), grade);
+        QCOMPARE(o.value("color").toString(), colors[i++]);
+        QVERIFY(std::abs(o.value("sensor_area_mm2").toDouble() - s) < 1e-9);
+    }
+    // Thresholds can be moved.
+    const Run moved = cli({"grade", "--pixels", "40000", "--g", "0.06", "--m", "0.08", "--json"});
+    QCOMPARE(moved.json().value("grade").toString(), QStringLiteral("small"));
+}
+
+void TestCli::gradePhysicalMode() {
+    const Run r = cli({"grade", "--pixels", "39860", "--mode", "physical", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    QVERIFY(o.contains("diameter_mm") && o.contains("sensor_area_mm2") && o.contains("grade"));
+    QVERIFY(std::abs(o.value("diameter_mm").toDouble() - 50) < 0.5);
+    // The same blob seen from lower down is a smaller fruit.
+    const Run low = cli(
+        {"grade", "--pixels", "39860", "--mode", "physical", "--camera-height", "500", "--json"});
+    QVERIFY(low.json().value("diameter_mm").toDouble() < o.value("diameter_mm").toDouble() - 10);
+    QCOMPARE(low.json().value("grade").toString(), QStringLiteral("small"));
+    const Run corner =
+        cli({"grade", "--pixels", "39860", "--mode", "physical", "--at", "200,200", "--json"});
+    QCOMPARE(corner.exitCode, 0);
+    QVERIFY(corner.json().value("diameter_mm").toDouble() < o.value("diameter_mm").toDouble());
+}
+
+void TestCli::gradeWithGradeTableFile() {
+    const Run r = cli({"grade", "--pixels", "60000", "--mode", "physical", "--grade-table",
+                       SORTER_RESOURCES "/grades/tomato-size-codes.yaml", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.json().value("grade").toString().startsWith(QLatin1String("code")));
+    QCOMPARE(r.json().value("grade_table").toString(), QStringLiteral("tomato-size-codes"));
+    const Run missing = cli({"grade", "--pixels", "60000", "--mode", "physical", "--grade-table",
+                             "/nope.yaml", "--json"});
+    QCOMPARE(missing.exitCode, 1);
+    QVERIFY(missing.json().value("error").toString().contains(QLatin1String("/nope.yaml")));
+}
+
+void TestCli::badUsageExitsTwo_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::newRow("no command") << QStringList{};
+    QTest::newRow("unknown command") << QStringList{"fly"};
+    QTest::newRow("fk three joints") << QStringList{"fk", "1", "2", "3"};
+    QTest::newRow("fk text joint") << QStringList{"fk", "1", "two", "3", "4"};
+    QTest::newRow("ik bad pitch") << QStringList{"ik", "100", "0", "0", "--pitch", "steep"};
+    QTest::newRow("ik bad elbow") << QStringList{"ik", "100", "0", "0", "--elbow", "sideways"};
+    QTest::newRow("unknown option") << QStringList{"locate", "1", "2", "--frobnicate"};
+    QTest::newRow("grade without pixels") << QStringList{"grade"};
+    QTest::newRow("grade negative pixels") << QStringList{"grade", "--pixels", "-5"};
+    QTest::newRow("grade bad mode") << QStringList{"grade", "--pixels", "5", "--mode", "weight"};
+    QTest::newRow("grade G above M") << QStringList{"grade", "--pixels", "5", "--g", "0.09"};
+    QTest::newRow("bad size") << QStringList{"locate", "1", "2", "--size", "big"};
+}
+
+void TestCli::badUsageExitsTwo() {
+    QFETCH(QStringList, args);
+    const Run r = cli(args);
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(!r.err.isEmpty());
+    if (args.size() > 1) {
+        const Run j = cli(args + QStringList{"--json"});
+        QCOMPARE(j.exitCode, 2);
+        QVERIFY(j.json().contains("error"));
+    }
+}
+
+void TestCli::brokenArmFileIsAReportedFailure() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("arm.yaml");
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("%YAML:1.0\n---\nname: x\n");
+    f.close();
+    const Run r = cli({"ik", "100", "0", "50", "--arm", path, "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(path));
+    const Run good =
+        cli({"fk", "0", "0", "0", "0", "--arm", SORTER_RESOURCES "/arm/paper.yaml", "--json"});
+    QCOMPARE(good.exitCode, 0);
+}
+
+void TestCli::helpExitsZero() {
+    QCOMPARE(cli({"--help"}).exitCode, 0);
+    const Run r = cli({"ik", "--help"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.out.contains("--pitch"));
+}
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "tst_cli.moc"

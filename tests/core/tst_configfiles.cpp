@@ -1,0 +1,218 @@
+// Configuration files: the shipped arm model and grade tables load to the built-in defaults; saves
+// round-trip and are atomic; malformed files are refused with a reason that names the problem.
+#include "core/Angles.h"
+#include "core/io/ArmModelFile.h"
+#include "core/io/GradeTableFile.h"
+
+#include <QDir>
+#include <QFile>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace sorter;
+
+namespace {
+
+const std::string kResources = SORTER_RESOURCES;
+
+std::string writeTemp(const QTemporaryDir& dir, const char* name, const QByteArray& contents) {
+    const QString path = dir.filePath(QString::fromLatin1(name));
+    QFile f(path);
+    if (!f.open(QIODevice::WriteOnly))
+        qFatal("cannot write %s", qPrintable(path));
+    f.write(contents);
+    return path.toStdString();
+}
+
+void compareArms(const ArmModel& a, const ArmModel& b) {
+    QCOMPARE(a.name, b.name);
+    QCOMPARE(a.servoCount, b.servoCount);
+    for (int i = 0; i < kArmJoints; ++i) {
+        QVERIFY(std::abs(a.dh[i].aMm - b.dh[i].aMm) < 1e-12);
+        QVERIFY(std::abs(a.dh[i].dMm - b.dh[i].dMm) < 1e-12);
+        QVERIFY(std::abs(a.dh[i].alphaRad - b.dh[i].alphaRad) < 1e-12);
+        QVERIFY(std::abs(a.dh[i].thetaOffsetRad - b.dh[i].thetaOffsetRad) < 1e-12);
+        QVERIFY(std::abs(a.limits[i].minRad - b.limits[i].minRad) < 1e-12);
+        QVERIFY(std::abs(a.limits[i].maxRad - b.limits[i].maxRad) < 1e-12);
+    }
+    QVERIFY(std::abs(a.pitchSearchMinRad - b.pitchSearchMinRad) < 1e-12);
+    QVERIFY(std::abs(a.pitchSearchMaxRad - b.pitchSearchMaxRad) < 1e-12);
+    QVERIFY(std::abs(a.pitchSearchStepRad - b.pitchSearchStepRad) < 1e-12);
+}
+
+const QByteArray kGoodArm = R"(%YAML:1.0
+---
+name: test
+servo_count: 5
+dh:
+   - { a_mm: 0., d_mm: 95., alpha_deg: 90., theta_offset_deg: 0. }
+   - { a_mm: 80., d_mm: 0., alpha_deg: 0., theta_offset_deg: 0. }
+   - { a_mm: 91.92, d_mm: 0., alpha_deg: 0., theta_offset_deg: 0. }
+   - { a_mm: 112.36, d_mm: 0., alpha_deg: 90., theta_offset_deg: 0. }
+joint_limits_deg:
+   - [ -90., 90. ]
+   - [ -90., 90. ]
+   - [ -90., 90. ]
+   - [ -90., 90. ]
+pitch_search_deg: { min: -90., max: -45., step: 1. }
+)";
+
+} // namespace
+
+class TestConfigFiles : public QObject {
+    Q_OBJECT
+  private slots:
+    void shippedArmIsThePaperArm();
+    void armSaveLoadRoundTrip();
+    void malformedArmFilesAreRefused_data();
+    void malformedArmFilesAreRefused();
+    void missingFileIsRefused();
+    void shippedGradeTablesLoad();
+    void gradeTableSaveLoadRoundTrip();
+    void malformedGradeTablesAreRefused();
+    void failedSaveLeavesNothingBehind();
+};
+
+void TestConfigFiles::shippedArmIsThePaperArm() {
+    const Result<ArmModel> arm = loadArmModel(kResources + "/arm/paper.yaml");
+    QVERIFY2(arm.ok(), arm.error().c_str());
+    compareArms(arm.value(), ArmModel::paper());
+}
+
+void TestConfigFiles::armSaveLoadRoundTrip() {
+    QTemporaryDir dir;
+    ArmModel arm = ArmModel::paper();
+    arm.name = "custom";
+    arm.dh[2].aMm = 93.125;
+    arm.dh[1].thetaOffsetRad = degToRad(12.5);
+    arm.limits[3] = {degToRad(-120), degToRad(45)};
+    const std::string path = dir.filePath(QStringLiteral("arm.yaml")).toStdString();
+    QCOMPARE(saveArmModel(arm, path), std::string());
+    const Result<ArmModel> back = loadArmModel(path);
+    QVERIFY2(back.ok(), back.error().c_str());
+    compareArms(back.value(), arm);
+}
+
+void TestConfigFiles::malformedArmFilesAreRefused_data() {
+    QTest::addColumn<QByteArray>("contents");
+    QTest::addColumn<QString>("expected"); // a fragment the message must contain
+    QByteArray s = kGoodArm;
+    QTest::newRow("not yaml") << QByteArray("\x01\x02 garbage: [ unclosed {") << QString();
+    QTest::newRow("missing a_mm") << QByteArray(s).replace("a_mm: 80., ", "") << "a_mm";
+    QTest::newRow("text for a number")
+        << QByteArray(s).replace("d_mm: 95.", "d_mm: high") << "d_mm";
+    QTest::newRow("three rows")
+        << QByteArray(s).replace(
+               "   - { a_mm: 112.36, d_mm: 0., alpha_deg: 90., theta_offset_deg: 0. }\n", "")
+        << "'dh'";
+    QTest::newRow("inverted limits")
+        << QByteArray(s).replace(
+               "[ -90., 90. ]\n   - [ -90., 90. ]\n   - [ -90., 90. ]\n   - [ -90., 90. ]",
+               "[ 90., -90. ]\n   - [ -90., 90. ]\n   - [ -90., 90. ]\n   - [ -90., 90. ]")
+        << "joint 1 limits";
+    QTest::newRow("limit pair of three")
+        << QByteArray(s).replace("[ -90., 90. ]\npitch", "[ -90., 90., 3. ]\npitch")
+        << "joint_limits_deg 4";
+    QTest::newRow("no pitch search")
+        << QByteArray(s).replace("pitch_search_deg: { min: -90., max: -45., step: 1. }\n", "")
+        << "pitch_search_deg";
+    QTest::newRow("zero step") << QByteArray(s).replace("step: 1.", "step: 0.") << "step";
+    QTest::newRow("unsupported arm") << QByteArray(s).replace("a_mm: 80., d_mm: 0., alpha_deg: 0.",
+                                                              "a_mm: 80., d_mm: 0., alpha_deg: 45.")
+                                     << "supported class";
+    QTest::newRow("servo count text")
+        << QByteArray(s).replace("servo_count: 5", "servo_count: five") << "servo_count";
+    QTest::newRow("empty file") << QByteArray() << QString();
+}
+
+void TestConfigFiles::malformedArmFilesAreRefused() {
+    QFETCH(QByteArray, contents);
+    QFETCH(QString, expected);
+    QVERIFY(contents != kGoodArm);
+    QTemporaryDir dir;
+    const std::string path = writeTemp(dir, "arm.yaml", contents);
+    const Result<ArmModel> arm = loadArmModel(path);
+    QVERIFY(!arm.ok());
+    const QString msg = QString::fromStdString(arm.error());
+    QVERIFY2(msg.startsWith(QString::fromStdString(path)), qPrintable(msg)); // names the file
+    QVERIFY2(msg.contains(expected), qPrintable(msg));
+}
+
+void TestConfigFiles::missingFileIsRefused() {
+    const Result<ArmModel> arm = loadArmModel("/nonexistent/arm.yaml");
+    QVERIFY(!arm.ok());
+    QVERIFY(QString::fromStdString(arm.error()).contains(QLatin1String("cannot open")));
+}
+
+void TestConfigFiles::shippedGradeTablesLoad() {
+    const Result<GradeTable> three = loadGradeTable(kResources + "/grades/three-class.yaml");
+    QVERIFY2(three.ok(), three.error().c_str());
+    const GradeTable def = GradeTable::threeClass();
+    QCOMPARE(three->grades.size(), def.grades.size());
+    for (size_t i = 0; i < def.grades.size(); ++i) {
+        QCOMPARE(three->grades[i].name, def.grades[i].name);
+        QCOMPARE(three->grades[i].minMm, def.grades[i].minMm);
+        QCOMPARE(three->grades[i].maxMm, def.grades[i].maxMm);
+        QCOMPARE(three->grades[i].color, def.grades[i].color);
+    }
+    const Result<GradeTable> codes = loadGradeTable(kResources + "/grades/tomato-size-codes.yaml");
+    QVERIFY2(codes.ok(), codes.error().c_str());
+    QCOMPARE(codes->grades.size(), size_t(7));
+    QCOMPARE(codes->grades[codes->classify(60)].name, std::string("code 4"));
+}
+
+void TestConfigFiles::gradeTableSaveLoadRoundTrip() {
+    QTemporaryDir dir;
+    const std::string path = dir.filePath(QStringLiteral("g.yaml")).toStdString();
+    GradeTable t;
+    t.name = "mine";
+    t.grades = {{"S", 30, 45.5, {1, 2, 3}},
+                {"L", 45.5, std::numeric_limits<double>::infinity(), {250, 0, 9}}};
+    QCOMPARE(saveGradeTable(t, path), std::string());
+    const Result<GradeTable> back = loadGradeTable(path);
+    QVERIFY2(back.ok(), back.error().c_str());
+    QCOMPARE(back->grades[1].maxMm, std::numeric_limits<double>::infinity());
+    QCOMPARE(back->grades[0].color, (Rgb{1, 2, 3}));
+    QCOMPARE(back->grades[0].maxMm, 45.5);
+}
+
+void TestConfigFiles::malformedGradeTablesAreRefused() {
+    QTemporaryDir dir;
+    const QByteArray good = "%YAML:1.0\n---\nname: t\ngrades:\n   - { name: a, min_mm: 40., "
+                            "max_mm: 50., color: [ 1, 2, 3 ] }\n";
+    QVERIFY(loadGradeTable(writeTemp(dir, "ok.yaml", good)).ok());
+    const std::pair<QByteArray, const char*> bad[] = {
+        {QByteArray(good).replace("min_mm: 40.", "min_mm: 60."), "min_mm < max_mm"},
+        {QByteArray(good).replace("color: [ 1, 2, 3 ]", "color: [ 1, 2 ]"), "color"},
+        {QByteArray(good).replace("color: [ 1, 2, 3 ]", "color: [ 1, 2, 300 ]"), "0-255"},
+        {QByteArray(good).replace("name: a, ", ""), "name"},
+        {QByteArray(good) + "   - { name: b, min_mm: 45., max_mm: 55., color: [ 1, 2, 3 ] }\n",
+         "overlaps"},
+        {"%YAML:1.0\n---\nname: t\ngrades: []\n", "non-empty"},
+    };
+    for (const auto& [contents, fragment] : bad) {
+        const Result<GradeTable> t = loadGradeTable(writeTemp(dir, "bad.yaml", contents));
+        QVERIFY(!t.ok());
+        QVERIFY2(QString::fromStdString(t.error()).contains(QLatin1String(fragment)),
+                 t.error().c_str());
+    }
+}
+
+void TestConfigFiles::failedSaveLeavesNothingBehind() {
+    QTemporaryDir dir;
+    // Into a folder that does not exist: refused with a reason, nothing created.
+    const std::string missing = dir.filePath(QStringLiteral("no/such/arm.yaml")).toStdString();
+    QVERIFY(!saveArmModel(ArmModel::paper(), missing).empty());
+    QVERIFY(!QFile::exists(QString::fromStdString(missing)));
+    // An invalid model is not written over a good file.
+    const std::string path = dir.filePath(QStringLiteral("arm.yaml")).toStdString();
+    QCOMPARE(saveArmModel(ArmModel::paper(), path), std::string());
+    ArmModel broken = ArmModel::paper();
+    broken.limits[2] = {1.0, -1.0};
+    QVERIFY(!saveArmModel(broken, path).empty());
+    QVERIFY(loadArmModel(path).ok());
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files).size(), 1); // no temporary left over
+}
+
+QTEST_GUILESS_MAIN(TestConfigFiles)
+#include "tst_configfiles.moc"

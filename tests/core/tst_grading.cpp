@@ -1,0 +1,244 @@
+// Grading: the paper's area thresholds at and around G and M, and the physical diameter of a sphere
+// measured from its exact image anywhere in the frame and at any camera height.
+#include "core/Angles.h"
+#include "core/FruitGeometry.h"
+#include "core/Grading.h"
+
+#include <QtTest>
+
+#include <random>
+
+using namespace sorter;
+
+namespace {
+
+struct Blob {
+    Eigen::Vector2d centroidPx;
+    double areaPx = 0;
+    std::vector<Eigen::Vector2d> outline;
+};
+
+// The exact outline of a sphere's image: the circle where lines of sight touch the sphere,
+// projected through the full camera model, as a dense polygon; area and centroid by the shoelace
+// formulas.
+Blob sphereImage(const CameraModel& cam, const Eigen::Vector3d& centreTable, double radius,
+                 int n = 20000) {
+    const Eigen::Vector3d c = cam.T_cam_table * centreTable; // camera frame
+    const double L = c.norm();
+    const Eigen::Vector3d axis = c / L;
+    const Eigen::Vector3d circleCentre = c * (1 - radius * radius / (L * L));
+    const double circleRadius = radius * std::sqrt(L * L - radius * radius) / L;
+    const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+    std::vector<Eigen::Vector2d> poly(n);
+    for (int i = 0; i < n; ++i) {
+        const double t = 2 * std::numbers::pi * i / n;
+        const Eigen::Vector3d p =
+            circleCentre + circleRadius * (std::cos(t) * e1 + std::sin(t) * e2);
+        poly[i] = cam.normalizedToPixel({p.x() / p.z(), p.y() / p.z()});
+    }
+    double a = 0, cx = 0, cy = 0;
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector2d& p = poly[i];
+        const Eigen::Vector2d& q = poly[(i + 1) % n];
+        const double cross = p.x() * q.y() - q.x() * p.y();
+        a += cross;
+        cx += (p.x() + q.x()) * cross;
+        cy += (p.y() + q.y()) * cross;
+    }
+    a *= 0.5;
+    return {Eigen::Vector2d(cx / (6 * a), cy / (6 * a)), std::abs(a), poly};
+}
+
+} // namespace
+
+class TestGrading : public QObject {
+    Q_OBJECT
+  private slots:
+    void paperBoundariesAtExactlyGAndM();
+    void paperAreasOfSectionIII();
+    void sensorAreaIsEquation19();
+    void physicalDiameterIsIndependentOfPositionAndHeight();
+    void physicalCentreIsTheGraspPoint();
+    void naiveFormulaDriftsOffAxis();
+    void flattenedFruitHeightRatio();
+    void defaultPhysicalThresholdsMatchPaperOnAxis();
+    void gradeTableBoundariesAreHalfOpen();
+    void gradeTableValidation();
+    void impossibleBlobsHaveNoMeasurement();
+};
+
+void TestGrading::paperBoundariesAtExactlyGAndM() {
+    const PaperThresholds t; // G = 0.05, M = 0.07
+    QCOMPARE(gradeBySensorArea(0.05, t), SizeClass::Medium);
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.05, 0.0), t), SizeClass::Small);
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.05, 1.0), t), SizeClass::Medium);
+    QCOMPARE(gradeBySensorArea(0.07, t), SizeClass::Medium);
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.07, 0.0), t), SizeClass::Medium);
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.07, 1.0), t), SizeClass::Large);
+    QCOMPARE(gradeBySensorArea(0.0, t), SizeClass::Small);
+    QCOMPARE(gradeBySensorArea(1.0, t), SizeClass::Large);
+    QCOMPARE(colorOf(SizeClass::Small), kSmallColor);
+    QCOMPARE(colorOf(SizeClass::Medium), kMediumColor);
+    QCOMPARE(colorOf(SizeClass::Large), kLargeColor);
+    QVERIFY(!(PaperThresholds{0.08, 0.07}.validate().empty()));
+}
+
+void TestGrading::paperAreasOfSectionIII() {
+    const PaperThresholds t;
+    QCOMPARE(gradeBySensorArea(0.0836, t), SizeClass::Large);  // s1
+    QCOMPARE(gradeBySensorArea(0.0638, t), SizeClass::Medium); // s2
+    QCOMPARE(gradeBySensorArea(0.0450, t), SizeClass::Small);  // s3
+}
+
+void TestGrading::sensorAreaIsEquation19() {
+    const CameraModel cam = CameraModel::paper();
+    // 1.12 um pixels: 1 mm^2 of sensor is 797193.88 pixels.
+    QVERIFY(std::abs(sensorAreaMm2(797193.877551, cam.pixelPitchXMm, cam.pixelPitchYMm) - 1.0) <
+            1e-9);
+    // A binned 1000 x 750 frame has 4.48 um pixels: the same fruit gives the same S.
+    const CameraModel small = cam.scaledTo(1000, 750);
+    QVERIFY(std::abs(sensorAreaMm2(16000, cam.pixelPitchXMm, cam.pixelPitchYMm) -
+                     sensorAreaMm2(1000, small.pixelPitchXMm, small.pixelPitchYMm)) < 1e-15);
+}
+
+void TestGrading::physicalDiameterIsIndependentOfPositionAndHeight() {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> diameter(35, 100);
+    double worstIdeal = 0, worstLens = 0, worstOutline = 0, worstOutlineCentre = 0;
+    for (double height : {450.0, 712.0, 1000.0}) {
+        for (bool lens : {false, true}) {
+            CameraModel cam = CameraModel::paper(height);
+            if (!lens)
+                cam.distortion = {};
+            for (int i = 0; i < 60; ++i) {
+                const double d = diameter(rng);
+                // Anywhere the whole fruit is in view.
+                const double halfW = 0.5 * cam.imageWidth / cam.fx * (height - d) - d;
+                const double halfH = 0.5 * cam.imageHeight / cam.fy * (height - d) - d;
+                std::uniform_real_distribution<double> x(-halfW, halfW), y(-halfH, halfH);
+                const Eigen::Vector3d centre(x(rng), y(rng), d / 2);
+                const Blob b = sphereImage(cam, centre, d / 2);
+                const auto m = measureFruitPixels(cam, b.centroidPx, b.areaPx);
+                const auto o = measureFruitOutline(cam, b.outline);
+                QVERIFY(m && o);
+                const double err = std::abs(m->diameterMm - d);
+                (lens ? worstLens : worstIdeal) = std::max(lens ? worstLens : worstIdeal, err);
+                worstOutline = std::max(worstOutline, std::abs(o->diameterMm - d));
+                worstOutlineCentre =
+                    std::max(worstOutlineCentre, (o->centreTableMm - centre).norm());
+            }
+        }
+    }
+    qInfo("max diameter error from pixel count: %.3g mm without lens distortion, %.3g mm with it; "
+          "from the outline: %.3g mm (centre %.3g mm)",
+          worstIdeal, worstLens, worstOutline, worstOutlineCentre);
+    // Without distortion the inversion is exact; what is left is the 20000-gon's area deficit,
+    // (2 pi / n)^2 / 6 = 1.6e-8 relative, i.e. < 2e-6 mm on 100 mm.
+    QVERIFY(worstIdeal < 1e-5);
+    // From the outline the lens is undone vertex by vertex: exact to the same polygon deficit.
+    QVERIFY(worstOutline < 1e-5);
+    QVERIFY(worstOutlineCentre < 1e-5);
+    // From a pixel count alone the lens is carried by its Jacobian at the centroid; the Jacobian's
+    // change across a fruit's image (up to 0.1 of the normalised radius) costs a few hundredths of
+    // a mm (0.026 mm seen at the image corners).
+    QVERIFY(worstLens < 0.05);
+}
+
+void TestGrading::physicalCentreIsTheGraspPoint() {
+    const CameraModel cam = CameraModel::paper();
+    for (const Eigen::Vector3d& c : {Eigen::Vector3d(0, 0, 30), Eigen::Vector3d(300, -200, 30),
+                                     Eigen::Vector3d(-380, 250, 27.5)}) {
+        const Blob b = sphereImage(cam, c, c.z());
+        const auto m = measureFruitOutline(cam, b.outline);
+        QVERIFY(m);
+        // The ellipse's centre is not the image of the sphere's centre (1-2 mm apart at the
+        // corners); the inversion recovers the true centre.
+        QVERIFY2((m->centreTableMm - c).norm() < 1e-5,
+                 qPrintable(QString::number((m->centreTableMm - c).norm())));
+        // From the pixel count and centroid only, the lens Jacobian approximation leaves < 0.2 mm
+        // (0.14 mm seen at the far corner, where the distortion curves most across the blob): the
+        // detector should measure outlines.
+        const auto approx = measureFruitPixels(cam, b.centroidPx, b.areaPx);
+        QVERIFY(approx);
+        QVERIFY2((approx->centreTableMm - c).norm() < 0.2,
+                 qPrintable(QString::number((approx->centreTableMm - c).norm())));
+    }
+}
+
+void TestGrading::naiveFormulaDriftsOffAxis() {
+    CameraModel cam = CameraModel::paper();
+    cam.distortion = {};
+    const Eigen::Vector3d corner(380, 280, 30);
+    const Blob b = sphereImage(cam, corner, 30);
+    const auto m = measureFruitPixels(cam, b.centroidPx, b.areaPx);
+    const double depth = (cam.T_cam_table * corner).z();
+    const double naive = equivalentDiameterMm(b.areaPx, depth, cam.fx, cam.fy);
+    // The textbook D = 2 sqrt(A / pi) Z / f over-reads an off-axis sphere by its ellipse's stretch.
+    QVERIFY(std::abs(naive - 60) > 1.0);
+    QVERIFY(std::abs(m->diameterMm - 60) < 1e-5);
+}
+
+void TestGrading::flattenedFruitHeightRatio() {
+    CameraModel cam = CameraModel::paper();
+    cam.distortion = {};
+    // A sphere whose centre sits at 0.8 radii (it rests in a dip): with the ratio the answer is
+    // exact.
+    const Eigen::Vector3d centre(150, 100, 0.8 * 35);
+    const Blob b = sphereImage(cam, centre, 35);
+    const auto exact = measureFruitPixels(cam, b.centroidPx, b.areaPx, 0.8);
+    const auto sphere = measureFruitPixels(cam, b.centroidPx, b.areaPx, 1.0);
+    QVERIFY(std::abs(exact->diameterMm - 70) < 1e-5);
+    QVERIFY(std::abs(sphere->diameterMm - 70) > 0.3);
+}
+
+void TestGrading::defaultPhysicalThresholdsMatchPaperOnAxis() {
+    const CameraModel cam = CameraModel::paper();
+    const double pixelArea = cam.pixelPitchXMm * cam.pixelPitchYMm;
+    const auto atG = measureFruitPixels(cam, {cam.cx, cam.cy}, 0.05 / pixelArea);
+    const auto atM = measureFruitPixels(cam, {cam.cx, cam.cy}, 0.07 / pixelArea);
+    qInfo("on the axis at %.0f mm: G = %.3f mm, M = %.3f mm", cam.heightAboveTableMm(),
+          atG->diameterMm, atM->diameterMm);
+    const GradeTable t = GradeTable::threeClass();
+    // The documented defaults (50, 59 mm) are the paper's G and M rounded to the millimetre.
+    QVERIFY(std::abs(atG->diameterMm - t.grades[0].maxMm) < 0.5);
+    QVERIFY(std::abs(atM->diameterMm - t.grades[1].maxMm) < 0.5);
+}
+
+void TestGrading::gradeTableBoundariesAreHalfOpen() {
+    const GradeTable t = GradeTable::threeClass(50, 59);
+    QVERIFY(t.validate().empty());
+    QCOMPARE(t.classify(std::nextafter(50.0, 0.0)), 0);
+    QCOMPARE(t.classify(50.0), 1);
+    QCOMPARE(t.classify(std::nextafter(59.0, 0.0)), 1);
+    QCOMPARE(t.classify(59.0), 2);
+    QCOMPARE(t.classify(500.0), 2);
+    QCOMPARE(t.classify(std::numeric_limits<double>::quiet_NaN()), -1);
+    GradeTable codes;
+    codes.name = "codes";
+    codes.grades = {{"6", 40, 47, kSmallColor}, {"5", 47, 57, kMediumColor}};
+    QCOMPARE(codes.classify(39.9), -1); // undersize: outside every grade
+    QCOMPARE(codes.classify(57.0), -1); // oversize
+}
+
+void TestGrading::gradeTableValidation() {
+    GradeTable t;
+    QVERIFY(!t.validate().empty()); // empty
+    t.grades = {{"a", 40, 50, kSmallColor}, {"b", 45, 60, kMediumColor}};
+    QVERIFY(QString::fromStdString(t.validate()).contains(QLatin1String("overlap")));
+    t.grades = {{"a", 50, 40, kSmallColor}};
+    QVERIFY(!t.validate().empty());
+    t.grades = {{"", 40, 50, kSmallColor}};
+    QVERIFY(!t.validate().empty());
+}
+
+void TestGrading::impossibleBlobsHaveNoMeasurement() {
+    const CameraModel cam = CameraModel::paper();
+    QVERIFY(!measureFruitPixels(cam, {cam.cx, cam.cy}, 0));
+    QVERIFY(!measureFruitPixels(cam, {cam.cx, cam.cy}, -5));
+    QVERIFY(!measureFruitPixels(cam, {std::numeric_limits<double>::quiet_NaN(), 0}, 100));
+    QVERIFY(
+        !measureFruitPixels(cam, {cam.cx, cam.cy}, 100, 0.0)); // centre height ratio must be > 0
+}
+
+QTEST_GUILESS_MAIN(TestGrading)
+#include "tst_grading.moc"
