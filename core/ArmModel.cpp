@@ -53,8 +53,13 @@ std::string ArmModel::validate() const {
     if (!std::isfinite(pitchSearchMinRad) || !std::isfinite(pitchSearchMaxRad) ||
         pitchSearchMinRad > pitchSearchMaxRad)
         return "pitch search range is not an interval (min must be <= max)";
-    if (!std::isfinite(pitchSearchStepRad) || pitchSearchStepRad <= 0)
-        return "pitch search step must be a positive angle";
+    if (pitchSearchMinRad < -std::numbers::pi - 1e-12 ||
+        pitchSearchMaxRad > std::numbers::pi + 1e-12)
+        return "pitch search range must lie within [-180, 180] deg";
+    // At least 0.01 deg: the search then takes at most 36000 steps.
+    if (!std::isfinite(pitchSearchStepRad) || pitchSearchStepRad < degToRad(0.01) ||
+        pitchSearchStepRad > degToRad(90.0))
+        return "pitch search step must be between 0.01 and 90 deg";
     if (!supportsClosedFormIk())
         return "arm is not of the supported class: joint 1 must yaw the arm (alpha1 = +90 deg), "
                "joints 2-4 must form a planar chain (alpha2 = alpha3 = 0, d2 = d3 = d4 = 0, a2, a3 "

@@ -1,4 +1,4 @@
-# sorter_core: the geometry core (pure math) and, under io/, its file formats.
+# sorter_core: the geometry core and the vision algorithms (pure computation, no I/O).
 add_library(sorter_core STATIC
   Angles.h
   ArmModel.h ArmModel.cpp
@@ -9,12 +9,10 @@ add_library(sorter_core STATIC
   Kinematics.h Kinematics.cpp
   Result.h
   Workspace.h Workspace.cpp
-  io/ArmModelFile.h io/ArmModelFile.cpp
-  io/AtomicFile.h io/AtomicFile.cpp
-  io/GradeTableFile.h io/GradeTableFile.cpp
-  io/YamlNodes.h io/YamlNodes.cpp
 )
-target_include_directories(sorter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(sorter_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_core
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
-  PRIVATE Qt6::Core sorter_warnings)
+  PRIVATE sorter_warnings)
+
+add_subdirectory(io)

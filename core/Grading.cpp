@@ -47,7 +47,9 @@ double sensorAreaMm2(double pixelCount, double dxMm, double dyMm) {
     return pixelCount * dxMm * dyMm; // eq. (19)
 }
 
-SizeClass gradeBySensorArea(double s, const PaperThresholds& t) {
+std::optional<SizeClass> gradeBySensorArea(double s, const PaperThresholds& t) {
+    if (!std::isfinite(s) || s < 0)
+        return std::nullopt;
     if (s < t.gMm2)
         return SizeClass::Small;
     if (s <= t.mMm2)

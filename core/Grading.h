@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,8 @@ struct PaperThresholds {
     std::string validate() const; // empty when usable
 };
 double sensorAreaMm2(double pixelCount, double dxMm, double dyMm);
-SizeClass gradeBySensorArea(double sensorAreaMm2, const PaperThresholds& thresholds);
+// Empty for an area that is not a finite, non-negative number.
+std::optional<SizeClass> gradeBySensorArea(double sensorAreaMm2, const PaperThresholds& thresholds);
 
 // Physical mode: a table of grades by equatorial diameter, each holding minMm <= D < maxMm (max may
 // be infinite). Only paper mode keeps the paper's closed medium interval G <= S <= M.

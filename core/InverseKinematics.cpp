@@ -20,13 +20,16 @@ constexpr double kAxisTolMm = 1e-9;
 // Pitch refinement after the coarse search stops once the bracket is this narrow.
 constexpr double kPitchRefineTolRad = 1e-4;
 
+// A solution this close outside a limit is on it (rounding of the closed form), and is clamped.
+constexpr double kLimitTolRad = 1e-9;
+
 // Brings q into [min, max] by whole turns if any turn fits; reports how far outside it stays.
 double fitToLimit(double q, const JointLimit& limit, double& excess) {
-    double k = std::ceil((limit.minRad - q) / kTwoPi);
-    double shifted = q + k * kTwoPi;
-    if (shifted <= limit.maxRad) {
+    const double k = std::ceil((limit.minRad - kLimitTolRad - q) / kTwoPi);
+    const double shifted = q + k * kTwoPi;
+    if (shifted <= limit.maxRad + kLimitTolRad) {
         excess = 0;
-        return shifted;
+        return std::clamp(shifted, limit.minRad, limit.maxRad);
     }
     // No turn fits: keep the wrapped angle and measure the distance to the nearer limit.
     const double wrapped = wrapAngle(q);
@@ -114,9 +117,10 @@ PitchSolve solveAtPitch(const ArmModel& arm, const Eigen::Vector3d& p, double pi
                 s.q[i] = wrapAngle(s.q[i]);
             s.pitchRad = pitchRad;
             s.baseFlipped = flipped;
-            // The elbow is "up" when it lies on the upper side of the shoulder-wrist line:
-            // cross(wrist, elbow) = -a2 a3 sin q3, and the upper side has the sign of wr.
-            const bool up = wr != 0 ? s3 * wr < 0 : s3 <= 0;
+            // Elbow up is q3 <= 0 (D-H): the elbow above the shoulder-wrist line when the wrist is
+            // in front of the shoulder in the direction joint 1 faces (cross(wrist, elbow) =
+            // -a2 a3 sin q3). A joint-space label: a solution keeps it as it moves.
+            const bool up = s3 <= 0;
             s.elbow = up ? Elbow::Up : Elbow::Down;
             checkLimits(arm, s);
         }
@@ -240,25 +244,61 @@ IkResult solveIk(const ArmModel& arm, const IkRequest& req, const JointVector& q
     res.pitchSearched = true;
     const double lo = arm.pitchSearchMinRad, hi = arm.pitchSearchMaxRad,
                  step = arm.pitchSearchStepRad;
-    const double p0 = req.pitchRad;
-    const int maxSteps =
-        static_cast<int>(std::ceil((hi - lo + std::abs(p0 - std::clamp(p0, lo, hi))) / step)) + 1;
+    // Pitch is an angle: distances go around the circle. From the request the scan runs both ways;
+    // each way enters the range at the request itself (when it lies inside) or at the range's edge.
+    const double p0 = wrapAngle(req.pitchRad);
+    auto positiveTurn = [](double x) { return x - kTwoPi * std::floor(x / kTwoPi); };
+    struct Way {
+        double start;    // first pitch of the range on this way
+        int dir;         // +1 up the range, -1 down
+        double offset;   // distance from the request to `start`
+        bool startFails; // `start` is the request itself, already known to fail
+    };
+    std::array<Way, 2> ways{};
+    double inside = 0;
+    bool isInside = false;
+    for (double k : {-1.0, 0.0, 1.0})
+        if (p0 + k * kTwoPi >= lo && p0 + k * kTwoPi <= hi) {
+            inside = p0 + k * kTwoPi;
+            isInside = true;
+        }
+    if (isInside)
+        ways = {Way{inside, -1, 0.0, true}, Way{inside, +1, 0.0, true}};
+    else
+        ways = {Way{hi, -1, positiveTurn(p0 - hi), false},
+                Way{lo, +1, positiveTurn(lo - p0), false}};
+
     IkResult scratch = res;
-    double bestPitch = 0, bestDistance = 0;
+    double bestPitch = 0, bestDistance = INFINITY;
     bool found = false;
-    for (int side = -1; side <= 1; side += 2) {
-        double previous = p0; // known to fail
-        for (int k = 1; k <= maxSteps; ++k) {
-            const double candidate = std::clamp(p0 + side * k * step, lo, hi);
-            if (found && std::abs(candidate - p0) >= bestDistance)
-                break; // the other side already has a nearer pitch
-            if (k > 1 && candidate == previous)
-                break; // stuck at the edge of the range
+    auto record = [&](double pitch, double distance) {
+        if (distance < bestDistance) {
+            found = true;
+            bestPitch = pitch;
+            bestDistance = distance;
+        }
+    };
+    for (const Way& way : ways) {
+        if (way.offset >= bestDistance)
+            continue;
+        if (!way.startFails && feasibleAt(arm, req, way.start, qCurrent, scratch)) {
+            record(way.start, way.offset);
+            continue;
+        }
+        // Scan in steps, then bisect between the last failing and the first working pitch. The way
+        // stops once its failing front is farther than the best pitch found.
+        double previous = way.start;
+        for (int k = 1;; ++k) {
+            if (way.offset + std::abs(previous - way.start) >= bestDistance)
+                break;
+            const double candidate = std::clamp(way.start + way.dir * k * step, lo, hi);
+            if (candidate == previous)
+                break; // the end of the range
             if (!feasibleAt(arm, req, candidate, qCurrent, scratch)) {
                 previous = candidate;
                 continue;
             }
-            double bad = std::clamp(previous, lo, hi), good = candidate;
+            double bad = previous, good = candidate;
             while (std::abs(good - bad) > kPitchRefineTolRad) {
                 const double mid = 0.5 * (good + bad);
                 if (feasibleAt(arm, req, mid, qCurrent, scratch))
@@ -266,11 +306,7 @@ IkResult solveIk(const ArmModel& arm, const IkRequest& req, const JointVector& q
                 else
                     bad = mid;
             }
-            if (!found || std::abs(good - p0) < bestDistance) {
-                found = true;
-                bestPitch = good;
-                bestDistance = std::abs(good - p0);
-            }
+            record(good, way.offset + std::abs(good - way.start));
             break;
         }
     }

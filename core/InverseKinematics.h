@@ -11,6 +11,9 @@
 
 namespace sorter {
 
+// Elbow up: q3 (D-H) <= 0, the elbow above the shoulder-wrist line when the wrist is in front of
+// the shoulder in the direction joint 1 faces. Reaching over the back is told by
+// IkSolution::baseFlipped.
 enum class Elbow { Up, Down };
 enum class ElbowPreference { Up, Down, Any };
 

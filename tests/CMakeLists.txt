@@ -9,7 +9,7 @@ endfunction()
 sorter_add_test(tst_kinematics core/tst_kinematics.cpp unit sorter_core)
 sorter_add_test(tst_cameramodel core/tst_cameramodel.cpp unit sorter_core opencv_calib3d)
 sorter_add_test(tst_grading core/tst_grading.cpp unit sorter_core)
-sorter_add_test(tst_configfiles core/tst_configfiles.cpp unit sorter_core Qt6::Core)
+sorter_add_test(tst_configfiles core/tst_configfiles.cpp unit sorter_io)
 target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
 sorter_add_test(tst_cli app/tst_cli.cpp integration Qt6::Core sorter_core)

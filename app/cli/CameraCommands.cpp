@@ -150,7 +150,7 @@ int runGrade(const QStringList& args) {
         t = {*g, *m};
         if (const std::string bad = t.validate(); !bad.empty())
             return cmd.usageError(QString::fromStdString(bad));
-        const SizeClass c = gradeBySensorArea(s, t);
+        const SizeClass c = *gradeBySensorArea(s, t); // s > 0: --pixels was checked
         const Rgb rgb = colorOf(c);
         o.insert(QStringLiteral("grade"), QString::fromLatin1(toString(c)));
         o.insert(QStringLiteral("color"), colorName(rgb));

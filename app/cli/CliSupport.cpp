@@ -51,11 +51,15 @@ bool Command::parse(int minPositional, int maxPositional) {
             const QString bare = a.mid(a.startsWith(QLatin1String("--")) ? 2 : 1);
             if (!bare.contains(QLatin1Char('='))) {
                 for (const QCommandLineOption& o : registered_) {
-                    if (o.names().contains(bare) && !o.valueName().isEmpty() &&
-                        i + 1 < args_.size()) {
-                        options << args_[++i];
-                        break;
+                    if (!o.names().contains(bare) || o.valueName().isEmpty())
+                        continue;
+                    if (i + 1 >= args_.size()) {
+                        json_ = args_.contains(QLatin1String("--json"));
+                        usageError(QStringLiteral("missing value for option '%1'").arg(a));
+                        return false;
                     }
+                    options << args_[++i];
+                    break;
                 }
             }
         } else {

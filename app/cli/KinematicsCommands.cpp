@@ -11,6 +11,8 @@
 #include <QJsonObject>
 #include <QTextStream>
 
+#include <cmath>
+
 namespace sorter::cli {
 namespace {
 
@@ -63,7 +65,10 @@ int runFk(const QStringList& args) {
 
     const Eigen::Isometry3d T = forwardKinematics(*arm, q);
     const Eigen::Vector3d p = T.translation();
-    const double pitch = toolPitch(T, q[0] + arm->dh[0].thetaOffsetRad);
+    // Pitch as the IK takes it: relative to the direction from the base axis to the tool point.
+    const double azimuth = std::hypot(p.x(), p.y()) > 1e-9 ? std::atan2(p.y(), p.x())
+                                                           : q[0] + arm->dh[0].thetaOffsetRad;
+    const double pitch = toolPitch(T, azimuth);
     int violated = -1;
     const bool within = jointsWithinLimits(*arm, q, violated);
 

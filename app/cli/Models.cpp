@@ -5,6 +5,8 @@
 
 #include <QRegularExpression>
 
+#include <cmath>
+
 namespace sorter::cli {
 
 void addArmOptions(Command& cmd) {
@@ -55,6 +57,20 @@ std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode) {
         const int h = m.hasMatch() ? m.captured(2).toInt() : 0;
         if (w < 16 || h < 16) {
             exitCode = cmd.usageError(QStringLiteral("--size must be WIDTHxHEIGHT, e.g. 1000x750"));
+            return std::nullopt;
+        }
+        // A binned or scaled frame of the same sensor keeps its aspect ratio; another ratio is a
+        // crop or another camera mode, which needs its own calibration.
+        if (std::abs(double(w) * camera.imageHeight / (double(h) * camera.imageWidth) - 1.0) >
+            0.005) {
+            exitCode = cmd.usageError(
+                QStringLiteral(
+                    "--size %1x%2 changes the camera's %3 x %4 aspect ratio: give a size "
+                    "of the same ratio (e.g. 1000x750) or a calibration of that camera mode")
+                    .arg(w)
+                    .arg(h)
+                    .arg(camera.imageWidth)
+                    .arg(camera.imageHeight));
             return std::nullopt;
         }
         camera = camera.scaledTo(w, h);

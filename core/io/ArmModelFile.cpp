@@ -71,7 +71,7 @@ Result<ArmModel> loadArmModel(const std::string& path) {
             return Result<ArmModel>::failure(path + ": " + invalid);
         return Result<ArmModel>::success(arm);
     } catch (const cv::Exception& e) {
-        return Result<ArmModel>::failure(path + ": malformed file: " + e.msg);
+        return Result<ArmModel>::failure(path + ": malformed file: " + e.err);
     }
 }
 

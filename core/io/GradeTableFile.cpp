@@ -51,7 +51,7 @@ Result<GradeTable> loadGradeTable(const std::string& path) {
             return Result<GradeTable>::failure(path + ": " + invalid);
         return Result<GradeTable>::success(t);
     } catch (const cv::Exception& e) {
-        return Result<GradeTable>::failure(path + ": malformed file: " + e.msg);
+        return Result<GradeTable>::failure(path + ": malformed file: " + e.err);
     }
 }
 

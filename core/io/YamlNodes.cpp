@@ -5,22 +5,36 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 
 namespace sorter::yaml {
 
 bool openForRead(const std::string& path, cv::FileStorage& fs, std::string& error) {
-    std::ifstream probe(path);
-    if (!probe) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
         error = path + ": cannot open the file (does it exist and is it readable?)";
         return false;
     }
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+        error = path + ": the file is empty";
+        return false;
+    }
+    // OpenCV's YAML reader wants the "%YAML:1.0" directive; a hand-written .yaml file often has
+    // none.
+    const auto dot = path.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    const bool yamlName = ext == ".yaml" || ext == ".yml";
+    if (yamlName && text.rfind("%YAML", 0) != 0)
+        text = "%YAML:1.0\n" + text;
     try {
-        if (!fs.open(path, cv::FileStorage::READ)) {
+        const int format = yamlName ? cv::FileStorage::FORMAT_YAML : cv::FileStorage::FORMAT_AUTO;
+        if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | format)) {
             error = path + ": not a YAML, JSON or XML file that OpenCV can read";
             return false;
         }
     } catch (const cv::Exception& e) {
-        error = path + ": malformed file: " + e.msg;
+        error = path + ": malformed file (not valid YAML, JSON or XML): " + e.err;
         return false;
     }
     return true;

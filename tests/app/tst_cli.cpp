@@ -53,6 +53,7 @@ class TestCli : public QObject {
     void ikUnreachableExitsOneWithReason();
     void ikJointLimitListsSolutions();
     void ikPitchSearchIsReported();
+    void negativeOptionValuesAreValues();
     void locateMapsPixelsToTheTable();
     void locateOutsideImageFails();
     void gradePaperMode();
@@ -145,6 +146,23 @@ void TestCli::ikPitchSearchIsReported() {
     QCOMPARE(cli({"ik", "190", "0", "30", "--exact-pitch", "--json"}).exitCode, 1);
 }
 
+void TestCli::negativeOptionValuesAreValues() {
+    const Run r =
+        cli({"ik", "150", "-40", "30", "--pitch", "-80", "--current", "-10,5,-5,0", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    QCOMPARE(o.value("requested_pitch_deg").toDouble(), -80.0);
+    QCOMPARE(o.value("pitch_adjusted").toBool(), false);
+    QCOMPARE(vec3(o.value("target_mm")), Eigen::Vector3d(150, -40, 30));
+    const Run eq = cli({"ik", "150", "-40", "30", "--pitch=-60", "--json"});
+    QCOMPARE(eq.exitCode, 0);
+    QCOMPARE(eq.json().value("requested_pitch_deg").toDouble(), -60.0);
+    // An option whose value is missing at the end of the line is a usage error, not a stray "--".
+    const Run missing = cli({"ik", "150", "-40", "30", "--pitch"});
+    QCOMPARE(missing.exitCode, 2);
+    QVERIFY(missing.err.contains("missing value"));
+}
+
 void TestCli::locateMapsPixelsToTheTable() {
     const Run centre = cli({"locate", "1980.104", "1485.479", "--json"});
     QCOMPARE(centre.exitCode, 0);
@@ -157,6 +175,8 @@ void TestCli::locateMapsPixelsToTheTable() {
     const Run lower = cli({"locate", "0", "0", "--camera-height", "500", "--json"});
     QVERIFY(std::abs(vec3(lower.json().value("table_mm")).x()) < std::abs(p.x()));
     const Run scaled = cli({"locate", "494.651", "370.99475", "--size", "1000x750", "--json"});
+    QCOMPARE(scaled.exitCode, 0);
+    QVERIFY(scaled.json().contains("table_mm"));
     QVERIFY(vec3(scaled.json().value("table_mm")).head<2>().norm() < 1e-3);
 }
 
@@ -229,6 +249,8 @@ void TestCli::badUsageExitsTwo_data() {
     QTest::newRow("grade bad mode") << QStringList{"grade", "--pixels", "5", "--mode", "weight"};
     QTest::newRow("grade G above M") << QStringList{"grade", "--pixels", "5", "--g", "0.09"};
     QTest::newRow("bad size") << QStringList{"locate", "1", "2", "--size", "big"};
+    QTest::newRow("size of another aspect")
+        << QStringList{"locate", "1", "2", "--size", "1920x1080"};
 }
 
 void TestCli::badUsageExitsTwo() {

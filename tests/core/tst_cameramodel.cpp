@@ -4,6 +4,7 @@
 #include "core/CameraModel.h"
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <QtTest>
 
@@ -157,6 +158,7 @@ void TestCameraModel::imageAxesFollowTheTable() {
     const CameraModel cam = CameraModel::paper();
     const auto right = cam.pixelToTable(cam.cx + 500, cam.cy, 0);
     const auto down = cam.pixelToTable(cam.cx, cam.cy + 500, 0);
+    QVERIFY(right && down);
     QVERIFY(right->x() > 100 && std::abs(right->y()) < 1);
     QVERIFY(down->y() < -100 && std::abs(down->x()) < 1);
 }
@@ -177,9 +179,31 @@ void TestCameraModel::scaledCameraSeesTheSameScene() {
     std::uniform_real_distribution<double> xy(-400, 400);
     for (int i = 0; i < 1000; ++i) {
         const Eigen::Vector3d p(xy(rng), 0.7 * xy(rng), 30);
-        const Eigen::Vector2d a = *full.tableToPixel(p), b = *small.tableToPixel(p);
-        QVERIFY(((a.array() + 0.5) / 4 - 0.5 - b.array()).abs().maxCoeff() < 1e-9);
+        const auto a = full.tableToPixel(p), b = small.tableToPixel(p);
+        QVERIFY(a && b);
+        QVERIFY(((a->array() + 0.5) / 4 - 0.5 - b->array()).abs().maxCoeff() < 1e-9);
     }
+    // The convention is OpenCV's: a dot drawn at full resolution and reduced with cv::resize lands
+    // where the scaled model says. The dot is a disc sampled 8 x 8 per pixel; its reduced centroid
+    // is compared with the scaled position.
+    cv::Mat big(3000, 4000, CV_32F, cv::Scalar(0));
+    const Eigen::Vector2d dot(1234.37, 987.81);
+    for (int v = int(dot.y()) - 20; v <= int(dot.y()) + 20; ++v)
+        for (int u = int(dot.x()) - 20; u <= int(dot.x()) + 20; ++u) {
+            int inside = 0;
+            for (int sy = 0; sy < 8; ++sy)
+                for (int sx = 0; sx < 8; ++sx)
+                    inside += std::hypot(u - 0.5 + (sx + 0.5) / 8 - dot.x(),
+                                         v - 0.5 + (sy + 0.5) / 8 - dot.y()) < 15;
+            big.at<float>(v, u) = inside / 64.0f;
+        }
+    cv::Mat reduced;
+    cv::resize(big, reduced, cv::Size(1000, 750), 0, 0, cv::INTER_AREA);
+    const cv::Moments m = cv::moments(reduced);
+    const Eigen::Vector2d measured(m.m10 / m.m00, m.m01 / m.m00),
+        expected = (dot.array() + 0.5) / 4 - 0.5;
+    QVERIFY2((measured - expected).norm() < 0.01,
+             qPrintable(QString::number((measured - expected).norm())));
 }
 
 void TestCameraModel::raysThatMissThePlaneHaveNoAnswer() {

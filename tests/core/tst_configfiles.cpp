@@ -66,6 +66,7 @@ class TestConfigFiles : public QObject {
     void armSaveLoadRoundTrip();
     void malformedArmFilesAreRefused_data();
     void malformedArmFilesAreRefused();
+    void yamlWithoutDirectiveLoads();
     void missingFileIsRefused();
     void shippedGradeTablesLoad();
     void gradeTableSaveLoadRoundTrip();
@@ -97,7 +98,7 @@ void TestConfigFiles::malformedArmFilesAreRefused_data() {
     QTest::addColumn<QByteArray>("contents");
     QTest::addColumn<QString>("expected"); // a fragment the message must contain
     QByteArray s = kGoodArm;
-    QTest::newRow("not yaml") << QByteArray("\x01\x02 garbage: [ unclosed {") << QString();
+    QTest::newRow("not yaml") << QByteArray("\x01\x02 garbage: [ unclosed {") << "malformed";
     QTest::newRow("missing a_mm") << QByteArray(s).replace("a_mm: 80., ", "") << "a_mm";
     QTest::newRow("text for a number")
         << QByteArray(s).replace("d_mm: 95.", "d_mm: high") << "d_mm";
@@ -122,7 +123,7 @@ void TestConfigFiles::malformedArmFilesAreRefused_data() {
                                      << "supported class";
     QTest::newRow("servo count text")
         << QByteArray(s).replace("servo_count: 5", "servo_count: five") << "servo_count";
-    QTest::newRow("empty file") << QByteArray() << QString();
+    QTest::newRow("empty file") << QByteArray() << "empty";
 }
 
 void TestConfigFiles::malformedArmFilesAreRefused() {
@@ -136,6 +137,16 @@ void TestConfigFiles::malformedArmFilesAreRefused() {
     const QString msg = QString::fromStdString(arm.error());
     QVERIFY2(msg.startsWith(QString::fromStdString(path)), qPrintable(msg)); // names the file
     QVERIFY2(msg.contains(expected), qPrintable(msg));
+}
+
+void TestConfigFiles::yamlWithoutDirectiveLoads() {
+    // Engineers write YAML by hand without OpenCV's "%YAML:1.0" line.
+    QTemporaryDir dir;
+    const std::string path =
+        writeTemp(dir, "arm.yaml", QByteArray(kGoodArm).replace("%YAML:1.0\n---\n", ""));
+    const Result<ArmModel> arm = loadArmModel(path);
+    QVERIFY2(arm.ok(), arm.error().c_str());
+    QCOMPARE(arm->name, std::string("test"));
 }
 
 void TestConfigFiles::missingFileIsRefused() {

@@ -69,14 +69,16 @@ class TestGrading : public QObject {
 
 void TestGrading::paperBoundariesAtExactlyGAndM() {
     const PaperThresholds t; // G = 0.05, M = 0.07
-    QCOMPARE(gradeBySensorArea(0.05, t), SizeClass::Medium);
-    QCOMPARE(gradeBySensorArea(std::nextafter(0.05, 0.0), t), SizeClass::Small);
-    QCOMPARE(gradeBySensorArea(std::nextafter(0.05, 1.0), t), SizeClass::Medium);
-    QCOMPARE(gradeBySensorArea(0.07, t), SizeClass::Medium);
-    QCOMPARE(gradeBySensorArea(std::nextafter(0.07, 0.0), t), SizeClass::Medium);
-    QCOMPARE(gradeBySensorArea(std::nextafter(0.07, 1.0), t), SizeClass::Large);
-    QCOMPARE(gradeBySensorArea(0.0, t), SizeClass::Small);
-    QCOMPARE(gradeBySensorArea(1.0, t), SizeClass::Large);
+    QCOMPARE(gradeBySensorArea(0.05, t), std::optional(SizeClass::Medium));
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.05, 0.0), t), std::optional(SizeClass::Small));
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.05, 1.0), t), std::optional(SizeClass::Medium));
+    QCOMPARE(gradeBySensorArea(0.07, t), std::optional(SizeClass::Medium));
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.07, 0.0), t), std::optional(SizeClass::Medium));
+    QCOMPARE(gradeBySensorArea(std::nextafter(0.07, 1.0), t), std::optional(SizeClass::Large));
+    QCOMPARE(gradeBySensorArea(0.0, t), std::optional(SizeClass::Small));
+    QCOMPARE(gradeBySensorArea(1.0, t), std::optional(SizeClass::Large));
+    QVERIFY(!gradeBySensorArea(std::numeric_limits<double>::quiet_NaN(), t));
+    QVERIFY(!gradeBySensorArea(-0.01, t));
     QCOMPARE(colorOf(SizeClass::Small), kSmallColor);
     QCOMPARE(colorOf(SizeClass::Medium), kMediumColor);
     QCOMPARE(colorOf(SizeClass::Large), kLargeColor);
@@ -85,9 +87,9 @@ void TestGrading::paperBoundariesAtExactlyGAndM() {
 
 void TestGrading::paperAreasOfSectionIII() {
     const PaperThresholds t;
-    QCOMPARE(gradeBySensorArea(0.0836, t), SizeClass::Large);  // s1
-    QCOMPARE(gradeBySensorArea(0.0638, t), SizeClass::Medium); // s2
-    QCOMPARE(gradeBySensorArea(0.0450, t), SizeClass::Small);  // s3
+    QCOMPARE(gradeBySensorArea(0.0836, t), std::optional(SizeClass::Large));  // s1
+    QCOMPARE(gradeBySensorArea(0.0638, t), std::optional(SizeClass::Medium)); // s2
+    QCOMPARE(gradeBySensorArea(0.0450, t), std::optional(SizeClass::Small));  // s3
 }
 
 void TestGrading::sensorAreaIsEquation19() {
@@ -171,6 +173,7 @@ void TestGrading::naiveFormulaDriftsOffAxis() {
     const Eigen::Vector3d corner(380, 280, 30);
     const Blob b = sphereImage(cam, corner, 30);
     const auto m = measureFruitPixels(cam, b.centroidPx, b.areaPx);
+    QVERIFY(m);
     const double depth = (cam.T_cam_table * corner).z();
     const double naive = equivalentDiameterMm(b.areaPx, depth, cam.fx, cam.fy);
     // The textbook D = 2 sqrt(A / pi) Z / f over-reads an off-axis sphere by its ellipse's stretch.
@@ -187,6 +190,7 @@ void TestGrading::flattenedFruitHeightRatio() {
     const Blob b = sphereImage(cam, centre, 35);
     const auto exact = measureFruitPixels(cam, b.centroidPx, b.areaPx, 0.8);
     const auto sphere = measureFruitPixels(cam, b.centroidPx, b.areaPx, 1.0);
+    QVERIFY(exact && sphere);
     QVERIFY(std::abs(exact->diameterMm - 70) < 1e-5);
     QVERIFY(std::abs(sphere->diameterMm - 70) > 0.3);
 }
@@ -196,6 +200,7 @@ void TestGrading::defaultPhysicalThresholdsMatchPaperOnAxis() {
     const double pixelArea = cam.pixelPitchXMm * cam.pixelPitchYMm;
     const auto atG = measureFruitPixels(cam, {cam.cx, cam.cy}, 0.05 / pixelArea);
     const auto atM = measureFruitPixels(cam, {cam.cx, cam.cy}, 0.07 / pixelArea);
+    QVERIFY(atG && atM);
     qInfo("on the axis at %.0f mm: G = %.3f mm, M = %.3f mm", cam.heightAboveTableMm(),
           atG->diameterMm, atM->diameterMm);
     const GradeTable t = GradeTable::threeClass();

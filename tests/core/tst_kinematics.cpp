@@ -83,6 +83,10 @@ class TestKinematics : public QObject {
     void pitchSearchCanBeDisabled();
     void workspaceQueryTellsFromAboveOrTilted();
     void thetaOffsetsAreHonoured();
+    void elbowLabelMatchesGeometry();
+    void pitchSearchMatchesBruteForce();
+    void pitchIsTakenModuloATurn();
+    void solutionOnAJointLimitIsWithinIt();
 };
 
 void TestKinematics::paperExampleMatchesCorrectedMatrix() {
@@ -375,6 +379,112 @@ void TestKinematics::thetaOffsetsAreHonoured() {
         QVERIFY(r.ok());
         QVERIFY(containsConfiguration(r, q, 1e-9));
     }
+}
+
+void TestKinematics::elbowLabelMatchesGeometry() {
+    const ArmModel arm = ArmModel::paper();
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(degToRad(-90), degToRad(90));
+    int checked = 0;
+    for (int i = 0; i < 5000; ++i) {
+        const JointVector q(u(rng), u(rng), u(rng), u(rng));
+        const Eigen::Isometry3d T = forwardKinematics(arm, q);
+        IkRequest req{T.translation(), worldPitch(T), false, ElbowPreference::Any};
+        const IkResult r = solveIk(arm, req, q);
+        for (int k = 0; k < r.count; ++k) {
+            const JointVector& s = r.solutions[k].q;
+            // Shoulder, elbow and wrist are the origins of frames 1, 2 and 3.
+            Eigen::Isometry3d A = dhTransform(arm.dh[0], s[0]);
+            const Eigen::Vector3d S = A.translation();
+            A = A * dhTransform(arm.dh[1], s[1]);
+            const Eigen::Vector3d E = A.translation();
+            A = A * dhTransform(arm.dh[2], s[2]);
+            const Eigen::Vector3d W = A.translation();
+            // The arm's plane: x1 (where joint 1 faces) and up.
+            const Eigen::Vector3d facing(std::cos(s[0]), std::sin(s[0]), 0);
+            const Eigen::Vector2d sw((W - S).dot(facing), (W - S).z()),
+                se((E - S).dot(facing), (E - S).z());
+            if (sw.x() < 5.0 || std::abs(s[2]) < 1e-6)
+                continue; // the label speaks of a wrist in front of the shoulder
+            const bool above = sw.x() * se.y() - sw.y() * se.x() > 0;
+            QCOMPARE(r.solutions[k].elbow == Elbow::Up, above);
+            ++checked;
+        }
+    }
+    QVERIFY(checked > 5000);
+}
+
+void TestKinematics::pitchSearchMatchesBruteForce() {
+    // The search against a dense scan of the range: it finds a pitch as near as the nearest the
+    // scan finds (within the scan's 0.05 deg spacing), and finds one whenever the scan does.
+    ArmModel arm = ArmModel::paper();
+    arm.pitchSearchMinRad = degToRad(-90);
+    arm.pitchSearchMaxRad = degToRad(-20);
+    arm.pitchSearchStepRad = degToRad(0.25);
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> r(0, 260), a(degToRad(-100), degToRad(100)), z(-40, 260);
+    std::uniform_real_distribution<double> pitch(-180, 180);
+    int searched = 0, outside = 0;
+    for (int i = 0; i < 300; ++i) {
+        const double rr = r(rng), aa = a(rng);
+        IkRequest req{Eigen::Vector3d(rr * std::cos(aa), rr * std::sin(aa), z(rng)),
+                      degToRad(pitch(rng)), true, ElbowPreference::Up};
+        const IkResult res = solveIk(arm, req, JointVector::Zero());
+        QVERIFY(allFinite(res));
+        if (!res.pitchSearched)
+            continue;
+        ++searched;
+        const double p0 = radToDeg(req.pitchRad);
+        if (p0 < -90 || p0 > -20)
+            ++outside;
+        double bestScan = INFINITY;
+        for (double p = -90; p <= -20 + 1e-9; p += 0.05) {
+            IkRequest exact{req.positionMm, degToRad(p), false, ElbowPreference::Up};
+            if (solveIk(arm, exact, JointVector::Zero()).ok())
+                bestScan = std::min(bestScan, std::abs(angleDiff(degToRad(p), req.pitchRad)));
+        }
+        if (res.ok()) {
+            QVERIFY(res.pitchRad >= arm.pitchSearchMinRad && res.pitchRad <= arm.pitchSearchMaxRad);
+            const double found = std::abs(angleDiff(res.pitchRad, req.pitchRad));
+            QVERIFY2(found <= bestScan + degToRad(0.051),
+                     qPrintable(QStringLiteral("p0 %1: search %2 deg away, scan %3")
+                                    .arg(p0)
+                                    .arg(radToDeg(found))
+                                    .arg(radToDeg(bestScan))));
+        } else {
+            QVERIFY2(
+                std::isinf(bestScan),
+                qPrintable(
+                    QStringLiteral("p0 %1: the scan found a pitch the search missed").arg(p0)));
+        }
+    }
+    QVERIFY(searched > 100);
+    QVERIFY(outside > 50); // requests outside the range were exercised
+}
+
+void TestKinematics::pitchIsTakenModuloATurn() {
+    const ArmModel arm = ArmModel::paper();
+    IkRequest down{Eigen::Vector3d(190, 0, 30), degToRad(-90), true, ElbowPreference::Up};
+    IkRequest turned = down;
+    turned.pitchRad = degToRad(270);
+    const IkResult a = solveIk(arm, down, JointVector::Zero()),
+                   b = solveIk(arm, turned, JointVector::Zero());
+    QVERIFY(a.ok() && b.ok());
+    QVERIFY(std::abs(angleDiff(a.pitchRad, b.pitchRad)) < 1e-12);
+}
+
+void TestKinematics::solutionOnAJointLimitIsWithinIt() {
+    const ArmModel arm = ArmModel::paper();
+    const JointVector q = deg(90, 90, -45, -90);
+    const Eigen::Isometry3d T = forwardKinematics(arm, q);
+    IkRequest req{T.translation(), worldPitch(T), false, ElbowPreference::Up};
+    const IkResult r = solveIk(arm, req, q);
+    QVERIFY2(r.ok(), describe(arm, r).c_str());
+    QVERIFY(containsConfiguration(r, q, 1e-9));
+    for (int k = 0; k < r.count; ++k)
+        if (r.solutions[k].withinLimits)
+            for (int j = 0; j < kArmJoints; ++j)
+                QVERIFY(arm.limits[j].contains(r.solutions[k].q[j]));
 }
 
 QTEST_GUILESS_MAIN(TestKinematics)
