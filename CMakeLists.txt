@@ -14,7 +14,7 @@ option(SORTER_BUILD_BENCH "Build sorter-bench (Google Benchmark)" ON)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Test)
 qt_standard_project_setup()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs videoio)
 
 # Project-wide warning flags, applied per target so that third-party code is not affected.
 add_library(sorter_warnings INTERFACE)

@@ -9,6 +9,7 @@ add_library(sorter_cli_commands STATIC
   cli/Models.h cli/Models.cpp
   cli/KinematicsCommands.cpp
   cli/CameraCommands.cpp
+  cli/VisionCommands.cpp
 )
 target_include_directories(sorter_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_cli_commands PUBLIC sorter_core sorter_io Qt6::Core PRIVATE sorter_warnings)

@@ -9,6 +9,10 @@ add_library(sorter_core STATIC
   Kinematics.h Kinematics.cpp
   Result.h
   Workspace.h Workspace.cpp
+  vision/Detector.h vision/Detector.cpp
+  vision/Overlay.h vision/Overlay.cpp
+  vision/SceneRenderer.h vision/SceneRenderer.cpp
+  vision/SyntheticScene.h vision/SyntheticScene.cpp
 )
 target_include_directories(sorter_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_core

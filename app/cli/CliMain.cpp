@@ -22,12 +22,17 @@ const Subcommand kCommands[] = {
     {"locate", "pixel to table point (mm) through the camera model", sorter::cli::runLocate},
     {"grade", "grade a blob by pixel count (paper area or physical diameter)",
      sorter::cli::runGrade},
+    {"render-scene", "render a synthetic table with fruit (and its ground truth)",
+     sorter::cli::runRenderScene},
+    {"detect", "find, grade and locate every fruit in an image", sorter::cli::runDetect},
+    {"eval-vision", "detection against ground truth over many synthetic scenes",
+     sorter::cli::runEvalVision},
 };
 
 void printUsage(FILE* stream) {
     std::fprintf(stream, "usage: sorter-cli COMMAND [ARGS...] [--json]\n\ncommands:\n");
     for (const Subcommand& c : kCommands)
-        std::fprintf(stream, "  %-8s %s\n", c.name, c.summary);
+        std::fprintf(stream, "  %-13s %s\n", c.name, c.summary);
     std::fprintf(stream, "\nsorter-cli COMMAND --help shows a command's options.\n"
                          "Exit codes: 0 success, 1 reported failure, 2 bad usage.\n");
 }

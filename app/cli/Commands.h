@@ -9,5 +9,8 @@ int runFk(const QStringList& args);
 int runIk(const QStringList& args);
 int runLocate(const QStringList& args);
 int runGrade(const QStringList& args);
+int runRenderScene(const QStringList& args);
+int runDetect(const QStringList& args);
+int runEvalVision(const QStringList& args);
 
 } // namespace sorter::cli

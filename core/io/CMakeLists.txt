@@ -3,8 +3,9 @@ add_library(sorter_io STATIC
   ArmModelFile.h ArmModelFile.cpp
   AtomicFile.h AtomicFile.cpp
   GradeTableFile.h GradeTableFile.cpp
+  ImageFile.h ImageFile.cpp
   YamlNodes.h YamlNodes.cpp
 )
 target_link_libraries(sorter_io
-  PUBLIC sorter_core Qt6::Core
+  PUBLIC sorter_core Qt6::Core opencv_imgcodecs opencv_videoio
   PRIVATE sorter_warnings)

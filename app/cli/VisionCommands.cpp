@@ -1,0 +1,554 @@
+// sorter-cli render-scene, detect and eval-vision.
+#include "Commands.h"
+
+#include "CliSupport.h"
+#include "Models.h"
+#include "core/io/AtomicFile.h"
+#include "core/io/GradeTableFile.h"
+#include "core/io/ImageFile.h"
+#include "core/vision/Detector.h"
+#include "core/vision/Overlay.h"
+#include "core/vision/SceneRenderer.h"
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTextStream>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace sorter::cli {
+namespace {
+
+QString colorName(const Rgb& c) {
+    if (c == kSmallColor)
+        return QStringLiteral("red");
+    if (c == kMediumColor)
+        return QStringLiteral("green");
+    if (c == kLargeColor)
+        return QStringLiteral("blue");
+    if (c == kUngradedColor)
+        return QStringLiteral("yellow");
+    return QStringLiteral("#%1%2%3")
+        .arg(c.r, 2, 16, QLatin1Char('0'))
+        .arg(c.g, 2, 16, QLatin1Char('0'))
+        .arg(c.b, 2, 16, QLatin1Char('0'));
+}
+
+void addDetectorOptions(Command& cmd) {
+    cmd.addOption({QStringLiteral("mode"),
+                   QStringLiteral("Grading: paper (sensor area) or physical (diameter)."),
+                   QStringLiteral("MODE")});
+    cmd.addOption({QStringLiteral("g"), QStringLiteral("Paper threshold G in mm^2 (default 0.05)."),
+                   QStringLiteral("MM2")});
+    cmd.addOption({QStringLiteral("m"), QStringLiteral("Paper threshold M in mm^2 (default 0.07)."),
+                   QStringLiteral("MM2")});
+    cmd.addOption({QStringLiteral("grade-table"),
+                   QStringLiteral("Grade table file (physical mode)."), QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("height-ratio"),
+                   QStringLiteral("Fruit centre height over its equatorial radius (default 1)."),
+                   QStringLiteral("R")});
+    cmd.addOption({QStringLiteral("equalize"),
+                   QStringLiteral("Histogram equalisation: none (default), global or clahe."),
+                   QStringLiteral("HOW")});
+    cmd.addOption({QStringLiteral("median"),
+                   QStringLiteral("Median filter aperture, 0 = off (default 5)."),
+                   QStringLiteral("K")});
+    cmd.addOption({QStringLiteral("no-split"), QStringLiteral("Do not separate touching fruit.")});
+}
+
+// Empty optional: reported (exitCode set).
+std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defaultMode,
+                                                  int& exitCode) {
+    DetectorConfig c;
+    c.mode = defaultMode;
+    if (cmd.isSet(QStringLiteral("mode"))) {
+        const QString m = cmd.value(QStringLiteral("mode"));
+        if (m == QLatin1String("paper"))
+            c.mode = GradingMode::Paper;
+        else if (m == QLatin1String("physical"))
+            c.mode = GradingMode::Physical;
+        else {
+            exitCode = cmd.usageError(QStringLiteral("--mode must be paper or physical"));
+            return std::nullopt;
+        }
+    }
+    const auto g = cmd.optionNumber(QStringLiteral("g"), c.paper.gMm2);
+    const auto m = g ? cmd.optionNumber(QStringLiteral("m"), c.paper.mMm2) : std::nullopt;
+    const auto ratio = m ? cmd.optionNumber(QStringLiteral("height-ratio"), 1.0) : std::nullopt;
+    const auto median =
+        ratio ? cmd.optionNumber(QStringLiteral("median"), c.medianAperture) : std::nullopt;
+    if (!median) {
+        exitCode = kExitUsage;
+        return std::nullopt;
+    }
+    c.paper = {*g, *m};
+    c.centreHeightRatio = *ratio;
+    c.medianAperture = int(*median);
+    c.separateTouching = !cmd.isSet(QStringLiteral("no-split"));
+    if (cmd.isSet(QStringLiteral("equalize"))) {
+        const QString e = cmd.value(QStringLiteral("equalize"));
+        if (e == QLatin1String("none"))
+            c.equalization = Equalization::None;
+        else if (e == QLatin1String("global"))
+            c.equalization = Equalization::Global;
+        else if (e == QLatin1String("clahe"))
+            c.equalization = Equalization::Clahe;
+        else {
+            exitCode = cmd.usageError(QStringLiteral("--equalize must be none, global or clahe"));
+            return std::nullopt;
+        }
+    }
+    if (cmd.isSet(QStringLiteral("grade-table"))) {
+        const Result<GradeTable> t =
+            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
+        if (!t) {
+            exitCode = cmd.failure(QString::fromStdString(t.error()));
+            return std::nullopt;
+        }
+        c.table = t.value();
+    }
+    if (const std::string bad = c.validate(); !bad.empty()) {
+        exitCode = cmd.usageError(QString::fromStdString(bad));
+        return std::nullopt;
+    }
+    return c;
+}
+
+QJsonObject detectionJson(const Detection& d, const Detector& detector) {
+    QJsonArray flags;
+    for (const std::string& f : flagNames(d.flags))
+        flags.append(QString::fromStdString(f));
+    QJsonObject o{{QStringLiteral("centroid_px"), toJson(d.centroidPx)},
+                  {QStringLiteral("pixels"), d.pixels},
+                  {QStringLiteral("sensor_area_mm2"), d.sensorAreaMm2},
+                  {QStringLiteral("grade"), QString::fromStdString(detector.gradeName(d))},
+                  {QStringLiteral("color"), colorName(d.color)},
+                  {QStringLiteral("flags"), flags},
+                  {QStringLiteral("confidence"), d.confidence}};
+    o.insert(QStringLiteral("table_mm"), d.located ? QJsonValue(toJson(d.tableMm)) : QJsonValue());
+    o.insert(QStringLiteral("diameter_mm"), d.located ? QJsonValue(d.diameterMm) : QJsonValue());
+    return o;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The scene variety of eval-vision: lighting and noise drawn per scene, 4 to 10 fruit, every third
+// scene with touching pairs, tomatoes and oranges alternating.
+SceneSpec evalSpec(std::uint64_t seed, int index, double maxFlattening, bool vary) {
+    SceneSpec s;
+    s.maxFlattening = maxFlattening;
+    s.seed = seed * 1000003ull + std::uint64_t(index);
+    s.fruits = 4 + index % 7;
+    s.touchingPairs = index % 3 == 0 ? 1 + (index / 3) % 2 : 0;
+    s.kind = index % 2 ? FruitKind::Orange : FruitKind::Tomato;
+    s.varyLighting = vary;
+    s.varyNoise = vary;
+    return s;
+}
+
+} // namespace
+
+int runRenderScene(const QStringList& args) {
+    Command cmd(QStringLiteral("render-scene"),
+                QStringLiteral(
+                    "sorter-cli render-scene --seed N [--fruits K] [--touching K2] [--size WxH] "
+                    "[--fruit tomato|orange|mixed] [--vary] [--camera-height MM] --out scene.png "
+                    "[--truth truth.json] [--json]"),
+                args);
+    addCameraOptions(cmd);
+    cmd.addOption({QStringLiteral("seed"), QStringLiteral("Scene seed."), QStringLiteral("N")});
+    cmd.addOption({QStringLiteral("fruits"), QStringLiteral("Number of fruit (default 6)."),
+                   QStringLiteral("K")});
+    cmd.addOption({QStringLiteral("touching"), QStringLiteral("Pairs placed touching (default 0)."),
+                   QStringLiteral("K2")});
+    cmd.addOption({QStringLiteral("fruit"), QStringLiteral("tomato (default), orange or mixed."),
+                   QStringLiteral("KIND")});
+    cmd.addOption(
+        {QStringLiteral("vary"), QStringLiteral("Draw lighting, noise and blur at random.")});
+    cmd.addOption({QStringLiteral("out"), QStringLiteral("Image file to write (PNG)."),
+                   QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("truth"), QStringLiteral("Ground truth JSON to write."),
+                   QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("labels"),
+                   QStringLiteral("16-bit PNG of fruit indices (0 = table)."),
+                   QStringLiteral("FILE")});
+    if (!cmd.parse(0, 0))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    if (!cmd.isSet(QStringLiteral("seed")) || !cmd.isSet(QStringLiteral("out")))
+        return cmd.usageError(QStringLiteral("--seed and --out are required"));
+    const auto seed = cmd.number(cmd.value(QStringLiteral("seed")), QStringLiteral("--seed"));
+    const auto fruits = seed ? cmd.optionNumber(QStringLiteral("fruits"), 6) : std::nullopt;
+    const auto touching = fruits ? cmd.optionNumber(QStringLiteral("touching"), 0) : std::nullopt;
+    if (!touching)
+        return kExitUsage;
+    if (*seed < 0 || *fruits < 0 || *fruits > 200 || *touching < 0 || 2 * *touching > *fruits)
+        return cmd.usageError(QStringLiteral(
+            "need --seed >= 0, 0 <= --fruits <= 200 and 2 x --touching <= --fruits"));
+    int code = kExitOk;
+    auto camera = cameraFromOptions(cmd, code);
+    if (!camera)
+        return code;
+    if (!cmd.isSet(QStringLiteral("size")))
+        camera = camera->scaledTo(1000, 750); // the synthetic camera's default frame
+
+    SceneSpec spec;
+    spec.seed = static_cast<std::uint64_t>(*seed);
+    spec.fruits = int(*fruits);
+    spec.touchingPairs = int(*touching);
+    spec.varyLighting = spec.varyNoise = cmd.isSet(QStringLiteral("vary"));
+    const QString kind = cmd.isSet(QStringLiteral("fruit")) ? cmd.value(QStringLiteral("fruit"))
+                                                            : QStringLiteral("tomato");
+    if (kind == QLatin1String("mixed"))
+        spec.mixedKinds = true;
+    else if (const auto k = fruitKindFromString(kind.toStdString()))
+        spec.kind = *k;
+    else
+        return cmd.usageError(QStringLiteral("--fruit must be tomato, orange or mixed"));
+
+    const Scene scene = generateScene(spec, *camera);
+    SceneRenderer renderer(*camera);
+    cv::Mat image, labels;
+    std::vector<FruitTruth> truth;
+    renderer.render(scene, image, &labels, &truth);
+
+    const QString out = cmd.value(QStringLiteral("out"));
+    if (const std::string err = writeImageAtomically(out.toStdString(), image); !err.empty())
+        return cmd.failure(QString::fromStdString(err));
+    if (cmd.isSet(QStringLiteral("labels")))
+        if (const std::string err =
+                writeImageAtomically(cmd.value(QStringLiteral("labels")).toStdString(), labels);
+            !err.empty())
+            return cmd.failure(QString::fromStdString(err));
+
+    const GradeTable table = GradeTable::threeClass();
+    QJsonArray fruitsJson;
+    for (const FruitTruth& t : truth) {
+        const int g = table.classify(t.diameterMm);
+        fruitsJson.append(QJsonObject{
+            {QStringLiteral("id"), t.id},
+            {QStringLiteral("kind"), QString::fromLatin1(toString(t.kind))},
+            {QStringLiteral("centre_mm"), toJson(t.centreTableMm)},
+            {QStringLiteral("diameter_mm"), t.diameterMm},
+            {QStringLiteral("height_mm"), t.heightMm},
+            {QStringLiteral("class"), g >= 0 ? QString::fromStdString(table.grades[g].name)
+                                             : QStringLiteral("out_of_grade")},
+            {QStringLiteral("pixels"), t.pixels},
+            {QStringLiteral("centroid_px"), toJson(t.centroidPx)},
+            {QStringLiteral("bbox_px"), QJsonArray{t.boundingBox.x, t.boundingBox.y,
+                                                   t.boundingBox.width, t.boundingBox.height}}});
+    }
+    QJsonObject truthJson{
+        {QStringLiteral("seed"), double(spec.seed)},
+        {QStringLiteral("image"), out},
+        {QStringLiteral("size"), QJsonArray{camera->imageWidth, camera->imageHeight}},
+        {QStringLiteral("camera_height_mm"), camera->heightAboveTableMm()},
+        {QStringLiteral("noise_sigma"), scene.noiseSigma},
+        {QStringLiteral("blur_sigma_px"), scene.blurSigmaPx},
+        {QStringLiteral("lighting_level"), scene.lighting.level},
+        {QStringLiteral("fruits"), fruitsJson}};
+    if (cmd.isSet(QStringLiteral("truth"))) {
+        const QByteArray bytes = QJsonDocument(truthJson).toJson(QJsonDocument::Indented);
+        if (const std::string err = writeFileAtomically(
+                cmd.value(QStringLiteral("truth")).toStdString(), bytes.toStdString());
+            !err.empty())
+            return cmd.failure(QString::fromStdString(err));
+    }
+    return cmd.success(truthJson, QStringLiteral("rendered %1 fruit at %2 x %3 to %4\n")
+                                      .arg(truth.size())
+                                      .arg(camera->imageWidth)
+                                      .arg(camera->imageHeight)
+                                      .arg(out));
+}
+
+int runDetect(const QStringList& args) {
+    Command cmd(
+        QStringLiteral("detect"),
+        QStringLiteral(
+            "sorter-cli detect IMAGE [--mode paper|physical] [--camera-height MM] [--repeat N] "
+            "[--overlay out.png] [--json]"),
+        args);
+    addCameraOptions(cmd);
+    addDetectorOptions(cmd);
+    cmd.addOption({QStringLiteral("repeat"),
+                   QStringLiteral("Run N times and report the median time."), QStringLiteral("N")});
+    cmd.addOption({QStringLiteral("overlay"), QStringLiteral("Write the annotated frame here."),
+                   QStringLiteral("FILE")});
+    if (!cmd.parse(1, 1))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    int code = kExitOk;
+    const auto camera = cameraFromOptions(cmd, code);
+    if (!camera)
+        return code;
+    const auto config = detectorFromOptions(cmd, GradingMode::Paper, code);
+    if (!config)
+        return code;
+    const auto repeat = cmd.optionNumber(QStringLiteral("repeat"), 1);
+    if (!repeat)
+        return kExitUsage;
+    if (*repeat < 1 || *repeat > 10000)
+        return cmd.usageError(QStringLiteral("--repeat must be between 1 and 10000"));
+
+    const QString path = cmd.positional()[0];
+    const Result<cv::Mat> image = readColorImage(path.toStdString());
+    if (!image)
+        return cmd.failure(QString::fromStdString(image.error()));
+
+    Detector detector(*camera, *config);
+    std::vector<Detection> detections;
+    std::vector<double> times;
+    for (int i = 0; i < int(*repeat); ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::string err = detector.detect(image.value(), detections);
+        times.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+        if (!err.empty())
+            return cmd.failure(path + QStringLiteral(": ") + QString::fromStdString(err));
+    }
+    if (cmd.isSet(QStringLiteral("overlay"))) {
+        cv::Mat annotated = image.value().clone();
+        drawDetections(annotated, detections, detector);
+        if (const std::string err =
+                writeImageAtomically(cmd.value(QStringLiteral("overlay")).toStdString(), annotated);
+            !err.empty())
+            return cmd.failure(QString::fromStdString(err));
+    }
+    QJsonArray list;
+    QString text;
+    QTextStream ts(&text);
+    ts << detections.size() << " fruit in " << path << " (" << image->cols << " x " << image->rows
+       << "):\n";
+    for (const Detection& d : detections) {
+        list.append(detectionJson(d, detector));
+        ts << "  " << QString::fromStdString(detector.gradeName(d)).leftJustified(8) << " at ("
+           << formatNumber(d.centroidPx.x(), 1) << ", " << formatNumber(d.centroidPx.y(), 1)
+           << ") px, N " << formatNumber(d.pixels, 0) << ", S " << formatNumber(d.sensorAreaMm2, 4)
+           << " mm^2";
+        if (d.located)
+            ts << ", D " << formatNumber(d.diameterMm, 1) << " mm, centre ("
+               << formatNumber(d.tableMm.x(), 1) << ", " << formatNumber(d.tableMm.y(), 1) << ", "
+               << formatNumber(d.tableMm.z(), 1) << ") mm";
+        for (const std::string& f : flagNames(d.flags))
+            ts << " [" << QString::fromStdString(f) << "]";
+        ts << '\n';
+    }
+    const double elapsed = median(times);
+    ts << "detection: " << formatNumber(elapsed, 2) << " ms" << (*repeat > 1 ? " (median)" : "")
+       << '\n';
+    const DetectionTimings& t = detector.timings();
+    QJsonObject o{
+        {QStringLiteral("image"), path},
+        {QStringLiteral("image_size"), QJsonArray{image->cols, image->rows}},
+        {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
+        {QStringLiteral("detections"), list},
+        {QStringLiteral("elapsed_ms"), elapsed},
+        {QStringLiteral("runs"), int(*repeat)},
+        {QStringLiteral("timings_ms"), QJsonObject{{QStringLiteral("reduce"), t.reduceMs},
+                                                   {QStringLiteral("feature"), t.featureMs},
+                                                   {QStringLiteral("median"), t.medianMs},
+                                                   {QStringLiteral("equalize"), t.equalizeMs},
+                                                   {QStringLiteral("segment"), t.segmentMs},
+                                                   {QStringLiteral("contours"), t.contoursMs},
+                                                   {QStringLiteral("measure"), t.measureMs}}}};
+    return cmd.success(o, text);
+}
+
+int runEvalVision(const QStringList& args) {
+    Command cmd(QStringLiteral("eval-vision"),
+                QStringLiteral("sorter-cli eval-vision --scenes N --seed S [--size WxH] [--mode "
+                               "paper|physical] [--json]"),
+                args);
+    addCameraOptions(cmd);
+    addDetectorOptions(cmd);
+    cmd.addOption(
+        {QStringLiteral("scenes"), QStringLiteral("Number of scenes."), QStringLiteral("N")});
+    cmd.addOption(
+        {QStringLiteral("seed"), QStringLiteral("Seed of the first scene."), QStringLiteral("S")});
+    cmd.addOption({QStringLiteral("flattening"),
+                   QStringLiteral("Largest flattening of the fruit, 0 = spheres (default 0.06)."),
+                   QStringLiteral("F")});
+    cmd.addOption({QStringLiteral("steady"),
+                   QStringLiteral("Keep lighting, noise and blur at their defaults.")});
+    if (!cmd.parse(0, 0))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    if (!cmd.isSet(QStringLiteral("scenes")) || !cmd.isSet(QStringLiteral("seed")))
+        return cmd.usageError(QStringLiteral("--scenes and --seed are required"));
+    const auto scenes = cmd.number(cmd.value(QStringLiteral("scenes")), QStringLiteral("--scenes"));
+    const auto seed = scenes
+                          ? cmd.number(cmd.value(QStringLiteral("seed")), QStringLiteral("--seed"))
+                          : std::nullopt;
+    const auto flattening =
+        seed ? cmd.optionNumber(QStringLiteral("flattening"), 0.06) : std::nullopt;
+    if (!flattening)
+        return kExitUsage;
+    if (*flattening < 0 || *flattening > 0.5)
+        return cmd.usageError(QStringLiteral("--flattening must be between 0 and 0.5"));
+    if (*scenes < 1 || *scenes > 100000 || *seed < 0)
+        return cmd.usageError(QStringLiteral("need 1 <= --scenes <= 100000 and --seed >= 0"));
+    int code = kExitOk;
+    auto camera = cameraFromOptions(cmd, code);
+    if (!camera)
+        return code;
+    if (!cmd.isSet(QStringLiteral("size")))
+        camera = camera->scaledTo(1000, 750);
+    const auto config = detectorFromOptions(cmd, GradingMode::Physical, code);
+    if (!config)
+        return code;
+
+    SceneRenderer renderer(*camera);
+    Detector detector(*camera, *config);
+    DetectorConfig paperConfig = *config;
+    paperConfig.mode = GradingMode::Paper;
+    Detector paperGrader(*camera, paperConfig);
+    const GradeTable& table = config->table;
+    const double pixelArea = camera->pixelPitchXMm * camera->pixelPitchYMm;
+
+    cv::Mat image, labels;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> detections;
+    struct ClassCount {
+        int tests = 0, detected = 0, graded = 0;
+    };
+    std::vector<ClassCount> perClass(table.grades.size());
+    int totalTruth = 0, totalDetections = 0, matched = 0, gradedOk = 0, paperOk = 0,
+        touchingScenes = 0;
+    double posSq = 0, posMax = 0, diaSq = 0, diaMax = 0;
+    std::vector<double> times;
+    for (int i = 0; i < int(*scenes); ++i) {
+        const SceneSpec spec = evalSpec(static_cast<std::uint64_t>(*seed), i, *flattening,
+                                        !cmd.isSet(QStringLiteral("steady")));
+        const Scene scene = generateScene(spec, *camera);
+        renderer.render(scene, image, &labels, &truth);
+        if (const std::string err = detector.detect(image, detections); !err.empty())
+            return cmd.failure(QString::fromStdString(err));
+        times.push_back(detector.timings().totalMs);
+        bool touching = false;
+        for (std::size_t a = 0; a < scene.fruits.size(); ++a)
+            for (std::size_t b = a + 1; b < scene.fruits.size(); ++b)
+                if ((scene.fruits[a].xyMm - scene.fruits[b].xyMm).norm() <
+                    scene.fruits[a].radiusMm + scene.fruits[b].radiusMm + 0.5)
+                    touching = true;
+        touchingScenes += touching;
+
+        // One-to-one matching, nearest pairs first, within half the fruit's image radius.
+        struct Pair {
+            double dist;
+            int t, d;
+        };
+        std::vector<Pair> pairs;
+        for (std::size_t t = 0; t < truth.size(); ++t) {
+            const double radius = std::sqrt(truth[t].pixels / std::numbers::pi);
+            for (std::size_t d = 0; d < detections.size(); ++d) {
+                const double dist = (detections[d].centroidPx - truth[t].centroidPx).norm();
+                if (dist < 0.5 * radius)
+                    pairs.push_back({dist, int(t), int(d)});
+            }
+        }
+        std::sort(pairs.begin(), pairs.end(),
+                  [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
+        std::vector<int> truthTo(truth.size(), -1), detTo(detections.size(), -1);
+        for (const Pair& p : pairs)
+            if (truthTo[p.t] < 0 && detTo[p.d] < 0) {
+                truthTo[p.t] = p.d;
+                detTo[p.d] = p.t;
+            }
+        totalTruth += int(truth.size());
+        totalDetections += int(detections.size());
+        for (std::size_t t = 0; t < truth.size(); ++t) {
+            const int cls = table.classify(truth[t].diameterMm);
+            if (cls >= 0)
+                ++perClass[cls].tests;
+            if (truthTo[t] < 0)
+                continue;
+            ++matched;
+            const Detection& d = detections[truthTo[t]];
+            if (cls >= 0)
+                ++perClass[cls].detected;
+            if (d.grade == cls) {
+                ++gradedOk;
+                if (cls >= 0)
+                    ++perClass[cls].graded;
+            }
+            Detection asPaper = d;
+            paperGrader.grade(asPaper);
+            const auto truePaper = gradeBySensorArea(truth[t].pixels * pixelArea, config->paper);
+            if (truePaper && asPaper.grade == int(*truePaper))
+                ++paperOk;
+            if (d.located) {
+                const double e = (d.tableMm - truth[t].centreTableMm).norm();
+                posSq += e * e;
+                posMax = std::max(posMax, e);
+                const double de = std::abs(d.diameterMm - truth[t].diameterMm);
+                diaSq += de * de;
+                diaMax = std::max(diaMax, de);
+            }
+        }
+    }
+    const double recall = totalTruth ? double(matched) / totalTruth : 1.0;
+    const double precision = totalDetections ? double(matched) / totalDetections : 1.0;
+    const double gradeAcc = matched ? double(gradedOk) / matched : 0.0;
+    const double paperAcc = matched ? double(paperOk) / matched : 0.0;
+    const double posRms = matched ? std::sqrt(posSq / matched) : 0.0;
+    const double diaRms = matched ? std::sqrt(diaSq / matched) : 0.0;
+    const double timeMedian = median(times);
+    const double timeMax = times.empty() ? 0 : *std::max_element(times.begin(), times.end());
+
+    QJsonObject classes;
+    QString text;
+    QTextStream ts(&text);
+    ts << "eval-vision: " << int(*scenes) << " scenes at " << camera->imageWidth << " x "
+       << camera->imageHeight << " (" << touchingScenes << " with touching fruit), " << totalTruth
+       << " fruit, " << totalDetections << " detections\n";
+    ts << "  class     tests  detected  graded\n";
+    for (std::size_t c = 0; c < perClass.size(); ++c) {
+        const ClassCount& k = perClass[c];
+        classes.insert(QString::fromStdString(table.grades[c].name),
+                       QJsonObject{{QStringLiteral("tests"), k.tests},
+                                   {QStringLiteral("detected"), k.detected},
+                                   {QStringLiteral("graded"), k.graded}});
+        ts << "  " << QString::fromStdString(table.grades[c].name).leftJustified(8)
+           << QString::number(k.tests).rightJustified(6)
+           << QString::number(k.detected).rightJustified(10)
+           << QString::number(k.graded).rightJustified(8) << '\n';
+    }
+    ts << "  recall " << formatNumber(recall, 4) << ", precision " << formatNumber(precision, 4)
+       << ", grade accuracy " << formatNumber(gradeAcc, 4) << " (" << toString(config->mode)
+       << "), paper-mode grade accuracy " << formatNumber(paperAcc, 4) << '\n';
+    ts << "  centre error rms " << formatNumber(posRms, 3) << " mm, max " << formatNumber(posMax, 3)
+       << " mm; diameter error rms " << formatNumber(diaRms, 3) << " mm, max "
+       << formatNumber(diaMax, 3) << " mm\n";
+    ts << "  detection time median " << formatNumber(timeMedian, 2) << " ms, max "
+       << formatNumber(timeMax, 2) << " ms\n";
+
+    QJsonObject o{{QStringLiteral("scenes"), int(*scenes)},
+                  {QStringLiteral("size"), QJsonArray{camera->imageWidth, camera->imageHeight}},
+                  {QStringLiteral("touching_scenes"), touchingScenes},
+                  {QStringLiteral("fruits"), totalTruth},
+                  {QStringLiteral("detections"), totalDetections},
+                  {QStringLiteral("matched"), matched},
+                  {QStringLiteral("detection_recall"), recall},
+                  {QStringLiteral("detection_precision"), precision},
+                  {QStringLiteral("grade_accuracy"), gradeAcc},
+                  {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
+                  {QStringLiteral("paper_grade_accuracy"), paperAcc},
+                  {QStringLiteral("position_error_mm"),
+                   QJsonObject{{QStringLiteral("rms"), posRms}, {QStringLiteral("max"), posMax}}},
+                  {QStringLiteral("diameter_error_mm"),
+                   QJsonObject{{QStringLiteral("rms"), diaRms}, {QStringLiteral("max"), diaMax}}},
+                  {QStringLiteral("per_class"), classes},
+                  {QStringLiteral("detect_ms"), QJsonObject{{QStringLiteral("median"), timeMedian},
+                                                            {QStringLiteral("max"), timeMax}}}};
+    return cmd.success(o, text);
+}
+
+} // namespace sorter::cli

@@ -1,0 +1,396 @@
+// Detection: segment on a reduced copy by colour, then measure each blob at full resolution on its
+// own region. Touching fruit are split along the radical axis of their inscribed circles (a power
+// diagram of the distance transform's peaks), which is where two touching spheres' images meet.
+#include "Detector.h"
+
+#include "core/FruitGeometry.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace sorter {
+namespace {
+
+// Chroma (R - B) / (R + G + B) scaled so that fruit (0.45 - 0.7) spans most of the 8-bit range.
+constexpr double kChromaScale = 320.0;
+
+void chromaFeature(const cv::Mat& bgr, cv::Mat& out) {
+    out.create(bgr.size(), CV_8U);
+    cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+            const auto* in = bgr.ptr<cv::Vec3b>(y);
+            auto* o = out.ptr<uchar>(y);
+            for (int x = 0; x < bgr.cols; ++x) {
+                const int b = in[x][0], g = in[x][1], r = in[x][2];
+                const int diff = r - b;
+                o[x] = diff <= 0 ? 0
+                                 : static_cast<uchar>(
+                                       std::min(255, int(kChromaScale * diff / (r + g + b + 3))));
+            }
+        }
+    });
+}
+
+double msSince(std::chrono::steady_clock::time_point& t) {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+    return ms;
+}
+
+} // namespace
+
+std::string DetectorConfig::validate() const {
+    if (medianAperture != 0 &&
+        (medianAperture < 3 || medianAperture % 2 == 0 || medianAperture > 15))
+        return "median aperture must be 0 (off) or an odd number from 3 to 15";
+    if (workingWidth < 160)
+        return "working width must be at least 160 px";
+    if (!(minChroma > 0 && minChroma < 1))
+        return "minimum chroma must be between 0 and 1";
+    if (!(minDiameterMm >= 0 && maxDiameterMm > minDiameterMm))
+        return "diameter limits must satisfy 0 <= min < max";
+    if (!(centreHeightRatio > 0 && centreHeightRatio <= 2))
+        return "centre height ratio must be in (0, 2]";
+    if (const std::string p = paper.validate(); !p.empty())
+        return p;
+    if (mode == GradingMode::Physical)
+        return table.validate();
+    return {};
+}
+
+std::vector<std::string> flagNames(std::uint32_t flags) {
+    std::vector<std::string> names;
+    if (flags & kFlagPartial)
+        names.emplace_back("partial");
+    if (flags & kFlagTooSmall)
+        names.emplace_back("too_small");
+    if (flags & kFlagTooLarge)
+        names.emplace_back("too_large");
+    if (flags & kFlagMerged)
+        names.emplace_back("merged");
+    return names;
+}
+
+Detector::Detector(const CameraModel& camera, const DetectorConfig& config)
+    : baseCamera_(camera), camera_(camera), config_(config) {}
+
+void Detector::setCamera(const CameraModel& camera) {
+    baseCamera_ = camera;
+    camera_ = camera;
+}
+
+std::string Detector::prepareCamera(const cv::Size& size) {
+    if (size.width == camera_.imageWidth && size.height == camera_.imageHeight)
+        return {};
+    // Same sensor, other resolution (binning or scaling): the aspect ratio must agree.
+    const double aspectFrame = double(size.width) / size.height;
+    const double aspectCamera = double(baseCamera_.imageWidth) / baseCamera_.imageHeight;
+    if (std::abs(aspectFrame / aspectCamera - 1.0) > 0.005)
+        return "the frame is " + std::to_string(size.width) + " x " + std::to_string(size.height) +
+               " but the camera model is " + std::to_string(baseCamera_.imageWidth) + " x " +
+               std::to_string(baseCamera_.imageHeight) +
+               " (another aspect ratio): use the calibration of this camera mode";
+    camera_ = baseCamera_.scaledTo(size.width, size.height);
+    return {};
+}
+
+std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
+    out.clear();
+    timings_ = {};
+    if (bgr.empty())
+        return "the frame is empty (no image data)";
+    if (bgr.type() != CV_8UC3)
+        return bgr.channels() == 1
+                   ? "the frame has one channel: sorting by colour needs a colour (BGR) image"
+                   : "the frame must be an 8-bit, 3-channel BGR image";
+    if (bgr.cols < 64 || bgr.rows < 48)
+        return "the frame is too small (at least 64 x 48 px)";
+    if (const std::string bad = config_.validate(); !bad.empty())
+        return "detector settings: " + bad;
+    if (const std::string bad = prepareCamera(bgr.size()); !bad.empty())
+        return bad;
+
+    const auto start = std::chrono::steady_clock::now();
+    auto t = start;
+    const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
+    const cv::Mat* working = &bgr;
+    if (factor > 1) {
+        cv::resize(bgr, small_, cv::Size(bgr.cols / factor, bgr.rows / factor), 0, 0,
+                   cv::INTER_AREA);
+        working = &small_;
+    }
+    timings_.reduceMs = msSince(t);
+
+    chromaFeature(*working, feature_);
+    timings_.featureMs = msSince(t);
+
+    const cv::Mat* raw = &feature_;
+    if (config_.medianAperture > 0) {
+        cv::medianBlur(feature_, filtered_, config_.medianAperture);
+        raw = &filtered_;
+    }
+    timings_.medianMs = msSince(t);
+
+    const cv::Mat* segmentOn = raw;
+    if (config_.equalization == Equalization::Global) {
+        cv::equalizeHist(*raw, featureEq_);
+        segmentOn = &featureEq_;
+    } else if (config_.equalization == Equalization::Clahe) {
+        cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(2.0, cv::Size(8, 8));
+        clahe->apply(*raw, featureEq_);
+        segmentOn = &featureEq_;
+    }
+    timings_.equalizeMs = msSince(t);
+
+    // Otsu on the (equalised) feature, gated by the chroma floor on the raw feature.
+    cv::threshold(*segmentOn, mask_, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    const double floorRaw = config_.minChroma * kChromaScale;
+    cv::Mat floorMask;
+    cv::threshold(*raw, floorMask, floorRaw, 255, cv::THRESH_BINARY);
+    cv::bitwise_and(mask_, floorMask, mask_);
+    // The full-resolution threshold sits midway between fruit and table in raw chroma, which keeps
+    // blurred edges at their true place whatever the equalisation did.
+    const double fruitMean = cv::mean(*raw, mask_)[0];
+    cv::Mat tableMask;
+    cv::bitwise_not(mask_, tableMask);
+    const double tableMean = cv::mean(*raw, tableMask)[0];
+    const double thresholdRaw = std::max(floorRaw, 0.5 * (fruitMean + tableMean));
+    timings_.segmentMs = msSince(t);
+
+    contours_.clear();
+    cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    timings_.contoursMs = msSince(t);
+
+    if (cv::countNonZero(mask_) > 0) {
+        // Blobs smaller than a quarter of the smallest fruit's image at this scale are noise.
+        const double mmPerPx = camera_.heightAboveTableMm() / camera_.fx * factor;
+        const double minBlobPx =
+            0.25 * std::numbers::pi * std::pow(0.5 * config_.minDiameterMm / mmPerPx, 2) * 0.25;
+        for (std::vector<cv::Point>& c : contours_) {
+            if (cv::contourArea(c) < minBlobPx)
+                continue;
+            if (factor > 1)
+                for (cv::Point& p : c)
+                    p = p * factor + cv::Point(factor / 2, factor / 2);
+            measureBlob(bgr, c, thresholdRaw, out);
+        }
+    }
+    timings_.measureMs = msSince(t);
+    timings_.totalMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return {};
+}
+
+void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& contour,
+                           double thresholdRaw, std::vector<Detection>& out) {
+    const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
+    const int pad = 2 * factor + 4;
+    cv::Rect roi = cv::boundingRect(contour);
+    roi.x -= pad;
+    roi.y -= pad;
+    roi.width += 2 * pad;
+    roi.height += 2 * pad;
+    roi &= cv::Rect(0, 0, bgr.cols, bgr.rows);
+    if (roi.empty())
+        return;
+
+    // Full-resolution mask of this blob: chroma threshold, gated to the blob's own (dilated) region
+    // so that a neighbour reaching into the rectangle is not counted.
+    chromaFeature(bgr(roi), roiFeature_);
+    if (factor > 1)
+        cv::medianBlur(roiFeature_, roiFeature_, 3);
+    cv::threshold(roiFeature_, roiMask_, thresholdRaw, 255, cv::THRESH_BINARY);
+    gate_.create(roi.size(), CV_8U);
+    gate_.setTo(0);
+    const std::vector<std::vector<cv::Point>> one{contour};
+    cv::drawContours(gate_, one, 0, 255, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX, -roi.tl());
+    if (factor > 1)
+        cv::dilate(
+            gate_, gate_,
+            cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * factor + 1, 2 * factor + 1)));
+    cv::bitwise_and(roiMask_, gate_, roiMask_);
+
+    // Fill holes (highlight, calyx) by filling the outer contours; drop specks.
+    roiContours_.clear();
+    cv::findContours(roiMask_, roiContours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    if (roiContours_.empty())
+        return;
+    double largest = 0;
+    int largestIndex = 0;
+    for (std::size_t i = 0; i < roiContours_.size(); ++i) {
+        const double a = cv::contourArea(roiContours_[i]);
+        if (a > largest) {
+            largest = a;
+            largestIndex = int(i);
+        }
+    }
+    roiMask_.setTo(0);
+    cv::drawContours(roiMask_, roiContours_, largestIndex, 255, cv::FILLED);
+    std::vector<cv::Point> hull;
+    cv::convexHull(roiContours_[largestIndex], hull);
+    const double hullArea = cv::contourArea(hull);
+    const double solidity = hullArea > 0 ? largest / hullArea : 0;
+
+    if (solidity >= config_.minSolidity || !config_.separateTouching) {
+        measurePart(roiMask_, roi, bgr.size(), solidity, solidity < config_.minSolidity, out);
+        return;
+    }
+
+    // Touching fruit: one inscribed circle per distance-transform peak region.
+    cv::distanceTransform(roiMask_, dist_, cv::DIST_L2, cv::DIST_MASK_5);
+    double maxDist = 0;
+    cv::minMaxLoc(dist_, nullptr, &maxDist);
+    // Raise the level until the peaks separate: overlapping images (one fruit partly hiding its
+    // neighbour) have a high saddle between their peaks.
+    cv::Mat peakLabels;
+    int n = 0;
+    for (double level : {0.45, 0.55, 0.65, 0.75, 0.85}) {
+        const cv::Mat peaks = dist_ > level * maxDist;
+        n = cv::connectedComponents(peaks, peakLabels, 8, CV_32S) - 1;
+        if (n >= 2)
+            break;
+    }
+    if (n < 2) {
+        measurePart(roiMask_, roi, bgr.size(), solidity, true, out);
+        return;
+    }
+    struct Circle {
+        cv::Point2f centre;
+        float radius = 0;
+    };
+    std::vector<Circle> circles(n);
+    for (int y = 0; y < dist_.rows; ++y) {
+        const float* d = dist_.ptr<float>(y);
+        const int* l = peakLabels.ptr<int>(y);
+        for (int x = 0; x < dist_.cols; ++x)
+            if (l[x] > 0 && d[x] > circles[l[x] - 1].radius)
+                circles[l[x] - 1] = {cv::Point2f(float(x), float(y)), d[x]};
+    }
+    // Power diagram: each fruit pixel goes to the circle of least |p - c|^2 - r^2.
+    parts_.create(roiMask_.size(), CV_8U);
+    for (int y = 0; y < roiMask_.rows; ++y) {
+        const uchar* m = roiMask_.ptr<uchar>(y);
+        uchar* p = parts_.ptr<uchar>(y);
+        for (int x = 0; x < roiMask_.cols; ++x) {
+            if (!m[x]) {
+                p[x] = 0;
+                continue;
+            }
+            int best = 0;
+            float bestPower = INFINITY;
+            for (int k = 0; k < n; ++k) {
+                const float dx = x - circles[k].centre.x, dy = y - circles[k].centre.y;
+                const float power = dx * dx + dy * dy - circles[k].radius * circles[k].radius;
+                if (power < bestPower) {
+                    bestPower = power;
+                    best = k;
+                }
+            }
+            p[x] = static_cast<uchar>(best + 1);
+        }
+    }
+    cv::Mat part;
+    for (int k = 0; k < n; ++k) {
+        part = parts_ == (k + 1);
+        std::vector<std::vector<cv::Point>> pc;
+        cv::findContours(part, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        if (pc.empty())
+            continue;
+        std::size_t big = 0;
+        for (std::size_t i = 1; i < pc.size(); ++i)
+            if (cv::contourArea(pc[i]) > cv::contourArea(pc[big]))
+                big = i;
+        std::vector<cv::Point> h;
+        cv::convexHull(pc[big], h);
+        const double s = cv::contourArea(h) > 0 ? cv::contourArea(pc[big]) / cv::contourArea(h) : 0;
+        measurePart(part, roi, bgr.size(), s, s < config_.minSolidity - 0.03, out);
+    }
+}
+
+void Detector::measurePart(const cv::Mat& partMask, const cv::Rect& roi, const cv::Size& frame,
+                           double solidity, bool merged, std::vector<Detection>& out) {
+    const cv::Moments m = cv::moments(partMask, true);
+    if (m.m00 <= 0)
+        return;
+    Detection d;
+    d.pixels = m.m00;
+    d.centroidPx = {roi.x + m.m10 / m.m00, roi.y + m.m01 / m.m00};
+    d.sensorAreaMm2 = sensorAreaMm2(d.pixels, camera_.pixelPitchXMm, camera_.pixelPitchYMm);
+    d.confidence = std::clamp(solidity, 0.0, 1.0);
+    if (merged)
+        d.flags |= kFlagMerged;
+
+    std::vector<std::vector<cv::Point>> pc;
+    cv::findContours(partMask, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, roi.tl());
+    if (!pc.empty())
+        d.outline = *std::max_element(
+            pc.begin(), pc.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const cv::Rect box = cv::boundingRect(
+        d.outline.empty() ? std::vector<cv::Point>{cv::Point(roi.tl())} : d.outline);
+    const int margin = config_.borderMarginPx;
+    if (box.x <= margin || box.y <= margin || box.x + box.width >= frame.width - margin ||
+        box.y + box.height >= frame.height - margin)
+        d.flags |= kFlagPartial;
+
+    // The blob as the ellipse of equal moments (exact for a sphere's image), its outline
+    // undistorted vertex by vertex, inverted to the sphere on the table.
+    const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
+    const double mean = 0.5 * (cxx + cyy),
+                 diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+    const double l1 = mean + diff, l2 = std::max(mean - diff, 1e-12);
+    const double angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+    const double a = 2 * std::sqrt(l1), b = 2 * std::sqrt(l2);
+    // Scale so the ellipse's area is the pixel count itself.
+    const double k = std::sqrt(d.pixels / (std::numbers::pi * a * b));
+    constexpr int kOutline = 72;
+    std::array<Eigen::Vector2d, kOutline> ellipse;
+    const double ca = std::cos(angle), sa = std::sin(angle);
+    for (int i = 0; i < kOutline; ++i) {
+        const double t = 2 * std::numbers::pi * i / kOutline;
+        const double ex = k * a * std::cos(t), ey = k * b * std::sin(t);
+        ellipse[i] = d.centroidPx + Eigen::Vector2d(ca * ex - sa * ey, sa * ex + ca * ey);
+    }
+    // A polygon inscribed in the ellipse loses (2 pi / n)^2 / 6 of its area: put it back.
+    const double polyScale = 1.0 / std::sqrt(std::sin(2 * std::numbers::pi / kOutline) * kOutline /
+                                             (2 * std::numbers::pi));
+    for (auto& p : ellipse)
+        p = d.centroidPx + polyScale * (p - d.centroidPx);
+    if (const auto fruit = measureFruitOutline(camera_, ellipse, config_.centreHeightRatio)) {
+        d.located = true;
+        d.tableMm = fruit->centreTableMm;
+        d.diameterMm = fruit->diameterMm;
+        if (d.diameterMm < config_.minDiameterMm)
+            d.flags |= kFlagTooSmall;
+        if (d.diameterMm > config_.maxDiameterMm)
+            d.flags |= kFlagTooLarge;
+    }
+    grade(d);
+    out.push_back(std::move(d));
+}
+
+void Detector::grade(Detection& d) const {
+    if (config_.mode == GradingMode::Paper) {
+        const auto c = gradeBySensorArea(d.sensorAreaMm2, config_.paper);
+        d.grade = c ? static_cast<int>(*c) : -1;
+        d.color = c ? colorOf(*c) : kUngradedColor;
+    } else {
+        d.grade = d.located ? config_.table.classify(d.diameterMm) : -1;
+        d.color = d.grade >= 0 ? config_.table.grades[d.grade].color : kUngradedColor;
+    }
+}
+
+std::string Detector::gradeName(const Detection& d) const {
+    if (config_.mode == GradingMode::Paper)
+        return d.grade >= 0 && d.grade <= 2 ? toString(static_cast<SizeClass>(d.grade))
+                                            : "ungraded";
+    return d.grade >= 0 && d.grade < int(config_.table.grades.size())
+               ? config_.table.grades[d.grade].name
+               : "out_of_grade";
+}
+
+} // namespace sorter

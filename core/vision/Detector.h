@@ -1,0 +1,110 @@
+// The detection pipeline: the paper's chain (equalisation, median filter, segmentation, contours,
+// centroid and pixel count), made to run fast on 12 MP frames and to split touching fruit, with
+// every fruit located on the table and graded.
+#pragma once
+
+#include "core/CameraModel.h"
+#include "core/Grading.h"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sorter {
+
+enum class Equalization { None, Global, Clahe };
+
+struct DetectorConfig {
+    // The paper's steps, each switchable. Equalisation works on the colour feature the segmentation
+    // thresholds; the median filter's aperture is in pixels of the working image (0 = off).
+    Equalization equalization = Equalization::None;
+    int medianAperture = 5;
+    // Segmentation runs on a copy reduced to about this width; areas and outlines are measured at
+    // full resolution on each blob's region.
+    int workingWidth = 1000;
+    // Fruit colour against the table: chroma (R - B) / (R + G + B). Below this floor nothing is
+    // fruit, whatever Otsu's threshold says (an empty table has no second class).
+    double minChroma = 0.12;
+    bool separateTouching = true;
+    double minSolidity = 0.95; // below this a blob is taken for touching fruit
+    double minDiameterMm = 25, maxDiameterMm = 130;
+    int borderMarginPx = 1; // a blob this close to the frame's edge is cut by it (partial)
+
+    GradingMode mode = GradingMode::Paper;
+    PaperThresholds paper;
+    GradeTable table = GradeTable::threeClass();
+    double centreHeightRatio = 1.0; // fruit centre height over its equatorial radius
+
+    std::string validate() const;
+};
+
+enum DetectionFlag : std::uint32_t {
+    kFlagNone = 0,
+    kFlagPartial = 1u << 0,  // cut by the image border: area and position unreliable
+    kFlagTooSmall = 1u << 1, // smaller than minDiameterMm
+    kFlagTooLarge = 1u << 2, // larger than maxDiameterMm
+    kFlagMerged = 1u << 3,   // not a single fruit's outline and could not be split
+};
+std::vector<std::string> flagNames(std::uint32_t flags); // "partial", "too_small", ...
+
+struct Detection {
+    Eigen::Vector2d centroidPx = Eigen::Vector2d::Zero();
+    double pixels = 0;                                 // N
+    double sensorAreaMm2 = 0;                          // S = N dx dy, eq. (19)
+    Eigen::Vector3d tableMm = Eigen::Vector3d::Zero(); // the fruit's centre, height-corrected
+    double diameterMm = 0;
+    int grade = -1; // paper mode: 0 small, 1 medium, 2 large; physical: index into the grade table
+    Rgb color = kUngradedColor;
+    std::uint32_t flags = kFlagNone;
+    double confidence = 0;          // solidity of the outline: 1 for a clean ellipse
+    bool located = false;           // false when the blob does not invert to a fruit on the table
+    std::vector<cv::Point> outline; // full-resolution contour, for overlays
+
+    bool usable() const { return located && flags == kFlagNone; }
+};
+
+struct DetectionTimings {
+    double reduceMs = 0, featureMs = 0, equalizeMs = 0, medianMs = 0, segmentMs = 0, contoursMs = 0,
+           measureMs = 0, totalMs = 0;
+};
+
+class Detector {
+  public:
+    Detector(const CameraModel& camera, const DetectorConfig& config);
+
+    const DetectorConfig& config() const { return config_; }
+    // Grading settings may change between frames (the operator's sliders); the camera too.
+    void setConfig(const DetectorConfig& config) { config_ = config; }
+    void setCamera(const CameraModel& camera);
+    const CameraModel& camera() const { return camera_; }
+
+    // Finds, measures, locates and grades every fruit. Returns an empty string, or the reason the
+    // frame cannot be processed (empty, not 3-channel colour, a size the camera cannot be scaled
+    // to).
+    std::string detect(const cv::Mat& bgr, std::vector<Detection>& out);
+    const DetectionTimings& timings() const { return timings_; }
+
+    // Re-applies the current grading to detections (no image work).
+    void grade(Detection& d) const;
+    std::string gradeName(const Detection& d) const;
+
+  private:
+    std::string prepareCamera(const cv::Size& size);
+    void measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& workingContour,
+                     double thresholdRaw, std::vector<Detection>& out);
+    void measurePart(const cv::Mat& partMask, const cv::Rect& roi, const cv::Size& frame,
+                     double solidity, bool merged, std::vector<Detection>& out);
+
+    CameraModel baseCamera_;
+    CameraModel camera_; // scaled to the frames seen
+    DetectorConfig config_;
+    DetectionTimings timings_;
+    // Scratch, reused from frame to frame.
+    cv::Mat small_, feature_, featureEq_, filtered_, mask_, roiFeature_, roiMask_, gate_, dist_,
+        parts_;
+    std::vector<std::vector<cv::Point>> contours_, roiContours_;
+};
+
+} // namespace sorter

@@ -1,0 +1,297 @@
+// Ray casting through the camera model: each pixel centre's line of sight (lens distortion undone
+// once per camera) meets the table or the nearest fruit, shaded with a Lambert + Blinn-Phong model.
+#include "SceneRenderer.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sorter {
+namespace {
+
+std::uint32_t hash3(std::int32_t x, std::int32_t y, std::int32_t z, std::uint32_t seed) {
+    std::uint32_t h = seed ^ 0x811C9DC5u;
+    for (std::int32_t v : {x, y, z}) {
+        h ^= static_cast<std::uint32_t>(v);
+        h *= 0x01000193u;
+        h ^= h >> 15;
+        h *= 0x2C1B3C6Du;
+        h ^= h >> 12;
+    }
+    return h;
+}
+
+// Trilinear value noise in [-1, 1].
+float valueNoise(float x, float y, float z, std::uint32_t seed) {
+    const float fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy), iz = static_cast<int>(fz);
+    const float tx = x - fx, ty = y - fy, tz = z - fz;
+    const float sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty),
+                sz = tz * tz * (3 - 2 * tz);
+    auto at = [&](int dx, int dy, int dz) {
+        return static_cast<float>(hash3(ix + dx, iy + dy, iz + dz, seed) & 0xFFFF) / 32767.5f -
+               1.0f;
+    };
+    const float x00 = at(0, 0, 0) + (at(1, 0, 0) - at(0, 0, 0)) * sx;
+    const float x10 = at(0, 1, 0) + (at(1, 1, 0) - at(0, 1, 0)) * sx;
+    const float x01 = at(0, 0, 1) + (at(1, 0, 1) - at(0, 0, 1)) * sx;
+    const float x11 = at(0, 1, 1) + (at(1, 1, 1) - at(0, 1, 1)) * sx;
+    const float y0 = x00 + (x10 - x00) * sy, y1 = x01 + (x11 - x01) * sy;
+    return y0 + (y1 - y0) * sz;
+}
+
+cv::Vec3b clampBgr(float b, float g, float r) {
+    auto c = [](float v) { return static_cast<uchar>(std::clamp(std::lround(v), 0L, 255L)); };
+    return {c(b), c(g), c(r)};
+}
+
+} // namespace
+
+SceneRenderer::SceneRenderer(const CameraModel& camera) : camera_(camera) {
+    const Eigen::Isometry3d T = camera.T_table_cam();
+    R_table_cam_ = T.linear().cast<float>();
+    origin_ = T.translation().cast<float>();
+
+    normalized_.create(camera.imageHeight, camera.imageWidth, CV_32FC2);
+    cv::parallel_for_(cv::Range(0, camera.imageHeight), [&](const cv::Range& rows) {
+        for (int v = rows.start; v < rows.end; ++v) {
+            auto* row = normalized_.ptr<cv::Vec2f>(v);
+            for (int u = 0; u < camera.imageWidth; ++u) {
+                const auto n = camera_.pixelToNormalized({double(u), double(v)});
+                const float nan = std::numeric_limits<float>::quiet_NaN();
+                row[u] = n ? cv::Vec2f(float(n->x()), float(n->y())) : cv::Vec2f(nan, nan);
+            }
+        }
+    });
+
+    // The table: a light, nearly neutral surface with soft blotches and a faint grain, so that its
+    // colour never resembles a fruit's. Texels cover what the camera sees at table level.
+    double minX = 0, maxX = 0, minY = 0, maxY = 0;
+    bool first = true;
+    for (double u : {0.0, double(camera.imageWidth - 1)})
+        for (double v : {0.0, double(camera.imageHeight - 1)}) {
+            const auto p = camera.pixelToTable(u, v, 0.0);
+            if (!p)
+                continue;
+            minX = first ? p->x() : std::min(minX, p->x());
+            maxX = first ? p->x() : std::max(maxX, p->x());
+            minY = first ? p->y() : std::min(minY, p->y());
+            maxY = first ? p->y() : std::max(maxY, p->y());
+            first = false;
+        }
+    const double margin = 20.0;
+    textureOriginMm_ = {minX - margin, minY - margin};
+    const int tw = std::clamp(int((maxX - minX + 2 * margin) / texelMm_) + 2, 16, 8192);
+    const int th = std::clamp(int((maxY - minY + 2 * margin) / texelMm_) + 2, 16, 8192);
+    tableTexture_.create(th, tw, CV_8UC3);
+    cv::parallel_for_(cv::Range(0, th), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+            auto* row = tableTexture_.ptr<cv::Vec3b>(y);
+            for (int x = 0; x < tw; ++x) {
+                const float X = float(x * texelMm_), Y = float(y * texelMm_);
+                const float blotch = 0.6f * valueNoise(X / 60, Y / 60, 0, 7) +
+                                     0.3f * valueNoise(X / 15, Y / 15, 1, 7);
+                const float grain =
+                    0.5f * std::sin(Y * 0.9f + 3.0f * valueNoise(X / 40, Y / 8, 2, 7));
+                const float fine = valueNoise(X / 1.5f, Y / 1.5f, 3, 7);
+                const float base = 172 + 12 * blotch + 4 * grain + 5 * fine;
+                row[x] = clampBgr(base - 6, base - 1, base + 4); // a warm grey: chroma ~0.02
+            }
+        }
+    });
+}
+
+void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
+                           std::vector<FruitTruth>* truth) {
+    const int W = camera_.imageWidth, H = camera_.imageHeight;
+    bgr.create(H, W, CV_8UC3);
+    cv::Mat& labels = labelsOut ? *labelsOut : labels_;
+    labels.create(H, W, CV_16U);
+    labels.setTo(0);
+    depth_.create(H, W, CV_32F);
+    depth_.setTo(std::numeric_limits<float>::infinity());
+
+    const SceneLighting& light = scene.lighting;
+    const Eigen::Vector3f L = light.lightDirection.normalized().cast<float>();
+    const float level = float(light.level);
+    const Eigen::Vector2f grad = light.gradientPerMm.cast<float>();
+    const float tableShade = 0.45f + 0.55f * std::max(0.0f, L.z());
+
+    // Table.
+    cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& rows) {
+        for (int v = rows.start; v < rows.end; ++v) {
+            const auto* nrow = normalized_.ptr<cv::Vec2f>(v);
+            auto* out = bgr.ptr<cv::Vec3b>(v);
+            for (int u = 0; u < W; ++u) {
+                const Eigen::Vector3f d =
+                    R_table_cam_ * Eigen::Vector3f(nrow[u][0], nrow[u][1], 1.0f);
+                if (!(d.z() < 0) || !std::isfinite(d.z())) {
+                    out[u] = {0, 0, 0};
+                    continue;
+                }
+                const float t = -origin_.z() / d.z();
+                const float X = origin_.x() + t * d.x(), Y = origin_.y() + t * d.y();
+                const float tx = float((X - textureOriginMm_.x()) / texelMm_);
+                const float ty = float((Y - textureOriginMm_.y()) / texelMm_);
+                const int x0 = std::clamp(int(std::floor(tx)), 0, tableTexture_.cols - 2);
+                const int y0 = std::clamp(int(std::floor(ty)), 0, tableTexture_.rows - 2);
+                const float fx = std::clamp(tx - x0, 0.0f, 1.0f),
+                            fy = std::clamp(ty - y0, 0.0f, 1.0f);
+                const cv::Vec3b* r0 = tableTexture_.ptr<cv::Vec3b>(y0) + x0;
+                const cv::Vec3b* r1 = tableTexture_.ptr<cv::Vec3b>(y0 + 1) + x0;
+                const float lit = level * (1.0f + grad.x() * X + grad.y() * Y) * tableShade;
+                float c[3];
+                for (int k = 0; k < 3; ++k)
+                    c[k] = ((r0[0][k] * (1 - fx) + r0[1][k] * fx) * (1 - fy) +
+                            (r1[0][k] * (1 - fx) + r1[1][k] * fx) * fy) *
+                           lit;
+                out[u] = clampBgr(c[0], c[1], c[2]);
+            }
+        }
+    });
+
+    // Fruit, nearest first along each line of sight.
+    for (std::size_t k = 0; k < scene.fruits.size(); ++k) {
+        const SceneFruit& f = scene.fruits[k];
+        const float a = float(f.radiusMm), c = float(f.centreHeightMm());
+        const Eigen::Vector3f C(float(f.xyMm.x()), float(f.xyMm.y()), c);
+        // Image bounding box of the fruit's bounding box.
+        double u0 = W, v0 = H, u1 = -1, v1 = -1;
+        for (double z : {0.0, 2.0 * c})
+            for (double dx : {-1.0, 1.0})
+                for (double dy : {-1.0, 1.0}) {
+                    const auto p =
+                        camera_.tableToPixel({f.xyMm.x() + dx * a, f.xyMm.y() + dy * a, z});
+                    if (!p)
+                        continue;
+                    u0 = std::min(u0, p->x());
+                    v0 = std::min(v0, p->y());
+                    u1 = std::max(u1, p->x());
+                    v1 = std::max(v1, p->y());
+                }
+        const int bu0 = std::max(0, int(std::floor(u0)) - 2),
+                  bv0 = std::max(0, int(std::floor(v0)) - 2);
+        const int bu1 = std::min(W - 1, int(std::ceil(u1)) + 2),
+                  bv1 = std::min(H - 1, int(std::ceil(v1)) + 2);
+        if (bu1 < bu0 || bv1 < bv0)
+            continue;
+
+        const bool tomato = f.kind == FruitKind::Tomato;
+        const float ks = tomato ? 0.55f : 0.22f, shininess = tomato ? 90.0f : 22.0f;
+        const std::uint32_t seed = static_cast<std::uint32_t>(f.textureSeed);
+        const Eigen::Vector3f base(f.color.b, f.color.g, f.color.r);
+        const float stemAngle = float(f.stemAngleRad);
+        const Eigen::Vector3f o = origin_ - C;
+        const Eigen::Vector3f os(o.x() / a, o.y() / a, o.z() / c);
+        const std::uint16_t label = static_cast<std::uint16_t>(k + 1);
+
+        cv::parallel_for_(cv::Range(bv0, bv1 + 1), [&](const cv::Range& rows) {
+            for (int v = rows.start; v < rows.end; ++v) {
+                const auto* nrow = normalized_.ptr<cv::Vec2f>(v);
+                auto* out = bgr.ptr<cv::Vec3b>(v);
+                auto* lab = labels.ptr<std::uint16_t>(v);
+                auto* dep = depth_.ptr<float>(v);
+                for (int u = bu0; u <= bu1; ++u) {
+                    const Eigen::Vector3f d =
+                        R_table_cam_ * Eigen::Vector3f(nrow[u][0], nrow[u][1], 1.0f);
+                    const Eigen::Vector3f ds(d.x() / a, d.y() / a, d.z() / c);
+                    const float A = ds.squaredNorm(), B = 2 * os.dot(ds), Cc = os.squaredNorm() - 1;
+                    const float disc = B * B - 4 * A * Cc;
+                    if (!(disc >= 0))
+                        continue;
+                    const float t = (-B - std::sqrt(disc)) / (2 * A);
+                    if (!(t > 0) || t >= dep[u])
+                        continue;
+                    dep[u] = t;
+                    lab[u] = label;
+
+                    const Eigen::Vector3f s = os + t * ds; // on the unit sphere
+                    const Eigen::Vector3f N =
+                        Eigen::Vector3f(s.x() / a, s.y() / a, s.z() / c).normalized();
+                    const Eigen::Vector3f V = (-d).normalized();
+                    const Eigen::Vector3f Hh = (L + V).normalized();
+                    const float diffuse = std::max(0.0f, N.dot(L));
+                    const float spec = ks * std::pow(std::max(0.0f, N.dot(Hh)), shininess);
+                    const Eigen::Vector3f P = origin_ + t * d;
+                    const float lit = level * (1.0f + grad.x() * P.x() + grad.y() * P.y());
+
+                    Eigen::Vector3f albedo = base;
+                    const float phi = std::atan2(s.y(), s.x()) - stemAngle;
+                    if (tomato) {
+                        // Calyx: a five-pointed green star around the stem.
+                        const float star = 0.935f + 0.035f * std::cos(5.0f * phi);
+                        if (s.z() > 0.993f)
+                            albedo = {30, 70, 60};
+                        else if (s.z() > star)
+                            albedo = {40, 120, 70};
+                        else
+                            albedo *=
+                                1.0f + 0.05f * valueNoise(2 * s.x(), 2 * s.y(), 2 * s.z(), seed);
+                    } else {
+                        if (s.z() > 0.996f)
+                            albedo = {40, 95, 90};
+                        else // dimpled peel
+                            albedo *= 1.0f +
+                                      0.07f * valueNoise(45 * s.x(), 45 * s.y(), 45 * s.z(), seed) +
+                                      0.03f * valueNoise(4 * s.x(), 4 * s.y(), 4 * s.z(), seed + 1);
+                    }
+                    const float shade = (0.28f + 0.72f * diffuse) * lit;
+                    const float highlight = spec * 255.0f * lit;
+                    out[u] =
+                        clampBgr(albedo.x() * shade + highlight, albedo.y() * shade + highlight,
+                                 albedo.z() * shade + highlight);
+                }
+            }
+        });
+    }
+
+    if (scene.blurSigmaPx > 0)
+        cv::GaussianBlur(bgr, bgr, cv::Size(), scene.blurSigmaPx);
+    if (scene.noiseSigma > 0) {
+        cv::RNG rng(scene.seed * 0x9E3779B97F4A7C15ull + 1);
+        cv::Mat noise(H, W, CV_16SC3);
+        rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(scene.noiseSigma));
+        cv::add(bgr, noise, bgr, cv::noArray(), CV_8U);
+    }
+
+    if (truth) {
+        truth->assign(scene.fruits.size(), FruitTruth{});
+        std::vector<double> su(scene.fruits.size()), sv(scene.fruits.size());
+        std::vector<int> minU(scene.fruits.size(), W), minV(scene.fruits.size(), H),
+            maxU(scene.fruits.size(), -1), maxV(scene.fruits.size(), -1);
+        for (int v = 0; v < H; ++v) {
+            const auto* lab = labels.ptr<std::uint16_t>(v);
+            for (int u = 0; u < W; ++u) {
+                if (!lab[u])
+                    continue;
+                const int k = lab[u] - 1;
+                FruitTruth& t = (*truth)[k];
+                ++t.pixels;
+                su[k] += u;
+                sv[k] += v;
+                minU[k] = std::min(minU[k], u);
+                maxU[k] = std::max(maxU[k], u);
+                minV[k] = std::min(minV[k], v);
+                maxV[k] = std::max(maxV[k], v);
+            }
+        }
+        for (std::size_t k = 0; k < scene.fruits.size(); ++k) {
+            const SceneFruit& f = scene.fruits[k];
+            FruitTruth& t = (*truth)[k];
+            t.id = f.id;
+            t.kind = f.kind;
+            t.centreTableMm = f.centreTableMm();
+            t.diameterMm = f.diameterMm();
+            t.heightMm = 2 * f.centreHeightMm();
+            if (t.pixels > 0) {
+                t.centroidPx = {su[k] / t.pixels, sv[k] / t.pixels};
+                t.boundingBox =
+                    cv::Rect(minU[k], minV[k], maxU[k] - minU[k] + 1, maxV[k] - minV[k] + 1);
+            }
+        }
+    }
+}
+
+} // namespace sorter

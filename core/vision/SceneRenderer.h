@@ -1,0 +1,47 @@
+// The synthetic camera's optics: renders a Scene through a CameraModel (lens distortion included)
+// to a BGR frame, with the true pixel region of every fruit.
+#pragma once
+
+#include "SyntheticScene.h"
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+namespace sorter {
+
+struct FruitTruth {
+    int id = 0;
+    FruitKind kind = FruitKind::Tomato;
+    Eigen::Vector3d centreTableMm = Eigen::Vector3d::Zero();
+    double diameterMm = 0;
+    double heightMm = 0;
+    int pixels = 0; // pixel centres whose line of sight meets this fruit first
+    Eigen::Vector2d centroidPx = Eigen::Vector2d::Zero();
+    cv::Rect boundingBox;
+};
+
+class SceneRenderer {
+  public:
+    explicit SceneRenderer(const CameraModel& camera);
+
+    const CameraModel& camera() const { return camera_; }
+
+    // Renders into `bgr` (CV_8UC3, reallocated only when the size changes). `labels` (CV_16U,
+    // 0 = table, else the fruit's index in scene.fruits + 1) and `truth` are filled when given.
+    void render(const Scene& scene, cv::Mat& bgr, cv::Mat* labels = nullptr,
+                std::vector<FruitTruth>* truth = nullptr);
+
+  private:
+    CameraModel camera_;
+    Eigen::Matrix3f R_table_cam_;
+    Eigen::Vector3f origin_; // optical centre in the table frame
+    cv::Mat normalized_;     // CV_32FC2: ideal normalised coordinates of every pixel centre
+    cv::Mat tableTexture_;   // CV_8UC3 texels covering the visible table
+    double texelMm_ = 0.5;
+    Eigen::Vector2d textureOriginMm_;
+    cv::Mat depth_;  // scratch z-buffer (CV_32F)
+    cv::Mat labels_; // scratch labels when the caller wants none
+};
+
+} // namespace sorter

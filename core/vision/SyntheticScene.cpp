@@ -1,0 +1,210 @@
+// Random scenes: fruit of three size classes placed inside the view, some pairs touching.
+#include "SyntheticScene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace sorter {
+namespace {
+
+struct Placer {
+    const CameraModel& camera;
+    const SceneSpec& spec;
+    std::mt19937_64& rng;
+    double minX = 0, maxX = 0, minY = 0, maxY = 0;
+
+    Placer(const CameraModel& cam, const SceneSpec& s, std::mt19937_64& r)
+        : camera(cam), spec(s), rng(r) {
+        // The table area the image covers (its corners at table level bound it).
+        bool first = true;
+        for (double u : {0.0, double(cam.imageWidth - 1)})
+            for (double v : {0.0, double(cam.imageHeight - 1)})
+                for (double h : {0.0, 80.0}) {
+                    const auto p = cam.pixelToTable(u, v, h);
+                    if (!p)
+                        continue;
+                    if (first) {
+                        minX = maxX = p->x();
+                        minY = maxY = p->y();
+                        first = false;
+                    }
+                    minX = std::min(minX, p->x());
+                    maxX = std::max(maxX, p->x());
+                    minY = std::min(minY, p->y());
+                    maxY = std::max(maxY, p->y());
+                }
+    }
+
+    // Conservative: the fruit's bounding box, corners and edge midpoints, all project inside.
+    bool fullyVisible(const SceneFruit& f) const {
+        const double r = f.radiusMm + spec.marginMm;
+        const double top = 2.0 * f.centreHeightMm();
+        for (double z : {0.0, top})
+            for (double dx : {-r, 0.0, r})
+                for (double dy : {-r, 0.0, r}) {
+                    const auto px = camera.tableToPixel({f.xyMm.x() + dx, f.xyMm.y() + dy, z});
+                    if (!px || px->x() < 1 || px->y() < 1 || px->x() > camera.imageWidth - 2 ||
+                        px->y() > camera.imageHeight - 2)
+                        return false;
+                }
+        return true;
+    }
+
+    static bool overlaps(const SceneFruit& a, const SceneFruit& b, double gap) {
+        return (a.xyMm - b.xyMm).norm() < a.radiusMm + b.radiusMm + gap;
+    }
+
+    bool fits(const SceneFruit& f, const std::vector<SceneFruit>& others, int exceptId) const {
+        if (!fullyVisible(f))
+            return false;
+        for (const SceneFruit& o : others)
+            if (o.id != exceptId && overlaps(f, o, spec.marginMm))
+                return false;
+        return true;
+    }
+
+    SceneFruit draw(int id, int sizeClass) {
+        std::uniform_real_distribution<double> u01(0.0, 1.0);
+        SceneFruit f;
+        f.id = id;
+        f.kind =
+            spec.mixedKinds ? (u01(rng) < 0.5 ? FruitKind::Tomato : FruitKind::Orange) : spec.kind;
+        const double lo[] = {spec.smallMinMm, spec.mediumMinMm, spec.largeMinMm};
+        const double hi[] = {spec.smallMaxMm, spec.mediumMaxMm, spec.largeMaxMm};
+        f.radiusMm = 0.5 * (lo[sizeClass] + (hi[sizeClass] - lo[sizeClass]) * u01(rng));
+        f.flattening = 1.0 - spec.maxFlattening * u01(rng);
+        auto jitter = [&](int lo8, int hi8) {
+            return static_cast<std::uint8_t>(std::lround(lo8 + (hi8 - lo8) * u01(rng)));
+        };
+        f.color = f.kind == FruitKind::Tomato
+                      ? Rgb{jitter(170, 225), jitter(18, 45), jitter(12, 32)}
+                      : Rgb{jitter(232, 250), jitter(115, 160), jitter(8, 35)};
+        f.stemAngleRad = 2.0 * std::numbers::pi * u01(rng);
+        f.textureSeed = rng();
+        return f;
+    }
+
+    bool placeAnywhere(SceneFruit& f, const std::vector<SceneFruit>& others) {
+        std::uniform_real_distribution<double> x(minX, maxX), y(minY, maxY);
+        for (int attempt = 0; attempt < 4000; ++attempt) {
+            f.xyMm = {x(rng), y(rng)};
+            if (fits(f, others, -1))
+                return true;
+        }
+        return false;
+    }
+
+    // Next to `a`, in contact: spheres of radii ra, rb with centres at heights ca, cb touch at a
+    // horizontal distance sqrt((ra + rb)^2 - (ca - cb)^2).
+    bool placeTouching(SceneFruit& b, const SceneFruit& a, const std::vector<SceneFruit>& others) {
+        std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi);
+        const double sum = a.radiusMm + b.radiusMm;
+        const double dz = a.centreHeightMm() - b.centreHeightMm();
+        const double dist = std::sqrt(sum * sum - dz * dz);
+        for (int attempt = 0; attempt < 200; ++attempt) {
+            const double t = angle(rng);
+            b.xyMm = a.xyMm + dist * Eigen::Vector2d(std::cos(t), std::sin(t));
+            if (!fullyVisible(b))
+                continue;
+            bool clear = true;
+            for (const SceneFruit& o : others)
+                if (o.id != a.id && overlaps(b, o, spec.marginMm))
+                    clear = false;
+            if (clear)
+                return true;
+        }
+        return false;
+    }
+};
+
+} // namespace
+
+const char* toString(FruitKind kind) {
+    return kind == FruitKind::Tomato ? "tomato" : "orange";
+}
+
+std::optional<FruitKind> fruitKindFromString(const std::string& text) {
+    if (text == "tomato")
+        return FruitKind::Tomato;
+    if (text == "orange")
+        return FruitKind::Orange;
+    return std::nullopt;
+}
+
+const SceneFruit* Scene::find(int id) const {
+    for (const SceneFruit& f : fruits)
+        if (f.id == id)
+            return &f;
+    return nullptr;
+}
+
+bool Scene::remove(int id) {
+    const auto it = std::find_if(fruits.begin(), fruits.end(),
+                                 [id](const SceneFruit& f) { return f.id == id; });
+    if (it == fruits.end())
+        return false;
+    fruits.erase(it);
+    return true;
+}
+
+Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
+    Scene scene;
+    scene.seed = spec.seed;
+    std::mt19937_64 rng(spec.seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    if (spec.varyLighting) {
+        scene.lighting.level = 0.6 + 0.65 * u01(rng);
+        const double g = 0.5 / 900.0 * u01(rng), dir = 2.0 * std::numbers::pi * u01(rng);
+        scene.lighting.gradientPerMm = g * Eigen::Vector2d(std::cos(dir), std::sin(dir));
+        const double elevation = (55.0 + 35.0 * u01(rng)) * std::numbers::pi / 180.0;
+        const double azimuth = 2.0 * std::numbers::pi * u01(rng);
+        scene.lighting.lightDirection =
+            Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                            std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+    }
+    if (spec.varyNoise) {
+        scene.noiseSigma = 6.0 * u01(rng);
+        scene.blurSigmaPx = 0.4 + 0.8 * u01(rng);
+    }
+    addRandomFruit(scene, spec, camera, spec.fruits);
+    return scene;
+}
+
+int addRandomFruit(Scene& scene, const SceneSpec& spec, const CameraModel& camera, int count) {
+    // A stream of its own per call, so adding fruit to a scene is as deterministic as the scene.
+    std::mt19937_64 rng(spec.seed ^
+                        (0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(scene.nextId)));
+    Placer placer(camera, spec, rng);
+    std::vector<int> classes(count);
+    for (int i = 0; i < count; ++i)
+        classes[i] = i % 3;
+    std::shuffle(classes.begin(), classes.end(), rng);
+    int placed = 0, pairsLeft = std::min(spec.touchingPairs, count / 2);
+    for (int i = 0; i < count; ++i) {
+        SceneFruit a = placer.draw(scene.nextId, classes[i]);
+        if (!placer.placeAnywhere(a, scene.fruits))
+            break;
+        ++scene.nextId;
+        scene.fruits.push_back(a);
+        ++placed;
+        if (pairsLeft > 0 && i + 1 < count) {
+            SceneFruit b = placer.draw(scene.nextId, classes[i + 1]);
+            if (placer.placeTouching(b, a, scene.fruits)) {
+                ++scene.nextId;
+                scene.fruits.push_back(b);
+                ++placed;
+                ++i;
+                --pairsLeft;
+            }
+        }
+    }
+    return placed;
+}
+
+int trueGrade(const SceneFruit& fruit, const GradeTable& table) {
+    return table.classify(fruit.diameterMm());
+}
+
+} // namespace sorter

@@ -1,0 +1,83 @@
+// A simulated table with fruit on it: the ground truth the synthetic camera renders and the cell
+// simulation changes (a picked fruit leaves, a new batch arrives).
+#pragma once
+
+#include "core/CameraModel.h"
+#include "core/Grading.h"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sorter {
+
+enum class FruitKind { Tomato, Orange };
+const char* toString(FruitKind kind); // "tomato" / "orange"
+std::optional<FruitKind> fruitKindFromString(const std::string& text);
+
+struct SceneFruit {
+    int id = 0;
+    FruitKind kind = FruitKind::Tomato;
+    Eigen::Vector2d xyMm = Eigen::Vector2d::Zero(); // centre on the table (table frame)
+    double radiusMm = 30;                           // equatorial radius
+    double flattening = 1.0;                        // polar / equatorial semi-axis (oblate < 1)
+    Rgb color{200, 30, 25};
+    double stemAngleRad = 0; // rotation of the calyx about the vertical
+    std::uint64_t textureSeed = 0;
+
+    double centreHeightMm() const { return radiusMm * flattening; }
+    double diameterMm() const { return 2.0 * radiusMm; }
+    Eigen::Vector3d centreTableMm() const { return {xyMm.x(), xyMm.y(), centreHeightMm()}; }
+};
+
+struct SceneLighting {
+    double level = 1.0;                                      // overall brightness factor
+    Eigen::Vector2d gradientPerMm = Eigen::Vector2d::Zero(); // relative change of brightness per mm
+    Eigen::Vector3d lightDirection =
+        Eigen::Vector3d(0.25, 0.35, 1.0).normalized(); // towards the light
+};
+
+struct Scene {
+    std::vector<SceneFruit> fruits;
+    SceneLighting lighting;
+    double noiseSigma = 2.0;  // sensor noise, grey levels (0-255)
+    double blurSigmaPx = 0.6; // optics, px of the rendered frame
+    std::uint64_t seed = 0;   // noise seed
+    int nextId = 1;
+
+    const SceneFruit* find(int id) const;
+    bool remove(int id);
+};
+
+// What the generator draws: counts, kind and per-class diameter ranges (mm).
+struct SceneSpec {
+    std::uint64_t seed = 1;
+    int fruits = 6;
+    int touchingPairs = 0; // of the fruits, this many pairs are placed touching
+    FruitKind kind = FruitKind::Tomato;
+    bool mixedKinds = false;
+    // Diameter ranges of the three classes; the defaults straddle the default grade thresholds
+    // (50, 59 mm) with a margin and sit near the paper's areas s3, s2, s1 on the optical axis.
+    double smallMinMm = 43.0, smallMaxMm = 48.0;
+    double mediumMinMm = 52.0, mediumMaxMm = 57.0;
+    double largeMinMm = 61.0, largeMaxMm = 68.0;
+    double maxFlattening = 0.06; // flattening drawn from [1 - max, 1]
+    bool varyLighting = false;   // level, gradient and light direction drawn at random
+    bool varyNoise = false;      // noise and blur drawn at random
+    double marginMm = 4.0;       // gap between fruit that do not touch, and to the image border
+};
+
+// Places fruit fully inside the camera's view, not overlapping, touching pairs in contact.
+// Deterministic for the spec (seed included).
+Scene generateScene(const SceneSpec& spec, const CameraModel& camera);
+
+// Adds fruit to an existing scene where there is room (the cell simulation's new batch).
+// Returns how many were placed.
+int addRandomFruit(Scene& scene, const SceneSpec& spec, const CameraModel& camera, int count);
+
+// The class of a fruit's true diameter under a grade table (-1: outside every grade).
+int trueGrade(const SceneFruit& fruit, const GradeTable& table);
+
+} // namespace sorter
