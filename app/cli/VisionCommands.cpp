@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 namespace sorter::cli {
@@ -401,9 +403,12 @@ int runEvalVision(const QStringList& args) {
         return code;
     if (!cmd.isSet(QStringLiteral("size")))
         camera = camera->scaledTo(1000, 750);
-    const auto config = detectorFromOptions(cmd, GradingMode::Physical, code);
+    auto config = detectorFromOptions(cmd, GradingMode::Physical, code);
     if (!config)
         return code;
+    // As a fruit profile would: the centre height of the fruit drawn, on average.
+    if (!cmd.isSet(QStringLiteral("height-ratio")))
+        config->centreHeightRatio = 1.0 - 0.5 * *flattening;
 
     SceneRenderer renderer(*camera);
     Detector detector(*camera, *config);
@@ -422,7 +427,8 @@ int runEvalVision(const QStringList& args) {
     std::vector<ClassCount> perClass(table.grades.size());
     int totalTruth = 0, totalDetections = 0, matched = 0, gradedOk = 0, paperOk = 0,
         touchingScenes = 0;
-    double posSq = 0, posMax = 0, diaSq = 0, diaMax = 0;
+    double posSq = 0, posMax = 0, diaSq = 0, diaMax = 0, diaSum = 0, xySq = 0, xyMax = 0;
+    Eigen::Vector3d posSum = Eigen::Vector3d::Zero();
     std::vector<double> times;
     for (int i = 0; i < int(*scenes); ++i) {
         const SceneSpec spec = evalSpec(static_cast<std::uint64_t>(*seed), i, *flattening,
@@ -486,9 +492,21 @@ int runEvalVision(const QStringList& args) {
                 ++paperOk;
             if (d.located) {
                 const double e = (d.tableMm - truth[t].centreTableMm).norm();
+                if (std::getenv("SORTER_EVAL_DEBUG") && e > 0.8)
+                    std::fprintf(stderr,
+                                 "scene %d fruit %zu: error %.2f mm (D %.1f, noise %.1f, blur "
+                                 "%.2f, level %.2f) at px (%.0f, %.0f)\n",
+                                 i, t, e, truth[t].diameterMm, scene.noiseSigma, scene.blurSigmaPx,
+                                 scene.lighting.level, truth[t].centroidPx.x(),
+                                 truth[t].centroidPx.y());
                 posSq += e * e;
                 posMax = std::max(posMax, e);
                 const double de = std::abs(d.diameterMm - truth[t].diameterMm);
+                diaSum += d.diameterMm - truth[t].diameterMm;
+                const double exy = (d.tableMm - truth[t].centreTableMm).head<2>().norm();
+                xySq += exy * exy;
+                xyMax = std::max(xyMax, exy);
+                posSum += d.tableMm - truth[t].centreTableMm;
                 diaSq += de * de;
                 diaMax = std::max(diaMax, de);
             }
@@ -500,6 +518,10 @@ int runEvalVision(const QStringList& args) {
     const double paperAcc = matched ? double(paperOk) / matched : 0.0;
     const double posRms = matched ? std::sqrt(posSq / matched) : 0.0;
     const double diaRms = matched ? std::sqrt(diaSq / matched) : 0.0;
+    const double diaMean = matched ? diaSum / matched : 0.0;
+    const double xyRms = matched ? std::sqrt(xySq / matched) : 0.0;
+    const Eigen::Vector3d posMean =
+        matched ? Eigen::Vector3d(posSum / matched) : Eigen::Vector3d::Zero();
     const double timeMedian = median(times);
     const double timeMax = times.empty() ? 0 : *std::max_element(times.begin(), times.end());
 
@@ -525,29 +547,39 @@ int runEvalVision(const QStringList& args) {
        << ", grade accuracy " << formatNumber(gradeAcc, 4) << " (" << toString(config->mode)
        << "), paper-mode grade accuracy " << formatNumber(paperAcc, 4) << '\n';
     ts << "  centre error rms " << formatNumber(posRms, 3) << " mm, max " << formatNumber(posMax, 3)
-       << " mm; diameter error rms " << formatNumber(diaRms, 3) << " mm, max "
-       << formatNumber(diaMax, 3) << " mm\n";
+       << " mm (mean " << formatNumber(posMean.x(), 3) << ", " << formatNumber(posMean.y(), 3)
+       << ", " << formatNumber(posMean.z(), 3) << "); diameter error rms "
+       << formatNumber(diaRms, 3) << " mm, max " << formatNumber(diaMax, 3) << " mm, mean "
+       << formatNumber(diaMean, 3) << " mm\n";
+    ts << "  on the table plane (x, y) rms " << formatNumber(xyRms, 3) << " mm, max "
+       << formatNumber(xyMax, 3) << " mm\n";
     ts << "  detection time median " << formatNumber(timeMedian, 2) << " ms, max "
        << formatNumber(timeMax, 2) << " ms\n";
 
-    QJsonObject o{{QStringLiteral("scenes"), int(*scenes)},
-                  {QStringLiteral("size"), QJsonArray{camera->imageWidth, camera->imageHeight}},
-                  {QStringLiteral("touching_scenes"), touchingScenes},
-                  {QStringLiteral("fruits"), totalTruth},
-                  {QStringLiteral("detections"), totalDetections},
-                  {QStringLiteral("matched"), matched},
-                  {QStringLiteral("detection_recall"), recall},
-                  {QStringLiteral("detection_precision"), precision},
-                  {QStringLiteral("grade_accuracy"), gradeAcc},
-                  {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
-                  {QStringLiteral("paper_grade_accuracy"), paperAcc},
-                  {QStringLiteral("position_error_mm"),
-                   QJsonObject{{QStringLiteral("rms"), posRms}, {QStringLiteral("max"), posMax}}},
-                  {QStringLiteral("diameter_error_mm"),
-                   QJsonObject{{QStringLiteral("rms"), diaRms}, {QStringLiteral("max"), diaMax}}},
-                  {QStringLiteral("per_class"), classes},
-                  {QStringLiteral("detect_ms"), QJsonObject{{QStringLiteral("median"), timeMedian},
-                                                            {QStringLiteral("max"), timeMax}}}};
+    QJsonObject o{
+        {QStringLiteral("scenes"), int(*scenes)},
+        {QStringLiteral("size"), QJsonArray{camera->imageWidth, camera->imageHeight}},
+        {QStringLiteral("touching_scenes"), touchingScenes},
+        {QStringLiteral("fruits"), totalTruth},
+        {QStringLiteral("detections"), totalDetections},
+        {QStringLiteral("matched"), matched},
+        {QStringLiteral("detection_recall"), recall},
+        {QStringLiteral("detection_precision"), precision},
+        {QStringLiteral("grade_accuracy"), gradeAcc},
+        {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
+        {QStringLiteral("paper_grade_accuracy"), paperAcc},
+        {QStringLiteral("position_error_mm"),
+         QJsonObject{{QStringLiteral("rms"), posRms},
+                     {QStringLiteral("max"), posMax},
+                     {QStringLiteral("mean"), toJson(posMean)}}},
+        {QStringLiteral("position_error_xy_mm"),
+         QJsonObject{{QStringLiteral("rms"), xyRms}, {QStringLiteral("max"), xyMax}}},
+        {QStringLiteral("diameter_error_mm"), QJsonObject{{QStringLiteral("rms"), diaRms},
+                                                          {QStringLiteral("max"), diaMax},
+                                                          {QStringLiteral("mean"), diaMean}}},
+        {QStringLiteral("per_class"), classes},
+        {QStringLiteral("detect_ms"),
+         QJsonObject{{QStringLiteral("median"), timeMedian}, {QStringLiteral("max"), timeMax}}}};
     return cmd.success(o, text);
 }
 

@@ -237,7 +237,7 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
     const double solidity = hullArea > 0 ? largest / hullArea : 0;
 
     if (solidity >= config_.minSolidity || !config_.separateTouching) {
-        measurePart(roiMask_, roi, bgr.size(), solidity, solidity < config_.minSolidity, out);
+        measurePart(bgr, roiMask_, roiMask_, roi, solidity, solidity < config_.minSolidity, out);
         return;
     }
 
@@ -256,7 +256,7 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
             break;
     }
     if (n < 2) {
-        measurePart(roiMask_, roi, bgr.size(), solidity, true, out);
+        measurePart(bgr, roiMask_, roiMask_, roi, solidity, true, out);
         return;
     }
     struct Circle {
@@ -270,6 +270,24 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
         for (int x = 0; x < dist_.cols; ++x)
             if (l[x] > 0 && d[x] > circles[l[x] - 1].radius)
                 circles[l[x] - 1] = {cv::Point2f(float(x), float(y)), d[x]};
+    }
+    // A peak whose circle lies mostly inside a larger one is a bump or the neck between two fruit,
+    // not a fruit of its own: touching fruit have their centres about r1 + r2 apart.
+    std::sort(circles.begin(), circles.end(),
+              [](const Circle& a, const Circle& b) { return a.radius > b.radius; });
+    std::vector<Circle> kept;
+    for (const Circle& c : circles) {
+        bool inside = false;
+        for (const Circle& k : kept)
+            inside = inside || cv::norm(c.centre - k.centre) < k.radius + 0.5f * c.radius;
+        if (!inside)
+            kept.push_back(c);
+    }
+    circles.swap(kept);
+    n = int(circles.size());
+    if (n < 2) {
+        measurePart(bgr, roiMask_, roiMask_, roi, solidity, true, out);
+        return;
     }
     // Power diagram: each fruit pixel goes to the circle of least |p - c|^2 - r^2.
     parts_.create(roiMask_.size(), CV_8U);
@@ -308,15 +326,113 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
         std::vector<cv::Point> h;
         cv::convexHull(pc[big], h);
         const double s = cv::contourArea(h) > 0 ? cv::contourArea(pc[big]) / cv::contourArea(h) : 0;
-        measurePart(part, roi, bgr.size(), s, s < config_.minSolidity - 0.03, out);
+        measurePart(bgr, part, roiMask_, roi, s, s < config_.minSolidity - 0.03, out);
     }
 }
 
-void Detector::measurePart(const cv::Mat& partMask, const cv::Rect& roi, const cv::Size& frame,
-                           double solidity, bool merged, std::vector<Detection>& out) {
+namespace {
+
+// R - B at a sub-pixel position (bilinear): linear in how much of a pixel the fruit covers, so a
+// blurred edge is a blurred step of this feature whatever the fruit's shading.
+float redMinusBlue(const cv::Mat& bgr, float x, float y) {
+    const int x0 = std::clamp(int(std::floor(x)), 0, bgr.cols - 2);
+    const int y0 = std::clamp(int(std::floor(y)), 0, bgr.rows - 2);
+    const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
+    const cv::Vec3b* r0 = bgr.ptr<cv::Vec3b>(y0) + x0;
+    const cv::Vec3b* r1 = bgr.ptr<cv::Vec3b>(y0 + 1) + x0;
+    auto f = [](const cv::Vec3b& p) { return float(p[2]) - float(p[0]); };
+    return (f(r0[0]) * (1 - fx) + f(r0[1]) * fx) * (1 - fy) +
+           (f(r1[0]) * (1 - fx) + f(r1[1]) * fx) * fy;
+}
+
+} // namespace
+
+int Detector::edgePoints(const cv::Mat& bgr, const std::vector<cv::Point>& contour,
+                         const cv::Mat& blobMask, const cv::Rect& roi,
+                         const Eigen::Vector2d& centroid) {
+    edges_.clear();
+    if (contour.size() < 8)
+        return 0;
+    constexpr int kMaxPoints = 180;
+    constexpr float kHalfSpan = 6.0f, kStep = 0.5f; // profile: +-6 px in half-pixel steps
+    constexpr int kSamples = int(2 * kHalfSpan / kStep) + 1;
+    const std::size_t stride = std::max<std::size_t>(1, contour.size() / kMaxPoints);
+    float profile[kSamples];
+    for (std::size_t i = 0; i < contour.size(); i += stride) {
+        const cv::Point& p = contour[i];
+        Eigen::Vector2f dir(float(p.x + roi.x - centroid.x()), float(p.y + roi.y - centroid.y()));
+        if (dir.norm() < 2)
+            continue;
+        dir.normalize();
+        // Only where the outline borders the table: just outside must be background in the blob
+        // mask.
+        const int ox = int(std::lround(p.x + 2.5f * dir.x())),
+                  oy = int(std::lround(p.y + 2.5f * dir.y()));
+        if (ox < 0 || oy < 0 || ox >= blobMask.cols || oy >= blobMask.rows ||
+            blobMask.at<uchar>(oy, ox))
+            continue;
+        const float px = float(p.x + roi.x), py = float(p.y + roi.y);
+        if (px - kHalfSpan < 0 || py - kHalfSpan < 0 || px + kHalfSpan >= bgr.cols - 1 ||
+            py + kHalfSpan >= bgr.rows - 1)
+            continue;
+        // Three parallel rays a pixel apart, averaged, against sensor noise.
+        const Eigen::Vector2f across(-dir.y(), dir.x());
+        for (int k = 0; k < kSamples; ++k) {
+            const float s = -kHalfSpan + k * kStep;
+            float sum = 0;
+            for (float t : {-1.0f, 0.0f, 1.0f})
+                sum += redMinusBlue(bgr, px + s * dir.x() + t * across.x(),
+                                    py + s * dir.y() + t * across.y());
+            profile[k] = sum / 3.0f;
+        }
+        // Derivative of Gaussian (sigma 0.5 px = 1 sample): its extremum stays on the edge of a
+        // blurred step whatever the step's height; the smoothing keeps noise from moving it.
+        constexpr int kTaps = 4;
+        static const std::array<float, 2 * kTaps + 1> kernel = [] {
+            std::array<float, 2 * kTaps + 1> k{};
+            for (int j = -kTaps; j <= kTaps; ++j)
+                k[j + kTaps] = float(j) * std::exp(-0.5f * float(j * j));
+            return k;
+        }();
+        float slopeAt[kSamples] = {};
+        for (int k = kTaps; k + kTaps < kSamples; ++k) {
+            float acc = 0;
+            for (int j = -kTaps; j <= kTaps; ++j)
+                acc +=
+                    kernel[j + kTaps] * profile[k - j]; // positive where the feature falls outward
+            slopeAt[k] = acc;
+        }
+        int best = -1;
+        float bestSlope = 0;
+        for (int k = kTaps + 1; k + kTaps + 1 < kSamples; ++k)
+            if (slopeAt[k] > bestSlope) {
+                bestSlope = slopeAt[k];
+                best = k;
+            }
+        const float contrast = profile[0] - profile[kSamples - 1];
+        if (best < 0 || contrast < 25.0f)
+            continue;
+        const float sm = slopeAt[best - 1], s0 = bestSlope, sp = slopeAt[best + 1];
+        const float denom = sm - 2 * s0 + sp;
+        const float offset = denom < 0 ? std::clamp(0.5f * (sm - sp) / denom, -0.5f, 0.5f) : 0.0f;
+        const float s = -kHalfSpan + (best + offset) * kStep;
+        const auto ideal = camera_.pixelToNormalized({px + s * dir.x(), py + s * dir.y()});
+        if (!ideal)
+            continue;
+        // Ideal pinhole pixels: the sphere's outline is an exact ellipse here.
+        edges_.emplace_back(float(camera_.fx * ideal->x() + camera_.skew * ideal->y() + camera_.cx),
+                            float(camera_.fy * ideal->y() + camera_.cy));
+    }
+    return int(edges_.size());
+}
+
+void Detector::measurePart(const cv::Mat& bgr, const cv::Mat& partMask, const cv::Mat& blobMask,
+                           const cv::Rect& roi, double solidity, bool merged,
+                           std::vector<Detection>& out) {
     const cv::Moments m = cv::moments(partMask, true);
     if (m.m00 <= 0)
         return;
+    const cv::Size frame = bgr.size();
     Detection d;
     d.pixels = m.m00;
     d.centroidPx = {roi.x + m.m10 / m.m00, roi.y + m.m01 / m.m00};
@@ -326,41 +442,86 @@ void Detector::measurePart(const cv::Mat& partMask, const cv::Rect& roi, const c
         d.flags |= kFlagMerged;
 
     std::vector<std::vector<cv::Point>> pc;
-    cv::findContours(partMask, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, roi.tl());
+    cv::findContours(partMask, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    std::vector<cv::Point> contour;
     if (!pc.empty())
-        d.outline = *std::max_element(
+        contour = *std::max_element(
             pc.begin(), pc.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
-    const cv::Rect box = cv::boundingRect(
-        d.outline.empty() ? std::vector<cv::Point>{cv::Point(roi.tl())} : d.outline);
+    d.outline.resize(contour.size());
+    for (std::size_t i = 0; i < contour.size(); ++i)
+        d.outline[i] = contour[i] + roi.tl();
+    const cv::Rect box =
+        d.outline.empty() ? cv::Rect(roi.tl(), cv::Size(1, 1)) : cv::boundingRect(d.outline);
     const int margin = config_.borderMarginPx;
     if (box.x <= margin || box.y <= margin || box.x + box.width >= frame.width - margin ||
         box.y + box.height >= frame.height - margin)
         d.flags |= kFlagPartial;
 
-    // The blob as the ellipse of equal moments (exact for a sphere's image), its outline
-    // undistorted vertex by vertex, inverted to the sphere on the table.
-    const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
-    const double mean = 0.5 * (cxx + cyy),
-                 diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-    const double l1 = mean + diff, l2 = std::max(mean - diff, 1e-12);
-    const double angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);
-    const double a = 2 * std::sqrt(l1), b = 2 * std::sqrt(l2);
-    // Scale so the ellipse's area is the pixel count itself.
-    const double k = std::sqrt(d.pixels / (std::numbers::pi * a * b));
-    constexpr int kOutline = 72;
-    std::array<Eigen::Vector2d, kOutline> ellipse;
-    const double ca = std::cos(angle), sa = std::sin(angle);
-    for (int i = 0; i < kOutline; ++i) {
-        const double t = 2 * std::numbers::pi * i / kOutline;
-        const double ex = k * a * std::cos(t), ey = k * b * std::sin(t);
-        ellipse[i] = d.centroidPx + Eigen::Vector2d(ca * ex - sa * ey, sa * ex + ca * ey);
+    // The outline's sub-pixel edge points, undistorted, fitted by an ellipse: for a sphere that is
+    // exact, and it does not depend on where a threshold cuts the blurred edge. Where the edge
+    // cannot be measured (too few points), the ellipse of equal moments of the mask stands in.
+    std::optional<FruitMeasurement> fruit;
+    if (edgePoints(bgr, contour, blobMask, roi, d.centroidPx) >= 16) {
+        cv::RotatedRect e = cv::fitEllipseDirect(edges_);
+        // One pass of outlier rejection: points far off the first fit (a stem at the rim, a
+        // neighbour's shadow) are dropped and the ellipse fitted again.
+        {
+            const float ca = std::cos(e.angle * float(CV_PI / 180)),
+                        sa = std::sin(e.angle * float(CV_PI / 180));
+            const float ax = 0.5f * e.size.width, ay = 0.5f * e.size.height;
+            std::vector<float> residual(edges_.size());
+            for (std::size_t i = 0; i < edges_.size(); ++i) {
+                const float dx = edges_[i].x - e.center.x, dy = edges_[i].y - e.center.y;
+                const float u = (ca * dx + sa * dy) / ax, v = (-sa * dx + ca * dy) / ay;
+                residual[i] = std::abs(std::sqrt(u * u + v * v) - 1.0f) * 0.5f * (ax + ay); // ~px
+            }
+            std::vector<float> sorted = residual;
+            std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+            const float limit = std::max(0.5f, 4.0f * sorted[sorted.size() / 2]);
+            std::size_t kept = 0;
+            for (std::size_t i = 0; i < edges_.size(); ++i)
+                if (residual[i] <= limit)
+                    edges_[kept++] = edges_[i];
+            if (kept >= 16 && kept < edges_.size()) {
+                edges_.resize(kept);
+                e = cv::fitEllipseDirect(edges_);
+            }
+        }
+        const double yn = (e.center.y - camera_.cy) / camera_.fy;
+        const Eigen::Vector2d centre((e.center.x - camera_.cx - camera_.skew * yn) / camera_.fx,
+                                     yn);
+        const double area =
+            std::numbers::pi * 0.25 * e.size.width * e.size.height / (camera_.fx * camera_.fy);
+        const double ratio = std::max(e.size.width, e.size.height) /
+                             std::max(1e-6f, std::min(e.size.width, e.size.height));
+        if (std::isfinite(area) && area > 0 && ratio < 2.0)
+            fruit = measureFruitNormalized(camera_, centre, area, config_.centreHeightRatio);
     }
-    // A polygon inscribed in the ellipse loses (2 pi / n)^2 / 6 of its area: put it back.
-    const double polyScale = 1.0 / std::sqrt(std::sin(2 * std::numbers::pi / kOutline) * kOutline /
-                                             (2 * std::numbers::pi));
-    for (auto& p : ellipse)
-        p = d.centroidPx + polyScale * (p - d.centroidPx);
-    if (const auto fruit = measureFruitOutline(camera_, ellipse, config_.centreHeightRatio)) {
+    if (!fruit) {
+        const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
+        const double mean = 0.5 * (cxx + cyy),
+                     diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+        const double l1 = mean + diff, l2 = std::max(mean - diff, 1e-12);
+        const double angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        // Semi-axes of the uniform ellipse with these second moments, scaled to the pixel count.
+        double a = 2 * std::sqrt(l1), b = 2 * std::sqrt(l2);
+        const double k = std::sqrt(d.pixels / (std::numbers::pi * a * b));
+        a *= k;
+        b *= k;
+        constexpr int kOutline = 72;
+        // A polygon inscribed in the ellipse loses a fraction of its area: circumscribe it instead.
+        const double grow = 1.0 / std::sqrt(std::sin(2 * std::numbers::pi / kOutline) * kOutline /
+                                            (2 * std::numbers::pi));
+        std::array<Eigen::Vector2d, kOutline> ellipse;
+        const double ca = std::cos(angle), sa = std::sin(angle);
+        for (int i = 0; i < kOutline; ++i) {
+            const double t = 2 * std::numbers::pi * i / kOutline;
+            const double ex = grow * a * std::cos(t), ey = grow * b * std::sin(t);
+            ellipse[i] = d.centroidPx + Eigen::Vector2d(ca * ex - sa * ey, sa * ex + ca * ey);
+        }
+        fruit = measureFruitOutline(camera_, ellipse, config_.centreHeightRatio);
+    }
+    if (fruit) {
         d.located = true;
         d.tableMm = fruit->centreTableMm;
         d.diameterMm = fruit->diameterMm;

@@ -94,8 +94,13 @@ class Detector {
     std::string prepareCamera(const cv::Size& size);
     void measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& workingContour,
                      double thresholdRaw, std::vector<Detection>& out);
-    void measurePart(const cv::Mat& partMask, const cv::Rect& roi, const cv::Size& frame,
-                     double solidity, bool merged, std::vector<Detection>& out);
+    void measurePart(const cv::Mat& bgr, const cv::Mat& partMask, const cv::Mat& blobMask,
+                     const cv::Rect& roi, double solidity, bool merged,
+                     std::vector<Detection>& out);
+    // Sub-pixel edge points of a part's outline where it borders the table, in ideal (undistorted)
+    // pixel coordinates. Returns how many were found.
+    int edgePoints(const cv::Mat& bgr, const std::vector<cv::Point>& contour,
+                   const cv::Mat& blobMask, const cv::Rect& roi, const Eigen::Vector2d& centroid);
 
     CameraModel baseCamera_;
     CameraModel camera_; // scaled to the frames seen
@@ -105,6 +110,7 @@ class Detector {
     cv::Mat small_, feature_, featureEq_, filtered_, mask_, roiFeature_, roiMask_, gate_, dist_,
         parts_;
     std::vector<std::vector<cv::Point>> contours_, roiContours_;
+    std::vector<cv::Point2f> edges_;
 };
 
 } // namespace sorter

@@ -1,0 +1,329 @@
+// Vision: the synthetic camera's ground truth, and the detector against it: every fruit found once,
+// graded, located; touching fruit split; bad frames refused with a reason.
+#include "core/vision/Detector.h"
+#include "core/vision/Overlay.h"
+#include "core/vision/SceneRenderer.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <QtTest>
+
+#include <numbers>
+
+using namespace sorter;
+
+namespace {
+
+const CameraModel kCamera = CameraModel::paper().scaledTo(1000, 750);
+
+// Index of the detection nearest to a truth centroid, or -1 beyond half the fruit's image radius.
+int match(const std::vector<Detection>& detections, const FruitTruth& t) {
+    int best = -1;
+    double bestDist = 0.5 * std::sqrt(t.pixels / std::numbers::pi);
+    for (std::size_t i = 0; i < detections.size(); ++i) {
+        const double d = (detections[i].centroidPx - t.centroidPx).norm();
+        if (d < bestDist) {
+            bestDist = d;
+            best = int(i);
+        }
+    }
+    return best;
+}
+
+DetectorConfig physical() {
+    DetectorConfig c;
+    c.mode = GradingMode::Physical;
+    return c;
+}
+
+} // namespace
+
+class TestVision : public QObject {
+    Q_OBJECT
+  private slots:
+    void renderingIsDeterministicForASeed();
+    void truthMatchesTheSceneGeometry();
+    void generatedFruitAreInViewAndApart();
+    void detectsGradesAndLocatesEveryFruit();
+    void touchingFruitGiveTwoDetections();
+    void emptyTableHasNoDetections();
+    void badFramesAreRefusedWithAReason();
+    void otherResolutionOfTheSameSensorIsScaled();
+    void regradingFollowsTheThresholds();
+    void overlayDrawsInTheGradeColour();
+};
+
+void TestVision::renderingIsDeterministicForASeed() {
+    SceneSpec spec;
+    spec.seed = 77;
+    spec.fruits = 5;
+    spec.varyLighting = spec.varyNoise = true;
+    SceneRenderer r(kCamera);
+    cv::Mat a, b;
+    r.render(generateScene(spec, kCamera), a);
+    r.render(generateScene(spec, kCamera), b);
+    QCOMPARE(cv::norm(a, b, cv::NORM_INF), 0.0);
+    spec.seed = 78;
+    r.render(generateScene(spec, kCamera), b);
+    QVERIFY(cv::norm(a, b, cv::NORM_INF) > 0);
+}
+
+void TestVision::truthMatchesTheSceneGeometry() {
+    SceneSpec spec;
+    spec.seed = 5;
+    spec.fruits = 6;
+    const Scene scene = generateScene(spec, kCamera);
+    QCOMPARE(int(scene.fruits.size()), 6);
+    SceneRenderer r(kCamera);
+    cv::Mat image, labels;
+    std::vector<FruitTruth> truth;
+    r.render(scene, image, &labels, &truth);
+    QCOMPARE(truth.size(), scene.fruits.size());
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+        const SceneFruit& f = scene.fruits[k];
+        QCOMPARE(truth[k].diameterMm, f.diameterMm());
+        QCOMPARE(cv::countNonZero(labels == int(k + 1)), truth[k].pixels);
+        // The fruit's image lies around the projection of its centre, and is about as big as a disc
+        // of its diameter at its depth (within the off-axis stretch and the flattening).
+        const auto px = kCamera.tableToPixel(f.centreTableMm());
+        QVERIFY(px);
+        QVERIFY((*px - truth[k].centroidPx).norm() < 2.0);
+        const double depth = (kCamera.T_cam_table * f.centreTableMm()).z();
+        const double disc =
+            std::numbers::pi * std::pow(0.5 * f.diameterMm() * kCamera.fx / depth, 2);
+        QVERIFY2(truth[k].pixels > 0.85 * disc && truth[k].pixels < 1.4 * disc,
+                 qPrintable(QString::number(truth[k].pixels / disc)));
+    }
+}
+
+void TestVision::generatedFruitAreInViewAndApart() {
+    SceneSpec spec;
+    spec.fruits = 10;
+    spec.touchingPairs = 2;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+        spec.seed = seed;
+        const Scene s = generateScene(spec, kCamera);
+        QCOMPARE(int(s.fruits.size()), 10);
+        int touching = 0;
+        for (std::size_t a = 0; a < s.fruits.size(); ++a)
+            for (std::size_t b = a + 1; b < s.fruits.size(); ++b) {
+                // As spheres of their equatorial radii about their centres: touching pairs of
+                // unequal size overlap seen from above, but never in space.
+                const double gap =
+                    (s.fruits[a].centreTableMm() - s.fruits[b].centreTableMm()).norm() -
+                    s.fruits[a].radiusMm - s.fruits[b].radiusMm;
+                QVERIFY(gap > -1e-9);
+                touching += gap < 0.5;
+            }
+        QVERIFY(touching >= 2);
+    }
+}
+
+void TestVision::detectsGradesAndLocatesEveryFruit() {
+    // 45 scenes of varied lighting, noise and blur, a third with touching pairs. Bounds: recall and
+    // precision 0.995, grades 0.99, centre on the table plane RMS 0.5 mm and max 1.5 mm (the
+    // issue's figures); in 3D the centre's height carries the unknown flattening of each fruit (up
+    // to 6 %, 1 mm on a 65 mm fruit), so there the bounds are RMS 0.6 mm and max 1.5 mm.
+    SceneRenderer renderer(kCamera);
+    DetectorConfig config = physical();
+    config.centreHeightRatio = 0.97; // the generator's mean flattening
+    Detector detector(kCamera, config);
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> detections;
+    int fruits = 0, found = 0, graded = 0, total = 0;
+    double sq = 0, worst = 0, sqXy = 0, worstXy = 0;
+    for (int i = 0; i < 45; ++i) {
+        SceneSpec spec;
+        spec.seed = 1000 + i;
+        spec.fruits = 4 + i % 6;
+        spec.touchingPairs = i % 3 == 0 ? 1 : 0;
+        spec.kind = i % 2 ? FruitKind::Orange : FruitKind::Tomato;
+        spec.varyLighting = spec.varyNoise = true;
+        renderer.render(generateScene(spec, kCamera), image, nullptr, &truth);
+        QCOMPARE(detector.detect(image, detections), std::string());
+        total += int(detections.size());
+        for (const FruitTruth& t : truth) {
+            ++fruits;
+            const int m = match(detections, t);
+            if (m < 0)
+                continue;
+            ++found;
+            const Detection& d = detections[m];
+            QVERIFY(d.located);
+            graded += d.grade == config.table.classify(t.diameterMm);
+            const double e = (d.tableMm - t.centreTableMm).norm();
+            const double exy = (d.tableMm - t.centreTableMm).head<2>().norm();
+            sq += e * e;
+            worst = std::max(worst, e);
+            sqXy += exy * exy;
+            worstXy = std::max(worstXy, exy);
+        }
+    }
+    const double rms = std::sqrt(sq / found), rmsXy = std::sqrt(sqXy / found);
+    qInfo("%d fruit: %d found, %d detections, %d graded right; centre error rms %.3f mm, max %.3f "
+          "mm; "
+          "on the table plane rms %.3f mm, max %.3f mm",
+          fruits, found, total, graded, rms, worst, rmsXy, worstXy);
+    QVERIFY(double(found) / fruits >= 0.995);
+    QVERIFY(double(found) / total >= 0.995);
+    QVERIFY(double(graded) / found >= 0.99);
+    QVERIFY(rmsXy < 0.5);
+    QVERIFY(worstXy < 1.5);
+    QVERIFY(rms < 0.6);
+    QVERIFY(worst < 1.5);
+}
+
+void TestVision::touchingFruitGiveTwoDetections() {
+    SceneRenderer renderer(kCamera);
+    Detector detector(kCamera, physical());
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> detections;
+    int pairs = 0;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+        SceneSpec spec;
+        spec.seed = seed;
+        spec.fruits = 2;
+        spec.touchingPairs = 1;
+        const Scene scene = generateScene(spec, kCamera);
+        QCOMPARE(int(scene.fruits.size()), 2);
+        renderer.render(scene, image, nullptr, &truth);
+        QCOMPARE(detector.detect(image, detections), std::string());
+        QCOMPARE(int(detections.size()), 2);
+        for (const FruitTruth& t : truth) {
+            const int m = match(detections, t);
+            QVERIFY(m >= 0);
+            // Each keeps its own size: within 1.5 mm of its true diameter.
+            QVERIFY2(
+                std::abs(detections[m].diameterMm - t.diameterMm) < 1.5,
+                qPrintable(
+                    QStringLiteral("%1 vs %2").arg(detections[m].diameterMm).arg(t.diameterMm)));
+        }
+        ++pairs;
+    }
+    QCOMPARE(pairs, 12);
+    // With splitting off, a touching pair is one blob flagged as merged.
+    DetectorConfig noSplit = physical();
+    noSplit.separateTouching = false;
+    Detector merged(kCamera, noSplit);
+    QCOMPARE(merged.detect(image, detections), std::string());
+    QCOMPARE(int(detections.size()), 1);
+    QVERIFY(detections[0].flags & kFlagMerged);
+}
+
+void TestVision::emptyTableHasNoDetections() {
+    SceneRenderer renderer(kCamera);
+    Detector detector(kCamera, physical());
+    cv::Mat image;
+    std::vector<Detection> detections;
+    for (double level : {0.5, 1.0, 1.3}) {
+        Scene empty;
+        empty.lighting.level = level;
+        empty.noiseSigma = 6;
+        renderer.render(empty, image);
+        QCOMPARE(detector.detect(image, detections), std::string());
+        QCOMPARE(int(detections.size()), 0);
+    }
+}
+
+void TestVision::badFramesAreRefusedWithAReason() {
+    Detector detector(kCamera, physical());
+    std::vector<Detection> detections;
+    QVERIFY(QString::fromStdString(detector.detect(cv::Mat(), detections))
+                .contains(QLatin1String("empty")));
+    QVERIFY(QString::fromStdString(
+                detector.detect(cv::Mat(750, 1000, CV_8U, cv::Scalar(0)), detections))
+                .contains(QLatin1String("one channel")));
+    QVERIFY(QString::fromStdString(
+                detector.detect(cv::Mat(750, 1000, CV_16UC3, cv::Scalar(0)), detections))
+                .contains(QLatin1String("8-bit")));
+    const std::string aspect =
+        detector.detect(cv::Mat(1080, 1920, CV_8UC3, cv::Scalar(0)), detections);
+    QVERIFY2(QString::fromStdString(aspect).contains(QLatin1String("aspect ratio")),
+             aspect.c_str());
+    QVERIFY(detections.empty());
+}
+
+void TestVision::otherResolutionOfTheSameSensorIsScaled() {
+    // A frame of 1600 x 1200 from the same sensor: the detector scales the model and locates fruit
+    // where a 1000 x 750 model would.
+    const CameraModel big = CameraModel::paper().scaledTo(1600, 1200);
+    SceneSpec spec;
+    spec.seed = 9;
+    spec.fruits = 5;
+    const Scene scene = generateScene(spec, big);
+    SceneRenderer renderer(big);
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    renderer.render(scene, image, nullptr, &truth);
+    DetectorConfig config = physical();
+    config.centreHeightRatio = 0.97;
+    Detector detector(kCamera, config); // built for 1000 x 750
+    std::vector<Detection> detections;
+    QCOMPARE(detector.detect(image, detections), std::string());
+    QCOMPARE(detections.size(), truth.size());
+    QCOMPARE(detector.camera().imageWidth, 1600);
+    for (const FruitTruth& t : truth) {
+        const int m = match(detections, t);
+        QVERIFY(m >= 0);
+        const double e = (detections[m].tableMm - t.centreTableMm).head<2>().norm();
+        QVERIFY2(e < 1.0, qPrintable(QString::number(e)));
+    }
+}
+
+void TestVision::regradingFollowsTheThresholds() {
+    SceneSpec spec;
+    spec.seed = 4;
+    spec.fruits = 6;
+    SceneRenderer renderer(kCamera);
+    cv::Mat image;
+    renderer.render(generateScene(spec, kCamera), image);
+    DetectorConfig config; // paper mode
+    Detector detector(kCamera, config);
+    std::vector<Detection> detections;
+    QCOMPARE(detector.detect(image, detections), std::string());
+    QVERIFY(!detections.empty());
+    // Thresholds below every fruit: all large; above every fruit: all small.
+    config.paper = {0.001, 0.002};
+    detector.setConfig(config);
+    for (Detection& d : detections) {
+        detector.grade(d);
+        QCOMPARE(detector.gradeName(d), std::string("large"));
+        QCOMPARE(d.color, kLargeColor);
+    }
+    config.paper = {5.0, 6.0};
+    detector.setConfig(config);
+    for (Detection& d : detections) {
+        detector.grade(d);
+        QCOMPARE(detector.gradeName(d), std::string("small"));
+    }
+}
+
+void TestVision::overlayDrawsInTheGradeColour() {
+    SceneSpec spec;
+    spec.seed = 12;
+    spec.fruits = 3;
+    SceneRenderer renderer(kCamera);
+    cv::Mat image;
+    renderer.render(generateScene(spec, kCamera), image);
+    Detector detector(kCamera, physical());
+    std::vector<Detection> detections;
+    QCOMPARE(detector.detect(image, detections), std::string());
+    cv::Mat drawn = image.clone();
+    drawDetections(drawn, detections, detector);
+    for (const Detection& d : detections) {
+        // Along the outline the frame has moved towards the grade's colour.
+        const cv::Vec3d ink(d.color.b, d.color.g, d.color.r);
+        int closer = 0;
+        for (const cv::Point& p : d.outline)
+            closer += cv::norm(cv::Vec3d(drawn.at<cv::Vec3b>(p)) - ink) <
+                      cv::norm(cv::Vec3d(image.at<cv::Vec3b>(p)) - ink);
+        QVERIFY2(closer > int(d.outline.size()) * 3 / 4,
+                 qPrintable(QStringLiteral("%1 of %2").arg(closer).arg(d.outline.size())));
+    }
+    QVERIFY(cv::norm(drawn, image, cv::NORM_INF) > 0);
+}
+
+QTEST_GUILESS_MAIN(TestVision)
+#include "tst_vision.moc"
