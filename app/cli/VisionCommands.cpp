@@ -57,7 +57,7 @@ void addDetectorOptions(Command& cmd) {
                    QStringLiteral("Histogram equalisation: none (default), global or clahe."),
                    QStringLiteral("HOW")});
     cmd.addOption({QStringLiteral("median"),
-                   QStringLiteral("Median filter aperture, 0 = off (default 5)."),
+                   QStringLiteral("Median filter aperture, 0 = off (default 3)."),
                    QStringLiteral("K")});
     cmd.addOption({QStringLiteral("no-split"), QStringLiteral("Do not separate touching fruit.")});
 }

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -18,8 +19,20 @@ namespace {
 // Chroma (R - B) / (R + G + B) scaled so that fruit (0.45 - 0.7) spans most of the 8-bit range.
 constexpr double kChromaScale = 320.0;
 
+// kChromaScale / (R + G + B + 3) for every possible sum: a multiply per pixel instead of a divide.
+const std::array<float, 3 * 255 + 1>& chromaScaleTable() {
+    static const std::array<float, 3 * 255 + 1> table = [] {
+        std::array<float, 3 * 255 + 1> t{};
+        for (std::size_t s = 0; s < t.size(); ++s)
+            t[s] = float(kChromaScale / (double(s) + 3.0));
+        return t;
+    }();
+    return table;
+}
+
 void chromaFeature(const cv::Mat& bgr, cv::Mat& out) {
     out.create(bgr.size(), CV_8U);
+    const auto& scale = chromaScaleTable();
     cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
         for (int y = rows.start; y < rows.end; ++y) {
             const auto* in = bgr.ptr<cv::Vec3b>(y);
@@ -27,9 +40,9 @@ void chromaFeature(const cv::Mat& bgr, cv::Mat& out) {
             for (int x = 0; x < bgr.cols; ++x) {
                 const int b = in[x][0], g = in[x][1], r = in[x][2];
                 const int diff = r - b;
-                o[x] = diff <= 0 ? 0
-                                 : static_cast<uchar>(
-                                       std::min(255, int(kChromaScale * diff / (r + g + b + 3))));
+                o[x] = diff <= 0
+                           ? 0
+                           : static_cast<uchar>(std::min(255.0f, float(diff) * scale[r + g + b]));
             }
         }
     });
@@ -120,8 +133,11 @@ std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
     const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
     const cv::Mat* working = &bgr;
     if (factor > 1) {
+        // Every factor-th pixel: segmentation only has to find the blobs (the median filter takes
+        // the sampling noise); measuring happens at full resolution. Averaging would read every
+        // pixel.
         cv::resize(bgr, small_, cv::Size(bgr.cols / factor, bgr.rows / factor), 0, 0,
-                   cv::INTER_AREA);
+                   cv::INTER_NEAREST);
         working = &small_;
     }
     timings_.reduceMs = msSince(t);
@@ -171,14 +187,28 @@ std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
         const double mmPerPx = camera_.heightAboveTableMm() / camera_.fx * factor;
         const double minBlobPx =
             0.25 * std::numbers::pi * std::pow(0.5 * config_.minDiameterMm / mmPerPx, 2) * 0.25;
+        blobs_.clear();
         for (std::vector<cv::Point>& c : contours_) {
             if (cv::contourArea(c) < minBlobPx)
                 continue;
             if (factor > 1)
                 for (cv::Point& p : c)
-                    p = p * factor + cv::Point(factor / 2, factor / 2);
-            measureBlob(bgr, c, thresholdRaw, out);
+                    p = p * factor; // nearest sampling took the block's first pixel
+            blobs_.push_back(&c);
         }
+        // Blobs are measured in parallel, each with scratch of its own kept from frame to frame;
+        // results are joined in blob order, so the output does not depend on the scheduling.
+        if (work_.size() < blobs_.size())
+            work_.resize(blobs_.size());
+        cv::parallel_for_(cv::Range(0, int(blobs_.size())), [&](const cv::Range& r) {
+            for (int i = r.start; i < r.end; ++i) {
+                work_[i].found.clear();
+                measureBlob(work_[i], bgr, *blobs_[i], thresholdRaw, work_[i].found);
+            }
+        });
+        for (std::size_t i = 0; i < blobs_.size(); ++i)
+            for (Detection& det : work_[i].found)
+                out.push_back(std::move(det));
     }
     timings_.measureMs = msSince(t);
     timings_.totalMs =
@@ -186,8 +216,8 @@ std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
     return {};
 }
 
-void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& contour,
-                           double thresholdRaw, std::vector<Detection>& out) {
+void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
+                           double thresholdRaw, std::vector<Detection>& out) const {
     const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
     const int pad = 2 * factor + 4;
     cv::Rect roi = cv::boundingRect(contour);
@@ -201,62 +231,62 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
 
     // Full-resolution mask of this blob: chroma threshold, gated to the blob's own (dilated) region
     // so that a neighbour reaching into the rectangle is not counted.
-    chromaFeature(bgr(roi), roiFeature_);
+    chromaFeature(bgr(roi), w.feature);
     if (factor > 1)
-        cv::medianBlur(roiFeature_, roiFeature_, 3);
-    cv::threshold(roiFeature_, roiMask_, thresholdRaw, 255, cv::THRESH_BINARY);
-    gate_.create(roi.size(), CV_8U);
-    gate_.setTo(0);
+        cv::medianBlur(w.feature, w.feature, 3);
+    cv::threshold(w.feature, w.mask, thresholdRaw, 255, cv::THRESH_BINARY);
+    w.gate.create(roi.size(), CV_8U);
+    w.gate.setTo(0);
     const std::vector<std::vector<cv::Point>> one{contour};
-    cv::drawContours(gate_, one, 0, 255, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX, -roi.tl());
-    if (factor > 1)
-        cv::dilate(
-            gate_, gate_,
-            cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * factor + 1, 2 * factor + 1)));
-    cv::bitwise_and(roiMask_, gate_, roiMask_);
+    cv::drawContours(w.gate, one, 0, 255, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX,
+                     -roi.tl());
+    // Grown by a working pixel and a half all round: the working contour is only that precise.
+    cv::drawContours(w.gate, one, 0, 255, 3 * factor + 2, cv::LINE_8, cv::noArray(), INT_MAX,
+                     -roi.tl());
+    cv::bitwise_and(w.mask, w.gate, w.mask);
 
     // Fill holes (highlight, calyx) by filling the outer contours; drop specks.
-    roiContours_.clear();
-    cv::findContours(roiMask_, roiContours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    if (roiContours_.empty())
+    w.contours.clear();
+    cv::findContours(w.mask, w.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    if (w.contours.empty())
         return;
     double largest = 0;
     int largestIndex = 0;
-    for (std::size_t i = 0; i < roiContours_.size(); ++i) {
-        const double a = cv::contourArea(roiContours_[i]);
+    for (std::size_t i = 0; i < w.contours.size(); ++i) {
+        const double a = cv::contourArea(w.contours[i]);
         if (a > largest) {
             largest = a;
             largestIndex = int(i);
         }
     }
-    roiMask_.setTo(0);
-    cv::drawContours(roiMask_, roiContours_, largestIndex, 255, cv::FILLED);
+    w.mask.setTo(0);
+    cv::drawContours(w.mask, w.contours, largestIndex, 255, cv::FILLED);
     std::vector<cv::Point> hull;
-    cv::convexHull(roiContours_[largestIndex], hull);
+    cv::convexHull(w.contours[largestIndex], hull);
     const double hullArea = cv::contourArea(hull);
     const double solidity = hullArea > 0 ? largest / hullArea : 0;
 
     if (solidity >= config_.minSolidity || !config_.separateTouching) {
-        measurePart(bgr, roiMask_, roiMask_, roi, solidity, solidity < config_.minSolidity, out);
+        measurePart(w, bgr, w.mask, w.mask, roi, solidity, solidity < config_.minSolidity, out);
         return;
     }
 
     // Touching fruit: one inscribed circle per distance-transform peak region.
-    cv::distanceTransform(roiMask_, dist_, cv::DIST_L2, cv::DIST_MASK_5);
+    cv::distanceTransform(w.mask, w.dist, cv::DIST_L2, cv::DIST_MASK_5);
     double maxDist = 0;
-    cv::minMaxLoc(dist_, nullptr, &maxDist);
+    cv::minMaxLoc(w.dist, nullptr, &maxDist);
     // Raise the level until the peaks separate: overlapping images (one fruit partly hiding its
     // neighbour) have a high saddle between their peaks.
     cv::Mat peakLabels;
     int n = 0;
     for (double level : {0.45, 0.55, 0.65, 0.75, 0.85}) {
-        const cv::Mat peaks = dist_ > level * maxDist;
+        const cv::Mat peaks = w.dist > level * maxDist;
         n = cv::connectedComponents(peaks, peakLabels, 8, CV_32S) - 1;
         if (n >= 2)
             break;
     }
     if (n < 2) {
-        measurePart(bgr, roiMask_, roiMask_, roi, solidity, true, out);
+        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true, out);
         return;
     }
     struct Circle {
@@ -264,10 +294,10 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
         float radius = 0;
     };
     std::vector<Circle> circles(n);
-    for (int y = 0; y < dist_.rows; ++y) {
-        const float* d = dist_.ptr<float>(y);
+    for (int y = 0; y < w.dist.rows; ++y) {
+        const float* d = w.dist.ptr<float>(y);
         const int* l = peakLabels.ptr<int>(y);
-        for (int x = 0; x < dist_.cols; ++x)
+        for (int x = 0; x < w.dist.cols; ++x)
             if (l[x] > 0 && d[x] > circles[l[x] - 1].radius)
                 circles[l[x] - 1] = {cv::Point2f(float(x), float(y)), d[x]};
     }
@@ -286,15 +316,15 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
     circles.swap(kept);
     n = int(circles.size());
     if (n < 2) {
-        measurePart(bgr, roiMask_, roiMask_, roi, solidity, true, out);
+        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true, out);
         return;
     }
     // Power diagram: each fruit pixel goes to the circle of least |p - c|^2 - r^2.
-    parts_.create(roiMask_.size(), CV_8U);
-    for (int y = 0; y < roiMask_.rows; ++y) {
-        const uchar* m = roiMask_.ptr<uchar>(y);
-        uchar* p = parts_.ptr<uchar>(y);
-        for (int x = 0; x < roiMask_.cols; ++x) {
+    w.parts.create(w.mask.size(), CV_8U);
+    for (int y = 0; y < w.mask.rows; ++y) {
+        const uchar* m = w.mask.ptr<uchar>(y);
+        uchar* p = w.parts.ptr<uchar>(y);
+        for (int x = 0; x < w.mask.cols; ++x) {
             if (!m[x]) {
                 p[x] = 0;
                 continue;
@@ -314,7 +344,7 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
     }
     cv::Mat part;
     for (int k = 0; k < n; ++k) {
-        part = parts_ == (k + 1);
+        part = w.parts == (k + 1);
         std::vector<std::vector<cv::Point>> pc;
         cv::findContours(part, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
         if (pc.empty())
@@ -326,7 +356,7 @@ void Detector::measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& con
         std::vector<cv::Point> h;
         cv::convexHull(pc[big], h);
         const double s = cv::contourArea(h) > 0 ? cv::contourArea(pc[big]) / cv::contourArea(h) : 0;
-        measurePart(bgr, part, roiMask_, roi, s, s < config_.minSolidity - 0.03, out);
+        measurePart(w, bgr, part, w.mask, roi, s, s < config_.minSolidity - 0.03, out);
     }
 }
 
@@ -347,10 +377,10 @@ float redMinusBlue(const cv::Mat& bgr, float x, float y) {
 
 } // namespace
 
-int Detector::edgePoints(const cv::Mat& bgr, const std::vector<cv::Point>& contour,
+int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
                          const cv::Mat& blobMask, const cv::Rect& roi,
-                         const Eigen::Vector2d& centroid) {
-    edges_.clear();
+                         const Eigen::Vector2d& centroid) const {
+    w.edges.clear();
     if (contour.size() < 8)
         return 0;
     constexpr int kMaxPoints = 180;
@@ -420,15 +450,16 @@ int Detector::edgePoints(const cv::Mat& bgr, const std::vector<cv::Point>& conto
         if (!ideal)
             continue;
         // Ideal pinhole pixels: the sphere's outline is an exact ellipse here.
-        edges_.emplace_back(float(camera_.fx * ideal->x() + camera_.skew * ideal->y() + camera_.cx),
-                            float(camera_.fy * ideal->y() + camera_.cy));
+        w.edges.emplace_back(
+            float(camera_.fx * ideal->x() + camera_.skew * ideal->y() + camera_.cx),
+            float(camera_.fy * ideal->y() + camera_.cy));
     }
-    return int(edges_.size());
+    return int(w.edges.size());
 }
 
-void Detector::measurePart(const cv::Mat& bgr, const cv::Mat& partMask, const cv::Mat& blobMask,
-                           const cv::Rect& roi, double solidity, bool merged,
-                           std::vector<Detection>& out) {
+void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
+                           const cv::Mat& blobMask, const cv::Rect& roi, double solidity,
+                           bool merged, std::vector<Detection>& out) const {
     const cv::Moments m = cv::moments(partMask, true);
     if (m.m00 <= 0)
         return;
@@ -461,17 +492,17 @@ void Detector::measurePart(const cv::Mat& bgr, const cv::Mat& partMask, const cv
     // exact, and it does not depend on where a threshold cuts the blurred edge. Where the edge
     // cannot be measured (too few points), the ellipse of equal moments of the mask stands in.
     std::optional<FruitMeasurement> fruit;
-    if (edgePoints(bgr, contour, blobMask, roi, d.centroidPx) >= 16) {
-        cv::RotatedRect e = cv::fitEllipseDirect(edges_);
+    if (edgePoints(w, bgr, contour, blobMask, roi, d.centroidPx) >= 16) {
+        cv::RotatedRect e = cv::fitEllipseDirect(w.edges);
         // One pass of outlier rejection: points far off the first fit (a stem at the rim, a
         // neighbour's shadow) are dropped and the ellipse fitted again.
         {
             const float ca = std::cos(e.angle * float(CV_PI / 180)),
                         sa = std::sin(e.angle * float(CV_PI / 180));
             const float ax = 0.5f * e.size.width, ay = 0.5f * e.size.height;
-            std::vector<float> residual(edges_.size());
-            for (std::size_t i = 0; i < edges_.size(); ++i) {
-                const float dx = edges_[i].x - e.center.x, dy = edges_[i].y - e.center.y;
+            std::vector<float> residual(w.edges.size());
+            for (std::size_t i = 0; i < w.edges.size(); ++i) {
+                const float dx = w.edges[i].x - e.center.x, dy = w.edges[i].y - e.center.y;
                 const float u = (ca * dx + sa * dy) / ax, v = (-sa * dx + ca * dy) / ay;
                 residual[i] = std::abs(std::sqrt(u * u + v * v) - 1.0f) * 0.5f * (ax + ay); // ~px
             }
@@ -479,12 +510,12 @@ void Detector::measurePart(const cv::Mat& bgr, const cv::Mat& partMask, const cv
             std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
             const float limit = std::max(0.5f, 4.0f * sorted[sorted.size() / 2]);
             std::size_t kept = 0;
-            for (std::size_t i = 0; i < edges_.size(); ++i)
+            for (std::size_t i = 0; i < w.edges.size(); ++i)
                 if (residual[i] <= limit)
-                    edges_[kept++] = edges_[i];
-            if (kept >= 16 && kept < edges_.size()) {
-                edges_.resize(kept);
-                e = cv::fitEllipseDirect(edges_);
+                    w.edges[kept++] = w.edges[i];
+            if (kept >= 16 && kept < w.edges.size()) {
+                w.edges.resize(kept);
+                e = cv::fitEllipseDirect(w.edges);
             }
         }
         const double yn = (e.center.y - camera_.cy) / camera_.fy;

@@ -20,7 +20,7 @@ struct DetectorConfig {
     // The paper's steps, each switchable. Equalisation works on the colour feature the segmentation
     // thresholds; the median filter's aperture is in pixels of the working image (0 = off).
     Equalization equalization = Equalization::None;
-    int medianAperture = 5;
+    int medianAperture = 3;
     // Segmentation runs on a copy reduced to about this width; areas and outlines are measured at
     // full resolution on each blob's region.
     int workingWidth = 1000;
@@ -92,25 +92,33 @@ class Detector {
 
   private:
     std::string prepareCamera(const cv::Size& size);
-    void measureBlob(const cv::Mat& bgr, const std::vector<cv::Point>& workingContour,
-                     double thresholdRaw, std::vector<Detection>& out);
-    void measurePart(const cv::Mat& bgr, const cv::Mat& partMask, const cv::Mat& blobMask,
-                     const cv::Rect& roi, double solidity, bool merged,
-                     std::vector<Detection>& out);
+    // Scratch of one blob's measurement; one per blob so that blobs are measured in parallel.
+    struct BlobWork {
+        cv::Mat feature, mask, gate, dist, parts, part, peakLabels;
+        std::vector<std::vector<cv::Point>> contours;
+        std::vector<cv::Point2f> edges;
+        std::vector<Detection> found;
+    };
+    void measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& workingContour,
+                     double thresholdRaw, std::vector<Detection>& out) const;
+    void measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
+                     const cv::Mat& blobMask, const cv::Rect& roi, double solidity, bool merged,
+                     std::vector<Detection>& out) const;
     // Sub-pixel edge points of a part's outline where it borders the table, in ideal (undistorted)
-    // pixel coordinates. Returns how many were found.
-    int edgePoints(const cv::Mat& bgr, const std::vector<cv::Point>& contour,
-                   const cv::Mat& blobMask, const cv::Rect& roi, const Eigen::Vector2d& centroid);
+    // pixel coordinates, into w.edges. Returns how many were found.
+    int edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
+                   const cv::Mat& blobMask, const cv::Rect& roi,
+                   const Eigen::Vector2d& centroid) const;
 
     CameraModel baseCamera_;
     CameraModel camera_; // scaled to the frames seen
     DetectorConfig config_;
     DetectionTimings timings_;
     // Scratch, reused from frame to frame.
-    cv::Mat small_, feature_, featureEq_, filtered_, mask_, roiFeature_, roiMask_, gate_, dist_,
-        parts_;
-    std::vector<std::vector<cv::Point>> contours_, roiContours_;
-    std::vector<cv::Point2f> edges_;
+    cv::Mat small_, feature_, featureEq_, filtered_, mask_;
+    std::vector<std::vector<cv::Point>> contours_;
+    std::vector<std::vector<cv::Point>*> blobs_;
+    std::vector<BlobWork> work_;
 };
 
 } // namespace sorter
