@@ -10,6 +10,7 @@ sorter_add_test(tst_kinematics core/tst_kinematics.cpp unit sorter_core)
 sorter_add_test(tst_cameramodel core/tst_cameramodel.cpp unit sorter_core opencv_calib3d)
 sorter_add_test(tst_grading core/tst_grading.cpp unit sorter_core)
 sorter_add_test(tst_vision core/tst_vision.cpp unit sorter_core)
+sorter_add_test(tst_framesources core/tst_framesources.cpp unit sorter_io)
 sorter_add_test(tst_configfiles core/tst_configfiles.cpp unit sorter_io)
 target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 

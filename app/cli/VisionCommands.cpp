@@ -492,7 +492,7 @@ int runEvalVision(const QStringList& args) {
                 ++paperOk;
             if (d.located) {
                 const double e = (d.tableMm - truth[t].centreTableMm).norm();
-                if (std::getenv("SORTER_EVAL_DEBUG") && e > 0.8)
+                if (std::getenv("SORTER_EVAL_DEBUG") && e > std::atof(std::getenv("SORTER_EVAL_DEBUG")))
                     std::fprintf(stderr,
                                  "scene %d fruit %zu: error %.2f mm (D %.1f, noise %.1f, blur "
                                  "%.2f, level %.2f) at px (%.0f, %.0f)\n",

@@ -1,0 +1,225 @@
+// Frame sources over OpenCV's videoio and imgcodecs, and the synthetic renderer.
+#include "FrameSource.h"
+
+#include "ImageFile.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cctype>
+
+namespace sorter {
+
+const char* toString(SourceState state) {
+    switch (state) {
+    case SourceState::Closed:
+        return "closed";
+    case SourceState::Open:
+        return "open";
+    case SourceState::EndOfStream:
+        return "end_of_stream";
+    case SourceState::Failed:
+        return "failed";
+    }
+    return "unknown";
+}
+
+void FrameSource::setState(SourceState state, std::string message) {
+    state_ = state;
+    message_ = std::move(message);
+}
+
+void FrameSource::restartClock() {
+    sequence_ = 0;
+    opened_ = std::chrono::steady_clock::now();
+}
+
+void FrameSource::stamp(Frame& frame, double timestampMs) {
+    frame.sequence = sequence_++;
+    frame.timestampMs =
+        timestampMs >= 0
+            ? timestampMs
+            : std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - opened_)
+                  .count();
+}
+
+// --- camera or video file ---
+
+VideoCaptureSource::VideoCaptureSource(std::string deviceOrFile) : path_(std::move(deviceOrFile)) {
+    if (!path_.empty() &&
+        std::all_of(path_.begin(), path_.end(), [](unsigned char c) { return std::isdigit(c); }))
+        deviceIndex_ = std::stoi(path_);
+}
+
+bool VideoCaptureSource::open() {
+    close();
+    bool ok = false;
+    try {
+        ok = deviceIndex_ >= 0 ? capture_.open(deviceIndex_, cv::CAP_V4L2) : capture_.open(path_);
+    } catch (const cv::Exception& e) {
+        setState(SourceState::Failed, describe() + ": " + e.err);
+        return false;
+    }
+    if (!ok || !capture_.isOpened()) {
+        setState(SourceState::Failed,
+                 isDevice()
+                     ? describe() + ": cannot open the camera (is it plugged in, and not used by "
+                                    "another program?)"
+                     : describe() +
+                           ": cannot open the video (does the file exist, and is it a video "
+                           "OpenCV can decode?)");
+        return false;
+    }
+    restartClock();
+    setState(SourceState::Open);
+    return true;
+}
+
+void VideoCaptureSource::close() {
+    if (capture_.isOpened())
+        capture_.release();
+    setState(SourceState::Closed);
+}
+
+bool VideoCaptureSource::read(Frame& frame) {
+    if (state() != SourceState::Open)
+        return false;
+    bool ok = false;
+    try {
+        ok = capture_.read(raw_);
+    } catch (const cv::Exception& e) {
+        setState(SourceState::Failed, describe() + ": " + e.err);
+        return false;
+    }
+    if (!ok || raw_.empty()) {
+        if (isDevice())
+            setState(SourceState::Failed,
+                     describe() + ": the camera stopped delivering frames (unplugged?)");
+        else
+            setState(SourceState::EndOfStream, describe() + ": end of the video");
+        return false;
+    }
+    if (raw_.type() == CV_8UC3)
+        raw_.copyTo(frame.bgr);
+    else if (raw_.type() == CV_8UC1)
+        cv::cvtColor(raw_, frame.bgr, cv::COLOR_GRAY2BGR);
+    else if (raw_.type() == CV_8UC4)
+        cv::cvtColor(raw_, frame.bgr, cv::COLOR_BGRA2BGR);
+    else {
+        setState(SourceState::Failed, describe() + ": frames are not 8-bit images");
+        return false;
+    }
+    const double pos = isDevice() ? -1 : capture_.get(cv::CAP_PROP_POS_MSEC);
+    stamp(frame, pos > 0 ? pos : -1);
+    return true;
+}
+
+std::string VideoCaptureSource::describe() const {
+    return deviceIndex_ >= 0 ? "camera " + path_ : (isDevice() ? "camera " : "video ") + path_;
+}
+
+// --- image folder ---
+
+ImageFolderSource::ImageFolderSource(std::filesystem::path folder, bool loop)
+    : folder_(std::move(folder)), loop_(loop) {}
+
+bool ImageFolderSource::open() {
+    close();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder_, ec)) {
+        setState(SourceState::Failed, describe() + ": not a folder (does it exist?)");
+        return false;
+    }
+    static const std::vector<std::string> kExtensions{".png", ".jpg", ".jpeg",
+                                                      ".bmp", ".tif", ".tiff"};
+    for (const auto& entry : std::filesystem::directory_iterator(folder_, ec)) {
+        if (!entry.is_regular_file())
+            continue;
+        std::string ext = entry.path().extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(),
+                       [](unsigned char c) { return char(std::tolower(c)); });
+        if (std::find(kExtensions.begin(), kExtensions.end(), ext) != kExtensions.end())
+            files_.push_back(entry.path());
+    }
+    if (ec) {
+        setState(SourceState::Failed, describe() + ": cannot list the folder: " + ec.message());
+        return false;
+    }
+    std::sort(files_.begin(), files_.end());
+    if (files_.empty()) {
+        setState(SourceState::Failed,
+                 describe() + ": no images (.png, .jpg, .bmp, .tif) in the folder");
+        return false;
+    }
+    restartClock();
+    setState(SourceState::Open);
+    return true;
+}
+
+void ImageFolderSource::close() {
+    files_.clear();
+    next_ = 0;
+    setState(SourceState::Closed);
+}
+
+bool ImageFolderSource::read(Frame& frame) {
+    if (state() != SourceState::Open)
+        return false;
+    // Unreadable files are skipped (and named); a whole round without one image is a failure.
+    for (std::size_t tried = 0; tried < files_.size(); ++tried) {
+        if (next_ >= files_.size()) {
+            if (!loop_) {
+                setState(SourceState::EndOfStream, describe() + ": played every image");
+                return false;
+            }
+            next_ = 0;
+        }
+        const std::filesystem::path& file = files_[next_++];
+        Result<cv::Mat> image = readColorImage(file.string());
+        if (!image) {
+            lastSkipped_ = image.error();
+            continue;
+        }
+        frame.bgr = std::move(image.value());
+        stamp(frame);
+        return true;
+    }
+    setState(SourceState::Failed,
+             describe() + ": none of the images can be read (last: " + lastSkipped_ + ")");
+    return false;
+}
+
+std::string ImageFolderSource::describe() const {
+    return "image folder " + folder_.string();
+}
+
+// --- synthetic camera ---
+
+SyntheticCameraSource::SyntheticCameraSource(const CameraModel& camera, Scene scene)
+    : renderer_(camera), scene_(std::move(scene)) {}
+
+bool SyntheticCameraSource::open() {
+    restartClock();
+    setState(SourceState::Open);
+    return true;
+}
+
+void SyntheticCameraSource::close() {
+    setState(SourceState::Closed);
+}
+
+bool SyntheticCameraSource::read(Frame& frame) {
+    if (state() != SourceState::Open)
+        return false;
+    renderer_.render(scene_, frame.bgr, nullptr, &truth_);
+    stamp(frame);
+    ++scene_.seed; // fresh sensor noise in every frame, as a real sensor has
+    return true;
+}
+
+std::string SyntheticCameraSource::describe() const {
+    return "synthetic camera " + std::to_string(camera().imageWidth) + " x " +
+           std::to_string(camera().imageHeight);
+}
+
+} // namespace sorter
