@@ -266,8 +266,16 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv
     const double hullArea = cv::contourArea(hull);
     const double solidity = hullArea > 0 ? largest / hullArea : 0;
 
-    if (solidity >= config_.minSolidity || !config_.separateTouching) {
-        measurePart(w, bgr, w.mask, w.mask, roi, solidity, solidity < config_.minSolidity, out);
+    // One fruit images as an ellipse: its pixel count equals the area of the ellipse of equal
+    // second moments. Two touching fruit, even when one hides part of the other and their outline
+    // is nearly convex, fall short of it (two equal discs side by side: 0.89).
+    const cv::Moments bm = cv::moments(w.mask, true);
+    const double det = bm.mu20 * bm.mu02 - bm.mu11 * bm.mu11;
+    const double ellipticity =
+        det > 0 ? bm.m00 / (4.0 * std::numbers::pi * std::sqrt(det) / bm.m00) : 0.0;
+    const bool suspicious = solidity < config_.minSolidity || ellipticity < config_.minEllipticity;
+    if (!suspicious || !config_.separateTouching) {
+        measurePart(w, bgr, w.mask, w.mask, roi, std::min(solidity, ellipticity), suspicious, out);
         return;
     }
 

@@ -28,7 +28,8 @@ struct DetectorConfig {
     // fruit, whatever Otsu's threshold says (an empty table has no second class).
     double minChroma = 0.12;
     bool separateTouching = true;
-    double minSolidity = 0.95; // below this a blob is taken for touching fruit
+    double minSolidity = 0.95;    // below this a blob is taken for touching fruit
+    double minEllipticity = 0.97; // or when its pixel count falls this short of its moment ellipse
     double minDiameterMm = 25, maxDiameterMm = 130;
     int borderMarginPx = 1; // a blob this close to the frame's edge is cut by it (partial)
 

@@ -2,6 +2,9 @@
 #include "core/Angles.h"
 #include "core/Kinematics.h"
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -63,6 +66,9 @@ class TestCli : public QObject {
     void badUsageExitsTwo();
     void brokenArmFileIsAReportedFailure();
     void helpExitsZero();
+    void renderThenDetect();
+    void detectRefusesBadImages();
+    void evalVisionReportsTheContract();
 };
 
 void TestCli::fkPrintsTheTransform() {
@@ -285,6 +291,90 @@ void TestCli::helpExitsZero() {
     const Run r = cli({"ik", "--help"});
     QCOMPARE(r.exitCode, 0);
     QVERIFY(r.out.contains("--pitch"));
+}
+
+void TestCli::renderThenDetect() {
+    QTemporaryDir dir;
+    const QString png = dir.filePath("scene.png"), truth = dir.filePath("truth.json"),
+                  overlay = dir.filePath("o.png");
+    const Run r = cli({"render-scene", "--seed", "11", "--fruits", "5", "--touching", "1", "--out",
+                       png, "--truth", truth, "--json"});
+    QCOMPARE(r.exitCode, 0);
+    QFile tf(truth);
+    QVERIFY(tf.open(QIODevice::ReadOnly));
+    const QJsonObject t = QJsonDocument::fromJson(tf.readAll()).object();
+    const QJsonArray fruits = t.value("fruits").toArray();
+    QCOMPARE(fruits.size(), 5);
+    for (const QJsonValue& f : fruits)
+        for (const char* key : {"centre_mm", "diameter_mm", "class", "pixels", "centroid_px"})
+            QVERIFY2(f.toObject().contains(key), key);
+
+    const Run d =
+        cli({"detect", png, "--mode", "physical", "--overlay", overlay, "--repeat", "3", "--json"});
+    QCOMPARE(d.exitCode, 0);
+    const QJsonObject o = d.json();
+    QVERIFY(o.value("elapsed_ms").toDouble() > 0);
+    const QJsonArray dets = o.value("detections").toArray();
+    QCOMPARE(dets.size(), 5);
+    for (const QJsonValue& v : dets) {
+        const QJsonObject det = v.toObject();
+        for (const char* key : {"centroid_px", "pixels", "sensor_area_mm2", "table_mm",
+                                "diameter_mm", "grade", "color", "flags"})
+            QVERIFY2(det.contains(key), key);
+        // Each detection is one of the true fruit, within a millimetre and a half.
+        double best = INFINITY;
+        for (const QJsonValue& f : fruits)
+            best = std::min(
+                best, (vec3(det.value("table_mm")) - vec3(f.toObject().value("centre_mm"))).norm());
+        QVERIFY2(best < 1.5, qPrintable(QString::number(best)));
+    }
+    QVERIFY(QFile::exists(overlay));
+}
+
+void TestCli::detectRefusesBadImages() {
+    QTemporaryDir dir;
+    const QString corrupt = dir.filePath("corrupt.png");
+    QFile c(corrupt);
+    QVERIFY(c.open(QIODevice::WriteOnly));
+    c.write("\x89PNG\r\n\x1a\n truncated");
+    c.close();
+    Run r = cli({"detect", corrupt, "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(corrupt));
+    r = cli({"detect", dir.filePath("missing.png"), "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("cannot open")));
+    // A grey image: refused, colour is needed.
+    QCOMPARE(cli({"render-scene", "--seed", "1", "--out", dir.filePath("rgb.png")}).exitCode, 0);
+    const cv::Mat rgb = cv::imread(dir.filePath("rgb.png").toStdString());
+    QVERIFY(!rgb.empty());
+    cv::Mat grey;
+    cv::cvtColor(rgb, grey, cv::COLOR_BGR2GRAY);
+    QVERIFY(cv::imwrite(dir.filePath("grey.png").toStdString(), grey));
+    r = cli({"detect", dir.filePath("grey.png"), "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("one channel")));
+    // A frame of another aspect ratio than the camera model.
+    QVERIFY(cv::imwrite(dir.filePath("wide.png").toStdString(), rgb.rowRange(0, 500)));
+    r = cli({"detect", dir.filePath("wide.png"), "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("aspect ratio")));
+}
+
+void TestCli::evalVisionReportsTheContract() {
+    const Run r = cli({"eval-vision", "--scenes", "6", "--seed", "3", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    for (const char* key : {"detection_recall", "detection_precision", "grade_accuracy",
+                            "position_error_mm", "diameter_error_mm", "per_class"})
+        QVERIFY2(o.contains(key), key);
+    QVERIFY(o.value("position_error_mm").toObject().contains("rms"));
+    QVERIFY(o.value("position_error_mm").toObject().contains("max"));
+    QVERIFY(o.value("detection_recall").toDouble() > 0.9);
+    QCOMPARE(o.value("per_class").toObject().value("small").toObject().value("tests").toInt() +
+                 o.value("per_class").toObject().value("medium").toObject().value("tests").toInt() +
+                 o.value("per_class").toObject().value("large").toObject().value("tests").toInt(),
+             o.value("fruits").toInt());
 }
 
 QTEST_GUILESS_MAIN(TestCli)
