@@ -19,7 +19,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <numbers>
 
 namespace sorter::cli {
@@ -177,6 +176,9 @@ int runRenderScene(const QStringList& args) {
                    QStringLiteral("KIND")});
     cmd.addOption(
         {QStringLiteral("vary"), QStringLiteral("Draw lighting, noise and blur at random.")});
+    cmd.addOption({QStringLiteral("flattening"),
+                   QStringLiteral("Largest flattening of the fruit (default 0.06)."),
+                   QStringLiteral("F")});
     cmd.addOption({QStringLiteral("out"), QStringLiteral("Image file to write (PNG)."),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("truth"), QStringLiteral("Ground truth JSON to write."),
@@ -191,8 +193,12 @@ int runRenderScene(const QStringList& args) {
     const auto seed = cmd.number(cmd.value(QStringLiteral("seed")), QStringLiteral("--seed"));
     const auto fruits = seed ? cmd.optionNumber(QStringLiteral("fruits"), 6) : std::nullopt;
     const auto touching = fruits ? cmd.optionNumber(QStringLiteral("touching"), 0) : std::nullopt;
-    if (!touching)
+    const auto flat =
+        touching ? cmd.optionNumber(QStringLiteral("flattening"), 0.06) : std::nullopt;
+    if (!flat)
         return kExitUsage;
+    if (*flat < 0 || *flat > 0.5)
+        return cmd.usageError(QStringLiteral("--flattening must be between 0 and 0.5"));
     if (*seed < 0 || *fruits < 0 || *fruits > 200 || *touching < 0 || 2 * *touching > *fruits)
         return cmd.usageError(QStringLiteral(
             "need --seed >= 0, 0 <= --fruits <= 200 and 2 x --touching <= --fruits"));
@@ -207,6 +213,7 @@ int runRenderScene(const QStringList& args) {
     spec.seed = static_cast<std::uint64_t>(*seed);
     spec.fruits = int(*fruits);
     spec.touchingPairs = int(*touching);
+    spec.maxFlattening = *flat;
     spec.varyLighting = spec.varyNoise = cmd.isSet(QStringLiteral("vary"));
     const QString kind = cmd.isSet(QStringLiteral("fruit")) ? cmd.value(QStringLiteral("fruit"))
                                                             : QStringLiteral("tomato");
@@ -430,6 +437,13 @@ int runEvalVision(const QStringList& args) {
     double posSq = 0, posMax = 0, diaSq = 0, diaMax = 0, diaSum = 0, xySq = 0, xyMax = 0;
     Eigen::Vector3d posSum = Eigen::Vector3d::Zero();
     std::vector<double> times;
+    QJsonArray outliers;
+    std::optional<double> outlierMm;
+    if (cmd.isSet(QStringLiteral("outliers"))) {
+        outlierMm = cmd.number(cmd.value(QStringLiteral("outliers")), QStringLiteral("--outliers"));
+        if (!outlierMm)
+            return kExitUsage;
+    }
     for (int i = 0; i < int(*scenes); ++i) {
         const SceneSpec spec = evalSpec(static_cast<std::uint64_t>(*seed), i, *flattening,
                                         !cmd.isSet(QStringLiteral("steady")));
@@ -492,13 +506,24 @@ int runEvalVision(const QStringList& args) {
                 ++paperOk;
             if (d.located) {
                 const double e = (d.tableMm - truth[t].centreTableMm).norm();
-                if (std::getenv("SORTER_EVAL_DEBUG") && e > std::atof(std::getenv("SORTER_EVAL_DEBUG")))
-                    std::fprintf(stderr,
-                                 "scene %d fruit %zu: error %.2f mm (D %.1f, noise %.1f, blur "
-                                 "%.2f, level %.2f) at px (%.0f, %.0f)\n",
-                                 i, t, e, truth[t].diameterMm, scene.noiseSigma, scene.blurSigmaPx,
-                                 scene.lighting.level, truth[t].centroidPx.x(),
-                                 truth[t].centroidPx.y());
+                if (outlierMm && e > *outlierMm && outliers.size() < 100)
+                    outliers.append(QJsonObject{
+                        {QStringLiteral("scene"), i},
+                        {QStringLiteral("render"),
+                         QStringLiteral("render-scene --seed %1 --fruits %2 --touching %3 --fruit "
+                                        "%4 --flattening %5 --size %6x%7%8")
+                             .arg(spec.seed)
+                             .arg(spec.fruits)
+                             .arg(spec.touchingPairs)
+                             .arg(QString::fromLatin1(toString(spec.kind)))
+                             .arg(spec.maxFlattening)
+                             .arg(camera->imageWidth)
+                             .arg(camera->imageHeight)
+                             .arg(spec.varyLighting ? QStringLiteral(" --vary") : QString())},
+                        {QStringLiteral("fruit_id"), truth[t].id},
+                        {QStringLiteral("error_mm"), e},
+                        {QStringLiteral("diameter_mm"), truth[t].diameterMm},
+                        {QStringLiteral("centroid_px"), toJson(truth[t].centroidPx)}});
                 posSq += e * e;
                 posMax = std::max(posMax, e);
                 const double de = std::abs(d.diameterMm - truth[t].diameterMm);
@@ -553,6 +578,10 @@ int runEvalVision(const QStringList& args) {
        << formatNumber(diaMean, 3) << " mm\n";
     ts << "  on the table plane (x, y) rms " << formatNumber(xyRms, 3) << " mm, max "
        << formatNumber(xyMax, 3) << " mm\n";
+    for (const QJsonValue& o : outliers)
+        ts << "  outlier: " << formatNumber(o[QStringLiteral("error_mm")].toDouble(), 2)
+           << " mm, fruit " << o[QStringLiteral("fruit_id")].toInt() << " of sorter-cli "
+           << o[QStringLiteral("render")].toString() << '\n';
     ts << "  detection time median " << formatNumber(timeMedian, 2) << " ms, max "
        << formatNumber(timeMax, 2) << " ms\n";
 

@@ -63,6 +63,8 @@ std::string DetectorConfig::validate() const {
         return "median aperture must be 0 (off) or an odd number from 3 to 15";
     if (workingWidth < 160)
         return "working width must be at least 160 px";
+    if (!(minSolidity > 0 && minSolidity <= 1) || !(minEllipticity > 0 && minEllipticity <= 1))
+        return "minimum solidity and ellipticity must be in (0, 1]";
     if (!(minChroma > 0 && minChroma < 1))
         return "minimum chroma must be between 0 and 1";
     if (!(minDiameterMm >= 0 && maxDiameterMm > minDiameterMm))
