@@ -388,6 +388,10 @@ int runEvalVision(const QStringList& args) {
                    QStringLiteral("F")});
     cmd.addOption({QStringLiteral("steady"),
                    QStringLiteral("Keep lighting, noise and blur at their defaults.")});
+    cmd.addOption({QStringLiteral("outliers"),
+                   QStringLiteral("List fruit whose centre is off by more than MM, with the "
+                                  "render-scene line of their scene."),
+                   QStringLiteral("MM")});
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     if (!cmd.isSet(QStringLiteral("scenes")) || !cmd.isSet(QStringLiteral("seed")))

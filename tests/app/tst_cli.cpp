@@ -362,7 +362,7 @@ void TestCli::detectRefusesBadImages() {
 }
 
 void TestCli::evalVisionReportsTheContract() {
-    const Run r = cli({"eval-vision", "--scenes", "6", "--seed", "3", "--json"});
+    const Run r = cli({"eval-vision", "--scenes", "6", "--seed", "3", "--outliers", "0", "--json"});
     QCOMPARE(r.exitCode, 0);
     const QJsonObject o = r.json();
     for (const char* key : {"detection_recall", "detection_precision", "grade_accuracy",
@@ -371,6 +371,11 @@ void TestCli::evalVisionReportsTheContract() {
     QVERIFY(o.value("position_error_mm").toObject().contains("rms"));
     QVERIFY(o.value("position_error_mm").toObject().contains("max"));
     QVERIFY(o.value("detection_recall").toDouble() > 0.9);
+    // With a bound of 0 every located fruit is listed, each with the line that renders its scene.
+    const QJsonArray outliers = o.value("outliers").toArray();
+    QVERIFY(!outliers.isEmpty());
+    QVERIFY(outliers[0].toObject().value("render").toString().startsWith(
+        QLatin1String("render-scene --seed")));
     QCOMPARE(o.value("per_class").toObject().value("small").toObject().value("tests").toInt() +
                  o.value("per_class").toObject().value("medium").toObject().value("tests").toInt() +
                  o.value("per_class").toObject().value("large").toObject().value("tests").toInt(),
