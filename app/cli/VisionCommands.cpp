@@ -611,6 +611,7 @@ int runEvalVision(const QStringList& args) {
                                                           {QStringLiteral("max"), diaMax},
                                                           {QStringLiteral("mean"), diaMean}}},
         {QStringLiteral("per_class"), classes},
+        {QStringLiteral("outliers"), outliers},
         {QStringLiteral("detect_ms"),
          QJsonObject{{QStringLiteral("median"), timeMedian}, {QStringLiteral("max"), timeMax}}}};
     return cmd.success(o, text);
