@@ -13,21 +13,6 @@
 namespace sorter::cli {
 namespace {
 
-QString colorName(const Rgb& c) {
-    if (c == kSmallColor)
-        return QStringLiteral("red");
-    if (c == kMediumColor)
-        return QStringLiteral("green");
-    if (c == kLargeColor)
-        return QStringLiteral("blue");
-    if (c == kUngradedColor)
-        return QStringLiteral("yellow");
-    return QStringLiteral("#%1%2%3")
-        .arg(c.r, 2, 16, QLatin1Char('0'))
-        .arg(c.g, 2, 16, QLatin1Char('0'))
-        .arg(c.b, 2, 16, QLatin1Char('0'));
-}
-
 QString pointText(const Eigen::Vector3d& p) {
     return QStringLiteral("(%1, %2, %3)")
         .arg(formatNumber(p.x(), 4), formatNumber(p.y(), 4), formatNumber(p.z(), 4));
@@ -98,26 +83,12 @@ int runGrade(const QStringList& args) {
     addCameraOptions(cmd);
     cmd.addOption({QStringLiteral("pixels"), QStringLiteral("Pixel count N of the fruit's blob."),
                    QStringLiteral("N")});
-    cmd.addOption({QStringLiteral("mode"),
-                   QStringLiteral("paper (sensor area, eq. (19), default) or physical (diameter)."),
-                   QStringLiteral("MODE")});
-    cmd.addOption({QStringLiteral("g"), QStringLiteral("Paper threshold G in mm^2 (default 0.05)."),
-                   QStringLiteral("MM2")});
-    cmd.addOption({QStringLiteral("m"), QStringLiteral("Paper threshold M in mm^2 (default 0.07)."),
-                   QStringLiteral("MM2")});
+    addGradingOptions(cmd);
     cmd.addOption(
         {QStringLiteral("at"),
          QStringLiteral("Centroid of the blob in px (physical mode; default the principal "
                         "point)."),
          QStringLiteral("U,V")});
-    cmd.addOption({QStringLiteral("grade-table"),
-                   QStringLiteral("Grade table file (physical mode; default three classes)."),
-                   QStringLiteral("FILE")});
-    cmd.addOption(
-        {QStringLiteral("height-ratio"),
-         QStringLiteral("Height of the fruit's centre over its equatorial radius (default 1, "
-                        "a sphere)."),
-         QStringLiteral("R")});
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     if (!cmd.isSet(QStringLiteral("pixels")))
@@ -127,29 +98,22 @@ int runGrade(const QStringList& args) {
         return kExitUsage;
     if (*pixels <= 0)
         return cmd.usageError(QStringLiteral("--pixels must be a positive pixel count"));
-    const QString mode = cmd.isSet(QStringLiteral("mode")) ? cmd.value(QStringLiteral("mode"))
-                                                           : QStringLiteral("paper");
-    if (mode != QLatin1String("paper") && mode != QLatin1String("physical"))
-        return cmd.usageError(QStringLiteral("--mode must be paper or physical"));
     int code = kExitOk;
     const auto camera = cameraFromOptions(cmd, code);
     if (!camera)
         return code;
+    const auto grading = gradingFromOptions(cmd, GradingMode::Paper, code);
+    if (!grading)
+        return code;
+    const QString mode = QString::fromLatin1(toString(grading->mode));
 
     const double s = sensorAreaMm2(*pixels, camera->pixelPitchXMm, camera->pixelPitchYMm);
     QJsonObject o{{QStringLiteral("mode"), mode},
                   {QStringLiteral("pixels"), *pixels},
                   {QStringLiteral("sensor_area_mm2"), s}};
 
-    if (mode == QLatin1String("paper")) {
-        PaperThresholds t;
-        const auto g = cmd.optionNumber(QStringLiteral("g"), t.gMm2);
-        const auto m = g ? cmd.optionNumber(QStringLiteral("m"), t.mMm2) : std::nullopt;
-        if (!m)
-            return kExitUsage;
-        t = {*g, *m};
-        if (const std::string bad = t.validate(); !bad.empty())
-            return cmd.usageError(QString::fromStdString(bad));
+    if (grading->mode == GradingMode::Paper) {
+        const PaperThresholds& t = grading->paper;
         const SizeClass c = *gradeBySensorArea(s, t); // s > 0: --pixels was checked
         const Rgb rgb = colorOf(c);
         o.insert(QStringLiteral("grade"), QString::fromLatin1(toString(c)));
@@ -163,14 +127,7 @@ int runGrade(const QStringList& args) {
                    .arg(formatNumber(s, 6), QString::fromLatin1(toString(c)), colorName(rgb)));
     }
 
-    GradeTable table = GradeTable::threeClass();
-    if (cmd.isSet(QStringLiteral("grade-table"))) {
-        const Result<GradeTable> loaded =
-            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
-        if (!loaded)
-            return cmd.failure(QString::fromStdString(loaded.error()));
-        table = loaded.value();
-    }
+    const GradeTable& table = grading->table;
     Eigen::Vector2d at(camera->cx, camera->cy);
     if (cmd.isSet(QStringLiteral("at"))) {
         const QStringList parts = cmd.value(QStringLiteral("at")).split(QLatin1Char(','));
@@ -189,12 +146,7 @@ int runGrade(const QStringList& args) {
                                    .arg(camera->imageWidth)
                                    .arg(camera->imageHeight));
     }
-    const auto ratio = cmd.optionNumber(QStringLiteral("height-ratio"), 1.0);
-    if (!ratio)
-        return kExitUsage;
-    if (*ratio <= 0 || *ratio > 2)
-        return cmd.usageError(QStringLiteral("--height-ratio must be in (0, 2]"));
-    const auto fruit = measureFruitPixels(*camera, at, *pixels, *ratio);
+    const auto fruit = measureFruitPixels(*camera, at, *pixels, grading->centreHeightRatio);
     if (!fruit)
         return cmd.failure(
             QStringLiteral("no fruit resting on the table images as %1 px at (%2, %3): "

@@ -2,6 +2,7 @@
 #include "Models.h"
 
 #include "core/io/ArmModelFile.h"
+#include "core/io/GradeTableFile.h"
 
 #include <QRegularExpression>
 
@@ -76,6 +77,83 @@ std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode) {
         camera = camera.scaledTo(w, h);
     }
     return camera;
+}
+
+void addGradingOptions(Command& cmd) {
+    cmd.addOption({QStringLiteral("mode"),
+                   QStringLiteral("paper (sensor area, eq. (19)) or physical (diameter)."),
+                   QStringLiteral("MODE")});
+    cmd.addOption({QStringLiteral("g"), QStringLiteral("Paper threshold G in mm^2 (default 0.05)."),
+                   QStringLiteral("MM2")});
+    cmd.addOption({QStringLiteral("m"), QStringLiteral("Paper threshold M in mm^2 (default 0.07)."),
+                   QStringLiteral("MM2")});
+    cmd.addOption({QStringLiteral("grade-table"),
+                   QStringLiteral("Grade table file (physical mode; default three classes)."),
+                   QStringLiteral("FILE")});
+    cmd.addOption(
+        {QStringLiteral("height-ratio"),
+         QStringLiteral("Height of the fruit's centre over its equatorial radius (default "
+                        "1, a sphere)."),
+         QStringLiteral("R")});
+}
+
+std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,
+                                                 int& exitCode) {
+    GradingOptions g;
+    g.mode = defaultMode;
+    if (cmd.isSet(QStringLiteral("mode"))) {
+        const QString m = cmd.value(QStringLiteral("mode"));
+        if (m == QLatin1String("paper"))
+            g.mode = GradingMode::Paper;
+        else if (m == QLatin1String("physical"))
+            g.mode = GradingMode::Physical;
+        else {
+            exitCode = cmd.usageError(QStringLiteral("--mode must be paper or physical"));
+            return std::nullopt;
+        }
+    }
+    const auto gm = cmd.optionNumber(QStringLiteral("g"), g.paper.gMm2);
+    const auto mm = gm ? cmd.optionNumber(QStringLiteral("m"), g.paper.mMm2) : std::nullopt;
+    const auto ratio = mm ? cmd.optionNumber(QStringLiteral("height-ratio"), 1.0) : std::nullopt;
+    if (!ratio) {
+        exitCode = kExitUsage;
+        return std::nullopt;
+    }
+    g.paper = {*gm, *mm};
+    if (const std::string bad = g.paper.validate(); !bad.empty()) {
+        exitCode = cmd.usageError(QString::fromStdString(bad));
+        return std::nullopt;
+    }
+    if (*ratio <= 0 || *ratio > 2) {
+        exitCode = cmd.usageError(QStringLiteral("--height-ratio must be in (0, 2]"));
+        return std::nullopt;
+    }
+    g.centreHeightRatio = *ratio;
+    if (cmd.isSet(QStringLiteral("grade-table"))) {
+        const Result<GradeTable> t =
+            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
+        if (!t) {
+            exitCode = cmd.failure(QString::fromStdString(t.error()));
+            return std::nullopt;
+        }
+        g.table = t.value();
+    }
+    return g;
+}
+
+QString colorName(const Rgb& c) {
+    if (c == kSmallColor)
+        return QStringLiteral("red");
+    if (c == kMediumColor)
+        return QStringLiteral("green");
+    if (c == kLargeColor)
+        return QStringLiteral("blue");
+    if (c == kUngradedColor)
+        return QStringLiteral("yellow");
+    return QStringLiteral("#%1%2%3")
+        .arg(c.r, 2, 16, QLatin1Char('0'))
+        .arg(c.g, 2, 16, QLatin1Char('0'))
+        .arg(c.b, 2, 16, QLatin1Char('0'));
 }
 
 } // namespace sorter::cli

@@ -5,16 +5,31 @@
 #include "CliSupport.h"
 #include "core/ArmModel.h"
 #include "core/CameraModel.h"
+#include "core/Grading.h"
 
 #include <optional>
 
 namespace sorter::cli {
 
 void addArmOptions(Command& cmd);
+// --mode, --g, --m, --grade-table, --height-ratio.
+void addGradingOptions(Command& cmd);
 void addCameraOptions(Command& cmd);
 
 // Empty optional: the error was already reported (exit code in `exitCode`).
 std::optional<ArmModel> armFromOptions(Command& cmd, int& exitCode);
 std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode);
+
+struct GradingOptions {
+    GradingMode mode = GradingMode::Paper;
+    PaperThresholds paper;
+    GradeTable table = GradeTable::threeClass();
+    double centreHeightRatio = 1.0;
+};
+std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,
+                                                 int& exitCode);
+
+// "red", "green", "blue" for the paper's colours, "yellow" for ungraded, else "#rrggbb".
+QString colorName(const Rgb& color);
 
 } // namespace sorter::cli

@@ -24,34 +24,8 @@
 namespace sorter::cli {
 namespace {
 
-QString colorName(const Rgb& c) {
-    if (c == kSmallColor)
-        return QStringLiteral("red");
-    if (c == kMediumColor)
-        return QStringLiteral("green");
-    if (c == kLargeColor)
-        return QStringLiteral("blue");
-    if (c == kUngradedColor)
-        return QStringLiteral("yellow");
-    return QStringLiteral("#%1%2%3")
-        .arg(c.r, 2, 16, QLatin1Char('0'))
-        .arg(c.g, 2, 16, QLatin1Char('0'))
-        .arg(c.b, 2, 16, QLatin1Char('0'));
-}
-
 void addDetectorOptions(Command& cmd) {
-    cmd.addOption({QStringLiteral("mode"),
-                   QStringLiteral("Grading: paper (sensor area) or physical (diameter)."),
-                   QStringLiteral("MODE")});
-    cmd.addOption({QStringLiteral("g"), QStringLiteral("Paper threshold G in mm^2 (default 0.05)."),
-                   QStringLiteral("MM2")});
-    cmd.addOption({QStringLiteral("m"), QStringLiteral("Paper threshold M in mm^2 (default 0.07)."),
-                   QStringLiteral("MM2")});
-    cmd.addOption({QStringLiteral("grade-table"),
-                   QStringLiteral("Grade table file (physical mode)."), QStringLiteral("FILE")});
-    cmd.addOption({QStringLiteral("height-ratio"),
-                   QStringLiteral("Fruit centre height over its equatorial radius (default 1)."),
-                   QStringLiteral("R")});
+    addGradingOptions(cmd);
     cmd.addOption({QStringLiteral("equalize"),
                    QStringLiteral("Histogram equalisation: none (default), global or clahe."),
                    QStringLiteral("HOW")});
@@ -64,30 +38,19 @@ void addDetectorOptions(Command& cmd) {
 // Empty optional: reported (exitCode set).
 std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defaultMode,
                                                   int& exitCode) {
+    const auto grading = gradingFromOptions(cmd, defaultMode, exitCode);
+    if (!grading)
+        return std::nullopt;
     DetectorConfig c;
-    c.mode = defaultMode;
-    if (cmd.isSet(QStringLiteral("mode"))) {
-        const QString m = cmd.value(QStringLiteral("mode"));
-        if (m == QLatin1String("paper"))
-            c.mode = GradingMode::Paper;
-        else if (m == QLatin1String("physical"))
-            c.mode = GradingMode::Physical;
-        else {
-            exitCode = cmd.usageError(QStringLiteral("--mode must be paper or physical"));
-            return std::nullopt;
-        }
-    }
-    const auto g = cmd.optionNumber(QStringLiteral("g"), c.paper.gMm2);
-    const auto m = g ? cmd.optionNumber(QStringLiteral("m"), c.paper.mMm2) : std::nullopt;
-    const auto ratio = m ? cmd.optionNumber(QStringLiteral("height-ratio"), 1.0) : std::nullopt;
-    const auto median =
-        ratio ? cmd.optionNumber(QStringLiteral("median"), c.medianAperture) : std::nullopt;
+    c.mode = grading->mode;
+    c.paper = grading->paper;
+    c.table = grading->table;
+    c.centreHeightRatio = grading->centreHeightRatio;
+    const auto median = cmd.optionNumber(QStringLiteral("median"), c.medianAperture);
     if (!median) {
         exitCode = kExitUsage;
         return std::nullopt;
     }
-    c.paper = {*g, *m};
-    c.centreHeightRatio = *ratio;
     c.medianAperture = int(*median);
     c.separateTouching = !cmd.isSet(QStringLiteral("no-split"));
     if (cmd.isSet(QStringLiteral("equalize"))) {
@@ -102,15 +65,6 @@ std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defa
             exitCode = cmd.usageError(QStringLiteral("--equalize must be none, global or clahe"));
             return std::nullopt;
         }
-    }
-    if (cmd.isSet(QStringLiteral("grade-table"))) {
-        const Result<GradeTable> t =
-            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
-        if (!t) {
-            exitCode = cmd.failure(QString::fromStdString(t.error()));
-            return std::nullopt;
-        }
-        c.table = t.value();
     }
     if (const std::string bad = c.validate(); !bad.empty()) {
         exitCode = cmd.usageError(QString::fromStdString(bad));
