@@ -434,6 +434,13 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
                 k[j + kTaps] = float(j) * std::exp(-0.5f * float(j * j));
             return k;
         }();
+        // sum j^2 w_j: turns the kernel's response to a ramp into a slope per sample.
+        static const float kSlopeNorm = [] {
+            float n = 0;
+            for (int j = -kTaps; j <= kTaps; ++j)
+                n += float(j) * kernel[j + kTaps];
+            return n;
+        }();
         float slopeAt[kSamples] = {};
         for (int k = kTaps; k + kTaps < kSamples; ++k) {
             float acc = 0;
@@ -455,7 +462,42 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
         const float sm = slopeAt[best - 1], s0 = bestSlope, sp = slopeAt[best + 1];
         const float denom = sm - 2 * s0 + sp;
         const float offset = denom < 0 ? std::clamp(0.5f * (sm - sp) / denom, -0.5f, 0.5f) : 0.0f;
-        const float s = -kHalfSpan + (best + offset) * kStep;
+        float s = -kHalfSpan + (best + offset) * kStep;
+        // The fruit darkens towards its rim, so the feature inside the edge slopes up inwards; the
+        // blur then moves the steepest point inwards by a1 sigma^2 / step (a step of height `step`
+        // with interior slope a1, blurred by a Gaussian of sigma). All three are read off the
+        // profile itself: the table level beyond the edge, a line fitted just inside it, and sigma
+        // from the peak slope (step / (sqrt(2 pi) sigma)).
+        {
+            const float edgeIndex = best + offset;
+            float outside = 0;
+            int nOut = 0;
+            for (int k = int(std::ceil(edgeIndex + 3.0f / kStep)); k < kSamples; ++k, ++nOut)
+                outside += profile[k];
+            // Least-squares line over [edge - 5 px, edge - 2 px] against s (px).
+            double sx = 0, sy = 0, sxx = 0, sxy = 0;
+            int nIn = 0;
+            for (int k = std::max(0, int(std::floor(edgeIndex - 5.0f / kStep)));
+                 k <= int(edgeIndex - 2.0f / kStep); ++k, ++nIn) {
+                const double x = (k - edgeIndex) * kStep;
+                sx += x;
+                sy += profile[k];
+                sxx += x * x;
+                sxy += x * profile[k];
+            }
+            const double det = nIn * sxx - sx * sx;
+            if (nOut >= 2 && nIn >= 4 && det > 0) {
+                const double slope = (nIn * sxy - sx * sy) / det; // d(feature)/ds, s outward
+                const double atEdge = (sy - slope * sx) / nIn;    // the line's value at the edge
+                const double step = atEdge - outside / nOut;
+                const double a1 = -slope; // rise per px inwards
+                const double peakPerPx = bestSlope / (kSlopeNorm * kStep);
+                if (step > 10 && peakPerPx > 0 && a1 > 0) {
+                    const double sigma = step / (std::sqrt(2 * std::numbers::pi) * peakPerPx);
+                    s += float(std::min(1.0, a1 * sigma * sigma / step));
+                }
+            }
+        }
         const auto ideal = camera_.pixelToNormalized({px + s * dir.x(), py + s * dir.y()});
         if (!ideal)
             continue;
