@@ -133,6 +133,19 @@ int runRenderScene(const QStringList& args) {
     cmd.addOption({QStringLiteral("flattening"),
                    QStringLiteral("Largest flattening of the fruit (default 0.06)."),
                    QStringLiteral("F")});
+    cmd.addOption({QStringLiteral("light"),
+                   QStringLiteral("Lighting level, 1 = nominal (default 1)."),
+                   QStringLiteral("LEVEL")});
+    cmd.addOption(
+        {QStringLiteral("gradient"),
+         QStringLiteral("Brightness change along x, as a fraction per 100 mm (default 0)."),
+         QStringLiteral("G")});
+    cmd.addOption({QStringLiteral("noise"),
+                   QStringLiteral("Sensor noise sigma in grey levels (default 2)."),
+                   QStringLiteral("SIGMA")});
+    cmd.addOption({QStringLiteral("blur"),
+                   QStringLiteral("Optical blur sigma in px (default 0.6)."),
+                   QStringLiteral("SIGMA")});
     cmd.addOption({QStringLiteral("out"), QStringLiteral("Image file to write (PNG)."),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("truth"), QStringLiteral("Ground truth JSON to write."),
@@ -178,7 +191,28 @@ int runRenderScene(const QStringList& args) {
     else
         return cmd.usageError(QStringLiteral("--fruit must be tomato, orange or mixed"));
 
-    const Scene scene = generateScene(spec, *camera);
+    Scene scene = generateScene(spec, *camera);
+    // Explicit settings win over --vary.
+    const auto light = cmd.optionNumber(QStringLiteral("light"), scene.lighting.level);
+    const auto gradient =
+        light ? cmd.optionNumber(QStringLiteral("gradient"), scene.lighting.gradientPerMm.x() * 100)
+              : std::nullopt;
+    const auto noise =
+        gradient ? cmd.optionNumber(QStringLiteral("noise"), scene.noiseSigma) : std::nullopt;
+    const auto blur =
+        noise ? cmd.optionNumber(QStringLiteral("blur"), scene.blurSigmaPx) : std::nullopt;
+    if (!blur)
+        return kExitUsage;
+    if (*light <= 0 || *light > 4 || std::abs(*gradient) > 0.5 || *noise < 0 || *noise > 60 ||
+        *blur < 0 || *blur > 20)
+        return cmd.usageError(
+            QStringLiteral("need 0 < --light <= 4, |--gradient| <= 0.5, 0 <= --noise <= 60 and "
+                           "0 <= --blur <= 20"));
+    scene.lighting.level = *light;
+    if (cmd.isSet(QStringLiteral("gradient")))
+        scene.lighting.gradientPerMm = Eigen::Vector2d(*gradient / 100.0, 0.0);
+    scene.noiseSigma = *noise;
+    scene.blurSigmaPx = *blur;
     SceneRenderer renderer(*camera);
     cv::Mat image, labels;
     std::vector<FruitTruth> truth;
