@@ -48,6 +48,18 @@ void chromaFeature(const cv::Mat& bgr, cv::Mat& out) {
     });
 }
 
+// The next element of `v` to fill, reset but keeping its outline buffer; appended when needed.
+Detection& nextSlot(std::vector<Detection>& v, std::size_t& used) {
+    if (used == v.size())
+        v.emplace_back();
+    Detection& d = v[used++];
+    std::vector<cv::Point> outline = std::move(d.outline);
+    d = Detection{};
+    outline.clear();
+    d.outline = std::move(outline);
+    return d;
+}
+
 double msSince(std::chrono::steady_clock::time_point& t) {
     const auto now = std::chrono::steady_clock::now();
     const double ms = std::chrono::duration<double, std::milli>(now - t).count();
@@ -115,7 +127,15 @@ std::string Detector::prepareCamera(const cv::Size& size) {
 }
 
 std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
-    out.clear();
+    // `out` keeps its elements (and their outline buffers) from frame to frame: it is only resized.
+    std::size_t used = 0;
+    std::string err = detectInto(bgr, out, used);
+    out.resize(err.empty() ? used : 0);
+    return err;
+}
+
+std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out,
+                                 std::size_t& used) {
     timings_ = {};
     if (bgr.empty())
         return "the frame is empty (no image data)";
@@ -168,15 +188,13 @@ std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
     // Otsu on the (equalised) feature, gated by the chroma floor on the raw feature.
     cv::threshold(*segmentOn, mask_, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
     const double floorRaw = config_.minChroma * kChromaScale;
-    cv::Mat floorMask;
-    cv::threshold(*raw, floorMask, floorRaw, 255, cv::THRESH_BINARY);
-    cv::bitwise_and(mask_, floorMask, mask_);
+    cv::threshold(*raw, floorMask_, floorRaw, 255, cv::THRESH_BINARY);
+    cv::bitwise_and(mask_, floorMask_, mask_);
     // The full-resolution threshold sits midway between fruit and table in raw chroma, which keeps
     // blurred edges at their true place whatever the equalisation did.
     const double fruitMean = cv::mean(*raw, mask_)[0];
-    cv::Mat tableMask;
-    cv::bitwise_not(mask_, tableMask);
-    const double tableMean = cv::mean(*raw, tableMask)[0];
+    cv::bitwise_not(mask_, floorMask_); // now the table
+    const double tableMean = cv::mean(*raw, floorMask_)[0];
     const double thresholdRaw = std::max(floorRaw, 0.5 * (fruitMean + tableMean));
     timings_.segmentMs = msSince(t);
 
@@ -196,7 +214,7 @@ std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
             if (factor > 1)
                 for (cv::Point& p : c)
                     p = p * factor; // nearest sampling took the block's first pixel
-            blobs_.push_back(&c);
+            blobs_.push_back(int(&c - contours_.data()));
         }
         // Blobs are measured in parallel, each with scratch of its own kept from frame to frame;
         // results are joined in blob order, so the output does not depend on the scheduling.
@@ -204,13 +222,13 @@ std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
             work_.resize(blobs_.size());
         cv::parallel_for_(cv::Range(0, int(blobs_.size())), [&](const cv::Range& r) {
             for (int i = r.start; i < r.end; ++i) {
-                work_[i].found.clear();
-                measureBlob(work_[i], bgr, *blobs_[i], thresholdRaw, work_[i].found);
+                work_[i].used = 0;
+                measureBlob(work_[i], bgr, blobs_[i], thresholdRaw);
             }
         });
         for (std::size_t i = 0; i < blobs_.size(); ++i)
-            for (Detection& det : work_[i].found)
-                out.push_back(std::move(det));
+            for (std::size_t j = 0; j < work_[i].used; ++j)
+                nextSlot(out, used) = work_[i].found[j]; // copy-assign: reuses the outline buffer
     }
     timings_.measureMs = msSince(t);
     timings_.totalMs =
@@ -218,8 +236,8 @@ std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
     return {};
 }
 
-void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
-                           double thresholdRaw, std::vector<Detection>& out) const {
+void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const {
+    const std::vector<cv::Point>& contour = contours_[blob];
     const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
     const int pad = 2 * factor + 4;
     cv::Rect roi = cv::boundingRect(contour);
@@ -234,17 +252,19 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv
     // Full-resolution mask of this blob: chroma threshold, gated to the blob's own (dilated) region
     // so that a neighbour reaching into the rectangle is not counted.
     chromaFeature(bgr(roi), w.feature);
-    if (factor > 1)
-        cv::medianBlur(w.feature, w.feature, 3);
-    cv::threshold(w.feature, w.mask, thresholdRaw, 255, cv::THRESH_BINARY);
+    const cv::Mat* feature = &w.feature;
+    if (factor > 1) {
+        cv::medianBlur(w.feature, w.filtered, 3); // not in place: that would copy
+        feature = &w.filtered;
+    }
+    cv::threshold(*feature, w.mask, thresholdRaw, 255, cv::THRESH_BINARY);
     w.gate.create(roi.size(), CV_8U);
     w.gate.setTo(0);
-    const std::vector<std::vector<cv::Point>> one{contour};
-    cv::drawContours(w.gate, one, 0, 255, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX,
+    cv::drawContours(w.gate, contours_, blob, 255, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX,
                      -roi.tl());
     // Grown by a working pixel and a half all round: the working contour is only that precise.
-    cv::drawContours(w.gate, one, 0, 255, 3 * factor + 2, cv::LINE_8, cv::noArray(), INT_MAX,
-                     -roi.tl());
+    cv::drawContours(w.gate, contours_, blob, 255, 3 * factor + 2, cv::LINE_8, cv::noArray(),
+                     INT_MAX, -roi.tl());
     cv::bitwise_and(w.mask, w.gate, w.mask);
 
     // Fill holes (highlight, calyx) by filling the outer contours; drop specks.
@@ -263,9 +283,8 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv
     }
     w.mask.setTo(0);
     cv::drawContours(w.mask, w.contours, largestIndex, 255, cv::FILLED);
-    std::vector<cv::Point> hull;
-    cv::convexHull(w.contours[largestIndex], hull);
-    const double hullArea = cv::contourArea(hull);
+    cv::convexHull(w.contours[largestIndex], w.hull);
+    const double hullArea = cv::contourArea(w.hull);
     const double solidity = hullArea > 0 ? largest / hullArea : 0;
 
     // One fruit images as an ellipse: its pixel count equals the area of the ellipse of equal
@@ -277,7 +296,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv
         det > 0 ? bm.m00 / (4.0 * std::numbers::pi * std::sqrt(det) / bm.m00) : 0.0;
     const bool suspicious = solidity < config_.minSolidity || ellipticity < config_.minEllipticity;
     if (!suspicious || !config_.separateTouching) {
-        measurePart(w, bgr, w.mask, w.mask, roi, std::min(solidity, ellipticity), suspicious, out);
+        measurePart(w, bgr, w.mask, w.mask, roi, std::min(solidity, ellipticity), suspicious);
         return;
     }
 
@@ -287,46 +306,41 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv
     cv::minMaxLoc(w.dist, nullptr, &maxDist);
     // Raise the level until the peaks separate: overlapping images (one fruit partly hiding its
     // neighbour) have a high saddle between their peaks.
-    cv::Mat peakLabels;
     int n = 0;
     for (double level : {0.45, 0.55, 0.65, 0.75, 0.85}) {
-        const cv::Mat peaks = w.dist > level * maxDist;
-        n = cv::connectedComponents(peaks, peakLabels, 8, CV_32S) - 1;
+        cv::compare(w.dist, level * maxDist, w.peaks, cv::CMP_GT);
+        n = cv::connectedComponents(w.peaks, w.peakLabels, 8, CV_32S) - 1;
         if (n >= 2)
             break;
     }
     if (n < 2) {
-        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true, out);
+        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true);
         return;
     }
-    struct Circle {
-        cv::Point2f centre;
-        float radius = 0;
-    };
-    std::vector<Circle> circles(n);
+    // One circle (x, y, radius) per peak region: its highest point.
+    w.circles.assign(n, cv::Vec3f(0, 0, 0));
     for (int y = 0; y < w.dist.rows; ++y) {
-        const float* d = w.dist.ptr<float>(y);
-        const int* l = peakLabels.ptr<int>(y);
+        const float* dd = w.dist.ptr<float>(y);
+        const int* l = w.peakLabels.ptr<int>(y);
         for (int x = 0; x < w.dist.cols; ++x)
-            if (l[x] > 0 && d[x] > circles[l[x] - 1].radius)
-                circles[l[x] - 1] = {cv::Point2f(float(x), float(y)), d[x]};
+            if (l[x] > 0 && dd[x] > w.circles[l[x] - 1][2])
+                w.circles[l[x] - 1] = cv::Vec3f(float(x), float(y), dd[x]);
     }
     // A peak whose circle lies mostly inside a larger one is a bump or the neck between two fruit,
     // not a fruit of its own: touching fruit have their centres about r1 + r2 apart.
-    std::sort(circles.begin(), circles.end(),
-              [](const Circle& a, const Circle& b) { return a.radius > b.radius; });
-    std::vector<Circle> kept;
-    for (const Circle& c : circles) {
+    std::sort(w.circles.begin(), w.circles.end(),
+              [](const cv::Vec3f& a, const cv::Vec3f& b) { return a[2] > b[2]; });
+    w.kept.clear();
+    for (const cv::Vec3f& c : w.circles) {
         bool inside = false;
-        for (const Circle& k : kept)
-            inside = inside || cv::norm(c.centre - k.centre) < k.radius + 0.5f * c.radius;
+        for (const cv::Vec3f& k : w.kept)
+            inside = inside || std::hypot(c[0] - k[0], c[1] - k[1]) < k[2] + 0.5f * c[2];
         if (!inside)
-            kept.push_back(c);
+            w.kept.push_back(c);
     }
-    circles.swap(kept);
-    n = int(circles.size());
+    n = int(w.kept.size());
     if (n < 2) {
-        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true, out);
+        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true);
         return;
     }
     // Power diagram: each fruit pixel goes to the circle of least |p - c|^2 - r^2.
@@ -342,8 +356,8 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv
             int best = 0;
             float bestPower = INFINITY;
             for (int k = 0; k < n; ++k) {
-                const float dx = x - circles[k].centre.x, dy = y - circles[k].centre.y;
-                const float power = dx * dx + dy * dy - circles[k].radius * circles[k].radius;
+                const float dx = x - w.kept[k][0], dy = y - w.kept[k][1];
+                const float power = dx * dx + dy * dy - w.kept[k][2] * w.kept[k][2];
                 if (power < bestPower) {
                     bestPower = power;
                     best = k;
@@ -352,21 +366,19 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv
             p[x] = static_cast<uchar>(best + 1);
         }
     }
-    cv::Mat part;
     for (int k = 0; k < n; ++k) {
-        part = w.parts == (k + 1);
-        std::vector<std::vector<cv::Point>> pc;
-        cv::findContours(part, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-        if (pc.empty())
+        cv::compare(w.parts, k + 1, w.part, cv::CMP_EQ);
+        cv::findContours(w.part, w.partContours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        if (w.partContours.empty())
             continue;
         std::size_t big = 0;
-        for (std::size_t i = 1; i < pc.size(); ++i)
-            if (cv::contourArea(pc[i]) > cv::contourArea(pc[big]))
+        for (std::size_t i = 1; i < w.partContours.size(); ++i)
+            if (cv::contourArea(w.partContours[i]) > cv::contourArea(w.partContours[big]))
                 big = i;
-        std::vector<cv::Point> h;
-        cv::convexHull(pc[big], h);
-        const double s = cv::contourArea(h) > 0 ? cv::contourArea(pc[big]) / cv::contourArea(h) : 0;
-        measurePart(w, bgr, part, w.mask, roi, s, s < config_.minSolidity - 0.03, out);
+        cv::convexHull(w.partContours[big], w.hull);
+        const double partHull = cv::contourArea(w.hull);
+        const double s = partHull > 0 ? cv::contourArea(w.partContours[big]) / partHull : 0;
+        measurePart(w, bgr, w.part, w.mask, roi, s, s < config_.minSolidity - 0.03);
     }
 }
 
@@ -511,12 +523,12 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
 
 void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
                            const cv::Mat& blobMask, const cv::Rect& roi, double solidity,
-                           bool merged, std::vector<Detection>& out) const {
+                           bool merged) const {
     const cv::Moments m = cv::moments(partMask, true);
     if (m.m00 <= 0)
         return;
     const cv::Size frame = bgr.size();
-    Detection d;
+    Detection& d = nextSlot(w.found, w.used);
     d.pixels = m.m00;
     d.centroidPx = {roi.x + m.m10 / m.m00, roi.y + m.m01 / m.m00};
     d.sensorAreaMm2 = sensorAreaMm2(d.pixels, camera_.pixelPitchXMm, camera_.pixelPitchYMm);
@@ -524,12 +536,13 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     if (merged)
         d.flags |= kFlagMerged;
 
-    std::vector<std::vector<cv::Point>> pc;
-    cv::findContours(partMask, pc, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    std::vector<cv::Point> contour;
-    if (!pc.empty())
-        contour = *std::max_element(
-            pc.begin(), pc.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    cv::findContours(partMask, w.partContours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    w.contour.clear();
+    if (!w.partContours.empty())
+        w.contour =
+            *std::max_element(w.partContours.begin(), w.partContours.end(),
+                              [](const auto& a, const auto& b) { return a.size() < b.size(); });
+    const std::vector<cv::Point>& contour = w.contour;
     d.outline.resize(contour.size());
     for (std::size_t i = 0; i < contour.size(); ++i)
         d.outline[i] = contour[i] + roi.tl();
@@ -552,13 +565,15 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
             const float ca = std::cos(e.angle * float(CV_PI / 180)),
                         sa = std::sin(e.angle * float(CV_PI / 180));
             const float ax = 0.5f * e.size.width, ay = 0.5f * e.size.height;
-            std::vector<float> residual(w.edges.size());
+            std::vector<float>& residual = w.residual;
+            residual.resize(w.edges.size());
             for (std::size_t i = 0; i < w.edges.size(); ++i) {
                 const float dx = w.edges[i].x - e.center.x, dy = w.edges[i].y - e.center.y;
                 const float u = (ca * dx + sa * dy) / ax, v = (-sa * dx + ca * dy) / ay;
                 residual[i] = std::abs(std::sqrt(u * u + v * v) - 1.0f) * 0.5f * (ax + ay); // ~px
             }
-            std::vector<float> sorted = residual;
+            std::vector<float>& sorted = w.sorted;
+            sorted = residual;
             std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
             const float limit = std::max(0.5f, 4.0f * sorted[sorted.size() / 2]);
             std::size_t kept = 0;
@@ -614,7 +629,6 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
             d.flags |= kFlagTooLarge;
     }
     grade(d);
-    out.push_back(std::move(d));
 }
 
 void Detector::grade(Detection& d) const {

@@ -95,16 +95,21 @@ class Detector {
     std::string prepareCamera(const cv::Size& size);
     // Scratch of one blob's measurement; one per blob so that blobs are measured in parallel.
     struct BlobWork {
-        cv::Mat feature, mask, gate, dist, parts, part, peakLabels;
-        std::vector<std::vector<cv::Point>> contours;
+        cv::Mat feature, filtered, mask, gate, dist, parts, part, peaks, peakLabels;
+        std::vector<std::vector<cv::Point>> contours, partContours;
+        std::vector<cv::Point> hull, contour;
+        std::vector<cv::Vec3f> circles, kept; // (x, y, radius) of distance-transform peaks
         std::vector<cv::Point2f> edges;
-        std::vector<Detection> found;
+        std::vector<float> residual, sorted;
+        std::vector<Detection> found; // the first `used` are this frame's
+        std::size_t used = 0;
     };
-    void measureBlob(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& workingContour,
-                     double thresholdRaw, std::vector<Detection>& out) const;
+    std::string detectInto(const cv::Mat& bgr, std::vector<Detection>& out, std::size_t& used);
+    // Measures working contour `blob` of contours_ into w.found.
+    void measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const;
     void measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
-                     const cv::Mat& blobMask, const cv::Rect& roi, double solidity, bool merged,
-                     std::vector<Detection>& out) const;
+                     const cv::Mat& blobMask, const cv::Rect& roi, double solidity,
+                     bool merged) const;
     // Sub-pixel edge points of a part's outline where it borders the table, in ideal (undistorted)
     // pixel coordinates, into w.edges. Returns how many were found.
     int edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
@@ -118,7 +123,8 @@ class Detector {
     // Scratch, reused from frame to frame.
     cv::Mat small_, feature_, featureEq_, filtered_, mask_;
     std::vector<std::vector<cv::Point>> contours_;
-    std::vector<std::vector<cv::Point>*> blobs_;
+    std::vector<int> blobs_; // indices into contours_ of the blobs worth measuring
+    cv::Mat floorMask_;
     std::vector<BlobWork> work_;
 };
 
