@@ -185,16 +185,36 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     }
     timings_.equalizeMs = msSince(t);
 
-    // Otsu on the (equalised) feature, gated by the chroma floor on the raw feature.
-    cv::threshold(*segmentOn, mask_, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-    const double floorRaw = config_.minChroma * kChromaScale;
-    cv::threshold(*raw, floorMask_, floorRaw, 255, cv::THRESH_BINARY);
-    cv::bitwise_and(mask_, floorMask_, mask_);
-    // The full-resolution threshold sits midway between fruit and table in raw chroma, which keeps
+    // Otsu on the (equalised) feature, gated by the chroma floor on the raw feature. The
+    // full-resolution threshold sits midway between fruit and table in raw chroma, which keeps
     // blurred edges at their true place whatever the equalisation did.
-    const double fruitMean = cv::mean(*raw, mask_)[0];
-    cv::bitwise_not(mask_, floorMask_); // now the table
-    const double tableMean = cv::mean(*raw, floorMask_)[0];
+    const double floorRaw = config_.minChroma * kChromaScale;
+    double fruitMean = 0, tableMean = 0;
+    const double otsu =
+        cv::threshold(*segmentOn, mask_, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+    if (segmentOn == raw) {
+        // One threshold: mask and both means follow from the histogram of the feature.
+        const double level = std::max(otsu, floorRaw);
+        if (level > otsu)
+            cv::threshold(*raw, mask_, level, 255, cv::THRESH_BINARY);
+        std::array<double, 256> hist{};
+        for (int y = 0; y < raw->rows; ++y) {
+            const uchar* p = raw->ptr<uchar>(y);
+            for (int x = 0; x < raw->cols; ++x)
+                hist[p[x]] += 1;
+        }
+        double nf = 0, sf = 0, nt = 0, st = 0;
+        for (int v = 0; v < 256; ++v)
+            (v > level ? nf : nt) += hist[v], (v > level ? sf : st) += v * hist[v];
+        fruitMean = nf > 0 ? sf / nf : 0;
+        tableMean = nt > 0 ? st / nt : 0;
+    } else {
+        cv::threshold(*raw, floorMask_, floorRaw, 255, cv::THRESH_BINARY);
+        cv::bitwise_and(mask_, floorMask_, mask_);
+        fruitMean = cv::mean(*raw, mask_)[0];
+        cv::bitwise_not(mask_, floorMask_); // now the table
+        tableMean = cv::mean(*raw, floorMask_)[0];
+    }
     const double thresholdRaw = std::max(floorRaw, 0.5 * (fruitMean + tableMean));
     timings_.segmentMs = msSince(t);
 
@@ -249,23 +269,39 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
     if (roi.empty())
         return;
 
-    // Full-resolution mask of this blob: chroma threshold, gated to the blob's own (dilated) region
-    // so that a neighbour reaching into the rectangle is not counted.
-    chromaFeature(bgr(roi), w.feature);
-    const cv::Mat* feature = &w.feature;
-    if (factor > 1) {
-        cv::medianBlur(w.feature, w.filtered, 3); // not in place: that would copy
-        feature = &w.filtered;
-    }
-    cv::threshold(*feature, w.mask, thresholdRaw, 255, cv::THRESH_BINARY);
+    // Full-resolution mask of this blob. The working contour is good to a working pixel and a
+    // half: inside a band that wide around it the chroma decides; within the band's inner side the
+    // pixel is fruit (holes would be filled anyway); beyond its outer side it is not this blob's
+    // (a neighbour reaching into the rectangle is not counted). Chroma is computed in the band
+    // only.
+    const int band = 3 * factor + 2;
     w.gate.create(roi.size(), CV_8U);
     w.gate.setTo(0);
-    cv::drawContours(w.gate, contours_, blob, 255, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX,
+    cv::drawContours(w.gate, contours_, blob, 2, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX,
                      -roi.tl());
-    // Grown by a working pixel and a half all round: the working contour is only that precise.
-    cv::drawContours(w.gate, contours_, blob, 255, 3 * factor + 2, cv::LINE_8, cv::noArray(),
-                     INT_MAX, -roi.tl());
-    cv::bitwise_and(w.mask, w.gate, w.mask);
+    cv::drawContours(w.gate, contours_, blob, 1, band, cv::LINE_8, cv::noArray(), INT_MAX,
+                     -roi.tl());
+    w.mask.create(roi.size(), CV_8U);
+    const auto& scale = chromaScaleTable();
+    const float cut = float(thresholdRaw);
+    for (int y = 0; y < roi.height; ++y) {
+        const uchar* g = w.gate.ptr<uchar>(y);
+        const auto* in = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
+        uchar* m = w.mask.ptr<uchar>(y);
+        for (int x = 0; x < roi.width; ++x) {
+            if (g[x] != 1) {
+                m[x] = g[x] == 2 ? 255 : 0;
+                continue;
+            }
+            const int b = in[x][0], gg = in[x][1], r = in[x][2];
+            const int diff = r - b;
+            m[x] = diff > 0 && std::min(255.0f, float(diff) * scale[r + gg + b]) > cut ? 255 : 0;
+        }
+    }
+    if (factor > 1) {
+        cv::medianBlur(w.mask, w.filtered, 3); // sensor noise at full resolution; not in place
+        std::swap(w.mask, w.filtered);
+    }
 
     // Fill holes (highlight, calyx) by filling the outer contours; drop specks.
     w.contours.clear();
