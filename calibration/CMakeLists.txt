@@ -1,2 +1,9 @@
-# sorter_calibration: Zhang chessboard calibration and the table pose (issue 4). Nothing is built
-# here yet: the folder and target name are reserved so that the layering stays as STYLE.md lays out.
+# sorter_calibration: Zhang chessboard calibration and the synthetic boards it is tested on.
+add_library(sorter_calibration STATIC
+  BoardSpec.h BoardSpec.cpp
+  BoardDetector.h BoardDetector.cpp
+  BoardRenderer.h BoardRenderer.cpp
+  Calibrator.h Calibrator.cpp
+)
+target_include_directories(sorter_calibration PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sorter_calibration PUBLIC sorter_core opencv_calib3d opencv_imgproc PRIVATE sorter_warnings)

@@ -14,6 +14,7 @@ sorter_add_test(tst_framesources core/tst_framesources.cpp unit sorter_io)
 sorter_add_test(tst_configfiles core/tst_configfiles.cpp unit sorter_io)
 target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
+sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_calibration sorter_io)
 sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io)
 target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
                            SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")

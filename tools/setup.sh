@@ -30,6 +30,7 @@ packages=(
   libgl-dev libvulkan-dev libxkbcommon-dev
   libopencv-dev libeigen3-dev libbenchmark-dev
   xvfb xauth fonts-dejavu-core clang-format
+  opencv-doc
 )
 
 missing=()

@@ -25,6 +25,8 @@ const Subcommand kCommands[] = {
     {"render-scene", "render a synthetic table with fruit (and its ground truth)",
      sorter::cli::runRenderScene},
     {"detect", "find, grade and locate every fruit in an image", sorter::cli::runDetect},
+    {"calibrate", "Zhang calibration from chessboard images (writes OpenCV YAML)",
+     sorter::cli::runCalibrate},
     {"eval-vision", "detection against ground truth over many synthetic scenes",
      sorter::cli::runEvalVision},
 };

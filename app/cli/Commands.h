@@ -12,5 +12,6 @@ int runGrade(const QStringList& args);
 int runRenderScene(const QStringList& args);
 int runDetect(const QStringList& args);
 int runEvalVision(const QStringList& args);
+int runCalibrate(const QStringList& args);
 
 } // namespace sorter::cli

@@ -3,6 +3,7 @@ add_library(sorter_io STATIC
   ArmModelFile.h ArmModelFile.cpp
   AtomicFile.h AtomicFile.cpp
   GradeTableFile.h GradeTableFile.cpp
+  CalibrationFile.h CalibrationFile.cpp
   FrameSource.h FrameSource.cpp
   ImageFile.h ImageFile.cpp
   YamlNodes.h YamlNodes.cpp

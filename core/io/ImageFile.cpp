@@ -11,7 +11,7 @@
 
 namespace sorter {
 
-Result<cv::Mat> readColorImage(const std::string& path) {
+Result<cv::Mat> readImage8Bit(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return Result<cv::Mat>::failure(
@@ -33,18 +33,23 @@ Result<cv::Mat> readColorImage(const std::string& path) {
     if (image.depth() != CV_8U)
         return Result<cv::Mat>::failure(path + ": the image has " +
                                         std::to_string(8 * image.elemSize1()) +
-                                        "-bit samples; an 8-bit colour image is needed");
-    if (image.channels() == 1)
+                                        "-bit samples; an 8-bit image is needed");
+    if (image.channels() == 4)
+        cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
+    else if (image.channels() != 1 && image.channels() != 3)
+        return Result<cv::Mat>::failure(path + ": the image has " +
+                                        std::to_string(image.channels()) +
+                                        " channels; a grey or colour image is needed");
+    return Result<cv::Mat>::success(image);
+}
+
+Result<cv::Mat> readColorImage(const std::string& path) {
+    Result<cv::Mat> image = readImage8Bit(path);
+    if (image && image->channels() == 1)
         return Result<cv::Mat>::failure(path +
                                         ": the image has one channel (grey); sorting by colour "
                                         "needs a colour image");
-    if (image.channels() == 4)
-        cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
-    else if (image.channels() != 3)
-        return Result<cv::Mat>::failure(path + ": the image has " +
-                                        std::to_string(image.channels()) +
-                                        " channels; a 3-channel colour image is needed");
-    return Result<cv::Mat>::success(image);
+    return image;
 }
 
 std::string writeImageAtomically(const std::string& path, const cv::Mat& image) {

@@ -69,6 +69,8 @@ class TestCli : public QObject {
     void renderThenDetect();
     void detectRefusesBadImages();
     void evalVisionReportsTheContract();
+    void calibrateSamplePhotosAndWriteTheFile();
+    void calibrateRefusesBadInputAndWritesNothing();
 };
 
 void TestCli::fkPrintsTheTransform() {
@@ -380,6 +382,69 @@ void TestCli::evalVisionReportsTheContract() {
                  o.value("per_class").toObject().value("medium").toObject().value("tests").toInt() +
                  o.value("per_class").toObject().value("large").toObject().value("tests").toInt(),
              o.value("fruits").toInt());
+}
+
+void TestCli::calibrateSamplePhotosAndWriteTheFile() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("calib.yaml");
+    QStringList args{"calibrate", "--board", "9x6", "--square", "25", "--out", out, "--json"};
+    const QString data = QStringLiteral("/usr/share/doc/opencv-doc/examples/data/");
+    for (int i : {1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 12, 13, 14})
+        args << data + QStringLiteral("left%1.jpg").arg(i, 2, 10, QLatin1Char('0'));
+    const Run r = cli(args);
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    for (const char* key : {"image_size", "views_found", "views_used", "fx", "fy", "cx", "cy",
+                            "dist", "rms_px", "per_view_rms_px", "std", "rejected", "elapsed_ms"})
+        QVERIFY2(o.contains(key), key);
+    QCOMPARE(o.value("dist").toArray().size(), 5);
+    QVERIFY(o.value("rms_px").toDouble() < 0.3);
+    QCOMPARE(o.value("per_view_rms_px").toArray().size(), o.value("views_used").toInt());
+    QVERIFY(o.value("std").toObject().contains("fx"));
+    QVERIFY(QFile::exists(out));
+}
+
+void TestCli::calibrateRefusesBadInputAndWritesNothing() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("calib.yaml");
+    const QString scene = dir.filePath("scene.png");
+    QCOMPARE(cli({"render-scene", "--seed", "2", "--out", scene}).exitCode, 0);
+    QFile txt(dir.filePath("notes.png"));
+    QVERIFY(txt.open(QIODevice::WriteOnly));
+    txt.write("not an image");
+    txt.close();
+    // No board anywhere: exit 1, each file named with its reason, nothing written.
+    Run r = cli({"calibrate", "--board", "9x6", "--square", "25", "--out", out, "--json", scene,
+                 txt.fileName()});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("no 9 x 6 board")));
+    QCOMPARE(r.json().value("rejected").toArray().size(), 2);
+    QVERIFY(!QFile::exists(out));
+    // Fewer than three usable views.
+    const QString data = QStringLiteral("/usr/share/doc/opencv-doc/examples/data/");
+    r = cli({"calibrate", "--board", "9x6", "--square", "25", "--out", out, "--json",
+             data + "left01.jpg", data + "left02.jpg"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("at least 3")));
+    QVERIFY(!QFile::exists(out));
+    // Images of mixed sizes.
+    r = cli({"calibrate", "--board", "9x6", "--square", "25", "--out", out, "--json",
+             data + "left01.jpg", scene});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(
+        r.json().value("error").toString().contains(QLatin1String("one camera mode at a time")));
+    QVERIFY(!QFile::exists(out));
+    // A wrong board size finds nothing; bad usage exits 2.
+    r = cli({"calibrate", "--board", "7x5", "--square", "25", "--json", data + "left01.jpg",
+             data + "left02.jpg", data + "left03.jpg"});
+    QCOMPARE(r.exitCode, 1);
+    QCOMPARE(cli({"calibrate", "--board", "6x6", "--square", "25", data + "left01.jpg"}).exitCode,
+             2);
+    QCOMPARE(cli({"calibrate", "--board", "9x6", data + "left01.jpg"}).exitCode, 2);
+    QCOMPARE(
+        cli({"calibrate", "--board", "9x6", "--square", "25", "--model", "k9", data + "left01.jpg"})
+            .exitCode,
+        2);
 }
 
 QTEST_GUILESS_MAIN(TestCli)

@@ -1,0 +1,24 @@
+// Finding the board's corners in a photo: on a reduced copy first (fast on 12 MP), refined at full
+// resolution, with OpenCV's two detectors one after the other.
+#pragma once
+
+#include "BoardSpec.h"
+
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+namespace sorter {
+
+struct BoardDetection {
+    bool found = false;
+    std::vector<cv::Point2f> corners; // full-resolution pixels, in objectPoints() order
+    std::string detector;             // "sector-based" (findChessboardCornersSB) or "classic"
+    std::string reason;               // why not found
+    double spacingPx = 0;             // smallest distance between neighbouring corners
+};
+
+BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board);
+
+} // namespace sorter

@@ -1,0 +1,121 @@
+// Calibration with cv::calibrateCamera (the extended form with standard deviations and per-view
+// errors), repeated without the worst view while one stands out.
+#include "Calibrator.h"
+
+#include <opencv2/calib3d.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace sorter {
+
+const char* toString(DistortionModel model) {
+    switch (model) {
+    case DistortionModel::K1:
+        return "k1";
+    case DistortionModel::K1K2:
+        return "k1k2";
+    case DistortionModel::K1K2P:
+        return "k1k2p";
+    case DistortionModel::Full:
+        return "full";
+    }
+    return "full";
+}
+
+bool distortionModelFromString(const std::string& text, DistortionModel& model) {
+    for (DistortionModel m : {DistortionModel::K1, DistortionModel::K1K2, DistortionModel::K1K2P,
+                              DistortionModel::Full})
+        if (text == toString(m)) {
+            model = m;
+            return true;
+        }
+    return false;
+}
+
+Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& views,
+                                         const BoardSpec& board, cv::Size imageSize,
+                                         const CalibrationOptions& options) {
+    if (const std::string bad = board.validate(); !bad.empty())
+        return Result<CalibrationResult>::failure(bad);
+    std::vector<CalibrationView> used;
+    for (const CalibrationView& v : views)
+        if (int(v.corners.size()) == board.cornerCount())
+            used.push_back(v);
+    CalibrationResult result;
+    result.imageSize = imageSize;
+    result.model = options.model;
+    int flags = 0;
+    switch (options.model) {
+    case DistortionModel::K1:
+        flags = cv::CALIB_FIX_K2 | cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST;
+        break;
+    case DistortionModel::K1K2:
+        flags = cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST;
+        break;
+    case DistortionModel::K1K2P:
+        flags = cv::CALIB_FIX_K3;
+        break;
+    case DistortionModel::Full:
+        break;
+    }
+    const std::vector<cv::Point3f> object = board.objectPoints();
+    for (;;) {
+        if (int(used.size()) < options.minViews) {
+            std::ostringstream s;
+            s << "only " << used.size() << " usable view" << (used.size() == 1 ? "" : "s")
+              << " (at least " << options.minViews
+              << " needed): capture more views of the whole board";
+            return Result<CalibrationResult>::failure(s.str());
+        }
+        std::vector<std::vector<cv::Point3f>> objectPoints(used.size(), object);
+        std::vector<std::vector<cv::Point2f>> imagePoints;
+        for (const CalibrationView& v : used)
+            imagePoints.push_back(v.corners);
+        cv::Mat K = cv::Mat::eye(3, 3, CV_64F), D = cv::Mat::zeros(1, 5, CV_64F), stdIntr, stdExtr,
+                perView;
+        std::vector<cv::Mat> rvecs, tvecs;
+        double rms = 0;
+        try {
+            rms = cv::calibrateCamera(
+                objectPoints, imagePoints, imageSize, K, D, rvecs, tvecs, stdIntr, stdExtr, perView,
+                flags,
+                cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+        } catch (const cv::Exception& e) {
+            return Result<CalibrationResult>::failure("calibration failed: " + e.err);
+        }
+        std::vector<double> errors(perView.begin<double>(), perView.end<double>());
+        std::vector<double> sorted = errors;
+        std::sort(sorted.begin(), sorted.end());
+        const double median = sorted[sorted.size() / 2];
+        const auto worst = std::max_element(errors.begin(), errors.end());
+        if (int(used.size()) > options.minViews && *worst > options.outlierFactor * median &&
+            *worst > options.outlierFloorPx) {
+            const std::size_t k = std::size_t(worst - errors.begin());
+            std::ostringstream s;
+            s.precision(3);
+            s << "outlier: reprojection RMS " << *worst << " px is " << *worst / median
+              << " times the median " << median
+              << " px (corners misplaced, a second board, or the board moved)";
+            result.rejected.push_back({used[k].name, s.str()});
+            used.erase(used.begin() + std::ptrdiff_t(k));
+            continue;
+        }
+        result.fx = K.at<double>(0, 0);
+        result.fy = K.at<double>(1, 1);
+        result.cx = K.at<double>(0, 2);
+        result.cy = K.at<double>(1, 2);
+        for (int i = 0; i < 5; ++i)
+            result.dist[i] = D.at<double>(i);
+        for (int i = 0; i < 9; ++i)
+            result.stdDev[i] = stdIntr.rows > i ? stdIntr.at<double>(i) : 0.0;
+        result.rmsPx = rms;
+        result.perViewRmsPx = errors;
+        for (const CalibrationView& v : used)
+            result.usedViews.push_back(v.name);
+        return Result<CalibrationResult>::success(result);
+    }
+}
+
+} // namespace sorter

@@ -1,0 +1,114 @@
+// Calibration files through cv::FileStorage.
+#include "CalibrationFile.h"
+
+#include "AtomicFile.h"
+#include "YamlNodes.h"
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+
+namespace sorter {
+
+CameraModel CalibrationRecord::applyTo(const CameraModel& base) const {
+    CameraModel c = base;
+    if (base.imageWidth > 0 && base.imageWidth != imageWidth) {
+        c.pixelPitchXMm = base.pixelPitchXMm * base.imageWidth / imageWidth;
+        c.pixelPitchYMm = base.pixelPitchYMm * base.imageHeight / imageHeight;
+    }
+    c.imageWidth = imageWidth;
+    c.imageHeight = imageHeight;
+    c.fx = fx;
+    c.fy = fy;
+    c.cx = cx;
+    c.cy = cy;
+    c.skew = skew;
+    c.distortion = distortion;
+    return c;
+}
+
+std::string saveCalibration(const CalibrationRecord& r, const std::string& path) {
+    cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    const cv::Mat K = (cv::Mat_<double>(3, 3) << r.fx, r.skew, r.cx, 0, r.fy, r.cy, 0, 0, 1);
+    const cv::Mat D = (cv::Mat_<double>(1, 5) << r.distortion[0], r.distortion[1], r.distortion[2],
+                       r.distortion[3], r.distortion[4]);
+    fs << "image_width" << r.imageWidth << "image_height" << r.imageHeight;
+    fs << "camera_matrix" << K << "distortion_coefficients" << D;
+    fs << "distortion_model" << r.model << "rms_px" << r.rmsPx;
+    fs << "board"
+       << "{"
+       << "cols" << r.boardCols << "rows" << r.boardRows << "square_mm" << r.squareMm << "}";
+    fs << "views"
+       << "[";
+    for (std::size_t i = 0; i < r.views.size(); ++i)
+        fs << "{"
+           << "name" << r.views[i] << "rms_px"
+           << (i < r.perViewRmsPx.size() ? r.perViewRmsPx[i] : 0.0) << "}";
+    fs << "]";
+    fs << "date" << r.date;
+    return writeFileAtomically(path, fs.releaseAndGetString());
+}
+
+Result<CalibrationRecord> loadCalibration(const std::string& path) {
+    cv::FileStorage fs;
+    std::string err;
+    if (!yaml::openForRead(path, fs, err))
+        return Result<CalibrationRecord>::failure(err);
+    try {
+        CalibrationRecord r;
+        const cv::FileNode root = fs.root();
+        if (!yaml::integer(root, "image_width", r.imageWidth, path, err) ||
+            !yaml::integer(root, "image_height", r.imageHeight, path, err))
+            return Result<CalibrationRecord>::failure(err);
+        cv::Mat K, D;
+        root["camera_matrix"] >> K;
+        root["distortion_coefficients"] >> D;
+        if (K.rows != 3 || K.cols != 3)
+            return Result<CalibrationRecord>::failure(
+                path + ": missing or malformed 'camera_matrix' (3 x 3)");
+        if (D.total() < 4 || D.total() > 5)
+            return Result<CalibrationRecord>::failure(
+                path + ": 'distortion_coefficients' must hold 4 or 5 numbers "
+                       "(k1, k2, p1, p2[, k3])");
+        K.convertTo(K, CV_64F);
+        D.convertTo(D, CV_64F);
+        r.fx = K.at<double>(0, 0);
+        r.skew = K.at<double>(0, 1);
+        r.cx = K.at<double>(0, 2);
+        r.fy = K.at<double>(1, 1);
+        r.cy = K.at<double>(1, 2);
+        for (std::size_t i = 0; i < D.total(); ++i)
+            r.distortion[i] = D.at<double>(int(i));
+        if (root["rms_px"].isReal())
+            r.rmsPx = root["rms_px"].real();
+        if (root["distortion_model"].isString())
+            r.model = root["distortion_model"].string();
+        if (root["date"].isString())
+            r.date = root["date"].string();
+        const cv::FileNode board = root["board"];
+        if (board.isMap()) {
+            r.boardCols = board["cols"].isInt() ? int(board["cols"]) : 0;
+            r.boardRows = board["rows"].isInt() ? int(board["rows"]) : 0;
+            r.squareMm = board["square_mm"].isReal() || board["square_mm"].isInt()
+                             ? board["square_mm"].real()
+                             : 0;
+        }
+        for (const cv::FileNode& v : root["views"]) {
+            if (v["name"].isString())
+                r.views.push_back(v["name"].string());
+            r.perViewRmsPx.push_back(v["rms_px"].isReal() ? v["rms_px"].real() : 0.0);
+        }
+        // The model must be usable, whatever else the file says.
+        CameraModel check = r.applyTo(CameraModel::paper());
+        if (const std::string bad = check.validate();
+            !bad.empty() || r.imageWidth <= 0 || r.imageHeight <= 0)
+            return Result<CalibrationRecord>::failure(
+                path + ": not a usable calibration: " +
+                (bad.empty() ? std::string("image size must be positive") : bad));
+        return Result<CalibrationRecord>::success(r);
+    } catch (const cv::Exception& e) {
+        return Result<CalibrationRecord>::failure(path + ": malformed file: " + e.err);
+    }
+}
+
+} // namespace sorter

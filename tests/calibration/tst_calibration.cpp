@@ -1,0 +1,217 @@
+// Calibration on synthetic boards rendered through the paper's camera: the intrinsics come back
+// within the bounds, a corrupted view is rejected with the reason, too few views refused.
+#include "calibration/BoardDetector.h"
+#include "calibration/BoardRenderer.h"
+#include "calibration/Calibrator.h"
+#include "core/io/CalibrationFile.h"
+#include "core/io/ImageFile.h"
+
+#include <QDir>
+#include <QFile>
+#include <QTemporaryDir>
+
+#include <QtTest>
+
+using namespace sorter;
+
+namespace {
+
+const BoardSpec kBoard{{9, 6}, 25.0};
+
+struct Views {
+    std::vector<CalibrationView> views;
+    std::vector<std::vector<cv::Point2f>> truth;
+};
+
+Views renderAndDetect(const CameraModel& cam, int count, std::uint64_t seed) {
+    Views out;
+    for (const BoardView& v : randomBoardViews(cam, kBoard, count, seed)) {
+        std::vector<cv::Point2f> truth;
+        const cv::Mat image = renderBoard(cam, kBoard, v, &truth);
+        const BoardDetection d = detectBoard(image, kBoard);
+        if (!d.found)
+            continue;
+        out.views.push_back({"view" + std::to_string(out.views.size()), d.corners});
+        out.truth.push_back(truth);
+    }
+    return out;
+}
+
+} // namespace
+
+class TestCalibration : public QObject {
+    Q_OBJECT
+  private slots:
+    void detectedCornersAreSubPixelAccurate();
+    void recoversThePaperCamera();
+    void corruptedViewIsRejected();
+    void tooFewViewsAreRefused();
+    void noBoardIsReported();
+    void calibratesOpenCvSamplePhotos();
+    void calibrationFileRoundTripsAndRefusesBadFiles();
+};
+
+void TestCalibration::detectedCornersAreSubPixelAccurate() {
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    const Views v = renderAndDetect(cam, 4, 5);
+    QCOMPARE(int(v.views.size()), 4);
+    // A 9 x 6 board looks the same turned half a turn: the detector may start from either end.
+    double worst = 0;
+    for (std::size_t i = 0; i < v.views.size(); ++i) {
+        const std::size_t n = v.truth[i].size();
+        double forward = 0, reversed = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            forward = std::max(forward, double(cv::norm(v.views[i].corners[k] - v.truth[i][k])));
+            reversed =
+                std::max(reversed, double(cv::norm(v.views[i].corners[k] - v.truth[i][n - 1 - k])));
+        }
+        worst = std::max(worst, std::min(forward, reversed));
+    }
+    qInfo("worst corner error %.3f px", worst);
+    QVERIFY(worst < 0.2);
+}
+
+void TestCalibration::recoversThePaperCamera() {
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    const Views v = renderAndDetect(cam, 18, 11);
+    QVERIFY(v.views.size() >= 15);
+    const auto r = calibrateViews(v.views, kBoard, {cam.imageWidth, cam.imageHeight});
+    QVERIFY2(r.ok(), r.error().c_str());
+    qInfo("fx %.3f (%.3f) fy %.3f (%.3f) cx %.3f (%.3f) cy %.3f (%.3f) rms %.4f px, %zu views, %zu "
+          "rejected",
+          r->fx, cam.fx, r->fy, cam.fy, r->cx, cam.cx, r->cy, cam.cy, r->rmsPx, r->usedViews.size(),
+          r->rejected.size());
+    // The bounds: fx, fy within 0.2 %, cx, cy within 1 px at 4000 x 3000 (0.25 px here),
+    // RMS below 0.15 px.
+    QVERIFY(std::abs(r->fx / cam.fx - 1) < 0.002);
+    QVERIFY(std::abs(r->fy / cam.fy - 1) < 0.002);
+    QVERIFY(std::abs(r->cx - cam.cx) < 0.25);
+    QVERIFY(std::abs(r->cy - cam.cy) < 0.25);
+    QVERIFY(r->rmsPx < 0.15);
+    QVERIFY(r->rejected.empty());
+    for (double s : r->stdDev)
+        QVERIFY(std::isfinite(s) && s >= 0);
+}
+
+void TestCalibration::corruptedViewIsRejected() {
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    Views v = renderAndDetect(cam, 12, 21);
+    QVERIFY(v.views.size() >= 10);
+    // Half the corners of one view shifted by 3 px, as a moved board would leave them.
+    CalibrationView& bad = v.views[4];
+    bad.name = "shifted";
+    for (std::size_t k = 0; k < bad.corners.size() / 2; ++k)
+        bad.corners[k] += cv::Point2f(3.0f, -2.0f);
+    const auto r = calibrateViews(v.views, kBoard, {cam.imageWidth, cam.imageHeight});
+    QVERIFY2(r.ok(), r.error().c_str());
+    QCOMPARE(int(r->rejected.size()), 1);
+    QCOMPARE(r->rejected[0].name, std::string("shifted"));
+    QVERIFY(QString::fromStdString(r->rejected[0].reason).contains(QLatin1String("outlier")));
+    QVERIFY(r->rmsPx < 0.15);
+}
+
+void TestCalibration::tooFewViewsAreRefused() {
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    const Views v = renderAndDetect(cam, 2, 3);
+    const auto r = calibrateViews(v.views, kBoard, {cam.imageWidth, cam.imageHeight});
+    QVERIFY(!r.ok());
+    QVERIFY(QString::fromStdString(r.error()).contains(QLatin1String("at least 3")));
+}
+
+void TestCalibration::noBoardIsReported() {
+    const cv::Mat blank(750, 1000, CV_8U, cv::Scalar(128));
+    const BoardDetection d = detectBoard(blank, kBoard);
+    QVERIFY(!d.found);
+    QVERIFY(QString::fromStdString(d.reason).contains(QLatin1String("9 x 6")));
+    // The wrong board size is not found either.
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    const cv::Mat image = renderBoard(cam, kBoard, randomBoardViews(cam, kBoard, 1, 9).front());
+    QVERIFY(detectBoard(image, kBoard).found);
+    QVERIFY(!detectBoard(image, BoardSpec{{7, 5}, 25.0}).found);
+}
+
+void TestCalibration::calibratesOpenCvSamplePhotos() {
+    // OpenCV's own sample photos (Debian opencv-doc, installed by tools/setup.sh): 9 x 6 corners.
+    const QDir dir(QStringLiteral("/usr/share/doc/opencv-doc/examples/data"));
+    const QStringList files =
+        dir.entryList({QStringLiteral("left[0-9][0-9].jpg")}, QDir::Files, QDir::Name);
+    QVERIFY2(files.size() >= 10,
+             "opencv-doc's left01.jpg ... left14.jpg are missing: run tools/setup.sh deps");
+    std::vector<CalibrationView> views;
+    cv::Size size;
+    for (const QString& f : files) {
+        const auto image = readImage8Bit(dir.filePath(f).toStdString());
+        QVERIFY2(image.ok(), image.error().c_str());
+        size = image->size();
+        const BoardDetection d = detectBoard(image.value(), kBoard);
+        if (d.found)
+            views.push_back({f.toStdString(), d.corners});
+    }
+    QVERIFY(views.size() >= 10);
+    const auto r = calibrateViews(views, kBoard, size);
+    QVERIFY2(r.ok(), r.error().c_str());
+    qInfo("%zu photos: RMS %.4f px, fx %.2f fy %.2f cx %.2f cy %.2f", views.size(), r->rmsPx, r->fx,
+          r->fy, r->cx, r->cy);
+    QVERIFY(r->rmsPx < 0.3);
+}
+
+void TestCalibration::calibrationFileRoundTripsAndRefusesBadFiles() {
+    QTemporaryDir dir;
+    CalibrationRecord rec;
+    rec.imageWidth = 1000;
+    rec.imageHeight = 750;
+    rec.fx = 773.9;
+    rec.fy = 774.2;
+    rec.cx = 494.6;
+    rec.cy = 371.0;
+    rec.distortion = {-0.002, -0.03, 0.003, 0.0, 0.001};
+    rec.rmsPx = 0.04;
+    rec.views = {"a.png", "b.png"};
+    rec.perViewRmsPx = {0.03, 0.05};
+    rec.boardCols = 9;
+    rec.boardRows = 6;
+    rec.squareMm = 25;
+    rec.model = "full";
+    rec.date = "2026-12-13T00:00:00Z";
+    const std::string path = dir.filePath("calib.yaml").toStdString();
+    QCOMPARE(saveCalibration(rec, path), std::string());
+    const auto back = loadCalibration(path);
+    QVERIFY2(back.ok(), back.error().c_str());
+    QCOMPARE(back->fx, rec.fx);
+    QCOMPARE(back->cy, rec.cy);
+    QCOMPARE(back->distortion[4], rec.distortion[4]);
+    QCOMPARE(back->views.size(), size_t(2));
+    QCOMPARE(back->perViewRmsPx[1], 0.05);
+    // The camera model takes the calibration; the 4000 x 3000 pixel pitch scales to 1000 x 750.
+    const CameraModel cam = back->applyTo(CameraModel::paper());
+    QCOMPARE(cam.imageWidth, 1000);
+    QVERIFY(std::abs(cam.pixelPitchXMm - 4 * 1.12e-3) < 1e-12);
+    // Malformed: no camera matrix, a matrix of the wrong shape, negative focal length, not YAML.
+    const std::pair<const char*, const char*> bad[] = {
+        {"%YAML:1.0\nimage_width: 1000\nimage_height: 750\n", "camera_matrix"},
+        {"%YAML:1.0\nimage_width: 1000\nimage_height: 750\ncamera_matrix: !!opencv-matrix\n   "
+         "rows: 2\n   cols: 2\n   dt: d\n   data: [ 1., 0., 0., 1. ]\ndistortion_coefficients: "
+         "!!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n",
+         "camera_matrix"},
+        {"%YAML:1.0\nimage_width: 1000\nimage_height: 750\ncamera_matrix: !!opencv-matrix\n   "
+         "rows: 3\n   cols: 3\n   dt: d\n   data: [ -5., 0., 500., 0., 700., 370., 0., 0., 1. "
+         "]\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: "
+         "[ 0., 0., 0., 0., 0. ]\n",
+         "focal"},
+        {"{ not yaml at all", "malformed"},
+    };
+    for (const auto& [contents, fragment] : bad) {
+        const QString p = dir.filePath("bad.yaml");
+        QFile f(p);
+        QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        f.write(contents);
+        f.close();
+        const auto r = loadCalibration(p.toStdString());
+        QVERIFY(!r.ok());
+        QVERIFY2(QString::fromStdString(r.error()).contains(QLatin1String(fragment)),
+                 r.error().c_str());
+    }
+}
+
+QTEST_GUILESS_MAIN(TestCalibration)
+#include "tst_calibration.moc"
