@@ -4,6 +4,7 @@ add_library(sorter_calibration STATIC
   BoardDetector.h BoardDetector.cpp
   BoardRenderer.h BoardRenderer.cpp
   Calibrator.h Calibrator.cpp
+  TablePose.h TablePose.cpp
 )
 target_include_directories(sorter_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_calibration PUBLIC sorter_core opencv_calib3d opencv_imgproc PRIVATE sorter_warnings)

@@ -2,12 +2,17 @@
 #include "Commands.h"
 
 #include "CliSupport.h"
+#include "Models.h"
 #include "calibration/BoardDetector.h"
+#include "calibration/BoardRenderer.h"
 #include "calibration/Calibrator.h"
+#include "calibration/TablePose.h"
+#include "core/Angles.h"
 #include "core/io/CalibrationFile.h"
 #include "core/io/ImageFile.h"
 
 #include <QDateTime>
+#include <QDir>
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonObject>
@@ -189,6 +194,246 @@ int runCalibrate(const QStringList& args) {
            << v[QStringLiteral("reason")].toString() << '\n';
     ts << "  " << formatNumber(elapsed, 0) << " ms\n";
     return cmd.success(o, text);
+}
+
+int runTablePose(const QStringList& args) {
+    Command cmd(QStringLiteral("table-pose"),
+                QStringLiteral(
+                    "sorter-cli table-pose --calib calib.yaml --board COLSxROWS --square MM IMAGE "
+                    "[--origin X,Y] [--out calib-with-pose.yaml] [--json]"),
+                args);
+    cmd.addOption({QStringLiteral("calib"), QStringLiteral("Calibration file of this camera."),
+                   QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("board"),
+                   QStringLiteral("Inner corners, columns x rows (e.g. 9x6)."),
+                   QStringLiteral("COLSxROWS")});
+    cmd.addOption(
+        {QStringLiteral("square"), QStringLiteral("Square size in mm."), QStringLiteral("MM")});
+    cmd.addOption({QStringLiteral("origin"),
+                   QStringLiteral(
+                       "Where the board's first corner lies in the table frame, mm (default 0,0)."),
+                   QStringLiteral("X,Y")});
+    cmd.addOption({QStringLiteral("out"),
+                   QStringLiteral("Write the calibration with this table pose here."),
+                   QStringLiteral("FILE")});
+    if (!cmd.parse(1, 1))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    if (!cmd.isSet(QStringLiteral("calib")) || !cmd.isSet(QStringLiteral("board")) ||
+        !cmd.isSet(QStringLiteral("square")))
+        return cmd.usageError(QStringLiteral("--calib, --board and --square are required"));
+    static const QRegularExpression re(QStringLiteral(R"(^(\d{1,3})[xX](\d{1,3})$)"));
+    const auto m = re.match(cmd.value(QStringLiteral("board")));
+    if (!m.hasMatch())
+        return cmd.usageError(
+            QStringLiteral("--board must be COLSxROWS of inner corners, e.g. 9x6"));
+    const auto square = cmd.number(cmd.value(QStringLiteral("square")), QStringLiteral("--square"));
+    if (!square)
+        return kExitUsage;
+    const BoardSpec board{{m.captured(1).toInt(), m.captured(2).toInt()}, *square};
+    if (const std::string bad = board.validate(); !bad.empty())
+        return cmd.usageError(QString::fromStdString(bad));
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    if (cmd.isSet(QStringLiteral("origin"))) {
+        const QStringList parts = cmd.value(QStringLiteral("origin")).split(QLatin1Char(','));
+        if (parts.size() != 2)
+            return cmd.usageError(QStringLiteral("--origin takes X,Y in mm"));
+        for (int i = 0; i < 2; ++i) {
+            const auto v = cmd.number(parts[i].trimmed(), QStringLiteral("--origin"));
+            if (!v)
+                return kExitUsage;
+            origin[i] = *v;
+        }
+    }
+    Result<CalibrationRecord> calib =
+        loadCalibration(cmd.value(QStringLiteral("calib")).toStdString());
+    if (!calib)
+        return cmd.failure(QString::fromStdString(calib.error()));
+    const QString file = cmd.positional()[0];
+    const Result<cv::Mat> image = readImage8Bit(file.toStdString());
+    if (!image)
+        return cmd.failure(QString::fromStdString(image.error()));
+    if (image->cols != calib->imageWidth || image->rows != calib->imageHeight)
+        return cmd.failure(QStringLiteral("%1 is %2 x %3 but the calibration is for %4 x %5")
+                               .arg(file)
+                               .arg(image->cols)
+                               .arg(image->rows)
+                               .arg(calib->imageWidth)
+                               .arg(calib->imageHeight));
+    const BoardDetection d = detectBoard(image.value(), board);
+    if (!d.found)
+        return cmd.failure(file + QStringLiteral(": ") + QString::fromStdString(d.reason));
+    const CameraModel camera = calib->applyTo(CameraModel::paper());
+    const Result<TablePose> pose = estimateTablePose(camera, board, d.corners, origin);
+    if (!pose)
+        return cmd.failure(file + QStringLiteral(": ") + QString::fromStdString(pose.error()));
+    QJsonArray R;
+    for (int r = 0; r < 3; ++r)
+        R.append(QJsonArray{pose->T_cam_table.linear()(r, 0), pose->T_cam_table.linear()(r, 1),
+                            pose->T_cam_table.linear()(r, 2)});
+    QJsonObject o{{QStringLiteral("R_cam_table"), R},
+                  {QStringLiteral("t_cam_table_mm"),
+                   toJson(Eigen::Vector3d(pose->T_cam_table.translation()))},
+                  {QStringLiteral("camera_height_mm"), pose->cameraHeightMm},
+                  {QStringLiteral("tilt_deg"), pose->tiltDeg},
+                  {QStringLiteral("rms_px"), pose->rmsPx},
+                  {QStringLiteral("detector"), QString::fromStdString(d.detector)}};
+    if (cmd.isSet(QStringLiteral("out"))) {
+        calib.value().hasTablePose = true;
+        calib.value().T_cam_table = pose->T_cam_table;
+        const QString out = cmd.value(QStringLiteral("out"));
+        if (const std::string err = saveCalibration(calib.value(), out.toStdString()); !err.empty())
+            return cmd.failure(QString::fromStdString(err));
+        o.insert(QStringLiteral("out"), out);
+    }
+    return cmd.success(
+        o, QStringLiteral("camera %1 mm above the table, tilted %2 deg; corners fit to %3 px RMS\n")
+               .arg(formatNumber(pose->cameraHeightMm, 2), formatNumber(pose->tiltDeg, 3),
+                    formatNumber(pose->rmsPx, 3)));
+}
+
+int runRenderBoard(const QStringList& args) {
+    Command cmd(
+        QStringLiteral("render-board"),
+        QStringLiteral(
+            "sorter-cli render-board [--calib calib.yaml] --board COLSxROWS --square MM "
+            "(--pose RX RY RZ TX TY TZ | --views N --seed S | --on-table X,Y) --out board.png "
+            "[--blur SIGMA] [--noise SIGMA] [--json]"),
+        args);
+    addCameraOptions(cmd);
+    cmd.addOption({QStringLiteral("board"),
+                   QStringLiteral("Inner corners, columns x rows (e.g. 9x6)."),
+                   QStringLiteral("COLSxROWS")});
+    cmd.addOption(
+        {QStringLiteral("square"), QStringLiteral("Square size in mm."), QStringLiteral("MM")});
+    cmd.addOption(
+        {QStringLiteral("pose"),
+         QStringLiteral("The six arguments are the board's pose in the camera frame: rotations "
+                        "about x, y, z (deg, applied x first) and translation (mm).")});
+    cmd.addOption({QStringLiteral("views"),
+                   QStringLiteral("Render N varied views (board_000.png, ...)."),
+                   QStringLiteral("N")});
+    cmd.addOption(
+        {QStringLiteral("seed"), QStringLiteral("Seed of the varied views."), QStringLiteral("S")});
+    cmd.addOption(
+        {QStringLiteral("on-table"),
+         QStringLiteral(
+             "Lay the board flat on the table, its first corner at X,Y mm (for table-pose)."),
+         QStringLiteral("X,Y")});
+    cmd.addOption({QStringLiteral("out"),
+                   QStringLiteral("Image to write; with --views, the name of the first."),
+                   QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("blur"), QStringLiteral("Blur sigma in px (default 0.7)."),
+                   QStringLiteral("SIGMA")});
+    cmd.addOption({QStringLiteral("noise"),
+                   QStringLiteral("Noise sigma in grey levels (default 2)."),
+                   QStringLiteral("SIGMA")});
+    if (!cmd.parse(0, 6))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    static const QRegularExpression re(QStringLiteral(R"(^(\d{1,3})[xX](\d{1,3})$)"));
+    const auto m = re.match(cmd.value(QStringLiteral("board")));
+    const auto square =
+        m.hasMatch() && cmd.isSet(QStringLiteral("square"))
+            ? cmd.number(cmd.value(QStringLiteral("square")), QStringLiteral("--square"))
+            : std::nullopt;
+    if (!square)
+        return cmd.usageError(QStringLiteral("--board COLSxROWS and --square MM are required"));
+    const BoardSpec board{{m.captured(1).toInt(), m.captured(2).toInt()}, *square};
+    if (const std::string bad = board.validate(); !bad.empty())
+        return cmd.usageError(QString::fromStdString(bad));
+    if (!cmd.isSet(QStringLiteral("out")))
+        return cmd.usageError(QStringLiteral("--out is required"));
+    int code = kExitOk;
+    auto camera = cameraFromOptions(cmd, code);
+    if (!camera)
+        return code;
+    if (!cmd.isSet(QStringLiteral("size")) && !cmd.isSet(QStringLiteral("calib")))
+        camera = camera->scaledTo(1000, 750);
+    const auto blur = cmd.optionNumber(QStringLiteral("blur"), 0.7);
+    const auto noise = blur ? cmd.optionNumber(QStringLiteral("noise"), 2.0) : std::nullopt;
+    if (!noise)
+        return kExitUsage;
+
+    std::vector<BoardView> views;
+    const int modes = int(cmd.isSet(QStringLiteral("pose"))) +
+                      int(cmd.isSet(QStringLiteral("views"))) +
+                      int(cmd.isSet(QStringLiteral("on-table")));
+    if (modes != 1)
+        return cmd.usageError(QStringLiteral("give exactly one of --pose, --views or --on-table"));
+    if (cmd.isSet(QStringLiteral("pose"))) {
+        if (cmd.positional().size() != 6)
+            return cmd.usageError(QStringLiteral("--pose takes six numbers: RX RY RZ TX TY TZ"));
+        double p[6];
+        for (int i = 0; i < 6; ++i) {
+            const auto v = cmd.number(cmd.positional()[i], QStringLiteral("pose"));
+            if (!v)
+                return kExitUsage;
+            p[i] = *v;
+        }
+        BoardView v;
+        v.T_cam_board.linear() = (Eigen::AngleAxisd(degToRad(p[2]), Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(degToRad(p[1]), Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(degToRad(p[0]), Eigen::Vector3d::UnitX()))
+                                     .toRotationMatrix();
+        v.T_cam_board.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
+        views.push_back(v);
+    } else if (cmd.isSet(QStringLiteral("views"))) {
+        const auto n = cmd.number(cmd.value(QStringLiteral("views")), QStringLiteral("--views"));
+        const auto seed = n ? cmd.optionNumber(QStringLiteral("seed"), 1) : std::nullopt;
+        if (!seed)
+            return kExitUsage;
+        if (*n < 1 || *n > 200)
+            return cmd.usageError(QStringLiteral("--views must be between 1 and 200"));
+        views = randomBoardViews(*camera, board, int(*n), std::uint64_t(*seed));
+    } else {
+        const QStringList parts = cmd.value(QStringLiteral("on-table")).split(QLatin1Char(','));
+        const auto x = parts.size() == 2
+                           ? cmd.number(parts[0].trimmed(), QStringLiteral("--on-table"))
+                           : std::nullopt;
+        const auto y =
+            x ? cmd.number(parts[1].trimmed(), QStringLiteral("--on-table")) : std::nullopt;
+        if (!y)
+            return parts.size() == 2 ? kExitUsage
+                                     : cmd.usageError(QStringLiteral("--on-table takes X,Y in mm"));
+        // The board's frame on the table: x along the table's x, z into the table.
+        Eigen::Isometry3d T_table_board = Eigen::Isometry3d::Identity();
+        T_table_board.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+        T_table_board.translation() = Eigen::Vector3d(*x, *y, 0);
+        BoardView v;
+        v.T_cam_board = camera->T_cam_table * T_table_board;
+        views.push_back(v);
+    }
+    QJsonArray files;
+    const QString out = cmd.value(QStringLiteral("out"));
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        BoardView v = views[i];
+        v.blurSigmaPx = *blur;
+        v.noiseSigma = *noise;
+        v.seed = i + 1;
+        std::vector<cv::Point2f> corners;
+        const cv::Mat image = renderBoard(*camera, board, v, &corners);
+        QString name = out;
+        if (views.size() > 1) {
+            const QFileInfo fi(out);
+            name = fi.dir().filePath(QStringLiteral("%1_%2.%3")
+                                         .arg(fi.completeBaseName())
+                                         .arg(i, 3, 10, QLatin1Char('0'))
+                                         .arg(fi.suffix()));
+        }
+        if (const std::string err = writeImageAtomically(name.toStdString(), image); !err.empty())
+            return cmd.failure(QString::fromStdString(err));
+        QJsonArray c;
+        for (const cv::Point2f& p : corners)
+            c.append(QJsonArray{p.x, p.y});
+        files.append(
+            QJsonObject{{QStringLiteral("file"), name}, {QStringLiteral("corners_px"), c}});
+    }
+    return cmd.success(
+        QJsonObject{{QStringLiteral("images"), files},
+                    {QStringLiteral("size"), QJsonArray{camera->imageWidth, camera->imageHeight}}},
+        QStringLiteral("rendered %1 board image(s) at %2 x %3\n")
+            .arg(files.size())
+            .arg(camera->imageWidth)
+            .arg(camera->imageHeight));
 }
 
 } // namespace sorter::cli

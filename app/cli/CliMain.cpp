@@ -27,6 +27,10 @@ const Subcommand kCommands[] = {
     {"detect", "find, grade and locate every fruit in an image", sorter::cli::runDetect},
     {"calibrate", "Zhang calibration from chessboard images (writes OpenCV YAML)",
      sorter::cli::runCalibrate},
+    {"table-pose", "the table's pose from one image of the board lying on it",
+     sorter::cli::runTablePose},
+    {"render-board", "render a chessboard through the camera model (synthetic views)",
+     sorter::cli::runRenderBoard},
     {"eval-vision", "detection against ground truth over many synthetic scenes",
      sorter::cli::runEvalVision},
 };

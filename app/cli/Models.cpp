@@ -2,6 +2,7 @@
 #include "Models.h"
 
 #include "core/io/ArmModelFile.h"
+#include "core/io/CalibrationFile.h"
 #include "core/io/GradeTableFile.h"
 
 #include <QRegularExpression>
@@ -21,6 +22,10 @@ void addCameraOptions(Command& cmd) {
                    QStringLiteral("Camera height above the table in mm (default %1).")
                        .arg(CameraModel::kDefaultHeightMm),
                    QStringLiteral("MM")});
+    cmd.addOption({QStringLiteral("calib"),
+                   QStringLiteral("Calibration file (intrinsics, distortion and, if recorded, the table "
+                                  "pose); default the paper's camera."),
+                   QStringLiteral("FILE")});
     cmd.addOption(
         {QStringLiteral("size"),
          QStringLiteral("Frame size the camera delivers, e.g. 1000x750 (default 4000x3000)."),
@@ -51,6 +56,21 @@ std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode) {
         return std::nullopt;
     }
     CameraModel camera = CameraModel::paper(*height);
+    if (cmd.isSet(QStringLiteral("calib"))) {
+        const Result<CalibrationRecord> calib =
+            loadCalibration(cmd.value(QStringLiteral("calib")).toStdString());
+        if (!calib) {
+            exitCode = cmd.failure(QString::fromStdString(calib.error()));
+            return std::nullopt;
+        }
+        if (calib->hasTablePose && cmd.isSet(QStringLiteral("camera-height"))) {
+            exitCode = cmd.usageError(
+                QStringLiteral("--camera-height conflicts with the table pose recorded in %1")
+                    .arg(cmd.value(QStringLiteral("calib"))));
+            return std::nullopt;
+        }
+        camera = calib->applyTo(camera);
+    }
     if (cmd.isSet(QStringLiteral("size"))) {
         static const QRegularExpression re(QStringLiteral(R"(^(\d{1,5})[xX](\d{1,5})$)"));
         const auto m = re.match(cmd.value(QStringLiteral("size")));

@@ -24,6 +24,8 @@ CameraModel CalibrationRecord::applyTo(const CameraModel& base) const {
     c.cy = cy;
     c.skew = skew;
     c.distortion = distortion;
+    if (hasTablePose)
+        c.T_cam_table = T_cam_table;
     return c;
 }
 
@@ -46,6 +48,15 @@ std::string saveCalibration(const CalibrationRecord& r, const std::string& path)
            << (i < r.perViewRmsPx.size() ? r.perViewRmsPx[i] : 0.0) << "}";
     fs << "]";
     fs << "date" << r.date;
+    if (r.hasTablePose) {
+        cv::Mat R(3, 3, CV_64F), t(3, 1, CV_64F);
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j)
+                R.at<double>(i, j) = r.T_cam_table.linear()(i, j);
+            t.at<double>(i) = r.T_cam_table.translation()[i];
+        }
+        fs << "R_cam_table" << R << "t_cam_table_mm" << t;
+    }
     return writeFileAtomically(path, fs.releaseAndGetString());
 }
 
@@ -97,6 +108,22 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
             if (v["name"].isString())
                 r.views.push_back(v["name"].string());
             r.perViewRmsPx.push_back(v["rms_px"].isReal() ? v["rms_px"].real() : 0.0);
+        }
+        cv::Mat R, t;
+        root["R_cam_table"] >> R;
+        root["t_cam_table_mm"] >> t;
+        if (!R.empty() || !t.empty()) {
+            if (R.rows != 3 || R.cols != 3 || t.total() != 3)
+                return Result<CalibrationRecord>::failure(path + ": 'R_cam_table' must be 3 x 3 and 't_cam_table_mm' "
+                                                                 "hold 3 numbers");
+            R.convertTo(R, CV_64F);
+            t.convertTo(t, CV_64F);
+            r.hasTablePose = true;
+            for (int i = 0; i < 3; ++i) {
+                for (int j = 0; j < 3; ++j)
+                    r.T_cam_table.linear()(i, j) = R.at<double>(i, j);
+                r.T_cam_table.translation()[i] = t.at<double>(i);
+            }
         }
         // The model must be usable, whatever else the file says.
         CameraModel check = r.applyTo(CameraModel::paper());

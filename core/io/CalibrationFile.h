@@ -22,9 +22,13 @@ struct CalibrationRecord {
     double squareMm = 0;
     std::string model; // distortion model name
     std::string date;  // ISO 8601, UTC
+    // The table's pose in the camera frame, when a table-pose image was taken (R_cam_table,
+    // t_cam_table_mm in the file); otherwise the base model's pose stands.
+    bool hasTablePose = false;
+    Eigen::Isometry3d T_cam_table = Eigen::Isometry3d::Identity();
 
-    // The camera model with these intrinsics (pose and pixel pitch from `base`, the pitch scaled if
-    // the calibrated size differs from base's).
+    // The camera model with these intrinsics and, if recorded, this table pose (otherwise base's);
+    // the pixel pitch from `base`, scaled if the calibrated size differs from base's.
     CameraModel applyTo(const CameraModel& base) const;
 };
 

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <QDir>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -71,6 +72,7 @@ class TestCli : public QObject {
     void evalVisionReportsTheContract();
     void calibrateSamplePhotosAndWriteTheFile();
     void calibrateRefusesBadInputAndWritesNothing();
+    void boardsCalibrationTablePoseAndLocate();
 };
 
 void TestCli::fkPrintsTheTransform() {
@@ -445,6 +447,55 @@ void TestCli::calibrateRefusesBadInputAndWritesNothing() {
         cli({"calibrate", "--board", "9x6", "--square", "25", "--model", "k9", data + "left01.jpg"})
             .exitCode,
         2);
+}
+
+void TestCli::boardsCalibrationTablePoseAndLocate() {
+    // The whole chain an engineer runs: render views, calibrate, lay a board on the table, take
+    // its pose, locate with the result.
+    QTemporaryDir dir;
+    QCOMPARE(cli({"render-board", "--board", "9x6", "--square", "25", "--views", "15", "--seed",
+                  "4", "--out", dir.filePath("b.png")})
+                 .exitCode,
+             0);
+    QStringList images = QDir(dir.path()).entryList({"b_*.png"}, QDir::Files, QDir::Name);
+    QCOMPARE(images.size(), 15);
+    QStringList args{
+        "calibrate", "--board", "9x6", "--square", "25", "--out", dir.filePath("c.yaml"), "--json"};
+    for (const QString& f : images)
+        args << dir.filePath(f);
+    const Run cal = cli(args);
+    QCOMPARE(cal.exitCode, 0);
+    QVERIFY(cal.json().value("rms_px").toDouble() < 0.15);
+    QCOMPARE(cli({"render-board", "--calib", dir.filePath("c.yaml"), "--board", "9x6", "--square",
+                  "25", "--on-table", "-100,-60", "--out", dir.filePath("table.png")})
+                 .exitCode,
+             0);
+    const Run pose = cli({"table-pose", "--calib", dir.filePath("c.yaml"), "--board", "9x6",
+                          "--square", "25", "--origin", "-100,-60", "--out",
+                          dir.filePath("posed.yaml"), dir.filePath("table.png"), "--json"});
+    QCOMPARE(pose.exitCode, 0);
+    const QJsonObject p = pose.json();
+    for (const char* key :
+         {"R_cam_table", "t_cam_table_mm", "camera_height_mm", "tilt_deg", "rms_px"})
+        QVERIFY2(p.contains(key), key);
+    QVERIFY(std::abs(p.value("camera_height_mm").toDouble() - 712) < 1.5);
+    QVERIFY(p.value("tilt_deg").toDouble() < 0.5);
+    // The principal point now locates through the measured pose: near the table origin.
+    const Run loc =
+        cli({"locate", "494.651", "370.995", "--calib", dir.filePath("posed.yaml"), "--json"});
+    QCOMPARE(loc.exitCode, 0);
+    QVERIFY2(vec3(loc.json().value("table_mm")).head<2>().norm() < 3.0, loc.out.constData());
+    // A calibration with a pose and --camera-height contradict each other.
+    QCOMPARE(
+        cli({"locate", "1", "2", "--calib", dir.filePath("posed.yaml"), "--camera-height", "500"})
+            .exitCode,
+        2);
+    // A broken calibration file is a reported failure.
+    QFile bad(dir.filePath("bad.yaml"));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("%YAML:1.0\nimage_width: 10\n");
+    bad.close();
+    QCOMPARE(cli({"locate", "1", "2", "--calib", bad.fileName()}).exitCode, 1);
 }
 
 QTEST_GUILESS_MAIN(TestCli)

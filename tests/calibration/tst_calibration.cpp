@@ -3,6 +3,8 @@
 #include "calibration/BoardDetector.h"
 #include "calibration/BoardRenderer.h"
 #include "calibration/Calibrator.h"
+#include "calibration/TablePose.h"
+#include "core/Angles.h"
 #include "core/io/CalibrationFile.h"
 #include "core/io/ImageFile.h"
 
@@ -49,6 +51,7 @@ class TestCalibration : public QObject {
     void noBoardIsReported();
     void calibratesOpenCvSamplePhotos();
     void calibrationFileRoundTripsAndRefusesBadFiles();
+    void tablePoseFromABoardOnTheTable();
 };
 
 void TestCalibration::detectedCornersAreSubPixelAccurate() {
@@ -210,6 +213,49 @@ void TestCalibration::calibrationFileRoundTripsAndRefusesBadFiles() {
         QVERIFY(!r.ok());
         QVERIFY2(QString::fromStdString(r.error()).contains(QLatin1String(fragment)),
                  r.error().c_str());
+    }
+}
+
+void TestCalibration::tablePoseFromABoardOnTheTable() {
+    for (bool tilted : {false, true}) {
+        // At 2000 x 1500 a 250 mm board 650 mm away spans ~600 px: corners good to ~0.05 px.
+        CameraModel cam = CameraModel::paper(650).scaledTo(2000, 1500);
+        if (tilted) {
+            Eigen::Isometry3d T = cam.T_cam_table;
+            T.linear() =
+                Eigen::AngleAxisd(degToRad(8), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                T.linear();
+            cam.T_cam_table = T;
+        }
+        // The board lies on the table with its first corner at (-100, -60) mm.
+        Eigen::Isometry3d T_table_board = Eigen::Isometry3d::Identity();
+        T_table_board.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();
+        T_table_board.translation() = Eigen::Vector3d(-100, -60, 0);
+        BoardView view;
+        view.T_cam_board = cam.T_cam_table * T_table_board;
+        const BoardDetection d = detectBoard(renderBoard(cam, kBoard, view), kBoard);
+        QVERIFY(d.found);
+        const auto pose = estimateTablePose(cam, kBoard, d.corners, Eigen::Vector3d(-100, -60, 0));
+        QVERIFY2(pose.ok(), pose.error().c_str());
+        const Eigen::AngleAxisd dR(pose->T_cam_table.linear().transpose() *
+                                   cam.T_cam_table.linear());
+        const double dt = (pose->T_cam_table.translation() - cam.T_cam_table.translation()).norm();
+        qInfo("%s: height %.3f mm (true %.3f), tilt %.3f deg, rotation off by %.4f deg, "
+              "translation by %.3f mm, rms %.3f px",
+              tilted ? "tilted" : "straight", pose->cameraHeightMm, cam.heightAboveTableMm(),
+              pose->tiltDeg, radToDeg(dR.angle()), dt, pose->rmsPx);
+        // One board seen nearly face-on pins its tilt only through a foreshortening of a fraction
+        // of a pixel: a tenth of a degree and half a millimetre of height is what it gives.
+        QVERIFY(std::abs(pose->cameraHeightMm - cam.heightAboveTableMm()) < 0.5);
+        QVERIFY(radToDeg(dR.angle()) < 0.2);
+        QVERIFY(dt < 1.0);
+        QVERIFY(std::abs(pose->tiltDeg - (tilted ? 8.0 : 0.0)) < 0.2);
+        // Either end of the corner list gives the same table frame.
+        std::vector<cv::Point2f> reversed(d.corners.rbegin(), d.corners.rend());
+        const auto again = estimateTablePose(cam, kBoard, reversed, Eigen::Vector3d(-100, -60, 0));
+        QVERIFY(again.ok());
+        QVERIFY((again->T_cam_table.matrix() - pose->T_cam_table.matrix()).cwiseAbs().maxCoeff() <
+                1e-6);
     }
 }
 
