@@ -3,6 +3,7 @@ add_library(sorter_calibration STATIC
   BoardSpec.h BoardSpec.cpp
   BoardDetector.h BoardDetector.cpp
   BoardRenderer.h BoardRenderer.cpp
+  CaptureGuide.h CaptureGuide.cpp
   Calibrator.h Calibrator.cpp
   TablePose.h TablePose.cpp
 )

@@ -40,7 +40,8 @@ Result<TablePose> estimateTablePose(const CameraModel& camera, const BoardSpec& 
         return Result<TablePose>::failure("pose estimation failed: " + e.err);
     }
     if (!ok)
-        return Result<TablePose>::failure("pose estimation failed: the corners do not fit the board");
+        return Result<TablePose>::failure(
+            "pose estimation failed: the corners do not fit the board");
     std::vector<cv::Point2f> reprojected;
     cv::projectPoints(object, rvec, tvec, K, D, reprojected);
     double sq = 0;
@@ -53,7 +54,8 @@ Result<TablePose> estimateTablePose(const CameraModel& camera, const BoardSpec& 
     cv::cv2eigen(Rcv, R);
     Eigen::Isometry3d T_cam_board = Eigen::Isometry3d::Identity();
     T_cam_board.linear() = R;
-    T_cam_board.translation() = Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    T_cam_board.translation() =
+        Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
     // The board's z points into the table; the table's points up: half a turn about x.
     Eigen::Isometry3d T_board_table = Eigen::Isometry3d::Identity();
     T_board_table.linear() = Eigen::Vector3d(1, -1, -1).asDiagonal();

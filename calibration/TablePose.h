@@ -25,8 +25,9 @@ struct TablePose {
 // `corners` in the detector's order. The board is read with its x axis pointing right in the image
 // (a board seen upside down is turned round), so the table frame does not depend on which end the
 // detector started from. `boardOriginInTableMm` places the board's first corner on the table.
-Result<TablePose> estimateTablePose(const CameraModel& camera, const BoardSpec& board,
-                                    const std::vector<cv::Point2f>& corners,
-                                    const Eigen::Vector3d& boardOriginInTableMm = Eigen::Vector3d::Zero());
+Result<TablePose>
+estimateTablePose(const CameraModel& camera, const BoardSpec& board,
+                  const std::vector<cv::Point2f>& corners,
+                  const Eigen::Vector3d& boardOriginInTableMm = Eigen::Vector3d::Zero());
 
 } // namespace sorter

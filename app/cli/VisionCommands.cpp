@@ -173,7 +173,7 @@ int runRenderScene(const QStringList& args) {
     auto camera = cameraFromOptions(cmd, code);
     if (!camera)
         return code;
-    if (!cmd.isSet(QStringLiteral("size")))
+    if (!cmd.isSet(QStringLiteral("size")) && !cmd.isSet(QStringLiteral("calib")))
         camera = camera->scaledTo(1000, 750); // the synthetic camera's default frame
 
     SceneSpec spec;
@@ -400,7 +400,7 @@ int runEvalVision(const QStringList& args) {
     auto camera = cameraFromOptions(cmd, code);
     if (!camera)
         return code;
-    if (!cmd.isSet(QStringLiteral("size")))
+    if (!cmd.isSet(QStringLiteral("size")) && !cmd.isSet(QStringLiteral("calib")))
         camera = camera->scaledTo(1000, 750);
     auto config = detectorFromOptions(cmd, GradingMode::Physical, code);
     if (!config)

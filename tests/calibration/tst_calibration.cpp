@@ -3,14 +3,18 @@
 #include "calibration/BoardDetector.h"
 #include "calibration/BoardRenderer.h"
 #include "calibration/Calibrator.h"
+#include "calibration/CaptureGuide.h"
 #include "calibration/TablePose.h"
 #include "core/Angles.h"
 #include "core/io/CalibrationFile.h"
 #include "core/io/ImageFile.h"
 
 #include <QDir>
+
 #include <QFile>
 #include <QTemporaryDir>
+#include <numeric>
+#include <opencv2/calib3d.hpp>
 
 #include <QtTest>
 
@@ -52,6 +56,8 @@ class TestCalibration : public QObject {
     void calibratesOpenCvSamplePhotos();
     void calibrationFileRoundTripsAndRefusesBadFiles();
     void tablePoseFromABoardOnTheTable();
+    void guidanceSaysWhatIsMissing();
+    void undistortPreviewStraightensTheBoard();
 };
 
 void TestCalibration::detectedCornersAreSubPixelAccurate() {
@@ -257,6 +263,75 @@ void TestCalibration::tablePoseFromABoardOnTheTable() {
         QVERIFY((again->T_cam_table.matrix() - pose->T_cam_table.matrix()).cwiseAbs().maxCoeff() <
                 1e-6);
     }
+}
+
+void TestCalibration::guidanceSaysWhatIsMissing() {
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    // A good session: varied views.
+    const Views good = renderAndDetect(cam, 24, 11);
+    const CoverageReport g = assessCoverage(good.views, kBoard, {1000, 750});
+    QVERIFY2(g.goodEnough, g.missing.empty() ? "" : g.missing.front().c_str());
+    // Three face-on views in the middle: everything is missing, said in words.
+    Views poor;
+    for (double x : {-10.0, 0.0, 10.0}) {
+        BoardView v;
+        v.T_cam_board.translation() = Eigen::Vector3d(x - 100, -60, 700);
+        const BoardDetection d = detectBoard(renderBoard(cam, kBoard, v), kBoard);
+        QVERIFY(d.found);
+        poor.views.push_back({"front", d.corners});
+    }
+    const CoverageReport p = assessCoverage(poor.views, kBoard, {1000, 750});
+    QVERIFY(!p.goodEnough);
+    const QString all = QString::fromStdString(
+        std::accumulate(p.missing.begin(), p.missing.end(), std::string(),
+                        [](std::string a, const std::string& b) { return a + b + "; "; }));
+    for (const char* phrase : {"more views", "corners of the image", "right edge", "left edge",
+                               "top edge", "bottom edge", "nearer to and farther"})
+        QVERIFY2(all.contains(QLatin1String(phrase)), qPrintable(all));
+    // The tilt's sign: the board turned so that its right edge is nearer reads as positive.
+    BoardView turned;
+    turned.T_cam_board.linear() =
+        Eigen::AngleAxisd(degToRad(25), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    turned.T_cam_board.translation() = Eigen::Vector3d(-100, -60, 650);
+    const BoardDetection d = detectBoard(renderBoard(cam, kBoard, turned), kBoard);
+    QVERIFY(d.found);
+    const CoverageReport one = assessCoverage({{"turned", d.corners}}, kBoard, {1000, 750});
+    qInfo("board turned 25 deg about y reads as %.1f deg (nominal focal length)",
+          one.views[0].tiltYDeg);
+    QVERIFY(one.views[0].tiltYDeg > 15 && one.views[0].tiltYDeg < 35);
+}
+
+void TestCalibration::undistortPreviewStraightensTheBoard() {
+    // Strong barrel distortion bends the board's rows; undistorted, its corners fit a homography.
+    CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    cam.distortion = {-0.25, 0.05, 0, 0, 0};
+    BoardView v;
+    v.T_cam_board.translation() = Eigen::Vector3d(-150, -100, 450);
+    const cv::Mat image = renderBoard(cam, kBoard, v);
+    const cv::Mat K = (cv::Mat_<double>(3, 3) << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+    const cv::Mat D = (cv::Mat_<double>(1, 5) << -0.25, 0.05, 0, 0, 0);
+    UndistortPreview preview(K, D, image.size());
+    cv::Mat straight;
+    preview.apply(image, straight);
+    auto residual = [&](const cv::Mat& img) {
+        const BoardDetection d = detectBoard(img, kBoard);
+        if (!d.found)
+            return 1e9;
+        std::vector<cv::Point2f> plane;
+        for (const cv::Point3f& p : kBoard.objectPoints())
+            plane.emplace_back(p.x, p.y);
+        const cv::Mat H = cv::findHomography(plane, d.corners);
+        std::vector<cv::Point2f> mapped;
+        cv::perspectiveTransform(plane, mapped, H);
+        double worst = 0;
+        for (std::size_t i = 0; i < mapped.size(); ++i)
+            worst = std::max(worst, double(cv::norm(mapped[i] - d.corners[i])));
+        return worst;
+    };
+    const double before = residual(image), after = residual(straight);
+    qInfo("homography residual: %.2f px distorted, %.3f px undistorted", before, after);
+    QVERIFY(before > 1.0);
+    QVERIFY(after < 0.3);
 }
 
 QTEST_GUILESS_MAIN(TestCalibration)
