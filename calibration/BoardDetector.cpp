@@ -12,7 +12,7 @@
 
 namespace sorter {
 
-BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board) {
+BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, double maxBlurFraction) {
     BoardDetection out;
     if (image.empty()) {
         out.reason = "the image is empty";
@@ -70,6 +70,52 @@ BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board) {
     const int half = std::clamp(int(std::lround(spacing * 0.3)), 2, 25);
     cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 60, 1e-4));
+    // Blur: across the edge between two squares, halfway between neighbouring corners, the grey
+    // level rises as a blurred step; its sigma is contrast / (sqrt(2 pi) x steepest slope).
+    std::vector<double> spreads;
+    const float reach = float(0.35 * spacing);
+    for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
+        if ((i + 1) % std::size_t(cols) == 0)
+            continue;
+        const cv::Point2f a = corners[i], b = corners[i + 1];
+        const cv::Point2f mid = 0.5f * (a + b), along = b - a;
+        const cv::Point2f across =
+            cv::Point2f(-along.y, along.x) * (1.0f / std::max(1e-3f, float(cv::norm(along))));
+        constexpr int kN = 41;
+        float prof[kN];
+        bool inside = true;
+        for (int k = 0; k < kN; ++k) {
+            const cv::Point2f p = mid + across * (reach * (2.0f * k / (kN - 1) - 1.0f));
+            if (p.x < 1 || p.y < 1 || p.x >= grey.cols - 2 || p.y >= grey.rows - 2) {
+                inside = false;
+                break;
+            }
+            cv::Mat px;
+            cv::getRectSubPix(grey, cv::Size(1, 1), p, px, CV_32F);
+            prof[k] = px.at<float>(0, 0);
+        }
+        if (!inside)
+            continue;
+        const double step = 2.0 * reach / (kN - 1);
+        double peak = 0;
+        for (int k = 1; k + 1 < kN; ++k)
+            peak = std::max(peak, std::abs(double(prof[k + 1] - prof[k - 1])) / (2 * step));
+        const double contrast =
+            std::abs(double(prof[kN - 1] + prof[kN - 2] - prof[0] - prof[1])) / 2;
+        if (peak > 0 && contrast > 20)
+            spreads.push_back(contrast / (std::sqrt(2 * CV_PI) * peak));
+    }
+    if (!spreads.empty()) {
+        std::nth_element(spreads.begin(), spreads.begin() + std::ptrdiff_t(spreads.size() / 2),
+                         spreads.end());
+        out.blurPx = spreads[spreads.size() / 2];
+    }
+    if (out.blurPx > 2.0 && out.blurPx > maxBlurFraction * spacing) {
+        out.reason = "the board is blurred (its edges spread over " +
+                     std::to_string(int(std::lround(out.blurPx))) +
+                     " px): hold it still, focus, or add light";
+        return out;
+    }
     out.corners = std::move(corners);
     out.found = true;
     return out;

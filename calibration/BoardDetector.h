@@ -17,8 +17,12 @@ struct BoardDetection {
     std::string detector;             // "sector-based" (findChessboardCornersSB) or "classic"
     std::string reason;               // why not found
     double spacingPx = 0;             // smallest distance between neighbouring corners
+    double blurPx = 0;                // median edge spread (Gaussian sigma) between squares
 };
 
-BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board);
+// A board whose edges spread over more than `maxBlurFraction` of the corner spacing (and over 2 px)
+// is refused as blurred: its corners would not be trustworthy.
+BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board,
+                           double maxBlurFraction = 0.08);
 
 } // namespace sorter

@@ -53,6 +53,7 @@ class TestCalibration : public QObject {
     void corruptedViewIsRejected();
     void tooFewViewsAreRefused();
     void noBoardIsReported();
+    void blurredBoardIsRefused();
     void calibratesOpenCvSamplePhotos();
     void calibrationFileRoundTripsAndRefusesBadFiles();
     void tablePoseFromABoardOnTheTable();
@@ -137,6 +138,21 @@ void TestCalibration::noBoardIsReported() {
     const cv::Mat image = renderBoard(cam, kBoard, randomBoardViews(cam, kBoard, 1, 9).front());
     QVERIFY(detectBoard(image, kBoard).found);
     QVERIFY(!detectBoard(image, BoardSpec{{7, 5}, 25.0}).found);
+}
+
+void TestCalibration::blurredBoardIsRefused() {
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    BoardView v = randomBoardViews(cam, kBoard, 1, 13).front();
+    const BoardDetection sharp = detectBoard(renderBoard(cam, kBoard, v), kBoard);
+    QVERIFY(sharp.found);
+    qInfo("sharp board: edge sigma %.2f px at %.1f px corner spacing", sharp.blurPx,
+          sharp.spacingPx);
+    QVERIFY(sharp.blurPx < 1.5);
+    v.blurSigmaPx = 4.5;
+    const BoardDetection blurred = detectBoard(renderBoard(cam, kBoard, v), kBoard);
+    QVERIFY(!blurred.found);
+    QVERIFY2(QString::fromStdString(blurred.reason).contains(QLatin1String("blurred")),
+             blurred.reason.c_str());
 }
 
 void TestCalibration::calibratesOpenCvSamplePhotos() {
