@@ -24,6 +24,41 @@
 
 namespace sorter::cli {
 
+namespace {
+
+void addBoardOptions(Command& cmd) {
+    cmd.addOption({QStringLiteral("board"),
+                   QStringLiteral("Inner corners, columns x rows (e.g. 9x6)."),
+                   QStringLiteral("COLSxROWS")});
+    cmd.addOption(
+        {QStringLiteral("square"), QStringLiteral("Square size in mm."), QStringLiteral("MM")});
+}
+
+// Empty optional: the usage error was reported (exit 2).
+std::optional<BoardSpec> boardFromOptions(Command& cmd) {
+    if (!cmd.isSet(QStringLiteral("board")) || !cmd.isSet(QStringLiteral("square"))) {
+        cmd.usageError(QStringLiteral("--board COLSxROWS and --square MM are required"));
+        return std::nullopt;
+    }
+    static const QRegularExpression re(QStringLiteral(R"(^(\d{1,3})[xX](\d{1,3})$)"));
+    const auto m = re.match(cmd.value(QStringLiteral("board")));
+    if (!m.hasMatch()) {
+        cmd.usageError(QStringLiteral("--board must be COLSxROWS of inner corners, e.g. 9x6"));
+        return std::nullopt;
+    }
+    const auto square = cmd.number(cmd.value(QStringLiteral("square")), QStringLiteral("--square"));
+    if (!square)
+        return std::nullopt;
+    const BoardSpec board{{m.captured(1).toInt(), m.captured(2).toInt()}, *square};
+    if (const std::string bad = board.validate(); !bad.empty()) {
+        cmd.usageError(QString::fromStdString(bad));
+        return std::nullopt;
+    }
+    return board;
+}
+
+} // namespace
+
 int runCalibrate(const QStringList& args) {
     Command cmd(
         QStringLiteral("calibrate"),
@@ -31,11 +66,7 @@ int runCalibrate(const QStringList& args) {
             "sorter-cli calibrate --board COLSxROWS --square MM [--model k1|k1k2|k1k2p|full] "
             "[--out calib.yaml] [--json] IMAGES..."),
         args);
-    cmd.addOption({QStringLiteral("board"),
-                   QStringLiteral("Inner corners, columns x rows (e.g. 9x6)."),
-                   QStringLiteral("COLSxROWS")});
-    cmd.addOption(
-        {QStringLiteral("square"), QStringLiteral("Square size in mm."), QStringLiteral("MM")});
+    addBoardOptions(cmd);
     cmd.addOption(
         {QStringLiteral("model"),
          QStringLiteral("Distortion model: k1 (the paper's), k1k2, k1k2p or full (default)."),
@@ -44,19 +75,10 @@ int runCalibrate(const QStringList& args) {
                    QStringLiteral("FILE")});
     if (!cmd.parse(1, -1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
-    if (!cmd.isSet(QStringLiteral("board")) || !cmd.isSet(QStringLiteral("square")))
-        return cmd.usageError(QStringLiteral("--board and --square are required"));
-    static const QRegularExpression re(QStringLiteral(R"(^(\d{1,3})[xX](\d{1,3})$)"));
-    const auto m = re.match(cmd.value(QStringLiteral("board")));
-    if (!m.hasMatch())
-        return cmd.usageError(
-            QStringLiteral("--board must be COLSxROWS of inner corners, e.g. 9x6"));
-    const auto square = cmd.number(cmd.value(QStringLiteral("square")), QStringLiteral("--square"));
-    if (!square)
+    const auto boardSpec = boardFromOptions(cmd);
+    if (!boardSpec)
         return kExitUsage;
-    BoardSpec board{{m.captured(1).toInt(), m.captured(2).toInt()}, *square};
-    if (const std::string bad = board.validate(); !bad.empty())
-        return cmd.usageError(QString::fromStdString(bad));
+    const BoardSpec board = *boardSpec;
     CalibrationOptions options;
     if (cmd.isSet(QStringLiteral("model")) &&
         !distortionModelFromString(cmd.value(QStringLiteral("model")).toStdString(), options.model))
@@ -204,11 +226,7 @@ int runTablePose(const QStringList& args) {
                 args);
     cmd.addOption({QStringLiteral("calib"), QStringLiteral("Calibration file of this camera."),
                    QStringLiteral("FILE")});
-    cmd.addOption({QStringLiteral("board"),
-                   QStringLiteral("Inner corners, columns x rows (e.g. 9x6)."),
-                   QStringLiteral("COLSxROWS")});
-    cmd.addOption(
-        {QStringLiteral("square"), QStringLiteral("Square size in mm."), QStringLiteral("MM")});
+    addBoardOptions(cmd);
     cmd.addOption({QStringLiteral("origin"),
                    QStringLiteral(
                        "Where the board's first corner lies in the table frame, mm (default 0,0)."),
@@ -218,20 +236,12 @@ int runTablePose(const QStringList& args) {
                    QStringLiteral("FILE")});
     if (!cmd.parse(1, 1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
-    if (!cmd.isSet(QStringLiteral("calib")) || !cmd.isSet(QStringLiteral("board")) ||
-        !cmd.isSet(QStringLiteral("square")))
-        return cmd.usageError(QStringLiteral("--calib, --board and --square are required"));
-    static const QRegularExpression re(QStringLiteral(R"(^(\d{1,3})[xX](\d{1,3})$)"));
-    const auto m = re.match(cmd.value(QStringLiteral("board")));
-    if (!m.hasMatch())
-        return cmd.usageError(
-            QStringLiteral("--board must be COLSxROWS of inner corners, e.g. 9x6"));
-    const auto square = cmd.number(cmd.value(QStringLiteral("square")), QStringLiteral("--square"));
-    if (!square)
+    if (!cmd.isSet(QStringLiteral("calib")))
+        return cmd.usageError(QStringLiteral("--calib is required"));
+    const auto boardSpec = boardFromOptions(cmd);
+    if (!boardSpec)
         return kExitUsage;
-    const BoardSpec board{{m.captured(1).toInt(), m.captured(2).toInt()}, *square};
-    if (const std::string bad = board.validate(); !bad.empty())
-        return cmd.usageError(QString::fromStdString(bad));
+    const BoardSpec board = *boardSpec;
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     if (cmd.isSet(QStringLiteral("origin"))) {
         const QStringList parts = cmd.value(QStringLiteral("origin")).split(QLatin1Char(','));
@@ -300,11 +310,7 @@ int runRenderBoard(const QStringList& args) {
             "[--blur SIGMA] [--noise SIGMA] [--json]"),
         args);
     addCameraOptions(cmd);
-    cmd.addOption({QStringLiteral("board"),
-                   QStringLiteral("Inner corners, columns x rows (e.g. 9x6)."),
-                   QStringLiteral("COLSxROWS")});
-    cmd.addOption(
-        {QStringLiteral("square"), QStringLiteral("Square size in mm."), QStringLiteral("MM")});
+    addBoardOptions(cmd);
     cmd.addOption(
         {QStringLiteral("pose"),
          QStringLiteral("The six arguments are the board's pose in the camera frame: rotations "
@@ -329,17 +335,10 @@ int runRenderBoard(const QStringList& args) {
                    QStringLiteral("SIGMA")});
     if (!cmd.parse(0, 6))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
-    static const QRegularExpression re(QStringLiteral(R"(^(\d{1,3})[xX](\d{1,3})$)"));
-    const auto m = re.match(cmd.value(QStringLiteral("board")));
-    const auto square =
-        m.hasMatch() && cmd.isSet(QStringLiteral("square"))
-            ? cmd.number(cmd.value(QStringLiteral("square")), QStringLiteral("--square"))
-            : std::nullopt;
-    if (!square)
-        return cmd.usageError(QStringLiteral("--board COLSxROWS and --square MM are required"));
-    const BoardSpec board{{m.captured(1).toInt(), m.captured(2).toInt()}, *square};
-    if (const std::string bad = board.validate(); !bad.empty())
-        return cmd.usageError(QString::fromStdString(bad));
+    const auto boardSpec = boardFromOptions(cmd);
+    if (!boardSpec)
+        return kExitUsage;
+    const BoardSpec board = *boardSpec;
     if (!cmd.isSet(QStringLiteral("out")))
         return cmd.usageError(QStringLiteral("--out is required"));
     int code = kExitOk;
