@@ -29,8 +29,8 @@ BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, double 
         cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
     else
         grey = image;
-    if (grey.depth() != CV_8U) {
-        out.reason = "the image must have 8-bit samples";
+    if (grey.type() != CV_8UC1) {
+        out.reason = "the image must be an 8-bit grey or colour image";
         return out;
     }
     const double scale = std::min(1.0, 1280.0 / grey.cols);

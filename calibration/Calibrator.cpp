@@ -39,11 +39,21 @@ Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& vie
                                          const CalibrationOptions& options) {
     if (const std::string bad = board.validate(); !bad.empty())
         return Result<CalibrationResult>::failure(bad);
+    CalibrationResult result;
     std::vector<CalibrationView> used;
-    for (const CalibrationView& v : views)
+    for (const CalibrationView& v : views) {
         if (int(v.corners.size()) == board.cornerCount())
             used.push_back(v);
-    CalibrationResult result;
+        else
+            result.rejected.push_back({v.name, "has " + std::to_string(v.corners.size()) +
+                                                   " corners, the board " +
+                                                   std::to_string(board.cornerCount())});
+    }
+    // Outlier rejection may take away at most a quarter of the views: beyond that the views
+    // disagree as a whole, and the operator should know rather than get a calibration of a chosen
+    // few.
+    const std::size_t maxRemovals = used.size() / 4;
+    std::size_t removed = 0;
     result.imageSize = imageSize;
     result.model = options.model;
     int flags = 0;
@@ -90,8 +100,9 @@ Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& vie
         std::sort(sorted.begin(), sorted.end());
         const double median = sorted[sorted.size() / 2];
         const auto worst = std::max_element(errors.begin(), errors.end());
-        if (int(used.size()) > options.minViews && *worst > options.outlierFactor * median &&
-            *worst > options.outlierFloorPx) {
+        if (int(used.size()) > options.minViews && removed < maxRemovals && median > 0 &&
+            *worst > options.outlierFactor * median && *worst > options.outlierFloorPx) {
+            ++removed;
             const std::size_t k = std::size_t(worst - errors.begin());
             std::ostringstream s;
             s.precision(3);
@@ -102,14 +113,28 @@ Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& vie
             used.erase(used.begin() + std::ptrdiff_t(k));
             continue;
         }
+        if (!cv::checkRange(K) || !cv::checkRange(D) || !std::isfinite(rms) ||
+            K.at<double>(0, 0) <= 0 || K.at<double>(1, 1) <= 0)
+            return Result<CalibrationResult>::failure(
+                "calibration did not converge to a usable camera: capture views "
+                "that tilt the board and cover the image");
         result.fx = K.at<double>(0, 0);
         result.fy = K.at<double>(1, 1);
         result.cx = K.at<double>(0, 2);
         result.cy = K.at<double>(1, 2);
         for (int i = 0; i < 5; ++i)
             result.dist[i] = D.at<double>(i);
+        // OpenCV 4.6 divides the squared residuals by the point count where there are two residuals
+        // per point (fixed in 4.7), which inflates every deviation by sqrt((2P - k) / (P - k)) for
+        // P points and k free parameters; undone here (checked by a Monte Carlo run in the tests).
+        int freeIntrinsics = 0;
         for (int i = 0; i < 9; ++i)
-            result.stdDev[i] = stdIntr.rows > i ? stdIntr.at<double>(i) : 0.0;
+            freeIntrinsics += stdIntr.rows > i && stdIntr.at<double>(i) > 0;
+        const double points = double(used.size()) * double(object.size());
+        const double k = freeIntrinsics + 6.0 * double(used.size());
+        const double deflate = points > k ? std::sqrt((points - k) / (2 * points - k)) : 1.0;
+        for (int i = 0; i < 9; ++i)
+            result.stdDev[i] = stdIntr.rows > i ? deflate * stdIntr.at<double>(i) : 0.0;
         result.rmsPx = rms;
         result.perViewRmsPx = errors;
         for (const CalibrationView& v : used)

@@ -14,6 +14,10 @@ CoverageReport assessCoverage(const std::vector<CalibrationView>& views, const B
                               cv::Size size, const CoverageTargets& targets) {
     CoverageReport r;
     r.cornersPerCell.assign(std::size_t(r.gridCols * r.gridRows), 0);
+    if (size.width <= 0 || size.height <= 0) {
+        r.missing.push_back("no image size: capture a view first");
+        return r;
+    }
     const std::vector<cv::Point3f> object = board.objectPoints();
     std::vector<cv::Point2f> planar;
     for (const cv::Point3f& p : object)

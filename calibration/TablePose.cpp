@@ -21,6 +21,11 @@ Result<TablePose> estimateTablePose(const CameraModel& camera, const BoardSpec& 
     std::vector<cv::Point2f> corners = cornersIn;
     // Read the board with its columns running to the right in the image.
     const cv::Point2f along = corners[std::size_t(board.innerCorners.width - 1)] - corners[0];
+    // Which way the columns run decides the table frame; near the vertical it would be a coin toss.
+    if (std::abs(along.x) < std::abs(along.y))
+        return Result<TablePose>::failure(
+            "the board's columns run up and down the image: turn the board so that its "
+            "long side runs left to right");
     if (along.x < 0)
         std::reverse(corners.begin(), corners.end());
 

@@ -14,8 +14,9 @@
 namespace sorter {
 
 struct TablePose {
-    // The table frame (origin at the board's first corner plus the configured offset, x along the
-    // board's columns, z up out of the table) in the camera frame.
+    // The table frame in the camera frame: x along the board's columns (left to right in the
+    // image), z up out of the table, the board's first corner (top left in the image) at the
+    // configured position in it.
     Eigen::Isometry3d T_cam_table = Eigen::Isometry3d::Identity();
     double cameraHeightMm = 0; // optical centre above the table plane
     double tiltDeg = 0;        // optical axis against the table's normal

@@ -227,10 +227,11 @@ int runTablePose(const QStringList& args) {
     cmd.addOption({QStringLiteral("calib"), QStringLiteral("Calibration file of this camera."),
                    QStringLiteral("FILE")});
     addBoardOptions(cmd);
-    cmd.addOption({QStringLiteral("origin"),
-                   QStringLiteral(
-                       "Where the board's first corner lies in the table frame, mm (default 0,0)."),
-                   QStringLiteral("X,Y")});
+    cmd.addOption(
+        {QStringLiteral("origin"),
+         QStringLiteral("Where the board's first corner (top left in the image) lies in the "
+                        "table frame, mm; Z is the board's thickness (default 0,0,0)."),
+         QStringLiteral("X,Y[,Z]")});
     cmd.addOption({QStringLiteral("out"),
                    QStringLiteral("Write the calibration with this table pose here."),
                    QStringLiteral("FILE")});
@@ -245,9 +246,10 @@ int runTablePose(const QStringList& args) {
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
     if (cmd.isSet(QStringLiteral("origin"))) {
         const QStringList parts = cmd.value(QStringLiteral("origin")).split(QLatin1Char(','));
-        if (parts.size() != 2)
-            return cmd.usageError(QStringLiteral("--origin takes X,Y in mm"));
-        for (int i = 0; i < 2; ++i) {
+        if (parts.size() != 2 && parts.size() != 3)
+            return cmd.usageError(
+                QStringLiteral("--origin takes X,Y or X,Y,Z in mm (Z: the board's thickness)"));
+        for (int i = 0; i < int(parts.size()); ++i) {
             const auto v = cmd.number(parts[i].trimmed(), QStringLiteral("--origin"));
             if (!v)
                 return kExitUsage;
@@ -380,8 +382,10 @@ int runRenderBoard(const QStringList& args) {
         const auto seed = n ? cmd.optionNumber(QStringLiteral("seed"), 1) : std::nullopt;
         if (!seed)
             return kExitUsage;
-        if (*n < 1 || *n > 200)
-            return cmd.usageError(QStringLiteral("--views must be between 1 and 200"));
+        if (*n < 1 || *n > 200 || *n != std::floor(*n) || *seed < 0 || *seed != std::floor(*seed))
+            return cmd.usageError(
+                QStringLiteral("--views must be a whole number from 1 to 200 and --seed a whole "
+                               "number >= 0"));
         views = randomBoardViews(*camera, board, int(*n), std::uint64_t(*seed));
     } else {
         const QStringList parts = cmd.value(QStringLiteral("on-table")).split(QLatin1Char(','));

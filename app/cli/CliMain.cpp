@@ -6,6 +6,7 @@
 #include <QCoreApplication>
 
 #include <cstdio>
+#include <exception>
 
 namespace {
 
@@ -65,8 +66,17 @@ int main(int argc, char** argv) {
         return sorter::cli::kExitOk;
     }
     for (const Subcommand& c : kCommands)
-        if (name == QLatin1String(c.name))
-            return c.run(args.mid(2));
+        if (name == QLatin1String(c.name)) {
+            // The last line of defence: a library error becomes a reported failure, not an abort.
+            try {
+                return c.run(args.mid(2));
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "sorter-cli %s: internal error: %s\n", c.name, e.what());
+                if (args.contains(QLatin1String("--json")))
+                    std::printf("{\"error\":\"internal error (see stderr)\"}\n");
+                return sorter::cli::kExitFailure;
+            }
+        }
     std::fprintf(stderr, "sorter-cli: unknown command '%s'\n\n", qPrintable(name));
     printUsage(stderr);
     return sorter::cli::kExitUsage;

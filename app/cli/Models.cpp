@@ -22,10 +22,11 @@ void addCameraOptions(Command& cmd) {
                    QStringLiteral("Camera height above the table in mm (default %1).")
                        .arg(CameraModel::kDefaultHeightMm),
                    QStringLiteral("MM")});
-    cmd.addOption({QStringLiteral("calib"),
-                   QStringLiteral("Calibration file (intrinsics, distortion and, if recorded, the table "
-                                  "pose); default the paper's camera."),
-                   QStringLiteral("FILE")});
+    cmd.addOption(
+        {QStringLiteral("calib"),
+         QStringLiteral("Calibration file (intrinsics, distortion and, if recorded, the table "
+                        "pose); default the paper's camera."),
+         QStringLiteral("FILE")});
     cmd.addOption(
         {QStringLiteral("size"),
          QStringLiteral("Frame size the camera delivers, e.g. 1000x750 (default 4000x3000)."),

@@ -82,6 +82,10 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
                 path + ": 'distortion_coefficients' must hold 4 or 5 numbers "
                        "(k1, k2, p1, p2[, k3])");
         K.convertTo(K, CV_64F);
+        if (K.at<double>(1, 0) != 0 || K.at<double>(2, 0) != 0 || K.at<double>(2, 1) != 0 ||
+            K.at<double>(2, 2) != 1)
+            return Result<CalibrationRecord>::failure(
+                path + ": 'camera_matrix' must be [fx s cx; 0 fy cy; 0 0 1]");
         D.convertTo(D, CV_64F);
         r.fx = K.at<double>(0, 0);
         r.skew = K.at<double>(0, 1);
@@ -90,7 +94,7 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
         r.cy = K.at<double>(1, 2);
         for (std::size_t i = 0; i < D.total(); ++i)
             r.distortion[i] = D.at<double>(int(i));
-        if (root["rms_px"].isReal())
+        if (root["rms_px"].isReal() || root["rms_px"].isInt())
             r.rmsPx = root["rms_px"].real();
         if (root["distortion_model"].isString())
             r.model = root["distortion_model"].string();
@@ -105,17 +109,18 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
                              : 0;
         }
         for (const cv::FileNode& v : root["views"]) {
-            if (v["name"].isString())
-                r.views.push_back(v["name"].string());
-            r.perViewRmsPx.push_back(v["rms_px"].isReal() ? v["rms_px"].real() : 0.0);
+            r.views.push_back(v["name"].isString() ? v["name"].string() : std::string());
+            r.perViewRmsPx.push_back(
+                v["rms_px"].isReal() || v["rms_px"].isInt() ? v["rms_px"].real() : 0.0);
         }
         cv::Mat R, t;
         root["R_cam_table"] >> R;
         root["t_cam_table_mm"] >> t;
         if (!R.empty() || !t.empty()) {
             if (R.rows != 3 || R.cols != 3 || t.total() != 3)
-                return Result<CalibrationRecord>::failure(path + ": 'R_cam_table' must be 3 x 3 and 't_cam_table_mm' "
-                                                                 "hold 3 numbers");
+                return Result<CalibrationRecord>::failure(
+                    path + ": 'R_cam_table' must be 3 x 3 and 't_cam_table_mm' "
+                           "hold 3 numbers");
             R.convertTo(R, CV_64F);
             t.convertTo(t, CV_64F);
             r.hasTablePose = true;
@@ -126,12 +131,12 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
             }
         }
         // The model must be usable, whatever else the file says.
-        CameraModel check = r.applyTo(CameraModel::paper());
-        if (const std::string bad = check.validate();
-            !bad.empty() || r.imageWidth <= 0 || r.imageHeight <= 0)
+        if (r.imageWidth <= 0 || r.imageHeight <= 0)
             return Result<CalibrationRecord>::failure(
-                path + ": not a usable calibration: " +
-                (bad.empty() ? std::string("image size must be positive") : bad));
+                path + ": not a usable calibration: image size must be positive");
+        const CameraModel check = r.applyTo(CameraModel::paper());
+        if (const std::string bad = check.validate(); !bad.empty())
+            return Result<CalibrationRecord>::failure(path + ": not a usable calibration: " + bad);
         return Result<CalibrationRecord>::success(r);
     } catch (const cv::Exception& e) {
         return Result<CalibrationRecord>::failure(path + ": malformed file: " + e.err);

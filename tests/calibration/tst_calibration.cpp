@@ -15,6 +15,7 @@
 #include <QTemporaryDir>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
+#include <random>
 
 #include <QtTest>
 
@@ -50,6 +51,7 @@ class TestCalibration : public QObject {
   private slots:
     void detectedCornersAreSubPixelAccurate();
     void recoversThePaperCamera();
+    void standardDeviationsMatchTheScatter();
     void corruptedViewIsRejected();
     void tooFewViewsAreRefused();
     void noBoardIsReported();
@@ -101,6 +103,53 @@ void TestCalibration::recoversThePaperCamera() {
     QVERIFY(r->rejected.empty());
     for (double s : r->stdDev)
         QVERIFY(std::isfinite(s) && s >= 0);
+}
+
+void TestCalibration::standardDeviationsMatchTheScatter() {
+    // 100 calibrations of the same 15 views with fresh corner noise of 0.1 px: the reported
+    // standard deviation of fx must match the scatter of fx. OpenCV 4.6 alone reports ~1.4 x (its
+    // residual variance uses the point count, not twice it); the corrected value measured 1.01 x
+    // over 200 runs. With 100 runs the scatter itself is known to ~7 %, hence [0.8, 1.25].
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    const auto views = randomBoardViews(cam, kBoard, 15, 5);
+    std::vector<std::vector<cv::Point2f>> truth;
+    for (const BoardView& v : views) {
+        std::vector<cv::Point2f> c;
+        for (const cv::Point3f& p : kBoard.objectPoints()) {
+            const Eigen::Vector3d pc = v.T_cam_board * Eigen::Vector3d(p.x, p.y, p.z);
+            const Eigen::Vector2d px = cam.normalizedToPixel({pc.x() / pc.z(), pc.y() / pc.z()});
+            c.emplace_back(float(px.x()), float(px.y()));
+        }
+        truth.push_back(c);
+    }
+    std::mt19937 rng(1);
+    std::normal_distribution<float> noise(0, 0.1f);
+    CalibrationOptions options;
+    options.outlierFactor = 1e9; // keep every view: the statistics are the point here
+    std::vector<double> fx;
+    double reported = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+        std::vector<CalibrationView> vs;
+        for (const auto& c : truth) {
+            auto noisy = c;
+            for (cv::Point2f& p : noisy)
+                p += cv::Point2f(noise(rng), noise(rng));
+            vs.push_back({"v", noisy});
+        }
+        const auto r = calibrateViews(vs, kBoard, {1000, 750}, options);
+        QVERIFY(r.ok());
+        fx.push_back(r->fx);
+        reported += r->stdDev[0];
+    }
+    double mean = 0, var = 0;
+    for (double f : fx)
+        mean += f / double(fx.size());
+    for (double f : fx)
+        var += (f - mean) * (f - mean) / double(fx.size() - 1);
+    const double ratio = reported / double(fx.size()) / std::sqrt(var);
+    qInfo("sd(fx): scatter %.4f px, reported %.4f px, ratio %.3f", std::sqrt(var),
+          reported / double(fx.size()), ratio);
+    QVERIFY(ratio > 0.8 && ratio < 1.25);
 }
 
 void TestCalibration::corruptedViewIsRejected() {
