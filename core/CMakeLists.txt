@@ -9,6 +9,8 @@ add_library(sorter_core STATIC
   Kinematics.h Kinematics.cpp
   Result.h
   Workspace.h Workspace.cpp
+  motion/PickPlace.h motion/PickPlace.cpp
+  motion/ServoMap.h motion/ServoMap.cpp
   vision/Detector.h vision/Detector.cpp
   vision/Overlay.h vision/Overlay.cpp
   vision/SceneRenderer.h vision/SceneRenderer.cpp

@@ -1,0 +1,160 @@
+// Pick-and-place planning over the IK and the servo map.
+#include "PickPlace.h"
+
+#include "core/Angles.h"
+#include "core/InverseKinematics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sorter {
+
+double synchronizedDurationS(const ServoMap& map, const ServoAngles& from, const ServoAngles& to) {
+    double t = 0;
+    for (int i = 0; i < kServoCount; ++i) {
+        const double travel = i < kArmJoints
+                                  ? std::abs(radToDeg(to.jointsRad[i] - from.jointsRad[i]))
+                                  : std::abs(to.gripperDeg - from.gripperDeg);
+        t = std::max(t, travel / map.servos[i].maxSpeedDegPerS);
+    }
+    return t;
+}
+
+Result<std::vector<JointVector>> straightLine(const ArmModel& arm, const Eigen::Vector3d& fromMm,
+                                              const Eigen::Vector3d& toMm, double pitchRad,
+                                              double stepMm, const JointVector& qStart) {
+    const double length = (toMm - fromMm).norm();
+    const int n = std::max(1, int(std::ceil(length / std::max(stepMm, 1e-3))));
+    std::vector<JointVector> out;
+    JointVector q = qStart;
+    for (int k = 0; k <= n; ++k) {
+        IkRequest req;
+        req.positionMm = fromMm + (toMm - fromMm) * (double(k) / n);
+        req.pitchRad = pitchRad;
+        req.searchPitch = false; // a straight segment keeps its pitch
+        req.elbow = ElbowPreference::Any;
+        const IkResult r = solveIk(arm, req, q);
+        if (!r.ok())
+            return Result<std::vector<JointVector>>::failure("sample " + std::to_string(k) +
+                                                             " of " + std::to_string(n) + ": " +
+                                                             describe(arm, r));
+        q = r.chosenSolution()->q;
+        out.push_back(q);
+    }
+    return Result<std::vector<JointVector>>::success(out);
+}
+
+namespace {
+
+// A step from the last pose: its waypoints as angles and pulses, its time at the speed limits.
+Result<MotionStep> makeStep(const ServoMap& map, const std::string& name, const ServoAngles& from,
+                            const std::vector<ServoAngles>& waypoints, double minDurationS) {
+    MotionStep s;
+    s.name = name;
+    ServoAngles prev = from;
+    for (const ServoAngles& w : waypoints) {
+        const Result<ServoPulses> p = anglesToPulses(map, w);
+        if (!p)
+            return Result<MotionStep>::failure(name + ": " + p.error());
+        s.waypoints.push_back(w);
+        s.pulses.push_back(p.value());
+        s.durationS += synchronizedDurationS(map, prev, w);
+        prev = w;
+    }
+    s.durationS = std::max(s.durationS, minDurationS);
+    return Result<MotionStep>::success(s);
+}
+
+} // namespace
+
+Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
+                                  const PickPlaceConfig& c, const Eigen::Vector3d& fruitMm,
+                                  int grade, const ServoAngles& current) {
+    if (grade < 0 || grade > 2)
+        return Result<PickPlan>::failure("grade must be 0 (small), 1 (medium) or 2 (large)");
+    if (const std::string bad = map.validate(); !bad.empty())
+        return Result<PickPlan>::failure(bad);
+    PickPlan plan;
+
+    // The grasp pitch: the steepest in the arm's range (from -90 deg, straight down) at which the
+    // whole descent, from `approachAboveMm` back along the tool axis down to the fruit, is
+    // reachable.
+    const Eigen::Vector3d radial = Eigen::Vector3d(fruitMm.x(), fruitMm.y(), 0).normalized();
+    std::vector<JointVector> descent;
+    Eigen::Vector3d above;
+    std::string lastReason;
+    const double step = arm.pitchSearchStepRad;
+    for (double p = std::max(degToRad(-90), arm.pitchSearchMinRad);
+         p <= arm.pitchSearchMaxRad + 1e-12; p += step) {
+        const Eigen::Vector3d toolAxis =
+            std::cos(p) * radial + std::sin(p) * Eigen::Vector3d::UnitZ();
+        const Eigen::Vector3d start = fruitMm - c.approachAboveMm * toolAxis;
+        const auto line = straightLine(arm, start, fruitMm, p, c.stepMm, current.jointsRad);
+        if (line) {
+            descent = line.value();
+            above = start;
+            plan.pitchRad = p;
+            break;
+        }
+        if (lastReason.empty())
+            lastReason = line.error(); // the reason at the steepest pitch
+    }
+    if (descent.empty())
+        return Result<PickPlan>::failure(
+            "grasp: no pitch in the arm's range reaches the fruit and the " +
+            std::to_string(int(c.approachAboveMm)) +
+            " mm above it (at the steepest: " + lastReason + ")");
+
+    auto angles = [](const JointVector& q, double gripper) { return ServoAngles{q, gripper}; };
+    ServoAngles pose = current;
+    auto add = [&](const std::string& name, const std::vector<ServoAngles>& wps,
+                   double minS) -> std::string {
+        Result<MotionStep> s = makeStep(map, name, pose, wps, minS);
+        if (!s)
+            return s.error();
+        pose = s->waypoints.back();
+        plan.cycleTimeS += s->durationS;
+        plan.steps.push_back(std::move(s.value()));
+        return {};
+    };
+    auto line = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double gripper,
+                    std::vector<ServoAngles>& out) -> std::string {
+        const auto l = straightLine(arm, from, to, plan.pitchRad, c.stepMm, pose.jointsRad);
+        if (!l)
+            return l.error();
+        for (const JointVector& q : l.value())
+            out.push_back(angles(q, gripper));
+        return {};
+    };
+
+    std::string err;
+    std::vector<ServoAngles> wps;
+    if (!(err = add("approach", {angles(descent.front(), c.gripperOpenDeg)}, 0)).empty())
+        return Result<PickPlan>::failure(err);
+    for (std::size_t k = 1; k < descent.size(); ++k)
+        wps.push_back(angles(descent[k], c.gripperOpenDeg));
+    if (!(err = add("descend", wps, 0)).empty())
+        return Result<PickPlan>::failure("descend: " + err);
+    if (!(err = add("close gripper", {angles(pose.jointsRad, c.gripperClosedDeg)}, c.gripperTimeS))
+             .empty())
+        return Result<PickPlan>::failure(err);
+    wps.clear();
+    if (!(err = line(fruitMm, above, c.gripperClosedDeg, wps)).empty() ||
+        !(err = add("lift", wps, 0)).empty())
+        return Result<PickPlan>::failure("lift: " + err);
+    IkRequest bin;
+    bin.positionMm = c.binsMm[std::size_t(grade)];
+    const IkResult b = solveIk(arm, bin, pose.jointsRad);
+    if (!b.ok())
+        return Result<PickPlan>::failure("move to the bin: " + describe(arm, b));
+    if (!(err = add("move to the bin", {angles(b.chosenSolution()->q, c.gripperClosedDeg)}, 0))
+             .empty())
+        return Result<PickPlan>::failure(err);
+    if (!(err = add("release", {angles(pose.jointsRad, c.gripperOpenDeg)}, c.gripperTimeS)).empty())
+        return Result<PickPlan>::failure(err);
+    if (!(err = add("return to wait", {angles(c.waitPose, c.gripperOpenDeg)}, 0)).empty())
+        return Result<PickPlan>::failure(err);
+    return Result<PickPlan>::success(plan);
+}
+
+} // namespace sorter

@@ -1,0 +1,62 @@
+// Motion of the pick-and-place cycle as data: synchronised joint moves (every joint starts and
+// arrives together, the slowest at its speed limit), straight Cartesian descents and lifts sampled
+// through the IK, and the sequence approach - descend - close - lift - to the bin - release - wait.
+#pragma once
+
+#include "ServoMap.h"
+#include "core/ArmModel.h"
+#include "core/Result.h"
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sorter {
+
+// Time of a synchronised move: the largest joint travel over that joint's speed limit.
+double synchronizedDurationS(const ServoMap& map, const ServoAngles& from, const ServoAngles& to);
+
+// Joint waypoints along the straight line from `fromMm` to `toMm` at a constant tool pitch, one
+// every `stepMm` (both ends included), each solved by IK and checked against the joint limits. The
+// branch is kept continuous: each sample is solved nearest to the previous one.
+Result<std::vector<JointVector>> straightLine(const ArmModel& arm, const Eigen::Vector3d& fromMm,
+                                              const Eigen::Vector3d& toMm, double pitchRad,
+                                              double stepMm, const JointVector& qStart);
+
+struct PickPlaceConfig {
+    double approachAboveMm =
+        40; // approach and lift this far above the grasp point (the paper arm is small)
+    // Drop points per grade (small, medium, large) in the base frame, on the arm's right within the
+    // reach of joint 1's +-90 deg.
+    std::array<Eigen::Vector3d, 3> binsMm = {Eigen::Vector3d(30, -150, 90),
+                                             Eigen::Vector3d(100, -115, 90),
+                                             Eigen::Vector3d(150, -40, 90)};
+    JointVector waitPose =
+        JointVector(0, 1.4, -1.2, -1.2); // rad: arm folded up, out of the camera's view
+    double gripperOpenDeg = 0, gripperClosedDeg = 70;
+    double gripperTimeS = 0.35; // to close or open
+    double stepMm = 5;          // Cartesian sampling
+};
+
+struct MotionStep {
+    std::string name;
+    std::vector<ServoAngles> waypoints; // the step ends at the last one
+    std::vector<ServoPulses> pulses;    // the same, as pulses
+    double durationS = 0;
+};
+
+struct PickPlan {
+    std::vector<MotionStep> steps;
+    double cycleTimeS = 0;
+    double pitchRad = 0; // the grasp pitch the IK found
+};
+
+// Plans the whole cycle for a fruit whose centre is at `fruitMm` (base frame), graded `grade`
+// (0 small, 1 medium, 2 large), from `current`. Refused with the step and the reason when any part
+// of it cannot be reached or leaves a servo's limits.
+Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
+                                  const PickPlaceConfig& config, const Eigen::Vector3d& fruitMm,
+                                  int grade, const ServoAngles& current);
+
+} // namespace sorter
