@@ -11,6 +11,7 @@ add_library(sorter_core STATIC
   Workspace.h Workspace.cpp
   motion/PickPlace.h motion/PickPlace.cpp
   motion/ServoMap.h motion/ServoMap.cpp
+  servo/Ssc32Protocol.h servo/Ssc32Protocol.cpp
   vision/Detector.h vision/Detector.cpp
   vision/Overlay.h vision/Overlay.cpp
   vision/SceneRenderer.h vision/SceneRenderer.cpp
