@@ -11,6 +11,7 @@ add_library(sorter_cli_commands STATIC
   cli/CameraCommands.cpp
   cli/VisionCommands.cpp
   cli/CalibrationCommands.cpp
+  cli/ServoSimCommand.cpp
 )
 target_include_directories(sorter_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_cli_commands PUBLIC sorter_core sorter_io sorter_calibration Qt6::Core PRIVATE sorter_warnings)

@@ -32,6 +32,8 @@ const Subcommand kCommands[] = {
      sorter::cli::runTablePose},
     {"render-board", "render a chessboard through the camera model (synthetic views)",
      sorter::cli::runRenderBoard},
+    {"servo-sim", "simulated SSC-32 servo controller on a pseudo-terminal (prints its path)",
+     sorter::cli::runServoSim},
     {"eval-vision", "detection against ground truth over many synthetic scenes",
      sorter::cli::runEvalVision},
 };

@@ -15,5 +15,6 @@ int runEvalVision(const QStringList& args);
 int runCalibrate(const QStringList& args);
 int runTablePose(const QStringList& args);
 int runRenderBoard(const QStringList& args);
+int runServoSim(const QStringList& args);
 
 } // namespace sorter::cli

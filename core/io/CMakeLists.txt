@@ -5,6 +5,7 @@ add_library(sorter_io STATIC
   GradeTableFile.h GradeTableFile.cpp
   CalibrationFile.h CalibrationFile.cpp
   FrameSource.h FrameSource.cpp
+  PtyServoSimulator.h PtyServoSimulator.cpp
   ImageFile.h ImageFile.cpp
   YamlNodes.h YamlNodes.cpp
 )
