@@ -152,7 +152,8 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
 
     const auto start = std::chrono::steady_clock::now();
     auto t = start;
-    const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
+    factor_ = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
+    const int factor = factor_;
     const cv::Mat* working = &bgr;
     if (factor > 1) {
         // Every factor-th pixel: segmentation only has to find the blobs (the median filter takes
@@ -258,7 +259,7 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
 
 void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const {
     const std::vector<cv::Point>& contour = contours_[blob];
-    const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
+    const int factor = factor_; // set by detectInto for this frame
     const int pad = 2 * factor + 4;
     cv::Rect roi = cv::boundingRect(contour);
     roi.x -= pad;

@@ -121,6 +121,7 @@ class Detector {
     DetectorConfig config_;
     DetectionTimings timings_;
     // Scratch, reused from frame to frame.
+    int factor_ = 1; // working-image reduction of the current frame
     cv::Mat small_, feature_, featureEq_, filtered_, mask_;
     std::vector<std::vector<cv::Point>> contours_;
     std::vector<int> blobs_; // indices into contours_ of the blobs worth measuring

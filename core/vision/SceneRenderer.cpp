@@ -68,19 +68,9 @@ SceneRenderer::SceneRenderer(const CameraModel& camera) : camera_(camera) {
 
     // The table: a light, nearly neutral surface with soft blotches and a faint grain, so that its
     // colour never resembles a fruit's. Texels cover what the camera sees at table level.
-    double minX = 0, maxX = 0, minY = 0, maxY = 0;
-    bool first = true;
-    for (double u : {0.0, double(camera.imageWidth - 1)})
-        for (double v : {0.0, double(camera.imageHeight - 1)}) {
-            const auto p = camera.pixelToTable(u, v, 0.0);
-            if (!p)
-                continue;
-            minX = first ? p->x() : std::min(minX, p->x());
-            maxX = first ? p->x() : std::max(maxX, p->x());
-            minY = first ? p->y() : std::min(minY, p->y());
-            maxY = first ? p->y() : std::max(maxY, p->y());
-            first = false;
-        }
+    const Eigen::AlignedBox2d area = visibleTableArea(camera, 0.0);
+    const double minX = area.min().x(), maxX = area.max().x(), minY = area.min().y(),
+                 maxY = area.max().y();
     const double margin = 20.0;
     textureOriginMm_ = {minX - margin, minY - margin};
     const int tw = std::clamp(int((maxX - minX + 2 * margin) / texelMm_) + 2, 16, 8192);

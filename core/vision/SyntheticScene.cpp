@@ -17,24 +17,11 @@ struct Placer {
 
     Placer(const CameraModel& cam, const SceneSpec& s, std::mt19937_64& r)
         : camera(cam), spec(s), rng(r) {
-        // The table area the image covers (its corners at table level bound it).
-        bool first = true;
-        for (double u : {0.0, double(cam.imageWidth - 1)})
-            for (double v : {0.0, double(cam.imageHeight - 1)})
-                for (double h : {0.0, 80.0}) {
-                    const auto p = cam.pixelToTable(u, v, h);
-                    if (!p)
-                        continue;
-                    if (first) {
-                        minX = maxX = p->x();
-                        minY = maxY = p->y();
-                        first = false;
-                    }
-                    minX = std::min(minX, p->x());
-                    maxX = std::max(maxX, p->x());
-                    minY = std::min(minY, p->y());
-                    maxY = std::max(maxY, p->y());
-                }
+        const Eigen::AlignedBox2d area = visibleTableArea(cam, 80.0);
+        minX = area.min().x();
+        maxX = area.max().x();
+        minY = area.min().y();
+        maxY = area.max().y();
     }
 
     // Conservative: the fruit's bounding box, corners and edge midpoints, all project inside.
@@ -201,6 +188,16 @@ int addRandomFruit(Scene& scene, const SceneSpec& spec, const CameraModel& camer
         }
     }
     return placed;
+}
+
+Eigen::AlignedBox2d visibleTableArea(const CameraModel& camera, double upToHeightMm) {
+    Eigen::AlignedBox2d box; // empty until extended
+    for (double u : {0.0, double(camera.imageWidth - 1)})
+        for (double v : {0.0, double(camera.imageHeight - 1)})
+            for (double h : {0.0, upToHeightMm})
+                if (const auto p = camera.pixelToTable(u, v, h))
+                    box.extend(p->head<2>());
+    return box;
 }
 
 int trueGrade(const SceneFruit& fruit, const GradeTable& table) {

@@ -6,6 +6,7 @@
 #include "core/Grading.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -76,6 +77,9 @@ Scene generateScene(const SceneSpec& spec, const CameraModel& camera);
 // Adds fruit to an existing scene where there is room (the cell simulation's new batch).
 // Returns how many were placed.
 int addRandomFruit(Scene& scene, const SceneSpec& spec, const CameraModel& camera, int count);
+
+// The part of the table the image's corners see, from table level up to `upToHeightMm` above it.
+Eigen::AlignedBox2d visibleTableArea(const CameraModel& camera, double upToHeightMm);
 
 // The class of a fruit's true diameter under a grade table (-1: outside every grade).
 int trueGrade(const SceneFruit& fruit, const GradeTable& table);
