@@ -21,6 +21,9 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     config_.liveFps = options.liveFps;
     config_.batchSpec.seed = options.seed;
     config_.batchSpec.varyLighting = false;
+    // The simulated fruit's shape until a profile says otherwise.
+    config_.detector.centreHeightRatio = flatteningOf(config_.batchSpec).mean;
+    config_.detector.centreHeightSigma = flatteningOf(config_.batchSpec).sigma;
     if (options.cell)
         applyCellFile(*options.cell, config_);
 

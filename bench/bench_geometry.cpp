@@ -125,4 +125,27 @@ void BM_MeasureFruit(benchmark::State& state) {
 }
 BENCHMARK(BM_MeasureFruit);
 
+// One fruit's spheroid fit as the detector runs it: 180 outline points with 0.2 px of noise, 25 deg
+// off the axis of a 1000 x 750 camera, started from the sphere inversion. Arg 0: flattening held at
+// the prior's mean; 1: measured.
+void BM_SpheroidFit(benchmark::State& state) {
+    CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    cam.distortion = {};
+    const Eigen::Vector3d o = cam.cameraPositionInTable();
+    const Eigen::Vector2d xy(o.x() + o.z() * std::tan(degToRad(25.0)), o.y() + 30);
+    auto points = spheroidOutlineNormalized(cam, xy, 28, 0.95, 180);
+    std::mt19937_64 rng(4);
+    std::normal_distribution<double> noise(0, 0.2 / cam.fx);
+    std::vector<Eigen::Vector2d> px;
+    for (auto& p : points) {
+        p += Eigen::Vector2d(noise(rng), noise(rng));
+        px.push_back(cam.normalizedToPixel(p));
+    }
+    const FlatteningPrior prior{0.97, state.range(0) ? 0.0173 : 0.0};
+    const auto start = measureFruitOutline(cam, px, prior.mean);
+    for (auto _ : state)
+        benchmark::DoNotOptimize(fitSpheroidOutline(cam, points, *start, prior, cam.fx, {3, 0.1}));
+}
+BENCHMARK(BM_SpheroidFit)->Arg(0)->Arg(1);
+
 } // namespace

@@ -116,6 +116,10 @@ void addGradingOptions(Command& cmd) {
          QStringLiteral("Height of the fruit's centre over its equatorial radius (default "
                         "1, a sphere)."),
          QStringLiteral("R")});
+    cmd.addOption({QStringLiteral("height-sigma"),
+                   QStringLiteral("How much that ratio varies from fruit to fruit (standard "
+                                  "deviation, default 0); above 0, each fruit's own is measured."),
+                   QStringLiteral("S")});
 }
 
 std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,
@@ -136,7 +140,8 @@ std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defau
     const auto gm = cmd.optionNumber(QStringLiteral("g"), g.paper.gMm2);
     const auto mm = gm ? cmd.optionNumber(QStringLiteral("m"), g.paper.mMm2) : std::nullopt;
     const auto ratio = mm ? cmd.optionNumber(QStringLiteral("height-ratio"), 1.0) : std::nullopt;
-    if (!ratio) {
+    const auto sigma = ratio ? cmd.optionNumber(QStringLiteral("height-sigma"), 0.0) : std::nullopt;
+    if (!sigma) {
         exitCode = kExitUsage;
         return std::nullopt;
     }
@@ -149,7 +154,12 @@ std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defau
         exitCode = cmd.usageError(QStringLiteral("--height-ratio must be in (0, 2]"));
         return std::nullopt;
     }
+    if (*sigma < 0 || *sigma > 0.5) {
+        exitCode = cmd.usageError(QStringLiteral("--height-sigma must be in [0, 0.5]"));
+        return std::nullopt;
+    }
     g.centreHeightRatio = *ratio;
+    g.centreHeightSigma = *sigma;
     if (cmd.isSet(QStringLiteral("grade-table"))) {
         const Result<GradeTable> t =
             loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());

@@ -12,7 +12,7 @@
 namespace sorter::cli {
 
 void addArmOptions(Command& cmd);
-// --mode, --g, --m, --grade-table, --height-ratio.
+// --mode, --g, --m, --grade-table, --height-ratio, --height-sigma.
 void addGradingOptions(Command& cmd);
 void addCameraOptions(Command& cmd);
 
@@ -25,6 +25,7 @@ struct GradingOptions {
     PaperThresholds paper;
     GradeTable table = GradeTable::threeClass();
     double centreHeightRatio = 1.0;
+    double centreHeightSigma = 0;
 };
 std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,
                                                  int& exitCode);

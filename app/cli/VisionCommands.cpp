@@ -45,6 +45,7 @@ std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defa
     c.paper = grading->paper;
     c.table = grading->table;
     c.centreHeightRatio = grading->centreHeightRatio;
+    c.centreHeightSigma = grading->centreHeightSigma;
     const auto median = cmd.optionNumber(QStringLiteral("median"), c.medianAperture);
     if (!median) {
         exitCode = kExitUsage;
@@ -85,6 +86,11 @@ QJsonObject detectionJson(const Detection& d, const Detector& detector) {
                   {QStringLiteral("confidence"), d.confidence}};
     o.insert(QStringLiteral("table_mm"), d.located ? QJsonValue(toJson(d.tableMm)) : QJsonValue());
     o.insert(QStringLiteral("diameter_mm"), d.located ? QJsonValue(d.diameterMm) : QJsonValue());
+    // Centre height over equatorial radius, and its standard deviation when measured (0: taken
+    // from --height-ratio).
+    o.insert(QStringLiteral("flattening"), d.located ? QJsonValue(d.flattening) : QJsonValue());
+    o.insert(QStringLiteral("flattening_sigma"),
+             d.located ? QJsonValue(d.flatteningSigma) : QJsonValue());
     return o;
 }
 
@@ -405,8 +411,13 @@ int runEvalVision(const QStringList& args) {
     if (!config)
         return code;
     // As a fruit profile would: the centre height of the fruit drawn, on average.
+    // and how much it varies.
+    SceneSpec drawn;
+    drawn.maxFlattening = *flattening;
     if (!cmd.isSet(QStringLiteral("height-ratio")))
-        config->centreHeightRatio = 1.0 - 0.5 * *flattening;
+        config->centreHeightRatio = flatteningOf(drawn).mean;
+    if (!cmd.isSet(QStringLiteral("height-sigma")))
+        config->centreHeightSigma = flatteningOf(drawn).sigma;
 
     SceneRenderer renderer(*camera);
     Detector detector(*camera, *config);

@@ -42,6 +42,16 @@ Result<Profile> loadProfile(const std::string& path) {
                                             mode + "'");
         if (const std::string bad = p.paper.validate(); !bad.empty())
             return Result<Profile>::failure(path + ": " + bad);
+        if (!root["centre_height_ratio"].empty() &&
+            !yaml::number(root, "centre_height_ratio", p.shape.mean, path, err))
+            return Result<Profile>::failure(err);
+        if (!root["centre_height_sigma"].empty() &&
+            !yaml::number(root, "centre_height_sigma", p.shape.sigma, path, err))
+            return Result<Profile>::failure(err);
+        if (!(p.shape.mean > 0 && p.shape.mean <= 2))
+            return Result<Profile>::failure(path + ": centre_height_ratio must be in (0, 2]");
+        if (!(p.shape.sigma >= 0 && p.shape.sigma <= 0.5))
+            return Result<Profile>::failure(path + ": centre_height_sigma must be in [0, 0.5]");
         const std::filesystem::path table =
             std::filesystem::path(path).parent_path() / p.gradeTableFile;
         const Result<GradeTable> t = loadGradeTable(table.string());
@@ -57,6 +67,8 @@ Result<Profile> loadProfile(const std::string& path) {
 std::string saveProfile(const Profile& p, const std::string& path) {
     if (const std::string bad = p.paper.validate(); !bad.empty())
         return bad;
+    if (!(p.shape.mean > 0 && p.shape.mean <= 2 && p.shape.sigma >= 0 && p.shape.sigma <= 0.5))
+        return "the fruit's centre height ratio must be in (0, 2] and its spread in [0, 0.5]";
     if (const std::string bad = p.table.validate(); !bad.empty())
         return bad;
     const std::filesystem::path file(path);
@@ -71,6 +83,8 @@ std::string saveProfile(const Profile& p, const std::string& path) {
     fs << "g_mm2" << p.paper.gMm2;
     fs << "m_mm2" << p.paper.mMm2;
     fs << "grade_table" << tableName;
+    fs << "centre_height_ratio" << p.shape.mean;
+    fs << "centre_height_sigma" << p.shape.sigma;
     return writeFileAtomically(path, fs.releaseAndGetString());
 }
 

@@ -3,6 +3,7 @@
 // profile when the line changes fruit.
 #pragma once
 
+#include "../FruitGeometry.h"
 #include "../Grading.h"
 #include "../Result.h"
 #include "../vision/SyntheticScene.h"
@@ -18,6 +19,9 @@ struct Profile {
     GradingMode mode = GradingMode::Paper;
     PaperThresholds paper;
     GradeTable table = GradeTable::threeClass();
+    // The fruit's shape (optional keys; a sphere when absent): centre height over equatorial
+    // radius, and its spread from fruit to fruit.
+    FlatteningPrior shape;
     std::string gradeTableFile; // as written in the profile (relative to its folder)
 };
 

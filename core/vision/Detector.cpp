@@ -19,6 +19,14 @@ namespace {
 // Chroma (R - B) / (R + G + B) scaled so that fruit (0.45 - 0.7) spans most of the 8-bit range.
 constexpr double kChromaScale = 320.0;
 
+// Along the outline, the stretch of image one edge point is read from: three parallel rays a pixel
+// apart, each interpolated bilinearly. Edge points closer than this share their errors.
+constexpr double kEdgeFootprintPx = 3.0;
+// What the rim correction leaves of an edge's shift: first order in the darkening slope, it
+// leaves about a tenth of a pixel (the mean diameter comes out 0.25 mm, 0.14 px of radius, short
+// at 1000 x 750), and that part differs around a fruit lit from one side.
+constexpr double kEdgeSystematicPx = 0.1;
+
 // kChromaScale / (R + G + B + 3) for every possible sum: a multiply per pixel instead of a divide.
 const std::array<float, 3 * 255 + 1>& chromaScaleTable() {
     static const std::array<float, 3 * 255 + 1> table = [] {
@@ -83,6 +91,8 @@ std::string DetectorConfig::validate() const {
         return "diameter limits must satisfy 0 <= min < max";
     if (!(centreHeightRatio > 0 && centreHeightRatio <= 2))
         return "centre height ratio must be in (0, 2]";
+    if (!(centreHeightSigma >= 0 && centreHeightSigma <= 0.5))
+        return "centre height spread must be in [0, 0.5]";
     if (const std::string p = paper.validate(); !p.empty())
         return p;
     if (mode == GradingMode::Physical)
@@ -446,6 +456,7 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
     constexpr float kHalfSpan = 6.0f, kStep = 0.5f; // profile: +-6 px in half-pixel steps
     constexpr int kSamples = int(2 * kHalfSpan / kStep) + 1;
     const std::size_t stride = std::max<std::size_t>(1, contour.size() / kMaxPoints);
+    w.edgeSpacingPx = double(stride);
     float profile[kSamples];
     for (std::size_t i = 0; i < contour.size(); i += stride) {
         const cv::Point& p = contour[i];
@@ -631,6 +642,24 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                              std::max(1e-6f, std::min(e.size.width, e.size.height));
         if (std::isfinite(area) && area > 0 && ratio < 2.0)
             fruit = measureFruitNormalized(camera_, centre, area, config_.centreHeightRatio);
+        // The sphere inversion is exact for spheres only; the spheroid fitted to the edge points
+        // is exact for the shape of a fruit, and measures each fruit's flattening where the
+        // outline shows it.
+        if (fruit && w.edges.size() <= 512) {
+            w.edgesNormalized.clear();
+            for (const cv::Point2f& q : w.edges) {
+                const double y = (q.y - camera_.cy) / camera_.fy;
+                w.edgesNormalized.emplace_back((q.x - camera_.cx - camera_.skew * y) / camera_.fx,
+                                               y);
+            }
+            const auto spheroid = fitSpheroidOutline(
+                camera_, w.edgesNormalized, *fruit,
+                {config_.centreHeightRatio, config_.centreHeightSigma},
+                std::sqrt(camera_.fx * camera_.fy),
+                {std::max(1.0, kEdgeFootprintPx / w.edgeSpacingPx), kEdgeSystematicPx});
+            if (spheroid)
+                fruit = spheroid;
+        }
     }
     if (!fruit) {
         const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
@@ -660,6 +689,8 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         d.located = true;
         d.tableMm = fruit->centreTableMm;
         d.diameterMm = fruit->diameterMm;
+        d.flattening = fruit->flattening;
+        d.flatteningSigma = fruit->flatteningSigma;
         if (d.diameterMm < config_.minDiameterMm)
             d.flags |= kFlagTooSmall;
         if (d.diameterMm > config_.maxDiameterMm)

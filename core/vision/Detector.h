@@ -36,7 +36,11 @@ struct DetectorConfig {
     GradingMode mode = GradingMode::Paper;
     PaperThresholds paper;
     GradeTable table = GradeTable::threeClass();
-    double centreHeightRatio = 1.0; // fruit centre height over its equatorial radius
+    // The fruit's shape: centre height over equatorial radius (the flattening of an oblate
+    // spheroid), and how much it varies between fruit (standard deviation; 0 = all alike). With a
+    // spread, each fruit's own flattening is measured from its outline, weighed against this.
+    double centreHeightRatio = 1.0;
+    double centreHeightSigma = 0;
 
     std::string validate() const;
 };
@@ -56,6 +60,8 @@ struct Detection {
     double sensorAreaMm2 = 0;                          // S = N dx dy, eq. (19)
     Eigen::Vector3d tableMm = Eigen::Vector3d::Zero(); // the fruit's centre, height-corrected
     double diameterMm = 0;
+    double flattening = 1;      // centre height over equatorial radius, assumed or measured
+    double flatteningSigma = 0; // its standard deviation when measured from the outline
     int grade = -1; // paper mode: 0 small, 1 medium, 2 large; physical: index into the grade table
     Rgb color = kUngradedColor;
     std::uint32_t flags = kFlagNone;
@@ -100,6 +106,8 @@ class Detector {
         std::vector<cv::Point> hull, contour;
         std::vector<cv::Vec3f> circles, kept; // (x, y, radius) of distance-transform peaks
         std::vector<cv::Point2f> edges;
+        std::vector<Eigen::Vector2d> edgesNormalized;
+        double edgeSpacingPx = 1; // along the outline, between consecutive edge points
         std::vector<float> residual, sorted;
         std::vector<Detection> found; // the first `used` are this frame's
         std::size_t used = 0;

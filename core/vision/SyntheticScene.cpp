@@ -136,6 +136,10 @@ bool Scene::remove(int id) {
     return true;
 }
 
+FlatteningPrior flatteningOf(const SceneSpec& spec) {
+    return {1.0 - 0.5 * spec.maxFlattening, spec.maxFlattening / std::sqrt(12.0)};
+}
+
 Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
     Scene scene;
     scene.seed = spec.seed;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/CameraModel.h"
+#include "core/FruitGeometry.h"
 #include "core/Grading.h"
 
 #include <Eigen/Core>
@@ -73,6 +74,10 @@ struct SceneSpec {
     // the bins). Empty: anywhere in view.
     std::function<bool(const SceneFruit&)> placeable;
 };
+
+// The flattening the generator draws, as a detector is told it: mean and standard deviation of a
+// uniform draw over [1 - maxFlattening, 1].
+FlatteningPrior flatteningOf(const SceneSpec& spec);
 
 // Places fruit fully inside the camera's view, not overlapping, touching pairs in contact.
 // Deterministic for the spec (seed included).

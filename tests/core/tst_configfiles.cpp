@@ -242,6 +242,10 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     QCOMPARE(tomato->mode, GradingMode::Paper);
     QCOMPARE(tomato->paper.gMm2, 0.05);
     QCOMPARE(int(tomato->table.grades.size()), 3);
+    // The shipped profiles describe the simulated fruit's shape.
+    SceneSpec simulated;
+    QCOMPARE(tomato->shape.mean, flatteningOf(simulated).mean);
+    QVERIFY(std::abs(tomato->shape.sigma - flatteningOf(simulated).sigma) < 1e-4);
     const auto orange = loadProfile(found[0].second);
     QVERIFY2(orange.ok(), orange.error().c_str());
     QCOMPARE(orange->fruit, FruitKind::Orange);
@@ -252,6 +256,7 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     p.name = "big oranges";
     p.table = GradeTable::threeClass(62, 71);
     p.paper = {0.06, 0.08};
+    p.shape = {0.9, 0.03};
     const std::string path = dir.filePath(QStringLiteral("big_oranges.yaml")).toStdString();
     QCOMPARE(saveProfile(p, path), std::string());
     QVERIFY(QFile::exists(dir.filePath(QStringLiteral("big_oranges-grades.yaml"))));
@@ -260,7 +265,20 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     QCOMPARE(back->name, p.name);
     QCOMPARE(back->paper.mMm2, 0.08);
     QCOMPARE(back->table.grades[2].minMm, 71.0);
+    QCOMPARE(back->shape.mean, 0.9);
+    QCOMPARE(back->shape.sigma, 0.03);
     QCOMPARE(int(findProfiles({dir.path().toStdString()}).size()), 1); // the table is not one
+    // A profile without the shape keys is of spheres.
+    const std::string old = writeTemp(dir, "old.yaml",
+                                      "name: old\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: "
+                                      "0.07\ngrade_table: big_oranges-grades.yaml\n");
+    const auto spheres = loadProfile(old);
+    QVERIFY2(spheres.ok(), spheres.error().c_str());
+    QCOMPARE(spheres->shape.mean, 1.0);
+    QCOMPARE(spheres->shape.sigma, 0.0);
+    // A shape out of range is not saved.
+    p.shape.sigma = 0.8;
+    QVERIFY(!saveProfile(p, path).empty());
 }
 
 void TestConfigFiles::malformedProfilesAreRefused() {
@@ -282,6 +300,15 @@ void TestConfigFiles::malformedProfilesAreRefused() {
         {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: none.yaml\n",
          "grade table"},
         {"name: x\nfruit: tomato\nmode: paper\nm_mm2: 0.07\ngrade_table: t.yaml\n", "g_mm2"},
+        {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
+         "t.yaml\ncentre_height_ratio: -1\n",
+         "centre_height_ratio"},
+        {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
+         "t.yaml\ncentre_height_sigma: 0.9\n",
+         "centre_height_sigma"},
+        {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
+         "t.yaml\ncentre_height_ratio: round\n",
+         "centre_height_ratio"},
     };
     for (const auto& c : cases) {
         const std::string path = writeTemp(dir, "p.yaml", c.text);

@@ -65,6 +65,11 @@ class TestGrading : public QObject {
     void gradeTableBoundariesAreHalfOpen();
     void gradeTableValidation();
     void impossibleBlobsHaveNoMeasurement();
+    void spheroidOutlineOfASphereIsTheSpheresImage();
+    void spheroidFitRecoversPlaceSizeAndFlattening();
+    void spheroidFitHoldsTheFlatteningWhereTheOutlineCannotShowIt();
+    void spheroidFitWithAFixedFlatteningIsExact();
+    void spheroidFitRefusesBadOutlines();
 };
 
 void TestGrading::paperBoundariesAtExactlyGAndM() {
@@ -243,6 +248,175 @@ void TestGrading::impossibleBlobsHaveNoMeasurement() {
     QVERIFY(!measureFruitPixels(cam, {std::numeric_limits<double>::quiet_NaN(), 0}, 100));
     QVERIFY(
         !measureFruitPixels(cam, {cam.cx, cam.cy}, 100, 0.0)); // centre height ratio must be > 0
+}
+
+namespace {
+
+// A camera tilted 6 deg about x and 4 deg about y, 700 mm up: the fit must not rely on a camera
+// looking straight down.
+CameraModel tiltedCamera() {
+    CameraModel cam = CameraModel::paper(700);
+    cam.distortion = {};
+    const Eigen::Isometry3d tilt(Eigen::AngleAxisd(degToRad(6.0), Eigen::Vector3d::UnitX()) *
+                                 Eigen::AngleAxisd(degToRad(4.0), Eigen::Vector3d::UnitY()));
+    cam.T_cam_table = tilt * cam.T_cam_table;
+    return cam;
+}
+
+// The table point the camera sees at `offAxisDeg` from straight below it, towards +x.
+Eigen::Vector2d offAxis(const CameraModel& cam, double offAxisDeg) {
+    const Eigen::Vector3d o = cam.cameraPositionInTable();
+    return {o.x() + o.z() * std::tan(degToRad(offAxisDeg)), o.y()};
+}
+
+} // namespace
+
+void TestGrading::spheroidOutlineOfASphereIsTheSpheresImage() {
+    // The outline generator (tangent circle in the spheroid's own frame) against the sphere's
+    // tangent circle in the camera frame: two derivations, one curve.
+    const CameraModel cam = tiltedCamera();
+    const Eigen::Vector2d xy(180, -90);
+    const Blob sphere = sphereImage(cam, {xy.x(), xy.y(), 30}, 30);
+    const auto normalized = spheroidOutlineNormalized(cam, xy, 30, 1.0, 20000);
+    QCOMPARE(int(normalized.size()), 20000);
+    std::vector<Eigen::Vector2d> px;
+    for (const auto& n : normalized)
+        px.push_back(cam.normalizedToPixel(n));
+    double a = 0, cx = 0, cy = 0;
+    for (std::size_t i = 0; i < px.size(); ++i) {
+        const Eigen::Vector2d& p = px[i];
+        const Eigen::Vector2d& q = px[(i + 1) % px.size()];
+        const double cross = p.x() * q.y() - q.x() * p.y();
+        a += cross;
+        cx += (p.x() + q.x()) * cross;
+        cy += (p.y() + q.y()) * cross;
+    }
+    a *= 0.5;
+    // Same polygon density, so the same inscribed-polygon shortfall: equal to rounding.
+    QVERIFY(std::abs(std::abs(a) - sphere.areaPx) < 1e-9 * sphere.areaPx);
+    QVERIFY((Eigen::Vector2d(cx / (6 * a), cy / (6 * a)) - sphere.centroidPx).norm() < 1e-8);
+}
+
+void TestGrading::spheroidFitRecoversPlaceSizeAndFlattening() {
+    const CameraModel cam = tiltedCamera();
+    for (double angle : {12.0, 25.0, 35.0})
+        for (double f : {0.88, 0.97, 1.0}) {
+            const Eigen::Vector2d xy = offAxis(cam, angle) + Eigen::Vector2d(0, 40);
+            const auto points = spheroidOutlineNormalized(cam, xy, 31, f, 360);
+            // A poor start: 4 mm off, 8 % too large, a flattening 0.05 off.
+            FruitMeasurement start;
+            start.centreTableMm = Eigen::Vector3d(xy.x() + 3, xy.y() - 2.6, 0);
+            start.diameterMm = 62 * 1.08;
+            // Exact points carry all the information: a loose prior must not pull them.
+            const auto m = fitSpheroidOutline(cam, points, start, {f - 0.05, 0.2}, cam.fx);
+            QVERIFY2(m, qPrintable(QString("off axis %1 deg, f %2").arg(angle).arg(f)));
+            const Eigen::Vector3d truth(xy.x(), xy.y(), 31 * f);
+            // The points' scatter is floored at 0.02 px, so the prior keeps a weight that moves f
+            // by less than 1e-6 here; position and size follow f by at most a radius times that.
+            QVERIFY2(std::abs(m->flattening - f) < 1e-6,
+                     qPrintable(QString("f %1 read %2 at %3 deg")
+                                    .arg(f)
+                                    .arg(m->flattening, 0, 'g', 10)
+                                    .arg(angle)));
+            QVERIFY((m->centreTableMm - truth).norm() < 1e-4);
+            QVERIFY(std::abs(m->diameterMm - 62) < 1e-4);
+            QVERIFY(m->flatteningSigma > 0 && m->flatteningSigma < 0.2);
+        }
+}
+
+void TestGrading::spheroidFitHoldsTheFlatteningWhereTheOutlineCannotShowIt() {
+    CameraModel cam = CameraModel::paper(700);
+    cam.distortion = {};
+    // Straight below the camera a spheroid's outline is its equator, whatever its height: f is
+    // unobservable and must stay at the prior's mean, its uncertainty the prior's.
+    const FlatteningPrior prior{0.97, 0.02};
+    FruitMeasurement start;
+    start.centreTableMm = Eigen::Vector3d(0, 0, 0);
+    start.diameterMm = 60;
+    const auto below = fitSpheroidOutline(cam, spheroidOutlineNormalized(cam, {0, 0}, 30, 0.9, 360),
+                                          start, prior, cam.fx);
+    QVERIFY(below);
+    QVERIFY(std::abs(below->flattening - 0.97) < 1e-6);
+    QVERIFY(std::abs(below->flatteningSigma - 0.02) < 1e-4);
+    // The equator seen from above is the same circle for either height of the centre, so the
+    // diameter read with the prior's f is the one that images to that circle from the slightly
+    // different depth: the fixed-f fit's answer.
+    const auto fixedF = fitSpheroidOutline(
+        cam, spheroidOutlineNormalized(cam, {0, 0}, 30, 0.9, 360), start, {0.97, 0}, cam.fx);
+    QVERIFY(fixedF);
+    qInfo("below the camera, f 0.9 read as 0.97: diameter %.4f mm (true 60)", below->diameterMm);
+    QVERIFY(std::abs(below->diameterMm - fixedF->diameterMm) < 1e-4);
+    QVERIFY(std::abs(below->diameterMm - 60) < 0.5);
+    QVERIFY(below->centreTableMm.head<2>().norm() < 1e-4);
+    // Off the axis, with noisy points (0.15 px), the outline overrules the prior.
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0, 0.15 / cam.fx);
+    const Eigen::Vector2d xy = offAxis(cam, 33);
+    auto points = spheroidOutlineNormalized(cam, xy, 30, 0.9, 360);
+    for (auto& p : points)
+        p += Eigen::Vector2d(noise(rng), noise(rng));
+    start.centreTableMm = Eigen::Vector3d(xy.x(), xy.y(), 0);
+    const auto aside = fitSpheroidOutline(cam, points, start, prior, cam.fx);
+    QVERIFY(aside);
+    qInfo("33 deg off axis, 0.15 px noise: f = %.4f +- %.4f (true 0.9)", aside->flattening,
+          aside->flatteningSigma);
+    QVERIFY(aside->flatteningSigma < 0.5 * prior.sigma);
+    // Within 4 of its own sigmas of the truth, and clearly away from the prior.
+    QVERIFY(std::abs(aside->flattening - 0.9) < 4 * aside->flatteningSigma);
+    QVERIFY(std::abs(aside->flattening - 0.9) < std::abs(aside->flattening - 0.97));
+}
+
+void TestGrading::spheroidFitWithAFixedFlatteningIsExact() {
+    const CameraModel cam = tiltedCamera();
+    const Eigen::Vector2d xy = offAxis(cam, 28) + Eigen::Vector2d(-20, 60);
+    const auto points = spheroidOutlineNormalized(cam, xy, 24, 0.93, 360);
+    // The sphere inversion as a start, as the detector does.
+    std::vector<Eigen::Vector2d> px;
+    for (const auto& n : points)
+        px.push_back(cam.normalizedToPixel(n));
+    const auto sphere = measureFruitOutline(cam, px, 0.93);
+    QVERIFY(sphere);
+    const Eigen::Vector3d truth(xy.x(), xy.y(), 24 * 0.93);
+    // The sphere model is not exact for a spheroid off the axis ...
+    QVERIFY((sphere->centreTableMm - truth).norm() > 0.05);
+    // ... the spheroid fit is (to the convergence tolerance, 1e-8 of the radius per step).
+    const auto m = fitSpheroidOutline(cam, points, *sphere, {0.93, 0}, cam.fx);
+    QVERIFY(m);
+    QVERIFY((m->centreTableMm - truth).norm() < 1e-5);
+    QVERIFY(std::abs(m->diameterMm - 48) < 1e-5);
+    QCOMPARE(m->flattening, 0.93);
+    QCOMPARE(m->flatteningSigma, 0.0);
+}
+
+void TestGrading::spheroidFitRefusesBadOutlines() {
+    const CameraModel cam = tiltedCamera();
+    FruitMeasurement start;
+    start.centreTableMm = Eigen::Vector3d(100, 0, 0);
+    start.diameterMm = 60;
+    const FlatteningPrior prior{0.97, 0.02};
+    auto points = spheroidOutlineNormalized(cam, {100, 0}, 30, 0.97, 64);
+    QVERIFY(fitSpheroidOutline(cam, points, start, prior, cam.fx));
+    // Too few points for four unknowns and a check.
+    QVERIFY(!fitSpheroidOutline(cam, std::span(points).first(7), start, prior, cam.fx));
+    // A point that is not a number.
+    auto bad = points;
+    bad[10].x() = std::numeric_limits<double>::quiet_NaN();
+    QVERIFY(!fitSpheroidOutline(cam, bad, start, prior, cam.fx));
+    // Invalid weights and priors.
+    QVERIFY(!fitSpheroidOutline(cam, points, start, {0.97, -1}, cam.fx));
+    QVERIFY(!fitSpheroidOutline(cam, points, start, {0.0, 0.02}, cam.fx));
+    QVERIFY(!fitSpheroidOutline(cam, points, start, prior, 0));
+    QVERIFY(!fitSpheroidOutline(cam, points, start, prior, cam.fx, {0.5, 0}));
+    // A start the camera is inside of.
+    start.diameterMm = 3000;
+    QVERIFY(!fitSpheroidOutline(cam, points, start, prior, cam.fx));
+    // A straight line of points: no spheroid; no crash, and nothing absurd.
+    std::vector<Eigen::Vector2d> line;
+    for (int i = 0; i < 50; ++i)
+        line.emplace_back(0.001 * i, 0.002 * i);
+    start.diameterMm = 60;
+    const auto m = fitSpheroidOutline(cam, line, start, prior, cam.fx);
+    QVERIFY(!m || (m->centreTableMm.allFinite() && m->diameterMm > 0));
 }
 
 QTEST_GUILESS_MAIN(TestGrading)

@@ -45,6 +45,7 @@ class TestVision : public QObject {
     void truthMatchesTheSceneGeometry();
     void generatedFruitAreInViewAndApart();
     void detectsGradesAndLocatesEveryFruit();
+    void eachFruitsFlatteningIsMeasuredFromItsOutline();
     void touchingFruitGiveTwoDetections();
     void emptyTableHasNoDetections();
     void badFramesAreRefusedWithAReason();
@@ -121,12 +122,13 @@ void TestVision::generatedFruitAreInViewAndApart() {
 
 void TestVision::detectsGradesAndLocatesEveryFruit() {
     // 45 scenes of varied lighting, noise and blur, a third with touching pairs. Bounds: recall and
-    // precision 0.995, grades 0.99, centre on the table plane RMS 0.5 mm and max 1.5 mm (the
-    // issue's figures); in 3D the centre's height carries the unknown flattening of each fruit (up
-    // to 6 %, 1 mm on a 65 mm fruit), so there the bounds are RMS 0.6 mm and max 1.5 mm.
+    // precision 0.995, grades 0.99, centre RMS 0.5 mm and max 1.5 mm in 3D and on the table plane
+    // (the figures). The centre's height carries each fruit's flattening (up to 6 %, 1 mm
+    // on a 65 mm fruit), which the detector measures where the outline shows it.
     SceneRenderer renderer(kCamera);
     DetectorConfig config = physical();
-    config.centreHeightRatio = 0.97; // the generator's mean flattening
+    config.centreHeightRatio = 0.97;                   // the generator's mean flattening
+    config.centreHeightSigma = 0.06 / std::sqrt(12.0); // uniform over [0.94, 1]
     Detector detector(kCamera, config);
     cv::Mat image;
     std::vector<FruitTruth> truth;
@@ -170,8 +172,56 @@ void TestVision::detectsGradesAndLocatesEveryFruit() {
     QVERIFY(double(graded) / found >= 0.99);
     QVERIFY(rmsXy < 0.5);
     QVERIFY(worstXy < 1.5);
-    QVERIFY(rms < 0.6);
+    QVERIFY(rms < 0.5);
     QVERIFY(worst < 1.5);
+}
+
+void TestVision::eachFruitsFlatteningIsMeasuredFromItsOutline() {
+    // Fruit flattened by up to 6 %: with the flattening's spread given, the detector reads each
+    // fruit's own from its outline, and the centre heights come out closer than with every fruit
+    // taken at the mean. At 2000 x 1500 fruit are large enough in the frame for this to show.
+    const CameraModel camera = CameraModel::paper().scaledTo(2000, 1500);
+    SceneRenderer renderer(camera);
+    DetectorConfig assumed = physical();
+    assumed.centreHeightRatio = 0.97;
+    DetectorConfig measured = assumed;
+    measured.centreHeightSigma = 0.06 / std::sqrt(12.0);
+    Detector assumedDetector(camera, assumed), measuredDetector(camera, measured);
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> a, m;
+    double sqAssumed = 0, sqMeasured = 0;
+    int n = 0, sigmaShown = 0;
+    for (int i = 0; i < 8; ++i) {
+        SceneSpec spec;
+        spec.seed = 2000 + i;
+        spec.fruits = 7;
+        spec.varyLighting = spec.varyNoise = true;
+        renderer.render(generateScene(spec, camera), image, nullptr, &truth);
+        QCOMPARE(assumedDetector.detect(image, a), std::string());
+        QCOMPARE(measuredDetector.detect(image, m), std::string());
+        for (const FruitTruth& t : truth) {
+            const int ia = match(a, t), im = match(m, t);
+            QVERIFY(ia >= 0 && im >= 0);
+            QCOMPARE(a[ia].flattening, 0.97);
+            QCOMPARE(a[ia].flatteningSigma, 0.0);
+            // A measured flattening comes with its uncertainty, never more than the prior's.
+            QVERIFY(m[im].flatteningSigma > 0);
+            QVERIFY(m[im].flatteningSigma <= measured.centreHeightSigma * (1 + 1e-9));
+            sigmaShown += m[im].flatteningSigma < 0.8 * measured.centreHeightSigma;
+            const double ea = a[ia].tableMm.z() - t.centreTableMm.z(),
+                         em = m[im].tableMm.z() - t.centreTableMm.z();
+            sqAssumed += ea * ea;
+            sqMeasured += em * em;
+            ++n;
+        }
+    }
+    const double rmsAssumed = std::sqrt(sqAssumed / n), rmsMeasured = std::sqrt(sqMeasured / n);
+    qInfo("%d fruit at 2000 x 1500: centre height error rms %.3f mm assumed, %.3f mm measured; %d "
+          "flattenings measured to better than 0.8 of the prior's spread",
+          n, rmsAssumed, rmsMeasured, sigmaShown);
+    QVERIFY(rmsMeasured < 0.85 * rmsAssumed);
+    QVERIFY(sigmaShown >= n / 5);
 }
 
 void TestVision::touchingFruitGiveTwoDetections() {
