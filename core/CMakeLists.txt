@@ -15,6 +15,8 @@ add_library(sorter_core STATIC
   servo/SimulatedServos.h servo/SimulatedServos.cpp
   vision/Detector.h vision/Detector.cpp
   vision/Overlay.h vision/Overlay.cpp
+  vision/Regions.h vision/Regions.cpp
+  vision/WorkerPool.h vision/WorkerPool.cpp
   vision/SceneRenderer.h vision/SceneRenderer.cpp
   vision/SyntheticScene.h vision/SyntheticScene.cpp
 )

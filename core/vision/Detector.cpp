@@ -27,6 +27,9 @@ constexpr double kEdgeFootprintPx = 3.0;
 // at 1000 x 750), and that part differs around a fruit lit from one side.
 constexpr double kEdgeSystematicPx = 0.1;
 
+// Detections kept room for from the first frame on (the caller's and each thread's).
+constexpr std::size_t kTypicalFruit = 32;
+
 // kChromaScale / (R + G + B + 3) for every possible sum: a multiply per pixel instead of a divide.
 const std::array<float, 3 * 255 + 1>& chromaScaleTable() {
     static const std::array<float, 3 * 255 + 1> table = [] {
@@ -38,28 +41,90 @@ const std::array<float, 3 * 255 + 1>& chromaScaleTable() {
     return table;
 }
 
-void chromaFeature(const cv::Mat& bgr, cv::Mat& out) {
-    out.create(bgr.size(), CV_8U);
+// Rows [0, rows) in `chunks` about equal parts: part i is [rowsOf(i), rowsOf(i + 1)).
+int chunkStart(int i, int chunks, int rows) {
+    return int(std::int64_t(rows) * i / chunks);
+}
+
+// The histogram of an 8-bit image, by row chunks in parallel (one partial histogram per chunk,
+// kept in `partial`), summed into its first.
+const std::array<double, 256>& histogram(WorkerPool& pool, const cv::Mat& image,
+                                         std::vector<std::array<double, 256>>& partial) {
+    const int chunks = 4 * pool.threads();
+    if (int(partial.size()) < chunks)
+        partial.resize(std::size_t(chunks));
+    auto body = [&](int chunk) {
+        // Four interleaved integer histograms: consecutive equal values do not wait on each other.
+        std::array<std::array<std::uint32_t, 256>, 4> counts{};
+        for (int y = chunkStart(chunk, chunks, image.rows),
+                 end = chunkStart(chunk + 1, chunks, image.rows);
+             y < end; ++y) {
+            const uchar* p = image.ptr<uchar>(y);
+            int x = 0;
+            for (; x + 4 <= image.cols; x += 4) {
+                ++counts[0][p[x]];
+                ++counts[1][p[x + 1]];
+                ++counts[2][p[x + 2]];
+                ++counts[3][p[x + 3]];
+            }
+            for (; x < image.cols; ++x)
+                ++counts[0][p[x]];
+        }
+        std::array<double, 256>& h = partial[std::size_t(chunk)];
+        for (int v = 0; v < 256; ++v)
+            h[v] = double(counts[0][v]) + counts[1][v] + counts[2][v] + counts[3][v];
+    };
+    pool.run(chunks, body);
+    for (int c = 1; c < chunks; ++c)
+        for (int v = 0; v < 256; ++v)
+            partial[0][v] += partial[std::size_t(c)][v];
+    return partial[0];
+}
+
+// Clears from `mask` every region of `runs` (labelComponents' scratch) but the one labelled
+// `label`.
+void keepOnly(cv::Mat& mask, const regions::RunScratch& runs, int label) {
+    for (std::size_t r = 0; r < runs.runs.size(); ++r)
+        if (runs.flag[r] != label) {
+            const regions::Run& run = runs.runs[r];
+            std::fill(mask.ptr<uchar>(run.y) + run.x0, mask.ptr<uchar>(run.y) + run.x1, uchar(0));
+        }
+}
+
+void chromaFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, cv::Mat& out) {
+    out.create(bgr.rows / factor, bgr.cols / factor, CV_8U);
     const auto& scale = chromaScaleTable();
-    cv::parallel_for_(cv::Range(0, bgr.rows), [&](const cv::Range& rows) {
-        for (int y = rows.start; y < rows.end; ++y) {
-            const auto* in = bgr.ptr<cv::Vec3b>(y);
+    const int chunks = 4 * pool.threads();
+    const int step = 3 * factor;
+    auto body = [&](int chunk) {
+        for (int y = chunkStart(chunk, chunks, out.rows),
+                 end = chunkStart(chunk + 1, chunks, out.rows);
+             y < end; ++y) {
+            const uchar* in = bgr.ptr<uchar>(y * factor);
             auto* o = out.ptr<uchar>(y);
-            for (int x = 0; x < bgr.cols; ++x) {
-                const int b = in[x][0], g = in[x][1], r = in[x][2];
+            for (int x = 0; x < out.cols; ++x, in += step) {
+                const int b = in[0], g = in[1], r = in[2];
                 const int diff = r - b;
                 o[x] = diff <= 0
                            ? 0
                            : static_cast<uchar>(std::min(255.0f, float(diff) * scale[r + g + b]));
             }
         }
-    });
+    };
+    pool.run(chunks, body);
 }
 
 // The next element of `v` to fill, reset but keeping its outline buffer; appended when needed.
 Detection& nextSlot(std::vector<Detection>& v, std::size_t& used) {
-    if (used == v.size())
-        v.emplace_back();
+    if (used == v.size()) {
+        // Several at once, each with room for the largest outline so far and a quarter more.
+        std::size_t room = 64;
+        for (const Detection& d : v)
+            room = std::max(room, d.outline.capacity());
+        v.resize(v.size() + 4);
+        for (std::size_t i = used; i < v.size(); ++i)
+            v[i].outline.reserve(room + room / 4);
+    }
     Detection& d = v[used++];
     std::vector<cv::Point> outline = std::move(d.outline);
     d = Detection{};
@@ -139,9 +204,88 @@ std::string Detector::prepareCamera(const cv::Size& size) {
 std::string Detector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
     // `out` keeps its elements (and their outline buffers) from frame to frame: it is only resized.
     std::size_t used = 0;
-    std::string err = detectInto(bgr, out, used);
-    out.resize(err.empty() ? used : 0);
+    // Room for a full table at once, so that a frame with more fruit than the last does not
+    // allocate.
+    if (out.capacity() < kTypicalFruit)
+        out.reserve(kTypicalFruit);
+    std::string err;
+    try {
+        err = detectInto(bgr, out, used);
+    } catch (const std::exception& e) {
+        // A frame the pipeline cannot take loses that frame only.
+        err = std::string("detection failed on this frame: ") + e.what();
+    }
+    if (!err.empty())
+        used = 0;
+    // Detections the caller no longer gets leave their outline buffers for the next frame's.
+    for (std::size_t i = used; i < out.size(); ++i)
+        if (out[i].outline.capacity() > 0)
+            spareOutlines_.push_back(std::move(out[i].outline));
+    out.resize(used);
     return err;
+}
+
+void Detector::prepareBlobWork(BlobWork& w, cv::Size roi, int factor) {
+    cv::Mat view;
+    for (cv::Mat* buffer : {&w.maskBuf, &w.filteredBuf, &w.partsBuf, &w.partBuf, &w.peaksBuf})
+        regions::viewOf(*buffer, view, roi, CV_8U);
+    regions::viewOf(w.distBuf, view, roi, CV_32F);
+    const cv::Size gate(roi.width / factor + 2, roi.height / factor + 2);
+    regions::viewOf(w.gateBuf, view, gate, CV_8U);
+    regions::viewOf(w.insideBuf, view, gate, CV_8U);
+    const std::size_t side = std::size_t(std::max(roi.width, roi.height));
+    const std::size_t perimeter = 4 * (std::size_t(roi.width) + std::size_t(roi.height));
+    regions::reserveFor(w.distScratch.f, side + 1);
+    regions::reserveFor(w.distScratch.d, side + 1);
+    regions::reserveFor(w.distScratch.z, side + 2);
+    regions::reserveFor(w.distScratch.v, side + 1);
+    // Runs: a few per row of a fruit's mask; its outline: no longer than four times the box's.
+    regions::reserveFor(w.runs.runs, 8 * std::size_t(roi.height));
+    regions::reserveFor(w.runs.parent, 8 * std::size_t(roi.height));
+    regions::reserveFor(w.runs.flag, 8 * std::size_t(roi.height));
+    for (std::vector<cv::Point>* v : {&w.contour, &w.partContour, &w.hullScratch})
+        regions::reserveFor(*v, perimeter);
+    regions::reserveFor(w.hull, 2 * perimeter);
+    regions::reserveFor(w.medianScratch, 3 * (std::size_t(roi.width) + 2));
+    regions::reserveFor(w.components, 64);
+    regions::reserveFor(w.circles, 64);
+    regions::reserveFor(w.kept, 64);
+    for (std::vector<float>* v : {&w.residual, &w.sorted})
+        regions::reserveFor(*v, 512);
+    regions::reserveFor(w.edges, 512);
+    regions::reserveFor(w.edgesNormalized, 512);
+}
+
+void Detector::reserveOutlines() {
+    // The outline of the largest fruit allowed, at the table, stretched off the axis: a chain of
+    // pixels no longer than its perimeter.
+    const double heightMm = camera_.heightAboveTableMm();
+    const double diameterPx = config_.maxDiameterMm * std::max(camera_.fx, camera_.fy) /
+                              std::max(1.0, heightMm - config_.maxDiameterMm);
+    const std::size_t room = std::size_t(std::ceil(std::numbers::pi * diameterPx * 1.3)) + 16;
+    work_.resize(std::size_t(pool_->threads()));
+    for (BlobWork& w : work_) {
+        w.found.resize(kTypicalFruit);
+        w.foundBlob.resize(kTypicalFruit);
+        for (Detection& d : w.found)
+            d.outline.reserve(room);
+    }
+    spareOutlines_.reserve(2 * kTypicalFruit);
+    while (spareOutlines_.size() < kTypicalFruit) {
+        spareOutlines_.emplace_back();
+        spareOutlines_.back().reserve(room);
+    }
+}
+
+Detection& Detector::outSlot(std::vector<Detection>& out, std::size_t& used) {
+    if (used == out.size()) {
+        out.emplace_back();
+        if (!spareOutlines_.empty()) {
+            out.back().outline = std::move(spareOutlines_.back());
+            spareOutlines_.pop_back();
+        }
+    }
+    return out[used++];
 }
 
 std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out,
@@ -160,106 +304,171 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     if (const std::string bad = prepareCamera(bgr.size()); !bad.empty())
         return bad;
 
+    if (!pool_) {
+        pool_ = std::make_unique<WorkerPool>();
+        reserveOutlines();
+    }
     const auto start = std::chrono::steady_clock::now();
     auto t = start;
     factor_ = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
     const int factor = factor_;
-    const cv::Mat* working = &bgr;
-    if (factor > 1) {
-        // Every factor-th pixel: segmentation only has to find the blobs (the median filter takes
-        // the sampling noise); measuring happens at full resolution. Averaging would read every
-        // pixel.
-        cv::resize(bgr, small_, cv::Size(bgr.cols / factor, bgr.rows / factor), 0, 0,
-                   cv::INTER_NEAREST);
-        working = &small_;
-    }
-    timings_.reduceMs = msSince(t);
-
-    chromaFeature(*working, feature_);
+    // The colour feature of every factor-th pixel of every factor-th row, in one pass:
+    // segmentation only has to find the blobs (the median filter takes the sampling noise);
+    // measuring happens at full resolution. Averaging would read every pixel.
+    timings_.reduceMs = 0;
+    chromaFeature(*pool_, bgr, factor, feature_);
     timings_.featureMs = msSince(t);
 
     const cv::Mat* raw = &feature_;
     if (config_.medianAperture > 0) {
-        cv::medianBlur(feature_, filtered_, config_.medianAperture);
+        if (config_.medianAperture == 3) {
+            // Ours, in the pool: OpenCV's runs on its own threads, which then spin against ours.
+            filtered_.create(feature_.size(), CV_8U);
+            const int chunks = 4 * pool_->threads();
+            medianScratch_.resize(std::size_t(chunks)); // one per chunk: the same every frame
+            auto body = [&](int chunk) {
+                regions::median3x3(feature_, filtered_, chunkStart(chunk, chunks, feature_.rows),
+                                   chunkStart(chunk + 1, chunks, feature_.rows),
+                                   medianScratch_[std::size_t(chunk)]);
+            };
+            pool_->run(chunks, body);
+        } else {
+            cv::medianBlur(feature_, filtered_, config_.medianAperture);
+        }
         raw = &filtered_;
     }
     timings_.medianMs = msSince(t);
 
-    const cv::Mat* segmentOn = raw;
-    if (config_.equalization == Equalization::Global) {
-        cv::equalizeHist(*raw, featureEq_);
-        segmentOn = &featureEq_;
-    } else if (config_.equalization == Equalization::Clahe) {
-        cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(2.0, cv::Size(8, 8));
-        clahe->apply(*raw, featureEq_);
-        segmentOn = &featureEq_;
-    }
-    timings_.equalizeMs = msSince(t);
-
     // Otsu on the (equalised) feature, gated by the chroma floor on the raw feature. The
     // full-resolution threshold sits midway between fruit and table in raw chroma, which keeps
-    // blurred edges at their true place whatever the equalisation did.
+    // blurred edges at their true place whatever the equalisation did. Without equalisation or
+    // with the global one, whether a pixel is fruit depends on its raw value alone: the mask and
+    // both means follow from one histogram of the raw feature.
     const double floorRaw = config_.minChroma * kChromaScale;
+    const int chunks = 4 * pool_->threads();
+    const std::array<double, 256>& hist = histogram(*pool_, *raw, histChunks_);
     double fruitMean = 0, tableMean = 0;
-    const double otsu =
-        cv::threshold(*segmentOn, mask_, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-    if (segmentOn == raw) {
-        // One threshold: mask and both means follow from the histogram of the feature.
-        const double level = std::max(otsu, floorRaw);
-        if (level > otsu)
-            cv::threshold(*raw, mask_, level, 255, cv::THRESH_BINARY);
-        std::array<double, 256> hist{};
-        for (int y = 0; y < raw->rows; ++y) {
-            const uchar* p = raw->ptr<uchar>(y);
-            for (int x = 0; x < raw->cols; ++x)
-                hist[p[x]] += 1;
-        }
-        double nf = 0, sf = 0, nt = 0, st = 0;
+    mask_.create(raw->size(), CV_8U);
+    if (config_.equalization != Equalization::Clahe) {
+        std::array<uchar, 256> table{};
         for (int v = 0; v < 256; ++v)
-            (v > level ? nf : nt) += hist[v], (v > level ? sf : st) += v * hist[v];
+            table[v] = uchar(v);
+        if (config_.equalization == Equalization::Global)
+            table = regions::equalizationTable(hist);
+        std::array<double, 256> equalized{};
+        for (int v = 0; v < 256; ++v)
+            equalized[table[v]] += hist[v];
+        timings_.equalizeMs = msSince(t);
+        const int otsu = regions::otsuLevel(equalized);
+        std::array<uchar, 256> fruit{};
+        double nf = 0, sf = 0, nt = 0, st = 0;
+        for (int v = 0; v < 256; ++v) {
+            fruit[v] = table[v] > otsu && v > floorRaw ? 255 : 0;
+            (fruit[v] ? nf : nt) += hist[v];
+            (fruit[v] ? sf : st) += v * hist[v];
+        }
         fruitMean = nf > 0 ? sf / nf : 0;
         tableMean = nt > 0 ? st / nt : 0;
+        // Without equalisation the table is a threshold, which vectorises; otherwise a lookup.
+        int level = 256;
+        while (level > 0 && fruit[level - 1])
+            --level;
+        bool isThreshold = true;
+        for (int v = 0; v < 256; ++v)
+            isThreshold = isThreshold && (fruit[v] != 0) == (v >= level);
+        auto body = [&](int chunk) {
+            for (int y = chunkStart(chunk, chunks, raw->rows),
+                     end = chunkStart(chunk + 1, chunks, raw->rows);
+                 y < end; ++y) {
+                const uchar* r = raw->ptr<uchar>(y);
+                uchar* m = mask_.ptr<uchar>(y);
+                if (isThreshold)
+                    for (int x = 0; x < raw->cols; ++x)
+                        m[x] = r[x] >= level ? 255 : 0;
+                else
+                    for (int x = 0; x < raw->cols; ++x)
+                        m[x] = fruit[r[x]];
+            }
+        };
+        pool_->run(chunks, body);
     } else {
-        cv::threshold(*raw, floorMask_, floorRaw, 255, cv::THRESH_BINARY);
-        cv::bitwise_and(mask_, floorMask_, mask_);
-        fruitMean = cv::mean(*raw, mask_)[0];
-        cv::bitwise_not(mask_, floorMask_); // now the table
-        tableMean = cv::mean(*raw, floorMask_)[0];
+        // Local equalisation: through OpenCV, which allocates for it.
+        if (!clahe_)
+            clahe_ = cv::createCLAHE(2.0, cv::Size(8, 8));
+        clahe_->apply(*raw, featureEq_);
+        timings_.equalizeMs = msSince(t);
+        const int otsu = regions::otsuLevel(histogram(*pool_, featureEq_, histChunks_));
+        double nf = 0, sf = 0, nt = 0, st = 0;
+        for (int y = 0; y < raw->rows; ++y) {
+            const uchar* r = raw->ptr<uchar>(y);
+            const uchar* e = featureEq_.ptr<uchar>(y);
+            uchar* m = mask_.ptr<uchar>(y);
+            for (int x = 0; x < raw->cols; ++x) {
+                const bool isFruit = e[x] > otsu && r[x] > floorRaw;
+                m[x] = isFruit ? 255 : 0;
+                (isFruit ? nf : nt) += 1;
+                (isFruit ? sf : st) += r[x];
+            }
+        }
+        fruitMean = nf > 0 ? sf / nf : 0;
+        tableMean = nt > 0 ? st / nt : 0;
     }
     const double thresholdRaw = std::max(floorRaw, 0.5 * (fruitMean + tableMean));
     timings_.segmentMs = msSince(t);
 
-    contours_.clear();
-    cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    // Blobs: the mask's 8-connected regions. Their holes (highlight, calyx) are filled at full
+    // resolution, in each blob's own rectangle; flooding the whole table here would cost more
+    // than all the rest.
+    const int regionCount =
+        regions::labelComponents(mask_, labelsBuf_, labels_, components_, runs_, false);
     timings_.contoursMs = msSince(t);
 
-    if (cv::countNonZero(mask_) > 0) {
+    if (regionCount > 0) {
         // Blobs smaller than a quarter of the smallest fruit's image at this scale are noise.
         const double mmPerPx = camera_.heightAboveTableMm() / camera_.fx * factor;
         const double minBlobPx =
             0.25 * std::numbers::pi * std::pow(0.5 * config_.minDiameterMm / mmPerPx, 2) * 0.25;
         blobs_.clear();
-        for (std::vector<cv::Point>& c : contours_) {
-            if (cv::contourArea(c) < minBlobPx)
-                continue;
-            if (factor > 1)
-                for (cv::Point& p : c)
-                    p = p * factor; // nearest sampling took the block's first pixel
-            blobs_.push_back(int(&c - contours_.data()));
-        }
+        for (std::size_t i = 0; i < components_.size(); ++i)
+            if (components_[i].area >= minBlobPx)
+                blobs_.push_back(int(i));
         // Blobs are measured in parallel, each with scratch of its own kept from frame to frame;
         // results are joined in blob order, so the output does not depend on the scheduling.
-        if (work_.size() < blobs_.size())
-            work_.resize(blobs_.size());
-        cv::parallel_for_(cv::Range(0, int(blobs_.size())), [&](const cv::Range& r) {
-            for (int i = r.start; i < r.end; ++i) {
-                work_[i].used = 0;
-                measureBlob(work_[i], bgr, blobs_[i], thresholdRaw);
-            }
-        });
-        for (std::size_t i = 0; i < blobs_.size(); ++i)
-            for (std::size_t j = 0; j < work_[i].used; ++j)
-                nextSlot(out, used) = work_[i].found[j]; // copy-assign: reuses the outline buffer
+        // Scratch is per thread, and which thread measures which blob is up to the scheduler: every
+        // thread's buffers are made ready for this frame's largest blob first.
+        cv::Size largest(0, 0);
+        for (int b : blobs_) {
+            const cv::Rect& box = components_[std::size_t(b)].box;
+            largest.width = std::max(largest.width, box.width * factor + 4 * factor + 8);
+            largest.height = std::max(largest.height, box.height * factor + 4 * factor + 8);
+        }
+        for (BlobWork& w : work_) {
+            w.used = 0;
+            prepareBlobWork(w, largest, factor);
+        }
+        auto body = [&](int i, int thread) {
+            BlobWork& w = work_[std::size_t(thread)];
+            w.blob = i;
+            measureBlob(w, bgr, blobs_[i], thresholdRaw);
+        };
+        pool_->runPerThread(int(blobs_.size()), body);
+        // Each thread took its blobs in increasing order: merge by blob.
+        std::array<std::size_t, 64> next{};
+        const std::size_t threads = std::min<std::size_t>(work_.size(), next.size());
+        for (;;) {
+            std::size_t from = threads;
+            for (std::size_t k = 0; k < threads; ++k)
+                if (next[k] < work_[k].used &&
+                    (from == threads ||
+                     work_[k].foundBlob[next[k]] < work_[from].foundBlob[next[from]]))
+                    from = k;
+            if (from == threads)
+                break;
+            const Detection& found = work_[from].found[next[from]++];
+            Detection& slot = outSlot(out, used);
+            regions::reserveFor(slot.outline, found.outline.size());
+            slot = found; // copy-assign: into the outline buffer it has
+        }
     }
     timings_.measureMs = msSince(t);
     timings_.totalMs =
@@ -268,40 +477,105 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
 }
 
 void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const {
-    const std::vector<cv::Point>& contour = contours_[blob];
+    const regions::Component& region = components_[blob];
     const int factor = factor_; // set by detectInto for this frame
     const int pad = 2 * factor + 4;
-    cv::Rect roi = cv::boundingRect(contour);
-    roi.x -= pad;
-    roi.y -= pad;
-    roi.width += 2 * pad;
-    roi.height += 2 * pad;
+    // The region's pixels at full resolution: working pixel (x, y) took the full-resolution pixel
+    // (factor x, factor y) and stands for the block from there.
+    cv::Rect roi(region.box.x * factor - pad, region.box.y * factor - pad,
+                 region.box.width * factor + 2 * pad, region.box.height * factor + 2 * pad);
     roi &= cv::Rect(0, 0, bgr.cols, bgr.rows);
     if (roi.empty())
         return;
 
-    // Full-resolution mask of this blob. The working contour is good to a working pixel and a
-    // half: inside a band that wide around it the chroma decides; within the band's inner side the
-    // pixel is fruit (holes would be filled anyway); beyond its outer side it is not this blob's
-    // (a neighbour reaching into the rectangle is not counted). Chroma is computed in the band
-    // only.
-    const int band = 3 * factor + 2;
-    w.gate.create(roi.size(), CV_8U);
-    w.gate.setTo(0);
-    cv::drawContours(w.gate, contours_, blob, 2, cv::FILLED, cv::LINE_8, cv::noArray(), INT_MAX,
-                     -roi.tl());
-    cv::drawContours(w.gate, contours_, blob, 1, band, cv::LINE_8, cv::noArray(), INT_MAX,
-                     -roi.tl());
-    w.mask.create(roi.size(), CV_8U);
+    // Full-resolution mask of this blob. The working region is good to a working pixel and a
+    // half: within a band that wide around its boundary the chroma decides; inside the band the
+    // pixel is fruit (holes would be filled anyway); outside it is not this blob's (a neighbour
+    // reaching into the rectangle is not counted). Chroma is computed in the band only.
+    // The gate, in working pixels over the rectangle: 2 inside, 1 in the band, 0 outside.
+    const cv::Rect gateRect = cv::Rect(cv::Point(roi.x / factor, roi.y / factor),
+                                       cv::Point((roi.x + roi.width - 1) / factor + 1,
+                                                 (roi.y + roi.height - 1) / factor + 1)) &
+                              cv::Rect(0, 0, mask_.cols, mask_.rows);
+    // The band: the boundary pixels on both sides of the edge, and one more working pixel each
+    // way: two working pixels either side of the edge.
+    constexpr int reach = 1;
+    regions::viewOf(w.gateBuf, w.gate, gateRect.size(), CV_8U);
+    regions::viewOf(w.peaksBuf, w.peaks, gateRect.size(), CV_8U); // boundary, then band
+    // The region's pixels over the rectangle, from its runs.
+    regions::viewOf(w.insideBuf, w.inside, gateRect.size(), CV_8U);
+    for (int gy = 0; gy < gateRect.height; ++gy)
+        std::fill_n(w.inside.ptr<uchar>(gy), gateRect.width, uchar(0));
+    const auto& runs = runs_.runs;
+    const auto firstRun = std::lower_bound(runs.begin(), runs.end(), gateRect.y,
+                                           [](const regions::Run& r, int y) { return r.y < y; });
+    for (auto it = firstRun; it != runs.end() && it->y < gateRect.y + gateRect.height; ++it) {
+        if (runs_.flag[std::size_t(it - runs.begin())] != region.label)
+            continue;
+        const int x0 = std::max(it->x0, gateRect.x),
+                  x1 = std::min(it->x1, gateRect.x + gateRect.width);
+        if (x0 < x1)
+            std::fill(w.inside.ptr<uchar>(it->y - gateRect.y) + (x0 - gateRect.x),
+                      w.inside.ptr<uchar>(it->y - gateRect.y) + (x1 - gateRect.x), uchar(1));
+    }
+    auto inRegion = [&](int gx, int gy) {
+        return gx >= 0 && gy >= 0 && gx < gateRect.width && gy < gateRect.height &&
+               w.inside.ptr<uchar>(gy)[gx] != 0;
+    };
+    for (int gy = 0; gy < gateRect.height; ++gy) {
+        uchar* b = w.peaks.ptr<uchar>(gy);
+        for (int gx = 0; gx < gateRect.width; ++gx) {
+            const bool in = inRegion(gx, gy);
+            b[gx] = in != inRegion(gx - 1, gy) || in != inRegion(gx + 1, gy) ||
+                    in != inRegion(gx, gy - 1) || in != inRegion(gx, gy + 1);
+        }
+    }
+    // The band: boundary pixels grown by `reach` (a square), rows then columns.
+    for (int gy = 0; gy < gateRect.height; ++gy) {
+        const uchar* b = w.peaks.ptr<uchar>(gy);
+        uchar* g = w.gate.ptr<uchar>(gy);
+        for (int gx = 0; gx < gateRect.width; ++gx) {
+            bool near = false;
+            for (int k = std::max(0, gx - reach);
+                 k <= std::min(gateRect.width - 1, gx + reach) && !near; ++k)
+                near = b[k] != 0;
+            g[gx] = near;
+        }
+    }
+    for (int gx = 0; gx < gateRect.width; ++gx)
+        for (int gy = 0; gy < gateRect.height; ++gy) {
+            bool near = false;
+            for (int k = std::max(0, gy - reach);
+                 k <= std::min(gateRect.height - 1, gy + reach) && !near; ++k)
+                near = w.gate.ptr<uchar>(k)[gx] & 1;
+            // Bit 1: in the band; bit 2 is set below from the region.
+            w.peaks.ptr<uchar>(gy)[gx] = near;
+        }
+    for (int gy = 0; gy < gateRect.height; ++gy) {
+        const uchar* band = w.peaks.ptr<uchar>(gy);
+        uchar* g = w.gate.ptr<uchar>(gy);
+        for (int gx = 0; gx < gateRect.width; ++gx)
+            g[gx] = band[gx] ? 1 : inRegion(gx, gy) ? 2 : 0;
+    }
+
+    regions::viewOf(w.maskBuf, w.mask, roi.size(), CV_8U);
     const auto& scale = chromaScaleTable();
     const float cut = float(thresholdRaw);
     for (int y = 0; y < roi.height; ++y) {
-        const uchar* g = w.gate.ptr<uchar>(y);
+        const int gy = (roi.y + y) / factor - gateRect.y;
+        const uchar* grow = gy >= 0 && gy < gateRect.height ? w.gate.ptr<uchar>(gy) : nullptr;
         const auto* in = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
         uchar* m = w.mask.ptr<uchar>(y);
-        for (int x = 0; x < roi.width; ++x) {
-            if (g[x] != 1) {
-                m[x] = g[x] == 2 ? 255 : 0;
+        // The working column of full-resolution column roi.x + x, stepped without dividing.
+        int gx = roi.x / factor - gateRect.x, phase = roi.x % factor;
+        for (int x = 0; x < roi.width; ++x, ++phase) {
+            if (phase == factor) {
+                phase = 0;
+                ++gx;
+            }
+            const uchar g = grow && gx >= 0 && gx < gateRect.width ? grow[gx] : 0;
+            if (g != 1) {
+                m[x] = g == 2 ? 255 : 0;
                 continue;
             }
             const int b = in[x][0], gg = in[x][1], r = in[x][2];
@@ -310,27 +584,27 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         }
     }
     if (factor > 1) {
-        cv::medianBlur(w.mask, w.filtered, 3); // sensor noise at full resolution; not in place
-        std::swap(w.mask, w.filtered);
+        // Sensor noise at full resolution; not in place.
+        regions::viewOf(w.filteredBuf, w.filtered, roi.size(), CV_8U);
+        regions::median3x3(w.mask, w.filtered, 0, w.mask.rows, w.medianScratch);
+        w.mask = w.filtered; // a header: each buffer keeps its role
     }
 
-    // Fill holes (highlight, calyx) by filling the outer contours; drop specks.
-    w.contours.clear();
-    cv::findContours(w.mask, w.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    if (w.contours.empty())
+    // Fill holes (highlight, calyx); keep the largest region, drop specks.
+    regions::fillHoles(w.mask, w.runs);
+    const int regionCount =
+        regions::labelComponents(w.mask, w.labelsBuf, w.labels, w.components, w.runs, false);
+    if (regionCount == 0)
         return;
-    double largest = 0;
-    int largestIndex = 0;
-    for (std::size_t i = 0; i < w.contours.size(); ++i) {
-        const double a = cv::contourArea(w.contours[i]);
-        if (a > largest) {
-            largest = a;
-            largestIndex = int(i);
-        }
-    }
-    w.mask.setTo(0);
-    cv::drawContours(w.mask, w.contours, largestIndex, 255, cv::FILLED);
-    cv::convexHull(w.contours[largestIndex], w.hull);
+    const regions::Component largestRegion =
+        *std::max_element(w.components.begin(), w.components.end(),
+                          [](const auto& a, const auto& b) { return a.area < b.area; });
+    if (regionCount > 1)
+        keepOnly(w.mask, w.runs, largestRegion.label);
+    // A trace on the mask stays on the component it starts on: the others are not 8-adjacent.
+    regions::traceOuterBoundary(w.mask, 0, largestRegion.first, w.contour);
+    const double largest = cv::contourArea(w.contour);
+    regions::convexHull(w.contour, w.hullScratch, w.hull);
     const double hullArea = cv::contourArea(w.hull);
     const double solidity = hullArea > 0 ? largest / hullArea : 0;
 
@@ -343,35 +617,44 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         det > 0 ? bm.m00 / (4.0 * std::numbers::pi * std::sqrt(det) / bm.m00) : 0.0;
     const bool suspicious = solidity < config_.minSolidity || ellipticity < config_.minEllipticity;
     if (!suspicious || !config_.separateTouching) {
-        measurePart(w, bgr, w.mask, w.mask, roi, std::min(solidity, ellipticity), suspicious);
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
+                    suspicious);
         return;
     }
 
     // Touching fruit: one inscribed circle per distance-transform peak region.
-    cv::distanceTransform(w.mask, w.dist, cv::DIST_L2, cv::DIST_MASK_5);
+    regions::distanceTransform(w.mask, w.distBuf, w.dist, w.distScratch);
     double maxDist = 0;
     cv::minMaxLoc(w.dist, nullptr, &maxDist);
     // Raise the level until the peaks separate: overlapping images (one fruit partly hiding its
     // neighbour) have a high saddle between their peaks.
     int n = 0;
+    regions::viewOf(w.peaksBuf, w.peaks, w.mask.size(), CV_8U);
     for (double level : {0.45, 0.55, 0.65, 0.75, 0.85}) {
-        cv::compare(w.dist, level * maxDist, w.peaks, cv::CMP_GT);
-        n = cv::connectedComponents(w.peaks, w.peakLabels, 8, CV_32S) - 1;
+        const float cutDist = float(level * maxDist);
+        for (int y = 0; y < w.dist.rows; ++y) {
+            const float* dd = w.dist.ptr<float>(y);
+            uchar* pk = w.peaks.ptr<uchar>(y);
+            for (int x = 0; x < w.dist.cols; ++x)
+                pk[x] = dd[x] > cutDist ? 255 : 0;
+        }
+        n = regions::labelComponents(w.peaks, w.labelsBuf, w.labels, w.components, w.runs, false);
         if (n >= 2)
             break;
     }
     if (n < 2) {
-        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true);
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, solidity, true);
         return;
     }
     // One circle (x, y, radius) per peak region: its highest point.
     w.circles.assign(n, cv::Vec3f(0, 0, 0));
-    for (int y = 0; y < w.dist.rows; ++y) {
-        const float* dd = w.dist.ptr<float>(y);
-        const int* l = w.peakLabels.ptr<int>(y);
-        for (int x = 0; x < w.dist.cols; ++x)
-            if (l[x] > 0 && dd[x] > w.circles[l[x] - 1][2])
-                w.circles[l[x] - 1] = cv::Vec3f(float(x), float(y), dd[x]);
+    for (std::size_t r = 0; r < w.runs.runs.size(); ++r) {
+        const regions::Run& run = w.runs.runs[r];
+        cv::Vec3f& circle = w.circles[std::size_t(w.runs.flag[r]) - 1];
+        const float* dd = w.dist.ptr<float>(run.y);
+        for (int x = run.x0; x < run.x1; ++x)
+            if (dd[x] > circle[2])
+                circle = cv::Vec3f(float(x), float(run.y), dd[x]);
     }
     // A peak whose circle lies mostly inside a larger one is a bump or the neck between two fruit,
     // not a fruit of its own: touching fruit have their centres about r1 + r2 apart.
@@ -387,11 +670,12 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
     }
     n = int(w.kept.size());
     if (n < 2) {
-        measurePart(w, bgr, w.mask, w.mask, roi, solidity, true);
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, solidity, true);
         return;
     }
     // Power diagram: each fruit pixel goes to the circle of least |p - c|^2 - r^2.
-    w.parts.create(w.mask.size(), CV_8U);
+    regions::viewOf(w.partsBuf, w.parts, w.mask.size(), CV_8U);
+    regions::viewOf(w.partBuf, w.part, w.mask.size(), CV_8U);
     for (int y = 0; y < w.mask.rows; ++y) {
         const uchar* m = w.mask.ptr<uchar>(y);
         uchar* p = w.parts.ptr<uchar>(y);
@@ -414,18 +698,24 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         }
     }
     for (int k = 0; k < n; ++k) {
-        cv::compare(w.parts, k + 1, w.part, cv::CMP_EQ);
-        cv::findContours(w.part, w.partContours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-        if (w.partContours.empty())
+        for (int y = 0; y < w.parts.rows; ++y) {
+            const uchar* p = w.parts.ptr<uchar>(y);
+            uchar* q = w.part.ptr<uchar>(y);
+            for (int x = 0; x < w.parts.cols; ++x)
+                q[x] = p[x] == k + 1 ? 255 : 0;
+        }
+        // The part's outline: its largest piece's outer boundary.
+        if (regions::labelComponents(w.part, w.labelsBuf, w.labels, w.components, w.runs, false) ==
+            0)
             continue;
-        std::size_t big = 0;
-        for (std::size_t i = 1; i < w.partContours.size(); ++i)
-            if (cv::contourArea(w.partContours[i]) > cv::contourArea(w.partContours[big]))
-                big = i;
-        cv::convexHull(w.partContours[big], w.hull);
+        const regions::Component& big =
+            *std::max_element(w.components.begin(), w.components.end(),
+                              [](const auto& a, const auto& b) { return a.area < b.area; });
+        regions::traceOuterBoundary(w.part, 0, big.first, w.partContour);
+        regions::convexHull(w.partContour, w.hullScratch, w.hull);
         const double partHull = cv::contourArea(w.hull);
-        const double s = partHull > 0 ? cv::contourArea(w.partContours[big]) / partHull : 0;
-        measurePart(w, bgr, w.part, w.mask, roi, s, s < config_.minSolidity - 0.03);
+        const double s = partHull > 0 ? cv::contourArea(w.partContour) / partHull : 0;
+        measurePart(w, bgr, w.part, w.partContour, w.mask, roi, s, s < config_.minSolidity - 0.03);
     }
 }
 
@@ -450,6 +740,7 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
                          const cv::Mat& blobMask, const cv::Rect& roi,
                          const Eigen::Vector2d& centroid) const {
     w.edges.clear();
+    regions::reserveFor(w.edges, std::min<std::size_t>(contour.size(), 2 * 180));
     if (contour.size() < 8)
         return 0;
     constexpr int kMaxPoints = 180;
@@ -570,12 +861,15 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
 }
 
 void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
-                           const cv::Mat& blobMask, const cv::Rect& roi, double solidity,
-                           bool merged) const {
+                           const std::vector<cv::Point>& contour, const cv::Mat& blobMask,
+                           const cv::Rect& roi, double solidity, bool merged) const {
     const cv::Moments m = cv::moments(partMask, true);
     if (m.m00 <= 0)
         return;
     const cv::Size frame = bgr.size();
+    if (w.foundBlob.size() < w.used + 1)
+        w.foundBlob.resize(w.used + 16);
+    w.foundBlob[w.used] = w.blob;
     Detection& d = nextSlot(w.found, w.used);
     d.pixels = m.m00;
     d.centroidPx = {roi.x + m.m10 / m.m00, roi.y + m.m01 / m.m00};
@@ -584,13 +878,7 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     if (merged)
         d.flags |= kFlagMerged;
 
-    cv::findContours(partMask, w.partContours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    w.contour.clear();
-    if (!w.partContours.empty())
-        w.contour =
-            *std::max_element(w.partContours.begin(), w.partContours.end(),
-                              [](const auto& a, const auto& b) { return a.size() < b.size(); });
-    const std::vector<cv::Point>& contour = w.contour;
+    regions::reserveFor(d.outline, contour.size());
     d.outline.resize(contour.size());
     for (std::size_t i = 0; i < contour.size(); ++i)
         d.outline[i] = contour[i] + roi.tl();
@@ -606,17 +894,18 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     // cannot be measured (too few points), the ellipse of equal moments of the mask stands in.
     std::optional<FruitMeasurement> fruit;
     if (edgePoints(w, bgr, contour, blobMask, roi, d.centroidPx) >= 16) {
-        cv::RotatedRect e = cv::fitEllipseDirect(w.edges);
+        regions::Ellipse e = regions::fitEllipseDirect(w.edges);
         // One pass of outlier rejection: points far off the first fit (a stem at the rim, a
         // neighbour's shadow) are dropped and the ellipse fitted again.
-        {
-            const float ca = std::cos(e.angle * float(CV_PI / 180)),
-                        sa = std::sin(e.angle * float(CV_PI / 180));
-            const float ax = 0.5f * e.size.width, ay = 0.5f * e.size.height;
+        if (e.valid) {
+            const float ca = float(std::cos(e.angleRad)), sa = float(std::sin(e.angleRad));
+            const float ax = float(e.a), ay = float(e.b);
             std::vector<float>& residual = w.residual;
+            regions::reserveFor(residual, w.edges.size());
+            regions::reserveFor(w.sorted, w.edges.size());
             residual.resize(w.edges.size());
             for (std::size_t i = 0; i < w.edges.size(); ++i) {
-                const float dx = w.edges[i].x - e.center.x, dy = w.edges[i].y - e.center.y;
+                const float dx = w.edges[i].x - float(e.cx), dy = w.edges[i].y - float(e.cy);
                 const float u = (ca * dx + sa * dy) / ax, v = (-sa * dx + ca * dy) / ay;
                 residual[i] = std::abs(std::sqrt(u * u + v * v) - 1.0f) * 0.5f * (ax + ay); // ~px
             }
@@ -630,23 +919,21 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                     w.edges[kept++] = w.edges[i];
             if (kept >= 16 && kept < w.edges.size()) {
                 w.edges.resize(kept);
-                e = cv::fitEllipseDirect(w.edges);
+                e = regions::fitEllipseDirect(w.edges);
             }
         }
-        const double yn = (e.center.y - camera_.cy) / camera_.fy;
-        const Eigen::Vector2d centre((e.center.x - camera_.cx - camera_.skew * yn) / camera_.fx,
-                                     yn);
-        const double area =
-            std::numbers::pi * 0.25 * e.size.width * e.size.height / (camera_.fx * camera_.fy);
-        const double ratio = std::max(e.size.width, e.size.height) /
-                             std::max(1e-6f, std::min(e.size.width, e.size.height));
-        if (std::isfinite(area) && area > 0 && ratio < 2.0)
+        const double yn = (e.cy - camera_.cy) / camera_.fy;
+        const Eigen::Vector2d centre((e.cx - camera_.cx - camera_.skew * yn) / camera_.fx, yn);
+        const double area = std::numbers::pi * e.a * e.b / (camera_.fx * camera_.fy);
+        const double ratio = e.a / std::max(1e-6, e.b);
+        if (e.valid && std::isfinite(area) && area > 0 && ratio < 2.0)
             fruit = measureFruitNormalized(camera_, centre, area, config_.centreHeightRatio);
         // The sphere inversion is exact for spheres only; the spheroid fitted to the edge points
         // is exact for the shape of a fruit, and measures each fruit's flattening where the
         // outline shows it.
         if (fruit && w.edges.size() <= 512) {
             w.edgesNormalized.clear();
+            regions::reserveFor(w.edgesNormalized, w.edges.size());
             for (const cv::Point2f& q : w.edges) {
                 const double y = (q.y - camera_.cy) / camera_.fy;
                 w.edgesNormalized.emplace_back((q.x - camera_.cx - camera_.skew * y) / camera_.fx,

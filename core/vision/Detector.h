@@ -5,10 +5,15 @@
 
 #include "core/CameraModel.h"
 #include "core/Grading.h"
+#include "core/vision/Regions.h"
+#include "core/vision/WorkerPool.h"
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -100,24 +105,40 @@ class Detector {
   private:
     std::string prepareCamera(const cv::Size& size);
     // Scratch of one blob's measurement; one per blob so that blobs are measured in parallel.
+    // Images are views into buffers that only grow (regions::viewOf).
     struct BlobWork {
-        cv::Mat feature, filtered, mask, gate, dist, parts, part, peaks, peakLabels;
-        std::vector<std::vector<cv::Point>> contours, partContours;
-        std::vector<cv::Point> hull, contour;
+        cv::Mat insideBuf, inside, gateBuf, maskBuf, filteredBuf, labelsBuf, distBuf, partsBuf,
+            partBuf, peaksBuf;
+        cv::Mat gate, mask, filtered, labels, dist, parts, part, peaks;
+        std::vector<regions::Component> components;
+        std::vector<cv::Point> hull, hullScratch, contour, partContour;
+        regions::RunScratch runs;
+        regions::DistanceScratch distScratch;
         std::vector<cv::Vec3f> circles, kept; // (x, y, radius) of distance-transform peaks
         std::vector<cv::Point2f> edges;
         std::vector<Eigen::Vector2d> edgesNormalized;
         double edgeSpacingPx = 1; // along the outline, between consecutive edge points
         std::vector<float> residual, sorted;
-        std::vector<Detection> found; // the first `used` are this frame's
+        std::vector<uchar> medianScratch;
+        // This frame's detections, `used` of them, each with the blob it came from.
+        std::vector<Detection> found;
+        std::vector<int> foundBlob;
         std::size_t used = 0;
+        int blob = -1; // being measured
     };
     std::string detectInto(const cv::Mat& bgr, std::vector<Detection>& out, std::size_t& used);
+    // The next element of the caller's `out` to fill: an outline buffer of its own or a spare.
+    Detection& outSlot(std::vector<Detection>& out, std::size_t& used);
+    // Outline buffers for a table of fruit up to the largest allowed, in every thread's results
+    // and for the caller's: from the first frame on, outlines do not allocate.
+    void reserveOutlines();
+    // Every buffer of `w` ready for a blob in a rectangle of `roi` (full resolution).
+    static void prepareBlobWork(BlobWork& w, cv::Size roi, int factor);
     // Measures working contour `blob` of contours_ into w.found.
     void measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const;
     void measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
-                     const cv::Mat& blobMask, const cv::Rect& roi, double solidity,
-                     bool merged) const;
+                     const std::vector<cv::Point>& contour, const cv::Mat& blobMask,
+                     const cv::Rect& roi, double solidity, bool merged) const;
     // Sub-pixel edge points of a part's outline where it borders the table, in ideal (undistorted)
     // pixel coordinates, into w.edges. Returns how many were found.
     int edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
@@ -130,11 +151,16 @@ class Detector {
     DetectionTimings timings_;
     // Scratch, reused from frame to frame.
     int factor_ = 1; // working-image reduction of the current frame
-    cv::Mat small_, feature_, featureEq_, filtered_, mask_;
-    std::vector<std::vector<cv::Point>> contours_;
-    std::vector<int> blobs_; // indices into contours_ of the blobs worth measuring
-    cv::Mat floorMask_;
-    std::vector<BlobWork> work_;
+    cv::Mat feature_, featureEq_, filtered_, mask_, labels_, labelsBuf_;
+    std::vector<regions::Component> components_; // of the working mask, holes filled
+    regions::RunScratch runs_;
+    std::vector<int> blobs_;     // indices into components_ of the blobs worth measuring
+    std::vector<BlobWork> work_; // one per thread of the pool
+    std::vector<std::vector<cv::Point>> spareOutlines_; // of detections the caller no longer has
+    cv::Ptr<cv::CLAHE> clahe_;
+    std::vector<std::array<double, 256>> histChunks_;
+    std::vector<std::vector<uchar>> medianScratch_;
+    std::unique_ptr<WorkerPool> pool_; // made on the first frame
 };
 
 } // namespace sorter
