@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 namespace sorter {
 namespace {
@@ -29,6 +30,8 @@ constexpr double kEdgeSystematicPx = 0.1;
 
 // Detections kept room for from the first frame on (the caller's and each thread's).
 constexpr std::size_t kTypicalFruit = 32;
+// Threads of the detector's pool at most.
+constexpr int kMaxThreads = 16;
 
 // kChromaScale / (R + G + B + 3) for every possible sum: a multiply per pixel instead of a divide.
 const std::array<float, 3 * 255 + 1>& chromaScaleTable() {
@@ -305,7 +308,9 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         return bad;
 
     if (!pool_) {
-        pool_ = std::make_unique<WorkerPool>();
+        // One thread per core, at most kMaxThreads (the merge below and the per-thread scratch).
+        pool_ = std::make_unique<WorkerPool>(
+            int(std::clamp(std::thread::hardware_concurrency(), 1u, unsigned(kMaxThreads))));
         reserveOutlines();
     }
     const auto start = std::chrono::steady_clock::now();
@@ -346,10 +351,10 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     // both means follow from one histogram of the raw feature.
     const double floorRaw = config_.minChroma * kChromaScale;
     const int chunks = 4 * pool_->threads();
-    const std::array<double, 256>& hist = histogram(*pool_, *raw, histChunks_);
     double fruitMean = 0, tableMean = 0;
     mask_.create(raw->size(), CV_8U);
     if (config_.equalization != Equalization::Clahe) {
+        const std::array<double, 256>& hist = histogram(*pool_, *raw, histChunks_);
         std::array<uchar, 256> table{};
         for (int v = 0; v < 256; ++v)
             table[v] = uchar(v);
@@ -453,8 +458,8 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         };
         pool_->runPerThread(int(blobs_.size()), body);
         // Each thread took its blobs in increasing order: merge by blob.
-        std::array<std::size_t, 64> next{};
-        const std::size_t threads = std::min<std::size_t>(work_.size(), next.size());
+        std::array<std::size_t, kMaxThreads> next{};
+        const std::size_t threads = work_.size(); // at most kMaxThreads
         for (;;) {
             std::size_t from = threads;
             for (std::size_t k = 0; k < threads; ++k)
@@ -668,7 +673,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         if (!inside)
             w.kept.push_back(c);
     }
-    n = int(w.kept.size());
+    n = std::min(int(w.kept.size()), 254); // part labels are bytes
     if (n < 2) {
         measurePart(w, bgr, w.mask, w.contour, w.mask, roi, solidity, true);
         return;

@@ -72,6 +72,10 @@ void findRuns(const cv::Mat& mask, bool foreground, bool eightConnected, RunScra
             s.runs.push_back({y, x0, x});
             s.parent.push_back(index);
             // Join with the previous row's runs it touches (they are sorted by x).
+            // The previous row's runs that end left of this run end left of the row's later runs
+            // too: the cursor only moves right, so a row costs its runs plus the row above's.
+            while (previousStart < previousEnd && s.runs[previousStart].x1 + reach <= x0)
+                ++previousStart;
             for (std::size_t p = previousStart; p < previousEnd; ++p) {
                 const Run& above = s.runs[p];
                 if (above.x1 + reach <= x0)
@@ -505,7 +509,9 @@ Ellipse fitEllipseDirect(const std::vector<cv::Point2f>& points) {
     bool found = false;
     for (int i = 0; i < 3; ++i) {
         const Eigen::Vector3d v = solver.eigenvectors().col(i).real();
-        if (4 * v[0] * v[2] - v[1] * v[1] > 0) {
+        const bool real = std::abs(solver.eigenvalues()[i].imag()) <=
+                          1e-12 * (1.0 + std::abs(solver.eigenvalues()[i].real()));
+        if (real && 4 * v[0] * v[2] - v[1] * v[1] > 0) {
             a1 = v;
             found = true;
             break;

@@ -8,8 +8,20 @@ WorkerPool::WorkerPool(int threads) {
     if (threads <= 0)
         threads = int(std::max(1u, std::thread::hardware_concurrency()));
     workers_.reserve(std::size_t(threads - 1));
-    for (int i = 1; i < threads; ++i)
-        workers_.emplace_back([this, i] { work(i); });
+    try {
+        for (int i = 1; i < threads; ++i)
+            workers_.emplace_back([this, i] { work(i); });
+    } catch (...) {
+        // Threads that did start are stopped and joined before the failure goes on.
+        {
+            std::lock_guard lock(mutex_);
+            stopping_ = true;
+        }
+        wake_.notify_all();
+        for (std::thread& t : workers_)
+            t.join();
+        throw;
+    }
 }
 
 WorkerPool::~WorkerPool() {

@@ -1,6 +1,7 @@
 // A fixed set of worker threads that run the indices of one job together with the calling thread,
 // without allocating: the detector's per-frame parallel work (cv::parallel_for_ allocates a job
-// object on every call). One job at a time; run() returns when every index is done.
+// object on every call). One job at a time, from one thread at a time, and not from inside a
+// body; run() returns when every index is done.
 #pragma once
 
 #include <algorithm>
