@@ -274,6 +274,8 @@ void Detector::reserveOutlines() {
             d.outline.reserve(room);
     }
     spareOutlines_.reserve(2 * kTypicalFruit);
+    dispatch_.reserve(4 * kTypicalFruit);
+    merge_.reserve(4 * kTypicalFruit);
     while (spareOutlines_.size() < kTypicalFruit) {
         spareOutlines_.emplace_back();
         spareOutlines_.back().reserve(room);
@@ -451,25 +453,26 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
             w.used = 0;
             prepareBlobWork(w, largest, factor);
         }
+        // Largest blobs first, so that the threads finish together.
+        dispatch_.assign(blobs_.begin(), blobs_.end());
+        std::sort(dispatch_.begin(), dispatch_.end(), [&](int a, int b) {
+            return components_[std::size_t(a)].area > components_[std::size_t(b)].area;
+        });
         auto body = [&](int i, int thread) {
             BlobWork& w = work_[std::size_t(thread)];
-            w.blob = i;
-            measureBlob(w, bgr, blobs_[i], thresholdRaw);
+            w.blob = dispatch_[std::size_t(i)]; // its place in blobs_ order: the region's index
+            measureBlob(w, bgr, dispatch_[std::size_t(i)], thresholdRaw);
         };
-        pool_->runPerThread(int(blobs_.size()), body);
-        // Each thread took its blobs in increasing order: merge by blob.
-        std::array<std::size_t, kMaxThreads> next{};
-        const std::size_t threads = work_.size(); // at most kMaxThreads
-        for (;;) {
-            std::size_t from = threads;
-            for (std::size_t k = 0; k < threads; ++k)
-                if (next[k] < work_[k].used &&
-                    (from == threads ||
-                     work_[k].foundBlob[next[k]] < work_[from].foundBlob[next[from]]))
-                    from = k;
-            if (from == threads)
-                break;
-            const Detection& found = work_[from].found[next[from]++];
+        pool_->runPerThread(int(dispatch_.size()), body);
+        // The detections in region order (then in the order a blob gave them), whichever thread
+        // measured them.
+        merge_.clear();
+        for (std::size_t k = 0; k < work_.size(); ++k)
+            for (std::size_t j = 0; j < work_[k].used; ++j)
+                merge_.push_back({work_[k].foundBlob[j], int(k), int(j)});
+        std::sort(merge_.begin(), merge_.end());
+        for (const std::array<int, 3>& m : merge_) {
+            const Detection& found = work_[std::size_t(m[1])].found[std::size_t(m[2])];
             Detection& slot = outSlot(out, used);
             regions::reserveFor(slot.outline, found.outline.size());
             slot = found; // copy-assign: into the outline buffer it has

@@ -154,8 +154,10 @@ class Detector {
     cv::Mat feature_, featureEq_, filtered_, mask_, labels_, labelsBuf_;
     std::vector<regions::Component> components_; // of the working mask, holes filled
     regions::RunScratch runs_;
-    std::vector<int> blobs_;     // indices into components_ of the blobs worth measuring
-    std::vector<BlobWork> work_; // one per thread of the pool
+    std::vector<int> blobs_;                // indices into components_ of the blobs worth measuring
+    std::vector<int> dispatch_;             // the same, largest first
+    std::vector<std::array<int, 3>> merge_; // (region, thread, index in its results)
+    std::vector<BlobWork> work_;            // one per thread of the pool
     std::vector<std::vector<cv::Point>> spareOutlines_; // of detections the caller no longer has
     cv::Ptr<cv::CLAHE> clahe_;
     std::vector<std::array<double, 256>> histChunks_;
