@@ -22,8 +22,7 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     config_.batchSpec.seed = options.seed;
     config_.batchSpec.varyLighting = false;
     // The simulated fruit's shape until a profile says otherwise.
-    config_.detector.centreHeightRatio = flatteningOf(config_.batchSpec).mean;
-    config_.detector.centreHeightSigma = flatteningOf(config_.batchSpec).sigma;
+    config_.detector.shape = flatteningOf(config_.batchSpec);
     if (options.cell)
         applyCellFile(*options.cell, config_);
 

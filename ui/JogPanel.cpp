@@ -107,6 +107,7 @@ JogPanel::JogPanel(const ArmModel& arm, const ServoMap& map, const PickPlaceConf
     pose_->setWordWrap(true);
     layout->addWidget(pose_);
     disabled_ = new QLabel(this);
+    disabled_->setObjectName(QStringLiteral("jogDisabledReason"));
     disabled_->setWordWrap(true);
     layout->addWidget(disabled_);
     layout->addStretch(1);

@@ -321,8 +321,7 @@ bool MainWindow::loadProfileFile(const QString& path) {
     c.mode = p->mode;
     c.paper = p->paper;
     c.table = p->table;
-    c.centreHeightRatio = p->shape.mean;
-    c.centreHeightSigma = p->shape.sigma;
+    c.shape = p->shape;
     setGrading(c);
     profileName_ = QString::fromStdString(p->name);
     toLoop([l = cell_.loop, k = p->fruit] { l->setFruitKind(k); });
@@ -350,7 +349,7 @@ void MainWindow::saveProfileAs(const QString& name) {
     p.mode = cell_.config.detector.mode;
     p.paper = cell_.config.detector.paper;
     p.table = cell_.config.detector.table;
-    p.shape = {cell_.config.detector.centreHeightRatio, cell_.config.detector.centreHeightSigma};
+    p.shape = cell_.config.detector.shape;
     p.fruit = cell_.config.batchSpec.kind;
     const QString path = dir + QLatin1Char('/') +
                          QString(name).replace(QLatin1Char(' '), QLatin1Char('_')) +

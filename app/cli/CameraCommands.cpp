@@ -146,7 +146,7 @@ int runGrade(const QStringList& args) {
                                    .arg(camera->imageWidth)
                                    .arg(camera->imageHeight));
     }
-    const auto fruit = measureFruitPixels(*camera, at, *pixels, grading->centreHeightRatio);
+    const auto fruit = measureFruitPixels(*camera, at, *pixels, grading->shape.mean);
     if (!fruit)
         return cmd.failure(
             QStringLiteral("no fruit resting on the table images as %1 px at (%2, %3): "

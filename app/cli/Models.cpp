@@ -158,8 +158,8 @@ std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defau
         exitCode = cmd.usageError(QStringLiteral("--height-sigma must be in [0, 0.5]"));
         return std::nullopt;
     }
-    g.centreHeightRatio = *ratio;
-    g.centreHeightSigma = *sigma;
+    g.shape.mean = *ratio;
+    g.shape.sigma = *sigma;
     if (cmd.isSet(QStringLiteral("grade-table"))) {
         const Result<GradeTable> t =
             loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());

@@ -5,6 +5,7 @@
 #include "CliSupport.h"
 #include "core/ArmModel.h"
 #include "core/CameraModel.h"
+#include "core/FruitGeometry.h"
 #include "core/Grading.h"
 
 #include <optional>
@@ -24,8 +25,7 @@ struct GradingOptions {
     GradingMode mode = GradingMode::Paper;
     PaperThresholds paper;
     GradeTable table = GradeTable::threeClass();
-    double centreHeightRatio = 1.0;
-    double centreHeightSigma = 0;
+    FlatteningPrior shape; // --height-ratio, --height-sigma
 };
 std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,
                                                  int& exitCode);

@@ -99,8 +99,7 @@ int runRunSim(const QStringList& args) {
 
     LoopConfig config;
     config.detector.mode = GradingMode::Physical; // the three classes by diameter
-    config.detector.centreHeightRatio = flatteningOf(config.batchSpec).mean;
-    config.detector.centreHeightSigma = flatteningOf(config.batchSpec).sigma;
+    config.detector.shape = flatteningOf(config.batchSpec);
     config.maxAttempts = int(*attempts);
     config.liveFps = 0; // no view: frames only when the loop needs one
     if (cmd.isSet(QStringLiteral("cell"))) {

@@ -44,8 +44,7 @@ std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defa
     c.mode = grading->mode;
     c.paper = grading->paper;
     c.table = grading->table;
-    c.centreHeightRatio = grading->centreHeightRatio;
-    c.centreHeightSigma = grading->centreHeightSigma;
+    c.shape = grading->shape;
     const auto median = cmd.optionNumber(QStringLiteral("median"), c.medianAperture);
     if (!median) {
         exitCode = kExitUsage;
@@ -415,9 +414,9 @@ int runEvalVision(const QStringList& args) {
     SceneSpec drawn;
     drawn.maxFlattening = *flattening;
     if (!cmd.isSet(QStringLiteral("height-ratio")))
-        config->centreHeightRatio = flatteningOf(drawn).mean;
+        config->shape.mean = flatteningOf(drawn).mean;
     if (!cmd.isSet(QStringLiteral("height-sigma")))
-        config->centreHeightSigma = flatteningOf(drawn).sigma;
+        config->shape.sigma = flatteningOf(drawn).sigma;
 
     SceneRenderer renderer(*camera);
     Detector detector(*camera, *config);

@@ -875,6 +875,11 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
 }
 
 void SortingLoop::onServoState(ServoState s, const QString& message) {
+    // A queued report from a controller the loop has since let go of (the old one's e-stop on a
+    // switch of controllers, delivered with no sender once that one is gone) is not about the
+    // arm it drives now.
+    if (sender() != servos_)
+        return;
     if (s == ServoState::Enabled && rearming_) {
         rearming_ = false;
         setState(LoopState::Idle, QStringLiteral("re-armed"));

@@ -44,24 +44,32 @@ const std::array<float, 3 * 255 + 1>& chromaScaleTable() {
     return table;
 }
 
-// Rows [0, rows) in `chunks` about equal parts: part i is [rowsOf(i), rowsOf(i + 1)).
-int chunkStart(int i, int chunks, int rows) {
-    return int(std::int64_t(rows) * i / chunks);
+// Row chunks per pool thread: enough that a thread held up elsewhere does not hold up the rest.
+int rowChunks(const WorkerPool& pool) {
+    return 4 * pool.threads();
+}
+
+// Rows [0, rows) in rowChunks(pool) about equal parts, run in parallel as body(chunk, begin, end).
+template <class Body> void forRowChunks(WorkerPool& pool, int rows, Body&& body) {
+    const int chunks = rowChunks(pool);
+    auto run = [&](int chunk) {
+        body(chunk, int(std::int64_t(rows) * chunk / chunks),
+             int(std::int64_t(rows) * (chunk + 1) / chunks));
+    };
+    pool.run(chunks, run);
 }
 
 // The histogram of an 8-bit image, by row chunks in parallel (one partial histogram per chunk,
 // kept in `partial`), summed into its first.
 const std::array<double, 256>& histogram(WorkerPool& pool, const cv::Mat& image,
                                          std::vector<std::array<double, 256>>& partial) {
-    const int chunks = 4 * pool.threads();
+    const int chunks = rowChunks(pool);
     if (int(partial.size()) < chunks)
         partial.resize(std::size_t(chunks));
-    auto body = [&](int chunk) {
+    forRowChunks(pool, image.rows, [&](int chunk, int begin, int end) {
         // Four interleaved integer histograms: consecutive equal values do not wait on each other.
         std::array<std::array<std::uint32_t, 256>, 4> counts{};
-        for (int y = chunkStart(chunk, chunks, image.rows),
-                 end = chunkStart(chunk + 1, chunks, image.rows);
-             y < end; ++y) {
+        for (int y = begin; y < end; ++y) {
             const uchar* p = image.ptr<uchar>(y);
             int x = 0;
             for (; x + 4 <= image.cols; x += 4) {
@@ -76,15 +84,14 @@ const std::array<double, 256>& histogram(WorkerPool& pool, const cv::Mat& image,
         std::array<double, 256>& h = partial[std::size_t(chunk)];
         for (int v = 0; v < 256; ++v)
             h[v] = double(counts[0][v]) + counts[1][v] + counts[2][v] + counts[3][v];
-    };
-    pool.run(chunks, body);
+    });
     for (int c = 1; c < chunks; ++c)
         for (int v = 0; v < 256; ++v)
             partial[0][v] += partial[std::size_t(c)][v];
     return partial[0];
 }
 
-// Clears from `mask` every region of `runs` (labelComponents' scratch) but the one labelled
+// Clears from `mask` every region of `runs` (findComponents' scratch) but the one labelled
 // `label`.
 void keepOnly(cv::Mat& mask, const regions::RunScratch& runs, int label) {
     for (std::size_t r = 0; r < runs.runs.size(); ++r)
@@ -97,12 +104,9 @@ void keepOnly(cv::Mat& mask, const regions::RunScratch& runs, int label) {
 void chromaFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, cv::Mat& out) {
     out.create(bgr.rows / factor, bgr.cols / factor, CV_8U);
     const auto& scale = chromaScaleTable();
-    const int chunks = 4 * pool.threads();
     const int step = 3 * factor;
-    auto body = [&](int chunk) {
-        for (int y = chunkStart(chunk, chunks, out.rows),
-                 end = chunkStart(chunk + 1, chunks, out.rows);
-             y < end; ++y) {
+    forRowChunks(pool, out.rows, [&](int, int begin, int end) {
+        for (int y = begin; y < end; ++y) {
             const uchar* in = bgr.ptr<uchar>(y * factor);
             auto* o = out.ptr<uchar>(y);
             for (int x = 0; x < out.cols; ++x, in += step) {
@@ -113,8 +117,7 @@ void chromaFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, cv::Mat& ou
                            : static_cast<uchar>(std::min(255.0f, float(diff) * scale[r + g + b]));
             }
         }
-    };
-    pool.run(chunks, body);
+    });
 }
 
 // The next element of `v` to fill, reset but keeping its outline buffer; appended when needed.
@@ -157,9 +160,9 @@ std::string DetectorConfig::validate() const {
         return "minimum chroma must be between 0 and 1";
     if (!(minDiameterMm >= 0 && maxDiameterMm > minDiameterMm))
         return "diameter limits must satisfy 0 <= min < max";
-    if (!(centreHeightRatio > 0 && centreHeightRatio <= 2))
+    if (!(shape.mean > 0 && shape.mean <= 2))
         return "centre height ratio must be in (0, 2]";
-    if (!(centreHeightSigma >= 0 && centreHeightSigma <= 0.5))
+    if (!(shape.sigma >= 0 && shape.sigma <= 0.5))
         return "centre height spread must be in [0, 0.5]";
     if (const std::string p = paper.validate(); !p.empty())
         return p;
@@ -331,14 +334,12 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         if (config_.medianAperture == 3) {
             // Ours, in the pool: OpenCV's runs on its own threads, which then spin against ours.
             filtered_.create(feature_.size(), CV_8U);
-            const int chunks = 4 * pool_->threads();
-            medianScratch_.resize(std::size_t(chunks)); // one per chunk: the same every frame
-            auto body = [&](int chunk) {
-                regions::median3x3(feature_, filtered_, chunkStart(chunk, chunks, feature_.rows),
-                                   chunkStart(chunk + 1, chunks, feature_.rows),
+            // One scratch per chunk: the same chunks every frame, whichever thread runs them.
+            medianScratch_.resize(std::size_t(rowChunks(*pool_)));
+            forRowChunks(*pool_, feature_.rows, [&](int chunk, int begin, int end) {
+                regions::median3x3(feature_, filtered_, begin, end,
                                    medianScratch_[std::size_t(chunk)]);
-            };
-            pool_->run(chunks, body);
+            });
         } else {
             cv::medianBlur(feature_, filtered_, config_.medianAperture);
         }
@@ -352,7 +353,6 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     // with the global one, whether a pixel is fruit depends on its raw value alone: the mask and
     // both means follow from one histogram of the raw feature.
     const double floorRaw = config_.minChroma * kChromaScale;
-    const int chunks = 4 * pool_->threads();
     double fruitMean = 0, tableMean = 0;
     mask_.create(raw->size(), CV_8U);
     if (config_.equalization != Equalization::Clahe) {
@@ -383,10 +383,8 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         bool isThreshold = true;
         for (int v = 0; v < 256; ++v)
             isThreshold = isThreshold && (fruit[v] != 0) == (v >= level);
-        auto body = [&](int chunk) {
-            for (int y = chunkStart(chunk, chunks, raw->rows),
-                     end = chunkStart(chunk + 1, chunks, raw->rows);
-                 y < end; ++y) {
+        forRowChunks(*pool_, raw->rows, [&](int, int begin, int end) {
+            for (int y = begin; y < end; ++y) {
                 const uchar* r = raw->ptr<uchar>(y);
                 uchar* m = mask_.ptr<uchar>(y);
                 if (isThreshold)
@@ -396,8 +394,7 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
                     for (int x = 0; x < raw->cols; ++x)
                         m[x] = fruit[r[x]];
             }
-        };
-        pool_->run(chunks, body);
+        });
     } else {
         // Local equalisation: through OpenCV, which allocates for it.
         if (!clahe_)
@@ -426,8 +423,7 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     // Blobs: the mask's 8-connected regions. Their holes (highlight, calyx) are filled at full
     // resolution, in each blob's own rectangle; flooding the whole table here would cost more
     // than all the rest.
-    const int regionCount =
-        regions::labelComponents(mask_, labelsBuf_, labels_, components_, runs_, false);
+    const int regionCount = regions::findComponents(mask_, components_, runs_);
     timings_.contoursMs = msSince(t);
 
     if (regionCount > 0) {
@@ -600,8 +596,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
 
     // Fill holes (highlight, calyx); keep the largest region, drop specks.
     regions::fillHoles(w.mask, w.runs);
-    const int regionCount =
-        regions::labelComponents(w.mask, w.labelsBuf, w.labels, w.components, w.runs, false);
+    const int regionCount = regions::findComponents(w.mask, w.components, w.runs);
     if (regionCount == 0)
         return;
     const regions::Component largestRegion =
@@ -646,7 +641,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
             for (int x = 0; x < w.dist.cols; ++x)
                 pk[x] = dd[x] > cutDist ? 255 : 0;
         }
-        n = regions::labelComponents(w.peaks, w.labelsBuf, w.labels, w.components, w.runs, false);
+        n = regions::findComponents(w.peaks, w.components, w.runs);
         if (n >= 2)
             break;
     }
@@ -713,8 +708,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
                 q[x] = p[x] == k + 1 ? 255 : 0;
         }
         // The part's outline: its largest piece's outer boundary.
-        if (regions::labelComponents(w.part, w.labelsBuf, w.labels, w.components, w.runs, false) ==
-            0)
+        if (regions::findComponents(w.part, w.components, w.runs) == 0)
             continue;
         const regions::Component& big =
             *std::max_element(w.components.begin(), w.components.end(),
@@ -935,7 +929,7 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         const double area = std::numbers::pi * e.a * e.b / (camera_.fx * camera_.fy);
         const double ratio = e.a / std::max(1e-6, e.b);
         if (e.valid && std::isfinite(area) && area > 0 && ratio < 2.0)
-            fruit = measureFruitNormalized(camera_, centre, area, config_.centreHeightRatio);
+            fruit = measureFruitNormalized(camera_, centre, area, config_.shape.mean);
         // The sphere inversion is exact for spheres only; the spheroid fitted to the edge points
         // is exact for the shape of a fruit, and measures each fruit's flattening where the
         // outline shows it.
@@ -948,8 +942,7 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                                                y);
             }
             const auto spheroid = fitSpheroidOutline(
-                camera_, w.edgesNormalized, *fruit,
-                {config_.centreHeightRatio, config_.centreHeightSigma},
+                camera_, w.edgesNormalized, *fruit, config_.shape,
                 std::sqrt(camera_.fx * camera_.fy),
                 {std::max(1.0, kEdgeFootprintPx / w.edgeSpacingPx), kEdgeSystematicPx});
             if (spheroid)
@@ -978,7 +971,7 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
             const double ex = grow * a * std::cos(t), ey = grow * b * std::sin(t);
             ellipse[i] = d.centroidPx + Eigen::Vector2d(ca * ex - sa * ey, sa * ex + ca * ey);
         }
-        fruit = measureFruitOutline(camera_, ellipse, config_.centreHeightRatio);
+        fruit = measureFruitOutline(camera_, ellipse, config_.shape.mean);
     }
     if (fruit) {
         d.located = true;

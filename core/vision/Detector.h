@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/CameraModel.h"
+#include "core/FruitGeometry.h"
 #include "core/Grading.h"
 #include "core/vision/Regions.h"
 #include "core/vision/WorkerPool.h"
@@ -44,8 +45,7 @@ struct DetectorConfig {
     // The fruit's shape: centre height over equatorial radius (the flattening of an oblate
     // spheroid), and how much it varies between fruit (standard deviation; 0 = all alike). With a
     // spread, each fruit's own flattening is measured from its outline, weighed against this.
-    double centreHeightRatio = 1.0;
-    double centreHeightSigma = 0;
+    FlatteningPrior shape;
 
     std::string validate() const;
 };
@@ -107,9 +107,9 @@ class Detector {
     // Scratch of one blob's measurement; one per blob so that blobs are measured in parallel.
     // Images are views into buffers that only grow (regions::viewOf).
     struct BlobWork {
-        cv::Mat insideBuf, inside, gateBuf, maskBuf, filteredBuf, labelsBuf, distBuf, partsBuf,
-            partBuf, peaksBuf;
-        cv::Mat gate, mask, filtered, labels, dist, parts, part, peaks;
+        cv::Mat insideBuf, inside, gateBuf, maskBuf, filteredBuf, distBuf, partsBuf, partBuf,
+            peaksBuf;
+        cv::Mat gate, mask, filtered, dist, parts, part, peaks;
         std::vector<regions::Component> components;
         std::vector<cv::Point> hull, hullScratch, contour, partContour;
         regions::RunScratch runs;
@@ -151,7 +151,7 @@ class Detector {
     DetectionTimings timings_;
     // Scratch, reused from frame to frame.
     int factor_ = 1; // working-image reduction of the current frame
-    cv::Mat feature_, featureEq_, filtered_, mask_, labels_, labelsBuf_;
+    cv::Mat feature_, featureEq_, filtered_, mask_;
     std::vector<regions::Component> components_; // of the working mask, holes filled
     regions::RunScratch runs_;
     std::vector<int> blobs_;                // indices into components_ of the blobs worth measuring

@@ -120,8 +120,7 @@ void fillHoles(cv::Mat& mask, RunScratch& s) {
         }
 }
 
-int labelComponents(const cv::Mat& mask, cv::Mat& labelsBuffer, cv::Mat& labels,
-                    std::vector<Component>& out, RunScratch& s, bool writeLabels) {
+int findComponents(const cv::Mat& mask, std::vector<Component>& out, RunScratch& s) {
     CV_Assert(mask.type() == CV_8U);
     findRuns(mask, true, true, s);
     // Components numbered in raster order of their first run (roots are their first runs).
@@ -147,8 +146,12 @@ int labelComponents(const cv::Mat& mask, cv::Mat& labelsBuffer, cv::Mat& labels,
     }
     for (std::size_t r = 0; r < s.runs.size(); ++r)
         s.flag[r] = s.flag[std::size_t(s.parent[r])]; // every run's own label
-    if (!writeLabels)
-        return int(out.size());
+    return int(out.size());
+}
+
+int labelComponents(const cv::Mat& mask, cv::Mat& labelsBuffer, cv::Mat& labels,
+                    std::vector<Component>& out, RunScratch& s) {
+    findComponents(mask, out, s);
     viewOf(labelsBuffer, labels, mask.size(), CV_32S);
     for (int y = 0; y < labels.rows; ++y)
         std::fill_n(labels.ptr<int>(y), labels.cols, 0);

@@ -46,18 +46,19 @@ struct Component {
     cv::Point first; // topmost pixel, leftmost of those: where its outer boundary starts
 };
 
-// 8-connected components of the non-zero pixels. `labels` (CV_32S, a view of `labelsBuffer`) gets
-// 0 for background and the component's label elsewhere, unless `writeLabels` is false; either
-// way scratch.runs are the components' runs and scratch.flag[r] the label of run r. Returns the
-// number of components.
+// 8-connected components of the non-zero pixels: scratch.runs are their runs and
+// scratch.flag[r] the label of run r. Returns the number of components.
+int findComponents(const cv::Mat& mask, std::vector<Component>& out, RunScratch& scratch);
+
+// The same, and a label image: `labels` (CV_32S, a view of `labelsBuffer`) gets 0 for background
+// and the component's label elsewhere.
 int labelComponents(const cv::Mat& mask, cv::Mat& labelsBuffer, cv::Mat& labels,
-                    std::vector<Component>& out, RunScratch& scratch, bool writeLabels = true);
+                    std::vector<Component>& out, RunScratch& scratch);
 
 // The outer boundary of component `label` of `labels`, traced from its first pixel (Moore
 // neighbours, Jacob's stopping rule): the 8-connected pixel chain findContours gives with
-// CHAIN_APPROX_NONE. A one-pixel component gives that pixel.
-// `image` is a label image (CV_32S: the pixels equal to `label`) or a mask (CV_8U: the non-zero
-// pixels, `label` unused).
+// CHAIN_APPROX_NONE. A one-pixel component gives that pixel. `image` is a label image (CV_32S: the
+// pixels equal to `label`) or a mask (CV_8U: the non-zero pixels, `label` unused).
 void traceOuterBoundary(const cv::Mat& image, int label, cv::Point first,
                         std::vector<cv::Point>& out);
 

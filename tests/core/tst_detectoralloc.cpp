@@ -48,8 +48,8 @@ void TestDetectorAllocations::nothingAllocatedPerFrame() {
     };
     const std::vector<cv::Mat> warmUp = render(300, warmUpFrames), measured = render(400, frames);
     DetectorConfig config;
-    config.centreHeightRatio = 0.97;
-    config.centreHeightSigma = 0.0173;
+    config.shape.mean = 0.97;
+    config.shape.sigma = 0.0173;
     Detector detector(camera, config);
     std::vector<Detection> detections;
     std::size_t found = 0;

@@ -127,8 +127,8 @@ void TestVision::detectsGradesAndLocatesEveryFruit() {
     // on a 65 mm fruit), which the detector measures where the outline shows it.
     SceneRenderer renderer(kCamera);
     DetectorConfig config = physical();
-    config.centreHeightRatio = 0.97;                   // the generator's mean flattening
-    config.centreHeightSigma = 0.06 / std::sqrt(12.0); // uniform over [0.94, 1]
+    config.shape.mean = 0.97;                    // the generator's mean flattening
+    config.shape.sigma = 0.06 / std::sqrt(12.0); // uniform over [0.94, 1]
     Detector detector(kCamera, config);
     cv::Mat image;
     std::vector<FruitTruth> truth;
@@ -183,9 +183,9 @@ void TestVision::eachFruitsFlatteningIsMeasuredFromItsOutline() {
     const CameraModel camera = CameraModel::paper().scaledTo(2000, 1500);
     SceneRenderer renderer(camera);
     DetectorConfig assumed = physical();
-    assumed.centreHeightRatio = 0.97;
+    assumed.shape.mean = 0.97;
     DetectorConfig measured = assumed;
-    measured.centreHeightSigma = 0.06 / std::sqrt(12.0);
+    measured.shape.sigma = 0.06 / std::sqrt(12.0);
     Detector assumedDetector(camera, assumed), measuredDetector(camera, measured);
     cv::Mat image;
     std::vector<FruitTruth> truth;
@@ -207,8 +207,8 @@ void TestVision::eachFruitsFlatteningIsMeasuredFromItsOutline() {
             QCOMPARE(a[ia].flatteningSigma, 0.0);
             // A measured flattening comes with its uncertainty, never more than the prior's.
             QVERIFY(m[im].flatteningSigma > 0);
-            QVERIFY(m[im].flatteningSigma <= measured.centreHeightSigma * (1 + 1e-9));
-            sigmaShown += m[im].flatteningSigma < 0.8 * measured.centreHeightSigma;
+            QVERIFY(m[im].flatteningSigma <= measured.shape.sigma * (1 + 1e-9));
+            sigmaShown += m[im].flatteningSigma < 0.8 * measured.shape.sigma;
             const double ea = a[ia].tableMm.z() - t.centreTableMm.z(),
                          em = m[im].tableMm.z() - t.centreTableMm.z();
             sqAssumed += ea * ea;
@@ -308,7 +308,7 @@ void TestVision::otherResolutionOfTheSameSensorIsScaled() {
     std::vector<FruitTruth> truth;
     renderer.render(scene, image, nullptr, &truth);
     DetectorConfig config = physical();
-    config.centreHeightRatio = 0.97;
+    config.shape.mean = 0.97;
     Detector detector(kCamera, config); // built for 1000 x 750
     std::vector<Detection> detections;
     QCOMPARE(detector.detect(image, detections), std::string());

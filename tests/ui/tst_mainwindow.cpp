@@ -12,7 +12,9 @@
 #include "ui/JogPanel.h"
 #include "ui/LiveView.h"
 #include "ui/LogPanel.h"
+
 #include "ui/StatisticsPanel.h"
+#include <QScopeGuard>
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -94,6 +96,11 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
     PtyServoSimulator sim(5, SimFault::None);
     QVERIFY2(sim.open(), sim.error().c_str());
     std::thread server([&] { sim.serve(); });
+    // Stopped and joined however the test leaves (a failed check returns early).
+    const auto joinServer = qScopeGuard([&] {
+        sim.stop();
+        server.join();
+    });
     {
         Rig rig(0);
         QVERIFY(rig.armEnabled());
@@ -109,9 +116,13 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
         rig.find<QPushButton>(QStringLiteral("enableServos"))->click();
         QVERIFY(rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Enabled; },
                             3000));
-        // A jog goes out on the wire.
+        // A jog goes out on the wire, once the window lets the operator jog (it learns the arm's
+        // and the loop's states from queued signals, after the controller itself).
+        auto* slider = rig.find<QSlider>(QStringLiteral("jogSlider0"));
+        QVERIFY2(rig.waitFor([&] { return slider->isEnabled(); }, 3000),
+                 qPrintable(rig.find<QLabel>(QStringLiteral("jogDisabledReason"))->text()));
         sim.clearReceived();
-        rig.find<QSlider>(QStringLiteral("jogSlider0"))->setValue(200);
+        slider->setValue(200);
         QVERIFY(rig.waitFor(
             [&] {
                 for (const auto& r : sim.received())
@@ -127,8 +138,6 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
                             3000));
         QVERIFY(rig.runtime->servos()->lastMessage().contains(QLatin1String("simulated")));
     }
-    sim.stop();
-    server.join();
 }
 
 void TestMainWindow::aProfileSwitchesTheGrading() {
@@ -254,26 +263,25 @@ void TestMainWindow::gradingSlidersRegradeTheLiveOverlay() {
     };
     const std::vector<int> before = grades();
     QVERIFY(std::count(before.begin(), before.end(), 0) < int(before.size())); // not all small
+    // Sets the sliders in this order and waits for every live detection to take `grade`.
+    auto slideAndWait = [&](const char* first, int firstValue, const char* second, int secondValue,
+                            int grade) {
+        rig.find<QSlider>(QLatin1String(first))->setValue(firstValue);
+        rig.find<QSlider>(QLatin1String(second))->setValue(secondValue);
+        return rig.waitFor(
+            [&] {
+                const std::vector<int> g = grades();
+                return !g.empty() &&
+                       std::all_of(g.begin(), g.end(), [&](int x) { return x == grade; });
+            },
+            2000);
+    };
     // M to its top, then G above every fruit's area: everything becomes small (red).
-    rig.find<QSlider>(QStringLiteral("highSlider"))->setValue(1500);
-    rig.find<QSlider>(QStringLiteral("lowSlider"))->setValue(1400);
-    QVERIFY(rig.waitFor(
-        [&] {
-            const std::vector<int> g = grades();
-            return !g.empty() && std::all_of(g.begin(), g.end(), [](int x) { return x == 0; });
-        },
-        2000));
+    QVERIFY(slideAndWait("highSlider", 1500, "lowSlider", 1400, 0));
     for (const Detection& d : view->frame().detections)
         QCOMPARE(d.color, kSmallColor);
     // And G down below every fruit, M too: everything large (blue).
-    rig.find<QSlider>(QStringLiteral("lowSlider"))->setValue(200);
-    rig.find<QSlider>(QStringLiteral("highSlider"))->setValue(210);
-    QVERIFY(rig.waitFor(
-        [&] {
-            const std::vector<int> g = grades();
-            return !g.empty() && std::all_of(g.begin(), g.end(), [](int x) { return x == 2; });
-        },
-        2000));
+    QVERIFY(slideAndWait("lowSlider", 200, "highSlider", 210, 2));
 }
 
 void TestMainWindow::jogSliderMovesTheSimulatedJoint() {
