@@ -40,6 +40,9 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     loop_->addFruit(options.initialFruit);
     loop_->moveToThread(&loopThread_);
     connect(&loopThread_, &QThread::finished, loop_, &QObject::deleteLater);
+    jogSolver_ = new JogSolver(config_.arm, config_.map);
+    jogSolver_->moveToThread(&loopThread_);
+    connect(&loopThread_, &QThread::finished, jogSolver_, &QObject::deleteLater);
     servoThread_.setObjectName(QStringLiteral("servo"));
     loopThread_.setObjectName(QStringLiteral("cell"));
     servoThread_.start();
@@ -64,6 +67,7 @@ ui::CellHandles CellRuntime::handles() const {
     h.loop = loop_;
     h.servos = servos_;
     h.simulated = simulated_;
+    h.jogSolver = jogSolver_;
     h.config = config_;
     h.camera = camera_;
     h.viewMm = visibleTableArea(camera_, 0.0);

@@ -53,6 +53,7 @@ class CellRuntime : public QObject {
     ServoController* servos_ = nullptr;
     SimulatedServoController* simulated_ = nullptr;
     SortingLoop* loop_ = nullptr;
+    JogSolver* jogSolver_ = nullptr; // in the loop's thread
     bool autoStarted_ = false;
 };
 

@@ -2,8 +2,6 @@
 #include "JogPanel.h"
 
 #include "core/Angles.h"
-#include "core/InverseKinematics.h"
-#include "core/Kinematics.h"
 
 #include <QDoubleSpinBox>
 #include <QGridLayout>
@@ -18,9 +16,8 @@
 
 namespace sorter::ui {
 
-JogPanel::JogPanel(const ArmModel& arm, const ServoMap& map, const PickPlaceConfig& pick,
-                   QWidget* parent)
-    : QWidget(parent), arm_(arm), map_(map), pick_(pick) {
+JogPanel::JogPanel(const ServoMap& map, const PickPlaceConfig& pick, QWidget* parent)
+    : QWidget(parent), map_(map), pick_(pick) {
     setObjectName(QStringLiteral("jogPanel"));
     auto* layout = new QVBoxLayout(this);
     auto* joints = new QGroupBox(tr("Joints (deg)"), this);
@@ -127,27 +124,21 @@ void JogPanel::requestFromSliders() {
 }
 
 void JogPanel::goCartesian() {
-    IkRequest req;
-    req.positionMm = {cartesian_[0]->value(), cartesian_[1]->value(), cartesian_[2]->value()};
-    req.pitchRad = degToRad(cartesian_[3]->value());
-    req.searchPitch = true;
-    const ServoAngles now = sliderAngles();
-    const IkResult r = solveIk(arm_, req, now.jointsRad);
-    if (!r.ok()) {
-        reason_->setText(tr("Out of reach: %1").arg(QString::fromStdString(describe(arm_, r))));
-        return;
-    }
-    ServoAngles target = now;
-    target.jointsRad = r.chosenSolution()->q;
-    if (const auto p = anglesToPulses(map_, target); !p) {
-        reason_->setText(tr("Refused: %1").arg(QString::fromStdString(p.error())));
-        return;
-    }
-    reason_->setText(std::abs(radToDeg(r.pitchRad) - cartesian_[3]->value()) > 0.05
-                         ? tr("Reached at pitch %1 deg (the asked pitch is out of reach)")
-                               .arg(radToDeg(r.pitchRad), 0, 'f', 1)
-                         : QString());
-    emit jogRequested(target);
+    CartesianJog jog;
+    jog.id = ++cartesianId_;
+    jog.positionMm = {cartesian_[0]->value(), cartesian_[1]->value(), cartesian_[2]->value()};
+    jog.pitchDeg = cartesian_[3]->value();
+    jog.from = sliderAngles();
+    reason_->setText(tr("Solving..."));
+    emit cartesianJogRequested(jog);
+}
+
+void JogPanel::showCartesianAnswer(const CartesianJogAnswer& answer) {
+    if (answer.id != cartesianId_)
+        return; // an answer to a request the operator has since replaced
+    reason_->setText(answer.message);
+    if (answer.ok)
+        emit jogRequested(answer.target);
 }
 
 QString JogPanel::reason() const {
@@ -164,26 +155,23 @@ void JogPanel::setJogEnabled(bool enabled, const QString& why) {
     disabled_->setText(enabled ? QString() : why);
 }
 
-void JogPanel::setPulses(const ServoPulses& pulses) {
-    const Result<ServoAngles> a = pulsesToAngles(map_, pulses);
-    if (!a) {
-        pose_->setText(tr("Pose unknown: %1").arg(QString::fromStdString(a.error())));
+void JogPanel::setPose(const ArmPose& pose) {
+    if (!pose.known) {
+        pose_->setText(tr("Pose unknown: %1").arg(pose.why));
         return;
     }
-    const Eigen::Isometry3d T = forwardKinematics(arm_, a->jointsRad);
-    const Eigen::Vector3d p = T.translation();
-    const double azimuth = std::atan2(p.y(), p.x());
+    const ServoAngles& a = pose.angles;
     pose_->setText(tr("Pose: q = (%1, %2, %3, %4) deg, gripper %5 deg\nTool at (%6, %7, %8) mm, "
                       "pitch %9 deg")
-                       .arg(radToDeg(a->jointsRad[0]), 0, 'f', 1)
-                       .arg(radToDeg(a->jointsRad[1]), 0, 'f', 1)
-                       .arg(radToDeg(a->jointsRad[2]), 0, 'f', 1)
-                       .arg(radToDeg(a->jointsRad[3]), 0, 'f', 1)
-                       .arg(a->gripperDeg, 0, 'f', 1)
-                       .arg(p.x(), 0, 'f', 1)
-                       .arg(p.y(), 0, 'f', 1)
-                       .arg(p.z(), 0, 'f', 1)
-                       .arg(radToDeg(toolPitch(T, azimuth)), 0, 'f', 1));
+                       .arg(radToDeg(a.jointsRad[0]), 0, 'f', 1)
+                       .arg(radToDeg(a.jointsRad[1]), 0, 'f', 1)
+                       .arg(radToDeg(a.jointsRad[2]), 0, 'f', 1)
+                       .arg(radToDeg(a.jointsRad[3]), 0, 'f', 1)
+                       .arg(a.gripperDeg, 0, 'f', 1)
+                       .arg(pose.toolMm.x(), 0, 'f', 1)
+                       .arg(pose.toolMm.y(), 0, 'f', 1)
+                       .arg(pose.toolMm.z(), 0, 'f', 1)
+                       .arg(pose.toolPitchDeg, 0, 'f', 1));
     bool dragging = false;
     for (QSlider* s : sliders_)
         dragging |= s->isSliderDown();
@@ -193,7 +181,7 @@ void JogPanel::setPulses(const ServoPulses& pulses) {
         return;
     updating_ = true;
     for (int i = 0; i < kServoCount; ++i) {
-        const double deg = i < kArmJoints ? radToDeg(a->jointsRad[i]) : a->gripperDeg;
+        const double deg = i < kArmJoints ? radToDeg(a.jointsRad[i]) : a.gripperDeg;
         spins_[std::size_t(i)]->setValue(deg);
         sliders_[std::size_t(i)]->setValue(int(std::lround(deg * 10)));
     }

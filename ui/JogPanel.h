@@ -1,9 +1,10 @@
 // The jog panel: each joint and the gripper on a slider and a spin box in degrees with its limits
 // shown; Cartesian jog (X, Y, Z, pitch in the base frame) through the IK, with the reason shown
-// when the target is out of reach; Home; the arm's current pose.
+// when the target is out of reach; Home; the arm's current pose. The IK and the forward kinematics
+// run in the JogSolver's thread: the panel sends requests and shows the answers.
 #pragma once
 
-#include "core/ArmModel.h"
+#include "core/cell/JogSolver.h"
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
 
@@ -21,24 +22,25 @@ namespace sorter::ui {
 class JogPanel : public QWidget {
     Q_OBJECT
   public:
-    JogPanel(const ArmModel& arm, const ServoMap& map, const PickPlaceConfig& pick,
-             QWidget* parent = nullptr);
+    JogPanel(const ServoMap& map, const PickPlaceConfig& pick, QWidget* parent = nullptr);
 
-    // The pulses the controller generates: shown as the current pose; the sliders follow unless
-    // the operator is dragging one.
-    void setPulses(const ServoPulses& pulses);
+    // The pose the controller's pulses give: shown; the sliders follow unless the operator is
+    // dragging one.
+    void setPose(const sorter::ArmPose& pose);
+    // The solver's answer to the last Cartesian jog (older answers are dropped).
+    void showCartesianAnswer(const sorter::CartesianJogAnswer& answer);
     void setJogEnabled(bool enabled, const QString& why = {});
     QString reason() const;
 
   signals:
     void jogRequested(const sorter::ServoAngles& target);
+    void cartesianJogRequested(const sorter::CartesianJog& jog);
 
   private:
     ServoAngles sliderAngles() const;
     void requestFromSliders();
     void goCartesian();
 
-    ArmModel arm_;
     ServoMap map_;
     PickPlaceConfig pick_;
     std::array<QSlider*, kServoCount> sliders_{};
@@ -47,6 +49,7 @@ class JogPanel : public QWidget {
     QLabel *pose_ = nullptr, *reason_ = nullptr, *disabled_ = nullptr;
     QPushButton *go_ = nullptr, *home_ = nullptr;
     bool updating_ = false;
+    quint64 cartesianId_ = 0; // of the last request sent
 };
 
 } // namespace sorter::ui

@@ -119,7 +119,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     grading_ = new GradingPanel(cell.config.detector, tabs_);
     live_->setGradeNames(grading_->gradeNames());
     tabs_->addTab(grading_, tr("Grading"));
-    jog_ = new JogPanel(cell.config.arm, cell.config.map, cell.config.pick, tabs_);
+    jog_ = new JogPanel(cell.config.map, cell.config.pick, tabs_);
     auto* jogScroll = new QScrollArea(tabs_);
     jogScroll->setWidget(jog_);
     jogScroll->setWidgetResizable(true);
@@ -177,6 +177,9 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
         emit gradingChanged(c);
     });
     connect(jog_, &JogPanel::jogRequested, this, &MainWindow::jog);
+    connect(jog_, &JogPanel::cartesianJogRequested, cell_.jogSolver, &JogSolver::solve);
+    connect(cell_.jogSolver, &JogSolver::solved, jog_, &JogPanel::showCartesianAnswer);
+    connect(cell_.jogSolver, &JogSolver::poseChanged, jog_, &JogPanel::setPose);
     connect(grading_, &GradingPanel::profileRequested, this, &MainWindow::loadProfileFile);
     connect(grading_, &GradingPanel::saveProfileRequested, this, &MainWindow::saveProfileAs);
     refreshProfiles();
@@ -278,10 +281,12 @@ void MainWindow::setServos(ServoController* servos, SimulatedServoController* si
     cell_.simulated = simulated;
     servoConnections_ << connect(servos, &ServoController::stateChanged, this,
                                  &MainWindow::onServoState);
-    servoConnections_ << connect(servos, &ServoController::pulsesChanged, jog_,
-                                 &JogPanel::setPulses);
+    servoConnections_ << connect(servos, &ServoController::pulsesChanged, cell_.jogSolver,
+                                 &JogSolver::describePulses);
     addFruit_->setVisible(simulated != nullptr);
-    jog_->setPulses(servos->lastPulses());
+    QMetaObject::invokeMethod(
+        cell_.jogSolver, [j = cell_.jogSolver, p = servos->lastPulses()] { j->describePulses(p); },
+        Qt::QueuedConnection);
     onServoState(servos->state(), servos->lastMessage());
 }
 

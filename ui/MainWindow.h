@@ -5,6 +5,7 @@
 #pragma once
 
 #include "ConnectionPanel.h"
+#include "core/cell/JogSolver.h"
 #include "core/cell/SortingLoop.h"
 
 #include <QMainWindow>
@@ -32,6 +33,7 @@ struct CellHandles {
     SortingLoop* loop = nullptr;
     ServoController* servos = nullptr;
     SimulatedServoController* simulated = nullptr; // null on hardware
+    JogSolver* jogSolver = nullptr;                // in a worker thread: the jog's IK and FK
     LoopConfig config;
     CameraModel camera = CameraModel::paper();
     Eigen::AlignedBox2d viewMm; // the table area the camera sees

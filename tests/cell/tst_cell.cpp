@@ -1,11 +1,14 @@
 // The simulated cell: the claw's contact model, and the sorting loop in its worker thread driving
 // the simulated servos (in their own thread) over the synthetic camera, as the application runs
 // it.
+#include "core/Angles.h"
 #include "core/InverseKinematics.h"
 #include "core/Kinematics.h"
+#include "core/cell/JogSolver.h"
 #include "core/cell/SortingLoop.h"
 #include "core/hw/SimulatedServoController.h"
 
+#include <QScopeGuard>
 #include <QSignalSpy>
 #include <QThread>
 #include <QtTest>
@@ -104,7 +107,73 @@ class TestCell : public QObject {
     void eStopStopsASortAtOnceAndNeedsRearming();
     void stepSortsOneFruitAndPauseHolds();
     void statisticsFollowThePapersTable();
+    void jogSolverAnswersFromItsThread();
 };
+
+void TestCell::jogSolverAnswersFromItsThread() {
+    // The panel's requests go to the solver's thread and come back as answers: a reachable point
+    // is reached (FK of the answer lands on it), an unreachable one says why, pulses give a pose.
+    const ArmModel arm = ArmModel::paper();
+    const ServoMap map = ServoMap::defaults(arm);
+    QThread thread;
+    auto* solver = new JogSolver(arm, map);
+    solver->moveToThread(&thread);
+    connect(&thread, &QThread::finished, solver, &QObject::deleteLater);
+    thread.start();
+    const auto joinThread = qScopeGuard([&] {
+        thread.quit();
+        thread.wait(5000);
+    });
+    QSignalSpy answers(solver, &JogSolver::solved);
+    QSignalSpy poses(solver, &JogSolver::poseChanged);
+    // A point the arm reaches within its limits: where a pick's descent ends.
+    const JointVector q = clawAt(CellLayout(), {-30, -120, 27});
+    const Eigen::Isometry3d T = forwardKinematics(arm, q);
+    const Eigen::Vector3d goal = T.translation();
+    CartesianJog jog;
+    jog.id = 7;
+    jog.positionMm = goal;
+    jog.pitchDeg = radToDeg(toolPitch(T, std::atan2(goal.y(), goal.x())));
+    jog.from.gripperDeg = 12;
+    QMetaObject::invokeMethod(
+        solver, [solver, jog] { solver->solve(jog); }, Qt::QueuedConnection);
+    jog.id = 8;
+    jog.positionMm = {500, 0, 40}; // beyond the arm's reach (about 300 mm)
+    QMetaObject::invokeMethod(
+        solver, [solver, jog] { solver->solve(jog); }, Qt::QueuedConnection);
+    QTRY_COMPARE(answers.count(), 2);
+    const auto a = answers.at(0).at(0).value<CartesianJogAnswer>();
+    QCOMPARE(a.id, quint64(7));
+    QVERIFY2(a.ok, qPrintable(a.message));
+    QVERIFY2(a.message.isEmpty(), qPrintable(a.message)); // reached at the pitch asked
+    // The closed-form IK is exact to rounding: 1e-9 mm over a 300 mm arm.
+    const Eigen::Vector3d reached = forwardKinematics(arm, a.target.jointsRad).translation();
+    QVERIFY2((reached - goal).norm() < 1e-9, qPrintable(QString::number((reached - goal).norm())));
+    QCOMPARE(a.target.gripperDeg, 12.0); // the gripper stays as it is
+    const auto b = answers.at(1).at(0).value<CartesianJogAnswer>();
+    QCOMPARE(b.id, quint64(8));
+    QVERIFY(!b.ok);
+    QVERIFY2(b.message.startsWith(QLatin1String("Out of reach")), qPrintable(b.message));
+    // Pulses to pose: the answer's own pulses describe the point it reaches.
+    const auto pulses = anglesToPulses(map, a.target);
+    QVERIFY(pulses);
+    QMetaObject::invokeMethod(
+        solver, [solver, p = pulses.value()] { solver->describePulses(p); }, Qt::QueuedConnection);
+    QTRY_COMPARE(poses.count(), 1);
+    const auto pose = poses.at(0).at(0).value<ArmPose>();
+    QVERIFY(pose.known);
+    // Pulses are whole microseconds (about 0.09 deg each): the pose is within 1 mm of the point.
+    QVERIFY2((pose.toolMm - goal).norm() < 1.0,
+             qPrintable(QString::number((pose.toolMm - goal).norm())));
+    QVERIFY(std::abs(pose.toolPitchDeg - jog.pitchDeg) < 0.5);
+    ServoPulses bad = pulses.value();
+    bad[1] = 100; // far below any servo's pulse range
+    QMetaObject::invokeMethod(
+        solver, [solver, bad] { solver->describePulses(bad); }, Qt::QueuedConnection);
+    QTRY_COMPARE(poses.count(), 2);
+    QVERIFY(!poses.at(1).at(0).value<ArmPose>().known);
+    QVERIFY(!poses.at(1).at(0).value<ArmPose>().why.isEmpty());
+}
 
 void TestCell::clawTakesAFruitUnderIt() {
     Scene scene;

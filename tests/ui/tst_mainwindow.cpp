@@ -311,14 +311,23 @@ void TestMainWindow::unreachableCartesianJogShowsTheReason() {
     QTRY_VERIFY(go->isEnabled());
     const ServoPulses before = rig.runtime->servos()->lastPulses();
     go->click();
-    QVERIFY2(jog->reason().contains(QLatin1String("Out of reach")), qPrintable(jog->reason()));
+    // The IK runs in the solver's thread; the panel says so until the answer comes.
+    QTRY_VERIFY2(jog->reason().contains(QLatin1String("Out of reach")), qPrintable(jog->reason()));
     QVERIFY2(jog->reason().contains(QLatin1String("reaches")), qPrintable(jog->reason()));
     QTest::qWait(200);
     QCOMPARE(rig.runtime->servos()->lastPulses(), before); // nothing moved
-    // A reachable target clears it.
+    // A reachable target clears it and moves the arm there.
     rig.find<QDoubleSpinBox>(QStringLiteral("cartesian0"))->setValue(150);
     go->click();
-    QVERIFY(!jog->reason().contains(QLatin1String("Out of reach")));
+    QTRY_VERIFY2(rig.runtime->servos()->lastPulses() != before, qPrintable(jog->reason()));
+    QVERIFY2(!jog->reason().contains(QLatin1String("Out of reach")), qPrintable(jog->reason()));
+    QVERIFY2(!jog->reason().contains(QLatin1String("Solving")), qPrintable(jog->reason()));
+    // The pose shown comes from the controller's pulses, through the solver's FK: it ends at
+    // the target (x 150 mm) once the move is done.
+    QTRY_VERIFY2(
+        rig.find<QLabel>(QStringLiteral("armPose"))->text().contains(QLatin1String("(150.")) ||
+            rig.find<QLabel>(QStringLiteral("armPose"))->text().contains(QLatin1String("(149.")),
+        qPrintable(rig.find<QLabel>(QStringLiteral("armPose"))->text()));
 }
 
 void TestMainWindow::eStopStopsARunningSortAndNeedsRearming() {
