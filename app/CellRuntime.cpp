@@ -1,6 +1,8 @@
 // Runtime wiring: threads, the controller, the loop, and swapping them on the operator's request.
 #include "CellRuntime.h"
 
+#include "calibration/CalibrationWorker.h"
+#include "calibration/SimulatedBoardCamera.h"
 #include "core/Angles.h"
 #include "core/hw/SimulatedServoController.h"
 #include "core/hw/Ssc32Controller.h"
@@ -45,8 +47,11 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     connect(&loopThread_, &QThread::finished, jogSolver_, &QObject::deleteLater);
     servoThread_.setObjectName(QStringLiteral("servo"));
     loopThread_.setObjectName(QStringLiteral("cell"));
+    calibrationThread_ = std::make_unique<QThread>();
+    calibrationThread_->setObjectName(QStringLiteral("calibration"));
     servoThread_.start();
     loopThread_.start();
+    calibrationThread_->start();
 }
 
 CellRuntime::~CellRuntime() {
@@ -54,6 +59,9 @@ CellRuntime::~CellRuntime() {
     servos_->emergencyStop();
     QMetaObject::invokeMethod(servos_, &ServoController::disconnectController,
                               Qt::BlockingQueuedConnection);
+    // A wizard's worker still there is deleted with its thread's last events.
+    calibrationThread_->quit();
+    calibrationThread_->wait(5000);
     loopThread_.quit();
     loopThread_.wait(5000);
     QMetaObject::invokeMethod(
@@ -68,6 +76,9 @@ ui::CellHandles CellRuntime::handles() const {
     h.servos = servos_;
     h.simulated = simulated_;
     h.jogSolver = jogSolver_;
+    h.cellFile = options_.cell ? *options_.cell : CellFile::defaults(config_.arm);
+    h.cellPath = options_.cell ? options_.cellPath : QString();
+    h.newCalibrationWorker = [this](QString* why) { return newCalibrationWorker(why); };
     h.config = config_;
     h.camera = camera_;
     h.viewMm = visibleTableArea(camera_, 0.0);
@@ -103,6 +114,42 @@ void CellRuntime::attach(ui::MainWindow* window) {
                 else
                     emit sourcesApplied(s);
             });
+}
+
+CalibrationWorker* CellRuntime::newCalibrationWorker(QString* why) const {
+    using Camera = ui::ConnectionSettings::Camera;
+    std::unique_ptr<FrameSource> source;
+    const bool device = sources_.camera == Camera::Device;
+    switch (sources_.camera) {
+    case Camera::Synthetic:
+        source = std::make_unique<SimulatedBoardCamera>(camera_);
+        break;
+    case Camera::Device:
+    case Camera::VideoFile:
+        source = std::make_unique<VideoCaptureSource>(sources_.cameraPath.toStdString());
+        break;
+    case Camera::ImageFolder:
+        source = std::make_unique<ImageFolderSource>(sources_.cameraPath.toStdString());
+        break;
+    }
+    if (device) {
+        const LoopState ls = loop_->state();
+        if (ls != LoopState::Idle && ls != LoopState::Faulted && ls != LoopState::EStopped) {
+            if (why)
+                *why = tr("stop sorting first: the calibration wizard needs the camera");
+            return nullptr;
+        }
+    }
+    auto* worker = new CalibrationWorker(std::move(source));
+    worker->moveToThread(calibrationThread_.get());
+    if (device) {
+        // The loop closes the device first; the worker opens it on its first frame (and again,
+        // should that come first). It goes back to the loop when the worker has closed it.
+        QMetaObject::invokeMethod(
+            loop_, [l = loop_] { l->lendCamera(true); }, Qt::QueuedConnection);
+        connect(worker, &QObject::destroyed, loop_, [l = loop_] { l->lendCamera(false); });
+    }
+    return worker;
 }
 
 QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* window) {
@@ -168,6 +215,7 @@ QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* wind
     if (source) // the loop takes it over (and discards it if it is not idle)
         QMetaObject::invokeMethod(
             loop_, [l = loop_, source] { l->setCamera(source); }, Qt::QueuedConnection);
+    sources_ = s;
     return {};
 }
 

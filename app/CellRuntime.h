@@ -6,6 +6,7 @@
 #include "core/io/CellFile.h"
 #include "ui/MainWindow.h"
 
+#include <memory>
 #include <optional>
 
 #include <QObject>
@@ -22,6 +23,7 @@ struct RuntimeOptions {
     int liveFps = 10;
     bool autoStart = true;        // in simulation: start sorting as soon as the arm is enabled
     std::optional<CellFile> cell; // the servo map, bins, waiting pose, base; else the defaults
+    QString cellPath;             // the file it came from
 };
 
 class CellRuntime : public QObject {
@@ -37,6 +39,10 @@ class CellRuntime : public QObject {
     QString apply(const ui::ConnectionSettings& settings, ui::MainWindow* window);
     // The window's Apply sources goes to apply(); a refusal is logged in the window.
     void attach(ui::MainWindow* window);
+    // A worker for the calibration wizard, in the calibration thread, over the camera now chosen:
+    // the simulation's board camera, the same video or folder, or the line's camera device (lent
+    // by the loop until the worker goes). Null, with the reason, when the loop cannot lend it.
+    CalibrationWorker* newCalibrationWorker(QString* why) const;
 
   signals:
     void sourcesApplied(const sorter::ui::ConnectionSettings& settings);
@@ -50,6 +56,8 @@ class CellRuntime : public QObject {
     LoopConfig config_;
     CameraModel camera_;
     QThread servoThread_, loopThread_;
+    std::unique_ptr<QThread> calibrationThread_;
+    ui::ConnectionSettings sources_; // as last applied
     ServoController* servos_ = nullptr;
     SimulatedServoController* simulated_ = nullptr;
     SortingLoop* loop_ = nullptr;

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
         QStringLiteral("Do not start sorting by itself in simulation."));
     const QCommandLineOption tab(QStringLiteral("tab"),
                                  QStringLiteral("Panel to show first: run, grading, jog, "
-                                                "connection or model."),
+                                                "connection, model or cell."),
                                  QStringLiteral("NAME"));
     const QCommandLineOption wizardShots(
         QStringLiteral("wizard-screenshots"),
@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
             return 1;
         }
         options.cell = cell.value();
+        options.cellPath = QFileInfo(cellPath).absoluteFilePath();
         if (!parser.isSet(noSettings))
             early.setValue(QStringLiteral("cell/path"), QFileInfo(cellPath).absoluteFilePath());
     }
@@ -160,6 +161,11 @@ int main(int argc, char** argv) {
                          if (useSettings)
                              settings.setValue(QStringLiteral("calibration/path"), path);
                      });
+    QObject::connect(
+        &window, &sorter::ui::MainWindow::cellFileSaved, &window, [&](const QString& path) {
+            if (useSettings)
+                settings.setValue(QStringLiteral("cell/path"), QFileInfo(path).absoluteFilePath());
+        });
     QObject::connect(&window, &sorter::ui::MainWindow::profileChanged, &window,
                      [&](const QString& name) {
                          if (useSettings)
@@ -181,7 +187,8 @@ int main(int argc, char** argv) {
     if (useSettings && settings.contains(QStringLiteral("window/geometry")))
         window.restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
     if (parser.isSet(tab) && !window.showPanel(parser.value(tab))) {
-        std::fprintf(stderr, "sorter: --tab must be run, grading, jog, connection or model\n");
+        std::fprintf(stderr,
+                     "sorter: --tab must be run, grading, jog, connection, model or cell\n");
         return 2;
     }
     window.show();
@@ -240,10 +247,12 @@ int main(int argc, char** argv) {
                 wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->click();
                 ++*stage;
                 break;
-            case 5:
-                shot("wizard-5-table.png");
-                wiz->next();
-                ++*stage;
+            case 5: // the worker finds the board on the table
+                if (wiz->tablePose()) {
+                    shot("wizard-5-table.png");
+                    wiz->next();
+                    ++*stage;
+                }
                 break;
             default:
                 shot("wizard-6-save.png");

@@ -6,6 +6,10 @@ add_library(sorter_calibration STATIC
   CaptureGuide.h CaptureGuide.cpp
   Calibrator.h Calibrator.cpp
   TablePose.h TablePose.cpp
+  SimulatedBoardCamera.h SimulatedBoardCamera.cpp
+  CalibrationWorker.h CalibrationWorker.cpp
 )
 target_include_directories(sorter_calibration PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_calibration PUBLIC sorter_core sorter_io opencv_calib3d opencv_imgproc PRIVATE sorter_warnings)
+# Qt Core for the wizard's worker object (signals and slots; no widgets).
+target_link_libraries(sorter_calibration PUBLIC sorter_core sorter_io opencv_calib3d opencv_imgproc
+                      Qt6::Core PRIVATE sorter_warnings)

@@ -36,7 +36,8 @@ bool distortionModelFromString(const std::string& text, DistortionModel& model) 
 
 Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& views,
                                          const BoardSpec& board, cv::Size imageSize,
-                                         const CalibrationOptions& options) {
+                                         const CalibrationOptions& options,
+                                         const CalibrationProgress& progress) {
     if (const std::string bad = board.validate(); !bad.empty())
         return Result<CalibrationResult>::failure(bad);
     CalibrationResult result;
@@ -72,6 +73,8 @@ Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& vie
     }
     const std::vector<cv::Point3f> object = board.objectPoints();
     for (;;) {
+        if (progress && !progress(int(removed), int(maxRemovals) + 1))
+            return Result<CalibrationResult>::failure("cancelled");
         if (int(used.size()) < options.minViews) {
             std::ostringstream s;
             s << "only " << used.size() << " usable view" << (used.size() == 1 ? "" : "s")

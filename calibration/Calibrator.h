@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -55,8 +56,14 @@ struct CalibrationOptions {
 CalibrationRecord toRecord(const CalibrationResult& result, const BoardSpec& board,
                            const std::string& dateUtc);
 
+// Told before each round of the solver (a round per outlier dropped, at most a quarter of the views
+// plus one): the round about to run and the most there can be. Returning false cancels: the
+// result is then the failure "cancelled". Called from the calibrating thread.
+using CalibrationProgress = std::function<bool(int round, int maxRounds)>;
+
 Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& views,
                                          const BoardSpec& board, cv::Size imageSize,
-                                         const CalibrationOptions& options = {});
+                                         const CalibrationOptions& options = {},
+                                         const CalibrationProgress& progress = {});
 
 } // namespace sorter

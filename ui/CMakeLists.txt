@@ -1,8 +1,9 @@
 # sorter_ui: the operator's widgets (Qt Widgets, Qt Charts) over the loop's and the controller's
 # value structs and signals.
-find_package(Qt6 REQUIRED COMPONENTS Charts SerialPort Concurrent)
+find_package(Qt6 REQUIRED COMPONENTS Charts SerialPort)
 add_library(sorter_ui STATIC
   CalibrationWizard.h CalibrationWizard.cpp
+  CellPanel.h CellPanel.cpp
   CellView.h CellView.cpp
   ConnectionPanel.h ConnectionPanel.cpp
   GradingPanel.h GradingPanel.cpp
@@ -14,4 +15,4 @@ add_library(sorter_ui STATIC
 )
 target_include_directories(sorter_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_ui PUBLIC sorter_core sorter_cell sorter_calibration sorter_io Qt6::Widgets
-                      Qt6::Charts Qt6::SerialPort Qt6::Concurrent PRIVATE sorter_warnings)
+                      Qt6::Charts Qt6::SerialPort PRIVATE sorter_warnings)

@@ -1,9 +1,6 @@
-// Calibration wizard. Rendering and board detection of each frame, and the calibration itself, run
-// on Qt's thread pool (QtConcurrent); the GUI thread only shows their results.
+// Calibration wizard. Reading and board detection of each frame, the calibration, the table pose
+// and the undistorted preview are the worker's, in its thread; the GUI thread only shows them.
 #include "CalibrationWizard.h"
-
-#include "calibration/BoardDetector.h"
-#include "calibration/BoardRenderer.h"
 
 #include <QBarCategoryAxis>
 #include <QBarSeries>
@@ -27,7 +24,6 @@
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QValueAxis>
-#include <QtConcurrent>
 
 #include <opencv2/imgproc.hpp>
 
@@ -62,9 +58,9 @@ QPixmap fitted(const QImage& image, const QSize& box) {
 
 } // namespace
 
-CalibrationWizard::CalibrationWizard(const CameraModel& camera, const QString& savePath,
-                                     QWidget* parent)
-    : QWizard(parent), camera_(camera), defaultPath_(savePath) {
+CalibrationWizard::CalibrationWizard(CalibrationWorker* worker, const CameraModel& nominal,
+                                     const QString& savePath, QWidget* parent)
+    : QWizard(parent), worker_(worker), camera_(nominal), defaultPath_(savePath) {
     setObjectName(QStringLiteral("calibrationWizard"));
     setWindowTitle(tr("Camera calibration"));
     setWizardStyle(QWizard::ClassicStyle);
@@ -94,11 +90,10 @@ CalibrationWizard::CalibrationWizard(const CameraModel& camera, const QString& s
     bf->addRow(tr("Inner corners across"), cols_);
     bf->addRow(tr("Inner corners down"), rows_);
     bf->addRow(tr("Square side"), square_);
-    bf->addRow(new QLabel(tr("Camera: the simulation's %1 x %2 camera shows a rendered board "
-                             "that moves.")
-                              .arg(camera_.imageWidth)
-                              .arg(camera_.imageHeight),
-                          boardPage));
+    auto* source = new QLabel(tr("Camera: %1.").arg(worker_->sourceDescription()), boardPage);
+    source->setObjectName(QStringLiteral("wizardSource"));
+    source->setWordWrap(true);
+    bf->addRow(source);
     setPage(BoardPage, boardPage);
 
     // 2. Capture.
@@ -155,10 +150,11 @@ CalibrationWizard::CalibrationWizard(const CameraModel& camera, const QString& s
     frameTimer_ = new QTimer(this);
     frameTimer_->setInterval(120);
     connect(frameTimer_, &QTimer::timeout, this, &CalibrationWizard::nextFrame);
-    connect(&frameWatcher_, &QFutureWatcher<Frame>::finished, this, [this, capturePage] {
-        onFrame(frameWatcher_.result());
-        capturePage->changed();
-    });
+    connect(worker_, &CalibrationWorker::frameReady, this,
+            [this, capturePage](const BoardFrame& f) {
+                onFrame(f);
+                capturePage->changed();
+            });
 
     // 3. Calibrate.
     auto* calibratePage = new StepPage(tr("Calibrate"),
@@ -194,18 +190,19 @@ CalibrationWizard::CalibrationWizard(const CameraModel& camera, const QString& s
     cl->addStretch(1);
     setPage(CalibratePage, calibratePage);
     connect(calibrateButton_, &QPushButton::clicked, this, &CalibrationWizard::startCalibration);
-    connect(cancelButton_, &QPushButton::clicked, this, [this, calibratePage] {
-        cancelled_ = true; // the result, when it comes, is dropped
-        progress_->setRange(0, 1);
-        progress_->setValue(0);
-        calibrateStatus_->setText(tr("Cancelled. Capture more views or calibrate again."));
+    connect(cancelButton_, &QPushButton::clicked, this, [this] {
+        cancelled_ = true; // the solver stops before its next round; a result is dropped
+        worker_->cancel();
+        calibrateStatus_->setText(tr("Cancelling: the solver stops after its current round..."));
         cancelButton_->setEnabled(false);
-        calibrateButton_->setEnabled(true);
-        calibratePage->changed();
     });
-    connect(&calibWatcher_, &QFutureWatcher<Result<CalibrationResult>>::finished, this,
-            [this, calibratePage] {
-                onCalibrated();
+    connect(worker_, &CalibrationWorker::progress, this, [this](int round, int maxRounds) {
+        progress_->setRange(0, maxRounds);
+        progress_->setValue(round);
+    });
+    connect(worker_, &CalibrationWorker::calibrated, this,
+            [this, calibratePage](const CalibrationOutcome& outcome) {
+                onCalibrated(outcome);
                 calibratePage->changed();
             });
 
@@ -234,27 +231,50 @@ CalibrationWizard::CalibrationWizard(const CameraModel& camera, const QString& s
     setPage(ResultsPage, resultsPage);
 
     // 5. Table pose.
-    auto* tablePage = new StepPage(tr("Table pose"),
-                                   tr("Lay the board flat on the table where the fruit lie; the "
-                                      "camera's height and tilt follow from one view."),
-                                   [this] { return tablePose_.has_value(); });
+    auto* tablePage =
+        new StepPage(tr("Table pose"),
+                     tr("Lay the board flat on the table where the fruit lie; the camera's "
+                        "height and tilt follow from one view. Optional: without it the cell "
+                        "keeps the camera's placement it has."),
+                     nullptr);
     auto* tl = new QVBoxLayout(tablePage);
     tableImage_ = new QLabel(tablePage);
     tableImage_->setMinimumSize(400, 300);
     tableImage_->setAlignment(Qt::AlignCenter);
-    auto* findButton = new QPushButton(tr("Find the board on the table"), tablePage);
-    findButton->setObjectName(QStringLiteral("findTable"));
+    auto* where = new QHBoxLayout;
+    where->addWidget(new QLabel(tr("First corner (ringed) on the table at"), tablePage));
+    cornerX_ = new QDoubleSpinBox(tablePage);
+    cornerY_ = new QDoubleSpinBox(tablePage);
+    int k = 0;
+    for (QDoubleSpinBox* b : {cornerX_, cornerY_}) {
+        b->setObjectName(QStringLiteral("tableCorner%1").arg(k++));
+        b->setRange(-2000, 2000);
+        b->setDecimals(1);
+        b->setSuffix(QStringLiteral(" mm"));
+    }
+    cornerX_->setPrefix(QStringLiteral("x "));
+    cornerY_->setPrefix(QStringLiteral("y "));
+    where->addWidget(cornerX_);
+    where->addWidget(cornerY_);
+    where->addWidget(
+        new QLabel(tr("(table frame; x along the board's rows of corners)"), tablePage));
+    where->addStretch(1);
+    findButton_ = new QPushButton(tr("Find the board on the table"), tablePage);
+    findButton_->setObjectName(QStringLiteral("findTable"));
     tableStatus_ = new QLabel(tablePage);
     tableStatus_->setObjectName(QStringLiteral("tableStatus"));
     tableStatus_->setWordWrap(true);
     tl->addWidget(tableImage_, 1);
-    tl->addWidget(findButton, 0, Qt::AlignLeft);
+    tl->addLayout(where);
+    tl->addWidget(findButton_, 0, Qt::AlignLeft);
     tl->addWidget(tableStatus_);
     setPage(TablePage, tablePage);
-    connect(findButton, &QPushButton::clicked, this, [this, tablePage] {
-        findTable();
-        tablePage->changed();
-    });
+    connect(findButton_, &QPushButton::clicked, this, &CalibrationWizard::findTable);
+    connect(worker_, &CalibrationWorker::tableFound, this,
+            [this, tablePage](const TableOutcome& outcome) {
+                onTable(outcome);
+                tablePage->changed();
+            });
 
     // 6. Save.
     auto* savePage = new StepPage(tr("Save"), tr("Written atomically as OpenCV YAML."), nullptr);
@@ -271,8 +291,10 @@ CalibrationWizard::CalibrationWizard(const CameraModel& camera, const QString& s
 
 CalibrationWizard::~CalibrationWizard() {
     frameTimer_->stop();
-    frameWatcher_.waitForFinished(); // a frame in flight refers to this object's camera
-    calibWatcher_.waitForFinished();
+    // The worker finishes what it is doing (a calibration stops at its next round) and goes, in
+    // its own thread; nothing here waits for it.
+    worker_->cancel();
+    worker_->deleteLater();
 }
 
 void CalibrationWizard::setFrameIntervalMs(int ms) {
@@ -280,7 +302,13 @@ void CalibrationWizard::setFrameIntervalMs(int ms) {
 }
 
 bool CalibrationWizard::busy() const {
-    return calibWatcher_.isRunning();
+    return calibrating_;
+}
+
+cv::Size CalibrationWizard::imageSize() const {
+    if (last_ && !last_->grey.empty())
+        return last_->grey.size();
+    return {camera_.imageWidth, camera_.imageHeight};
 }
 
 BoardSpec CalibrationWizard::board() const {
@@ -293,15 +321,18 @@ BoardSpec CalibrationWizard::board() const {
 void CalibrationWizard::initializePage(int id) {
     QWizard::initializePage(id);
     if (id == CapturePage) {
-        poses_ = randomBoardViews(camera_, board(), 24, 7);
-        pose_ = 0;
-        framesAtPose_ = 0;
         frameTimer_->start();
     } else {
         frameTimer_->stop();
     }
     if (id == ResultsPage)
         showResults();
+    if (id == TablePage && !tablePose_) {
+        // Centred on the table's origin until the operator says where it lies.
+        const BoardSpec b = board();
+        cornerX_->setValue(-b.squareMm * (b.innerCorners.width - 1) / 2);
+        cornerY_->setValue(b.squareMm * (b.innerCorners.height - 1) / 2);
+    }
     if (id == SavePage)
         saveStatus_->setText(tr("Finish saves the calibration%1.")
                                  .arg(tablePose_ ? tr(" with the table pose") : QString()));
@@ -314,27 +345,14 @@ bool CalibrationWizard::validateCurrentPage() {
 }
 
 void CalibrationWizard::nextFrame() {
-    if (frameWatcher_.isRunning() || poses_.empty())
-        return;
-    // The board holds each pose for a few frames, then moves on: still views to capture.
-    if (++framesAtPose_ > 4) {
-        framesAtPose_ = 0;
-        pose_ = (pose_ + 1) % int(poses_.size());
-    }
-    const BoardView view = poses_[std::size_t(pose_)];
-    const BoardSpec b = board();
-    const CameraModel cam = camera_;
-    const int pose = pose_;
-    frameWatcher_.setFuture(QtConcurrent::run([cam, b, view, pose] {
-        Frame f;
-        f.grey = renderBoard(cam, b, view);
-        f.detection = detectBoard(f.grey, b);
-        f.pose = pose;
-        return f;
-    }));
+    if (grabbing_)
+        return; // one frame at a time: a slow camera is not queued up
+    grabbing_ = true;
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, b = board()] { w->grab(b); }, Qt::QueuedConnection);
 }
 
-QImage CalibrationWizard::drawFrame(const Frame& f) const {
+QImage CalibrationWizard::drawFrame(const BoardFrame& f) const {
     QImage img = toImage(f.grey);
     QPainter p(&img);
     p.setRenderHint(QPainter::Antialiasing);
@@ -346,6 +364,13 @@ QImage CalibrationWizard::drawFrame(const Frame& f) const {
         p.drawPolyline(line);
         for (const QPointF& q : line)
             p.drawEllipse(q, img.width() / 250.0, img.width() / 250.0);
+        // The first corner, ringed: the one the table pose places. It reads the board with its
+        // columns running to the right in the image, whichever end the detector started from.
+        const int across = cols_->value();
+        const bool reversed = line.size() >= across && line[across - 1].x() < line.front().x();
+        p.setPen(QPen(QColor(255, 140, 0), std::max(3, img.width() / 250)));
+        p.drawEllipse(reversed ? line.back() : line.front(), img.width() / 70.0,
+                      img.width() / 70.0);
     } else {
         p.setPen(QColor(255, 80, 80));
         QFont font = p.font();
@@ -357,27 +382,43 @@ QImage CalibrationWizard::drawFrame(const Frame& f) const {
     return img;
 }
 
-void CalibrationWizard::onFrame(const Frame& f) {
+void CalibrationWizard::onFrame(const BoardFrame& f) {
+    grabbing_ = false;
+    if (!f.error.isEmpty() || f.grey.empty()) {
+        live_->setPixmap({});
+        live_->setText(f.error);
+        live_->setStyleSheet(QStringLiteral("background: #202020; color: #ff8080"));
+        captureButton_->setEnabled(false);
+        return;
+    }
+    live_->setStyleSheet(QStringLiteral("background: #202020"));
     last_ = f;
     live_->setPixmap(fitted(drawFrame(f), live_->size()));
     captureButton_->setEnabled(f.detection.found);
-    // Auto-capture: a still board (the same pose for a second frame) that adds coverage.
-    if (auto_->isChecked() && f.detection.found && framesAtPose_ >= 2 &&
-        f.pose != lastCapturedPose_) {
-        std::vector<CalibrationView> with = views_;
-        with.push_back(
-            {QStringLiteral("view %1").arg(captureCount_ + 1).toStdString(), f.detection.corners});
-        const cv::Size size(f.grey.cols, f.grey.rows);
-        const CoverageReport now = assessCoverage(views_, board(), size);
-        const CoverageReport next = assessCoverage(with, board(), size);
-        const bool adds =
-            next.coveredFraction > now.coveredFraction + 1e-9 ||
-            next.scaleRatio > now.scaleRatio * 1.05 || next.tiltXMaxDeg > now.tiltXMaxDeg + 3 ||
-            next.tiltXMinDeg < now.tiltXMinDeg - 3 || next.tiltYMaxDeg > now.tiltYMaxDeg + 3 ||
-            next.tiltYMinDeg < now.tiltYMinDeg - 3 || views_.size() < 3;
-        if (adds)
-            capture(true);
+    if (!auto_->isChecked() || !f.detection.found || !f.still)
+        return;
+    // Auto-capture: a still board, not the view last captured (its corners moved by more than
+    // a square on average), that adds coverage.
+    if (lastCaptured_.size() == f.detection.corners.size()) {
+        double moved = 0;
+        for (std::size_t i = 0; i < lastCaptured_.size(); ++i)
+            moved += cv::norm(lastCaptured_[i] - f.detection.corners[i]);
+        if (moved / double(lastCaptured_.size()) < f.detection.spacingPx)
+            return;
     }
+    std::vector<CalibrationView> with = views_;
+    with.push_back(
+        {QStringLiteral("view %1").arg(captureCount_ + 1).toStdString(), f.detection.corners});
+    const cv::Size size = f.grey.size();
+    const CoverageReport now = assessCoverage(views_, board(), size);
+    const CoverageReport next = assessCoverage(with, board(), size);
+    const bool adds =
+        next.coveredFraction > now.coveredFraction + 1e-9 ||
+        next.scaleRatio > now.scaleRatio * 1.05 || next.tiltXMaxDeg > now.tiltXMaxDeg + 3 ||
+        next.tiltXMinDeg < now.tiltXMinDeg - 3 || next.tiltYMaxDeg > now.tiltYMaxDeg + 3 ||
+        next.tiltYMinDeg < now.tiltYMinDeg - 3 || views_.size() < 3;
+    if (adds)
+        capture(true);
 }
 
 void CalibrationWizard::capture(bool automatic) {
@@ -390,7 +431,7 @@ void CalibrationWizard::capture(bool automatic) {
                           .toStdString(),
                       last_->detection.corners});
     viewQuality_.push_back(last_->detection);
-    lastCapturedPose_ = last_->pose;
+    lastCaptured_ = last_->detection.corners;
     refreshViews();
     if (auto* page = dynamic_cast<StepPage*>(this->page(CapturePage)))
         page->changed();
@@ -403,8 +444,7 @@ void CalibrationWizard::refreshViews() {
                                .arg(QString::fromStdString(views_[i].name))
                                .arg(viewQuality_[i].spacingPx, 0, 'f', 0)
                                .arg(viewQuality_[i].blurPx, 0, 'f', 2));
-    const cv::Size size(camera_.imageWidth, camera_.imageHeight);
-    const CoverageReport r = assessCoverage(views_, board(), size);
+    const CoverageReport r = assessCoverage(views_, board(), imageSize());
     QImage map(r.gridCols, r.gridRows, QImage::Format_RGB32);
     for (int y = 0; y < r.gridRows; ++y)
         for (int x = 0; x < r.gridCols; ++x) {
@@ -435,43 +475,49 @@ void CalibrationWizard::refreshViews() {
 void CalibrationWizard::startCalibration() {
     if (busy())
         return;
+    calibrating_ = true;
     cancelled_ = false;
     result_.reset();
-    progress_->setRange(0, 0); // busy
+    undistorted_ = cv::Mat();
+    progress_->setRange(0, 0); // busy until the first round reports
     calibrateButton_->setEnabled(false);
     cancelButton_->setEnabled(true);
     calibrateStatus_->setText(tr("Calibrating %1 views...").arg(views_.size()));
-    CalibrationOptions o;
-    o.model = DistortionModel(model_->currentData().toInt());
-    const auto views = views_;
-    const BoardSpec b = board();
-    const cv::Size size(camera_.imageWidth, camera_.imageHeight);
-    calibWatcher_.setFuture(
-        QtConcurrent::run([views, b, size, o] { return calibrateViews(views, b, size, o); }));
+    CalibrationJob job;
+    job.options.model = DistortionModel(model_->currentData().toInt());
+    job.views = views_;
+    job.board = board();
+    job.imageSize = imageSize();
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, job] { w->calibrate(job); }, Qt::QueuedConnection);
 }
 
-void CalibrationWizard::onCalibrated() {
+void CalibrationWizard::onCalibrated(const CalibrationOutcome& outcome) {
+    calibrating_ = false;
     progress_->setRange(0, 1);
+    progress_->setValue(0);
     calibrateButton_->setEnabled(true);
     cancelButton_->setEnabled(false);
-    if (cancelled_)
-        return;
-    progress_->setValue(1);
-    const Result<CalibrationResult> r = calibWatcher_.result();
-    if (!r) {
-        calibrateStatus_->setText(tr("The calibration failed: %1. Capture more varied views and "
-                                     "try again.")
-                                      .arg(QString::fromStdString(r.error())));
+    if (cancelled_ || outcome.cancelled) {
+        calibrateStatus_->setText(tr("Cancelled. Capture more views or calibrate again."));
         return;
     }
-    result_ = r.value();
+    if (!outcome.ok) {
+        calibrateStatus_->setText(tr("The calibration failed: %1. Capture more varied views and "
+                                     "try again.")
+                                      .arg(outcome.error));
+        return;
+    }
+    progress_->setValue(1);
+    result_ = outcome.result;
+    undistorted_ = outcome.undistorted;
     QString rejected;
-    for (const RejectedView& v : r->rejected)
+    for (const RejectedView& v : result_->rejected)
         rejected += tr("\n  dropped %1: %2")
                         .arg(QString::fromStdString(v.name), QString::fromStdString(v.reason));
     calibrateStatus_->setText(tr("Done: RMS %1 px over %2 views.%3")
-                                  .arg(r->rmsPx, 0, 'f', 3)
-                                  .arg(r->usedViews.size())
+                                  .arg(result_->rmsPx, 0, 'f', 3)
+                                  .arg(result_->usedViews.size())
                                   .arg(rejected));
 }
 
@@ -528,15 +574,8 @@ void CalibrationWizard::showResults() {
                                  .arg(r.rmsPx, 0, 'f', 2));
     verdict_->setStyleSheet(good ? QStringLiteral("color: #006000; font-weight: bold")
                                  : QStringLiteral("color: #a06000; font-weight: bold"));
-    if (last_) {
-        cv::Mat K = (cv::Mat_<double>(3, 3) << r.fx, 0, r.cx, 0, r.fy, r.cy, 0, 0, 1);
-        cv::Mat D(1, 5, CV_64F);
-        for (int i = 0; i < 5; ++i)
-            D.at<double>(i) = r.dist[std::size_t(i)];
-        const UndistortPreview undistort(K, D, cv::Size(last_->grey.cols, last_->grey.rows));
-        cv::Mat out;
-        undistort.apply(last_->grey, out);
-        preview_->setPixmap(fitted(toImage(out), preview_->minimumSize()));
+    if (!undistorted_.empty()) {
+        preview_->setPixmap(fitted(toImage(undistorted_), preview_->minimumSize()));
         preview_->setToolTip(tr("The last frame, undistorted"));
     }
 }
@@ -544,33 +583,32 @@ void CalibrationWizard::showResults() {
 void CalibrationWizard::findTable() {
     if (!result_)
         return;
-    const CameraModel calibrated = toRecord(*result_, board(), {}).applyTo(camera_);
-    // The simulation: the board lies on the table under the camera, its first corner at the origin.
-    const BoardSpec b = board();
-    // Centred under the camera.
-    const Eigen::Vector2d firstCorner(-b.squareMm * (b.innerCorners.width - 1) / 2,
-                                      b.squareMm * (b.innerCorners.height - 1) / 2);
-    const BoardView view = boardLyingOnTable(camera_, firstCorner);
-    const cv::Mat grey = renderBoard(camera_, b, view);
-    const BoardDetection d = detectBoard(grey, b);
-    Frame f{grey, d, -1};
-    tableImage_->setPixmap(fitted(drawFrame(f), tableImage_->minimumSize()));
-    if (!d.found) {
-        tableStatus_->setText(
-            tr("No board on the table: %1").arg(QString::fromStdString(d.reason)));
+    TableJob job;
+    job.board = board();
+    job.calibrated = toRecord(*result_, job.board, {}).applyTo(camera_);
+    job.firstCornerMm = {cornerX_->value(), cornerY_->value()};
+    findButton_->setEnabled(false);
+    tableStatus_->setText(worker_->simulated()
+                              ? tr("Looking for the board (the simulation lays it on the table)...")
+                              : tr("Looking for the board on the table..."));
+    QMetaObject::invokeMethod(
+        worker_, [w = worker_, job] { w->findTable(job); }, Qt::QueuedConnection);
+}
+
+void CalibrationWizard::onTable(const TableOutcome& outcome) {
+    findButton_->setEnabled(true);
+    if (!outcome.frame.grey.empty())
+        tableImage_->setPixmap(fitted(drawFrame(outcome.frame), tableImage_->minimumSize()));
+    if (!outcome.pose) {
+        tablePose_.reset();
+        tableStatus_->setText(outcome.error);
         return;
     }
-    const Result<TablePose> pose = estimateTablePose(
-        calibrated, b, d.corners, Eigen::Vector3d(firstCorner.x(), firstCorner.y(), 0));
-    if (!pose) {
-        tableStatus_->setText(QString::fromStdString(pose.error()));
-        return;
-    }
-    tablePose_ = pose.value();
+    tablePose_ = outcome.pose;
     tableStatus_->setText(tr("Camera %1 mm above the table, tilted %2 deg; board RMS %3 px.")
-                              .arg(pose->cameraHeightMm, 0, 'f', 1)
-                              .arg(pose->tiltDeg, 0, 'f', 2)
-                              .arg(pose->rmsPx, 0, 'f', 3));
+                              .arg(tablePose_->cameraHeightMm, 0, 'f', 1)
+                              .arg(tablePose_->tiltDeg, 0, 'f', 2)
+                              .arg(tablePose_->rmsPx, 0, 'f', 3));
 }
 
 bool CalibrationWizard::save() {

@@ -4,20 +4,17 @@
 // progress and Cancel), results (intrinsics with uncertainty, per-view errors, an undistorted
 // preview, a verdict), the table pose from the board lying on the table, and save.
 //
-// Its camera is the simulation's board camera: a rendered chessboard that moves from pose to
-// pose, so that the wizard can be shown and tested without hardware.
+// Its camera is its worker's: in simulation a rendered chessboard that moves from pose to pose (so
+// that the wizard can be shown and tested without hardware), otherwise the line's camera, a video
+// or a folder of photographs. Every frame, the calibration and the table pose are the worker's
+// work in its thread; the GUI thread only shows the answers.
 #pragma once
 
-#include "calibration/BoardDetector.h"
-#include "calibration/BoardRenderer.h"
-#include "calibration/BoardSpec.h"
-#include "calibration/Calibrator.h"
+#include "calibration/CalibrationWorker.h"
 #include "calibration/CaptureGuide.h"
-#include "calibration/TablePose.h"
 #include "core/CameraModel.h"
 #include "core/io/CalibrationFile.h"
 
-#include <QFutureWatcher>
 #include <QImage>
 #include <QWizard>
 
@@ -42,10 +39,11 @@ class CalibrationWizard : public QWizard {
   public:
     enum Page { BoardPage, CapturePage, CalibratePage, ResultsPage, TablePage, SavePage };
 
-    // `camera` is the simulated camera the rendered board is seen through (its true intrinsics
-    // are what the calibration should find); `savePath` the default file.
-    CalibrationWizard(const CameraModel& camera, const QString& savePath,
-                      QWidget* parent = nullptr);
+    // `worker` (in its own thread) is taken over: the wizard deletes it when it goes. `nominal`
+    // is the camera as the cell knows it (the calibration replaces its intrinsics, the table
+    // pose its placement); `savePath` the default file.
+    CalibrationWizard(CalibrationWorker* worker, const CameraModel& nominal,
+                      const QString& savePath, QWidget* parent = nullptr);
     ~CalibrationWizard() override;
 
     // For tests and for the operator's eyes.
@@ -64,23 +62,21 @@ class CalibrationWizard : public QWizard {
     bool validateCurrentPage() override;
 
   private:
-    struct Frame {
-        cv::Mat grey;
-        BoardDetection detection;
-        int pose = -1;
-    };
     void nextFrame();
-    void onFrame(const Frame& f);
+    void onFrame(const BoardFrame& f);
     void capture(bool automatic);
     void refreshViews();
     void startCalibration();
-    void onCalibrated();
+    void onCalibrated(const CalibrationOutcome& outcome);
+    void onTable(const TableOutcome& outcome);
     void showResults();
     void findTable();
     bool save();
     BoardSpec board() const;
-    QImage drawFrame(const Frame& f) const;
+    QImage drawFrame(const BoardFrame& f) const;
+    cv::Size imageSize() const;
 
+    CalibrationWorker* worker_;
     CameraModel camera_;
     QString defaultPath_;
     // Board page.
@@ -92,10 +88,9 @@ class CalibrationWizard : public QWizard {
     QCheckBox* auto_ = nullptr;
     QPushButton *captureButton_ = nullptr, *removeButton_ = nullptr;
     QTimer* frameTimer_ = nullptr;
-    QFutureWatcher<Frame> frameWatcher_;
-    std::vector<BoardView> poses_;
-    int pose_ = 0, framesAtPose_ = 0, lastCapturedPose_ = -1;
-    std::optional<Frame> last_;
+    bool grabbing_ = false; // a frame requested and not yet shown
+    std::optional<BoardFrame> last_;
+    std::vector<cv::Point2f> lastCaptured_; // the corners of the last view captured
     std::vector<CalibrationView> views_;
     std::vector<BoardDetection> viewQuality_;
     int captureCount_ = 0;
@@ -104,14 +99,16 @@ class CalibrationWizard : public QWizard {
     QProgressBar* progress_ = nullptr;
     QLabel* calibrateStatus_ = nullptr;
     QPushButton *calibrateButton_ = nullptr, *cancelButton_ = nullptr;
-    QFutureWatcher<Result<CalibrationResult>> calibWatcher_;
-    bool cancelled_ = false;
+    bool calibrating_ = false, cancelled_ = false;
     std::optional<CalibrationResult> result_;
     // Results page.
     QLabel *intrinsics_ = nullptr, *verdict_ = nullptr, *preview_ = nullptr;
     QChartView* perView_ = nullptr;
+    cv::Mat undistorted_;
     // Table page.
     QLabel *tableImage_ = nullptr, *tableStatus_ = nullptr;
+    QDoubleSpinBox *cornerX_ = nullptr, *cornerY_ = nullptr;
+    QPushButton* findButton_ = nullptr;
     std::optional<TablePose> tablePose_;
     // Save page.
     QLineEdit* path_ = nullptr;

@@ -2,6 +2,7 @@
 #include "MainWindow.h"
 
 #include "CalibrationWizard.h"
+#include "CellPanel.h"
 #include "CellView.h"
 #include "GradingPanel.h"
 #include "JogPanel.h"
@@ -128,6 +129,17 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     connection_ = new ConnectionPanel(tabs_);
     tabs_->addTab(connection_, tr("Connection"));
     tabs_->addTab(modelPanel(cell.config.arm, cell.camera, tabs_), tr("Model"));
+    cellPanel_ = new CellPanel(cell.config.arm, cell.cellFile, cell.cellPath, tabs_);
+    auto* cellScroll = new QScrollArea(tabs_);
+    cellScroll->setWidget(cellPanel_);
+    cellScroll->setWidgetResizable(true);
+    cellScroll->setFrameShape(QFrame::NoFrame);
+    tabs_->addTab(cellScroll, tr("Cell"));
+    connect(cellPanel_, &CellPanel::cellSaved, this, [this](const QString& path) {
+        log_->append(LogLevel::Info,
+                     tr("cell file saved to %1; the arm runs on it from the next start").arg(path));
+        emit cellFileSaved(path);
+    });
 
     auto* split = new QSplitter(Qt::Horizontal, this);
     split->addWidget(live_);
@@ -240,7 +252,8 @@ void MainWindow::buildToolBar() {
         tr("Simulation: a new batch on the table"));
     QPushButton* calibrate = nullptr;
     add(calibrate, tr("Calibrate camera..."), QStringLiteral("calibrateCamera"),
-        tr("The calibration wizard (on the simulation's board camera)"));
+        tr("The calibration wizard, on the camera chosen in Connection (in simulation, a "
+           "rendered board)"));
     connect(calibrate, &QPushButton::clicked, this, &MainWindow::openCalibrationWizard);
     bar->addSeparator();
     estop_ = new QPushButton(tr("E-STOP  (Esc)"), bar);
@@ -380,10 +393,17 @@ void MainWindow::setGrading(const DetectorConfig& config) {
 
 CalibrationWizard* MainWindow::openCalibrationWizard() {
     if (!wizard_) {
+        QString why;
+        CalibrationWorker* worker =
+            cell_.newCalibrationWorker ? cell_.newCalibrationWorker(&why) : nullptr;
+        if (!worker) {
+            log_->append(LogLevel::Warning, tr("calibration wizard not opened: %1").arg(why));
+            return nullptr;
+        }
         const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
         QDir().mkpath(dir);
-        wizard_ =
-            new CalibrationWizard(cell_.camera, dir + QStringLiteral("/calibration.yaml"), this);
+        wizard_ = new CalibrationWizard(worker, cell_.camera,
+                                        dir + QStringLiteral("/calibration.yaml"), this);
         wizard_->setAttribute(Qt::WA_DeleteOnClose);
         connect(wizard_, &CalibrationWizard::calibrationSaved, this, [this](const QString& path) {
             log_->append(LogLevel::Info, tr("calibration saved to %1").arg(path));

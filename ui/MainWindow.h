@@ -7,21 +7,26 @@
 #include "ConnectionPanel.h"
 #include "core/cell/JogSolver.h"
 #include "core/cell/SortingLoop.h"
+#include "core/io/CellFile.h"
 
 #include <QMainWindow>
 #include <QPointer>
+
+#include <functional>
 
 class QLabel;
 class QPushButton;
 class QTabWidget;
 
 namespace sorter {
+class CalibrationWorker;
 class SimulatedServoController;
-}
+} // namespace sorter
 
 namespace sorter::ui {
 
 class CalibrationWizard;
+class CellPanel;
 class CellView;
 class GradingPanel;
 class JogPanel;
@@ -34,10 +39,15 @@ struct CellHandles {
     ServoController* servos = nullptr;
     SimulatedServoController* simulated = nullptr; // null on hardware
     JogSolver* jogSolver = nullptr;                // in a worker thread: the jog's IK and FK
+    // A calibration worker in its thread over the camera chosen; null with the reason when the
+    // camera cannot be had now.
+    std::function<CalibrationWorker*(QString* why)> newCalibrationWorker;
     LoopConfig config;
     CameraModel camera = CameraModel::paper();
     Eigen::AlignedBox2d viewMm; // the table area the camera sees
     QStringList profileFolders; // shipped profiles first; the last is the operator's own
+    CellFile cellFile;          // the cell the arm runs on
+    QString cellPath;           // its file; empty: the built-in cell
 };
 
 class MainWindow : public QMainWindow {
@@ -70,6 +80,7 @@ class MainWindow : public QMainWindow {
     void gradingChanged(const sorter::DetectorConfig& config);
     void profileChanged(const QString& name);
     void calibrationChanged(const QString& path);
+    void cellFileSaved(const QString& path);
 
   private:
     void buildToolBar();
@@ -86,6 +97,7 @@ class MainWindow : public QMainWindow {
     StatisticsPanel* stats_ = nullptr;
     LogPanel* log_ = nullptr;
     CellView* cellView_ = nullptr;
+    CellPanel* cellPanel_ = nullptr;
     ConnectionPanel* connection_ = nullptr;
     QTabWidget* tabs_ = nullptr;
     QPushButton *start_ = nullptr, *pause_ = nullptr, *stop_ = nullptr, *step_ = nullptr,

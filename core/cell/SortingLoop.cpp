@@ -182,6 +182,11 @@ void SortingLoop::start() {
             QStringLiteral("start refused: the loop is %1").arg(QLatin1String(loopStateName(s))));
         return;
     }
+    if (cameraLent_.load()) {
+        log(LogLevel::Warning, QStringLiteral("start refused: the calibration wizard has the "
+                                              "camera; finish or close it first"));
+        return;
+    }
     if (servos_->state() != ServoState::Enabled) {
         log(LogLevel::Error, QStringLiteral("start refused: the arm is %1; connect and enable it "
                                             "first")
@@ -302,7 +307,11 @@ void SortingLoop::setCamera(FrameSource* camera) {
         QMutexLocker lock(&statsMutex_);
         stats_.simulated = false;
     }
-    if (!camera_->open())
+    if (cameraLent_.load())
+        log(LogLevel::Info, QStringLiteral("camera: %1, opened when the calibration wizard "
+                                           "gives the camera back")
+                                .arg(QString::fromStdString(camera_->describe())));
+    else if (!camera_->open())
         log(LogLevel::Error, QStringLiteral("camera: %1; check the device or path")
                                  .arg(QString::fromStdString(camera_->message())));
     else
@@ -485,8 +494,30 @@ void SortingLoop::publishFrame(const std::vector<Detection>& detections, int tar
     emit liveFrame(f);
 }
 
+void SortingLoop::lendCamera(bool lend) {
+    if (lend == cameraLent_.load())
+        return;
+    if (lend) {
+        const LoopState s = state();
+        if (s != LoopState::Idle && s != LoopState::Faulted && s != LoopState::EStopped) {
+            log(LogLevel::Warning, QStringLiteral("the camera stays with the loop while it "
+                                                  "sorts: stop it to calibrate"));
+            return;
+        }
+        camera_->close();
+        cameraLent_.store(true);
+        log(LogLevel::Info, QStringLiteral("camera lent to the calibration wizard"));
+        return;
+    }
+    cameraLent_.store(false);
+    log(LogLevel::Info, QStringLiteral("camera back from the calibration wizard"));
+    grabLiveFrame();
+}
+
 void SortingLoop::grabLiveFrame() {
     startLive(); // the view runs at the camera's rate from the first frame on
+    if (cameraLent_.load())
+        return;
     if (camera_->state() != SourceState::Open && !camera_->open())
         return;
     double ms = 0;

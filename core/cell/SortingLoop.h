@@ -151,6 +151,11 @@ class SortingLoop : public QObject {
     // real controller ends the simulation of the cell's physics.
     void setCamera(sorter::FrameSource* camera);
     void setServos(sorter::ServoController* servos, sorter::SimulatedServoController* simulated);
+    // The camera device for the calibration wizard: closed and left alone (no live view, no
+    // start) while lent; reopened when given back. Lent only while Idle, Faulted or E-stopped
+    // (cameraLent() tells whether it was).
+    void lendCamera(bool lend);
+    bool cameraLent() const { return cameraLent_.load(); }
     // Simulation: put `count` more fruit on the table.
     void addFruit(int count);
 
@@ -207,6 +212,7 @@ class SortingLoop : public QObject {
     QTimer* liveTimer_ = nullptr;
 
     std::atomic<LoopState> state_{LoopState::Idle};
+    std::atomic<bool> cameraLent_{false};
     bool pauseRequested_ = false, stopRequested_ = false, singleStep_ = false;
     std::optional<Target> current_;
     std::optional<Pending> pending_;

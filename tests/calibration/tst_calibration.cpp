@@ -2,8 +2,10 @@
 // within the bounds, a corrupted view is rejected with the reason, too few views refused.
 #include "calibration/BoardDetector.h"
 #include "calibration/BoardRenderer.h"
+#include "calibration/CalibrationWorker.h"
 #include "calibration/Calibrator.h"
 #include "calibration/CaptureGuide.h"
+#include "calibration/SimulatedBoardCamera.h"
 #include "calibration/TablePose.h"
 #include "core/Angles.h"
 #include "core/io/CalibrationFile.h"
@@ -12,7 +14,10 @@
 #include <QDir>
 
 #include <QFile>
+#include <QScopeGuard>
+#include <QSignalSpy>
 #include <QTemporaryDir>
+#include <QThread>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
 #include <random>
@@ -61,7 +66,84 @@ class TestCalibration : public QObject {
     void tablePoseFromABoardOnTheTable();
     void guidanceSaysWhatIsMissing();
     void undistortPreviewStraightensTheBoard();
+    void workerCapturesCalibratesAndCancelsInItsThread();
 };
+
+void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
+    // The wizard's worker over the simulation's board camera, in its own thread as the
+    // application runs it: still frames of every pose, a calibration that finds the true camera,
+    // a cancelled one, and the board on the table.
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    QThread thread;
+    auto* worker = new CalibrationWorker(std::make_unique<SimulatedBoardCamera>(cam));
+    worker->moveToThread(&thread);
+    connect(&thread, &QThread::finished, worker, &QObject::deleteLater);
+    thread.start();
+    const auto joinThread = qScopeGuard([&] {
+        thread.quit();
+        thread.wait(10000);
+    });
+    QVERIFY(worker->simulated());
+    QSignalSpy frames(worker, &CalibrationWorker::frameReady);
+    const int count = 12 * SimulatedBoardCamera::kFramesPerPose;
+    for (int i = 0; i < count; ++i)
+        QMetaObject::invokeMethod(
+            worker, [worker] { worker->grab(kBoard); }, Qt::QueuedConnection);
+    QTRY_COMPARE_WITH_TIMEOUT(frames.count(), count, 60000);
+    std::vector<CalibrationView> views;
+    for (int i = 0; i < count; ++i) {
+        const auto f = frames.at(i).at(0).value<BoardFrame>();
+        QVERIFY2(f.error.isEmpty(), qPrintable(f.error));
+        QCOMPARE(f.grey.size(), cv::Size(1000, 750));
+        // The first frame of a pose follows a move; the others are still.
+        QCOMPARE(f.still, f.detection.found && i % SimulatedBoardCamera::kFramesPerPose != 0);
+        if (f.still && i % SimulatedBoardCamera::kFramesPerPose == 1)
+            views.push_back({"pose " + std::to_string(i), f.detection.corners});
+    }
+    QVERIFY2(views.size() >= 10, qPrintable(QString::number(views.size())));
+
+    QSignalSpy outcomes(worker, &CalibrationWorker::calibrated);
+    QSignalSpy rounds(worker, &CalibrationWorker::progress);
+    CalibrationJob job{views, kBoard, cv::Size(1000, 750), {}};
+    QMetaObject::invokeMethod(worker, [worker, job] { worker->calibrate(job); });
+    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 1, 60000);
+    const auto ok = outcomes.at(0).at(0).value<CalibrationOutcome>();
+    QVERIFY2(ok.ok, qPrintable(ok.error));
+    QVERIFY2(std::abs(ok.result.fx - cam.fx) < 0.005 * cam.fx,
+             qPrintable(QString::number(ok.result.fx)));
+    QCOMPARE(ok.undistorted.size(), cv::Size(1000, 750)); // the last frame, undistorted
+    QVERIFY(rounds.count() >= 2);                         // round 0 ... and done
+    QCOMPARE(rounds.last().at(0).toInt(), rounds.last().at(1).toInt());
+
+    // Cancelled from another thread as the first round is announced: no result.
+    const auto cancelOnce = connect(
+        worker, &CalibrationWorker::progress, worker, [worker] { worker->cancel(); },
+        Qt::DirectConnection);
+    QMetaObject::invokeMethod(worker, [worker, job] { worker->calibrate(job); });
+    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 2, 60000);
+    disconnect(cancelOnce);
+    const auto cancelled = outcomes.at(1).at(0).value<CalibrationOutcome>();
+    QVERIFY(!cancelled.ok);
+    QVERIFY(cancelled.cancelled);
+
+    // The board laid on the table: the pose through the calibrated camera.
+    QSignalSpy tables(worker, &CalibrationWorker::tableFound);
+    TableJob table{kBoard, cam, Eigen::Vector2d(-100, 62.5)};
+    table.calibrated.fx = ok.result.fx;
+    table.calibrated.fy = ok.result.fy;
+    table.calibrated.cx = ok.result.cx;
+    table.calibrated.cy = ok.result.cy;
+    QMetaObject::invokeMethod(worker, [worker, table] { worker->findTable(table); });
+    QTRY_COMPARE_WITH_TIMEOUT(tables.count(), 1, 30000);
+    const auto found = tables.at(0).at(0).value<TableOutcome>();
+    QVERIFY2(found.pose.has_value(), qPrintable(found.error));
+    qInfo("table: camera %.2f mm above it (true %.2f), fx %.2f px (true %.2f)",
+          found.pose->cameraHeightMm, cam.heightAboveTableMm(), ok.result.fx, cam.fx);
+    // Measured 0.03 mm off at 1000 x 750. The focal length's 0.5 % bound alone would allow 3.5 mm
+    // of height; 1 mm holds what this calibration gives with room for the renderer's noise.
+    QVERIFY2(std::abs(found.pose->cameraHeightMm - cam.heightAboveTableMm()) < 1,
+             qPrintable(QString::number(found.pose->cameraHeightMm)));
+}
 
 void TestCalibration::detectedCornersAreSubPixelAccurate() {
     const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);

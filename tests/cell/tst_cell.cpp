@@ -108,7 +108,46 @@ class TestCell : public QObject {
     void stepSortsOneFruitAndPauseHolds();
     void statisticsFollowThePapersTable();
     void jogSolverAnswersFromItsThread();
+    void aLentCameraStopsTheLoopUntilItComesBack();
 };
+
+void TestCell::aLentCameraStopsTheLoopUntilItComesBack() {
+    // The calibration wizard borrows the line's camera: the loop shows no frame and will not
+    // start while it is lent, and carries on when it comes back.
+    Cell cell(2, 5);
+    QVERIFY(cell.waitServo(ServoState::Enabled));
+    QSignalSpy frames(cell.loop, &SortingLoop::liveFrame);
+    QSignalSpy logs(cell.loop, &SortingLoop::logMessage);
+    cell.call([l = cell.loop] { l->lendCamera(true); });
+    QTRY_VERIFY(cell.loop->cameraLent());
+    cell.call([l = cell.loop] { l->grabLiveFrame(); });
+    cell.call([l = cell.loop] { l->start(); });
+    QTest::qWait(300);
+    QCOMPARE(frames.count(), 0);
+    QCOMPARE(cell.loop->state(), LoopState::Idle);
+    bool refused = false;
+    for (const auto& args : logs)
+        refused |=
+            args.at(1).toString().contains(QLatin1String("calibration wizard has the camera"));
+    QVERIFY(refused);
+    cell.call([l = cell.loop] { l->lendCamera(false); }); // back, with a frame at once
+    QTRY_VERIFY(frames.count() >= 1);
+    QVERIFY(!cell.loop->cameraLent());
+    cell.call([l = cell.loop] { l->start(); });
+    // Not while it sorts: asked in the loop's thread while it is picking.
+    QVERIFY(cell.waitLoop(LoopState::Picking, 10000));
+    auto lentWhilePicking = std::make_shared<std::atomic<int>>(-1);
+    cell.call([l = cell.loop, lentWhilePicking] {
+        if (l->state() == LoopState::Picking) {
+            l->lendCamera(true);
+            lentWhilePicking->store(l->cameraLent() ? 1 : 0);
+        }
+    });
+    QTRY_VERIFY(lentWhilePicking->load() != -1 || cell.cycles->count() >= 1);
+    if (lentWhilePicking->load() != -1) // the pick may have ended before the call ran
+        QCOMPARE(lentWhilePicking->load(), 0);
+    QTRY_VERIFY_WITH_TIMEOUT(cell.cycles->count() >= 1, 30000);
+}
 
 void TestCell::jogSolverAnswersFromItsThread() {
     // The panel's requests go to the solver's thread and come back as answers: a reachable point

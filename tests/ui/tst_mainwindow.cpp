@@ -4,11 +4,13 @@
 // sort and needs re-arming, Start sorts the table and the statistics match the bins.
 #include "app/CellRuntime.h"
 #include "app/Settings.h"
+#include "calibration/BoardRenderer.h"
 #include "core/Angles.h"
 #include "core/hw/SimulatedServoController.h"
 #include "core/io/CalibrationFile.h"
 #include "core/io/PtyServoSimulator.h"
 #include "ui/CalibrationWizard.h"
+#include "ui/CellPanel.h"
 #include "ui/JogPanel.h"
 #include "ui/LiveView.h"
 #include "ui/LogPanel.h"
@@ -26,6 +28,9 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <memory>
 #include <thread>
@@ -86,6 +91,8 @@ class TestMainWindow : public QObject {
     void eStopStopsARunningSortAndNeedsRearming();
     void startSortsTheTableAndTheStatisticsMatchTheBins();
     void wizardRunsStartToSaveAndTheFileLoads();
+    void wizardCalibratesFromAFolderOfPhotographs();
+    void cellPanelSavesACellFileTheStartWouldTake();
     void settingsRoundTripAndDamagedEntriesFallBack();
     void aProfileSwitchesTheGrading();
     void connectionPanelSwitchesToASerialPortAndBack();
@@ -224,7 +231,9 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::TablePage));
     rig.find<QPushButton>(QStringLiteral("findTable"))->click();
-    QVERIFY(wiz->tablePose().has_value());
+    // The worker lays the simulated board on the table and finds it, in its thread.
+    QTRY_VERIFY2(wiz->tablePose().has_value(),
+                 qPrintable(rig.find<QLabel>(QStringLiteral("tableStatus"))->text()));
     QVERIFY(std::abs(wiz->tablePose()->cameraHeightMm - truth.heightAboveTableMm()) < 10);
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
@@ -240,6 +249,105 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     QVERIFY(std::abs(back->fx - wiz->result()->fx) < 1e-6);
     // The window applies it to detection at once.
     QVERIFY(rig.window->logPanel()->text().contains(QLatin1String("applied")));
+}
+
+void TestMainWindow::wizardCalibratesFromAFolderOfPhotographs() {
+    // A camera other than the simulation's: the wizard reads what the Connection panel chose, here
+    // a folder of photographs of a board (rendered through a known camera, one unreadable file
+    // among them), and calibrates from them.
+    QTemporaryDir photos;
+    const CameraModel truth = CameraModel::paper().scaledTo(800, 600);
+    const BoardSpec board; // the wizard's default board, 9 x 6 corners of 25 mm
+    const std::vector<BoardView> poses = randomBoardViews(truth, board, 14, 3);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+        cv::Mat colour; // as a camera saves them
+        cv::cvtColor(renderBoard(truth, board, poses[i]), colour, cv::COLOR_GRAY2BGR);
+        const QString name = QStringLiteral("board-%1.png").arg(i, 2, 10, QLatin1Char('0'));
+        QVERIFY(cv::imwrite(photos.filePath(name).toStdString(), colour));
+    }
+    {
+        QFile broken(photos.filePath(QStringLiteral("board-07b.png")));
+        QVERIFY(broken.open(QIODevice::WriteOnly));
+        broken.write("not a PNG at all");
+    }
+    Rig rig(0, false);
+    ui::ConnectionSettings s;
+    s.camera = ui::ConnectionSettings::Camera::ImageFolder;
+    s.cameraPath = photos.path();
+    QCOMPARE(rig.runtime->apply(s, rig.window.get()), QString());
+    ui::CalibrationWizard* wiz = rig.window->openCalibrationWizard();
+    QVERIFY(wiz);
+    QVERIFY2(rig.find<QLabel>(QStringLiteral("wizardSource"))->text().contains(photos.path()),
+             qPrintable(rig.find<QLabel>(QStringLiteral("wizardSource"))->text()));
+    wiz->setFrameIntervalMs(20);
+    wiz->next();
+    QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::CapturePage));
+    // Every photograph is a still view; each distinct one that adds coverage is captured once,
+    // however often the folder plays round.
+    QVERIFY2(rig.waitFor([&] { return wiz->capturedViews() >= 10; }, 60000),
+             qPrintable(QStringLiteral("%1 views: %2 / %3")
+                            .arg(wiz->capturedViews())
+                            .arg(wiz->findChild<QLabel*>(QStringLiteral("captureGuidance"))->text(),
+                                 wiz->findChild<QLabel*>(QStringLiteral("captureLive"))->text())));
+    QTest::qWait(1500); // several rounds of the folder
+    QVERIFY2(wiz->capturedViews() <= int(poses.size()),
+             qPrintable(QString::number(wiz->capturedViews())));
+    wiz->next();
+    rig.find<QPushButton>(QStringLiteral("calibrateButton"))->click();
+    QVERIFY(rig.waitFor([&] { return wiz->result().has_value() && !wiz->busy(); }, 60000));
+    QCOMPARE(wiz->result()->imageSize, cv::Size(800, 600)); // the photographs' size
+    QVERIFY2(std::abs(wiz->result()->fx - truth.fx) < 0.01 * truth.fx,
+             qPrintable(QString::number(wiz->result()->fx)));
+    wiz->next(); // results
+    wiz->next();
+    QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::TablePage));
+    wiz->next(); // the table pose is optional
+    QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("calib.yaml"));
+    rig.find<QLineEdit>(QStringLiteral("savePath"))->setText(path);
+    wiz->button(QWizard::FinishButton)->click();
+    QCOMPARE(wiz->savedPath(), path);
+    const Result<CalibrationRecord> back = loadCalibration(path.toStdString());
+    QVERIFY2(back.ok(), back.error().c_str());
+    QVERIFY(!back->hasTablePose);
+    QCOMPARE(back->imageWidth, 800);
+}
+
+void TestMainWindow::cellPanelSavesACellFileTheStartWouldTake() {
+    Rig rig(0);
+    QVERIFY(rig.window->showPanel(QStringLiteral("cell")));
+    auto* panel = rig.window->findChild<ui::CellPanel*>(QStringLiteral("cellPanel"));
+    QVERIFY(panel);
+    QTemporaryDir dir;
+    // A moved bin is saved; what nobody touched is saved as it was, to the last digit (the
+    // boxes show 3 decimals of 11.111111 us/deg and 1 of the waiting pose's 80.214 deg).
+    rig.find<QDoubleSpinBox>(QStringLiteral("cellBin1_0"))->setValue(105.5);
+    const QString path = dir.filePath(QStringLiteral("cell.yaml"));
+    QSignalSpy saved(rig.window.get(), &ui::MainWindow::cellFileSaved);
+    QCOMPARE(panel->saveTo(path), QString());
+    QCOMPARE(saved.count(), 1);
+    const Result<CellFile> back = loadCellFile(path.toStdString(), ArmModel::paper());
+    QVERIFY2(back.ok(), back.error().c_str());
+    const CellFile defaults = CellFile::defaults(ArmModel::paper());
+    QCOMPARE(back->pick.binsMm[1].x(), 105.5);
+    QCOMPARE(back->pick.binsMm[0].x(), defaults.pick.binsMm[0].x());
+    QCOMPARE(back->map.servos[2].usPerDeg, defaults.map.servos[2].usPerDeg);
+    QVERIFY(std::abs(back->pick.waitPose[1] - defaults.pick.waitPose[1]) < 1e-12);
+    // A servo map a start would refuse (the pulse range upside down) is not written.
+    rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_2"))->setValue(2550);
+    const QString bad = dir.filePath(QStringLiteral("bad.yaml"));
+    const QString why = panel->saveTo(bad);
+    QVERIFY2(why.startsWith(QLatin1String("Not saved")), qPrintable(why));
+    QVERIFY(!QFile::exists(bad));
+    QCOMPARE(saved.count(), 1);
+    QCOMPARE(panel->status(), why);
+    // Revert brings back the cell in use.
+    rig.find<QPushButton>(QStringLiteral("cellRevert"))->click();
+    QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_2"))->value(),
+             defaults.map.servos[0].minPulseUs);
+    QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("cellBin1_0"))->value(),
+             defaults.pick.binsMm[1].x());
 }
 
 void TestMainWindow::showsTheHardwareModel() {

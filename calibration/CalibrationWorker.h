@@ -1,0 +1,107 @@
+// The calibration wizard's worker: it owns the camera the wizard calibrates (the simulation's
+// board camera, a video, an image folder or the line's camera) and does the slow work in its
+// thread: reading and board detection of each frame, the calibration (with progress, cancellable
+// between rounds), the table pose and the undistorted preview. The application moves it to a
+// thread; the wizard sends it requests and shows its answers.
+#pragma once
+
+#include "BoardDetector.h"
+#include "BoardSpec.h"
+#include "Calibrator.h"
+#include "TablePose.h"
+#include "core/CameraModel.h"
+#include "core/io/FrameSource.h"
+
+#include <QObject>
+#include <QString>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+
+namespace sorter {
+
+struct BoardFrame {
+    cv::Mat grey; // full resolution; empty when the camera gave nothing (see error)
+    BoardDetection detection;
+    std::int64_t sequence = -1;
+    // The board has not moved since the previous frame (its corners within kStillPx), or the
+    // frame is a photograph (an image folder): a view safe to capture.
+    bool still = false;
+    QString error; // the camera's failure, with what to do
+};
+
+struct CalibrationJob {
+    std::vector<CalibrationView> views;
+    BoardSpec board;
+    cv::Size imageSize;
+    CalibrationOptions options;
+};
+
+struct CalibrationOutcome {
+    bool ok = false, cancelled = false;
+    QString error;
+    CalibrationResult result;
+    cv::Mat undistorted; // the last frame seen, undistorted by the result (grey)
+};
+
+struct TableJob {
+    BoardSpec board;
+    CameraModel calibrated; // the result applied to the nominal camera
+    Eigen::Vector2d firstCornerMm = Eigen::Vector2d::Zero(); // where it lies, table frame
+};
+
+struct TableOutcome {
+    BoardFrame frame;
+    std::optional<TablePose> pose;
+    QString error;
+};
+
+class CalibrationWorker : public QObject {
+    Q_OBJECT
+  public:
+    static constexpr double kStillPx = 1.0;
+
+    // `source` is owned; it is opened on the first grab (and again after a failure).
+    explicit CalibrationWorker(std::unique_ptr<FrameSource> source, QObject* parent = nullptr);
+    ~CalibrationWorker() override;
+
+    // Fixed at construction: safe from any thread.
+    const QString& sourceDescription() const { return description_; }
+    bool simulated() const { return simulated_; }
+    // From any thread: the running calibration stops before its next round.
+    void cancel() { cancel_.store(true); }
+
+  public slots:
+    void grab(const sorter::BoardSpec& board);
+    void calibrate(const sorter::CalibrationJob& job);
+    void findTable(const sorter::TableJob& job);
+
+  signals:
+    void frameReady(const sorter::BoardFrame& frame);
+    void progress(int round, int maxRounds);
+    void calibrated(const sorter::CalibrationOutcome& outcome);
+    void tableFound(const sorter::TableOutcome& outcome);
+
+  private:
+    BoardFrame read(const BoardSpec& board);
+
+    std::unique_ptr<FrameSource> source_;
+    QString description_;
+    bool simulated_ = false, photographs_ = false;
+    std::atomic<bool> cancel_{false};
+    Frame frame_;
+    cv::Mat lastGrey_;
+    std::vector<cv::Point2f> lastCorners_;
+};
+
+void registerCalibrationMetaTypes();
+
+} // namespace sorter
+
+Q_DECLARE_METATYPE(sorter::BoardSpec)
+Q_DECLARE_METATYPE(sorter::BoardFrame)
+Q_DECLARE_METATYPE(sorter::CalibrationJob)
+Q_DECLARE_METATYPE(sorter::CalibrationOutcome)
+Q_DECLARE_METATYPE(sorter::TableJob)
+Q_DECLARE_METATYPE(sorter::TableOutcome)

@@ -1,0 +1,254 @@
+// Cell panel: spin boxes over a CellFile; saving goes through saveCellFile and loadCellFile.
+#include "CellPanel.h"
+
+#include "core/Angles.h"
+
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTemporaryDir>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace sorter::ui {
+namespace {
+
+QDoubleSpinBox* spin(QWidget* parent, double lo, double hi, int decimals, const QString& name,
+                     const QString& suffix = {}) {
+    auto* b = new QDoubleSpinBox(parent);
+    b->setObjectName(name);
+    b->setRange(lo, hi);
+    b->setDecimals(decimals);
+    b->setSuffix(suffix);
+    b->setKeyboardTracking(false);
+    // Many numbers side by side in the side panel: no arrows, and as narrow as the panel needs.
+    b->setButtonSymbols(QAbstractSpinBox::NoButtons);
+    b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    b->setMinimumWidth(46);
+    return b;
+}
+
+// The value shown, or `original` itself when the box still shows it: a spin box rounds to its
+// decimals, and a field nobody touched must be saved as it was, to the last digit.
+double exactOr(const QDoubleSpinBox* box, double original) {
+    const double unit = std::pow(10.0, -box->decimals());
+    return std::abs(box->value() - std::round(original / unit) * unit) < unit / 2 ? original
+                                                                                  : box->value();
+}
+
+} // namespace
+
+CellPanel::CellPanel(const ArmModel& arm, const CellFile& inUse, const QString& path,
+                     QWidget* parent)
+    : QWidget(parent), arm_(arm), inUse_(inUse), inUsePath_(path) {
+    setObjectName(QStringLiteral("cellPanel"));
+    auto* layout = new QVBoxLayout(this);
+
+    auto* servoBox = new QGroupBox(tr("Servo map (pulses in us, angles in deg)"), this);
+    auto* sg = new QGridLayout(servoBox);
+    // A column per servo, a row per setting: narrow enough for the side panel.
+    const QStringList rows = {tr("Channel"),   tr("Pulse at 0"), tr("us / deg"),  tr("Pulse min"),
+                              tr("Pulse max"), tr("Angle min"),  tr("Angle max"), tr("Speed / s")};
+    for (int r = 0; r < rows.size(); ++r)
+        sg->addWidget(new QLabel(rows[r], servoBox), r + 1, 0);
+    const QString names[kServoCount] = {tr("Base"), tr("Shoulder"), tr("Elbow"), tr("Wrist"),
+                                        tr("Gripper")};
+    // Ranges: what an SSC-32 and hobby servos allow; the map's own checks do the rest.
+    const double lo[7] = {400, -40, 400, 400, -180, -180, 1};
+    const double hi[7] = {2600, 40, 2600, 2600, 180, 180, 1000};
+    // Whole microseconds go on the wire; 0.001 us/deg over 90 deg is a tenth of one.
+    const int decimals[7] = {0, 3, 0, 0, 1, 1, 0};
+    for (int i = 0; i < kServoCount; ++i) {
+        ServoRow& row = servos_[std::size_t(i)];
+        sg->addWidget(new QLabel(names[i], servoBox), 0, i + 1);
+        row.channel = new QSpinBox(servoBox);
+        row.channel->setObjectName(QStringLiteral("cellChannel%1").arg(i));
+        row.channel->setRange(0, 31);
+        row.channel->setButtonSymbols(QAbstractSpinBox::NoButtons);
+        row.channel->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+        row.channel->setMinimumWidth(46);
+        sg->addWidget(row.channel, 1, i + 1);
+        for (int k = 0; k < 7; ++k) {
+            row.values[std::size_t(k)] = spin(servoBox, lo[k], hi[k], decimals[k],
+                                              QStringLiteral("cellServo%1_%2").arg(i).arg(k));
+            sg->addWidget(row.values[std::size_t(k)], k + 2, i + 1);
+        }
+    }
+    layout->addWidget(servoBox);
+
+    auto* binBox = new QGroupBox(tr("Bins: drop points (base frame)"), this);
+    auto* bg = new QGridLayout(binBox);
+    const QString grades[3] = {tr("Small"), tr("Medium"), tr("Large")};
+    bg->addWidget(new QLabel(tr("x (mm)"), binBox), 0, 1);
+    bg->addWidget(new QLabel(tr("y (mm)"), binBox), 0, 2);
+    bg->addWidget(new QLabel(tr("z (mm)"), binBox), 0, 3);
+    for (int b = 0; b < 3; ++b) {
+        bg->addWidget(new QLabel(grades[b], binBox), b + 1, 0);
+        for (int k = 0; k < 3; ++k) {
+            bins_[std::size_t(b)][std::size_t(k)] =
+                spin(binBox, -1000, 1000, 1, QStringLiteral("cellBin%1_%2").arg(b).arg(k));
+            bg->addWidget(bins_[std::size_t(b)][std::size_t(k)], b + 1, k + 1);
+        }
+    }
+    binRadius_ = spin(binBox, 5, 500, 1, QStringLiteral("cellBinRadius"), QStringLiteral(" mm"));
+    bg->addWidget(new QLabel(tr("Bin radius"), binBox), 4, 0);
+    bg->addWidget(binRadius_, 4, 1);
+    layout->addWidget(binBox);
+
+    auto* poseBox = new QGroupBox(tr("Arm"), this);
+    auto* pf = new QFormLayout(poseBox);
+    auto* waitRow = new QHBoxLayout;
+    for (int k = 0; k < kArmJoints; ++k) {
+        wait_[std::size_t(k)] = spin(poseBox, -180, 180, 1, QStringLiteral("cellWait%1").arg(k));
+        waitRow->addWidget(wait_[std::size_t(k)]);
+    }
+    pf->addRow(tr("Wait pose (deg)"), waitRow);
+    gripperOpen_ =
+        spin(poseBox, -180, 180, 1, QStringLiteral("cellGripperOpen"), QStringLiteral(" deg"));
+    gripperClosed_ =
+        spin(poseBox, -180, 180, 1, QStringLiteral("cellGripperClosed"), QStringLiteral(" deg"));
+    auto* grip = new QHBoxLayout;
+    grip->addWidget(gripperOpen_);
+    grip->addWidget(new QLabel(tr("closed"), poseBox));
+    grip->addWidget(gripperClosed_);
+    pf->addRow(tr("Gripper open"), grip);
+    approach_ = spin(poseBox, 0, 300, 1, QStringLiteral("cellApproach"), QStringLiteral(" mm"));
+    pf->addRow(tr("Approach above"), approach_);
+    baseX_ = spin(poseBox, -2000, 2000, 1, QStringLiteral("cellBaseX"), QStringLiteral(" mm"));
+    baseY_ = spin(poseBox, -2000, 2000, 1, QStringLiteral("cellBaseY"), QStringLiteral(" mm"));
+    baseYaw_ = spin(poseBox, -180, 180, 1, QStringLiteral("cellBaseYaw"), QStringLiteral(" deg"));
+    baseX_->setPrefix(QStringLiteral("x "));
+    baseY_->setPrefix(QStringLiteral("y "));
+    baseYaw_->setPrefix(QStringLiteral("yaw "));
+    auto* base = new QHBoxLayout;
+    base->addWidget(baseX_);
+    base->addWidget(baseY_);
+    base->addWidget(baseYaw_);
+    pf->addRow(tr("Base on table"), base);
+    layout->addWidget(poseBox);
+
+    auto* buttons = new QHBoxLayout;
+    auto* save = new QPushButton(tr("Save as..."), this);
+    save->setObjectName(QStringLiteral("cellSaveAs"));
+    auto* revert = new QPushButton(tr("Revert to the cell in use"), this);
+    revert->setObjectName(QStringLiteral("cellRevert"));
+    buttons->addWidget(save);
+    buttons->addWidget(revert);
+    buttons->addStretch(1);
+    layout->addLayout(buttons);
+    status_ = new QLabel(this);
+    status_->setObjectName(QStringLiteral("cellStatus"));
+    status_->setWordWrap(true);
+    layout->addWidget(status_);
+    layout->addStretch(1);
+    connect(save, &QPushButton::clicked, this, &CellPanel::saveAs);
+    connect(revert, &QPushButton::clicked, this, [this] {
+        setCell(inUse_);
+        status_->setText(tr("Back to the cell in use."));
+    });
+    setCell(inUse_);
+    status_->setText(tr("In use: %1. Edit, then Save as...; the arm runs on a saved cell from the "
+                        "next start.")
+                         .arg(inUsePath_.isEmpty() ? tr("the built-in cell") : inUsePath_));
+}
+
+void CellPanel::setCell(const CellFile& c) {
+    for (int i = 0; i < kServoCount; ++i) {
+        const ServoChannel& s = c.map.servos[std::size_t(i)];
+        ServoRow& row = servos_[std::size_t(i)];
+        row.channel->setValue(s.channel);
+        const double v[7] = {s.pulseAtZeroUs, s.usPerDeg,    s.minPulseUs,     s.maxPulseUs,
+                             s.minAngleDeg,   s.maxAngleDeg, s.maxSpeedDegPerS};
+        for (int k = 0; k < 7; ++k)
+            row.values[std::size_t(k)]->setValue(v[k]);
+    }
+    for (int b = 0; b < 3; ++b)
+        for (int k = 0; k < 3; ++k)
+            bins_[std::size_t(b)][std::size_t(k)]->setValue(c.pick.binsMm[std::size_t(b)][k]);
+    binRadius_->setValue(c.binRadiusMm);
+    for (int k = 0; k < kArmJoints; ++k)
+        wait_[std::size_t(k)]->setValue(radToDeg(c.pick.waitPose[k]));
+    gripperOpen_->setValue(c.pick.gripperOpenDeg);
+    gripperClosed_->setValue(c.pick.gripperClosedDeg);
+    approach_->setValue(c.pick.approachAboveMm);
+    baseX_->setValue(c.baseXyMm.x());
+    baseY_->setValue(c.baseXyMm.y());
+    baseYaw_->setValue(c.baseYawDeg);
+}
+
+CellFile CellPanel::edited() const {
+    CellFile c = inUse_; // what the panel does not show (timings, sampling) stays
+    for (int i = 0; i < kServoCount; ++i) {
+        ServoChannel& s = c.map.servos[std::size_t(i)];
+        const ServoRow& row = servos_[std::size_t(i)];
+        s.channel = row.channel->value();
+        double* fields[7] = {&s.pulseAtZeroUs, &s.usPerDeg,    &s.minPulseUs,     &s.maxPulseUs,
+                             &s.minAngleDeg,   &s.maxAngleDeg, &s.maxSpeedDegPerS};
+        for (int k = 0; k < 7; ++k)
+            *fields[k] = exactOr(row.values[std::size_t(k)], *fields[k]);
+    }
+    for (int b = 0; b < 3; ++b)
+        for (int k = 0; k < 3; ++k)
+            c.pick.binsMm[std::size_t(b)][k] =
+                exactOr(bins_[std::size_t(b)][std::size_t(k)], c.pick.binsMm[std::size_t(b)][k]);
+    c.binRadiusMm = exactOr(binRadius_, c.binRadiusMm);
+    for (int k = 0; k < kArmJoints; ++k)
+        c.pick.waitPose[k] = degToRad(exactOr(wait_[std::size_t(k)], radToDeg(c.pick.waitPose[k])));
+    c.pick.gripperOpenDeg = exactOr(gripperOpen_, c.pick.gripperOpenDeg);
+    c.pick.gripperClosedDeg = exactOr(gripperClosed_, c.pick.gripperClosedDeg);
+    c.pick.approachAboveMm = exactOr(approach_, c.pick.approachAboveMm);
+    c.baseXyMm = {exactOr(baseX_, c.baseXyMm.x()), exactOr(baseY_, c.baseXyMm.y())};
+    c.baseYawDeg = exactOr(baseYaw_, c.baseYawDeg);
+    return c;
+}
+
+QString CellPanel::saveTo(const QString& path) {
+    const CellFile c = edited();
+    // Checked first through the same reading a start makes (from a scratch copy), so that a file
+    // reported saved is one the arm will run on; then written whole or not at all.
+    auto refuse = [this](const std::string& e) {
+        const QString why =
+            tr("Not saved: %1. Correct it and save again.").arg(QString::fromStdString(e));
+        status_->setText(why);
+        return why;
+    };
+    QTemporaryDir scratch;
+    if (!scratch.isValid())
+        return refuse("no scratch folder to check the file in: " +
+                      scratch.errorString().toStdString());
+    const std::string check = scratch.filePath(QStringLiteral("cell.yaml")).toStdString();
+    if (const std::string e = saveCellFile(c, check); !e.empty())
+        return refuse(e);
+    if (const Result<CellFile> back = loadCellFile(check, arm_); !back)
+        return refuse(back.error());
+    if (const std::string e = saveCellFile(c, path.toStdString()); !e.empty())
+        return refuse(e);
+    status_->setText(tr("Saved to %1. The arm runs on it from the next start of sorter (the path "
+                        "is remembered); in use until then: %2.")
+                         .arg(path, inUsePath_.isEmpty() ? tr("the built-in cell") : inUsePath_));
+    emit cellSaved(path);
+    return {};
+}
+
+QString CellPanel::status() const {
+    return status_->text();
+}
+
+void CellPanel::saveAs() {
+    const QString start =
+        inUsePath_.isEmpty() ? QDir::homePath() + QStringLiteral("/cell.yaml") : inUsePath_;
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save the cell file"), start,
+                                                      tr("Cell files (*.yaml *.yml)"));
+    if (!path.isEmpty())
+        saveTo(path);
+}
+
+} // namespace sorter::ui
