@@ -59,9 +59,13 @@ CellRuntime::~CellRuntime() {
     servos_->emergencyStop();
     QMetaObject::invokeMethod(servos_, &ServoController::disconnectController,
                               Qt::BlockingQueuedConnection);
-    // A wizard's worker still there is deleted with its thread's last events.
+    // A wizard's worker still there is deleted with its thread's last events; the window (and
+    // so the wizard) went first and cancelled its calibrations, which stop within one round.
     calibrationThread_->quit();
-    calibrationThread_->wait(5000);
+    if (!calibrationThread_->wait(30000)) {
+        qWarning("the calibration thread did not finish in 30 s; left to the process's exit");
+        (void)calibrationThread_.release(); // destroying a running QThread would abort
+    }
     loopThread_.quit();
     loopThread_.wait(5000);
     QMetaObject::invokeMethod(
@@ -140,14 +144,33 @@ CalibrationWorker* CellRuntime::newCalibrationWorker(QString* why) const {
             return nullptr;
         }
     }
-    auto* worker = new CalibrationWorker(std::move(source));
+    auto* worker = new CalibrationWorker(std::move(source), device);
     worker->moveToThread(calibrationThread_.get());
     if (device) {
-        // The loop closes the device first; the worker opens it on its first frame (and again,
-        // should that come first). It goes back to the loop when the worker has closed it.
+        // The loop closes the device and only then lets the worker open it; if the loop has
+        // begun sorting meanwhile, the wizard says so instead. The device goes back to the loop
+        // when this worker, having closed it, goes (and only if this worker had it).
+        // The answer reaches the worker through a signal: Qt drops it if the worker has gone.
+        auto lent = std::make_shared<bool>(false); // touched in the loop's thread only
+        const quint64 token = ++lendToken_;
+        connect(this, &CellRuntime::cameraLendAnswered, worker,
+                [worker, token](quint64 t, bool ok) {
+                    if (t == token)
+                        worker->grant(ok, ok ? QString()
+                                             : tr("the loop began sorting and keeps the camera: "
+                                                  "stop it, then close and reopen the wizard"));
+                });
         QMetaObject::invokeMethod(
-            loop_, [l = loop_] { l->lendCamera(true); }, Qt::QueuedConnection);
-        connect(worker, &QObject::destroyed, loop_, [l = loop_] { l->lendCamera(false); });
+            loop_,
+            [self = const_cast<CellRuntime*>(this), l = loop_, lent, token] {
+                *lent = l->lendCamera(true);
+                emit self->cameraLendAnswered(token, *lent);
+            },
+            Qt::QueuedConnection);
+        connect(worker, &QObject::destroyed, loop_, [l = loop_, lent] {
+            if (*lent)
+                l->lendCamera(false);
+        });
     }
     return worker;
 }

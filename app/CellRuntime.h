@@ -6,6 +6,7 @@
 #include "core/io/CellFile.h"
 #include "ui/MainWindow.h"
 
+#include <atomic>
 #include <memory>
 #include <optional>
 
@@ -46,6 +47,8 @@ class CellRuntime : public QObject {
 
   signals:
     void sourcesApplied(const sorter::ui::ConnectionSettings& settings);
+    // From the loop's thread: whether the camera lend `token` was granted.
+    void cameraLendAnswered(quint64 token, bool granted);
 
   public:
     SortingLoop* loop() const { return loop_; }
@@ -58,6 +61,7 @@ class CellRuntime : public QObject {
     QThread servoThread_, loopThread_;
     std::unique_ptr<QThread> calibrationThread_;
     ui::ConnectionSettings sources_; // as last applied
+    mutable std::atomic<quint64> lendToken_{0};
     ServoController* servos_ = nullptr;
     SimulatedServoController* simulated_ = nullptr;
     SortingLoop* loop_ = nullptr;

@@ -208,6 +208,10 @@ int main(int argc, char** argv) {
         const QString dir = parser.value(wizardShots);
         QDir().mkpath(dir);
         auto* wiz = window.openCalibrationWizard();
+        if (!wiz) {
+            std::fprintf(stderr, "sorter: the calibration wizard did not open (see the log)\n");
+            return 1;
+        }
         wiz->setFrameIntervalMs(20);
         wiz->resize(window.size().boundedTo(QSize(1100, 760)));
         auto* step = new QTimer(&window);
@@ -247,8 +251,10 @@ int main(int argc, char** argv) {
                 wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->click();
                 ++*stage;
                 break;
-            case 5: // the worker finds the board on the table
-                if (wiz->tablePose()) {
+            case 5: // the worker finds the board on the table (or says why not)
+                // (the button is enabled again once the answer is in)
+                if (wiz->tablePose() ||
+                    wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->isEnabled()) {
                     shot("wizard-5-table.png");
                     wiz->next();
                     ++*stage;

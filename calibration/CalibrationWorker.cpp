@@ -19,8 +19,11 @@ void registerCalibrationMetaTypes() {
     qRegisterMetaType<TableOutcome>();
 }
 
-CalibrationWorker::CalibrationWorker(std::unique_ptr<FrameSource> source, QObject* parent)
-    : QObject(parent), source_(std::move(source)) {
+CalibrationWorker::CalibrationWorker(std::unique_ptr<FrameSource> source, bool awaitGrant,
+                                     QObject* parent)
+    : QObject(parent), source_(std::move(source)), granted_(!awaitGrant) {
+    if (awaitGrant)
+        refusal_ = tr("waiting for the sorting loop to hand over the camera...");
     registerCalibrationMetaTypes();
     description_ = QString::fromStdString(source_->describe());
     simulated_ = dynamic_cast<SimulatedBoardCamera*>(source_.get()) != nullptr;
@@ -31,8 +34,17 @@ CalibrationWorker::~CalibrationWorker() {
     source_->close(); // a device is free for the loop again
 }
 
+void CalibrationWorker::grant(bool granted, const QString& why) {
+    granted_ = granted;
+    refusal_ = why;
+}
+
 BoardFrame CalibrationWorker::read(const BoardSpec& board) {
     BoardFrame f;
+    if (!granted_) {
+        f.error = refusal_;
+        return f;
+    }
     if (source_->state() != SourceState::Open && !source_->open()) {
         f.error = tr("camera: %1; check the device or path in Connection, or close whatever "
                      "else uses it")
@@ -75,15 +87,15 @@ void CalibrationWorker::grab(const BoardSpec& board) {
 }
 
 void CalibrationWorker::calibrate(const CalibrationJob& job) {
-    cancel_.store(false);
     CalibrationOutcome out;
-    const Result<CalibrationResult> r = calibrateViews(job.views, job.board, job.imageSize,
-                                                       job.options, [this](int round, int max) {
-                                                           emit progress(round, max);
-                                                           return !cancel_.load();
-                                                       });
+    const auto cancelled = [this, &job] { return cancelledUpTo_.load() >= job.id; };
+    const Result<CalibrationResult> r = calibrateViews(
+        job.views, job.board, job.imageSize, job.options, [this, &cancelled](int round, int max) {
+            emit progress(round, max);
+            return !cancelled();
+        });
     if (!r) {
-        out.cancelled = cancel_.load();
+        out.cancelled = cancelled();
         out.error = QString::fromStdString(r.error());
         emit calibrated(out);
         return;

@@ -32,6 +32,7 @@ struct BoardFrame {
 };
 
 struct CalibrationJob {
+    quint64 id = 1; // increasing per request: cancel(id) stops it, even while it waits its turn
     std::vector<CalibrationView> views;
     BoardSpec board;
     cv::Size imageSize;
@@ -62,17 +63,22 @@ class CalibrationWorker : public QObject {
   public:
     static constexpr double kStillPx = 1.0;
 
-    // `source` is owned; it is opened on the first grab (and again after a failure).
-    explicit CalibrationWorker(std::unique_ptr<FrameSource> source, QObject* parent = nullptr);
+    // `source` is owned; it is opened on the first grab (and again after a failure). With
+    // `awaitGrant` it is not opened before grant(true): a device another object must let go of.
+    explicit CalibrationWorker(std::unique_ptr<FrameSource> source, bool awaitGrant = false,
+                               QObject* parent = nullptr);
     ~CalibrationWorker() override;
 
     // Fixed at construction: safe from any thread.
     const QString& sourceDescription() const { return description_; }
     bool simulated() const { return simulated_; }
-    // From any thread: the running calibration stops before its next round.
-    void cancel() { cancel_.store(true); }
+    // From any thread: calibrations up to job `upTo` (all, by default) stop before their next
+    // round, or do not start.
+    void cancel(quint64 upTo = ~quint64(0)) { cancelledUpTo_.store(upTo); }
 
   public slots:
+    // The camera may be opened now (or, refused, why not).
+    void grant(bool granted, const QString& why);
     void grab(const sorter::BoardSpec& board);
     void calibrate(const sorter::CalibrationJob& job);
     void findTable(const sorter::TableJob& job);
@@ -89,7 +95,9 @@ class CalibrationWorker : public QObject {
     std::unique_ptr<FrameSource> source_;
     QString description_;
     bool simulated_ = false, photographs_ = false;
-    std::atomic<bool> cancel_{false};
+    std::atomic<quint64> cancelledUpTo_{0};
+    bool granted_ = true;
+    QString refusal_;
     Frame frame_;
     cv::Mat lastGrey_;
     std::vector<cv::Point2f> lastCorners_;

@@ -192,7 +192,7 @@ CalibrationWizard::CalibrationWizard(CalibrationWorker* worker, const CameraMode
     connect(calibrateButton_, &QPushButton::clicked, this, &CalibrationWizard::startCalibration);
     connect(cancelButton_, &QPushButton::clicked, this, [this] {
         cancelled_ = true; // the solver stops before its next round; a result is dropped
-        worker_->cancel();
+        worker_->cancel(jobId_);
         calibrateStatus_->setText(tr("Cancelling: the solver stops after its current round..."));
         cancelButton_->setEnabled(false);
     });
@@ -484,6 +484,7 @@ void CalibrationWizard::startCalibration() {
     cancelButton_->setEnabled(true);
     calibrateStatus_->setText(tr("Calibrating %1 views...").arg(views_.size()));
     CalibrationJob job;
+    job.id = ++jobId_;
     job.options.model = DistortionModel(model_->currentData().toInt());
     job.views = views_;
     job.board = board();

@@ -100,6 +100,7 @@ class CalibrationWizard : public QWizard {
     QLabel* calibrateStatus_ = nullptr;
     QPushButton *calibrateButton_ = nullptr, *cancelButton_ = nullptr;
     bool calibrating_ = false, cancelled_ = false;
+    quint64 jobId_ = 0;
     std::optional<CalibrationResult> result_;
     // Results page.
     QLabel *intrinsics_ = nullptr, *verdict_ = nullptr, *preview_ = nullptr;

@@ -16,8 +16,6 @@
 #include <QTemporaryDir>
 #include <QVBoxLayout>
 
-#include <cmath>
-
 namespace sorter::ui {
 namespace {
 
@@ -34,14 +32,6 @@ QDoubleSpinBox* spin(QWidget* parent, double lo, double hi, int decimals, const 
     b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     b->setMinimumWidth(46);
     return b;
-}
-
-// The value shown, or `original` itself when the box still shows it: a spin box rounds to its
-// decimals, and a field nobody touched must be saved as it was, to the last digit.
-double exactOr(const QDoubleSpinBox* box, double original) {
-    const double unit = std::pow(10.0, -box->decimals());
-    return std::abs(box->value() - std::round(original / unit) * unit) < unit / 2 ? original
-                                                                                  : box->value();
 }
 
 } // namespace
@@ -120,11 +110,11 @@ CellPanel::CellPanel(const ArmModel& arm, const CellFile& inUse, const QString& 
     grip->addWidget(new QLabel(tr("closed"), poseBox));
     grip->addWidget(gripperClosed_);
     pf->addRow(tr("Gripper open"), grip);
-    approach_ = spin(poseBox, 0, 300, 1, QStringLiteral("cellApproach"), QStringLiteral(" mm"));
+    approach_ = spin(poseBox, 0, 1000, 1, QStringLiteral("cellApproach"), QStringLiteral(" mm"));
     pf->addRow(tr("Approach above"), approach_);
     baseX_ = spin(poseBox, -2000, 2000, 1, QStringLiteral("cellBaseX"), QStringLiteral(" mm"));
     baseY_ = spin(poseBox, -2000, 2000, 1, QStringLiteral("cellBaseY"), QStringLiteral(" mm"));
-    baseYaw_ = spin(poseBox, -180, 180, 1, QStringLiteral("cellBaseYaw"), QStringLiteral(" deg"));
+    baseYaw_ = spin(poseBox, -360, 360, 1, QStringLiteral("cellBaseYaw"), QStringLiteral(" deg"));
     baseX_->setPrefix(QStringLiteral("x "));
     baseY_->setPrefix(QStringLiteral("y "));
     baseYaw_->setPrefix(QStringLiteral("yaw "));
@@ -160,6 +150,13 @@ CellPanel::CellPanel(const ArmModel& arm, const CellFile& inUse, const QString& 
                          .arg(inUsePath_.isEmpty() ? tr("the built-in cell") : inUsePath_));
 }
 
+double CellPanel::exactOr(const QDoubleSpinBox* box, double original) const {
+    // A spin box rounds (and clamps) what it is given: a field the operator left as setCell()
+    // showed it is saved as it was, to the last digit, and only a changed one as typed.
+    const auto it = shown_.find(box);
+    return it != shown_.end() && box->value() == it->second ? original : box->value();
+}
+
 void CellPanel::setCell(const CellFile& c) {
     for (int i = 0; i < kServoCount; ++i) {
         const ServoChannel& s = c.map.servos[std::size_t(i)];
@@ -182,6 +179,9 @@ void CellPanel::setCell(const CellFile& c) {
     baseX_->setValue(c.baseXyMm.x());
     baseY_->setValue(c.baseXyMm.y());
     baseYaw_->setValue(c.baseYawDeg);
+    shown_.clear();
+    for (const QDoubleSpinBox* box : findChildren<QDoubleSpinBox*>())
+        shown_[box] = box->value();
 }
 
 CellFile CellPanel::edited() const {
@@ -200,8 +200,9 @@ CellFile CellPanel::edited() const {
             c.pick.binsMm[std::size_t(b)][k] =
                 exactOr(bins_[std::size_t(b)][std::size_t(k)], c.pick.binsMm[std::size_t(b)][k]);
     c.binRadiusMm = exactOr(binRadius_, c.binRadiusMm);
-    for (int k = 0; k < kArmJoints; ++k)
-        c.pick.waitPose[k] = degToRad(exactOr(wait_[std::size_t(k)], radToDeg(c.pick.waitPose[k])));
+    for (int k = 0; k < kArmJoints; ++k) // radians kept as they were unless changed
+        if (const QDoubleSpinBox* box = wait_[std::size_t(k)]; box->value() != shown_.at(box))
+            c.pick.waitPose[k] = degToRad(box->value());
     c.pick.gripperOpenDeg = exactOr(gripperOpen_, c.pick.gripperOpenDeg);
     c.pick.gripperClosedDeg = exactOr(gripperClosed_, c.pick.gripperClosedDeg);
     c.pick.approachAboveMm = exactOr(approach_, c.pick.approachAboveMm);

@@ -12,6 +12,7 @@
 #include <QWidget>
 
 #include <array>
+#include <map>
 
 class QDoubleSpinBox;
 class QLabel;
@@ -53,6 +54,8 @@ class CellPanel : public QWidget {
     QDoubleSpinBox *gripperOpen_ = nullptr, *gripperClosed_ = nullptr, *approach_ = nullptr;
     QDoubleSpinBox *baseX_ = nullptr, *baseY_ = nullptr, *baseYaw_ = nullptr;
     QLabel* status_ = nullptr;
+    std::map<const QDoubleSpinBox*, double> shown_; // what setCell() put in each box
+    double exactOr(const QDoubleSpinBox* box, double original) const;
 };
 
 } // namespace sorter::ui

@@ -494,24 +494,30 @@ void SortingLoop::publishFrame(const std::vector<Detection>& detections, int tar
     emit liveFrame(f);
 }
 
-void SortingLoop::lendCamera(bool lend) {
-    if (lend == cameraLent_.load())
-        return;
+bool SortingLoop::lendCamera(bool lend) {
     if (lend) {
         const LoopState s = state();
-        if (s != LoopState::Idle && s != LoopState::Faulted && s != LoopState::EStopped) {
+        if (lends_ == 0 && s != LoopState::Idle && s != LoopState::Faulted &&
+            s != LoopState::EStopped) {
             log(LogLevel::Warning, QStringLiteral("the camera stays with the loop while it "
                                                   "sorts: stop it to calibrate"));
-            return;
+            return false;
         }
-        camera_->close();
-        cameraLent_.store(true);
-        log(LogLevel::Info, QStringLiteral("camera lent to the calibration wizard"));
-        return;
+        if (lends_++ == 0) {
+            camera_->close();
+            cameraLent_.store(true);
+            log(LogLevel::Info, QStringLiteral("camera lent to the calibration wizard"));
+        }
+        return true;
     }
+    // Back only when the last borrower has given it back (a closed wizard's worker may go after
+    // the next wizard has borrowed it).
+    if (lends_ == 0 || --lends_ > 0)
+        return false;
     cameraLent_.store(false);
     log(LogLevel::Info, QStringLiteral("camera back from the calibration wizard"));
     grabLiveFrame();
+    return true;
 }
 
 void SortingLoop::grabLiveFrame() {

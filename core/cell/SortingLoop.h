@@ -152,9 +152,9 @@ class SortingLoop : public QObject {
     void setCamera(sorter::FrameSource* camera);
     void setServos(sorter::ServoController* servos, sorter::SimulatedServoController* simulated);
     // The camera device for the calibration wizard: closed and left alone (no live view, no
-    // start) while lent; reopened when given back. Lent only while Idle, Faulted or E-stopped
-    // (cameraLent() tells whether it was).
-    void lendCamera(bool lend);
+    // start) while lent; reopened when every borrower has given it back. Lent only while Idle,
+    // Faulted or E-stopped: true if this call lent it (or gave the last lend back).
+    bool lendCamera(bool lend);
     bool cameraLent() const { return cameraLent_.load(); }
     // Simulation: put `count` more fruit on the table.
     void addFruit(int count);
@@ -213,6 +213,7 @@ class SortingLoop : public QObject {
 
     std::atomic<LoopState> state_{LoopState::Idle};
     std::atomic<bool> cameraLent_{false};
+    int lends_ = 0; // borrowers holding the camera (this thread only)
     bool pauseRequested_ = false, stopRequested_ = false, singleStep_ = false;
     std::optional<Target> current_;
     std::optional<Pending> pending_;

@@ -104,7 +104,11 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
 
     QSignalSpy outcomes(worker, &CalibrationWorker::calibrated);
     QSignalSpy rounds(worker, &CalibrationWorker::progress);
-    CalibrationJob job{views, kBoard, cv::Size(1000, 750), {}};
+    CalibrationJob job;
+    job.id = 1;
+    job.views = views;
+    job.board = kBoard;
+    job.imageSize = cv::Size(1000, 750);
     QMetaObject::invokeMethod(worker, [worker, job] { worker->calibrate(job); });
     QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 1, 60000);
     const auto ok = outcomes.at(0).at(0).value<CalibrationOutcome>();
@@ -115,16 +119,33 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     QVERIFY(rounds.count() >= 2);                         // round 0 ... and done
     QCOMPARE(rounds.last().at(0).toInt(), rounds.last().at(1).toInt());
 
-    // Cancelled from another thread as the first round is announced: no result.
+    // Cancelled as the first round is announced: no result.
     const auto cancelOnce = connect(
-        worker, &CalibrationWorker::progress, worker, [worker] { worker->cancel(); },
+        worker, &CalibrationWorker::progress, worker, [worker] { worker->cancel(2); },
         Qt::DirectConnection);
-    QMetaObject::invokeMethod(worker, [worker, job] { worker->calibrate(job); });
+    CalibrationJob second = job;
+    second.id = 2;
+    QMetaObject::invokeMethod(worker, [worker, second] { worker->calibrate(second); });
     QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 2, 60000);
     disconnect(cancelOnce);
     const auto cancelled = outcomes.at(1).at(0).value<CalibrationOutcome>();
     QVERIFY(!cancelled.ok);
     QVERIFY(cancelled.cancelled);
+
+    // Cancelled while it still waits behind frames: it does not run; the next job does.
+    for (int i = 0; i < 6; ++i)
+        QMetaObject::invokeMethod(
+            worker, [worker] { worker->grab(kBoard); }, Qt::QueuedConnection);
+    CalibrationJob queued = job;
+    queued.id = 5;
+    QMetaObject::invokeMethod(worker, [worker, queued] { worker->calibrate(queued); });
+    worker->cancel(5);
+    CalibrationJob next = job;
+    next.id = 6;
+    QMetaObject::invokeMethod(worker, [worker, next] { worker->calibrate(next); });
+    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 4, 60000);
+    QVERIFY(outcomes.at(2).at(0).value<CalibrationOutcome>().cancelled);
+    QVERIFY(outcomes.at(3).at(0).value<CalibrationOutcome>().ok);
 
     // The board laid on the table: the pose through the calibrated camera.
     QSignalSpy tables(worker, &CalibrationWorker::tableFound);

@@ -130,22 +130,30 @@ void TestCell::aLentCameraStopsTheLoopUntilItComesBack() {
         refused |=
             args.at(1).toString().contains(QLatin1String("calibration wizard has the camera"));
     QVERIFY(refused);
+    // A second borrower (a new wizard while the old one's worker has not gone yet): the first
+    // one's return leaves the camera lent.
+    cell.call([l = cell.loop] { l->lendCamera(true); });
+    cell.call([l = cell.loop] { l->lendCamera(false); });
+    cell.call([l = cell.loop] { l->grabLiveFrame(); });
+    QTest::qWait(200);
+    QVERIFY(cell.loop->cameraLent());
+    QCOMPARE(frames.count(), 0);
     cell.call([l = cell.loop] { l->lendCamera(false); }); // back, with a frame at once
     QTRY_VERIFY(frames.count() >= 1);
     QVERIFY(!cell.loop->cameraLent());
     cell.call([l = cell.loop] { l->start(); });
-    // Not while it sorts: asked in the loop's thread while it is picking.
-    QVERIFY(cell.waitLoop(LoopState::Picking, 10000));
+    // Not while it sorts: asked in the loop's thread as it starts picking.
     auto lentWhilePicking = std::make_shared<std::atomic<int>>(-1);
-    cell.call([l = cell.loop, lentWhilePicking] {
-        if (l->state() == LoopState::Picking) {
-            l->lendCamera(true);
-            lentWhilePicking->store(l->cameraLent() ? 1 : 0);
-        }
-    });
-    QTRY_VERIFY(lentWhilePicking->load() != -1 || cell.cycles->count() >= 1);
-    if (lentWhilePicking->load() != -1) // the pick may have ended before the call ran
-        QCOMPARE(lentWhilePicking->load(), 0);
+    connect(
+        cell.loop, &SortingLoop::stateChanged, cell.loop,
+        [l = cell.loop, lentWhilePicking](LoopState st) {
+            if (st == LoopState::Picking && lentWhilePicking->load() == -1)
+                lentWhilePicking->store(l->lendCamera(true) || l->cameraLent() ? 1 : 0);
+        },
+        Qt::DirectConnection);
+    cell.call([l = cell.loop] { l->start(); });
+    QTRY_VERIFY_WITH_TIMEOUT(lentWhilePicking->load() != -1, 10000);
+    QCOMPARE(lentWhilePicking->load(), 0);
     QTRY_VERIFY_WITH_TIMEOUT(cell.cycles->count() >= 1, 30000);
 }
 

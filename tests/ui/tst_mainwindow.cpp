@@ -342,6 +342,19 @@ void TestMainWindow::cellPanelSavesACellFileTheStartWouldTake() {
     QVERIFY(!QFile::exists(bad));
     QCOMPARE(saved.count(), 1);
     QCOMPARE(panel->status(), why);
+    // Exact also for values a box cannot show as they are: a rounding tie at its decimals, more
+    // digits than it has, beyond its range (clamped when shown).
+    CellFile odd = defaults;
+    odd.pick.binsMm[0].y() = -125.05;
+    odd.map.servos[3].pulseAtZeroUs = 1487.25;
+    odd.pick.approachAboveMm = 1234.5; // the box stops at 1000
+    odd.pick.waitPose[2] = -1.2000000000000002;
+    ui::CellPanel oddPanel(ArmModel::paper(), odd, QString());
+    const CellFile same = oddPanel.edited();
+    QCOMPARE(same.pick.binsMm[0].y(), -125.05);
+    QCOMPARE(same.map.servos[3].pulseAtZeroUs, 1487.25);
+    QCOMPARE(same.pick.approachAboveMm, 1234.5);
+    QCOMPARE(same.pick.waitPose[2], -1.2000000000000002);
     // Revert brings back the cell in use.
     rig.find<QPushButton>(QStringLiteral("cellRevert"))->click();
     QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_2"))->value(),
