@@ -306,14 +306,17 @@ void distanceTransform(const cv::Mat& mask, cv::Mat& distBuffer, cv::Mat& dist,
     CV_Assert(mask.type() == CV_8U);
     const int rows = mask.rows, cols = mask.cols;
     viewOf(distBuffer, dist, mask.size(), CV_32F);
+    // Sized to this mask within the capacity a caller reserved (reserveFor): growth, when it
+    // comes, depends on the mask alone and not on what this scratch measured before.
     const std::size_t n = std::size_t(std::max(rows, cols)) + 1;
-    if (s.f.size() < n) {
-        const std::size_t room = n + n / 4 + 16;
-        s.f.resize(room);
-        s.d.resize(room);
-        s.z.resize(room + 1);
-        s.v.resize(room);
+    for (std::vector<double>* v : {&s.f, &s.d}) {
+        reserveFor(*v, n);
+        v->resize(n);
     }
+    reserveFor(s.z, n + 1);
+    s.z.resize(n + 1);
+    reserveFor(s.v, n);
+    s.v.resize(n);
     // Columns: distance to the nearest zero in the same column, by a pass down and a pass up,
     // row by row (Meijster's first phase), squared.
     const float far = float(rows + cols) * 2.0f;
@@ -355,8 +358,8 @@ void median3x3(const cv::Mat& in, cv::Mat& out, int rowBegin, int rowEnd,
         return;
     // Per row: the sorted triple of each column, with one replicated column at each end.
     const std::size_t stride = std::size_t(cols) + 2;
-    if (scratch.size() < 3 * stride)
-        scratch.resize(3 * stride + 3 * stride / 4);
+    reserveFor(scratch, 3 * stride); // as distanceTransform's: within what the caller reserved
+    scratch.resize(3 * stride);
     uchar* const lo = scratch.data();
     uchar* const mid = lo + stride;
     uchar* const hi = mid + stride;

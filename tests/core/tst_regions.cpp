@@ -2,6 +2,7 @@
 // allocate on every call: same pixels, same chains, same distances, same ellipses.
 #include "core/vision/Regions.h"
 #include "core/vision/WorkerPool.h"
+#include "tests/support/AllocationCounter.h"
 
 #include <QtTest>
 #include <opencv2/imgproc.hpp>
@@ -80,7 +81,40 @@ class TestRegions : public QObject {
     void otsuAndEqualizationAreOpenCvs();
     void workerPoolRunsEveryIndexOnce();
     void medianIsOpenCvs();
+    void scratchReservedByTheCallerIsEnough();
 };
+
+void TestRegions::scratchReservedByTheCallerIsEnough() {
+    // The detector reserves each thread's scratch for the frame's largest blob (reserveFor), then
+    // any thread may measure any blob. A function that sized its scratch beyond what was reserved
+    // would allocate in whichever thread happened to get the blob: allocations would depend on the
+    // scheduling (it showed as one allocation in four frames, now and then, under load). Here the
+    // scratch was reserved for a smaller mask, then again for this one (within the headroom, so
+    // nothing new was reserved): using it allocates nothing.
+    regions::DistanceScratch dist;
+    std::vector<uchar> median;
+    for (const std::size_t n : {std::size_t(101), std::size_t(120)}) {
+        for (std::vector<double>* v : {&dist.f, &dist.d})
+            regions::reserveFor(*v, n);
+        regions::reserveFor(dist.z, n + 1);
+        regions::reserveFor(dist.v, n);
+        regions::reserveFor(median, 3 * (n + 1)); // stride: columns + 2
+    }
+    QVERIFY(dist.f.capacity() < 120 + 120 / 4 + 16); // the second reserve added nothing
+    cv::Mat mask(50, 119, CV_8U, cv::Scalar(0)), distBuf, d;
+    cv::circle(mask, {60, 25}, 20, cv::Scalar(255), cv::FILLED);
+    cv::Mat grey(50, 119, CV_8U), out(50, 119, CV_8U);
+    cv::randu(grey, 0, 255);
+    regions::viewOf(distBuf, d, mask.size(), CV_32F);
+    const sorter::testing::AllocationScope scope;
+    regions::distanceTransform(mask, distBuf, d, dist);
+    regions::median3x3(grey, out, 0, grey.rows, median);
+    QCOMPARE(scope.count(), std::uint64_t(0));
+    // And they did their work: the centre of a disc of radius 20 lies 20 px or more from the
+    // nearest pixel outside it; the median of the noise is not the noise.
+    QVERIFY(d.at<float>(25, 60) >= 20.0f);
+    QVERIFY(cv::norm(out, grey, cv::NORM_L1) > 0);
+}
 
 void TestRegions::fillHolesIsTheFilledExternalContours() {
     std::mt19937 rng(1);
