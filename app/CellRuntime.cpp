@@ -136,13 +136,10 @@ CalibrationWorker* CellRuntime::newCalibrationWorker(QString* why) const {
         source = std::make_unique<ImageFolderSource>(sources_.cameraPath.toStdString());
         break;
     }
-    if (device) {
-        const LoopState ls = loop_->state();
-        if (ls != LoopState::Idle && ls != LoopState::Faulted && ls != LoopState::EStopped) {
-            if (why)
-                *why = tr("stop sorting first: the calibration wizard needs the camera");
-            return nullptr;
-        }
+    if (device && !atRest(loop_->state())) {
+        if (why)
+            *why = tr("stop sorting first: the calibration wizard needs the camera");
+        return nullptr;
     }
     auto* worker = new CalibrationWorker(std::move(source), device);
     worker->moveToThread(calibrationThread_.get());
@@ -176,9 +173,31 @@ CalibrationWorker* CellRuntime::newCalibrationWorker(QString* why) const {
 }
 
 QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* window) {
-    const LoopState ls = loop_->state();
-    if (ls != LoopState::Idle && ls != LoopState::Faulted && ls != LoopState::EStopped)
+    if (!atRest(loop_->state()))
         return tr("stop sorting first: sources change only while the loop is idle");
+    // The camera is checked first: a refusal changes nothing, the controller included.
+    using Camera = ui::ConnectionSettings::Camera;
+    std::unique_ptr<FrameSource> source;
+    switch (s.camera) {
+    case Camera::Synthetic:
+        // The simulated table stays as it is; once a real camera has replaced it, the
+        // simulation's physics are gone and only a new start brings them back.
+        if (sources_.camera != Camera::Synthetic)
+            return tr("the synthetic camera comes back only with a new start of sorter (the "
+                      "simulated table cannot be restored under way)");
+        break;
+    case Camera::Device:
+    case Camera::VideoFile:
+        if (s.cameraPath.isEmpty())
+            return tr("give the camera device (0, /dev/video0) or the video file");
+        source = std::make_unique<VideoCaptureSource>(s.cameraPath.toStdString());
+        break;
+    case Camera::ImageFolder:
+        if (s.cameraPath.isEmpty())
+            return tr("give the image folder");
+        source = std::make_unique<ImageFolderSource>(s.cameraPath.toStdString());
+        break;
+    }
     // The controller.
     const bool wantSim = s.serialPort.isEmpty();
     if (wantSim != (simulated_ != nullptr) || !wantSim) {
@@ -218,26 +237,10 @@ QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* wind
             },
             Qt::QueuedConnection);
     }
-    // The camera.
-    FrameSource* source = nullptr;
-    switch (s.camera) {
-    case ui::ConnectionSettings::Camera::Synthetic:
-        break; // the simulated table stays as it is
-    case ui::ConnectionSettings::Camera::Device:
-    case ui::ConnectionSettings::Camera::VideoFile:
-        if (s.cameraPath.isEmpty())
-            return tr("give the camera device (0, /dev/video0) or the video file");
-        source = new VideoCaptureSource(s.cameraPath.toStdString());
-        break;
-    case ui::ConnectionSettings::Camera::ImageFolder:
-        if (s.cameraPath.isEmpty())
-            return tr("give the image folder");
-        source = new ImageFolderSource(s.cameraPath.toStdString());
-        break;
-    }
     if (source) // the loop takes it over (and discards it if it is not idle)
         QMetaObject::invokeMethod(
-            loop_, [l = loop_, source] { l->setCamera(source); }, Qt::QueuedConnection);
+            loop_, [l = loop_, camera = source.release()] { l->setCamera(camera); },
+            Qt::QueuedConnection);
     sources_ = s;
     return {};
 }

@@ -251,8 +251,7 @@ int main(int argc, char** argv) {
                 wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->click();
                 ++*stage;
                 break;
-            case 5: // the worker finds the board on the table (or says why not)
-                // (the button is enabled again once the answer is in)
+            case 5: // the worker's answer is in (the button is enabled again), board found or not
                 if (wiz->tablePose() ||
                     wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->isEnabled()) {
                     shot("wizard-5-table.png");

@@ -99,8 +99,7 @@ Eigen::Matrix3d CameraModel::cameraMatrix() const {
 }
 
 Eigen::Vector2d CameraModel::normalizedToPixel(const Eigen::Vector2d& xy) const {
-    const Eigen::Vector2d d = distort(distortion, xy).xy;     // eq. (10), full model
-    return {fx * d.x() + skew * d.y() + cx, fy * d.y() + cy}; // eq. (11)
+    return normalizedToIdealPixel(distort(distortion, xy).xy); // eq. (10), full model; (11)
 }
 
 Eigen::Matrix2d CameraModel::normalizedToPixelJacobian(const Eigen::Vector2d& xy) const {
@@ -112,8 +111,7 @@ Eigen::Matrix2d CameraModel::normalizedToPixelJacobian(const Eigen::Vector2d& xy
 std::optional<Eigen::Vector2d> CameraModel::pixelToNormalized(const Eigen::Vector2d& uv) const {
     if (!uv.allFinite())
         return std::nullopt;
-    const double yd = (uv.y() - cy) / fy;
-    const Eigen::Vector2d target((uv.x() - cx - skew * yd) / fx, yd);
+    const Eigen::Vector2d target = idealPixelToNormalized(uv); // still distorted
     // Newton on distort(p) = target, started at the distorted point itself. Converges
     // quadratically; the stopping test is relative to the coordinate so it holds at any radius.
     Eigen::Vector2d p = target;

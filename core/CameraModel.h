@@ -52,6 +52,14 @@ struct CameraModel {
     // Ideal (undistorted) normalised image point (x/z, y/z) to the pixel it is imaged at, eq.
     // (10)-(11).
     Eigen::Vector2d normalizedToPixel(const Eigen::Vector2d& xy) const;
+    // The same without distortion: the pinhole's pixel, eq. (11) alone, and its inverse.
+    Eigen::Vector2d normalizedToIdealPixel(const Eigen::Vector2d& xy) const {
+        return {fx * xy.x() + skew * xy.y() + cx, fy * xy.y() + cy};
+    }
+    Eigen::Vector2d idealPixelToNormalized(const Eigen::Vector2d& uv) const {
+        const double y = (uv.y() - cy) / fy;
+        return {(uv.x() - cx - skew * y) / fx, y};
+    }
     // The inverse: removes skew and distortion (Newton's method, converged to machine precision).
     // Empty where the distortion model folds over and has no unique inverse.
     std::optional<Eigen::Vector2d> pixelToNormalized(const Eigen::Vector2d& uv) const;

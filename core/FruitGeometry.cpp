@@ -112,6 +112,14 @@ std::optional<FruitMeasurement> measureFruitOutline(const CameraModel& camera,
     return measureFruitNormalized(camera, centroid, std::abs(twiceArea) / 2.0, centreHeightRatio);
 }
 
+std::string FlatteningPrior::validate(const char* meanName, const char* sigmaName) const {
+    if (!(mean > 0 && mean <= 2))
+        return std::string(meanName) + " must be in (0, 2]";
+    if (!(sigma >= 0 && sigma <= 0.5))
+        return std::string(sigmaName) + " must be in [0, 0.5]";
+    return {};
+}
+
 namespace {
 
 constexpr int kMaxOutlinePoints = 512;
@@ -157,8 +165,7 @@ std::optional<FruitMeasurement> fitSpheroidOutline(const CameraModel& camera,
     const int nParams = freeShape ? 4 : 3;
     if (int(points.size()) < nParams + 4 || points.size() > std::size_t(kMaxOutlinePoints) ||
         !(pixelScale > 0) || !(errors.pointsPerError >= 1) || !(errors.systematicPx >= 0) ||
-        !(prior.mean > 0) || !std::isfinite(prior.sigma) || prior.sigma < 0 ||
-        !start.centreTableMm.allFinite())
+        !prior.validate().empty() || !start.centreTableMm.allFinite())
         return std::nullopt;
     const Eigen::Matrix3d R = camera.T_cam_table.linear();
     const Eigen::Vector3d t = camera.T_cam_table.translation();

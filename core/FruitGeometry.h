@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace sorter {
@@ -24,6 +25,11 @@ struct FruitMeasurement {
 struct FlatteningPrior {
     double mean = 1.0;
     double sigma = 0; // 0: every fruit is taken to have the mean
+
+    // Empty when usable: mean in (0, 2], sigma in [0, 0.5]. The message names the two values as
+    // the caller's user knows them (file keys, command-line options). Allocates only to refuse.
+    std::string validate(const char* meanName = "centre height ratio",
+                         const char* sigmaName = "centre height spread") const;
 };
 
 // The fruit is modelled as a sphere resting on the table, its centre `centreHeightRatio` radii

@@ -92,6 +92,15 @@ QWidget* modelPanel(const ArmModel& arm, const CameraModel& cam, QWidget* parent
     return w;
 }
 
+// A panel taller than the side panel, in a frameless scroll area.
+QScrollArea* scrolled(QWidget* panel, QWidget* parent) {
+    auto* area = new QScrollArea(parent);
+    area->setWidget(panel);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    return area;
+}
+
 } // namespace
 
 template <class F> void MainWindow::toLoop(F f) {
@@ -121,20 +130,12 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     live_->setGradeNames(grading_->gradeNames());
     tabs_->addTab(grading_, tr("Grading"));
     jog_ = new JogPanel(cell.config.map, cell.config.pick, tabs_);
-    auto* jogScroll = new QScrollArea(tabs_);
-    jogScroll->setWidget(jog_);
-    jogScroll->setWidgetResizable(true);
-    jogScroll->setFrameShape(QFrame::NoFrame);
-    tabs_->addTab(jogScroll, tr("Jog"));
+    tabs_->addTab(scrolled(jog_, tabs_), tr("Jog"));
     connection_ = new ConnectionPanel(tabs_);
     tabs_->addTab(connection_, tr("Connection"));
     tabs_->addTab(modelPanel(cell.config.arm, cell.camera, tabs_), tr("Model"));
     cellPanel_ = new CellPanel(cell.config.arm, cell.cellFile, cell.cellPath, tabs_);
-    auto* cellScroll = new QScrollArea(tabs_);
-    cellScroll->setWidget(cellPanel_);
-    cellScroll->setWidgetResizable(true);
-    cellScroll->setFrameShape(QFrame::NoFrame);
-    tabs_->addTab(cellScroll, tr("Cell"));
+    tabs_->addTab(scrolled(cellPanel_, tabs_), tr("Cell"));
     connect(cellPanel_, &CellPanel::cellSaved, this, [this](const QString& path) {
         log_->append(LogLevel::Info,
                      tr("cell file saved to %1; the arm runs on it from the next start").arg(path));

@@ -150,16 +150,12 @@ std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defau
         exitCode = cmd.usageError(QString::fromStdString(bad));
         return std::nullopt;
     }
-    if (*ratio <= 0 || *ratio > 2) {
-        exitCode = cmd.usageError(QStringLiteral("--height-ratio must be in (0, 2]"));
+    g.shape = {*ratio, *sigma};
+    if (const std::string bad = g.shape.validate("--height-ratio", "--height-sigma");
+        !bad.empty()) {
+        exitCode = cmd.usageError(QString::fromStdString(bad));
         return std::nullopt;
     }
-    if (*sigma < 0 || *sigma > 0.5) {
-        exitCode = cmd.usageError(QStringLiteral("--height-sigma must be in [0, 0.5]"));
-        return std::nullopt;
-    }
-    g.shape.mean = *ratio;
-    g.shape.sigma = *sigma;
     if (cmd.isSet(QStringLiteral("grade-table"))) {
         const Result<GradeTable> t =
             loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());

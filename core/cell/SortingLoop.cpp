@@ -219,7 +219,7 @@ void SortingLoop::stop() {
         current_.reset();
         setState(LoopState::Idle,
                  QStringLiteral("stopped while paused; the arm holds where it is"));
-    } else if (s != LoopState::Idle && s != LoopState::Faulted && s != LoopState::EStopped) {
+    } else if (!atRest(s)) {
         stopRequested_ = true;
         log(LogLevel::Info, QStringLiteral("stopping after this cycle"));
     }
@@ -294,7 +294,7 @@ void SortingLoop::setDetectorConfig(const DetectorConfig& config) {
 void SortingLoop::setCamera(FrameSource* camera) {
     std::unique_ptr<FrameSource> owned(camera);
     const LoopState s = state();
-    if (!owned || (s != LoopState::Idle && s != LoopState::Faulted)) {
+    if (!owned || !atRest(s)) {
         log(LogLevel::Warning, QStringLiteral("the camera can be changed only while idle"));
         return;
     }
@@ -323,7 +323,7 @@ void SortingLoop::setCamera(FrameSource* camera) {
 
 void SortingLoop::setServos(ServoController* servos, SimulatedServoController* simulated) {
     const LoopState s = state();
-    if (!servos || (s != LoopState::Idle && s != LoopState::Faulted && s != LoopState::EStopped)) {
+    if (!servos || !atRest(s)) {
         log(LogLevel::Warning, QStringLiteral("the controller can be changed only while idle"));
         return;
     }
@@ -496,9 +496,7 @@ void SortingLoop::publishFrame(const std::vector<Detection>& detections, int tar
 
 bool SortingLoop::lendCamera(bool lend) {
     if (lend) {
-        const LoopState s = state();
-        if (lends_ == 0 && s != LoopState::Idle && s != LoopState::Faulted &&
-            s != LoopState::EStopped) {
+        if (lends_ == 0 && !atRest(state())) {
             log(LogLevel::Warning, QStringLiteral("the camera stays with the loop while it "
                                                   "sorts: stop it to calibrate"));
             return false;

@@ -30,6 +30,11 @@ class SimulatedServoController;
 
 enum class LoopState { Idle, Detecting, Picking, Placing, Homing, Paused, Faulted, EStopped };
 const char* loopStateName(LoopState state);
+// Not sorting and not in a paused cycle: Idle, Faulted or E-stopped. Only then may the camera,
+// the controller or the camera's loan to the calibration wizard change.
+constexpr bool atRest(LoopState s) {
+    return s == LoopState::Idle || s == LoopState::Faulted || s == LoopState::EStopped;
+}
 
 enum class TargetOrder { NearestFirst, LargestFirst, LeftToRight };
 
@@ -147,8 +152,8 @@ class SortingLoop : public QObject {
     // Simulation: the fruit of the batches to come (a profile change).
     void setFruitKind(sorter::FruitKind kind);
     void grabLiveFrame(); // one frame for the view now
-    // Another camera (owned from now on) or controller, while Idle or Faulted. A real camera or a
-    // real controller ends the simulation of the cell's physics.
+    // Another camera (owned from now on) or controller, while at rest (atRest()). A real camera or
+    // a real controller ends the simulation of the cell's physics.
     void setCamera(sorter::FrameSource* camera);
     void setServos(sorter::ServoController* servos, sorter::SimulatedServoController* simulated);
     // The camera device for the calibration wizard: closed and left alone (no live view, no

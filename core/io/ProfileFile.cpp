@@ -48,10 +48,9 @@ Result<Profile> loadProfile(const std::string& path) {
         if (!root["centre_height_sigma"].empty() &&
             !yaml::number(root, "centre_height_sigma", p.shape.sigma, path, err))
             return Result<Profile>::failure(err);
-        if (!(p.shape.mean > 0 && p.shape.mean <= 2))
-            return Result<Profile>::failure(path + ": centre_height_ratio must be in (0, 2]");
-        if (!(p.shape.sigma >= 0 && p.shape.sigma <= 0.5))
-            return Result<Profile>::failure(path + ": centre_height_sigma must be in [0, 0.5]");
+        if (const std::string bad = p.shape.validate("centre_height_ratio", "centre_height_sigma");
+            !bad.empty())
+            return Result<Profile>::failure(path + ": " + bad);
         const std::filesystem::path table =
             std::filesystem::path(path).parent_path() / p.gradeTableFile;
         const Result<GradeTable> t = loadGradeTable(table.string());
@@ -67,8 +66,8 @@ Result<Profile> loadProfile(const std::string& path) {
 std::string saveProfile(const Profile& p, const std::string& path) {
     if (const std::string bad = p.paper.validate(); !bad.empty())
         return bad;
-    if (!(p.shape.mean > 0 && p.shape.mean <= 2 && p.shape.sigma >= 0 && p.shape.sigma <= 0.5))
-        return "the fruit's centre height ratio must be in (0, 2] and its spread in [0, 0.5]";
+    if (const std::string bad = p.shape.validate(); !bad.empty())
+        return bad;
     if (const std::string bad = p.table.validate(); !bad.empty())
         return bad;
     const std::filesystem::path file(path);

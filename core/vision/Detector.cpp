@@ -160,10 +160,8 @@ std::string DetectorConfig::validate() const {
         return "minimum chroma must be between 0 and 1";
     if (!(minDiameterMm >= 0 && maxDiameterMm > minDiameterMm))
         return "diameter limits must satisfy 0 <= min < max";
-    if (!(shape.mean > 0 && shape.mean <= 2))
-        return "centre height ratio must be in (0, 2]";
-    if (!(shape.sigma >= 0 && shape.sigma <= 0.5))
-        return "centre height spread must be in [0, 0.5]";
+    if (const std::string s = shape.validate(); !s.empty())
+        return s;
     if (const std::string p = paper.validate(); !p.empty())
         return p;
     if (mode == GradingMode::Physical)
@@ -855,9 +853,8 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
         if (!ideal)
             continue;
         // Ideal pinhole pixels: the sphere's outline is an exact ellipse here.
-        w.edges.emplace_back(
-            float(camera_.fx * ideal->x() + camera_.skew * ideal->y() + camera_.cx),
-            float(camera_.fy * ideal->y() + camera_.cy));
+        const Eigen::Vector2d pinhole = camera_.normalizedToIdealPixel(*ideal);
+        w.edges.emplace_back(float(pinhole.x()), float(pinhole.y()));
     }
     return int(w.edges.size());
 }
@@ -924,8 +921,7 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                 e = regions::fitEllipseDirect(w.edges);
             }
         }
-        const double yn = (e.cy - camera_.cy) / camera_.fy;
-        const Eigen::Vector2d centre((e.cx - camera_.cx - camera_.skew * yn) / camera_.fx, yn);
+        const Eigen::Vector2d centre = camera_.idealPixelToNormalized({e.cx, e.cy});
         const double area = std::numbers::pi * e.a * e.b / (camera_.fx * camera_.fy);
         const double ratio = e.a / std::max(1e-6, e.b);
         if (e.valid && std::isfinite(area) && area > 0 && ratio < 2.0)
@@ -936,11 +932,8 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         if (fruit && w.edges.size() <= 512) {
             w.edgesNormalized.clear();
             regions::reserveFor(w.edgesNormalized, w.edges.size());
-            for (const cv::Point2f& q : w.edges) {
-                const double y = (q.y - camera_.cy) / camera_.fy;
-                w.edgesNormalized.emplace_back((q.x - camera_.cx - camera_.skew * y) / camera_.fx,
-                                               y);
-            }
+            for (const cv::Point2f& q : w.edges)
+                w.edgesNormalized.push_back(camera_.idealPixelToNormalized({q.x, q.y}));
             const auto spheroid = fitSpheroidOutline(
                 camera_, w.edgesNormalized, *fruit, config_.shape,
                 std::sqrt(camera_.fx * camera_.fy),

@@ -48,8 +48,7 @@ void TestDetectorAllocations::nothingAllocatedPerFrame() {
     };
     const std::vector<cv::Mat> warmUp = render(300, warmUpFrames), measured = render(400, frames);
     DetectorConfig config;
-    config.shape.mean = 0.97;
-    config.shape.sigma = 0.0173;
+    config.shape = flatteningOf(SceneSpec{}); // the drawn fruit's, as a profile gives it
     Detector detector(camera, config);
     std::vector<Detection> detections;
     std::size_t found = 0;

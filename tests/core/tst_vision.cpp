@@ -127,8 +127,7 @@ void TestVision::detectsGradesAndLocatesEveryFruit() {
     // on a 65 mm fruit), which the detector measures where the outline shows it.
     SceneRenderer renderer(kCamera);
     DetectorConfig config = physical();
-    config.shape.mean = 0.97;                    // the generator's mean flattening
-    config.shape.sigma = 0.06 / std::sqrt(12.0); // uniform over [0.94, 1]
+    config.shape = flatteningOf(SceneSpec{}); // the generator's: uniform over [0.94, 1]
     Detector detector(kCamera, config);
     cv::Mat image;
     std::vector<FruitTruth> truth;
@@ -183,9 +182,9 @@ void TestVision::eachFruitsFlatteningIsMeasuredFromItsOutline() {
     const CameraModel camera = CameraModel::paper().scaledTo(2000, 1500);
     SceneRenderer renderer(camera);
     DetectorConfig assumed = physical();
-    assumed.shape.mean = 0.97;
+    assumed.shape.mean = flatteningOf(SceneSpec{}).mean;
     DetectorConfig measured = assumed;
-    measured.shape.sigma = 0.06 / std::sqrt(12.0);
+    measured.shape.sigma = flatteningOf(SceneSpec{}).sigma;
     Detector assumedDetector(camera, assumed), measuredDetector(camera, measured);
     cv::Mat image;
     std::vector<FruitTruth> truth;
@@ -203,7 +202,7 @@ void TestVision::eachFruitsFlatteningIsMeasuredFromItsOutline() {
         for (const FruitTruth& t : truth) {
             const int ia = match(a, t), im = match(m, t);
             QVERIFY(ia >= 0 && im >= 0);
-            QCOMPARE(a[ia].flattening, 0.97);
+            QCOMPARE(a[ia].flattening, assumed.shape.mean);
             QCOMPARE(a[ia].flatteningSigma, 0.0);
             // A measured flattening comes with its uncertainty, never more than the prior's.
             QVERIFY(m[im].flatteningSigma > 0);
@@ -308,7 +307,7 @@ void TestVision::otherResolutionOfTheSameSensorIsScaled() {
     std::vector<FruitTruth> truth;
     renderer.render(scene, image, nullptr, &truth);
     DetectorConfig config = physical();
-    config.shape.mean = 0.97;
+    config.shape.mean = flatteningOf(SceneSpec{}).mean;
     Detector detector(kCamera, config); // built for 1000 x 750
     std::vector<Detection> detections;
     QCOMPARE(detector.detect(image, detections), std::string());

@@ -79,6 +79,14 @@ struct Rig {
     }
 };
 
+// On the wizard's save page: Finish with `path`, and what that file reads back as.
+Result<CalibrationRecord> finishWizard(const Rig& rig, ui::CalibrationWizard* wiz,
+                                       const QString& path) {
+    rig.find<QLineEdit>(QStringLiteral("savePath"))->setText(path);
+    wiz->button(QWizard::FinishButton)->click();
+    return loadCalibration(path.toStdString());
+}
+
 } // namespace
 
 class TestMainWindow : public QObject {
@@ -239,10 +247,8 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("calib.yaml"));
-    rig.find<QLineEdit>(QStringLiteral("savePath"))->setText(path);
-    wiz->button(QWizard::FinishButton)->click();
+    const Result<CalibrationRecord> back = finishWizard(rig, wiz, path);
     QCOMPARE(wiz->savedPath(), path);
-    const Result<CalibrationRecord> back = loadCalibration(path.toStdString());
     QVERIFY2(back.ok(), back.error().c_str());
     QVERIFY(back->hasTablePose);
     QCOMPARE(back->imageWidth, truth.imageWidth);
@@ -305,13 +311,25 @@ void TestMainWindow::wizardCalibratesFromAFolderOfPhotographs() {
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("calib.yaml"));
-    rig.find<QLineEdit>(QStringLiteral("savePath"))->setText(path);
-    wiz->button(QWizard::FinishButton)->click();
+    const Result<CalibrationRecord> back = finishWizard(rig, wiz, path);
     QCOMPARE(wiz->savedPath(), path);
-    const Result<CalibrationRecord> back = loadCalibration(path.toStdString());
     QVERIFY2(back.ok(), back.error().c_str());
     QVERIFY(!back->hasTablePose);
     QCOMPARE(back->imageWidth, 800);
+    // Back to the synthetic camera under way: refused with the reason, and nothing changes (the
+    // controller stays, the wizard keeps the folder).
+    ServoController* before = rig.runtime->servos();
+    ui::ConnectionSettings simulated;
+    simulated.serialPort = QStringLiteral("/dev/ttyUSB7"); // not even tried
+    const QString refused = rig.runtime->apply(simulated, rig.window.get());
+    QVERIFY2(refused.contains(QLatin1String("new start")), qPrintable(refused));
+    QCOMPARE(rig.runtime->servos(), before);
+    QString why;
+    auto* worker = rig.runtime->newCalibrationWorker(&why);
+    QVERIFY(worker);
+    QVERIFY2(worker->sourceDescription().contains(photos.path()),
+             qPrintable(worker->sourceDescription()));
+    worker->deleteLater();
 }
 
 void TestMainWindow::cellPanelSavesACellFileTheStartWouldTake() {
