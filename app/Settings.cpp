@@ -1,6 +1,8 @@
 // Settings keys are grouped: grading/..., sources/....
 #include "Settings.h"
 
+#include "core/io/GradeTableFile.h"
+
 namespace sorter::app {
 
 void saveGrading(QSettings& s, const DetectorConfig& c) {
@@ -8,10 +10,10 @@ void saveGrading(QSettings& s, const DetectorConfig& c) {
     s.setValue(QStringLiteral("mode"), QString::fromLatin1(toString(c.mode)));
     s.setValue(QStringLiteral("g_mm2"), c.paper.gMm2);
     s.setValue(QStringLiteral("m_mm2"), c.paper.mMm2);
-    if (c.table.grades.size() == 3) {
-        s.setValue(QStringLiteral("small_below_mm"), c.table.grades[1].minMm);
-        s.setValue(QStringLiteral("large_from_mm"), c.table.grades[2].minMm);
-    }
+    // The whole grade table, as its file would hold it.
+    s.setValue(QStringLiteral("grade_table"), QString::fromStdString(gradeTableToYaml(c.table)));
+    s.remove(QStringLiteral("small_below_mm")); // the three-class keys of earlier versions
+    s.remove(QStringLiteral("large_from_mm"));
     s.endGroup();
 }
 
@@ -32,9 +34,16 @@ DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base) {
     }
     const double small = s.value(QStringLiteral("small_below_mm")).toDouble(&okS);
     const double large = s.value(QStringLiteral("large_from_mm")).toDouble(&okL);
-    if (okS && okL && small < large)
-        c.table = GradeTable::threeClass(small, large);
+    const QString table = s.value(QStringLiteral("grade_table")).toString();
     s.endGroup();
+    if (!table.isEmpty()) {
+        const Result<GradeTable> t = gradeTableFromYaml(table.toStdString(), "grade table setting");
+        if (!t)
+            return base; // damaged: the defaults, not half of it
+        c.table = t.value();
+    } else if (okS && okL && small < large) {
+        c.table = GradeTable::threeClass(small, large);
+    }
     return c.validate().empty() ? c : base; // a damaged entry never half-applies
 }
 

@@ -72,8 +72,12 @@ int main(int argc, char** argv) {
     const QCommandLineOption noSettings(QStringLiteral("no-settings"),
                                         QStringLiteral("Start from the defaults; change no "
                                                        "stored preference."));
+    const QCommandLineOption gradeTable(
+        QStringLiteral("grade-table"),
+        QStringLiteral("Grade by this grade table, by diameter (see resources/grades/)."),
+        QStringLiteral("FILE"));
     parser.addOptions({quitAfter, screenshot, afterMs, seed, fruits, speed, noStart, tab,
-                       wizardShots, noSettings, cellFile});
+                       wizardShots, noSettings, cellFile, gradeTable});
     parser.process(app);
 
     auto parseMs = [&](const QCommandLineOption& o, int fallback) {
@@ -155,6 +159,10 @@ int main(int argc, char** argv) {
                                                   : sorter::LogLevel::Warning,
                                       e.isEmpty() ? QStringLiteral("sources restored") : e);
         }
+    }
+    if (parser.isSet(gradeTable) && !window.loadGradeTableFile(parser.value(gradeTable))) {
+        std::fprintf(stderr, "sorter: %s\n", qPrintable(window.gradingProblem()));
+        return 1;
     }
     QObject::connect(&window, &sorter::ui::MainWindow::calibrationChanged, &window,
                      [&](const QString& path) {

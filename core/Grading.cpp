@@ -61,9 +61,9 @@ GradeTable GradeTable::threeClass(double smallBelowMm, double largeAboveMm) {
     GradeTable t;
     t.name = "three-class";
     const double inf = std::numeric_limits<double>::infinity();
-    t.grades = {{"small", 0.0, smallBelowMm, kSmallColor},
-                {"medium", smallBelowMm, largeAboveMm, kMediumColor},
-                {"large", largeAboveMm, inf, kLargeColor}};
+    t.grades = {{"small", 0.0, smallBelowMm, kSmallColor, 0},
+                {"medium", smallBelowMm, largeAboveMm, kMediumColor, 1},
+                {"large", largeAboveMm, inf, kLargeColor, 2}};
     return t;
 }
 
@@ -79,6 +79,11 @@ std::string GradeTable::validate() const {
         }
         if (std::isnan(g.minMm) || std::isnan(g.maxMm) || g.minMm < 0 || !(g.maxMm > g.minMm)) {
             err << "grade '" << g.name << "': need 0 <= min_mm < max_mm";
+            return err.str();
+        }
+        if (g.bin < 0 || g.bin >= kBinCount) {
+            err << "grade '" << g.name << "': its bin must be 1 to " << kBinCount
+                << " (the cell's bins)";
             return err.str();
         }
         if (i > 0 && g.minMm < grades[i - 1].maxMm) {

@@ -40,11 +40,16 @@ std::optional<SizeClass> gradeBySensorArea(double sensorAreaMm2, const PaperThre
 
 // Physical mode: a table of grades by equatorial diameter, each holding minMm <= D < maxMm (max may
 // be infinite). Only paper mode keeps the paper's closed medium interval G <= S <= M.
+// The cell has three bins (small, medium and large in the paper); every grade names the one that
+// takes it, so a table of more grades than bins says which grades share a bin.
+inline constexpr int kBinCount = 3;
+
 struct Grade {
     std::string name;
     double minMm = 0;
     double maxMm = 0;
     Rgb color;
+    int bin = 0; // 0-based here; files and screens count bins from 1
 };
 
 struct GradeTable {
@@ -56,7 +61,7 @@ struct GradeTable {
     // CameraModel::kDefaultHeightMm).
     static GradeTable threeClass(double smallBelowMm = 50.0, double largeAboveMm = 59.0);
 
-    std::string validate() const; // empty when usable
+    std::string validate() const; // empty when usable (also: every bin is one of the cell's)
     // Index of the grade that holds `diameterMm`, or -1 when it is outside every grade.
     int classify(double diameterMm) const;
 };

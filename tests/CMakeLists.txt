@@ -41,6 +41,7 @@ set_tests_properties(tst_servocontroller PROPERTIES TIMEOUT 120)
 
 sorter_add_test(tst_mainwindow ui/tst_mainwindow.cpp gui sorter_runtime sorter_ui opencv_imgcodecs)
 set_tests_properties(tst_mainwindow PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen TIMEOUT 300)
+target_compile_definitions(tst_mainwindow PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
 # The real binary on a real X server: starts, shows its window, exits cleanly.
 find_program(XVFB_RUN xvfb-run REQUIRED)

@@ -1,6 +1,8 @@
-// The grading panel: the paper's thresholds G and M (paper mode) or the three-class diameter
-// boundaries (physical mode) on sliders and spin boxes, and a live histogram of recent fruit sizes
-// with the thresholds drawn on it. A change is sent at once; the loop re-grades the overlay.
+// The grading panel: the paper's thresholds G and M (paper mode) on sliders and spin boxes, or the
+// grade table (physical mode): each grade's name, diameter range, bin and colour, with a slider
+// for the boundary below the selected grade; and a live histogram of recent fruit sizes with every
+// threshold drawn on it. A valid change is sent at once and the loop re-grades the overlay; an
+// invalid one is shown with its reason and not sent.
 #pragma once
 
 #include "core/vision/Detector.h"
@@ -8,11 +10,14 @@
 #include <QWidget>
 
 #include <deque>
+#include <functional>
 
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QPushButton;
 class QSlider;
+class QTableWidget;
 class QTimer;
 class QChartView;
 class QLineSeries;
@@ -32,10 +37,20 @@ class GradingPanel : public QWidget {
     void addHandled(double diameterMm, double sensorAreaMm2);
     void setCurrent(const std::vector<Detection>& detections);
     QStringList gradeNames() const;
+    // A label for each of the cell's bins: its grade's name, or "bin 2" when grades share it;
+    // and, when they do, which grades each bin takes ("bin 1 takes code 7, code 6; ...").
+    QStringList binNames() const;
+    QString binLegend() const;
 
     // The profiles to offer, (name, path); `current` is selected.
     void setProfiles(const std::vector<std::pair<std::string, std::string>>& profiles,
                      const QString& current);
+    // Where "Open table..." starts (the shipped grade tables).
+    void setGradeTableFolder(const QString& folder) { tableFolder_ = folder; }
+    // Loads a grade table file into the editor and applies it; false with the reason shown.
+    bool openGradeTable(const QString& path);
+    // The reason the last edit was not applied, empty when it was.
+    QString problem() const { return problem_; }
 
   signals:
     void configChanged(const sorter::DetectorConfig& config);
@@ -46,17 +61,34 @@ class GradingPanel : public QWidget {
     void showConfig();
     void emitChange();
     void replot();
+    // The grade table editor: rebuilt when the number of grades changes, else refreshed in place.
+    void buildGradeRows();
+    void showGradeValues();
+    void editGrade(const std::function<void(GradeTable&)>& change);
+    void moveLowerBound(int row, double mm);
+    void moveUpperBound(int row, double mm);
+    bool sharedBound(int lower) const;
+    void showProblem(const QString& why);
+    int selectedGrade() const;
 
     DetectorConfig config_;
+    GradeTable draft_; // the table as edited; config_.table is the last valid one
     QComboBox* mode_ = nullptr;
     QComboBox* profile_ = nullptr;
-    QSlider *lowSlider_ = nullptr, *highSlider_ = nullptr;
-    QDoubleSpinBox *lowSpin_ = nullptr, *highSpin_ = nullptr;
-    QLabel *lowLabel_ = nullptr, *highLabel_ = nullptr, *note_ = nullptr;
+    QSlider *lowSlider_ = nullptr, *highSlider_ = nullptr, *boundarySlider_ = nullptr;
+    QDoubleSpinBox *lowSpin_ = nullptr, *highSpin_ = nullptr, *boundarySpin_ = nullptr;
+    QLabel *lowLabel_ = nullptr, *highLabel_ = nullptr, *boundaryLabel_ = nullptr;
+    QLabel *note_ = nullptr, *tableTitle_ = nullptr;
+    QWidget* paperRows_ = nullptr;
+    QWidget* tableBox_ = nullptr;
+    QTableWidget* grades_ = nullptr;
+    QPushButton* removeGrade_ = nullptr;
     QChartView* chart_ = nullptr;
-    QLineSeries *bars_ = nullptr, *lowLine_ = nullptr, *highLine_ = nullptr;
+    QLineSeries* bars_ = nullptr;
+    std::vector<QLineSeries*> thresholdLines_;
     QValueAxis *axisX_ = nullptr, *axisY_ = nullptr;
     QTimer* replotTimer_ = nullptr;
+    QString tableFolder_, problem_;
     struct Size {
         double diameterMm, areaMm2;
     };

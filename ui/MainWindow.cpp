@@ -127,8 +127,12 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     tabs_->addTab(run, tr("Run"));
 
     grading_ = new GradingPanel(cell.config.detector, tabs_);
+    if (!cell.profileFolders.isEmpty())
+        grading_->setGradeTableFolder(QDir::cleanPath(
+            QDir(cell.profileFolders.first()).filePath(QStringLiteral("../grades"))));
     live_->setGradeNames(grading_->gradeNames());
-    tabs_->addTab(grading_, tr("Grading"));
+    stats_->setBins(grading_->binNames(), grading_->binLegend());
+    tabs_->addTab(scrolled(grading_, tabs_), tr("Grading"));
     jog_ = new JogPanel(cell.config.map, cell.config.pick, tabs_);
     tabs_->addTab(scrolled(jog_, tabs_), tr("Jog"));
     connection_ = new ConnectionPanel(tabs_);
@@ -186,6 +190,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     connect(grading_, &GradingPanel::configChanged, this, [this](const DetectorConfig& c) {
         cell_.config.detector = c;
         live_->setGradeNames(grading_->gradeNames());
+        stats_->setBins(grading_->binNames(), grading_->binLegend());
         toLoop([l = cell_.loop, c] { l->setDetectorConfig(c); });
         emit gradingChanged(c);
     });
@@ -329,6 +334,22 @@ void MainWindow::refreshProfiles() {
     grading_->setProfiles(findProfiles(folders), profileName_);
 }
 
+QString MainWindow::gradingProblem() const {
+    return grading_->problem();
+}
+
+bool MainWindow::loadGradeTableFile(const QString& path) {
+    if (!grading_->openGradeTable(path)) { // applied through configChanged when it opens
+        log_->append(LogLevel::Warning, grading_->problem());
+        return false;
+    }
+    log_->append(LogLevel::Info, tr("grade table '%1' (%2 grades) from %3")
+                                     .arg(QString::fromStdString(grading_->config().table.name))
+                                     .arg(grading_->config().table.grades.size())
+                                     .arg(path));
+    return true;
+}
+
 bool MainWindow::loadProfileFile(const QString& path) {
     const Result<Profile> p = loadProfile(path.toStdString());
     if (!p) {
@@ -389,6 +410,7 @@ void MainWindow::setGrading(const DetectorConfig& config) {
     cell_.config.detector = config;
     grading_->setConfig(config);
     live_->setGradeNames(grading_->gradeNames());
+    stats_->setBins(grading_->binNames(), grading_->binLegend());
     toLoop([l = cell_.loop, config] { l->setDetectorConfig(config); });
 }
 

@@ -66,6 +66,9 @@ class MainWindow : public QMainWindow {
     void setGrading(const DetectorConfig& config);
     // Loads a fruit profile (grading and fruit); false with the reason logged when it cannot.
     bool loadProfileFile(const QString& path);
+    // Grades by this grade table file (physical mode); false with the reason logged when it cannot.
+    bool loadGradeTableFile(const QString& path);
+    QString gradingProblem() const; // why the last grading change was not applied
     QString currentProfile() const { return profileName_; }
     // Applies a calibration file to detection; false with the reason logged when it cannot.
     bool loadCalibrationFile(const QString& path);

@@ -26,6 +26,11 @@ StatisticsPanel::StatisticsPanel(QWidget* parent) : QWidget(parent) {
     table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() +
                            4 * table_->fontMetrics().height() * 3 / 2 + 8);
     layout->addWidget(table_);
+    legend_ = new QLabel(this);
+    legend_->setObjectName(QStringLiteral("statisticsBins"));
+    legend_->setWordWrap(true);
+    legend_->hide();
+    layout->addWidget(legend_);
     summary_ = new QLabel(this);
     summary_->setObjectName(QStringLiteral("statisticsSummary"));
     summary_->setWordWrap(true);
@@ -40,6 +45,12 @@ StatisticsPanel::StatisticsPanel(QWidget* parent) : QWidget(parent) {
 int StatisticsPanel::tableValue(int row, int column) const {
     const QTableWidgetItem* item = table_->item(row, column);
     return item ? item->text().toInt() : -1;
+}
+
+void StatisticsPanel::setBins(const QStringList& labels, const QString& legend) {
+    table_->setVerticalHeaderLabels(QStringList(labels.mid(0, 3)) << tr("rate"));
+    legend_->setText(legend);
+    legend_->setVisible(!legend.isEmpty());
 }
 
 void StatisticsPanel::setStatistics(const LoopStatistics& s) {

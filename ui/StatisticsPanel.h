@@ -1,5 +1,5 @@
-// Statistics as in the paper's Table 5: per grade the tests, positioned, grasped and sorted
-// counts, the rates, cycle times (last, mean) and fruit per minute; Reset.
+// Statistics as in the paper's Table 5: per bin (small, medium, large) the tests, positioned,
+// grasped and sorted counts, the rates, cycle times (last, mean) and fruit per minute; Reset.
 #pragma once
 
 #include "core/cell/SortingLoop.h"
@@ -16,6 +16,9 @@ class StatisticsPanel : public QWidget {
   public:
     explicit StatisticsPanel(QWidget* parent = nullptr);
     void setStatistics(const LoopStatistics& stats);
+    // The rows are the cell's bins: a label for each, and which grades each takes when they
+    // share bins (empty when not).
+    void setBins(const QStringList& labels, const QString& legend);
     int tableValue(int row, int column) const; // for tests: the shown count
 
   signals:
@@ -23,7 +26,7 @@ class StatisticsPanel : public QWidget {
 
   private:
     QTableWidget* table_ = nullptr;
-    QLabel* summary_ = nullptr;
+    QLabel *summary_ = nullptr, *legend_ = nullptr;
 };
 
 } // namespace sorter::ui

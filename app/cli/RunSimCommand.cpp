@@ -7,6 +7,7 @@
 #include "Models.h"
 #include "core/cell/SortingLoop.h"
 #include "core/hw/SimulatedServoController.h"
+#include "core/io/GradeTableFile.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -36,7 +37,7 @@ int runRunSim(const QStringList& args) {
     Command cmd(QStringLiteral("run-sim"),
                 QStringLiteral("sorter-cli run-sim --fruits N --seed S [--size WxH] [--fruit "
                                "tomato|orange] [--attempts K] [--servo-error DEG] [--batch B] "
-                               "[--camera-height MM] [--cell FILE] [--json]"),
+                               "[--camera-height MM] [--cell FILE] [--grade-table FILE] [--json]"),
                 args);
     addCameraOptions(cmd);
     cmd.addOption({QStringLiteral("fruits"), QStringLiteral("Fruit to sort (default 180)."),
@@ -57,6 +58,10 @@ int runRunSim(const QStringList& args) {
     cmd.addOption({QStringLiteral("cell"),
                    QStringLiteral("Cell file: servo map, bins, waiting pose, base (default: the "
                                   "built-in cell, resources/cell/default.yaml)."),
+                   QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("grade-table"),
+                   QStringLiteral("Grade table file: grades by diameter and the bin of each "
+                                  "(default: the three classes, small to large)."),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("batch"),
                    QStringLiteral("Fruit dropped on the table at a time (default 6)."),
@@ -109,6 +114,14 @@ int runRunSim(const QStringList& args) {
             return cmd.failure(QString::fromStdString(cell.error()));
         applyCellFile(cell.value(), config);
     }
+    if (cmd.isSet(QStringLiteral("grade-table"))) {
+        const Result<GradeTable> table =
+            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
+        if (!table)
+            return cmd.failure(QString::fromStdString(table.error()));
+        config.detector.table = table.value();
+    }
+    const GradeTable& table = config.detector.table;
     config.batchSize = int(*batch);
     config.totalFruit = int(*fruits);
     config.batchSpec.seed = std::uint64_t(*seed);
@@ -135,13 +148,24 @@ int runRunSim(const QStringList& args) {
     QString failure;
     QStringList cycleLines;
     QObject::connect(loop, &SortingLoop::cycleFinished, qApp, [&](const CycleReport& r) {
-        cycleLines << QStringLiteral("fruit %1 (%2): %3%4 after %5 attempt(s), cycle %6 s%7")
+        auto gradeName = [&](int g) {
+            return g >= 0 ? QString::fromStdString(table.grades[std::size_t(g)].name)
+                          : QStringLiteral("out of grade");
+        };
+        // A fruit in the wrong bin says what it was measured as.
+        const QString measured = r.grasped && !r.sorted ? QStringLiteral(" (measured %1 mm: %2)")
+                                                              .arg(r.diameterMm, 0, 'f', 1)
+                                                              .arg(gradeName(r.grade))
+                                                        : QString();
+        cycleLines << QStringLiteral(
+                          "fruit %1 (%2, %3 mm): %4%5%6 after %7 attempt(s), cycle %8 s%9")
                           .arg(r.fruitId)
-                          .arg(r.trueGrade >= 0 ? QLatin1String(kClassNames[r.trueGrade])
-                                                : QLatin1String("?"))
+                          .arg(gradeName(r.trueGrade))
+                          .arg(r.trueDiameterMm, 0, 'f', 1)
                           .arg(r.sorted    ? QStringLiteral("sorted")
                                : r.grasped ? QStringLiteral("grasped, wrong bin")
                                            : QStringLiteral("not grasped"))
+                          .arg(measured)
                           .arg(r.positioned ? QString() : QStringLiteral(" (poorly located)"))
                           .arg(r.attempt)
                           .arg(r.cycleTimeS, 0, 'f', 2)
@@ -214,6 +238,7 @@ int runRunSim(const QStringList& args) {
                      {QStringLiteral("p95"), round4(stats.percentileCycleS(95))}}},
         {QStringLiteral("fruit_per_minute"), std::round(stats.fruitPerMinute() * 100) / 100},
         {QStringLiteral("fruits"), t.tests},
+        {QStringLiteral("grade_table"), QString::fromStdString(table.name)},
         {QStringLiteral("attempts"), stats.attempts},
         {QStringLiteral("skipped"), stats.skipped},
         {QStringLiteral("servo_error_deg"), errors},

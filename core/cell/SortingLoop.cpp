@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -548,6 +549,29 @@ void SortingLoop::publishCell() {
     emit cellChanged(s);
 }
 
+QString SortingLoop::leftOnTable(const std::vector<Detection>& found) const {
+    // What the operator must take away by hand, and why the loop would not.
+    std::map<std::string, int> why;
+    for (const Detection& d : found) {
+        if (d.usable() && d.grade >= 0)
+            continue;
+        if (!d.located)
+            ++why["not located"];
+        else if (d.flags != kFlagNone)
+            for (const std::string& f : flagNames(d.flags))
+                ++why[f];
+        else
+            ++why["outside every grade"];
+    }
+    if (why.empty())
+        return {};
+    QStringList parts;
+    for (const auto& [reason, n] : why)
+        parts << QStringLiteral("%1 %2").arg(n).arg(QString::fromStdString(reason));
+    return QStringLiteral("; still seen and left for the operator: ") +
+           parts.join(QStringLiteral(", "));
+}
+
 void SortingLoop::beginCycle() {
     QElapsedTimer processing;
     processing.start();
@@ -570,7 +594,8 @@ void SortingLoop::beginCycle() {
                      QStringLiteral("done: every fruit of the run has been handled"));
             return;
         }
-        setState(LoopState::Idle, QStringLiteral("nothing left to pick on the table"));
+        setState(LoopState::Idle, QStringLiteral("nothing left to pick on the table") +
+                                      leftOnTable(lastDetections_));
         return;
     }
     current_ = std::move(target);
@@ -644,7 +669,7 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
         const int k = t.attempt - 1;
         const double search =
             k == 0 ? 0.0 : ((k + 1) / 2) * config_.retryHeightStepMm * (k % 2 == 1 ? 1.0 : -1.0);
-        const int bin = std::min(d.grade, 2);
+        const int bin = config_.detector.binOf(d.grade);
         // At the edge of the reach a shifted grasp may be out of it: then nearer the detected
         // height.
         Result<PickPlan> plan = Result<PickPlan>::failure("no grasp height tried");
@@ -683,6 +708,7 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
         if (isRetry) {
             t.fruitId = retrying->fruitId;
             t.trueGrade = retrying->trueGrade;
+            t.trueDiameterMm = retrying->trueDiameterMm;
             t.positionedWell = retrying->positionedWell;
         } else {
             identify(t);
@@ -715,7 +741,12 @@ void SortingLoop::identify(Target& t) const {
     }
     if (nearest && best < config_.matchRadiusMm) {
         t.fruitId = nearest->id;
-        t.trueGrade = trueGrade(*nearest, GradeTable::threeClass());
+        // Graded by the table in force (physical mode), or by the three classes' true diameters
+        // (paper mode, whose area thresholds stand for them).
+        t.trueDiameterMm = nearest->diameterMm();
+        t.trueGrade = trueGrade(*nearest, config_.detector.mode == GradingMode::Physical
+                                              ? config_.detector.table
+                                              : GradeTable::threeClass());
         t.positionedWell = (nearest->centreTableMm() - t.detection.tableMm).norm() < 5.0;
     }
 }
@@ -876,6 +907,7 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     CycleReport r;
     r.fruitId = t.fruitId;
     r.trueGrade = t.trueGrade;
+    r.trueDiameterMm = t.trueDiameterMm;
     r.grade = t.detection.grade;
     r.diameterMm = t.detection.diameterMm;
     r.sensorAreaMm2 = t.detection.sensorAreaMm2;
@@ -883,8 +915,10 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.attempt = t.attempt;
     r.positioned = t.positionedWell;
     r.grasped = grasped;
-    const int cls = world_ ? t.trueGrade : std::min(t.detection.grade, 2);
-    r.sorted = grasped && (world_ ? bin >= 0 && bin == t.trueGrade : true);
+    // Counted by bin: where the fruit belongs (simulation) or where it was sent (hardware).
+    const int trueBin = config_.detector.binOf(t.trueGrade);
+    const int cls = world_ ? trueBin : config_.detector.binOf(t.detection.grade);
+    r.sorted = grasped && (world_ ? bin >= 0 && bin == trueBin : true);
     r.reason = reason;
     r.cycleTimeS = cycleTimeS;
     LoopStatistics copy;
@@ -896,7 +930,7 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
             c.positioned += r.positioned;
             c.grasped += r.grasped;
             c.sorted += r.sorted;
-            c.classified += world_ ? (std::min(t.detection.grade, 2) == t.trueGrade) : 1;
+            c.classified += world_ ? (t.detection.grade == t.trueGrade) : 1;
         }
         copy = stats_;
     }

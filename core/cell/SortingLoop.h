@@ -86,6 +86,7 @@ struct LoopStatistics {
 struct CycleReport {
     int fruitId = -1;                         // simulation: the scene's id
     int trueGrade = -1;                       // simulation
+    double trueDiameterMm = 0;                // simulation
     int grade = -1;                           // as detected
     double diameterMm = 0, sensorAreaMm2 = 0; // as measured
     Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
@@ -173,11 +174,13 @@ class SortingLoop : public QObject {
     void logMessage(sorter::LogLevel level, const QString& text);
 
   private:
+    QString leftOnTable(const std::vector<Detection>& found) const;
     struct Target {
         Detection detection;
         Eigen::Vector3d baseMm;
         PickPlan plan;
         int fruitId = -1, trueGrade = -1, attempt = 1;
+        double trueDiameterMm = 0;
         double heightOffsetMm = 0; // added to the grasp height
         bool positionedWell = false;
     };

@@ -12,11 +12,10 @@
 
 namespace sorter {
 
-Result<GradeTable> loadGradeTable(const std::string& path) {
-    cv::FileStorage fs;
+namespace {
+
+Result<GradeTable> readGradeTable(cv::FileStorage& fs, const std::string& path) {
     std::string err;
-    if (!yaml::openForRead(path, fs, err))
-        return Result<GradeTable>::failure(err);
     try {
         GradeTable t;
         const cv::FileNode root = fs.root();
@@ -45,6 +44,24 @@ Result<GradeTable> loadGradeTable(const std::string& path) {
                         where + ": color must be three integers 0-255 (R, G, B)");
             grade.color = {static_cast<std::uint8_t>(rgb[0]), static_cast<std::uint8_t>(rgb[1]),
                            static_cast<std::uint8_t>(rgb[2])};
+            // Bins count from 1 in the file. Up to three grades may leave it out: grade i, bin i.
+            if (!g["bin"].empty()) {
+                int bin = 0;
+                if (!yaml::integer(g, "bin", bin, where, err))
+                    return Result<GradeTable>::failure(err);
+                if (bin < 1 || bin > kBinCount)
+                    return Result<GradeTable>::failure(where + ": bin must be 1 to " +
+                                                       std::to_string(kBinCount) +
+                                                       " (the cell's bins, small to large)");
+                grade.bin = bin - 1;
+            } else if (int(grades.size()) > kBinCount) {
+                return Result<GradeTable>::failure(
+                    where + ": missing key 'bin': a table of more than " +
+                    std::to_string(kBinCount) + " grades must say which bin (1 to " +
+                    std::to_string(kBinCount) + ") takes each grade");
+            } else {
+                grade.bin = i - 1;
+            }
             t.grades.push_back(grade);
         }
         if (const std::string invalid = t.validate(); !invalid.empty())
@@ -53,6 +70,24 @@ Result<GradeTable> loadGradeTable(const std::string& path) {
     } catch (const cv::Exception& e) {
         return Result<GradeTable>::failure(path + ": malformed file: " + e.err);
     }
+}
+
+} // namespace
+
+Result<GradeTable> loadGradeTable(const std::string& path) {
+    cv::FileStorage fs;
+    std::string err;
+    if (!yaml::openForRead(path, fs, err))
+        return Result<GradeTable>::failure(err);
+    return readGradeTable(fs, path);
+}
+
+Result<GradeTable> gradeTableFromYaml(const std::string& text, const std::string& where) {
+    cv::FileStorage fs;
+    std::string err;
+    if (!yaml::openText(text, where, true, fs, err))
+        return Result<GradeTable>::failure(err);
+    return readGradeTable(fs, where);
 }
 
 std::string gradeTableToYaml(const GradeTable& table) {
@@ -65,7 +100,7 @@ std::string gradeTableToYaml(const GradeTable& table) {
            << "name" << g.name << "min_mm" << g.minMm << "max_mm"
            << (std::isinf(g.maxMm) ? -1.0 : g.maxMm) << "color"
            << "[:" << int(g.color.r) << int(g.color.g) << int(g.color.b) << "]"
-           << "}";
+           << "bin" << g.bin + 1 << "}";
     fs << "]";
     return fs.releaseAndGetString();
 }

@@ -15,26 +15,30 @@ bool openForRead(const std::string& path, cv::FileStorage& fs, std::string& erro
         error = path + ": cannot open the file (does it exist and is it readable?)";
         return false;
     }
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto dot = path.find_last_of('.');
+    const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+    return openText(text, path, ext == ".yaml" || ext == ".yml", fs, error);
+}
+
+bool openText(std::string text, const std::string& where, bool yaml, cv::FileStorage& fs,
+              std::string& error) {
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
-        error = path + ": the file is empty";
+        error = where + ": the file is empty";
         return false;
     }
     // OpenCV's YAML reader wants the "%YAML:1.0" directive; a hand-written .yaml file often has
     // none.
-    const auto dot = path.find_last_of('.');
-    const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-    const bool yamlName = ext == ".yaml" || ext == ".yml";
-    if (yamlName && text.rfind("%YAML", 0) != 0)
+    if (yaml && text.rfind("%YAML", 0) != 0)
         text = "%YAML:1.0\n" + text;
     try {
-        const int format = yamlName ? cv::FileStorage::FORMAT_YAML : cv::FileStorage::FORMAT_AUTO;
+        const int format = yaml ? cv::FileStorage::FORMAT_YAML : cv::FileStorage::FORMAT_AUTO;
         if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | format)) {
-            error = path + ": not a YAML, JSON or XML file that OpenCV can read";
+            error = where + ": not a YAML, JSON or XML file that OpenCV can read";
             return false;
         }
     } catch (const cv::Exception& e) {
-        error = path + ": malformed file (not valid YAML, JSON or XML): " + e.err;
+        error = where + ": malformed file (not valid YAML, JSON or XML): " + e.err;
         return false;
     }
     return true;

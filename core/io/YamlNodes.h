@@ -11,6 +11,9 @@ namespace sorter::yaml {
 
 // Opens a YAML/JSON/XML file for reading; on failure returns false and says why in `error`.
 bool openForRead(const std::string& path, cv::FileStorage& fs, std::string& error);
+// The same for text already in memory (`where` names it in messages; `yaml`: the text is YAML).
+bool openText(std::string text, const std::string& where, bool yaml, cv::FileStorage& fs,
+              std::string& error);
 
 // Reads a required number. On failure sets `error` to "<where>: <key> ..." and returns false.
 bool number(const cv::FileNode& parent, const char* key, double& out, const std::string& where,

@@ -169,6 +169,13 @@ std::string DetectorConfig::validate() const {
     return {};
 }
 
+int DetectorConfig::binOf(int grade) const {
+    if (mode == GradingMode::Paper)
+        return grade >= 0 && grade < kBinCount ? grade : -1;
+    return grade >= 0 && grade < int(table.grades.size()) ? table.grades[std::size_t(grade)].bin
+                                                          : -1;
+}
+
 std::vector<std::string> flagNames(std::uint32_t flags) {
     std::vector<std::string> names;
     if (flags & kFlagPartial)

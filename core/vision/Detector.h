@@ -48,6 +48,9 @@ struct DetectorConfig {
     FlatteningPrior shape;
 
     std::string validate() const;
+    // The bin (0-based) a fruit of this grade goes to: the class itself in paper mode, the grade's
+    // bin in physical mode; -1 for no grade.
+    int binOf(int grade) const;
 };
 
 enum DetectionFlag : std::uint32_t {

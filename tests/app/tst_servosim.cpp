@@ -13,6 +13,7 @@
 #include <QProcess>
 #include <QSerialPort>
 #include <QTemporaryDir>
+#include <QTemporaryFile>
 #include <QtTest>
 
 #include <memory>
@@ -153,6 +154,39 @@ void TestServoSim::runSimReportsThePapersTable() {
     const Run broken = cli({"run-sim", "--fruits", "3", "--cell", "/nonexistent.yaml", "--json"});
     QCOMPARE(broken.exitCode, 1);
     QVERIFY(broken.json[QLatin1String("error")].toString().contains(QLatin1String("nonexistent")));
+    // Seven size codes into the three bins: per_class counts by bin. Bin 2 takes 47 - 67 mm
+    // (codes 5 and 4), so the medium fruit (50 - 59 mm) and most large ones (61 - 68 mm) go there.
+    const QString codes = QStringLiteral(SORTER_RESOURCES "/grades/tomato-size-codes.yaml");
+    const Run coded =
+        cli({"run-sim", "--fruits", "12", "--seed", "3", "--grade-table", codes, "--json"});
+    QVERIFY2(coded.exitCode == 0, coded.err.constData());
+    QCOMPARE(coded.json[QLatin1String("grade_table")].toString(),
+             QStringLiteral("tomato-size-codes"));
+    QCOMPARE(r.json[QLatin1String("grade_table")].toString(), QStringLiteral("three-class"));
+    const QJsonObject byBin = coded.json[QLatin1String("per_class")].toObject();
+    auto binTests = [&](const char* c) {
+        return byBin[QLatin1String(c)].toObject()[QLatin1String("tests")].toInt();
+    };
+    QCOMPARE(binTests("small") + binTests("medium") + binTests("large"), 12);
+    QVERIFY(binTests("medium") > 4);
+    QVERIFY(binTests("large") < 4);
+    // (No sorting rate is asserted here: codes 5 | 4 and 4 | 3 cut through the simulated sizes,
+    // so fruit within the measurement's 0.3 mm rms of a bound can land in the neighbour's bin.
+    // tst_cell checks that every grade goes to its bin.)
+    QTemporaryFile noBins(dir.filePath(QStringLiteral("XXXXXX.yaml")));
+    QVERIFY(noBins.open());
+    noBins.write("name: t\ngrades:\n");
+    for (int i = 0; i < 4; ++i)
+        noBins.write(QByteArray("  - { name: g") + QByteArray::number(i) +
+                     ", min_mm: " + QByteArray::number(40 + 5 * i) +
+                     ", max_mm: " + QByteArray::number(45 + 5 * i) + ", color: [ 1, 2, 3 ] }\n");
+    noBins.close();
+    const Run unbinned =
+        cli({"run-sim", "--fruits", "3", "--grade-table", noBins.fileName(), "--json"});
+    QCOMPARE(unbinned.exitCode, 1);
+    QVERIFY2(unbinned.json[QLatin1String("error")].toString().contains(
+                 QLatin1String("missing key 'bin'")),
+             qPrintable(unbinned.json[QLatin1String("error")].toString()));
     QCOMPARE(cli({"run-sim", "--fruits", "0"}).exitCode, 2);
     QCOMPARE(cli({"run-sim", "--fruit", "banana"}).exitCode, 2);
 }

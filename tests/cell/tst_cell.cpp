@@ -13,7 +13,9 @@
 #include <QThread>
 #include <QtTest>
 
+#include <limits>
 #include <memory>
+#include <set>
 
 using namespace sorter;
 
@@ -104,6 +106,8 @@ class TestCell : public QObject {
     void clawRefusesWhatItCannotHold();
     void releasedFruitLandsInTheBinBelow();
     void startSortsTheWholeTableAndTheStatisticsMatchTheBins();
+    void eachGradeGoesToItsBinWhenGradesShareBins();
+    void fruitOutsideEveryGradeStayWithTheReason();
     void eStopStopsASortAtOnceAndNeedsRearming();
     void stepSortsOneFruitAndPauseHolds();
     void statisticsFollowThePapersTable();
@@ -334,6 +338,64 @@ void TestCell::startSortsTheWholeTableAndTheStatisticsMatchTheBins() {
                  (t.grasped - t.sorted),
              6);
     QVERIFY(stats.meanCycleS() > 0.5 && stats.meanCycleS() < 10);
+}
+
+void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {
+    // Five grades into three bins, in an order neither "grade i, bin i" nor "the largest bins
+    // share the last bin" would give.
+    DetectorConfig c;
+    c.mode = GradingMode::Physical;
+    const double inf = std::numeric_limits<double>::infinity();
+    c.table.name = "five";
+    c.table.grades = {{"A", 0, 47, kSmallColor, 2},
+                      {"B", 47, 52, kMediumColor, 0},
+                      {"C", 52, 57, kLargeColor, 1},
+                      {"D", 57, 63, kSmallColor, 0},
+                      {"E", 63, inf, kMediumColor, 2}};
+    QCOMPARE(c.validate(), std::string());
+    Cell cell(6, 11);
+    QVERIFY(cell.waitServo(ServoState::Enabled));
+    cell.call([l = cell.loop, c] { l->setDetectorConfig(c); });
+    cell.call([l = cell.loop] { l->start(); });
+    QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
+    QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
+    const LoopStatistics stats = cell.loop->statistics();
+    QCOMPARE(stats.total().tests, 6);
+    const CellWorld* world = cell.loop->world();
+    std::set<int> gradesSeen;
+    for (int b = 0; b < kBinCount; ++b) {
+        const auto& bin = world->bins()[std::size_t(b)];
+        QCOMPARE(int(bin.size()), stats.perClass[std::size_t(b)].sorted);
+        for (const SceneFruit& f : bin) {
+            const int g = c.table.classify(f.diameterMm());
+            QVERIFY(g >= 0);
+            QCOMPARE(c.table.grades[std::size_t(g)].bin, b);
+            gradesSeen.insert(g);
+        }
+    }
+    // The seed's table holds fruit of at least three grades, so the mapping was exercised.
+    QVERIFY2(gradesSeen.size() >= 3, std::to_string(gradesSeen.size()).c_str());
+    QCOMPARE(stats.total().sorted, 6);
+}
+
+void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
+    // A table that takes only fruit under 30 mm: the simulated ones (43 mm and up) stay, and
+    // the loop says why it stops.
+    DetectorConfig c;
+    c.mode = GradingMode::Physical;
+    c.table.name = "tiny";
+    c.table.grades = {{"tiny", 0, 30, kSmallColor, 0}};
+    Cell cell(3, 13);
+    QVERIFY(cell.waitServo(ServoState::Enabled));
+    cell.call([l = cell.loop, c] { l->setDetectorConfig(c); });
+    cell.call([l = cell.loop] { l->start(); });
+    QTRY_VERIFY_WITH_TIMEOUT(
+        cell.states->count() > 0 &&
+            cell.states->last().at(1).toString().contains(QLatin1String("3 outside every grade")),
+        5000);
+    QCOMPARE(cell.loop->state(), LoopState::Idle);
+    QCOMPARE(int(cell.loop->world()->scene().fruits.size()), 3);
+    QCOMPARE(cell.cycles->count(), 0);
 }
 
 void TestCell::eStopStopsASortAtOnceAndNeedsRearming() {

@@ -76,6 +76,7 @@ class TestConfigFiles : public QObject {
     void missingFileIsRefused();
     void shippedGradeTablesLoad();
     void gradeTableSaveLoadRoundTrip();
+    void gradeTableBins();
     void malformedGradeTablesAreRefused();
     void failedSaveLeavesNothingBehind();
 };
@@ -171,11 +172,63 @@ void TestConfigFiles::shippedGradeTablesLoad() {
         QCOMPARE(three->grades[i].minMm, def.grades[i].minMm);
         QCOMPARE(three->grades[i].maxMm, def.grades[i].maxMm);
         QCOMPARE(three->grades[i].color, def.grades[i].color);
+        QCOMPARE(three->grades[i].bin, def.grades[i].bin);
     }
     const Result<GradeTable> codes = loadGradeTable(kResources + "/grades/tomato-size-codes.yaml");
     QVERIFY2(codes.ok(), codes.error().c_str());
     QCOMPARE(codes->grades.size(), size_t(7));
     QCOMPARE(codes->grades[codes->classify(60)].name, std::string("code 4"));
+    // Seven codes into three bins, as the file says (bin 1 in the file is bin 0 here).
+    std::vector<int> bins;
+    for (const Grade& g : codes->grades)
+        bins.push_back(g.bin);
+    QCOMPARE(bins, (std::vector<int>{0, 0, 1, 1, 2, 2, 2}));
+}
+
+void TestConfigFiles::gradeTableBins() {
+    QTemporaryDir dir;
+    auto grade = [](const char* name, int min, int max, const char* bin) {
+        return QByteArray("   - { name: ") + name + ", min_mm: " + QByteArray::number(min) +
+               ", max_mm: " + QByteArray::number(max) + ", color: [ 1, 2, 3 ]" + bin + " }\n";
+    };
+    const QByteArray head = "%YAML:1.0\n---\nname: t\ngrades:\n";
+    // Up to three grades may leave the bin out: grade i goes to bin i.
+    const Result<GradeTable> two = loadGradeTable(
+        writeTemp(dir, "two.yaml", head + grade("a", 40, 50, "") + grade("b", 50, 60, "")));
+    QVERIFY2(two.ok(), two.error().c_str());
+    QCOMPARE(two->grades[0].bin, 0);
+    QCOMPARE(two->grades[1].bin, 1);
+    // Given, it counts from 1.
+    const Result<GradeTable> given = loadGradeTable(writeTemp(
+        dir, "given.yaml", head + grade("a", 40, 50, ", bin: 3") + grade("b", 50, 60, ", bin: 1")));
+    QVERIFY2(given.ok(), given.error().c_str());
+    QCOMPARE(given->grades[0].bin, 2);
+    QCOMPARE(given->grades[1].bin, 0);
+    // Four grades without bins: which grades share a bin is not guessed.
+    QByteArray four = head;
+    for (int i = 0; i < 4; ++i)
+        four += grade(QByteArray(1, char('a' + i)).constData(), 40 + 5 * i, 45 + 5 * i, "");
+    const Result<GradeTable> noBins = loadGradeTable(writeTemp(dir, "four.yaml", four));
+    QVERIFY(!noBins.ok());
+    QVERIFY2(QString::fromStdString(noBins.error()).contains(QLatin1String("missing key 'bin'")),
+             noBins.error().c_str());
+    for (const char* bad : {", bin: 0", ", bin: 4", ", bin: 1.5", ", bin: two"}) {
+        const Result<GradeTable> t =
+            loadGradeTable(writeTemp(dir, "bad.yaml", head + grade("a", 40, 50, bad)));
+        QVERIFY2(!t.ok(), bad);
+        QVERIFY2(QString::fromStdString(t.error()).contains(QLatin1String("bin")),
+                 t.error().c_str());
+    }
+    // The same reader takes a table from text (the settings keep one), and names it in messages.
+    GradeTable t = given.value();
+    const Result<GradeTable> back = gradeTableFromYaml(gradeTableToYaml(t), "the setting");
+    QVERIFY2(back.ok(), back.error().c_str());
+    QCOMPARE(back->grades[0].bin, 2);
+    QCOMPARE(back->grades[1].name, std::string("b"));
+    const Result<GradeTable> damaged = gradeTableFromYaml("name: t\ngrades: [ {", "the setting");
+    QVERIFY(!damaged.ok());
+    QVERIFY2(QString::fromStdString(damaged.error()).startsWith(QLatin1String("the setting")),
+             damaged.error().c_str());
 }
 
 void TestConfigFiles::gradeTableSaveLoadRoundTrip() {
@@ -183,14 +236,16 @@ void TestConfigFiles::gradeTableSaveLoadRoundTrip() {
     const std::string path = dir.filePath(QStringLiteral("g.yaml")).toStdString();
     GradeTable t;
     t.name = "mine";
-    t.grades = {{"S", 30, 45.5, {1, 2, 3}},
-                {"L", 45.5, std::numeric_limits<double>::infinity(), {250, 0, 9}}};
+    t.grades = {{"S", 30, 45.5, {1, 2, 3}, 0},
+                {"L", 45.5, std::numeric_limits<double>::infinity(), {250, 0, 9}, 2}};
     QCOMPARE(saveGradeTable(t, path), std::string());
     const Result<GradeTable> back = loadGradeTable(path);
     QVERIFY2(back.ok(), back.error().c_str());
     QCOMPARE(back->grades[1].maxMm, std::numeric_limits<double>::infinity());
     QCOMPARE(back->grades[0].color, (Rgb{1, 2, 3}));
     QCOMPARE(back->grades[0].maxMm, 45.5);
+    QCOMPARE(back->grades[0].bin, 0);
+    QCOMPARE(back->grades[1].bin, 2);
 }
 
 void TestConfigFiles::malformedGradeTablesAreRefused() {

@@ -3,6 +3,7 @@
 #include "core/Angles.h"
 #include "core/FruitGeometry.h"
 #include "core/Grading.h"
+#include "core/vision/Detector.h"
 
 #include <QtTest>
 
@@ -64,6 +65,7 @@ class TestGrading : public QObject {
     void defaultPhysicalThresholdsMatchPaperOnAxis();
     void gradeTableBoundariesAreHalfOpen();
     void gradeTableValidation();
+    void binOfFollowsTheModeAndTheTable();
     void impossibleBlobsHaveNoMeasurement();
     void spheroidOutlineOfASphereIsTheSpheresImage();
     void spheroidFitRecoversPlaceSizeAndFlattening();
@@ -239,6 +241,34 @@ void TestGrading::gradeTableValidation() {
     QVERIFY(!t.validate().empty());
     t.grades = {{"", 40, 50, kSmallColor}};
     QVERIFY(!t.validate().empty());
+    // Every grade goes to one of the cell's bins (0-based here, 1 to 3 for people).
+    t.grades = {{"a", 40, 50, kSmallColor, kBinCount - 1}};
+    QCOMPARE(t.validate(), std::string());
+    for (const int bin : {-1, kBinCount}) {
+        t.grades[0].bin = bin;
+        QVERIFY2(QString::fromStdString(t.validate()).contains(QLatin1String("bin must be 1 to 3")),
+                 t.validate().c_str());
+    }
+}
+
+void TestGrading::binOfFollowsTheModeAndTheTable() {
+    DetectorConfig c;
+    c.mode = GradingMode::Paper; // the class is the bin
+    QCOMPARE(c.binOf(0), 0);
+    QCOMPARE(c.binOf(2), 2);
+    QCOMPARE(c.binOf(-1), -1);
+    QCOMPARE(c.binOf(3), -1);
+    c.mode = GradingMode::Physical;
+    c.table.grades = {{"x", 0, 40, kSmallColor, 2},
+                      {"y", 40, 50, kMediumColor, 2},
+                      {"z", 50, 60, kLargeColor, 0},
+                      {"w", 60, 70, kLargeColor, 1}};
+    QCOMPARE(c.binOf(0), 2);
+    QCOMPARE(c.binOf(1), 2);
+    QCOMPARE(c.binOf(2), 0);
+    QCOMPARE(c.binOf(3), 1);
+    QCOMPARE(c.binOf(4), -1);
+    QCOMPARE(c.binOf(-1), -1);
 }
 
 void TestGrading::impossibleBlobsHaveNoMeasurement() {

@@ -8,9 +8,11 @@
 #include "core/Angles.h"
 #include "core/hw/SimulatedServoController.h"
 #include "core/io/CalibrationFile.h"
+#include "core/io/GradeTableFile.h"
 #include "core/io/PtyServoSimulator.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/CellPanel.h"
+#include "ui/GradingPanel.h"
 #include "ui/JogPanel.h"
 #include "ui/LiveView.h"
 #include "ui/LogPanel.h"
@@ -25,6 +27,7 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QSlider>
+#include <QSpinBox>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -94,6 +97,7 @@ class TestMainWindow : public QObject {
   private slots:
     void showsTheHardwareModel();
     void gradingSlidersRegradeTheLiveOverlay();
+    void gradeTableEditorRegradesTheLiveOverlay();
     void jogSliderMovesTheSimulatedJoint();
     void unreachableCartesianJogShowsTheReason();
     void eStopStopsARunningSortAndNeedsRearming();
@@ -204,6 +208,26 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     QCOMPARE(kb.cameraPath, k.cameraPath);
     QCOMPARE(kb.serialPort, k.serialPort);
     QCOMPARE(kb.baudRate, 57600);
+    // A table of seven grades into three bins comes back whole: names, bounds, colours, bins.
+    const Result<GradeTable> codes =
+        loadGradeTable(SORTER_RESOURCES "/grades/tomato-size-codes.yaml");
+    QVERIFY2(codes.ok(), codes.error().c_str());
+    c.table = codes.value();
+    app::saveGrading(s, c);
+    const DetectorConfig seven = app::loadGrading(s, DetectorConfig{});
+    QCOMPARE(seven.table.grades.size(), size_t(7));
+    for (std::size_t i = 0; i < 7; ++i) {
+        QCOMPARE(seven.table.grades[i].name, codes->grades[i].name);
+        QCOMPARE(seven.table.grades[i].minMm, codes->grades[i].minMm);
+        QCOMPARE(seven.table.grades[i].maxMm, codes->grades[i].maxMm);
+        QCOMPARE(seven.table.grades[i].color, codes->grades[i].color);
+        QCOMPARE(seven.table.grades[i].bin, codes->grades[i].bin);
+    }
+    // A damaged table setting: the defaults, not part of it.
+    s.setValue(QStringLiteral("grading/grade_table"), QStringLiteral("name: x\ngrades: [ {"));
+    QCOMPARE(app::loadGrading(s, DetectorConfig{}).table.grades.size(), size_t(3));
+    QCOMPARE(app::loadGrading(s, DetectorConfig{}).mode, DetectorConfig{}.mode);
+    app::saveGrading(s, c);
     // G above M is not a grading: the defaults stand, nothing half-applied.
     s.setValue(QStringLiteral("grading/g_mm2"), 0.09);
     const DetectorConfig damaged = app::loadGrading(s, DetectorConfig{});
@@ -421,6 +445,95 @@ void TestMainWindow::gradingSlidersRegradeTheLiveOverlay() {
         QCOMPARE(d.color, kSmallColor);
     // And G down below every fruit, M too: everything large (blue).
     QVERIFY(slideAndWait("lowSlider", 200, "highSlider", 210, 2));
+}
+
+void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
+    Rig rig(6);
+    ui::LiveView* view = rig.window->liveView();
+    QVERIFY(rig.waitFor([&] { return view->frame().detections.size() >= 6; }, 5000));
+    const QString codesPath = QStringLiteral(SORTER_RESOURCES "/grades/tomato-size-codes.yaml");
+    const Result<GradeTable> codes = loadGradeTable(codesPath.toStdString());
+    QVERIFY2(codes.ok(), codes.error().c_str());
+    // Every live detection carries the grade `table` gives its diameter.
+    auto gradedBy = [&](const GradeTable& table) {
+        return rig.waitFor(
+            [&] {
+                const auto& found = view->frame().detections;
+                return !found.empty() &&
+                       std::all_of(found.begin(), found.end(), [&](const Detection& d) {
+                           return !d.usable() || d.grade == table.classify(d.diameterMm);
+                       });
+            },
+            2000);
+    };
+    QVERIFY(!rig.window->loadGradeTableFile(QStringLiteral("/nonexistent/grades.yaml")));
+    QVERIFY(rig.window->gradingProblem().contains(QLatin1String("cannot open")));
+    QVERIFY(rig.window->loadGradeTableFile(codesPath));
+    QCOMPARE(rig.find<QComboBox>(QStringLiteral("gradingMode"))->currentIndex(), 1); // physical
+    auto* table = rig.find<QTableWidget>(QStringLiteral("gradeTable"));
+    QCOMPARE(table->rowCount(), 7);
+    QVERIFY(gradedBy(codes.value()));
+    // The fruit of this seed's table lie between 43 and 68 mm: some in code 4 (57 - 67 mm).
+    auto count = [&](const GradeTable& t, const char* name) {
+        int n = 0;
+        for (const Detection& d : view->frame().detections)
+            n += d.usable() && d.grade >= 0 && t.grades[std::size_t(d.grade)].name == name;
+        return n;
+    };
+    const int code4 = count(codes.value(), "code 4");
+    QVERIFY(code4 > 0);
+
+    // The boundary slider moves code 4's lower bound, and code 5's upper bound with it: up to
+    // 67.5 mm, above every fruit, code 4 is empty and code 5 holds what it had.
+    table->selectRow(3);
+    QVERIFY(rig.find<QLabel>(QStringLiteral("gradeTableTitle"))->text().contains("7 grades"));
+    rig.find<QSlider>(QStringLiteral("boundarySlider"))->setValue(2 * 66);
+    GradeTable moved = codes.value();
+    moved.grades[2].maxMm = moved.grades[3].minMm = 66.0;
+    QCOMPARE(rig.window->gradingProblem(), QString());
+    QVERIFY(gradedBy(moved));
+    QVERIFY(count(moved, "code 4") < code4); // fruit from 57 to 66 mm changed grade
+    QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo2"))->value(), 66.0);
+    QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("gradeFrom3"))->value(), 66.0);
+
+    // An edit that breaks the table is shown and not applied: code 4 from above its own end
+    // (code 5 follows the shared bound, as it does back down below).
+    rig.find<QDoubleSpinBox>(QStringLiteral("gradeFrom3"))->setValue(70.0);
+    QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo2"))->value(), 70.0);
+    QVERIFY(rig.window->gradingProblem().contains(QLatin1String("min_mm < max_mm")));
+    QVERIFY(rig.find<QLabel>(QStringLiteral("gradingNote"))->text().startsWith("Not applied"));
+    QTest::qWait(300);
+    QVERIFY(gradedBy(moved)); // the overlay keeps the last valid table
+    rig.find<QDoubleSpinBox>(QStringLiteral("gradeFrom3"))->setValue(57.0);
+    moved.grades[2].maxMm = moved.grades[3].minMm = 57.0; // the shared bound moved back too
+    QCOMPARE(rig.window->gradingProblem(), QString());
+    QVERIFY(gradedBy(moved));
+    QCOMPARE(count(moved, "code 4"), code4);
+
+    // A grade's bin: code 4 to bin 3. The statistics say which grades each bin takes.
+    rig.find<QSpinBox>(QStringLiteral("gradeBin3"))->setValue(3);
+    auto* panel = rig.find<ui::GradingPanel>(QStringLiteral("gradingPanel"));
+    QCOMPARE(panel->config().table.grades[3].bin, 2);
+    auto* legend = rig.find<QLabel>(QStringLiteral("statisticsBins"));
+    QVERIFY2(legend->text().contains(QLatin1String("bin 2 takes code 5;")),
+             qPrintable(legend->text()));
+    QVERIFY2(legend->text().contains(QLatin1String("bin 3 takes code 4, code 3, code 2, code 1")),
+             qPrintable(legend->text()));
+    // A renamed grade is applied (the overlay's labels and the statistics take the table's
+    // names).
+    table->item(3, 0)->setText(QStringLiteral("code four"));
+    QCOMPARE(panel->config().table.grades[3].name, std::string("code four"));
+    QVERIFY(legend->text().contains(QLatin1String("bin 3 takes code four")));
+    // Add a grade above the last, then take it away.
+    rig.find<QPushButton>(QStringLiteral("addGrade"))->click();
+    QCOMPARE(table->rowCount(), 8);
+    QCOMPARE(rig.window->gradingProblem(), QString());
+    QCOMPARE(panel->config().table.grades.size(), size_t(8));
+    QCOMPARE(panel->config().table.grades[6].maxMm, 112.0); // code 1 now ends where it begins
+    rig.find<QPushButton>(QStringLiteral("removeGrade"))->click(); // the new one, selected
+    QCOMPARE(table->rowCount(), 7);
+    QCOMPARE(panel->config().table.grades.back().name, std::string("code 1"));
+    QCOMPARE(rig.window->gradingProblem(), QString());
 }
 
 void TestMainWindow::jogSliderMovesTheSimulatedJoint() {
