@@ -117,6 +117,7 @@ int runGrade(const QStringList& args) {
         const SizeClass c = *gradeBySensorArea(s, t); // s > 0: --pixels was checked
         const Rgb rgb = colorOf(c);
         o.insert(QStringLiteral("grade"), QString::fromLatin1(toString(c)));
+        o.insert(QStringLiteral("bin"), int(c) + 1); // small, medium, large: bins 1, 2, 3
         o.insert(QStringLiteral("color"), colorName(rgb));
         o.insert(QStringLiteral("color_rgb"), QJsonArray{rgb.r, rgb.g, rgb.b});
         o.insert(QStringLiteral("thresholds_mm2"),
@@ -159,6 +160,8 @@ int runGrade(const QStringList& args) {
                                     : QStringLiteral("out_of_grade");
     const Rgb rgb = index >= 0 ? table.grades[index].color : kUngradedColor;
     o.insert(QStringLiteral("grade"), name);
+    o.insert(QStringLiteral("bin"),
+             index >= 0 ? QJsonValue(table.grades[index].bin + 1) : QJsonValue());
     o.insert(QStringLiteral("color"), colorName(rgb));
     o.insert(QStringLiteral("color_rgb"), QJsonArray{rgb.r, rgb.g, rgb.b});
     o.insert(QStringLiteral("diameter_mm"), fruit->diameterMm);

@@ -83,6 +83,9 @@ QJsonObject detectionJson(const Detection& d, const Detector& detector) {
                   {QStringLiteral("color"), colorName(d.color)},
                   {QStringLiteral("flags"), flags},
                   {QStringLiteral("confidence"), d.confidence}};
+    // The cell's bin (1 to 3) the grade goes to; null for a fruit outside every grade.
+    const int bin = detector.config().binOf(d.grade);
+    o.insert(QStringLiteral("bin"), bin >= 0 ? QJsonValue(bin + 1) : QJsonValue());
     o.insert(QStringLiteral("table_mm"), d.located ? QJsonValue(toJson(d.tableMm)) : QJsonValue());
     o.insert(QStringLiteral("diameter_mm"), d.located ? QJsonValue(d.diameterMm) : QJsonValue());
     // Centre height over equatorial radius, and its standard deviation when measured (0: taken

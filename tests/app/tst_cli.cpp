@@ -208,6 +208,7 @@ void TestCli::gradePaperMode() {
         QCOMPARE(r.exitCode, 0);
         const QJsonObject o = r.json();
         QCOMPARE(o.value("grade").toString(), grade);
+        QCOMPARE(o.value("bin").toInt(), i + 1);
         QCOMPARE(o.value("color").toString(), colors[i++]);
         QVERIFY(std::abs(o.value("sensor_area_mm2").toDouble() - s) < 1e-9);
     }
@@ -239,6 +240,10 @@ void TestCli::gradeWithGradeTableFile() {
     QCOMPARE(r.exitCode, 0);
     QVERIFY(r.json().value("grade").toString().startsWith(QLatin1String("code")));
     QCOMPARE(r.json().value("grade_table").toString(), QStringLiteral("tomato-size-codes"));
+    // The bin its grade goes to, as the file says (codes 7 and 6: bin 1, 5 and 4: 2, 3 to 1: 3).
+    const int code = r.json().value("grade").toString().mid(5).toInt();
+    QVERIFY(code >= 1 && code <= 7);
+    QCOMPARE(r.json().value("bin").toInt(), code >= 6 ? 1 : code >= 4 ? 2 : 3);
     const Run missing = cli({"grade", "--pixels", "60000", "--mode", "physical", "--grade-table",
                              "/nope.yaml", "--json"});
     QCOMPARE(missing.exitCode, 1);
@@ -323,8 +328,14 @@ void TestCli::renderThenDetect() {
     for (const QJsonValue& v : dets) {
         const QJsonObject det = v.toObject();
         for (const char* key : {"centroid_px", "pixels", "sensor_area_mm2", "table_mm",
-                                "diameter_mm", "grade", "color", "flags"})
+                                "diameter_mm", "grade", "color", "flags", "bin"})
             QVERIFY2(det.contains(key), key);
+        // Three classes: small, medium and large go to bins 1, 2 and 3.
+        const QString grade = det.value("grade").toString();
+        QCOMPARE(det.value("bin").toInt(), grade == "small"    ? 1
+                                           : grade == "medium" ? 2
+                                           : grade == "large"  ? 3
+                                                               : -1);
         // Each detection is one of the true fruit, within a millimetre and a half.
         double best = INFINITY;
         for (const QJsonValue& f : fruits)
