@@ -17,7 +17,7 @@ void saveGrading(QSettings& s, const DetectorConfig& c) {
     s.endGroup();
 }
 
-DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base) {
+DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base, QString* why) {
     DetectorConfig c = base;
     s.beginGroup(QStringLiteral("grading"));
     const QString mode = s.value(QStringLiteral("mode")).toString();
@@ -38,13 +38,22 @@ DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base) {
     s.endGroup();
     if (!table.isEmpty()) {
         const Result<GradeTable> t = gradeTableFromYaml(table.toStdString(), "grade table setting");
-        if (!t)
-            return base; // damaged: the defaults, not half of it
+        if (!t) { // damaged: the defaults, not half of it
+            if (why)
+                *why = QString::fromStdString(t.error());
+            return base;
+        }
         c.table = t.value();
     } else if (okS && okL && small < large) {
         c.table = GradeTable::threeClass(small, large);
     }
-    return c.validate().empty() ? c : base; // a damaged entry never half-applies
+    // A damaged entry never half-applies.
+    if (const std::string bad = c.validate(); !bad.empty()) {
+        if (why)
+            *why = QString::fromStdString(bad);
+        return base;
+    }
+    return c;
 }
 
 void saveConnection(QSettings& s, const ui::ConnectionSettings& c) {

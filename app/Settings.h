@@ -11,7 +11,8 @@ namespace sorter::app {
 
 void saveGrading(QSettings& s, const DetectorConfig& config);
 // The stored grading over `base`; `base` itself when nothing (or nothing valid) is stored.
-DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base);
+// A damaged entry gives `base`, and the reason in `why`.
+DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base, QString* why = nullptr);
 void saveConnection(QSettings& s, const ui::ConnectionSettings& c);
 ui::ConnectionSettings loadConnection(QSettings& s);
 

@@ -146,7 +146,15 @@ int main(int argc, char** argv) {
                 if (QString::fromStdString(name) == profile)
                     window.loadProfileFile(QString::fromStdString(path));
         }
-        window.setGrading(sorter::app::loadGrading(settings, runtime.handles().config.detector));
+        QString damaged;
+        window.setGrading(
+            sorter::app::loadGrading(settings, runtime.handles().config.detector, &damaged));
+        if (!damaged.isEmpty())
+            window.logPanel()->append(
+                sorter::LogLevel::Warning,
+                QStringLiteral("the stored grading was damaged (%1); starting from the profile's. "
+                               "Set it again in the Grading tab.")
+                    .arg(damaged));
         const QString calibration = settings.value(QStringLiteral("calibration/path")).toString();
         if (!calibration.isEmpty())
             window.loadCalibrationFile(calibration);

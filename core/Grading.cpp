@@ -95,6 +95,14 @@ std::string GradeTable::validate() const {
     return {};
 }
 
+std::vector<std::string> GradeTable::gradesInBin(int bin) const {
+    std::vector<std::string> names;
+    for (const Grade& g : grades)
+        if (g.bin == bin)
+            names.push_back(g.name);
+    return names;
+}
+
 int GradeTable::classify(double d) const {
     if (!std::isfinite(d))
         return -1;

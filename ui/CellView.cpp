@@ -20,15 +20,8 @@ std::vector<Eigen::Vector3d> chain(const ArmModel& arm, const JointVector& q) {
     return pts;
 }
 
-// The paper's colours, from the three-class table.
-QColor binColor(int grade) {
-    const Rgb c = GradeTable::threeClass().grades[std::size_t(grade)].color;
+QColor shade(const Rgb& c) {
     return QColor(c.r, c.g, c.b).darker(115);
-}
-
-QColor gradeColor(double diameterMm) {
-    const int g = GradeTable::threeClass().classify(diameterMm);
-    return binColor(std::clamp(g, 0, 2));
 }
 
 } // namespace
@@ -39,6 +32,25 @@ CellView::CellView(const ArmModel& arm, const CellLayout& layout, const PickPlac
     setObjectName(QStringLiteral("cellView"));
     setMinimumSize(300, 200);
     angles_.jointsRad = pick.waitPose;
+}
+
+void CellView::setGrading(const DetectorConfig& grading) {
+    // Paper mode grades by sensor area; the scene's truth is drawn by the three classes it
+    // stands for.
+    table_ = grading.mode == GradingMode::Physical ? grading.table : GradeTable::threeClass();
+    update();
+}
+
+QColor CellView::fruitColor(double diameterMm) const {
+    const int g = table_.classify(diameterMm);
+    return shade(g >= 0 ? table_.grades[std::size_t(g)].color : kUngradedColor);
+}
+
+QColor CellView::binColor(int bin) const {
+    for (const Grade& g : table_.grades)
+        if (g.bin == bin)
+            return shade(g.color);
+    return QColor(160, 160, 160); // a bin no grade goes to
 }
 
 void CellView::setSnapshot(const CellSnapshot& snapshot) {
@@ -89,7 +101,7 @@ void CellView::paintEvent(QPaintEvent*) {
     }
     for (const SceneFruit& f : snapshot_.onTable) {
         p.setPen(Qt::black);
-        p.setBrush(gradeColor(f.diameterMm()));
+        p.setBrush(fruitColor(f.diameterMm()));
         p.drawEllipse(toTop({f.xyMm.x(), f.xyMm.y(), 0}), f.radiusMm * s, f.radiusMm * s);
     }
     const std::vector<Eigen::Vector3d> pts = chain(arm_, angles_.jointsRad);
@@ -102,7 +114,7 @@ void CellView::paintEvent(QPaintEvent*) {
     p.drawEllipse(arm.front(), 8, 8);
     if (snapshot_.held) {
         p.setPen(Qt::black);
-        p.setBrush(gradeColor(snapshot_.held->diameterMm()));
+        p.setBrush(fruitColor(snapshot_.held->diameterMm()));
         p.drawEllipse(arm.back(), snapshot_.held->radiusMm * s, snapshot_.held->radiusMm * s);
     }
 

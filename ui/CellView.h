@@ -19,6 +19,9 @@ class CellView : public QWidget {
 
     void setSnapshot(const CellSnapshot& snapshot);
     void setAngles(const ServoAngles& actual);
+    // The grading in force: a fruit is drawn in the colour of its true grade, a bin in that of
+    // the first grade it takes.
+    void setGrading(const DetectorConfig& grading);
 
     QSize sizeHint() const override { return {420, 300}; }
 
@@ -32,6 +35,10 @@ class CellView : public QWidget {
     Eigen::AlignedBox2d view_;
     CellSnapshot snapshot_;
     ServoAngles angles_;
+    GradeTable table_ = GradeTable::threeClass();
+
+    QColor fruitColor(double diameterMm) const;
+    QColor binColor(int bin) const;
 };
 
 } // namespace sorter::ui

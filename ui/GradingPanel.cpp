@@ -34,7 +34,7 @@ namespace {
 
 constexpr double kAreaStep = 1e-4; // mm^2 per slider step
 constexpr double kDiameterStep = 0.5;
-constexpr double kMaxDiameterMm = 250;
+constexpr double kMaxDiameterMm = 500;
 enum Column { kName, kFrom, kTo, kBin, kColour, kColumns };
 
 QColor toQColor(const Rgb& c) {
@@ -50,7 +50,7 @@ void paintSwatch(QPushButton* b, const Rgb& c) {
 
 QDoubleSpinBox* diameterBox(QWidget* parent) {
     auto* s = new QDoubleSpinBox(parent);
-    s->setDecimals(1);
+    s->setDecimals(2); // a file's bounds as written; the arrows step by half a millimetre
     s->setRange(0, kMaxDiameterMm);
     s->setSingleStep(kDiameterStep);
     s->setSuffix(QStringLiteral(" mm"));
@@ -257,8 +257,12 @@ GradingPanel::GradingPanel(const DetectorConfig& initial, QWidget* parent)
         if (updating_)
             return;
         config_.mode = GradingMode(mode_->currentData().toInt());
+        const bool dropped = !problem_.isEmpty() && config_.mode == GradingMode::Paper;
         showConfig();
         emitChange();
+        if (dropped)
+            note_->setText(note_->text() +
+                           tr(" (The grade table edit that was not applied has been dropped.)"));
     });
     showConfig();
 }
@@ -287,11 +291,9 @@ QStringList GradingPanel::binNames() const {
         return {tr("small"), tr("medium"), tr("large")};
     QStringList bins;
     for (int b = 0; b < kBinCount; ++b) {
-        QStringList names;
-        for (const Grade& g : config_.table.grades)
-            if (g.bin == b)
-                names << QString::fromStdString(g.name);
-        bins << (names.size() == 1 ? names.front() : tr("bin %1").arg(b + 1));
+        const std::vector<std::string> names = config_.table.gradesInBin(b);
+        bins << (names.size() == 1 ? QString::fromStdString(names.front())
+                                   : tr("bin %1").arg(b + 1));
     }
     return bins;
 }
@@ -303,9 +305,8 @@ QString GradingPanel::binLegend() const {
     bool shared = false;
     for (int b = 0; b < kBinCount; ++b) {
         QStringList names;
-        for (const Grade& g : config_.table.grades)
-            if (g.bin == b)
-                names << QString::fromStdString(g.name);
+        for (const std::string& n : config_.table.gradesInBin(b))
+            names << QString::fromStdString(n);
         shared = shared || names.size() != 1;
         parts << tr("bin %1 takes %2")
                      .arg(b + 1)
@@ -362,6 +363,11 @@ void GradingPanel::buildGradeRows() {
     updating_ = true;
     const int n = int(draft_.grades.size());
     const int selected = selectedGrade();
+    // The old rows' widgets go with deleteLater(): unnamed now, so that a name finds a live one.
+    for (int r = 0; r < grades_->rowCount(); ++r)
+        for (int c = kFrom; c < kColumns; ++c)
+            if (QWidget* w = grades_->cellWidget(r, c))
+                w->setObjectName(QString());
     grades_->clearContents();
     grades_->setRowCount(n);
     for (int r = 0; r < n; ++r) {
@@ -375,7 +381,10 @@ void GradingPanel::buildGradeRows() {
         from->setObjectName(QStringLiteral("gradeFrom%1").arg(r));
         QDoubleSpinBox* to = diameterBox(grades_);
         to->setObjectName(QStringLiteral("gradeTo%1").arg(r));
-        to->setSpecialValueText(tr("no limit")); // 0: no upper bound (no grade ends at 0 mm)
+        if (r + 1 == n) // the last grade may be open above: 0 stands for no upper bound
+            to->setSpecialValueText(tr("no limit"));
+        else
+            to->setMinimum(0.01);
         auto* bin = new QSpinBox(grades_);
         bin->setObjectName(QStringLiteral("gradeBin%1").arg(r));
         bin->setRange(1, kBinCount);
@@ -427,7 +436,7 @@ void GradingPanel::buildGradeRows() {
     grades_->setFixedHeight(h);
     grades_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     updating_ = false;
-    grades_->selectRow(selected >= 0 && selected < n ? selected : std::min(1, n - 1));
+    grades_->selectRow(selected >= 0 ? std::min(selected, n - 1) : std::min(1, n - 1));
     showGradeValues();
 }
 
@@ -507,8 +516,8 @@ void GradingPanel::editGrade(const std::function<void(GradeTable&)>& change) {
         buildGradeRows();
     else
         showGradeValues();
-    if (const std::string bad = draft_.validate(); !bad.empty()) {
-        showProblem(QString::fromStdString(bad));
+    if (const QString bad = tableProblem(draft_); !bad.isEmpty()) {
+        showProblem(bad);
         replot();
         return;
     }
@@ -519,6 +528,25 @@ void GradingPanel::editGrade(const std::function<void(GradeTable&)>& change) {
     config_.table = draft_;
     replot();
     emit configChanged(config_);
+}
+
+QString GradingPanel::tableProblem(const GradeTable& t) {
+    // In the editor's words (From, To); the file's rule stays GradeTable::validate().
+    for (std::size_t i = 0; i < t.grades.size(); ++i) {
+        const Grade& g = t.grades[i];
+        const QString name = QString::fromStdString(g.name);
+        if (g.name.empty())
+            return tr("grade %1 has no name").arg(i + 1);
+        if (!(g.maxMm > g.minMm))
+            return tr("'%1': From must be below To").arg(name);
+        if (i > 0 && g.minMm < t.grades[i - 1].maxMm)
+            return tr("'%1' begins at %2 mm, before '%3' ends (%4 mm): grades must not overlap")
+                .arg(name)
+                .arg(g.minMm)
+                .arg(QString::fromStdString(t.grades[i - 1].name))
+                .arg(t.grades[i - 1].maxMm);
+    }
+    return QString::fromStdString(t.validate());
 }
 
 void GradingPanel::showProblem(const QString& why) {

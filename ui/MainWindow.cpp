@@ -130,8 +130,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     if (!cell.profileFolders.isEmpty())
         grading_->setGradeTableFolder(QDir::cleanPath(
             QDir(cell.profileFolders.first()).filePath(QStringLiteral("../grades"))));
-    live_->setGradeNames(grading_->gradeNames());
-    stats_->setBins(grading_->binNames(), grading_->binLegend());
+    showGrading();
     tabs_->addTab(scrolled(grading_, tabs_), tr("Grading"));
     jog_ = new JogPanel(cell.config.map, cell.config.pick, tabs_);
     tabs_->addTab(scrolled(jog_, tabs_), tr("Jog"));
@@ -189,8 +188,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
             [this] { toLoop([l = cell_.loop] { l->resetStatistics(); }); });
     connect(grading_, &GradingPanel::configChanged, this, [this](const DetectorConfig& c) {
         cell_.config.detector = c;
-        live_->setGradeNames(grading_->gradeNames());
-        stats_->setBins(grading_->binNames(), grading_->binLegend());
+        showGrading();
         toLoop([l = cell_.loop, c] { l->setDetectorConfig(c); });
         emit gradingChanged(c);
     });
@@ -334,6 +332,13 @@ void MainWindow::refreshProfiles() {
     grading_->setProfiles(findProfiles(folders), profileName_);
 }
 
+void MainWindow::showGrading() {
+    // Everything that names or colours the grades follows the grading panel.
+    live_->setGradeNames(grading_->gradeNames());
+    stats_->setBins(grading_->binNames(), grading_->binLegend());
+    cellView_->setGrading(grading_->config());
+}
+
 QString MainWindow::gradingProblem() const {
     return grading_->problem();
 }
@@ -409,8 +414,7 @@ void MainWindow::setGrading(const DetectorConfig& config) {
         return;
     cell_.config.detector = config;
     grading_->setConfig(config);
-    live_->setGradeNames(grading_->gradeNames());
-    stats_->setBins(grading_->binNames(), grading_->binLegend());
+    showGrading();
     toLoop([l = cell_.loop, config] { l->setDetectorConfig(config); });
 }
 

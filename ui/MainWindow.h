@@ -86,6 +86,7 @@ class MainWindow : public QMainWindow {
     void cellFileSaved(const QString& path);
 
   private:
+    void showGrading();
     void buildToolBar();
     void onLoopState(LoopState state, const QString& message);
     void onServoState(ServoState state, const QString& message);

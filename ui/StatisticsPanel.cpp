@@ -48,7 +48,7 @@ int StatisticsPanel::tableValue(int row, int column) const {
 }
 
 void StatisticsPanel::setBins(const QStringList& labels, const QString& legend) {
-    table_->setVerticalHeaderLabels(QStringList(labels.mid(0, 3)) << tr("rate"));
+    table_->setVerticalHeaderLabels(QStringList(labels.mid(0, kBinCount)) << tr("rate"));
     legend_->setText(legend);
     legend_->setVisible(!legend.isEmpty());
 }
@@ -59,7 +59,7 @@ void StatisticsPanel::setStatistics(const LoopStatistics& s) {
         item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
         table_->setItem(r, c, item);
     };
-    for (int r = 0; r < 3; ++r) {
+    for (int r = 0; r < kBinCount; ++r) {
         const ClassCounts& c = s.perClass[std::size_t(r)];
         const int v[5] = {c.tests, c.positioned, c.grasped, c.sorted, c.classified};
         for (int k = 0; k < 5; ++k)
@@ -77,14 +77,16 @@ void StatisticsPanel::setStatistics(const LoopStatistics& s) {
     put(3, 4, s.simulated ? rate(t.classified) : QStringLiteral("-"));
     const double last = s.cycleTimesS.empty() ? 0 : s.cycleTimesS.back();
     summary_->setText(tr("Cycle time: last %1 s, mean %2 s, p95 %3 s.  %4 fruit/min.  Attempts "
-                         "%5, skipped %6, grasp height correction %7 mm.")
+                         "%5, skipped %6 (%8 outside every grade), grasp height correction %7 "
+                         "mm.")
                           .arg(last, 0, 'f', 2)
                           .arg(s.meanCycleS(), 0, 'f', 2)
                           .arg(s.percentileCycleS(95), 0, 'f', 2)
                           .arg(s.fruitPerMinute(), 0, 'f', 1)
                           .arg(s.attempts)
                           .arg(s.skipped)
-                          .arg(s.graspHeightCorrectionMm, 0, 'f', 0));
+                          .arg(s.graspHeightCorrectionMm, 0, 'f', 0)
+                          .arg(s.outOfGrade));
 }
 
 } // namespace sorter::ui

@@ -21,7 +21,7 @@
 namespace sorter::cli {
 namespace {
 
-const char* kClassNames[3] = {"small", "medium", "large"};
+const char* kClassNames[kBinCount] = {"small", "medium", "large"}; // the bins, in order
 
 double rate(int n, int d) {
     return d > 0 ? double(n) / double(d) : 0.0;
@@ -214,6 +214,14 @@ int runRunSim(const QStringList& args) {
     servoThread.wait(5000);
 
     const ClassCounts t = stats.total();
+    // What each bin (small, medium, large: per_class's rows) takes.
+    QJsonObject bins;
+    for (int b = 0; b < kBinCount; ++b) {
+        QJsonArray names;
+        for (const std::string& n : table.gradesInBin(b))
+            names.append(QString::fromStdString(n));
+        bins.insert(QLatin1String(kClassNames[b]), names);
+    }
     QJsonObject perClass;
     for (int c = 0; c < 3; ++c) {
         const ClassCounts& k = stats.perClass[std::size_t(c)];
@@ -239,6 +247,8 @@ int runRunSim(const QStringList& args) {
         {QStringLiteral("fruit_per_minute"), std::round(stats.fruitPerMinute() * 100) / 100},
         {QStringLiteral("fruits"), t.tests},
         {QStringLiteral("grade_table"), QString::fromStdString(table.name)},
+        {QStringLiteral("bins"), bins},
+        {QStringLiteral("out_of_grade"), stats.outOfGrade},
         {QStringLiteral("attempts"), stats.attempts},
         {QStringLiteral("skipped"), stats.skipped},
         {QStringLiteral("servo_error_deg"), errors},
@@ -246,25 +256,34 @@ int runRunSim(const QStringList& args) {
         {QStringLiteral("wall_time_s"), std::round(wallS * 100) / 100}};
     if (!failure.isEmpty())
         return cmd.failure(failure, out);
-    if (t.tests < int(*fruits))
-        return cmd.failure(
-            QStringLiteral("only %1 of %2 fruit were handled").arg(t.tests).arg(*fruits), out);
+    if (t.tests + stats.outOfGrade < int(*fruits))
+        return cmd.failure(QStringLiteral("only %1 of %2 fruit were handled")
+                               .arg(t.tests + stats.outOfGrade)
+                               .arg(*fruits),
+                           out);
     QString text = cycleLines.join(QLatin1Char('\n')) + QLatin1Char('\n');
     text += QStringLiteral("\n%1 %2 %3 %4 %5\n")
-                .arg(QStringLiteral("class"), -8)
+                .arg(QStringLiteral("bin"), -8)
                 .arg(QStringLiteral("tests"), 6)
                 .arg(QStringLiteral("positioned"), 11)
                 .arg(QStringLiteral("grasped"), 8)
                 .arg(QStringLiteral("sorted"), 7);
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < kBinCount; ++c) {
         const ClassCounts& k = stats.perClass[std::size_t(c)];
-        text += QStringLiteral("%1 %2 %3 %4 %5\n")
+        QStringList takes;
+        for (const std::string& n : table.gradesInBin(c))
+            takes << QString::fromStdString(n);
+        text += QStringLiteral("%1 %2 %3 %4 %5   takes %6\n")
                     .arg(QLatin1String(kClassNames[c]), -8)
                     .arg(k.tests, 6)
                     .arg(k.positioned, 11)
                     .arg(k.grasped, 8)
-                    .arg(k.sorted, 7);
+                    .arg(k.sorted, 7)
+                    .arg(takes.isEmpty() ? QStringLiteral("no grade") : takes.join(", "));
     }
+    if (stats.outOfGrade > 0)
+        text += QStringLiteral("%1 fruit outside every grade left on the table\n")
+                    .arg(stats.outOfGrade);
     text += QStringLiteral("rates: positioning %1, grasping %2 (first attempt %3), sorting %4, "
                            "classification %5\ncycle time mean %6 s, p95 %7 s; %8 fruit per "
                            "minute (%9 s of wall time)\n")

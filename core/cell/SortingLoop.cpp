@@ -430,20 +430,15 @@ bool SortingLoop::refill() {
 }
 
 bool SortingLoop::clearLeftovers() {
-    // Simulation: the fruit the arm left are taken off by the operator, as on a line, so that the
-    // run goes on with room for the next batch.
-    if (!world_ || givenUp_.empty())
+    // Simulation of a run in batches: the fruit the arm left are taken off by the operator, as on
+    // a line, so that the run goes on with room for the next batch. Otherwise they stay, and the
+    // loop says why when it stops.
+    if (!world_ || config_.totalFruit <= 0 || givenUp_.empty())
         return false;
     std::vector<SceneFruit>& fruits = world_->scene().fruits;
     const std::size_t before = fruits.size();
     fruits.erase(std::remove_if(fruits.begin(), fruits.end(),
-                                [&](const SceneFruit& f) {
-                                    return std::any_of(givenUp_.begin(), givenUp_.end(),
-                                                       [&](const Eigen::Vector2d& p) {
-                                                           return (p - f.xyMm).norm() <
-                                                                  config_.matchRadiusMm;
-                                                       });
-                                }),
+                                [&](const SceneFruit& f) { return givenUpAt(f.xyMm); }),
                  fruits.end());
     givenUp_.clear();
     const std::size_t removed = before - fruits.size();
@@ -549,26 +544,32 @@ void SortingLoop::publishCell() {
     emit cellChanged(s);
 }
 
+bool SortingLoop::givenUpAt(const Eigen::Vector2d& tableMm) const {
+    return std::any_of(givenUp_.begin(), givenUp_.end(), [&](const Eigen::Vector2d& p) {
+        return (p - tableMm).norm() < config_.matchRadiusMm;
+    });
+}
+
 QString SortingLoop::leftOnTable(const std::vector<Detection>& found) const {
     // What the operator must take away by hand, and why the loop would not.
     std::map<std::string, int> why;
     for (const Detection& d : found) {
-        if (d.usable() && d.grade >= 0)
-            continue;
         if (!d.located)
             ++why["not located"];
         else if (d.flags != kFlagNone)
             for (const std::string& f : flagNames(d.flags))
                 ++why[f];
-        else
-            ++why["outside every grade"];
+        else if (d.grade < 0)
+            ++why["outside every grade (widen the grade table to sort them)"];
+        else if (givenUpAt(d.tableMm.head<2>()))
+            ++why["given up (out of reach, or not held after every attempt)"];
     }
     if (why.empty())
         return {};
     QStringList parts;
     for (const auto& [reason, n] : why)
         parts << QStringLiteral("%1 %2").arg(n).arg(QString::fromStdString(reason));
-    return QStringLiteral("; still seen and left for the operator: ") +
+    return QStringLiteral("; left on the table for the operator to take away: ") +
            parts.join(QStringLiteral(", "));
 }
 
@@ -652,12 +653,39 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     });
     const std::optional<Target> retrying = retry_;
 
+    // A place given up is free again once no fruit is seen there (the operator took it away).
+    givenUp_.erase(
+        std::remove_if(givenUp_.begin(), givenUp_.end(),
+                       [&](const Eigen::Vector2d& p) {
+                           return std::none_of(found.begin(), found.end(), [&](const Detection& d) {
+                               return d.located &&
+                                      (d.tableMm.head<2>() - p).norm() < config_.matchRadiusMm;
+                           });
+                       }),
+        givenUp_.end());
+    // A fruit outside every grade has no bin: it is left once, with the reason, and counted.
+    for (const Detection& d : found) {
+        if (!d.usable() || d.grade >= 0 || givenUpAt(d.tableMm.head<2>()))
+            continue;
+        givenUp_.push_back(d.tableMm.head<2>());
+        {
+            QMutexLocker lock(&statsMutex_);
+            ++stats_.skipped;
+        }
+        Target left;
+        left.detection = d;
+        identify(left);
+        finishTest(left, false, -1,
+                   QStringLiteral("outside every grade (%1 mm): take it away, or widen the grade "
+                                  "table to sort it")
+                       .arg(d.diameterMm, 0, 'f', 1)
+                       .toStdString(),
+                   0);
+    }
+
     for (int i : order) {
         const Detection& d = found[std::size_t(i)];
-        const bool given = std::any_of(givenUp_.begin(), givenUp_.end(), [&](const auto& p) {
-            return (p - d.tableMm.head<2>()).norm() < config_.matchRadiusMm;
-        });
-        if (given)
+        if (givenUpAt(d.tableMm.head<2>()))
             continue;
         Target t;
         t.detection = d;
@@ -670,6 +698,7 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
         const double search =
             k == 0 ? 0.0 : ((k + 1) / 2) * config_.retryHeightStepMm * (k % 2 == 1 ? 1.0 : -1.0);
         const int bin = config_.detector.binOf(d.grade);
+        t.bin = bin;
         // At the edge of the reach a shifted grasp may be out of it: then nearer the detected
         // height.
         Result<PickPlan> plan = Result<PickPlan>::failure("no grasp height tried");
@@ -707,8 +736,8 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
         t.plan = plan.value();
         if (isRetry) {
             t.fruitId = retrying->fruitId;
-            t.trueGrade = retrying->trueGrade;
             t.trueDiameterMm = retrying->trueDiameterMm;
+            judge(t); // by the grading in force now, as the plan's bin is
             t.positionedWell = retrying->positionedWell;
         } else {
             identify(t);
@@ -741,14 +770,22 @@ void SortingLoop::identify(Target& t) const {
     }
     if (nearest && best < config_.matchRadiusMm) {
         t.fruitId = nearest->id;
-        // Graded by the table in force (physical mode), or by the three classes' true diameters
-        // (paper mode, whose area thresholds stand for them).
         t.trueDiameterMm = nearest->diameterMm();
-        t.trueGrade = trueGrade(*nearest, config_.detector.mode == GradingMode::Physical
-                                              ? config_.detector.table
-                                              : GradeTable::threeClass());
+        judge(t);
         t.positionedWell = (nearest->centreTableMm() - t.detection.tableMm).norm() < 5.0;
     }
+}
+
+void SortingLoop::judge(Target& t) const {
+    if (t.fruitId < 0)
+        return;
+    // Graded by the table in force (physical mode), or by the three classes' true diameters
+    // (paper mode, whose area thresholds stand for them).
+    const DetectorConfig& c = config_.detector;
+    t.trueGrade = c.mode == GradingMode::Physical
+                      ? c.table.classify(t.trueDiameterMm)
+                      : GradeTable::threeClass().classify(t.trueDiameterMm);
+    t.trueBin = c.binOf(t.trueGrade);
 }
 
 void SortingLoop::runStep() {
@@ -915,16 +952,18 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.attempt = t.attempt;
     r.positioned = t.positionedWell;
     r.grasped = grasped;
-    // Counted by bin: where the fruit belongs (simulation) or where it was sent (hardware).
-    const int trueBin = config_.detector.binOf(t.trueGrade);
-    const int cls = world_ ? trueBin : config_.detector.binOf(t.detection.grade);
-    r.sorted = grasped && (world_ ? bin >= 0 && bin == trueBin : true);
+    // Counted by bin: where the fruit belongs (simulation; where it was sent when it belongs
+    // nowhere) or where it was sent (hardware).
+    const int cls = world_ && t.trueBin >= 0 ? t.trueBin : t.bin;
+    r.sorted = grasped && (world_ ? bin >= 0 && bin == t.trueBin : true);
     r.reason = reason;
     r.cycleTimeS = cycleTimeS;
     LoopStatistics copy;
     {
         QMutexLocker lock(&statsMutex_);
-        if (cls >= 0 && cls < 3) {
+        if (cls < 0 || cls >= kBinCount) {
+            ++stats_.outOfGrade; // left, and rightly: it belongs in no bin
+        } else {
             ClassCounts& c = stats_.perClass[std::size_t(cls)];
             ++c.tests;
             c.positioned += r.positioned;

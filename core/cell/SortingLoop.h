@@ -68,12 +68,14 @@ struct ClassCounts {
     int tests = 0, positioned = 0, grasped = 0, sorted = 0, classified = 0;
 };
 
-// The paper's Table 5, plus cycle times. Per class by the fruit's true grade in simulation, by its
-// detected grade on hardware (where classification cannot be checked).
+// The paper's Table 5, plus cycle times. Per bin: the bin the fruit's true size calls for in
+// simulation (or, for a fruit truly outside every grade, the bin it was sent to); the bin it was
+// sent to on hardware (where classification cannot be checked).
 struct LoopStatistics {
-    std::array<ClassCounts, 3> perClass{};
+    std::array<ClassCounts, kBinCount> perClass{};
     std::vector<double> cycleTimesS; // every cycle, failed attempts included
     int attempts = 0, firstAttemptGrasps = 0, skipped = 0;
+    int outOfGrade = 0; // fruit left on the table because they are outside every grade (and are)
     double graspHeightCorrectionMm = 0;
     bool simulated = false;
 
@@ -175,15 +177,19 @@ class SortingLoop : public QObject {
 
   private:
     QString leftOnTable(const std::vector<Detection>& found) const;
+    bool givenUpAt(const Eigen::Vector2d& tableMm) const;
     struct Target {
         Detection detection;
         Eigen::Vector3d baseMm;
         PickPlan plan;
         int fruitId = -1, trueGrade = -1, attempt = 1;
+        int bin = -1, trueBin = -1; // where it was sent, and where it belongs (simulation)
         double trueDiameterMm = 0;
         double heightOffsetMm = 0; // added to the grasp height
         bool positionedWell = false;
     };
+    // The true grade and bin of a found fruit, by the grading in force (simulation).
+    void judge(Target& t) const;
     struct Pending { // a cycle whose outcome the next frame tells
         Target target;
         double cycleTimeS = 0;

@@ -168,6 +168,11 @@ void TestServoSim::runSimReportsThePapersTable() {
         return byBin[QLatin1String(c)].toObject()[QLatin1String("tests")].toInt();
     };
     QCOMPARE(binTests("small") + binTests("medium") + binTests("large"), 12);
+    QCOMPARE(coded.json[QLatin1String("out_of_grade")].toInt(), 0); // codes cover 35 mm and up
+    QCOMPARE(coded.json[QLatin1String("bins")].toObject()[QLatin1String("small")].toArray(),
+             (QJsonArray{"code 7", "code 6"}));
+    QCOMPARE(r.json[QLatin1String("bins")].toObject()[QLatin1String("large")].toArray(),
+             (QJsonArray{"large"}));
     QVERIFY(binTests("medium") > 4);
     QVERIFY(binTests("large") < 4);
     // (No sorting rate is asserted here: codes 5 | 4 and 4 | 3 cut through the simulated sizes,

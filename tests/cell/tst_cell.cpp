@@ -395,7 +395,23 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
         5000);
     QCOMPARE(cell.loop->state(), LoopState::Idle);
     QCOMPARE(int(cell.loop->world()->scene().fruits.size()), 3);
-    QCOMPARE(cell.cycles->count(), 0);
+    // Each is left once with its reason, and counted as left rightly (truly outside, too).
+    QCOMPARE(cell.cycles->count(), 3);
+    for (const auto& args : *cell.cycles) {
+        const auto r = args.at(0).value<CycleReport>();
+        QVERIFY(!r.grasped);
+        QVERIFY2(QString::fromStdString(r.reason).contains(QLatin1String("outside every grade")),
+                 r.reason.c_str());
+    }
+    const LoopStatistics stats = cell.loop->statistics();
+    QCOMPARE(stats.outOfGrade, 3);
+    QCOMPARE(stats.skipped, 3);
+    QCOMPARE(stats.total().tests, 0);
+    // Started again: the same fruit are not counted twice.
+    cell.call([l = cell.loop] { l->start(); });
+    QTest::qWait(500);
+    QCOMPARE(cell.loop->state(), LoopState::Idle);
+    QCOMPARE(cell.cycles->count(), 3);
 }
 
 void TestCell::eStopStopsASortAtOnceAndNeedsRearming() {

@@ -223,9 +223,11 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
         QCOMPARE(seven.table.grades[i].color, codes->grades[i].color);
         QCOMPARE(seven.table.grades[i].bin, codes->grades[i].bin);
     }
-    // A damaged table setting: the defaults, not part of it.
+    // A damaged table setting: the defaults, not part of it, and the reason.
     s.setValue(QStringLiteral("grading/grade_table"), QStringLiteral("name: x\ngrades: [ {"));
-    QCOMPARE(app::loadGrading(s, DetectorConfig{}).table.grades.size(), size_t(3));
+    QString why;
+    QCOMPARE(app::loadGrading(s, DetectorConfig{}, &why).table.grades.size(), size_t(3));
+    QVERIFY2(why.contains(QLatin1String("grade table setting")), qPrintable(why));
     QCOMPARE(app::loadGrading(s, DetectorConfig{}).mode, DetectorConfig{}.mode);
     app::saveGrading(s, c);
     // G above M is not a grading: the defaults stand, nothing half-applied.
@@ -500,10 +502,12 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
     // (code 5 follows the shared bound, as it does back down below).
     rig.find<QDoubleSpinBox>(QStringLiteral("gradeFrom3"))->setValue(70.0);
     QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo2"))->value(), 70.0);
-    QVERIFY(rig.window->gradingProblem().contains(QLatin1String("min_mm < max_mm")));
+    QVERIFY2(
+        rig.window->gradingProblem().contains(QLatin1String("'code 4': From must be below To")),
+        qPrintable(rig.window->gradingProblem()));
     QVERIFY(rig.find<QLabel>(QStringLiteral("gradingNote"))->text().startsWith("Not applied"));
-    QTest::qWait(300);
-    QVERIFY(gradedBy(moved)); // the overlay keeps the last valid table
+    auto* panel = rig.find<ui::GradingPanel>(QStringLiteral("gradingPanel"));
+    QCOMPARE(panel->config().table.grades[3].minMm, 66.0); // the table in use is the last valid
     rig.find<QDoubleSpinBox>(QStringLiteral("gradeFrom3"))->setValue(57.0);
     moved.grades[2].maxMm = moved.grades[3].minMm = 57.0; // the shared bound moved back too
     QCOMPARE(rig.window->gradingProblem(), QString());
@@ -512,7 +516,6 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
 
     // A grade's bin: code 4 to bin 3. The statistics say which grades each bin takes.
     rig.find<QSpinBox>(QStringLiteral("gradeBin3"))->setValue(3);
-    auto* panel = rig.find<ui::GradingPanel>(QStringLiteral("gradingPanel"));
     QCOMPARE(panel->config().table.grades[3].bin, 2);
     auto* legend = rig.find<QLabel>(QStringLiteral("statisticsBins"));
     QVERIFY2(legend->text().contains(QLatin1String("bin 2 takes code 5;")),
@@ -530,9 +533,22 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
     QCOMPARE(rig.window->gradingProblem(), QString());
     QCOMPARE(panel->config().table.grades.size(), size_t(8));
     QCOMPARE(panel->config().table.grades[6].maxMm, 112.0); // code 1 now ends where it begins
+    // Only the last grade may be open above ("no limit" is 0 in its To box).
+    QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo7"))->specialValueText(),
+             QStringLiteral("no limit"));
+    QVERIFY(rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo6"))->minimum() > 0);
+    rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo7"))->setValue(0);
+    QVERIFY(std::isinf(panel->config().table.grades[7].maxMm));
     rig.find<QPushButton>(QStringLiteral("removeGrade"))->click(); // the new one, selected
     QCOMPARE(table->rowCount(), 7);
     QCOMPARE(panel->config().table.grades.back().name, std::string("code 1"));
+    QCOMPARE(table->selectedItems().front()->row(), 6); // the new last grade, not another
+    // A middle grade removed leaves a gap (fruit there stay on the table), not an error.
+    table->selectRow(2);
+    rig.find<QPushButton>(QStringLiteral("removeGrade"))->click();
+    QCOMPARE(panel->config().table.grades.size(), size_t(6));
+    QCOMPARE(panel->config().table.classify(50.0), -1);
+    QCOMPARE(rig.window->gradingProblem(), QString());
     QCOMPARE(rig.window->gradingProblem(), QString());
 }
 
