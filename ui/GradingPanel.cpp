@@ -71,6 +71,7 @@ GradingPanel::GradingPanel(const DetectorConfig& initial, QWidget* parent)
     mode_->addItem(tr("Physical: diameter (mm)"), int(GradingMode::Physical));
     profile_ = new QComboBox(this);
     profile_->setObjectName(QStringLiteral("profile"));
+    profile_->setPlaceholderText(tr("(none: the grading as set here)"));
     auto* saveProfile = new QPushButton(tr("Save as..."), this);
     saveProfile->setObjectName(QStringLiteral("saveProfile"));
     auto* profileRow = new QHBoxLayout;

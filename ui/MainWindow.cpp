@@ -15,6 +15,7 @@
 
 #include <QDir>
 #include <QDockWidget>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -127,9 +128,15 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     tabs_->addTab(run, tr("Run"));
 
     grading_ = new GradingPanel(cell.config.detector, tabs_);
-    if (!cell.profileFolders.isEmpty())
-        grading_->setGradeTableFolder(QDir::cleanPath(
-            QDir(cell.profileFolders.first()).filePath(QStringLiteral("../grades"))));
+    // "Open table..." starts in the shipped grade tables: beside the first shipped profiles
+    // folder that exists (the source tree's, or the installed one).
+    for (const QString& f : cell.profileFolders) {
+        const QString grades = QDir::cleanPath(QDir(f).filePath(QStringLiteral("../grades")));
+        if (QFileInfo(grades).isDir()) {
+            grading_->setGradeTableFolder(grades);
+            break;
+        }
+    }
     showGrading();
     tabs_->addTab(scrolled(grading_, tabs_), tr("Grading"));
     jog_ = new JogPanel(cell.config.map, cell.config.pick, tabs_);
