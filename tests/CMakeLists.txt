@@ -39,6 +39,8 @@ set_tests_properties(tst_cell PROPERTIES TIMEOUT 300)
 sorter_add_test(tst_servocontroller hw/tst_servocontroller.cpp integration sorter_hw sorter_io)
 set_tests_properties(tst_servocontroller PROPERTIES TIMEOUT 120)
 
+sorter_add_test(tst_labellayout ui/tst_labellayout.cpp unit sorter_ui)
+set_tests_properties(tst_labellayout PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 sorter_add_test(tst_mainwindow ui/tst_mainwindow.cpp gui sorter_runtime sorter_ui opencv_imgcodecs)
 set_tests_properties(tst_mainwindow PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen TIMEOUT 300)
 target_compile_definitions(tst_mainwindow PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")

@@ -8,6 +8,7 @@ add_library(sorter_ui STATIC
   ConnectionPanel.h ConnectionPanel.cpp
   GradingPanel.h GradingPanel.cpp
   JogPanel.h JogPanel.cpp
+  LabelLayout.h LabelLayout.cpp
   LiveView.h LiveView.cpp
   LogPanel.h LogPanel.cpp
   MainWindow.h MainWindow.cpp

@@ -1,12 +1,16 @@
 // Live view painting: the image scaled to fit (times the zoom), overlays in image coordinates.
 #include "LiveView.h"
 
+#include "LabelLayout.h"
+
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
 #include <QWheelEvent>
 
 #include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 
 namespace sorter::ui {
 
@@ -82,22 +86,42 @@ void LiveView::paintEvent(QPaintEvent*) {
     p.resetTransform();
     p.setFont(font);
     const QFontMetrics fm(font);
-    for (int i = 0; i < int(frame_.detections.size()); ++i) {
-        const Detection& d = frame_.detections[std::size_t(i)];
+    std::vector<QRectF> fruitBoxes;
+    std::vector<QSizeF> sizes;
+    QStringList texts;
+    for (const Detection& d : frame_.detections) {
         const QString grade = d.grade >= 0 && d.grade < gradeNames_.size()
                                   ? gradeNames_[d.grade]
                                   : (d.flags ? tr("flagged") : tr("ungraded"));
-        const QString text = QStringLiteral("%1 %2 mm (%3, %4)")
-                                 .arg(grade)
-                                 .arg(d.diameterMm, 0, 'f', 1)
-                                 .arg(d.tableMm.x(), 0, 'f', 0)
-                                 .arg(d.tableMm.y(), 0, 'f', 0);
-        const QPointF at = T.map(QPointF(d.centroidPx.x(), d.centroidPx.y()));
-        const QRectF box(at.x() - fm.horizontalAdvance(text) / 2.0 - 3, at.y() + 10,
-                         fm.horizontalAdvance(text) + 6, fm.height() + 2);
+        texts << QStringLiteral("%1 %2 mm (%3, %4)")
+                     .arg(grade)
+                     .arg(d.diameterMm, 0, 'f', 1)
+                     .arg(d.tableMm.x(), 0, 'f', 0)
+                     .arg(d.tableMm.y(), 0, 'f', 0);
+        QRectF box(QPointF(d.centroidPx.x(), d.centroidPx.y()), QSizeF(0, 0));
+        for (const cv::Point& q : d.outline)
+            box |= QRectF(q.x, q.y, 1, 1);
+        fruitBoxes.push_back(T.mapRect(box));
+        sizes.emplace_back(fm.horizontalAdvance(texts.back()) + 6, fm.height() + 2);
+    }
+    // Labels clear of each other, next to their fruit, inside the view (below the HUD line).
+    const std::vector<QRectF> boxes =
+        placeLabels(fruitBoxes, sizes, QRectF(rect()).adjusted(2, fm.height() + 14, -2, -2));
+    for (int i = 0; i < int(boxes.size()); ++i) {
+        const Detection& d = frame_.detections[std::size_t(i)];
+        const QRectF& box = boxes[std::size_t(i)];
+        const QRectF& fruit = fruitBoxes[std::size_t(i)];
+        if (!box.adjusted(-4, -4, 4, 4).intersects(fruit)) { // set apart: a line to its fruit
+            const QPointF from(std::clamp(fruit.center().x(), box.left(), box.right()),
+                               std::clamp(fruit.center().y(), box.top(), box.bottom()));
+            const QPointF to(std::clamp(from.x(), fruit.left(), fruit.right()),
+                             std::clamp(from.y(), fruit.top(), fruit.bottom()));
+            p.setPen(QPen(QColor(d.color.r, d.color.g, d.color.b).lighter(130), 1));
+            p.drawLine(from, to);
+        }
         p.fillRect(box, QColor(0, 0, 0, 150));
         p.setPen(QColor(d.color.r, d.color.g, d.color.b).lighter(130));
-        p.drawText(box, Qt::AlignCenter, text);
+        p.drawText(box, Qt::AlignCenter, texts[i]);
     }
     const QString hud = tr("%1 fps   detect %2 ms   frame %3   %4 fruit   zoom %5x")
                             .arg(frame_.fps, 0, 'f', 1)
