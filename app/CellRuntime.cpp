@@ -25,6 +25,8 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     config_.batchSpec.varyLighting = false;
     // The simulated fruit's shape until a profile says otherwise.
     config_.detector.shape = flatteningOf(config_.batchSpec);
+    cell_ = options.cell ? *options.cell : CellFile::defaults(config_.arm);
+    cellPath_ = options.cell ? options.cellPath : QString();
     if (options.cell)
         applyCellFile(*options.cell, config_);
 
@@ -80,8 +82,8 @@ ui::CellHandles CellRuntime::handles() const {
     h.servos = servos_;
     h.simulated = simulated_;
     h.jogSolver = jogSolver_;
-    h.cellFile = options_.cell ? *options_.cell : CellFile::defaults(config_.arm);
-    h.cellPath = options_.cell ? options_.cellPath : QString();
+    h.cellFile = cell_;
+    h.cellPath = cellPath_;
     h.newCalibrationWorker = [this](QString* why) { return newCalibrationWorker(why); };
     h.config = config_;
     h.camera = camera_;
@@ -118,6 +120,10 @@ void CellRuntime::attach(ui::MainWindow* window) {
                 else
                     emit sourcesApplied(s);
             });
+    connect(window, &ui::MainWindow::cellUseRequested, this, [this, window](const CellFile& cell) {
+        if (const QString e = applyCell(cell, window); !e.isEmpty())
+            window->cellRefused(e);
+    });
 }
 
 CalibrationWorker* CellRuntime::newCalibrationWorker(QString* why) const {
@@ -198,51 +204,72 @@ QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* wind
         source = std::make_unique<ImageFolderSource>(s.cameraPath.toStdString());
         break;
     }
-    // The controller.
+    // The controller: another kind, or another port.
     const bool wantSim = s.serialPort.isEmpty();
-    if (wantSim != (simulated_ != nullptr) || !wantSim) {
-        ServoController* old = servos_;
-        ServoController* next = nullptr;
-        SimulatedServoController* nextSim = nullptr;
-        if (wantSim) {
-            nextSim =
-                new SimulatedServoController(config_.map, options_.seed, options_.servoErrorDeg);
-            next = nextSim;
-        } else {
-            Ssc32Settings ss;
-            ss.portName = s.serialPort;
-            ss.baudRate = s.baudRate;
-            ss.map = config_.map;
-            next = new Ssc32Controller(ss);
-        }
-        next->moveToThread(&servoThread_);
-        old->emergencyStop(); // at once, from here; nothing below waits on a worker
-        servos_ = next;
-        simulated_ = nextSim;
-        window->setServos(next, nextSim);
-        // The loop lets go of the old controller first; only then does the old one disconnect
-        // and go, in its own thread, and the new one connect after it there.
-        QMetaObject::invokeMethod(
-            loop_,
-            [l = loop_, old, next, nextSim] {
-                l->setServos(next, nextSim);
-                QMetaObject::invokeMethod(
-                    old,
-                    [old, next] {
-                        old->disconnectController();
-                        old->deleteLater();
-                        next->connectController();
-                    },
-                    Qt::QueuedConnection);
-            },
-            Qt::QueuedConnection);
-    }
+    if (wantSim != (simulated_ != nullptr) || !wantSim)
+        replaceController(wantSim, s.serialPort, s.baudRate, window);
     if (source) // the loop takes it over (and discards it if it is not idle)
         QMetaObject::invokeMethod(
             loop_, [l = loop_, camera = source.release()] { l->setCamera(camera); },
             Qt::QueuedConnection);
     sources_ = s;
     return {};
+}
+
+QString CellRuntime::applyCell(const CellFile& cell, ui::MainWindow* window) {
+    if (!atRest(loop_->state()))
+        return tr("stop sorting first: the cell changes only while the loop is idle");
+    applyCellFile(cell, config_);
+    cell_ = cell;
+    cellPath_.clear();
+    // In the cell's thread, in this order: the jog's solver, the loop, then the loop's new
+    // controller on the new servo map (the old one is stopped at once from here).
+    QMetaObject::invokeMethod(
+        jogSolver_, [j = jogSolver_, m = config_.map] { j->setMap(m); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        loop_, [l = loop_, cell] { l->setCell(cell); }, Qt::QueuedConnection);
+    replaceController(simulated_ != nullptr, sources_.serialPort, sources_.baudRate, window);
+    window->cellApplied(cell);
+    return {};
+}
+
+void CellRuntime::replaceController(bool simulated, const QString& port, int baud,
+                                    ui::MainWindow* window) {
+    ServoController* old = servos_;
+    ServoController* next = nullptr;
+    SimulatedServoController* nextSim = nullptr;
+    if (simulated) {
+        nextSim = new SimulatedServoController(config_.map, options_.seed, options_.servoErrorDeg);
+        nextSim->setTimeScale(options_.timeScale);
+        next = nextSim;
+    } else {
+        Ssc32Settings ss;
+        ss.portName = port;
+        ss.baudRate = baud;
+        ss.map = config_.map;
+        next = new Ssc32Controller(ss);
+    }
+    next->moveToThread(&servoThread_);
+    old->emergencyStop(); // at once, from here; nothing below waits on a worker
+    servos_ = next;
+    simulated_ = nextSim;
+    window->setServos(next, nextSim);
+    // The loop lets go of the old controller first; only then does the old one disconnect and
+    // go, in its own thread, and the new one connect after it there.
+    QMetaObject::invokeMethod(
+        loop_,
+        [l = loop_, old, next, nextSim] {
+            l->setServos(next, nextSim);
+            QMetaObject::invokeMethod(
+                old,
+                [old, next] {
+                    old->disconnectController();
+                    old->deleteLater();
+                    next->connectController();
+                },
+                Qt::QueuedConnection);
+        },
+        Qt::QueuedConnection);
 }
 
 } // namespace sorter::app

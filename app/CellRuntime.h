@@ -38,6 +38,10 @@ class CellRuntime : public QObject {
     void start();
     // Another camera or controller. Empty, or why it was refused.
     QString apply(const ui::ConnectionSettings& settings, ui::MainWindow* window);
+    // Another cell (servo map, bins, waiting pose, base), while the loop is at rest: the loop
+    // and the jog take it, on a new controller of the same kind built on its servo map (to be
+    // enabled again). Empty, or why it was refused (nothing changed then).
+    QString applyCell(const CellFile& cell, ui::MainWindow* window);
     // The window's Apply sources goes to apply(); a refusal is logged in the window.
     void attach(ui::MainWindow* window);
     // A worker for the calibration wizard, in the calibration thread, over the camera now chosen:
@@ -55,7 +59,11 @@ class CellRuntime : public QObject {
     ServoController* servos() const { return servos_; }
 
   private:
+    void replaceController(bool simulated, const QString& port, int baud, ui::MainWindow* window);
+
     RuntimeOptions options_;
+    CellFile cell_; // the cell in use, and its file (empty: edited in the Cell tab, or built in)
+    QString cellPath_;
     LoopConfig config_;
     CameraModel camera_;
     QThread servoThread_, loopThread_;

@@ -76,7 +76,8 @@ CellPanel::CellPanel(const ArmModel& arm, const CellFile& inUse, const QString& 
 
     auto* binBox = new QGroupBox(tr("Bins: drop points (base frame)"), this);
     auto* bg = new QGridLayout(binBox);
-    const QString grades[3] = {tr("Small"), tr("Medium"), tr("Large")};
+    // Counted as grade tables count them (bin: 1 to 3).
+    const QString grades[3] = {tr("1 (small)"), tr("2 (medium)"), tr("3 (large)")};
     bg->addWidget(new QLabel(tr("x (mm)"), binBox), 0, 1);
     bg->addWidget(new QLabel(tr("y (mm)"), binBox), 0, 2);
     bg->addWidget(new QLabel(tr("z (mm)"), binBox), 0, 3);
@@ -128,9 +129,14 @@ CellPanel::CellPanel(const ArmModel& arm, const CellFile& inUse, const QString& 
     auto* buttons = new QHBoxLayout;
     auto* save = new QPushButton(tr("Save as..."), this);
     save->setObjectName(QStringLiteral("cellSaveAs"));
+    auto* use = new QPushButton(tr("Use now"), this);
+    use->setObjectName(QStringLiteral("cellUseNow"));
+    use->setToolTip(tr("Run the arm on this cell from now (while the loop is idle). The arm "
+                       "must be enabled again."));
     auto* revert = new QPushButton(tr("Revert to the cell in use"), this);
     revert->setObjectName(QStringLiteral("cellRevert"));
     buttons->addWidget(save);
+    buttons->addWidget(use);
     buttons->addWidget(revert);
     buttons->addStretch(1);
     layout->addLayout(buttons);
@@ -140,14 +146,56 @@ CellPanel::CellPanel(const ArmModel& arm, const CellFile& inUse, const QString& 
     layout->addWidget(status_);
     layout->addStretch(1);
     connect(save, &QPushButton::clicked, this, &CellPanel::saveAs);
+    connect(use, &QPushButton::clicked, this, &CellPanel::useNow);
     connect(revert, &QPushButton::clicked, this, [this] {
         setCell(inUse_);
         status_->setText(tr("Back to the cell in use."));
     });
     setCell(inUse_);
-    status_->setText(tr("In use: %1. Edit, then Save as...; the arm runs on a saved cell from the "
-                        "next start.")
+    status_->setText(tr("In use: %1. Edit, then Use now to try it on the arm, and Save as... to "
+                        "keep it (a saved cell is the one sorter starts on).")
                          .arg(inUsePath_.isEmpty() ? tr("the built-in cell") : inUsePath_));
+}
+
+Result<CellFile> CellPanel::checked() const {
+    // Through the same reading a start makes (from a scratch copy): a cell used or saved is one
+    // a start would take.
+    const CellFile c = edited();
+    QTemporaryDir scratch;
+    if (!scratch.isValid())
+        return Result<CellFile>::failure("no scratch folder to check the cell in: " +
+                                         scratch.errorString().toStdString());
+    const std::string check = scratch.filePath(QStringLiteral("cell.yaml")).toStdString();
+    if (const std::string e = saveCellFile(c, check); !e.empty())
+        return Result<CellFile>::failure(e);
+    if (const Result<CellFile> back = loadCellFile(check, arm_); !back)
+        return back;
+    return Result<CellFile>::success(c);
+}
+
+QString CellPanel::useNow() {
+    const Result<CellFile> c = checked();
+    if (!c) {
+        const QString why =
+            tr("Not used: %1. Correct it and try again.").arg(QString::fromStdString(c.error()));
+        status_->setText(why);
+        return why;
+    }
+    status_->setText(tr("Handing the cell to the arm..."));
+    emit useRequested(c.value());
+    return {};
+}
+
+void CellPanel::cellApplied(const CellFile& cell) {
+    inUse_ = cell;
+    inUsePath_.clear();
+    setCell(cell);
+    status_->setText(tr("In use now: the cell as edited here. Enable the arm again (Connection "
+                        "tab). Save as... keeps it; until then sorter starts on the saved one."));
+}
+
+void CellPanel::cellRefused(const QString& why) {
+    status_->setText(tr("Not used: %1.").arg(why));
 }
 
 double CellPanel::exactOr(const QDoubleSpinBox* box, double original) const {
@@ -213,23 +261,14 @@ CellFile CellPanel::edited() const {
 
 QString CellPanel::saveTo(const QString& path) {
     const CellFile c = edited();
-    // Checked first through the same reading a start makes (from a scratch copy), so that a file
-    // reported saved is one the arm will run on; then written whole or not at all.
     auto refuse = [this](const std::string& e) {
         const QString why =
             tr("Not saved: %1. Correct it and save again.").arg(QString::fromStdString(e));
         status_->setText(why);
         return why;
     };
-    QTemporaryDir scratch;
-    if (!scratch.isValid())
-        return refuse("no scratch folder to check the file in: " +
-                      scratch.errorString().toStdString());
-    const std::string check = scratch.filePath(QStringLiteral("cell.yaml")).toStdString();
-    if (const std::string e = saveCellFile(c, check); !e.empty())
-        return refuse(e);
-    if (const Result<CellFile> back = loadCellFile(check, arm_); !back)
-        return refuse(back.error());
+    if (const Result<CellFile> ok = checked(); !ok)
+        return refuse(ok.error()); // then written whole or not at all
     if (const std::string e = saveCellFile(c, path.toStdString()); !e.empty())
         return refuse(e);
     status_->setText(tr("Saved to %1. The arm runs on it from the next start of sorter (the path "

@@ -1,9 +1,10 @@
 // The cell panel: the engineer's editor of the cell file, the servo map (channel, pulse at zero,
 // us per degree with its sign, pulse and angle limits, speed, per servo), the bins' drop points and
 // radius, the waiting pose, the gripper's angles, the approach height and where the base stands.
-// Save as... writes a cell file (atomically, read back before it is reported saved); the
-// application then starts on it. The cell in use changes only at a start: the arm never switches
-// servo maps under way.
+// Save as... writes a cell file (atomically, checked as a start reads it); the application then
+// starts on it. Use now hands the checked cell to the application, which takes it only while the
+// loop is at rest, on a new controller that must be enabled again: the arm never switches servo
+// maps under way.
 #pragma once
 
 #include "core/ArmModel.h"
@@ -31,13 +32,21 @@ class CellPanel : public QWidget {
     void setCell(const CellFile& cell);
     // Writes the edited cell to `path`. Empty on success, else why (nothing written then).
     QString saveTo(const QString& path);
+    // Checks the edited cell as a start would and asks for it to be used now (useRequested);
+    // empty, or why it was not asked.
+    QString useNow();
+    // The application's answer to useRequested.
+    void cellApplied(const CellFile& cell);
+    void cellRefused(const QString& why);
     QString status() const;
 
   signals:
     void cellSaved(const QString& path);
+    void useRequested(const sorter::CellFile& cell);
 
   private:
     void saveAs();
+    Result<CellFile> checked() const;
 
     ArmModel arm_;
     CellFile inUse_;

@@ -34,6 +34,12 @@ CellView::CellView(const ArmModel& arm, const CellLayout& layout, const PickPlac
     angles_.jointsRad = pick.waitPose;
 }
 
+void CellView::setCell(const CellLayout& layout, const PickPlaceConfig& pick) {
+    layout_ = layout;
+    pick_ = pick;
+    update();
+}
+
 void CellView::setGrading(const DetectorConfig& grading) {
     // Paper mode grades by sensor area; the scene's truth is drawn by the three classes it
     // stands for.

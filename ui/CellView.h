@@ -22,6 +22,7 @@ class CellView : public QWidget {
     // The grading in force: a fruit is drawn in the colour of its true grade, a bin in that of
     // the first grade it takes.
     void setGrading(const DetectorConfig& grading);
+    void setCell(const CellLayout& layout, const PickPlaceConfig& pick);
 
     QSize sizeHint() const override { return {420, 300}; }
 

@@ -25,23 +25,23 @@ JogPanel::JogPanel(const ServoMap& map, const PickPlaceConfig& pick, QWidget* pa
     const QString names[kServoCount] = {tr("Base"), tr("Shoulder"), tr("Elbow"), tr("Wrist"),
                                         tr("Gripper")};
     for (int i = 0; i < kServoCount; ++i) {
-        const ServoChannel& s = map_.servos[std::size_t(i)];
         auto* slider = new QSlider(Qt::Horizontal, joints);
         slider->setObjectName(QStringLiteral("jogSlider%1").arg(i));
-        slider->setRange(int(std::lround(s.minAngleDeg * 10)),
-                         int(std::lround(s.maxAngleDeg * 10)));
         auto* spin = new QDoubleSpinBox(joints);
         spin->setObjectName(QStringLiteral("jogSpin%1").arg(i));
         spin->setDecimals(1);
-        spin->setRange(s.minAngleDeg, s.maxAngleDeg);
         spin->setKeyboardTracking(false);
+        auto* lo = new QLabel(joints);
+        auto* hi = new QLabel(joints);
         grid->addWidget(new QLabel(names[i], joints), i, 0);
-        grid->addWidget(new QLabel(QString::number(s.minAngleDeg, 'f', 0), joints), i, 1);
+        grid->addWidget(lo, i, 1);
         grid->addWidget(slider, i, 2);
-        grid->addWidget(new QLabel(QString::number(s.maxAngleDeg, 'f', 0), joints), i, 3);
+        grid->addWidget(hi, i, 3);
         grid->addWidget(spin, i, 4);
         sliders_[std::size_t(i)] = slider;
         spins_[std::size_t(i)] = spin;
+        minLabels_[std::size_t(i)] = lo;
+        maxLabels_[std::size_t(i)] = hi;
         connect(slider, &QSlider::valueChanged, this, [this, i](int v) {
             if (updating_)
                 return;
@@ -108,6 +108,26 @@ JogPanel::JogPanel(const ServoMap& map, const PickPlaceConfig& pick, QWidget* pa
     disabled_->setWordWrap(true);
     layout->addWidget(disabled_);
     layout->addStretch(1);
+    showLimits();
+}
+
+void JogPanel::showLimits() {
+    updating_ = true; // a range that clamps a value is not a jog
+    for (int i = 0; i < kServoCount; ++i) {
+        const ServoChannel& s = map_.servos[std::size_t(i)];
+        sliders_[std::size_t(i)]->setRange(int(std::lround(s.minAngleDeg * 10)),
+                                           int(std::lround(s.maxAngleDeg * 10)));
+        spins_[std::size_t(i)]->setRange(s.minAngleDeg, s.maxAngleDeg);
+        minLabels_[std::size_t(i)]->setText(QString::number(s.minAngleDeg, 'f', 0));
+        maxLabels_[std::size_t(i)]->setText(QString::number(s.maxAngleDeg, 'f', 0));
+    }
+    updating_ = false;
+}
+
+void JogPanel::setCell(const ServoMap& map, const PickPlaceConfig& pick) {
+    map_ = map;
+    pick_ = pick;
+    showLimits();
 }
 
 ServoAngles JogPanel::sliderAngles() const {

@@ -30,6 +30,8 @@ class JogPanel : public QWidget {
     // The solver's answer to the last Cartesian jog (older answers are dropped).
     void showCartesianAnswer(const sorter::CartesianJogAnswer& answer);
     void setJogEnabled(bool enabled, const QString& why = {});
+    // Another cell in use: the joints' limits and the home pose follow.
+    void setCell(const ServoMap& map, const PickPlaceConfig& pick);
     QString reason() const;
 
   signals:
@@ -38,6 +40,7 @@ class JogPanel : public QWidget {
 
   private:
     ServoAngles sliderAngles() const;
+    void showLimits();
     void requestFromSliders();
     void goCartesian();
 
@@ -45,6 +48,7 @@ class JogPanel : public QWidget {
     PickPlaceConfig pick_;
     std::array<QSlider*, kServoCount> sliders_{};
     std::array<QDoubleSpinBox*, kServoCount> spins_{};
+    std::array<QLabel*, kServoCount> minLabels_{}, maxLabels_{};
     std::array<QDoubleSpinBox*, 4> cartesian_{}; // x, y, z, pitch
     QLabel *pose_ = nullptr, *reason_ = nullptr, *disabled_ = nullptr;
     QPushButton *go_ = nullptr, *home_ = nullptr;

@@ -146,6 +146,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     tabs_->addTab(modelPanel(cell.config.arm, cell.camera, tabs_), tr("Model"));
     cellPanel_ = new CellPanel(cell.config.arm, cell.cellFile, cell.cellPath, tabs_);
     tabs_->addTab(scrolled(cellPanel_, tabs_), tr("Cell"));
+    connect(cellPanel_, &CellPanel::useRequested, this, &MainWindow::cellUseRequested);
     connect(cellPanel_, &CellPanel::cellSaved, this, [this](const QString& path) {
         log_->append(LogLevel::Info,
                      tr("cell file saved to %1; the arm runs on it from the next start").arg(path));
@@ -312,6 +313,19 @@ void MainWindow::setServos(ServoController* servos, SimulatedServoController* si
         cell_.jogSolver, [j = cell_.jogSolver, p = servos->lastPulses()] { j->describePulses(p); },
         Qt::QueuedConnection);
     onServoState(servos->state(), servos->lastMessage());
+}
+
+void MainWindow::cellApplied(const CellFile& cell) {
+    applyCellFile(cell, cell_.config);
+    jog_->setCell(cell_.config.map, cell_.config.pick);
+    cellView_->setCell(cell_.config.layout, cell_.config.pick);
+    cellPanel_->cellApplied(cell);
+    log_->append(LogLevel::Info, tr("the arm runs on the edited cell now; enable it again"));
+}
+
+void MainWindow::cellRefused(const QString& why) {
+    cellPanel_->cellRefused(why);
+    log_->append(LogLevel::Warning, tr("cell not used: %1").arg(why));
 }
 
 bool MainWindow::loadCalibrationFile(const QString& path) {

@@ -58,6 +58,9 @@ class MainWindow : public QMainWindow {
 
     // After the application swapped the controller (another port, or the simulation).
     void setServos(ServoController* servos, SimulatedServoController* simulated);
+    // After the application put the arm on another cell (or refused to).
+    void cellApplied(const CellFile& cell);
+    void cellRefused(const QString& why);
     LogPanel* logPanel() const { return log_; }
     // Brings a panel to the front by its tab's name (case-insensitive); false if there is none.
     bool showPanel(const QString& name);
@@ -84,6 +87,8 @@ class MainWindow : public QMainWindow {
     void profileChanged(const QString& name);
     void calibrationChanged(const QString& path);
     void cellFileSaved(const QString& path);
+    // The Cell tab's Use now: the application answers with cellApplied() or cellRefused().
+    void cellUseRequested(const sorter::CellFile& cell);
 
   private:
     void showGrading();

@@ -23,6 +23,11 @@ CellWorld::CellWorld(Scene& scene, const ArmModel& arm, const CellLayout& layout
                      const PickPlaceConfig& pick, const ClawModel& claw, std::uint64_t seed)
     : scene_(scene), arm_(arm), layout_(layout), pick_(pick), claw_(claw), rng_(seed) {}
 
+void CellWorld::setCell(const CellLayout& layout, const PickPlaceConfig& pick) {
+    layout_ = layout;
+    pick_ = pick;
+}
+
 Eigen::Vector3d CellWorld::binTableMm(int bin) const {
     return layout_.T_table_base * pick_.binsMm[std::size_t(bin)];
 }

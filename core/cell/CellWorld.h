@@ -61,6 +61,8 @@ class CellWorld {
               const PickPlaceConfig& pick, const ClawModel& claw, std::uint64_t seed);
 
     const CellLayout& layout() const { return layout_; }
+    // Another cell (the base moved, other bins): what lies on the table and in the bins stays.
+    void setCell(const CellLayout& layout, const PickPlaceConfig& pick);
     const ClawModel& claw() const { return claw_; }
     Scene& scene() { return scene_; }
     const Scene& scene() const { return scene_; }

@@ -21,6 +21,10 @@ JogSolver::JogSolver(const ArmModel& arm, const ServoMap& map, QObject* parent)
     registerJogMetaTypes();
 }
 
+void JogSolver::setMap(const ServoMap& map) {
+    map_ = map;
+}
+
 CartesianJogAnswer JogSolver::answer(const CartesianJog& jog) const {
     CartesianJogAnswer a;
     a.id = jog.id;

@@ -48,6 +48,7 @@ class JogSolver : public QObject {
   public slots:
     void solve(const sorter::CartesianJog& jog);
     void describePulses(const sorter::ServoPulses& pulses);
+    void setMap(const sorter::ServoMap& map);
 
   signals:
     void solved(const sorter::CartesianJogAnswer& answer);

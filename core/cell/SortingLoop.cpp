@@ -342,6 +342,21 @@ void SortingLoop::setServos(ServoController* servos, SimulatedServoController* s
         setState(LoopState::Idle, QStringLiteral("controller changed"));
 }
 
+void SortingLoop::setCell(const CellFile& cell) {
+    if (!atRest(state())) {
+        log(LogLevel::Warning, QStringLiteral("the cell can be changed only while idle"));
+        return;
+    }
+    applyCellFile(cell, config_);
+    if (world_)
+        world_->setCell(config_.layout, config_.pick);
+    current_.reset();
+    pending_.reset();
+    retry_.reset();
+    givenUp_.clear(); // places were judged for the old arm's reach
+    log(LogLevel::Info, QStringLiteral("the arm now runs on the new cell"));
+}
+
 void SortingLoop::setCameraModel(const CameraModel& camera) {
     detector_.setCamera(camera);
     log(LogLevel::Info, QStringLiteral("camera model: fc = (%1, %2) px, %3 mm above the table")

@@ -159,6 +159,9 @@ class SortingLoop : public QObject {
     // a real controller ends the simulation of the cell's physics.
     void setCamera(sorter::FrameSource* camera);
     void setServos(sorter::ServoController* servos, sorter::SimulatedServoController* simulated);
+    // Another cell file (servo map, bins, waiting pose, base), while at rest; the application
+    // gives the loop a controller built on the same servo map right after.
+    void setCell(const sorter::CellFile& cell);
     // The camera device for the calibration wizard: closed and left alone (no live view, no
     // start) while lent; reopened when every borrower has given it back. Lent only while Idle,
     // Faulted or E-stopped: true if this call lent it (or gave the last lend back).

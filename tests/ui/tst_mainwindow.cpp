@@ -105,6 +105,7 @@ class TestMainWindow : public QObject {
     void wizardRunsStartToSaveAndTheFileLoads();
     void wizardCalibratesFromAFolderOfPhotographs();
     void cellPanelSavesACellFileTheStartWouldTake();
+    void cellPanelUseNowPutsTheArmOnTheEditedCell();
     void settingsRoundTripAndDamagedEntriesFallBack();
     void aProfileSwitchesTheGrading();
     void connectionPanelSwitchesToASerialPortAndBack();
@@ -405,6 +406,49 @@ void TestMainWindow::cellPanelSavesACellFileTheStartWouldTake() {
              defaults.map.servos[0].minPulseUs);
     QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("cellBin1_0"))->value(),
              defaults.pick.binsMm[1].x());
+}
+
+void TestMainWindow::cellPanelUseNowPutsTheArmOnTheEditedCell() {
+    {
+        // Refused while sorting: nothing changes.
+        Rig rig(6, true);
+        QVERIFY(
+            rig.waitFor([&] { return rig.window->liveView()->frame().targetIndex >= 0; }, 5000));
+        ServoController* before = rig.runtime->servos();
+        rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_0"))->setValue(1600);
+        rig.find<QPushButton>(QStringLiteral("cellUseNow"))->click();
+        auto* panel = rig.find<ui::CellPanel>(QStringLiteral("cellPanel"));
+        QVERIFY2(panel->status().contains(QLatin1String("stop sorting first")),
+                 qPrintable(panel->status()));
+        QCOMPARE(rig.runtime->servos(), before);
+    }
+    Rig rig(0);
+    QVERIFY(rig.armEnabled());
+    // The base's pulse at zero 1500 -> 1600 us, its upper limit 90 -> 60 deg.
+    rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_0"))->setValue(1600);
+    rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_5"))->setValue(60);
+    ServoController* before = rig.runtime->servos();
+    rig.find<QPushButton>(QStringLiteral("cellUseNow"))->click();
+    QVERIFY(rig.runtime->servos() != before); // a new controller, on the new servo map
+    auto* panel = rig.find<ui::CellPanel>(QStringLiteral("cellPanel"));
+    QVERIFY2(panel->status().contains(QLatin1String("In use now")), qPrintable(panel->status()));
+    QCOMPARE(rig.find<QSlider>(QStringLiteral("jogSlider0"))->maximum(), 600);
+    QVERIFY(
+        rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Connected; }, 3000));
+    // Enabled again by the operator, a jog of the base to 10 deg puts out 1600 + 10 x 11.11 us.
+    rig.find<QPushButton>(QStringLiteral("enableServos"))->click();
+    QVERIFY(rig.armEnabled());
+    auto* slider = rig.find<QSlider>(QStringLiteral("jogSlider0"));
+    QTRY_VERIFY(slider->isEnabled());
+    slider->setValue(100);
+    auto* sim = rig.runtime->handles().simulated;
+    QVERIFY(sim);
+    // Pulses are whole microseconds: 1711.1 goes out as 1711.
+    QVERIFY(rig.waitFor([&] { return sim->generatedPulses()[0] == 1711; }, 3000));
+    // And the pose shown is read through the new map too (the old one would say 19.0 deg).
+    auto* pose = rig.find<QLabel>(QStringLiteral("armPose"));
+    QVERIFY2(rig.waitFor([&] { return pose->text().contains(QLatin1String("q = (10.0,")); }, 3000),
+             qPrintable(pose->text()));
 }
 
 void TestMainWindow::showsTheHardwareModel() {
