@@ -3,6 +3,7 @@
 // thread measures how regularly the GUI's event loop turns (and how many frames the live view
 // paints). The same with the cell at 1000 x 750 is the comparison.
 #include "app/CellRuntime.h"
+#include "ui/LabelLayout.h"
 #include "ui/LiveView.h"
 
 #include <QApplication>
@@ -13,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <random>
 #include <vector>
 
 using namespace sorter;
@@ -76,8 +78,23 @@ void BM_GuiTicksWhileDetecting(benchmark::State& state) {
     state.counters["frames_painted_per_s"] = seconds > 0 ? painted / seconds : 0;
 }
 
+// The live view's label placement, once per paint: a crowded table of N fruit in clusters.
+void BM_PlaceLabels(benchmark::State& state) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> x(0, 900), y(40, 540);
+    std::vector<QRectF> fruit;
+    std::vector<QSizeF> sizes;
+    for (int i = 0; i < int(state.range(0)); ++i) {
+        fruit.emplace_back(x(rng), y(rng), 48, 48);
+        sizes.emplace_back(170, 16);
+    }
+    for (auto _ : state)
+        benchmark::DoNotOptimize(sorter::ui::placeLabels(fruit, sizes, QRectF(0, 0, 930, 560)));
+}
+
 } // namespace
 
+BENCHMARK(BM_PlaceLabels)->Arg(8)->Arg(30)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GuiTicksWhileDetecting)
     ->Args({1000, 750})
     ->Args({4000, 3000})
