@@ -10,6 +10,7 @@
 #include "ui/LogPanel.h"
 
 #include <QCoreApplication>
+#include <QPointer>
 #include <QStandardPaths>
 
 namespace sorter::app {
@@ -99,9 +100,9 @@ ui::CellHandles CellRuntime::handles() const {
 }
 
 void CellRuntime::start() {
-    connect(servos_, &ServoController::stateChanged, this, [this](ServoState s) {
-        if (s == ServoState::Connected && simulated_)
-            QMetaObject::invokeMethod(servos_, &ServoController::enable, Qt::QueuedConnection);
+    connect(servos_, &ServoController::stateChanged, this, [this, first = servos_](ServoState s) {
+        if (s == ServoState::Connected && simulated_ && first == servos_)
+            QMetaObject::invokeMethod(first, &ServoController::enable, Qt::QueuedConnection);
         if (s == ServoState::Enabled && simulated_ && options_.autoStart && !autoStarted_) {
             autoStarted_ = true;
             QMetaObject::invokeMethod(loop_, &SortingLoop::start, Qt::QueuedConnection);
@@ -207,7 +208,7 @@ QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* wind
     // The controller: another kind, or another port.
     const bool wantSim = s.serialPort.isEmpty();
     if (wantSim != (simulated_ != nullptr) || !wantSim)
-        replaceController(wantSim, s.serialPort, s.baudRate, window);
+        replaceController(wantSim, s.serialPort, s.baudRate, config_.map, window, std::nullopt);
     if (source) // the loop takes it over (and discards it if it is not idle)
         QMetaObject::invokeMethod(
             loop_, [l = loop_, camera = source.release()] { l->setCamera(camera); },
@@ -219,46 +220,59 @@ QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* wind
 QString CellRuntime::applyCell(const CellFile& cell, ui::MainWindow* window) {
     if (!atRest(loop_->state()))
         return tr("stop sorting first: the cell changes only while the loop is idle");
-    applyCellFile(cell, config_);
-    cell_ = cell;
-    cellPath_.clear();
-    // In the cell's thread, in this order: the jog's solver, the loop, then the loop's new
-    // controller on the new servo map (the old one is stopped at once from here).
-    QMetaObject::invokeMethod(
-        jogSolver_, [j = jogSolver_, m = config_.map] { j->setMap(m); }, Qt::QueuedConnection);
-    QMetaObject::invokeMethod(
-        loop_, [l = loop_, cell] { l->setCell(cell); }, Qt::QueuedConnection);
-    replaceController(simulated_ != nullptr, sources_.serialPort, sources_.baudRate, window);
-    window->cellApplied(cell);
-    return {};
+    LoopConfig next = config_;
+    applyCellFile(cell, next);
+    replaceController(simulated_ != nullptr, sources_.serialPort, sources_.baudRate, next.map,
+                      window, cell);
+    return {}; // answered by window->cellApplied() or cellRefused()
 }
 
 void CellRuntime::replaceController(bool simulated, const QString& port, int baud,
-                                    ui::MainWindow* window) {
+                                    const ServoMap& map, ui::MainWindow* window,
+                                    std::optional<CellFile> cell) {
     ServoController* old = servos_;
     ServoController* next = nullptr;
     SimulatedServoController* nextSim = nullptr;
     if (simulated) {
-        nextSim = new SimulatedServoController(config_.map, options_.seed, options_.servoErrorDeg);
+        nextSim = new SimulatedServoController(map, options_.seed, options_.servoErrorDeg);
         nextSim->setTimeScale(options_.timeScale);
         next = nextSim;
     } else {
         Ssc32Settings ss;
         ss.portName = port;
         ss.baudRate = baud;
-        ss.map = config_.map;
+        ss.map = map;
         next = new Ssc32Controller(ss);
     }
     next->moveToThread(&servoThread_);
-    old->emergencyStop(); // at once, from here; nothing below waits on a worker
-    servos_ = next;
-    simulated_ = nextSim;
-    window->setServos(next, nextSim);
-    // The loop lets go of the old controller first; only then does the old one disconnect and
-    // go, in its own thread, and the new one connect after it there.
+    // In the loop's thread, where its state cannot change under the check: the loop takes the
+    // cell and the controller only at rest. Then the old controller stops and goes in its own
+    // thread, and the new one connects after it there; the window hears of it last.
+    const QPointer<ui::MainWindow> w(window);
     QMetaObject::invokeMethod(
         loop_,
-        [l = loop_, old, next, nextSim] {
+        [this, l = loop_, j = jogSolver_, old, next, nextSim, map, cell, w] {
+            if (!atRest(l->state())) {
+                next->deleteLater();
+                QMetaObject::invokeMethod(
+                    this,
+                    [w, cell] {
+                        const QString why = tr("the loop started before the change could be made; "
+                                               "stop it and try again");
+                        if (w && cell)
+                            w->cellRefused(why);
+                        else if (w)
+                            w->logPanel()->append(LogLevel::Warning,
+                                                  tr("controller not changed: %1").arg(why));
+                    },
+                    Qt::QueuedConnection);
+                return;
+            }
+            if (cell) {
+                l->setCell(*cell);
+                j->setMap(map); // the jog's solver lives in this thread too
+            }
+            old->emergencyStop();
             l->setServos(next, nextSim);
             QMetaObject::invokeMethod(
                 old,
@@ -266,6 +280,23 @@ void CellRuntime::replaceController(bool simulated, const QString& port, int bau
                     old->disconnectController();
                     old->deleteLater();
                     next->connectController();
+                },
+                Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this, next, nextSim, cell, w] {
+                    servos_ = next;
+                    simulated_ = nextSim;
+                    if (cell) {
+                        applyCellFile(*cell, config_);
+                        cell_ = *cell;
+                        cellPath_.clear();
+                    }
+                    if (w) {
+                        w->setServos(next, nextSim);
+                        if (cell)
+                            w->cellApplied(*cell);
+                    }
                 },
                 Qt::QueuedConnection);
         },

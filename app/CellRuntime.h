@@ -40,7 +40,8 @@ class CellRuntime : public QObject {
     QString apply(const ui::ConnectionSettings& settings, ui::MainWindow* window);
     // Another cell (servo map, bins, waiting pose, base), while the loop is at rest: the loop
     // and the jog take it, on a new controller of the same kind built on its servo map (to be
-    // enabled again). Empty, or why it was refused (nothing changed then).
+    // enabled again). Empty when asked (the window hears cellApplied() or cellRefused()), or why
+    // it was refused at once (nothing changed then).
     QString applyCell(const CellFile& cell, ui::MainWindow* window);
     // The window's Apply sources goes to apply(); a refusal is logged in the window.
     void attach(ui::MainWindow* window);
@@ -59,7 +60,10 @@ class CellRuntime : public QObject {
     ServoController* servos() const { return servos_; }
 
   private:
-    void replaceController(bool simulated, const QString& port, int baud, ui::MainWindow* window);
+    // A new controller of that kind on `map`, with `cell` (when given) for the loop and the jog;
+    // taken in the loop's thread only if the loop is at rest there.
+    void replaceController(bool simulated, const QString& port, int baud, const ServoMap& map,
+                           ui::MainWindow* window, std::optional<CellFile> cell);
 
     RuntimeOptions options_;
     CellFile cell_; // the cell in use, and its file (empty: edited in the Cell tab, or built in)

@@ -86,31 +86,41 @@ void LiveView::paintEvent(QPaintEvent*) {
     p.resetTransform();
     p.setFont(font);
     const QFontMetrics fm(font);
+    // The fruit in view, the target first (its label gets the best place).
+    const QRectF bounds = QRectF(rect()).adjusted(2, fm.height() + 14, -2, -2); // below the HUD
+    std::vector<int> shown;
     std::vector<QRectF> fruitBoxes;
     std::vector<QSizeF> sizes;
     QStringList texts;
-    for (const Detection& d : frame_.detections) {
+    for (int i = 0; i < int(frame_.detections.size()); ++i) {
+        const Detection& d = frame_.detections[std::size_t(i)];
+        QRectF box(QPointF(d.centroidPx.x(), d.centroidPx.y()) - QPointF(0.5, 0.5), QSizeF(1, 1));
+        for (const cv::Point& q : d.outline)
+            box |= QRectF(q.x, q.y, 1, 1);
+        box = T.mapRect(box);
+        if (!box.intersects(bounds))
+            continue; // zoomed or panned out of view: no label pinned to the edge for it
         const QString grade = d.grade >= 0 && d.grade < gradeNames_.size()
                                   ? gradeNames_[d.grade]
                                   : (d.flags ? tr("flagged") : tr("ungraded"));
-        texts << QStringLiteral("%1 %2 mm (%3, %4)")
-                     .arg(grade)
-                     .arg(d.diameterMm, 0, 'f', 1)
-                     .arg(d.tableMm.x(), 0, 'f', 0)
-                     .arg(d.tableMm.y(), 0, 'f', 0);
-        QRectF box(QPointF(d.centroidPx.x(), d.centroidPx.y()), QSizeF(0, 0));
-        for (const cv::Point& q : d.outline)
-            box |= QRectF(q.x, q.y, 1, 1);
-        fruitBoxes.push_back(T.mapRect(box));
-        sizes.emplace_back(fm.horizontalAdvance(texts.back()) + 6, fm.height() + 2);
+        const QString text = QStringLiteral("%1 %2 mm (%3, %4)")
+                                 .arg(grade)
+                                 .arg(d.diameterMm, 0, 'f', 1)
+                                 .arg(d.tableMm.x(), 0, 'f', 0)
+                                 .arg(d.tableMm.y(), 0, 'f', 0);
+        const QSizeF size(fm.horizontalAdvance(text) + 6, fm.height() + 2);
+        const bool first = i == frame_.targetIndex;
+        shown.insert(first ? shown.begin() : shown.end(), i);
+        fruitBoxes.insert(first ? fruitBoxes.begin() : fruitBoxes.end(), box);
+        sizes.insert(first ? sizes.begin() : sizes.end(), size);
+        texts.insert(first ? 0 : texts.size(), text);
     }
-    // Labels clear of each other, next to their fruit, inside the view (below the HUD line).
-    const std::vector<QRectF> boxes =
-        placeLabels(fruitBoxes, sizes, QRectF(rect()).adjusted(2, fm.height() + 14, -2, -2));
-    for (int i = 0; i < int(boxes.size()); ++i) {
-        const Detection& d = frame_.detections[std::size_t(i)];
-        const QRectF& box = boxes[std::size_t(i)];
-        const QRectF& fruit = fruitBoxes[std::size_t(i)];
+    // Labels clear of each other, next to their fruit, inside the view.
+    const std::vector<QRectF> boxes = placeLabels(fruitBoxes, sizes, bounds);
+    for (std::size_t n = 0; n < boxes.size(); ++n) {
+        const Detection& d = frame_.detections[std::size_t(shown[n])];
+        const QRectF& box = boxes[n];
+        const QRectF& fruit = fruitBoxes[n];
         if (!box.adjusted(-4, -4, 4, 4).intersects(fruit)) { // set apart: a line to its fruit
             const QPointF from(std::clamp(fruit.center().x(), box.left(), box.right()),
                                std::clamp(fruit.center().y(), box.top(), box.bottom()));
@@ -121,7 +131,7 @@ void LiveView::paintEvent(QPaintEvent*) {
         }
         p.fillRect(box, QColor(0, 0, 0, 150));
         p.setPen(QColor(d.color.r, d.color.g, d.color.b).lighter(130));
-        p.drawText(box, Qt::AlignCenter, texts[i]);
+        p.drawText(box, Qt::AlignCenter, texts[int(n)]);
     }
     const QString hud = tr("%1 fps   detect %2 ms   frame %3   %4 fruit   zoom %5x")
                             .arg(frame_.fps, 0, 'f', 1)

@@ -256,11 +256,16 @@ int runRunSim(const QStringList& args) {
         {QStringLiteral("wall_time_s"), std::round(wallS * 100) / 100}};
     if (!failure.isEmpty())
         return cmd.failure(failure, out);
-    if (t.tests + stats.outOfGrade < int(*fruits))
-        return cmd.failure(QStringLiteral("only %1 of %2 fruit were handled")
-                               .arg(t.tests + stats.outOfGrade)
-                               .arg(*fruits),
-                           out);
+    // Every fruit of the run counted once: as a test, or as left outside every grade.
+    if (const int counted = t.tests + stats.outOfGrade; counted != int(*fruits))
+        return cmd.failure(
+            counted < int(*fruits)
+                ? QStringLiteral("only %1 of %2 fruit were handled").arg(counted).arg(*fruits)
+                : QStringLiteral("%1 fruit were counted for %2 (a fruit counted "
+                                 "twice: please report it with --verbose)")
+                      .arg(counted)
+                      .arg(*fruits),
+            out);
     QString text = cycleLines.join(QLatin1Char('\n')) + QLatin1Char('\n');
     text += QStringLiteral("\n%1 %2 %3 %4 %5\n")
                 .arg(QStringLiteral("bin"), -8)

@@ -285,6 +285,14 @@ void SortingLoop::setDetectorConfig(const DetectorConfig& config) {
         return;
     config_.detector = config;
     detector_.setConfig(config);
+    // Fruit left as outside every grade are judged again by the new grading (a wider table
+    // sorts them); until then they are not counted as left.
+    if (!outOfGrade_.empty()) {
+        QMutexLocker lock(&statsMutex_);
+        stats_.outOfGrade -= int(outOfGrade_.size());
+        stats_.skipped -= int(outOfGrade_.size());
+        outOfGrade_.clear();
+    }
     // Re-grade what is on screen at once; no new image work.
     for (Detection& d : lastDetections_)
         detector_.grade(d);
@@ -322,12 +330,10 @@ void SortingLoop::setCamera(FrameSource* camera) {
         setState(LoopState::Idle, QStringLiteral("camera changed"));
 }
 
-void SortingLoop::setServos(ServoController* servos, SimulatedServoController* simulated) {
+bool SortingLoop::setServos(ServoController* servos, SimulatedServoController* simulated) {
     const LoopState s = state();
-    if (!servos || !atRest(s)) {
-        log(LogLevel::Warning, QStringLiteral("the controller can be changed only while idle"));
-        return;
-    }
+    if (!servos || !atRest(s))
+        return false;
     disconnect(servos_, nullptr, this, nullptr);
     servos_ = servos;
     connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
@@ -340,21 +346,24 @@ void SortingLoop::setServos(ServoController* servos, SimulatedServoController* s
     moveInFlight_ = false;
     if (s != LoopState::Idle)
         setState(LoopState::Idle, QStringLiteral("controller changed"));
+    return true;
 }
 
-void SortingLoop::setCell(const CellFile& cell) {
-    if (!atRest(state())) {
-        log(LogLevel::Warning, QStringLiteral("the cell can be changed only while idle"));
-        return;
-    }
+bool SortingLoop::setCell(const CellFile& cell) {
+    if (!atRest(state()))
+        return false;
     applyCellFile(cell, config_);
     if (world_)
         world_->setCell(config_.layout, config_.pick);
     current_.reset();
     pending_.reset();
-    retry_.reset();
-    givenUp_.clear(); // places were judged for the old arm's reach
+    if (retry_) { // a failed grasp's fruit is a test that ends here
+        finishTest(*retry_, false, -1, "the cell changed before it was tried again", 0);
+        retry_.reset();
+    }
+    givenUp_.clear(); // judged for the old arm's reach: tried again
     log(LogLevel::Info, QStringLiteral("the arm now runs on the new cell"));
+    return true;
 }
 
 void SortingLoop::setCameraModel(const CameraModel& camera) {
@@ -448,14 +457,17 @@ bool SortingLoop::clearLeftovers() {
     // Simulation of a run in batches: the fruit the arm left are taken off by the operator, as on
     // a line, so that the run goes on with room for the next batch. Otherwise they stay, and the
     // loop says why when it stops.
-    if (!world_ || config_.totalFruit <= 0 || givenUp_.empty())
+    if (!world_ || config_.totalFruit <= 0 || (givenUp_.empty() && outOfGrade_.empty()))
         return false;
     std::vector<SceneFruit>& fruits = world_->scene().fruits;
     const std::size_t before = fruits.size();
     fruits.erase(std::remove_if(fruits.begin(), fruits.end(),
-                                [&](const SceneFruit& f) { return givenUpAt(f.xyMm); }),
+                                [&](const SceneFruit& f) {
+                                    return givenUpAt(f.xyMm) || leftOutOfGradeAt(f.xyMm);
+                                }),
                  fruits.end());
     givenUp_.clear();
+    outOfGrade_.clear();
     const std::size_t removed = before - fruits.size();
     if (removed > 0)
         log(LogLevel::Info,
@@ -560,9 +572,31 @@ void SortingLoop::publishCell() {
 }
 
 bool SortingLoop::givenUpAt(const Eigen::Vector2d& tableMm) const {
-    return std::any_of(givenUp_.begin(), givenUp_.end(), [&](const Eigen::Vector2d& p) {
-        return (p - tableMm).norm() < config_.matchRadiusMm;
+    return std::any_of(givenUp_.begin(), givenUp_.end(), [&](const LeftPlace& p) {
+        return (p.at - tableMm).norm() < config_.matchRadiusMm;
     });
+}
+
+bool SortingLoop::leftOutOfGradeAt(const Eigen::Vector2d& tableMm) const {
+    return std::any_of(outOfGrade_.begin(), outOfGrade_.end(), [&](const LeftPlace& p) {
+        return (p.at - tableMm).norm() < config_.matchRadiusMm;
+    });
+}
+
+void SortingLoop::freeEmptyPlaces(const std::vector<Detection>& found) {
+    // The operator took the fruit away: the place is free after a few frames without it.
+    for (std::vector<LeftPlace>* places : {&givenUp_, &outOfGrade_}) {
+        for (LeftPlace& p : *places) {
+            const bool seen = std::any_of(found.begin(), found.end(), [&](const Detection& d) {
+                return d.located && (d.tableMm.head<2>() - p.at).norm() < config_.matchRadiusMm;
+            });
+            p.unseen = seen ? 0 : p.unseen + 1;
+        }
+        places->erase(
+            std::remove_if(places->begin(), places->end(),
+                           [](const LeftPlace& p) { return p.unseen >= kFreedAfterFrames; }),
+            places->end());
+    }
 }
 
 QString SortingLoop::leftOnTable(const std::vector<Detection>& found) const {
@@ -668,34 +702,32 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     });
     const std::optional<Target> retrying = retry_;
 
-    // A place given up is free again once no fruit is seen there (the operator took it away).
-    givenUp_.erase(
-        std::remove_if(givenUp_.begin(), givenUp_.end(),
-                       [&](const Eigen::Vector2d& p) {
-                           return std::none_of(found.begin(), found.end(), [&](const Detection& d) {
-                               return d.located &&
-                                      (d.tableMm.head<2>() - p).norm() < config_.matchRadiusMm;
-                           });
-                       }),
-        givenUp_.end());
+    freeEmptyPlaces(found);
     // A fruit outside every grade has no bin: it is left once, with the reason, and counted.
     for (const Detection& d : found) {
-        if (!d.usable() || d.grade >= 0 || givenUpAt(d.tableMm.head<2>()))
+        const Eigen::Vector2d at = d.tableMm.head<2>();
+        if (!d.usable() || d.grade >= 0 || leftOutOfGradeAt(at) || givenUpAt(at))
             continue;
-        givenUp_.push_back(d.tableMm.head<2>());
+        outOfGrade_.push_back({at, 0});
         {
             QMutexLocker lock(&statsMutex_);
             ++stats_.skipped;
         }
+        const std::string why = QStringLiteral("outside every grade (%1 mm): take it away, or "
+                                               "widen the grade table to sort it")
+                                    .arg(d.diameterMm, 0, 'f', 1)
+                                    .toStdString();
+        // The fruit of a failed grasp, out of grade now (pushed, or the grading changed): that
+        // test ends here.
+        if (retry_ && (retry_->detection.tableMm.head<2>() - at).norm() < config_.matchRadiusMm) {
+            finishTest(*retry_, false, -1, why, 0);
+            retry_.reset();
+            continue;
+        }
         Target left;
         left.detection = d;
         identify(left);
-        finishTest(left, false, -1,
-                   QStringLiteral("outside every grade (%1 mm): take it away, or widen the grade "
-                                  "table to sort it")
-                       .arg(d.diameterMm, 0, 'f', 1)
-                       .toStdString(),
-                   0);
+        finishTest(left, false, -1, why, 0);
     }
 
     for (int i : order) {
@@ -729,7 +761,7 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
             }
         }
         if (!plan) {
-            givenUp_.push_back(d.tableMm.head<2>());
+            givenUp_.push_back({d.tableMm.head<2>(), 0});
             {
                 QMutexLocker lock(&statsMutex_);
                 ++stats_.skipped;
@@ -948,7 +980,7 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
         emit statisticsChanged(statistics());
         return;
     }
-    givenUp_.push_back(at);
+    givenUp_.push_back({at, 0});
     finishTest(p.target, false, -1,
                "still on the table after " + std::to_string(p.target.attempt) + " attempts",
                p.cycleTimeS);

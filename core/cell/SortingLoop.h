@@ -158,10 +158,12 @@ class SortingLoop : public QObject {
     // Another camera (owned from now on) or controller, while at rest (atRest()). A real camera or
     // a real controller ends the simulation of the cell's physics.
     void setCamera(sorter::FrameSource* camera);
-    void setServos(sorter::ServoController* servos, sorter::SimulatedServoController* simulated);
+    // (False, changing nothing, when not at rest.)
+    bool setServos(sorter::ServoController* servos, sorter::SimulatedServoController* simulated);
     // Another cell file (servo map, bins, waiting pose, base), while at rest; the application
-    // gives the loop a controller built on the same servo map right after.
-    void setCell(const sorter::CellFile& cell);
+    // gives the loop a controller built on the same servo map right after. Places given up are
+    // tried again with the new arm (and counted again). False, changing nothing, when not at rest.
+    bool setCell(const sorter::CellFile& cell);
     // The camera device for the calibration wizard: closed and left alone (no live view, no
     // start) while lent; reopened when every borrower has given it back. Lent only while Idle,
     // Faulted or E-stopped: true if this call lent it (or gave the last lend back).
@@ -181,6 +183,7 @@ class SortingLoop : public QObject {
   private:
     QString leftOnTable(const std::vector<Detection>& found) const;
     bool givenUpAt(const Eigen::Vector2d& tableMm) const;
+    bool leftOutOfGradeAt(const Eigen::Vector2d& tableMm) const;
     struct Target {
         Detection detection;
         Eigen::Vector3d baseMm;
@@ -241,7 +244,16 @@ class SortingLoop : public QObject {
     quint64 moveId_ = 0;
     bool moveInFlight_ = false;
     double cycleMotionS_ = 0, cycleProcessingS_ = 0;
-    std::vector<Eigen::Vector2d> givenUp_; // table positions of fruit left on the table
+    // Places of fruit left on the table: given up (out of reach, or not held after every
+    // attempt), or outside every grade. A place is freed after kFreedAfterFrames frames in a row
+    // without a fruit there (one missed detection does not count the fruit twice).
+    struct LeftPlace {
+        Eigen::Vector2d at;
+        int unseen = 0;
+    };
+    static constexpr int kFreedAfterFrames = 3;
+    std::vector<LeftPlace> givenUp_, outOfGrade_;
+    void freeEmptyPlaces(const std::vector<Detection>& found);
     int introduced_ = 0;
     bool classesPlanned_ = false;
     std::deque<int> pendingClasses_;     // the run's fruit still to come, by class

@@ -408,10 +408,27 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     QCOMPARE(stats.skipped, 3);
     QCOMPARE(stats.total().tests, 0);
     // Started again: the same fruit are not counted twice.
+    const qsizetype stops = cell.states->count();
     cell.call([l = cell.loop] { l->start(); });
-    QTest::qWait(500);
-    QCOMPARE(cell.loop->state(), LoopState::Idle);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        cell.states->count() > stops + 1 &&
+            cell.states->last().at(1).toString().contains(QLatin1String("nothing left to pick")),
+        5000);
     QCOMPARE(cell.cycles->count(), 3);
+    QCOMPARE(cell.loop->statistics().outOfGrade, 3);
+    // A grade table that takes them: judged again, and sorted.
+    DetectorConfig wide = c;
+    wide.table = GradeTable::threeClass();
+    cell.call([l = cell.loop, wide] { l->setDetectorConfig(wide); });
+    cell.call([l = cell.loop] { l->start(); });
+    QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
+    QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
+    const LoopStatistics after = cell.loop->statistics();
+    QCOMPARE(after.outOfGrade, 0);
+    QCOMPARE(after.skipped, 0);
+    QCOMPARE(after.total().tests, 3);
+    QCOMPARE(after.total().sorted, 3);
+    QVERIFY(cell.loop->world()->scene().fruits.empty());
 }
 
 void TestCell::eStopStopsASortAtOnceAndNeedsRearming() {

@@ -26,6 +26,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QSlider>
 #include <QSpinBox>
 #include <QTableWidget>
@@ -420,25 +421,37 @@ void TestMainWindow::cellPanelUseNowPutsTheArmOnTheEditedCell() {
         auto* panel = rig.find<ui::CellPanel>(QStringLiteral("cellPanel"));
         QVERIFY2(panel->status().contains(QLatin1String("stop sorting first")),
                  qPrintable(panel->status()));
+        QTest::qWait(200);
         QCOMPARE(rig.runtime->servos(), before);
     }
     Rig rig(0);
     QVERIFY(rig.armEnabled());
-    // The base's pulse at zero 1500 -> 1600 us, its upper limit 90 -> 60 deg.
+    auto* slider = rig.find<QSlider>(QStringLiteral("jogSlider0"));
+    QTRY_VERIFY(slider->isEnabled());
+    slider->setValue(800); // the base at 80 deg, beyond the limit about to be set
+    // The base's pulse at zero 1500 -> 1600 us, its upper limit 90 -> 60 deg; the base itself
+    // 10 mm further along the table's x.
     rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_0"))->setValue(1600);
     rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_5"))->setValue(60);
+    auto* baseX = rig.find<QDoubleSpinBox>(QStringLiteral("cellBaseX"));
+    const double x0 = rig.runtime->loop()->world()->layout().T_table_base.translation().x();
+    baseX->setValue(baseX->value() + 10);
     ServoController* before = rig.runtime->servos();
+    auto* jog = rig.find<ui::JogPanel>(QStringLiteral("jogPanel"));
+    QSignalSpy jogs(jog, &ui::JogPanel::jogRequested);
     rig.find<QPushButton>(QStringLiteral("cellUseNow"))->click();
-    QVERIFY(rig.runtime->servos() != before); // a new controller, on the new servo map
+    // A new controller, on the new servo map; the loop's simulated cell has the base moved.
+    QVERIFY(rig.waitFor([&] { return rig.runtime->servos() != before; }, 3000));
     auto* panel = rig.find<ui::CellPanel>(QStringLiteral("cellPanel"));
     QVERIFY2(panel->status().contains(QLatin1String("In use now")), qPrintable(panel->status()));
-    QCOMPARE(rig.find<QSlider>(QStringLiteral("jogSlider0"))->maximum(), 600);
+    QCOMPARE(rig.runtime->loop()->world()->layout().T_table_base.translation().x(), x0 + 10);
+    QCOMPARE(slider->maximum(), 600);
+    QCOMPARE(jogs.count(), 0); // the slider clamped to the new limit moves nothing by itself
     QVERIFY(
         rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Connected; }, 3000));
     // Enabled again by the operator, a jog of the base to 10 deg puts out 1600 + 10 x 11.11 us.
     rig.find<QPushButton>(QStringLiteral("enableServos"))->click();
     QVERIFY(rig.armEnabled());
-    auto* slider = rig.find<QSlider>(QStringLiteral("jogSlider0"));
     QTRY_VERIFY(slider->isEnabled());
     slider->setValue(100);
     auto* sim = rig.runtime->handles().simulated;
