@@ -236,6 +236,8 @@ void CellRuntime::replaceController(bool simulated, const QString& port, int bau
     if (simulated) {
         nextSim = new SimulatedServoController(map, options_.seed, options_.servoErrorDeg);
         nextSim->setTimeScale(options_.timeScale);
+        if (simulated_) // the same simulated arm: it stays where the old controller left it
+            nextSim->holdAt(simulated_->generatedPulses());
         next = nextSim;
     } else {
         Ssc32Settings ss;
@@ -246,8 +248,8 @@ void CellRuntime::replaceController(bool simulated, const QString& port, int bau
     }
     next->moveToThread(&servoThread_);
     // In the loop's thread, where its state cannot change under the check: the loop takes the
-    // cell and the controller only at rest. Then the old controller stops and goes in its own
-    // thread, and the new one connects after it there; the window hears of it last.
+    // cell and the controller only at rest. Then the window switches over, and only then does
+    // the old controller go (the window's timers read the simulated one).
     const QPointer<ui::MainWindow> w(window);
     QMetaObject::invokeMethod(
         loop_,
@@ -275,16 +277,8 @@ void CellRuntime::replaceController(bool simulated, const QString& port, int bau
             old->emergencyStop();
             l->setServos(next, nextSim);
             QMetaObject::invokeMethod(
-                old,
-                [old, next] {
-                    old->disconnectController();
-                    old->deleteLater();
-                    next->connectController();
-                },
-                Qt::QueuedConnection);
-            QMetaObject::invokeMethod(
                 this,
-                [this, next, nextSim, cell, w] {
+                [this, old, next, nextSim, cell, w] {
                     servos_ = next;
                     simulated_ = nextSim;
                     if (cell) {
@@ -297,6 +291,16 @@ void CellRuntime::replaceController(bool simulated, const QString& port, int bau
                         if (cell)
                             w->cellApplied(*cell);
                     }
+                    // Neither the loop nor the window holds the old controller now: it goes, in
+                    // its own thread, and the new one connects after it there.
+                    QMetaObject::invokeMethod(
+                        old,
+                        [old, next] {
+                            old->disconnectController();
+                            old->deleteLater();
+                            next->connectController();
+                        },
+                        Qt::QueuedConnection);
                 },
                 Qt::QueuedConnection);
         },

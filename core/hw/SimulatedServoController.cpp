@@ -23,6 +23,17 @@ ServoAngles SimulatedServoController::commandedAngles() const {
     return servos_.commandedAngles();
 }
 
+void SimulatedServoController::holdAt(const ServoPulses& pulses) {
+    QMutexLocker lock(&simMutex_);
+    std::string command;
+    for (int i = 0; i < kServoCount; ++i)
+        if (pulses[std::size_t(i)] > 0) // a channel never driven stays off
+            command += "#" + std::to_string(servos_.map().servos[std::size_t(i)].channel) + " P" +
+                       std::to_string(pulses[std::size_t(i)]) + " ";
+    if (!command.empty())
+        servos_.board().receive(command + "\r"); // no speed: the outputs are there at once
+}
+
 ServoPulses SimulatedServoController::generatedPulses() const {
     QMutexLocker lock(&simMutex_);
     return servos_.pulses();

@@ -30,6 +30,9 @@ class SimulatedServoController : public ServoController {
     double servoErrorDeg(int servo) const;
     // 1 is real time; 10 runs moves ten times faster (for demonstrations and tests).
     void setTimeScale(double scale) { timeScale_ = scale > 0 ? scale : 1.0; }
+    // Before it connects: the board already puts out these pulses (servo i on the map's channel
+    // i), as when it replaces another controller on the same arm. The arm stays where it is.
+    void holdAt(const ServoPulses& pulses);
 
   public slots:
     void connectController() override;

@@ -437,6 +437,8 @@ void TestMainWindow::cellPanelUseNowPutsTheArmOnTheEditedCell() {
     const double x0 = rig.runtime->loop()->world()->layout().T_table_base.translation().x();
     baseX->setValue(baseX->value() + 10);
     ServoController* before = rig.runtime->servos();
+    auto* oldSim = rig.runtime->handles().simulated;
+    QVERIFY(rig.waitFor([&] { return oldSim->generatedPulses()[0] == 2389; }, 3000)); // 80 deg
     auto* jog = rig.find<ui::JogPanel>(QStringLiteral("jogPanel"));
     QSignalSpy jogs(jog, &ui::JogPanel::jogRequested);
     rig.find<QPushButton>(QStringLiteral("cellUseNow"))->click();
@@ -447,6 +449,8 @@ void TestMainWindow::cellPanelUseNowPutsTheArmOnTheEditedCell() {
     QCOMPARE(rig.runtime->loop()->world()->layout().T_table_base.translation().x(), x0 + 10);
     QCOMPARE(slider->maximum(), 600);
     QCOMPARE(jogs.count(), 0); // the slider clamped to the new limit moves nothing by itself
+    // The same simulated arm: the new controller holds the pulses the old one left.
+    QCOMPARE(rig.runtime->handles().simulated->generatedPulses()[0], 2389);
     QVERIFY(
         rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Connected; }, 3000));
     // Enabled again by the operator, a jog of the base to 10 deg puts out 1600 + 10 x 11.11 us.
