@@ -277,6 +277,9 @@ void SortingLoop::resetStatistics() {
         stats_ = LoopStatistics{};
         stats_.simulated = sim;
     }
+    // Fruit left outside every grade are counted again in the new statistics (and are never
+    // taken off counts they were not in).
+    outOfGrade_.clear();
     emit statisticsChanged(statistics());
 }
 

@@ -416,6 +416,14 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
         5000);
     QCOMPARE(cell.cycles->count(), 3);
     QCOMPARE(cell.loop->statistics().outOfGrade, 3);
+    // After a reset of the statistics they are counted again, once, and never below zero.
+    cell.call([l = cell.loop] { l->resetStatistics(); });
+    QTRY_COMPARE(cell.loop->statistics().outOfGrade, 0);
+    const qsizetype cyclesBefore = cell.cycles->count();
+    cell.call([l = cell.loop] { l->start(); });
+    QTRY_COMPARE_WITH_TIMEOUT(cell.loop->statistics().outOfGrade, 3, 5000);
+    QTRY_VERIFY(cell.loop->state() == LoopState::Idle);
+    QCOMPARE(cell.cycles->count(), cyclesBefore + 3);
     // A grade table that takes them: judged again, and sorted.
     DetectorConfig wide = c;
     wide.table = GradeTable::threeClass();
