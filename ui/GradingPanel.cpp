@@ -347,8 +347,7 @@ void GradingPanel::showConfig() {
     updating_ = false;
     draft_ = config_.table;
     buildGradeRows();
-    problem_.clear();
-    note_->setStyleSheet(QString());
+    clearProblem();
     if (paper)
         note_->setText(
             tr("The paper's eq. (19): S = N dx dy; S < G small (red), G \u2264 S \u2264 M "
@@ -522,8 +521,7 @@ void GradingPanel::editGrade(const std::function<void(GradeTable&)>& change) {
         replot();
         return;
     }
-    problem_.clear();
-    note_->setStyleSheet(QString());
+    clearProblem();
     note_->setText(tr("Applied: %1 grades. A fruit outside every grade stays on the table.")
                        .arg(draft_.grades.size()));
     config_.table = draft_;
@@ -550,6 +548,11 @@ QString GradingPanel::tableProblem(const GradeTable& t) {
     return QString::fromStdString(t.validate());
 }
 
+void GradingPanel::clearProblem() {
+    problem_.clear();
+    note_->setStyleSheet(QString());
+}
+
 void GradingPanel::showProblem(const QString& why) {
     problem_ = why;
     note_->setStyleSheet(QStringLiteral("color: #b00000;"));
@@ -565,13 +568,12 @@ void GradingPanel::emitChange() {
             showProblem(tr("G must stay below M: %1").arg(QString::fromStdString(bad)));
             return;
         }
-    } else if (const std::string bad = next.table.validate(); !bad.empty()) {
-        showProblem(QString::fromStdString(bad));
+    } else if (const QString bad = tableProblem(next.table); !bad.isEmpty()) {
+        showProblem(bad);
         return;
     }
     config_ = next;
-    problem_.clear();
-    note_->setStyleSheet(QString());
+    clearProblem();
     replot();
     emit configChanged(config_);
 }

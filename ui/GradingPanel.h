@@ -69,6 +69,7 @@ class GradingPanel : public QWidget {
     void moveUpperBound(int row, double mm);
     bool sharedBound(int lower) const;
     void showProblem(const QString& why);
+    void clearProblem();
     static QString tableProblem(const GradeTable& table);
     int selectedGrade() const;
 

@@ -156,16 +156,22 @@ std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defau
         exitCode = cmd.usageError(QString::fromStdString(bad));
         return std::nullopt;
     }
-    if (cmd.isSet(QStringLiteral("grade-table"))) {
-        const Result<GradeTable> t =
-            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
-        if (!t) {
-            exitCode = cmd.failure(QString::fromStdString(t.error()));
-            return std::nullopt;
-        }
-        g.table = t.value();
-    }
+    if (!gradeTableFromOption(cmd, g.table, exitCode))
+        return std::nullopt;
     return g;
+}
+
+bool gradeTableFromOption(Command& cmd, GradeTable& table, int& exitCode) {
+    if (!cmd.isSet(QStringLiteral("grade-table")))
+        return true;
+    const Result<GradeTable> t =
+        loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
+    if (!t) {
+        exitCode = cmd.failure(QString::fromStdString(t.error()));
+        return false;
+    }
+    table = t.value();
+    return true;
 }
 
 QString colorName(const Rgb& c) {

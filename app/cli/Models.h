@@ -29,6 +29,9 @@ struct GradingOptions {
 };
 std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,
                                                  int& exitCode);
+// --grade-table FILE into `table` when given (else `table` stays); false, with the failure's exit
+// code, when the file does not load.
+bool gradeTableFromOption(Command& cmd, GradeTable& table, int& exitCode);
 
 // "red", "green", "blue" for the paper's colours, "yellow" for ungraded, else "#rrggbb".
 QString colorName(const Rgb& color);

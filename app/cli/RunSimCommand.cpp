@@ -7,7 +7,6 @@
 #include "Models.h"
 #include "core/cell/SortingLoop.h"
 #include "core/hw/SimulatedServoController.h"
-#include "core/io/GradeTableFile.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -114,13 +113,8 @@ int runRunSim(const QStringList& args) {
             return cmd.failure(QString::fromStdString(cell.error()));
         applyCellFile(cell.value(), config);
     }
-    if (cmd.isSet(QStringLiteral("grade-table"))) {
-        const Result<GradeTable> table =
-            loadGradeTable(cmd.value(QStringLiteral("grade-table")).toStdString());
-        if (!table)
-            return cmd.failure(QString::fromStdString(table.error()));
-        config.detector.table = table.value();
-    }
+    if (!gradeTableFromOption(cmd, config.detector.table, code))
+        return code;
     const GradeTable& table = config.detector.table;
     config.batchSize = int(*batch);
     config.totalFruit = int(*fruits);

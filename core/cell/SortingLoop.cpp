@@ -831,10 +831,10 @@ void SortingLoop::judge(Target& t) const {
         return;
     // Graded by the table in force (physical mode), or by the three classes' true diameters
     // (paper mode, whose area thresholds stand for them).
+    static const GradeTable threeClasses = GradeTable::threeClass();
     const DetectorConfig& c = config_.detector;
-    t.trueGrade = c.mode == GradingMode::Physical
-                      ? c.table.classify(t.trueDiameterMm)
-                      : GradeTable::threeClass().classify(t.trueDiameterMm);
+    t.trueGrade =
+        (c.mode == GradingMode::Physical ? c.table : threeClasses).classify(t.trueDiameterMm);
     t.trueBin = c.binOf(t.trueGrade);
 }
 
