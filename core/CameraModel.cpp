@@ -52,7 +52,39 @@ CameraModel CameraModel::paper(double heightMm) {
     return c;
 }
 
+CameraModel CameraModel::genericFor(int width, int height, double focal35Mm) {
+    CameraModel c;
+    const double diagonalPx = std::hypot(double(width), double(height));
+    c.fx = c.fy = focal35Mm * diagonalPx / kFullFrameDiagonalMm;
+    c.cx = 0.5 * (width - 1);
+    c.cy = 0.5 * (height - 1);
+    // The 35 mm-equivalent sensor: its pixel pitch times the focal length is the lens's
+    // equivalent focal length. Nominal, like the height; only ratios of pixels are measured.
+    c.pixelPitchXMm = c.pixelPitchYMm = kFullFrameDiagonalMm / diagonalPx;
+    c.imageWidth = width;
+    c.imageHeight = height;
+    c.T_cam_table = lookingDown(kDefaultHeightMm);
+    c.generic = true;
+    c.focal35Mm = focal35Mm;
+    c.metric = false;
+    return c;
+}
+
+CameraModel CameraModel::withScale(double pxPerMm) const {
+    CameraModel c = *this;
+    c.T_cam_table = lookingDown(std::sqrt(fx * fy) / pxPerMm);
+    c.metric = true;
+    return c;
+}
+
 CameraModel CameraModel::scaledTo(int width, int height) const {
+    if (generic) {
+        // The same lens and height over another frame: the scale follows the diagonal.
+        CameraModel c = genericFor(width, height, focal35Mm);
+        c.T_cam_table = T_cam_table;
+        c.metric = metric;
+        return c;
+    }
     CameraModel c = *this;
     const double sx = double(width) / imageWidth, sy = double(height) / imageHeight;
     c.imageWidth = width;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,16 @@ struct CameraModel {
     // in the camera frame (x right, y down in the image, z along the optical axis).
     Eigen::Isometry3d T_cam_table = Eigen::Isometry3d::Identity();
 
+    // A generic model knows only the frame: principal point at the centre, square pixels, no
+    // distortion, the focal length from the lens's 35 mm-equivalent focal length (`focal35Mm`,
+    // from the photo's EXIF or assumed). It stands for a frame of any size and orientation: the
+    // detector builds it again for each frame size instead of refusing another aspect ratio.
+    bool generic = false;
+    double focal35Mm = 0;
+    // False when the table pose is nominal (a generic camera with no scale given): lengths in mm
+    // then mean nothing and only pixels are measurements.
+    bool metric = true;
+
     // Camera height above the table that the defaults use (mm). Chosen so that the paper's area
     // thresholds G and M separate fruit of about 50 mm and 59 mm on the optical axis, with the
     // whole reach of the arm in view.
@@ -33,11 +44,26 @@ struct CameraModel {
     // diag(1, -1, -1).
     static CameraModel paper(double heightMm = kDefaultHeightMm);
 
+    // A phone's main camera (26 - 28 mm equivalent): the field of view a generic model assumes when
+    // the photo does not say (about 75 deg across the diagonal).
+    static constexpr double kAssumedFocal35Mm = 28.0;
+    // The diagonal of the 35 mm frame (36 x 24 mm) that the equivalent focal length refers to.
+    static constexpr double kFullFrameDiagonalMm = 43.266615305567875;
+    // The generic model of a `width` x `height` frame (see `generic`), looking straight down at a
+    // nominal height: not metric until withScale() gives it a scale.
+    static CameraModel genericFor(int width, int height, double focal35Mm = kAssumedFocal35Mm);
+    // This generic camera seeing the table at `pxPerMm` on its optical axis (metric from then on).
+    CameraModel withScale(double pxPerMm) const;
+    // Pixels per mm on the table plane where the optical axis meets it.
+    double pxPerMmOnAxis() const { return std::sqrt(fx * fy) / heightAboveTableMm(); }
+
     // Looking straight down from `heightMm` above the table origin (as in paper()).
     static Eigen::Isometry3d lookingDown(double heightMm);
 
     // The same camera delivering `width` x `height` frames (binned or scaled sensor): focal
     // lengths, principal point and pixel pitch scale with the image; the optics and the pose stay.
+    // A generic camera is rebuilt for the frame instead (any aspect ratio, same field of view
+    // across the diagonal and the same height).
     CameraModel scaledTo(int width, int height) const;
 
     // Empty when usable; otherwise what is wrong.

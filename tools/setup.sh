@@ -29,7 +29,7 @@ packages=(
   qt6-base-dev qt6-base-dev-tools qt6-serialport-dev qt6-charts-dev libqt6sql6-sqlite
   libqt6opengl6-dev qt6-qpa-plugins
   libgl-dev libvulkan-dev libxkbcommon-dev
-  libopencv-dev libeigen3-dev libbenchmark-dev
+  libopencv-dev libeigen3-dev libbenchmark-dev libexif-dev
   xvfb xauth fonts-dejavu-core clang-format
   opencv-doc
 )

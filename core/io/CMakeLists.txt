@@ -11,6 +11,9 @@ add_library(sorter_io STATIC
   ImageFile.h ImageFile.cpp
   YamlNodes.h YamlNodes.cpp
 )
+# EXIF (orientation, focal length) of photos read from files.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBEXIF REQUIRED IMPORTED_TARGET libexif)
 target_link_libraries(sorter_io
   PUBLIC sorter_core Qt6::Core opencv_imgcodecs opencv_videoio
-  PRIVATE sorter_warnings)
+  PRIVATE sorter_warnings PkgConfig::LIBEXIF)
