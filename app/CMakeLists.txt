@@ -16,6 +16,7 @@ add_library(sorter_cli_commands STATIC
   cli/KinematicsCommands.cpp
   cli/CameraCommands.cpp
   cli/VisionCommands.cpp
+  cli/VisionOptions.h cli/VisionOptions.cpp
   cli/CalibrationCommands.cpp
   cli/ServoSimCommand.cpp
   cli/ServoCommands.cpp

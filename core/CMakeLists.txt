@@ -16,6 +16,7 @@ add_library(sorter_core STATIC
   vision/Detector.h vision/Detector.cpp
   vision/Overlay.h vision/Overlay.cpp
   vision/Regions.h vision/Regions.cpp
+  vision/TableColourModel.h vision/TableColourModel.cpp
   vision/WorkerPool.h vision/WorkerPool.cpp
   vision/SceneRenderer.h vision/SceneRenderer.cpp
   vision/SyntheticScene.h vision/SyntheticScene.cpp

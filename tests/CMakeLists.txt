@@ -24,8 +24,11 @@ target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_S
 
 sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_calibration sorter_io)
 sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io)
+# Real photographs with their labels live beside the checkout (shared/real), never inside it.
+set(SORTER_REAL_PHOTOS "${PROJECT_SOURCE_DIR}/../shared/real")
 target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
-                           SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
+                           SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources"
+                           SORTER_REAL_PHOTOS="${SORTER_REAL_PHOTOS}")
 add_dependencies(tst_cli sorter-cli)
 
 find_package(Qt6 REQUIRED COMPONENTS SerialPort)

@@ -3,6 +3,7 @@
 
 #include "CliSupport.h"
 #include "Models.h"
+#include "VisionOptions.h"
 #include "core/io/AtomicFile.h"
 #include "core/io/GradeTableFile.h"
 #include "core/io/ImageFile.h"
@@ -22,79 +23,6 @@
 
 namespace sorter::cli {
 namespace {
-
-void addDetectorOptions(Command& cmd) {
-    addGradingOptions(cmd);
-    cmd.addOption({QStringLiteral("equalize"),
-                   QStringLiteral("Histogram equalisation: none (default), global or clahe."),
-                   QStringLiteral("HOW")});
-    cmd.addOption({QStringLiteral("median"),
-                   QStringLiteral("Median filter aperture, 0 = off (default 3)."),
-                   QStringLiteral("K")});
-    cmd.addOption({QStringLiteral("no-split"), QStringLiteral("Do not separate touching fruit.")});
-}
-
-// Empty optional: reported (exitCode set).
-std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defaultMode,
-                                                  int& exitCode) {
-    const auto grading = gradingFromOptions(cmd, defaultMode, exitCode);
-    if (!grading)
-        return std::nullopt;
-    DetectorConfig c;
-    c.mode = grading->mode;
-    c.paper = grading->paper;
-    c.table = grading->table;
-    c.shape = grading->shape;
-    const auto median = cmd.optionNumber(QStringLiteral("median"), c.medianAperture);
-    if (!median) {
-        exitCode = kExitUsage;
-        return std::nullopt;
-    }
-    c.medianAperture = int(*median);
-    c.separateTouching = !cmd.isSet(QStringLiteral("no-split"));
-    if (cmd.isSet(QStringLiteral("equalize"))) {
-        const QString e = cmd.value(QStringLiteral("equalize"));
-        if (e == QLatin1String("none"))
-            c.equalization = Equalization::None;
-        else if (e == QLatin1String("global"))
-            c.equalization = Equalization::Global;
-        else if (e == QLatin1String("clahe"))
-            c.equalization = Equalization::Clahe;
-        else {
-            exitCode = cmd.usageError(QStringLiteral("--equalize must be none, global or clahe"));
-            return std::nullopt;
-        }
-    }
-    if (const std::string bad = c.validate(); !bad.empty()) {
-        exitCode = cmd.usageError(QString::fromStdString(bad));
-        return std::nullopt;
-    }
-    return c;
-}
-
-QJsonObject detectionJson(const Detection& d, const Detector& detector) {
-    QJsonArray flags;
-    for (const std::string& f : flagNames(d.flags))
-        flags.append(QString::fromStdString(f));
-    QJsonObject o{{QStringLiteral("centroid_px"), toJson(d.centroidPx)},
-                  {QStringLiteral("pixels"), d.pixels},
-                  {QStringLiteral("sensor_area_mm2"), d.sensorAreaMm2},
-                  {QStringLiteral("grade"), QString::fromStdString(detector.gradeName(d))},
-                  {QStringLiteral("color"), colorName(d.color)},
-                  {QStringLiteral("flags"), flags},
-                  {QStringLiteral("confidence"), d.confidence}};
-    // The cell's bin (1 to 3) the grade goes to; null for a fruit outside every grade.
-    const int bin = detector.config().binOf(d.grade);
-    o.insert(QStringLiteral("bin"), bin >= 0 ? QJsonValue(bin + 1) : QJsonValue());
-    o.insert(QStringLiteral("table_mm"), d.located ? QJsonValue(toJson(d.tableMm)) : QJsonValue());
-    o.insert(QStringLiteral("diameter_mm"), d.located ? QJsonValue(d.diameterMm) : QJsonValue());
-    // Centre height over equatorial radius, and its standard deviation when measured (0: taken
-    // from --height-ratio).
-    o.insert(QStringLiteral("flattening"), d.located ? QJsonValue(d.flattening) : QJsonValue());
-    o.insert(QStringLiteral("flattening_sigma"),
-             d.located ? QJsonValue(d.flatteningSigma) : QJsonValue());
-    return o;
-}
 
 double median(std::vector<double> v) {
     if (v.empty())
@@ -282,6 +210,7 @@ int runDetect(const QStringList& args) {
             "[--overlay out.png] [--json]"),
         args);
     addCameraOptions(cmd);
+    addPhotoCameraOptions(cmd);
     addDetectorOptions(cmd);
     cmd.addOption({QStringLiteral("repeat"),
                    QStringLiteral("Run N times and report the median time."), QStringLiteral("N")});
@@ -290,9 +219,6 @@ int runDetect(const QStringList& args) {
     if (!cmd.parse(1, 1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
-    const auto camera = cameraFromOptions(cmd, code);
-    if (!camera)
-        return code;
     const auto config = detectorFromOptions(cmd, GradingMode::Paper, code);
     if (!config)
         return code;
@@ -303,11 +229,15 @@ int runDetect(const QStringList& args) {
         return cmd.usageError(QStringLiteral("--repeat must be between 1 and 10000"));
 
     const QString path = cmd.positional()[0];
-    const Result<cv::Mat> image = readColorImage(path.toStdString());
+    ImageInfo exif;
+    const Result<cv::Mat> image = readColorImage(path.toStdString(), &exif);
     if (!image)
         return cmd.failure(QString::fromStdString(image.error()));
+    const auto camera = photoCameraFromOptions(cmd, image->size(), exif, code);
+    if (!camera)
+        return code;
 
-    Detector detector(*camera, *config);
+    Detector detector(camera->model, *config);
     std::vector<Detection> detections;
     std::vector<double> times;
     for (int i = 0; i < int(*repeat); ++i) {
@@ -331,13 +261,22 @@ int runDetect(const QStringList& args) {
     QString text;
     QTextStream ts(&text);
     ts << detections.size() << " fruit in " << path << " (" << image->cols << " x " << image->rows
-       << "):\n";
+       << (exif.turned ? ", turned by its EXIF orientation" : "") << "), " << camera->kind
+       << " camera";
+    if (camera->model.generic)
+        ts << " (" << formatNumber(camera->model.focal35Mm, 0) << " mm equivalent, "
+           << camera->focalSource << ")";
+    if (!camera->model.metric)
+        ts << ", no scale: sizes in px (give --px-per-mm or --calib for mm)";
+    ts << ":\n";
     for (const Detection& d : detections) {
         list.append(detectionJson(d, detector));
         ts << "  " << QString::fromStdString(detector.gradeName(d)).leftJustified(8) << " at ("
            << formatNumber(d.centroidPx.x(), 1) << ", " << formatNumber(d.centroidPx.y(), 1)
-           << ") px, N " << formatNumber(d.pixels, 0) << ", S " << formatNumber(d.sensorAreaMm2, 4)
-           << " mm^2";
+           << ") px, N " << formatNumber(d.pixels, 0) << ", D " << formatNumber(d.diameterPx, 1)
+           << " px";
+        if (!camera->model.generic)
+            ts << ", S " << formatNumber(d.sensorAreaMm2, 4) << " mm^2";
         if (d.located)
             ts << ", D " << formatNumber(d.diameterMm, 1) << " mm, centre ("
                << formatNumber(d.tableMm.x(), 1) << ", " << formatNumber(d.tableMm.y(), 1) << ", "
@@ -353,6 +292,9 @@ int runDetect(const QStringList& args) {
     QJsonObject o{
         {QStringLiteral("image"), path},
         {QStringLiteral("image_size"), QJsonArray{image->cols, image->rows}},
+        {QStringLiteral("exif_orientation"), exif.exifOrientation},
+        {QStringLiteral("camera"), camera->kind},
+        {QStringLiteral("camera_model"), photoCameraJson(*camera)},
         {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
         {QStringLiteral("detections"), list},
         {QStringLiteral("elapsed_ms"), elapsed},

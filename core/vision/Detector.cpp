@@ -17,9 +17,6 @@
 namespace sorter {
 namespace {
 
-// Chroma (R - B) / (R + G + B) scaled so that fruit (0.45 - 0.7) spans most of the 8-bit range.
-constexpr double kChromaScale = 320.0;
-
 // Along the outline, the stretch of image one edge point is read from: three parallel rays a pixel
 // apart, each interpolated bilinearly. Edge points closer than this share their errors.
 constexpr double kEdgeFootprintPx = 3.0;
@@ -33,16 +30,11 @@ constexpr std::size_t kTypicalFruit = 32;
 // Threads of the detector's pool at most.
 constexpr int kMaxThreads = 16;
 
-// kChromaScale / (R + G + B + 3) for every possible sum: a multiply per pixel instead of a divide.
-const std::array<float, 3 * 255 + 1>& chromaScaleTable() {
-    static const std::array<float, 3 * 255 + 1> table = [] {
-        std::array<float, 3 * 255 + 1> t{};
-        for (std::size_t s = 0; s < t.size(); ++s)
-            t[s] = float(kChromaScale / (double(s) + 3.0));
-        return t;
-    }();
-    return table;
-}
+// A row or column of the frame's edge whose every channel spans at most this many levels is a
+// letterbox bar or a flat margin, not the scene.
+constexpr int kFlatRange = 10;
+// Table colour samples from the border ring, at most about this many.
+constexpr std::size_t kTableSamples = 20000;
 
 // Row chunks per pool thread: enough that a thread held up elsewhere does not hold up the rest.
 int rowChunks(const WorkerPool& pool) {
@@ -101,23 +93,56 @@ void keepOnly(cv::Mat& mask, const regions::RunScratch& runs, int label) {
         }
 }
 
-void chromaFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, cv::Mat& out) {
+void colourFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, const TableColourModel& table,
+                   const cv::Rect& valid, cv::Mat& out) {
     out.create(bgr.rows / factor, bgr.cols / factor, CV_8U);
-    const auto& scale = chromaScaleTable();
     const int step = 3 * factor;
     forRowChunks(pool, out.rows, [&](int, int begin, int end) {
         for (int y = begin; y < end; ++y) {
-            const uchar* in = bgr.ptr<uchar>(y * factor);
             auto* o = out.ptr<uchar>(y);
-            for (int x = 0; x < out.cols; ++x, in += step) {
-                const int b = in[0], g = in[1], r = in[2];
-                const int diff = r - b;
-                o[x] = diff <= 0
-                           ? 0
-                           : static_cast<uchar>(std::min(255.0f, float(diff) * scale[r + g + b]));
+            if (y < valid.y || y >= valid.y + valid.height) {
+                std::fill_n(o, out.cols, uchar(0));
+                continue;
             }
+            const uchar* in = bgr.ptr<uchar>(y * factor);
+            for (int x = 0; x < out.cols; ++x, in += step)
+                o[x] = x >= valid.x && x < valid.x + valid.width
+                           ? table.feature(in[0], in[1], in[2])
+                           : uchar(0);
         }
     });
+}
+
+// Whether working row `y` (columns [x0, x1)) or column of the sampled frame is flat.
+bool flatLine(const cv::Mat& bgr, int factor, bool row, int at, int from, int to) {
+    int lo[3] = {255, 255, 255}, hi[3] = {0, 0, 0};
+    for (int k = from; k < to; ++k) {
+        const cv::Vec3b& p = row ? bgr.at<cv::Vec3b>(at * factor, k * factor)
+                                 : bgr.at<cv::Vec3b>(k * factor, at * factor);
+        for (int c = 0; c < 3; ++c) {
+            lo[c] = std::min(lo[c], int(p[c]));
+            hi[c] = std::max(hi[c], int(p[c]));
+        }
+    }
+    return hi[0] - lo[0] <= kFlatRange && hi[1] - lo[1] <= kFlatRange &&
+           hi[2] - lo[2] <= kFlatRange;
+}
+
+// The picture within the frame, in working pixels: flat rows and columns at the edges (letterbox
+// bars, a flat margin) cut off, never below a quarter of the frame each way.
+cv::Rect pictureArea(const cv::Mat& bgr, int factor) {
+    const int w = bgr.cols / factor, h = bgr.rows / factor;
+    int x0 = 0, x1 = w, y0 = 0, y1 = h;
+    const int minW = std::max(16, w / 4), minH = std::max(16, h / 4);
+    while (y1 - y0 > minH && flatLine(bgr, factor, true, y0, x0, x1))
+        ++y0;
+    while (y1 - y0 > minH && flatLine(bgr, factor, true, y1 - 1, x0, x1))
+        --y1;
+    while (x1 - x0 > minW && flatLine(bgr, factor, false, x0, y0, y1))
+        ++x0;
+    while (x1 - x0 > minW && flatLine(bgr, factor, false, x1 - 1, y0, y1))
+        --x1;
+    return {x0, y0, x1 - x0, y1 - y0};
 }
 
 // The next element of `v` to fill, reset but keeping its outline buffer; appended when needed.
@@ -156,8 +181,11 @@ std::string DetectorConfig::validate() const {
         return "working width must be at least 160 px";
     if (!(minSolidity > 0 && minSolidity <= 1) || !(minEllipticity > 0 && minEllipticity <= 1))
         return "minimum solidity and ellipticity must be in (0, 1]";
-    if (!(minChroma > 0 && minChroma < 1))
-        return "minimum chroma must be between 0 and 1";
+    if (!(minColourDistance > 0 && minColourDistance <= 80))
+        return "minimum colour distance must be in (0, 80] (Delta E)";
+    if (!(minDiameterFraction >= 0 && maxDiameterFraction > minDiameterFraction &&
+          maxDiameterFraction <= 2))
+        return "diameter fractions must satisfy 0 <= min < max <= 2";
     if (!(minDiameterMm >= 0 && maxDiameterMm > minDiameterMm))
         return "diameter limits must satisfy 0 <= min < max";
     if (const std::string s = shape.validate(); !s.empty())
@@ -200,6 +228,11 @@ void Detector::setCamera(const CameraModel& camera) {
 std::string Detector::prepareCamera(const cv::Size& size) {
     if (size.width == camera_.imageWidth && size.height == camera_.imageHeight)
         return {};
+    if (baseCamera_.generic) {
+        // Nothing to disagree with: the generic model is built for whatever frame comes.
+        camera_ = baseCamera_.scaledTo(size.width, size.height);
+        return {};
+    }
     // Same sensor, other resolution (binning or scaling): the aspect ratio must agree.
     const double aspectFrame = double(size.width) / size.height;
     const double aspectCamera = double(baseCamera_.imageWidth) / baseCamera_.imageHeight;
@@ -271,8 +304,11 @@ void Detector::reserveOutlines() {
     // The outline of the largest fruit allowed, at the table, stretched off the axis: a chain of
     // pixels no longer than its perimeter.
     const double heightMm = camera_.heightAboveTableMm();
-    const double diameterPx = config_.maxDiameterMm * std::max(camera_.fx, camera_.fy) /
-                              std::max(1.0, heightMm - config_.maxDiameterMm);
+    const double diameterPx =
+        camera_.metric
+            ? config_.maxDiameterMm * std::max(camera_.fx, camera_.fy) /
+                  std::max(1.0, heightMm - config_.maxDiameterMm)
+            : config_.maxDiameterFraction * std::min(camera_.imageWidth, camera_.imageHeight);
     const std::size_t room = std::size_t(std::ceil(std::numbers::pi * diameterPx * 1.3)) + 16;
     work_.resize(std::size_t(pool_->threads()));
     for (BlobWork& w : work_) {
@@ -331,7 +367,31 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     // segmentation only has to find the blobs (the median filter takes the sampling noise);
     // measuring happens at full resolution. Averaging would read every pixel.
     timings_.reduceMs = 0;
-    chromaFeature(*pool_, bgr, factor, feature_);
+    // The table's colours from a ring along the picture's border, where the table shows.
+    valid_ = pictureArea(bgr, factor);
+    validFull_ = cv::Rect(valid_.x * factor, valid_.y * factor, valid_.width * factor,
+                          valid_.height * factor) &
+                 cv::Rect(0, 0, bgr.cols, bgr.rows);
+    {
+        const int ring = std::max(2, std::min(valid_.width, valid_.height) / 12);
+        const double ringArea = 2.0 * ring * (valid_.width + valid_.height);
+        const int stride = std::max(1, int(std::sqrt(ringArea / double(kTableSamples))));
+        regions::reserveFor(tableSamples_,
+                            3 * (std::size_t(ringArea) / std::size_t(stride * stride) +
+                                 std::size_t(4 * (valid_.width + valid_.height))));
+        tableSamples_.clear();
+        const int x1 = valid_.x + valid_.width, y1 = valid_.y + valid_.height;
+        for (int y = valid_.y; y < y1; y += stride) {
+            const bool rowInRing = y - valid_.y < ring || y1 - 1 - y < ring;
+            for (int x = valid_.x; x < x1; x += stride)
+                if (rowInRing || x - valid_.x < ring || x1 - 1 - x < ring) {
+                    const cv::Vec3b& p = bgr.at<cv::Vec3b>(y * factor, x * factor);
+                    tableSamples_.insert(tableSamples_.end(), {p[0], p[1], p[2]});
+                }
+        }
+        table_.fit(tableSamples_.data(), tableSamples_.size() / 3);
+    }
+    colourFeature(*pool_, bgr, factor, table_, valid_, feature_);
     timings_.featureMs = msSince(t);
 
     const cv::Mat* raw = &feature_;
@@ -357,7 +417,7 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     // blurred edges at their true place whatever the equalisation did. Without equalisation or
     // with the global one, whether a pixel is fruit depends on its raw value alone: the mask and
     // both means follow from one histogram of the raw feature.
-    const double floorRaw = config_.minChroma * kChromaScale;
+    const double floorRaw = config_.minColourDistance * TableColourModel::kFeatureScale;
     double fruitMean = 0, tableMean = 0;
     mask_.create(raw->size(), CV_8U);
     if (config_.equalization != Equalization::Clahe) {
@@ -433,9 +493,12 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
 
     if (regionCount > 0) {
         // Blobs smaller than a quarter of the smallest fruit's image at this scale are noise.
-        const double mmPerPx = camera_.heightAboveTableMm() / camera_.fx * factor;
+        const double minDiameterWorkingPx =
+            camera_.metric
+                ? config_.minDiameterMm * camera_.fx / camera_.heightAboveTableMm() / factor
+                : config_.minDiameterFraction * std::min(valid_.width, valid_.height);
         const double minBlobPx =
-            0.25 * std::numbers::pi * std::pow(0.5 * config_.minDiameterMm / mmPerPx, 2) * 0.25;
+            0.25 * std::numbers::pi * std::pow(0.5 * minDiameterWorkingPx, 2) * 0.25;
         blobs_.clear();
         for (std::size_t i = 0; i < components_.size(); ++i)
             if (components_[i].area >= minBlobPx)
@@ -568,8 +631,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
     }
 
     regions::viewOf(w.maskBuf, w.mask, roi.size(), CV_8U);
-    const auto& scale = chromaScaleTable();
-    const float cut = float(thresholdRaw);
+    const int cut = int(std::floor(thresholdRaw));
     for (int y = 0; y < roi.height; ++y) {
         const int gy = (roi.y + y) / factor - gateRect.y;
         const uchar* grow = gy >= 0 && gy < gateRect.height ? w.gate.ptr<uchar>(gy) : nullptr;
@@ -587,9 +649,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
                 m[x] = g == 2 ? 255 : 0;
                 continue;
             }
-            const int b = in[x][0], gg = in[x][1], r = in[x][2];
-            const int diff = r - b;
-            m[x] = diff > 0 && std::min(255.0f, float(diff) * scale[r + gg + b]) > cut ? 255 : 0;
+            m[x] = table_.feature(in[x][0], in[x][1], in[x][2]) > cut ? 255 : 0;
         }
     }
     if (factor > 1) {
@@ -872,7 +932,6 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     const cv::Moments m = cv::moments(partMask, true);
     if (m.m00 <= 0)
         return;
-    const cv::Size frame = bgr.size();
     if (w.foundBlob.size() < w.used + 1)
         w.foundBlob.resize(w.used + 16);
     w.foundBlob[w.used] = w.blob;
@@ -890,10 +949,14 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         d.outline[i] = contour[i] + roi.tl();
     const cv::Rect box =
         d.outline.empty() ? cv::Rect(roi.tl(), cv::Size(1, 1)) : cv::boundingRect(d.outline);
+    // Cut by the edge of the picture (the frame's, or a letterbox bar's).
     const int margin = config_.borderMarginPx;
-    if (box.x <= margin || box.y <= margin || box.x + box.width >= frame.width - margin ||
-        box.y + box.height >= frame.height - margin)
+    const cv::Rect& picture = validFull_;
+    if (box.x <= picture.x + margin || box.y <= picture.y + margin ||
+        box.x + box.width >= picture.x + picture.width - margin ||
+        box.y + box.height >= picture.y + picture.height - margin)
         d.flags |= kFlagPartial;
+    d.diameterPx = 2.0 * std::sqrt(d.pixels / std::numbers::pi);
 
     // The outline's sub-pixel edge points, undistorted, fitted by an ellipse: for a sphere that is
     // exact, and it does not depend on where a threshold cuts the blurred edge. Where the edge
@@ -973,6 +1036,15 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         }
         fruit = measureFruitOutline(camera_, ellipse, config_.shape.mean);
     }
+    if (!camera_.metric) {
+        // No scale: the outline in pixels is the measurement; sizes against the frame.
+        const double shorter = std::min(validFull_.width, validFull_.height);
+        if (d.diameterPx < config_.minDiameterFraction * shorter)
+            d.flags |= kFlagTooSmall;
+        if (d.diameterPx > config_.maxDiameterFraction * shorter)
+            d.flags |= kFlagTooLarge;
+        fruit.reset();
+    }
     if (fruit) {
         d.located = true;
         d.tableMm = fruit->centreTableMm;
@@ -988,6 +1060,15 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
 }
 
 void Detector::grade(Detection& d) const {
+    if (camera_.generic) {
+        // Neither the sensor's pixel pitch (paper mode) nor, without a scale, the fruit's size
+        // (physical mode) is known.
+        if (config_.mode == GradingMode::Paper || !d.located) {
+            d.grade = -1;
+            d.color = kUngradedColor;
+            return;
+        }
+    }
     if (config_.mode == GradingMode::Paper) {
         const auto c = gradeBySensorArea(d.sensorAreaMm2, config_.paper);
         d.grade = c ? static_cast<int>(*c) : -1;

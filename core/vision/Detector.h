@@ -7,6 +7,7 @@
 #include "core/FruitGeometry.h"
 #include "core/Grading.h"
 #include "core/vision/Regions.h"
+#include "core/vision/TableColourModel.h"
 #include "core/vision/WorkerPool.h"
 
 #include <opencv2/core.hpp>
@@ -30,13 +31,18 @@ struct DetectorConfig {
     // Segmentation runs on a copy reduced to about this width; areas and outlines are measured at
     // full resolution on each blob's region.
     int workingWidth = 1000;
-    // Fruit colour against the table: chroma (R - B) / (R + G + B). Below this floor nothing is
-    // fruit, whatever Otsu's threshold says (an empty table has no second class).
-    double minChroma = 0.12;
+    // Fruit against the table: the colour distance from the table's colours (Delta E in CIELAB,
+    // lightness weighed down; see TableColourModel), the table's colours read off the border of
+    // the frame. Below this floor nothing is fruit, whatever Otsu's threshold says (an empty table
+    // has no second class).
+    double minColourDistance = 12.0;
     bool separateTouching = true;
     double minSolidity = 0.95;    // below this a blob is taken for touching fruit
     double minEllipticity = 0.97; // or when its pixel count falls this short of its moment ellipse
     double minDiameterMm = 25, maxDiameterMm = 130;
+    // The same limits when the camera has no scale (pixels only), as fractions of the frame's
+    // shorter side.
+    double minDiameterFraction = 0.03, maxDiameterFraction = 0.95;
     int borderMarginPx = 1; // a blob this close to the frame's edge is cut by it (partial)
 
     GradingMode mode = GradingMode::Paper;
@@ -73,6 +79,7 @@ struct Detection {
     int grade = -1; // paper mode: 0 small, 1 medium, 2 large; physical: index into the grade table
     Rgb color = kUngradedColor;
     std::uint32_t flags = kFlagNone;
+    double diameterPx = 0;          // equivalent diameter of the outline, 2 sqrt(N / pi)
     double confidence = 0;          // solidity of the outline: 1 for a clean ellipse
     bool located = false;           // false when the blob does not invert to a fruit on the table
     std::vector<cv::Point> outline; // full-resolution contour, for overlays
@@ -100,6 +107,8 @@ class Detector {
     // to).
     std::string detect(const cv::Mat& bgr, std::vector<Detection>& out);
     const DetectionTimings& timings() const { return timings_; }
+    // The table's colours found in the last frame.
+    const TableColourModel& tableColours() const { return table_; }
 
     // Re-applies the current grading to detections (no image work).
     void grade(Detection& d) const;
@@ -155,6 +164,11 @@ class Detector {
     // Scratch, reused from frame to frame.
     int factor_ = 1; // working-image reduction of the current frame
     cv::Mat feature_, featureEq_, filtered_, mask_;
+    TableColourModel table_;
+    std::vector<std::uint8_t> tableSamples_; // b, g, r of the frame's border ring
+    // The part of the frame that holds the picture (letterbox bars and flat margins cut off), in
+    // working pixels and at full resolution: its edge is the frame's edge for the partial flag.
+    cv::Rect valid_, validFull_;
     std::vector<regions::Component> components_; // of the working mask, holes filled
     regions::RunScratch runs_;
     std::vector<int> blobs_;                // indices into components_ of the blobs worth measuring

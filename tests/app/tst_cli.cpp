@@ -69,6 +69,8 @@ class TestCli : public QObject {
     void helpExitsZero();
     void renderThenDetect();
     void detectRefusesBadImages();
+    void detectDescribesAnyFrameUncalibrated();
+    void detectHonoursExifOrientationAndFocalLength();
     void evalVisionReportsTheContract();
     void calibrateSamplePhotosAndWriteTheFile();
     void calibrateRefusesBadInputAndWritesNothing();
@@ -318,8 +320,8 @@ void TestCli::renderThenDetect() {
         for (const char* key : {"centre_mm", "diameter_mm", "class", "pixels", "centroid_px"})
             QVERIFY2(f.toObject().contains(key), key);
 
-    const Run d =
-        cli({"detect", png, "--mode", "physical", "--overlay", overlay, "--repeat", "3", "--json"});
+    const Run d = cli({"detect", png, "--camera", "paper", "--mode", "physical", "--overlay",
+                       overlay, "--repeat", "3", "--json"});
     QCOMPARE(d.exitCode, 0);
     const QJsonObject o = d.json();
     QVERIFY(o.value("elapsed_ms").toDouble() > 0);
@@ -344,6 +346,42 @@ void TestCli::renderThenDetect() {
         QVERIFY2(best < 1.5, qPrintable(QString::number(best)));
     }
     QVERIFY(QFile::exists(overlay));
+    QCOMPARE(o.value("camera").toString(), QStringLiteral("paper"));
+
+    // Without a camera the same image is the generic model's: found in pixels, no mm, no grade.
+    const Run g = cli({"detect", png, "--mode", "physical", "--json"});
+    QCOMPARE(g.exitCode, 0);
+    const QJsonObject go = g.json();
+    QCOMPARE(go.value("camera").toString(), QStringLiteral("uncalibrated"));
+    QCOMPARE(go.value("camera_model").toObject().value("focal_source").toString(),
+             QStringLiteral("assumed"));
+    QVERIFY(go.value("camera_model").toObject().value("px_per_mm").isNull());
+    const QJsonArray gd = go.value("detections").toArray();
+    QCOMPARE(gd.size(), 5);
+    for (const QJsonValue& v : gd) {
+        const QJsonObject det = v.toObject();
+        QVERIFY(det.value("diameter_mm").isNull());
+        QVERIFY(det.value("table_mm").isNull());
+        QVERIFY(det.value("bin").isNull());
+        QCOMPARE(det.value("grade").toString(), QStringLiteral("out_of_grade"));
+        // The equivalent diameter of the blob, within 3 % of the true blob's (pixel count).
+        double best = INFINITY;
+        for (const QJsonValue& f : fruits) {
+            const double truePx = 2 * std::sqrt(f.toObject().value("pixels").toDouble() / M_PI);
+            best = std::min(best, std::abs(det.value("diameter_px").toDouble() / truePx - 1));
+        }
+        QVERIFY2(best < 0.03, qPrintable(QString::number(best)));
+    }
+    // A scale makes it metric again.
+    const Run s = cli({"detect", png, "--mode", "physical", "--px-per-mm", "2", "--json"});
+    QCOMPARE(s.exitCode, 0);
+    QCOMPARE(s.json().value("camera_model").toObject().value("px_per_mm").toDouble(), 2.0);
+    QVERIFY(s.json().value("detections").toArray()[0].toObject().value("diameter_mm").isDouble());
+    // Conflicting descriptions of the camera are bad usage.
+    QCOMPARE(cli({"detect", png, "--camera", "uncalibrated", "--camera-height", "700"}).exitCode,
+             2);
+    QCOMPARE(cli({"detect", png, "--camera", "paper", "--px-per-mm", "2"}).exitCode, 2);
+    QCOMPARE(cli({"detect", png, "--camera", "fisheye"}).exitCode, 2);
 }
 
 void TestCli::detectRefusesBadImages() {
@@ -369,11 +407,146 @@ void TestCli::detectRefusesBadImages() {
     r = cli({"detect", dir.filePath("grey.png"), "--json"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY(r.json().value("error").toString().contains(QLatin1String("one channel")));
-    // A frame of another aspect ratio than the camera model.
+    // A frame of another aspect ratio than the paper's camera model: refused with that model,
+    // described by its own without one.
     QVERIFY(cv::imwrite(dir.filePath("wide.png").toStdString(), rgb.rowRange(0, 500)));
-    r = cli({"detect", dir.filePath("wide.png"), "--json"});
+    r = cli({"detect", dir.filePath("wide.png"), "--camera", "paper", "--json"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY(r.json().value("error").toString().contains(QLatin1String("aspect ratio")));
+    r = cli({"detect", dir.filePath("wide.png"), "--json"});
+    QCOMPARE(r.exitCode, 0);
+}
+
+namespace {
+
+// A JPEG's bytes with an EXIF segment holding an orientation and a 35 mm-equivalent focal length
+// (IFD0 with the orientation and a pointer to the Exif IFD, which holds the focal length).
+QByteArray withExif(const QByteArray& jpeg, quint16 orientation, quint16 focal35) {
+    QByteArray tiff("II*\0", 4);
+    auto u16 = [&](quint16 v) {
+        tiff.append(char(v & 0xFF));
+        tiff.append(char(v >> 8));
+    };
+    auto u32 = [&](quint32 v) {
+        for (int k = 0; k < 4; ++k)
+            tiff.append(char((v >> (8 * k)) & 0xFF));
+    };
+    u32(8);      // IFD0 right after the header
+    u16(2);      // two entries
+    u16(0x0112); // Orientation, SHORT, 1
+    u16(3);
+    u32(1);
+    u16(orientation);
+    u16(0);
+    u16(0x8769); // Exif IFD pointer, LONG, 1
+    u16(4);
+    u32(1);
+    u32(8 + 2 + 2 * 12 + 4);
+    u32(0);      // no next IFD
+    u16(1);      // Exif IFD: one entry
+    u16(0xA405); // FocalLengthIn35mmFilm, SHORT, 1
+    u16(3);
+    u32(1);
+    u16(focal35);
+    u16(0);
+    u32(0);
+    const QByteArray payload = QByteArray("Exif\0\0", 6) + tiff;
+    const int length = payload.size() + 2;
+    QByteArray app1;
+    app1.append(char(0xFF));
+    app1.append(char(0xE1));
+    app1.append(char(length >> 8));
+    app1.append(char(length & 0xFF));
+    app1 += payload;
+    return jpeg.left(2) + app1 + jpeg.mid(2);
+}
+
+QString realPhotos(const char* sub) {
+    return QStringLiteral(SORTER_REAL_PHOTOS "/") + QLatin1String(sub);
+}
+
+} // namespace
+
+void TestCli::detectDescribesAnyFrameUncalibrated() {
+    QTemporaryDir dir;
+    // A portrait phone photo (1500 x 2000), a 1280 x 720 frame and a 320 x 240 one: each is
+    // described by its own generic model and its fruit found.
+    const QString portrait = realPhotos("tomatoes/0005.jpg");
+    QVERIFY2(QFile::exists(portrait), "the real photos belong beside the checkout: ../shared/real");
+    Run r = cli({"detect", portrait, "--json"});
+    QCOMPARE(r.exitCode, 0);
+    QJsonObject o = r.json();
+    QCOMPARE(o.value("image_size").toArray()[0].toInt(), 1500);
+    QCOMPARE(o.value("camera").toString(), QStringLiteral("uncalibrated"));
+    int unflagged = 0;
+    for (const QJsonValue& v : o.value("detections").toArray())
+        unflagged += v.toObject().value("flags").toArray().isEmpty();
+    QCOMPARE(unflagged, 1);
+
+    const QString wide = dir.filePath("wide.png"), small = dir.filePath("small.png");
+    QCOMPARE(
+        cli({"render-scene", "--seed", "4", "--fruits", "4", "--size", "1280x960", "--out", wide})
+            .exitCode,
+        0);
+    const cv::Mat full = cv::imread(wide.toStdString());
+    QVERIFY(cv::imwrite(wide.toStdString(), full.rowRange(120, 840)));
+    QCOMPARE(
+        cli({"render-scene", "--seed", "4", "--fruits", "3", "--size", "320x240", "--out", small})
+            .exitCode,
+        0);
+    for (const QString& f : {wide, small}) {
+        r = cli({"detect", f, "--json"});
+        QCOMPARE(r.exitCode, 0);
+        o = r.json();
+        QVERIFY2(!o.value("detections").toArray().isEmpty(), qPrintable(f));
+        QCOMPARE(o.value("camera_model").toObject().value("cx").toDouble(),
+                 0.5 * (o.value("image_size").toArray()[0].toInt() - 1));
+    }
+}
+
+void TestCli::detectHonoursExifOrientationAndFocalLength() {
+    QTemporaryDir dir;
+    const QString png = dir.filePath("scene.png"), truth = dir.filePath("truth.json");
+    QCOMPARE(cli({"render-scene", "--seed", "5", "--fruits", "3", "--size", "640x480", "--out", png,
+                  "--truth", truth})
+                 .exitCode,
+             0);
+    std::vector<uchar> jpeg;
+    QVERIFY(
+        cv::imencode(".jpg", cv::imread(png.toStdString()), jpeg, {cv::IMWRITE_JPEG_QUALITY, 97}));
+    // Orientation 6: the stored frame is seen turned a quarter clockwise.
+    const QString photo = dir.filePath("turned.jpg");
+    QFile f(photo);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(
+        withExif(QByteArray(reinterpret_cast<const char*>(jpeg.data()), int(jpeg.size())), 6, 26));
+    f.close();
+    const Run r = cli({"detect", photo, "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    QCOMPARE(o.value("exif_orientation").toInt(), 6);
+    QCOMPARE(o.value("image_size").toArray()[0].toInt(), 480);
+    QCOMPARE(o.value("image_size").toArray()[1].toInt(), 640);
+    QCOMPARE(o.value("camera_model").toObject().value("focal_35mm").toDouble(), 26.0);
+    QCOMPARE(o.value("camera_model").toObject().value("focal_source").toString(),
+             QStringLiteral("exif"));
+    QFile tf(truth);
+    QVERIFY(tf.open(QIODevice::ReadOnly));
+    const QJsonArray fruits =
+        QJsonDocument::fromJson(tf.readAll()).object().value("fruits").toArray();
+    const QJsonArray dets = o.value("detections").toArray();
+    QCOMPARE(dets.size(), fruits.size());
+    // Stored pixel (x, y) of a 640 x 480 frame is seen at (479 - y, x).
+    for (const QJsonValue& t : fruits) {
+        const QJsonArray c = t.toObject().value("centroid_px").toArray();
+        const double u = 479 - c[1].toDouble(), v = c[0].toDouble();
+        double best = INFINITY;
+        for (const QJsonValue& d : dets) {
+            const QJsonArray p = d.toObject().value("centroid_px").toArray();
+            best = std::min(best, std::hypot(p[0].toDouble() - u, p[1].toDouble() - v));
+        }
+        QVERIFY2(best < 1.5, qPrintable(QString::number(best)));
+    }
 }
 
 void TestCli::evalVisionReportsTheContract() {

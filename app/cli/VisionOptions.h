@@ -1,0 +1,38 @@
+// The options and JSON of the subcommands that detect fruit in images (detect, eval-vision,
+// eval-real): the detector's settings, the camera a photo is described by, one detection as JSON.
+#pragma once
+
+#include "CliSupport.h"
+#include "core/CameraModel.h"
+#include "core/io/ImageFile.h"
+#include "core/vision/Detector.h"
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+
+namespace sorter::cli {
+
+// --equalize, --median, --no-split and the grading options.
+void addDetectorOptions(Command& cmd);
+// Empty optional: reported (exitCode set).
+std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defaultMode,
+                                                  int& exitCode);
+
+// The camera a photo is described by: a calibration (--calib), the paper's camera (--camera
+// paper, or its --camera-height or --size), or by default the generic model of the photo itself,
+// its focal length from EXIF or assumed, with a scale only from --px-per-mm.
+struct PhotoCamera {
+    CameraModel model;
+    QString kind;        // "calibrated", "paper" or "uncalibrated"
+    QString focalSource; // uncalibrated: "exif" or "assumed"
+};
+// --camera and --px-per-mm (with addCameraOptions' --calib, --camera-height and --size).
+void addPhotoCameraOptions(Command& cmd);
+std::optional<PhotoCamera> photoCameraFromOptions(Command& cmd, const cv::Size& frame,
+                                                  const ImageInfo& exif, int& exitCode);
+QJsonObject photoCameraJson(const PhotoCamera& camera);
+
+QJsonObject detectionJson(const Detection& d, const Detector& detector);
+
+} // namespace sorter::cli
