@@ -17,6 +17,7 @@ add_library(sorter_cli_commands STATIC
   cli/CameraCommands.cpp
   cli/VisionCommands.cpp
   cli/VisionOptions.h cli/VisionOptions.cpp
+  cli/EvalRealCommand.cpp
   cli/CalibrationCommands.cpp
   cli/ServoSimCommand.cpp
   cli/ServoCommands.cpp

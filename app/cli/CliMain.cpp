@@ -42,6 +42,8 @@ const Subcommand kCommands[] = {
      sorter::cli::runRunSim},
     {"eval-vision", "detection against ground truth over many synthetic scenes",
      sorter::cli::runEvalVision},
+    {"eval-real", "detection against people's labels over a folder of real photos (truth.json)",
+     sorter::cli::runEvalReal},
 };
 
 void printUsage(FILE* stream) {

@@ -12,6 +12,7 @@ int runGrade(const QStringList& args);
 int runRenderScene(const QStringList& args);
 int runDetect(const QStringList& args);
 int runEvalVision(const QStringList& args);
+int runEvalReal(const QStringList& args);
 int runCalibrate(const QStringList& args);
 int runTablePose(const QStringList& args);
 int runRenderBoard(const QStringList& args);

@@ -71,6 +71,8 @@ class TestCli : public QObject {
     void detectRefusesBadImages();
     void detectDescribesAnyFrameUncalibrated();
     void detectHonoursExifOrientationAndFocalLength();
+    void evalRealFindsTheTomatoesOfRealPhotos();
+    void evalRealRefusesAFolderWithoutTruth();
     void evalVisionReportsTheContract();
     void calibrateSamplePhotosAndWriteTheFile();
     void calibrateRefusesBadInputAndWritesNothing();
@@ -547,6 +549,50 @@ void TestCli::detectHonoursExifOrientationAndFocalLength() {
         }
         QVERIFY2(best < 1.5, qPrintable(QString::number(best)));
     }
+}
+
+void TestCli::evalRealFindsTheTomatoesOfRealPhotos() {
+    // The acceptance on the real tomato photos: at least 97 % found unflagged (centroid in
+    // the labelled box, equivalent radius within 15 %), at most one false unflagged detection per
+    // 50 photos, median outline IoU >= 0.90 against the drawn outlines.
+    const QString folder = realPhotos("tomatoes");
+    QVERIFY2(QFile::exists(folder + "/truth.json"),
+             "the real photos belong beside the checkout: ../shared/real");
+    const Run r = cli({"eval-real", folder, "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    for (const char* key : {"recall", "precision", "per_class", "false_detections", "outline_iou",
+                            "diameter_error_px", "missed", "skipped"})
+        QVERIFY2(o.contains(key), key);
+    QCOMPARE(o.value("images").toInt(), 198);
+    QVERIFY(o.value("skipped").toArray().isEmpty());
+    QVERIFY2(o.value("recall").toDouble() >= 0.97,
+             qPrintable(QString::number(o.value("recall").toDouble())));
+    QVERIFY2(o.value("false_per_50_images").toDouble() <= 1.0,
+             qPrintable(QString::number(o.value("false_per_50_images").toDouble())));
+    QVERIFY(o.value("outline_iou").toObject().value("count").toInt() >= 40);
+    QVERIFY2(
+        o.value("outline_iou").toObject().value("median").toDouble() >= 0.90,
+        qPrintable(QString::number(o.value("outline_iou").toObject().value("median").toDouble())));
+    // Every labelled class is counted.
+    int tests = 0;
+    for (const QJsonValue& c : o.value("per_class").toObject())
+        tests += c.toObject().value("tests").toInt();
+    QCOMPARE(tests, o.value("fruits").toInt());
+}
+
+void TestCli::evalRealRefusesAFolderWithoutTruth() {
+    QTemporaryDir dir;
+    Run r = cli({"eval-real", dir.path(), "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("truth.json")));
+    QFile t(dir.filePath("truth.json"));
+    QVERIFY(t.open(QIODevice::WriteOnly));
+    t.write("{\"gone.jpg\": {\"size\": [10, 10], \"objects\": []}}");
+    t.close();
+    r = cli({"eval-real", dir.path(), "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QCOMPARE(r.json().value("skipped").toArray().size(), 1);
 }
 
 void TestCli::evalVisionReportsTheContract() {

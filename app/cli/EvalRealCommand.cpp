@@ -1,0 +1,337 @@
+// sorter-cli eval-real: detection on real photographs against people's labels (a folder with a
+// truth.json: per image its size and objects, each with a class, a box and, where drawn, an
+// outline polygon and its equivalent diameter).
+#include "Commands.h"
+
+#include "CliSupport.h"
+#include "Models.h"
+#include "VisionOptions.h"
+#include "core/io/ImageFile.h"
+#include "core/vision/Detector.h"
+
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTextStream>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace sorter::cli {
+namespace {
+
+// A found fruit: its equivalent radius within this fraction of the truth's (the labels' outlines
+// are good to a few pixels, their boxes somewhat loose).
+constexpr double kRadiusTolerance = 0.15;
+
+struct TruthObject {
+    QString cls;
+    cv::Rect2d box;
+    double diameterPx = 0; // equivalent: from the outline, else the mean of the box's sides
+    std::vector<cv::Point2d> polygon;
+};
+
+double medianOf(std::vector<double> v) {
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Intersection over union of a labelled outline and a detection's, rasterised at 1/8 px.
+double outlineIou(const std::vector<cv::Point2d>& truth, const std::vector<cv::Point>& found) {
+    constexpr int kShift = 3;
+    constexpr double kScale = 1 << kShift;
+    std::vector<cv::Point> t, f;
+    for (const cv::Point2d& p : truth)
+        t.emplace_back(int(std::lround(p.x * kScale)), int(std::lround(p.y * kScale)));
+    for (const cv::Point& p : found)
+        f.emplace_back(p.x << kShift, p.y << kShift);
+    const cv::Rect box = cv::boundingRect(t) | cv::boundingRect(f);
+    const cv::Size size((box.width >> kShift) + 3, (box.height >> kShift) + 3);
+    const cv::Point offset(-((box.x >> kShift) - 1) << kShift, -((box.y >> kShift) - 1) << kShift);
+    cv::Mat a = cv::Mat::zeros(size, CV_8U), b = cv::Mat::zeros(size, CV_8U);
+    cv::fillPoly(a, std::vector<std::vector<cv::Point>>{t}, 255, cv::LINE_8, kShift, offset);
+    cv::fillPoly(b, std::vector<std::vector<cv::Point>>{f}, 255, cv::LINE_8, kShift, offset);
+    const double inter = cv::countNonZero(a & b), uni = cv::countNonZero(a | b);
+    return uni > 0 ? inter / uni : 0;
+}
+
+QString flagsText(std::uint32_t flags) {
+    QStringList names;
+    for (const std::string& f : flagNames(flags))
+        names << QString::fromStdString(f);
+    return names.join(QStringLiteral(", "));
+}
+
+} // namespace
+
+int runEvalReal(const QStringList& args) {
+    Command cmd(QStringLiteral("eval-real"),
+                QStringLiteral("sorter-cli eval-real DIR [--max-images N] [--camera "
+                               "uncalibrated|paper] [--px-per-mm P] [--json]"),
+                args);
+    addCameraOptions(cmd);
+    addPhotoCameraOptions(cmd);
+    addDetectorOptions(cmd);
+    cmd.addOption({QStringLiteral("max-images"),
+                   QStringLiteral("Evaluate only the first N images (name order)."),
+                   QStringLiteral("N")});
+    if (!cmd.parse(1, 1))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    int code = kExitOk;
+    const auto config = detectorFromOptions(cmd, GradingMode::Physical, code);
+    if (!config)
+        return code;
+    const auto maxImages = cmd.optionNumber(QStringLiteral("max-images"), 1e9);
+    if (!maxImages)
+        return kExitUsage;
+    if (*maxImages < 1)
+        return cmd.usageError(QStringLiteral("--max-images must be at least 1"));
+
+    const QDir dir(cmd.positional()[0]);
+    QFile truthFile(dir.filePath(QStringLiteral("truth.json")));
+    if (!truthFile.open(QIODevice::ReadOnly))
+        return cmd.failure(
+            QStringLiteral("%1: cannot open (the folder needs a truth.json beside its images)")
+                .arg(truthFile.fileName()));
+    QJsonParseError parseError;
+    const QJsonDocument doc = QJsonDocument::fromJson(truthFile.readAll(), &parseError);
+    if (!doc.isObject())
+        return cmd.failure(QStringLiteral("%1: not a JSON object (%2)")
+                               .arg(truthFile.fileName(), parseError.errorString()));
+    const QJsonObject truthJson = doc.object();
+    QStringList files = truthJson.keys();
+    files.sort();
+    if (files.size() > *maxImages)
+        files = files.mid(0, int(*maxImages));
+
+    struct ClassCount {
+        int tests = 0, found = 0, flagged = 0;
+    };
+    std::map<QString, ClassCount> perClass;
+    QJsonArray falseDetections, missed, skipped;
+    std::vector<double> ious, diaErrPx, diaErrRel, times;
+    int images = 0, objects = 0, found = 0, unflagged = 0, flaggedDetections = 0;
+    std::vector<Detection> detections;
+    for (const QString& file : files) {
+        const QJsonObject entry = truthJson.value(file).toObject();
+        auto skip = [&](const QString& reason) {
+            skipped.append(
+                QJsonObject{{QStringLiteral("image"), file}, {QStringLiteral("reason"), reason}});
+        };
+        std::vector<TruthObject> truth;
+        bool malformed = false;
+        for (const QJsonValue& v : entry.value(QStringLiteral("objects")).toArray()) {
+            const QJsonObject o = v.toObject();
+            const QJsonArray b = o.value(QStringLiteral("bbox_px")).toArray();
+            if (b.size() != 4) {
+                malformed = true;
+                break;
+            }
+            TruthObject t;
+            t.cls = o.value(QStringLiteral("class")).toString(QStringLiteral("fruit"));
+            t.box = cv::Rect2d(cv::Point2d(b[0].toDouble(), b[1].toDouble()),
+                               cv::Point2d(b[2].toDouble(), b[3].toDouble()));
+            const QJsonValue eq = o.value(QStringLiteral("equivalent_diameter_px"));
+            t.diameterPx = eq.isDouble() ? eq.toDouble() : 0.5 * (t.box.width + t.box.height);
+            for (const QJsonValue& p : o.value(QStringLiteral("polygon_px")).toArray()) {
+                const QJsonArray xy = p.toArray();
+                if (xy.size() == 2)
+                    t.polygon.emplace_back(xy[0].toDouble(), xy[1].toDouble());
+            }
+            truth.push_back(t);
+        }
+        if (malformed) {
+            skip(QStringLiteral("an object without a bbox_px of four numbers"));
+            continue;
+        }
+        ImageInfo exif;
+        const Result<cv::Mat> image = readColorImage(dir.filePath(file).toStdString(), &exif);
+        if (!image) {
+            skip(QString::fromStdString(image.error()));
+            continue;
+        }
+        const QJsonArray size = entry.value(QStringLiteral("size")).toArray();
+        if (size.size() == 2 &&
+            (size[0].toInt() != image->cols || size[1].toInt() != image->rows)) {
+            skip(QStringLiteral("the image is %1 x %2 but truth.json says %3 x %4")
+                     .arg(image->cols)
+                     .arg(image->rows)
+                     .arg(size[0].toInt())
+                     .arg(size[1].toInt()));
+            continue;
+        }
+        const auto camera = photoCameraFromOptions(cmd, image->size(), exif, code);
+        if (!camera)
+            return code;
+        Detector detector(camera->model, *config);
+        if (const std::string err = detector.detect(image.value(), detections); !err.empty()) {
+            skip(QString::fromStdString(err));
+            continue;
+        }
+        ++images;
+        times.push_back(detector.timings().totalMs);
+        // One-to-one: each truth takes the unflagged detection inside its box nearest its size.
+        std::vector<bool> taken(detections.size(), false);
+        for (const TruthObject& t : truth) {
+            ++objects;
+            ClassCount& k = perClass[t.cls];
+            ++k.tests;
+            int best = -1;
+            double bestErr = INFINITY;
+            int flaggedInBox = -1;
+            for (std::size_t i = 0; i < detections.size(); ++i) {
+                const Detection& d = detections[i];
+                if (taken[i] || !t.box.contains(cv::Point2d(d.centroidPx.x(), d.centroidPx.y())))
+                    continue;
+                const double err = std::abs(d.diameterPx / t.diameterPx - 1.0);
+                if (d.flags != kFlagNone) {
+                    if (flaggedInBox < 0 || d.pixels > detections[std::size_t(flaggedInBox)].pixels)
+                        flaggedInBox = int(i);
+                    continue;
+                }
+                if (err < bestErr) {
+                    bestErr = err;
+                    best = int(i);
+                }
+            }
+            if (best >= 0 && bestErr <= kRadiusTolerance) {
+                taken[std::size_t(best)] = true;
+                ++found;
+                ++k.found;
+                const Detection& d = detections[std::size_t(best)];
+                diaErrPx.push_back(d.diameterPx - t.diameterPx);
+                diaErrRel.push_back(d.diameterPx / t.diameterPx - 1.0);
+                if (t.polygon.size() >= 3)
+                    ious.push_back(outlineIou(t.polygon, d.outline));
+                continue;
+            }
+            QString reason;
+            if (best >= 0)
+                reason =
+                    QStringLiteral("diameter %1 of the truth's")
+                        .arg(detections[std::size_t(best)].diameterPx / t.diameterPx, 0, 'f', 2);
+            else if (flaggedInBox >= 0) {
+                reason = QStringLiteral("flagged: ") +
+                         flagsText(detections[std::size_t(flaggedInBox)].flags);
+                ++k.flagged;
+            } else
+                reason = QStringLiteral("nothing detected in its box");
+            missed.append(QJsonObject{{QStringLiteral("image"), file},
+                                      {QStringLiteral("class"), t.cls},
+                                      {QStringLiteral("reason"), reason}});
+        }
+        for (std::size_t i = 0; i < detections.size(); ++i) {
+            const Detection& d = detections[i];
+            if (d.flags != kFlagNone) {
+                ++flaggedDetections;
+                continue;
+            }
+            ++unflagged;
+            if (taken[i])
+                continue;
+            const cv::Rect box = cv::boundingRect(d.outline);
+            falseDetections.append(
+                QJsonObject{{QStringLiteral("image"), file},
+                            {QStringLiteral("centroid_px"), toJson(d.centroidPx)},
+                            {QStringLiteral("diameter_px"), d.diameterPx},
+                            {QStringLiteral("bbox_px"),
+                             QJsonArray{box.x, box.y, box.x + box.width, box.y + box.height}},
+                            {QStringLiteral("confidence"), d.confidence}});
+        }
+    }
+    if (images == 0)
+        return cmd.failure(QStringLiteral("no image of %1 could be evaluated").arg(dir.path()),
+                           QJsonObject{{QStringLiteral("skipped"), skipped}});
+
+    const double recall = objects ? double(found) / objects : 1.0;
+    const double precision = unflagged ? double(found) / unflagged : 1.0;
+    const double falsePer50 = 50.0 * falseDetections.size() / images;
+    double rms = 0, mean = 0;
+    for (double e : diaErrPx) {
+        rms += e * e;
+        mean += e;
+    }
+    if (!diaErrPx.empty()) {
+        rms = std::sqrt(rms / double(diaErrPx.size()));
+        mean /= double(diaErrPx.size());
+    }
+    std::vector<double> absRel;
+    for (double e : diaErrRel)
+        absRel.push_back(std::abs(e));
+    const double iouMedian = medianOf(ious);
+    const double iouMin = ious.empty() ? 0 : *std::min_element(ious.begin(), ious.end());
+
+    QJsonObject classes;
+    QString text;
+    QTextStream ts(&text);
+    ts << "eval-real: " << images << " images of " << dir.path() << ", " << objects << " fruit, "
+       << unflagged << " unflagged and " << flaggedDetections << " flagged detections";
+    if (!skipped.isEmpty())
+        ts << ", " << skipped.size() << " images skipped";
+    ts << "\n  class        tests  found  flagged\n";
+    for (const auto& [name, k] : perClass) {
+        classes.insert(name, QJsonObject{{QStringLiteral("tests"), k.tests},
+                                         {QStringLiteral("found"), k.found},
+                                         {QStringLiteral("flagged"), k.flagged},
+                                         {QStringLiteral("recall"),
+                                          k.tests ? double(k.found) / k.tests : 1.0}});
+        ts << "  " << name.leftJustified(11) << QString::number(k.tests).rightJustified(6)
+           << QString::number(k.found).rightJustified(7)
+           << QString::number(k.flagged).rightJustified(9) << '\n';
+    }
+    ts << "  recall " << formatNumber(recall, 4) << ", precision " << formatNumber(precision, 4)
+       << ", false detections " << falseDetections.size() << " (" << formatNumber(falsePer50, 2)
+       << " per 50 images)\n";
+    ts << "  outline IoU median " << formatNumber(iouMedian, 4) << ", min "
+       << formatNumber(iouMin, 4) << " over " << ious.size() << " outlines\n";
+    ts << "  equivalent diameter error: median |rel| " << formatNumber(medianOf(absRel), 4)
+       << ", rms " << formatNumber(rms, 1) << " px, mean " << formatNumber(mean, 1) << " px\n";
+    for (const QJsonValue& m : missed)
+        ts << "  missed: " << m[QStringLiteral("image")].toString() << " ("
+           << m[QStringLiteral("class")].toString()
+           << "): " << m[QStringLiteral("reason")].toString() << '\n';
+    for (const QJsonValue& f : falseDetections) {
+        const QJsonArray c = f[QStringLiteral("centroid_px")].toArray();
+        ts << "  false: " << f[QStringLiteral("image")].toString() << " at ("
+           << formatNumber(c[0].toDouble(), 0) << ", " << formatNumber(c[1].toDouble(), 0)
+           << ") px, D " << formatNumber(f[QStringLiteral("diameter_px")].toDouble(), 0) << " px\n";
+    }
+    for (const QJsonValue& s : skipped)
+        ts << "  skipped: " << s[QStringLiteral("image")].toString() << ": "
+           << s[QStringLiteral("reason")].toString() << '\n';
+    ts << "  detection time median " << formatNumber(medianOf(times), 1) << " ms\n";
+
+    const QJsonObject o{
+        {QStringLiteral("folder"), dir.path()},
+        {QStringLiteral("images"), images},
+        {QStringLiteral("fruits"), objects},
+        {QStringLiteral("found"), found},
+        {QStringLiteral("recall"), recall},
+        {QStringLiteral("precision"), precision},
+        {QStringLiteral("unflagged_detections"), unflagged},
+        {QStringLiteral("flagged_detections"), flaggedDetections},
+        {QStringLiteral("false_detections"), falseDetections},
+        {QStringLiteral("false_per_50_images"), falsePer50},
+        {QStringLiteral("per_class"), classes},
+        {QStringLiteral("missed"), missed},
+        {QStringLiteral("outline_iou"), QJsonObject{{QStringLiteral("median"), iouMedian},
+                                                    {QStringLiteral("min"), iouMin},
+                                                    {QStringLiteral("count"), int(ious.size())}}},
+        {QStringLiteral("diameter_error_px"),
+         QJsonObject{{QStringLiteral("rms"), rms},
+                     {QStringLiteral("mean"), mean},
+                     {QStringLiteral("median_abs_relative"), medianOf(absRel)}}},
+        {QStringLiteral("skipped"), skipped},
+        {QStringLiteral("detect_ms"), QJsonObject{{QStringLiteral("median"), medianOf(times)}}}};
+    return cmd.success(o, text);
+}
+
+} // namespace sorter::cli
