@@ -179,8 +179,13 @@ std::string DetectorConfig::validate() const {
         return "median aperture must be 0 (off) or an odd number from 3 to 15";
     if (workingWidth < 160)
         return "working width must be at least 160 px";
-    if (!(minSolidity > 0 && minSolidity <= 1) || !(minEllipticity > 0 && minEllipticity <= 1))
+    if (!(minSolidity > 0 && minSolidity <= 1) || !(minEllipticity > 0 && minEllipticity <= 1) ||
+        !(minRoundSolidity > 0 && minRoundSolidity <= 1))
         return "minimum solidity and ellipticity must be in (0, 1]";
+    if (!(maxEllipseResidual > 0))
+        return "the largest ellipse residual must be positive";
+    if (!(maxAspect >= 1) || !(maxPartDiscRatio >= 1))
+        return "the largest aspect ratio and part-to-disc ratio must be at least 1";
     if (!(minColourDistance > 0 && minColourDistance <= 80))
         return "minimum colour distance must be in (0, 80] (Delta E)";
     if (!(minDiameterFraction >= 0 && maxDiameterFraction > minDiameterFraction &&
@@ -204,6 +209,18 @@ int DetectorConfig::binOf(int grade) const {
                                                           : -1;
 }
 
+bool FruitColour::contains(double hueDeg, double chroma) const {
+    if (chroma < minChroma)
+        return false;
+    const double h = std::fmod(std::fmod(hueDeg, 360.0) + 360.0, 360.0);
+    return hueFromDeg <= hueToDeg ? h >= hueFromDeg && h <= hueToDeg
+                                  : h >= hueFromDeg || h <= hueToDeg;
+}
+
+std::vector<FruitColour> defaultFruitColours() {
+    return {{"red to orange", 345, 75, 28}, {"yellow", 75, 105, 28}, {"green", 105, 150, 20}};
+}
+
 std::vector<std::string> flagNames(std::uint32_t flags) {
     std::vector<std::string> names;
     if (flags & kFlagPartial)
@@ -214,6 +231,10 @@ std::vector<std::string> flagNames(std::uint32_t flags) {
         names.emplace_back("too_large");
     if (flags & kFlagMerged)
         names.emplace_back("merged");
+    if (flags & kFlagNotRound)
+        names.emplace_back("not_round");
+    if (flags & kFlagNotFruit)
+        names.emplace_back("not_fruit");
     return names;
 }
 
@@ -652,8 +673,9 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
             m[x] = table_.feature(in[x][0], in[x][1], in[x][2]) > cut ? 255 : 0;
         }
     }
-    if (factor > 1) {
-        // Sensor noise at full resolution; not in place.
+    {
+        // Sensor noise and the table's texture at full resolution (specks of a textured table
+        // would notch the outline); not in place.
         regions::viewOf(w.filteredBuf, w.filtered, roi.size(), CV_8U);
         regions::median3x3(w.mask, w.filtered, 0, w.mask.rows, w.medianScratch);
         w.mask = w.filtered; // a header: each buffer keeps its role
@@ -685,8 +707,11 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         det > 0 ? bm.m00 / (4.0 * std::numbers::pi * std::sqrt(det) / bm.m00) : 0.0;
     const bool suspicious = solidity < config_.minSolidity || ellipticity < config_.minEllipticity;
     if (!suspicious || !config_.separateTouching) {
-        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
-                    suspicious);
+        const double shape = std::min(solidity, ellipticity);
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, shape,
+                    !suspicious                 ? kFlagNone
+                    : !config_.separateTouching ? kFlagMerged
+                                                : wholeBlobFlag(bm, solidity, ellipticity));
         return;
     }
 
@@ -711,7 +736,8 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
             break;
     }
     if (n < 2) {
-        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, solidity, true);
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
+                    wholeBlobFlag(bm, solidity, ellipticity));
         return;
     }
     // One circle (x, y, radius) per peak region: its highest point.
@@ -738,10 +764,12 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
     }
     n = std::min(int(w.kept.size()), 254); // part labels are bytes
     if (n < 2) {
-        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, solidity, true);
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
+                    wholeBlobFlag(bm, solidity, ellipticity));
         return;
     }
     // Power diagram: each fruit pixel goes to the circle of least |p - c|^2 - r^2.
+    std::array<int, 256> partArea{};
     regions::viewOf(w.partsBuf, w.parts, w.mask.size(), CV_8U);
     regions::viewOf(w.partBuf, w.part, w.mask.size(), CV_8U);
     for (int y = 0; y < w.mask.rows; ++y) {
@@ -763,6 +791,16 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
                 }
             }
             p[x] = static_cast<uchar>(best + 1);
+            ++partArea[std::size_t(best)];
+        }
+    }
+    // Each part about the disc inscribed in it, or the blob is no set of touching fruit.
+    for (int k = 0; k < n; ++k) {
+        const double r = w.kept[std::size_t(k)][2];
+        if (partArea[std::size_t(k)] > config_.maxPartDiscRatio * std::numbers::pi * r * r) {
+            measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
+                        wholeBlobFlag(bm, solidity, ellipticity));
+            return;
         }
     }
     for (int k = 0; k < n; ++k) {
@@ -782,8 +820,24 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         regions::convexHull(w.partContour, w.hullScratch, w.hull);
         const double partHull = cv::contourArea(w.hull);
         const double s = partHull > 0 ? cv::contourArea(w.partContour) / partHull : 0;
-        measurePart(w, bgr, w.part, w.partContour, w.mask, roi, s, s < config_.minSolidity - 0.03);
+        measurePart(w, bgr, w.part, w.partContour, w.mask, roi, s,
+                    s < config_.minSolidity - 0.03 ? kFlagMerged : kFlagNone);
     }
+}
+
+std::uint32_t Detector::wholeBlobFlag(const cv::Moments& m, double solidity,
+                                      double ellipticity) const {
+    const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
+    const double mean = 0.5 * (cxx + cyy),
+                 diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+    const double aspect = std::sqrt((mean + diff) / std::max(mean - diff, 1e-12));
+    // Elongated or concave; or convex but no ellipse (a square images at 0.955 of its moment
+    // ellipse, a sticker or a box): no fruit's outline. Otherwise fruit not told apart.
+    const bool polygon = solidity >= config_.minSolidity && ellipticity < config_.minEllipticity;
+    return aspect > config_.maxAspect ||
+                   std::min(solidity, ellipticity) < config_.minRoundSolidity || polygon
+               ? kFlagNotRound
+               : kFlagMerged;
 }
 
 namespace {
@@ -928,7 +982,7 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
 
 void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
                            const std::vector<cv::Point>& contour, const cv::Mat& blobMask,
-                           const cv::Rect& roi, double solidity, bool merged) const {
+                           const cv::Rect& roi, double solidity, std::uint32_t shapeFlags) const {
     const cv::Moments m = cv::moments(partMask, true);
     if (m.m00 <= 0)
         return;
@@ -940,8 +994,71 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     d.centroidPx = {roi.x + m.m10 / m.m00, roi.y + m.m01 / m.m00};
     d.sensorAreaMm2 = sensorAreaMm2(d.pixels, camera_.pixelPitchXMm, camera_.pixelPitchYMm);
     d.confidence = std::clamp(solidity, 0.0, 1.0);
-    if (merged)
-        d.flags |= kFlagMerged;
+    d.solidity = solidity;
+    {
+        const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
+        const double mean = 0.5 * (cxx + cyy),
+                     diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+        d.aspect = std::sqrt((mean + diff) / std::max(mean - diff, 1e-12));
+        // The moment ellipse scaled to the pixel count, and the outline's elliptic radius on it.
+        const double l1 = mean + diff, l2 = std::max(mean - diff, 1e-12);
+        const double angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        const double k = std::sqrt(m.m00 / (std::numbers::pi * 4 * std::sqrt(l1 * l2)));
+        const double a = 2 * std::sqrt(l1) * k, b = 2 * std::sqrt(l2) * k;
+        const double ca = std::cos(angle), sa = std::sin(angle);
+        const double mx = m.m10 / m.m00, my = m.m01 / m.m00;
+        const std::size_t step = std::max<std::size_t>(1, contour.size() / 360);
+        double sum = 0;
+        int count = 0;
+        for (std::size_t i = 0; i < contour.size(); i += step) {
+            // Outline pixels are centres of boundary pixels: half a pixel inside the edge.
+            const double dx = contour[i].x - mx, dy = contour[i].y - my;
+            const double u = (ca * dx + sa * dy) / a, v = (-sa * dx + ca * dy) / b;
+            const double r = std::sqrt(u * u + v * v) + 0.5 / std::sqrt(a * b);
+            sum += (r - 1) * (r - 1);
+            ++count;
+        }
+        d.ellipseResidual = count > 0 ? std::sqrt(sum / count) : 0;
+    }
+    if (d.aspect > config_.maxAspect || solidity < config_.minRoundSolidity ||
+        d.ellipseResidual > config_.maxEllipseResidual)
+        d.flags |= kFlagNotRound;
+    {
+        // The colour of its pixels, a few thousand of them.
+        const int stride = std::max(1, int(std::sqrt(m.m00 / 3000.0)));
+        double sa = 0, sb = 0;
+        int n = 0, inFruit = 0;
+        for (int y = 0; y < partMask.rows; y += stride) {
+            const uchar* pm = partMask.ptr<uchar>(y);
+            const cv::Vec3b* px = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
+            for (int x = 0; x < partMask.cols; x += stride) {
+                if (!pm[x])
+                    continue;
+                const Lab& c = bgrToLabQuantised(px[x][0], px[x][1], px[x][2]);
+                sa += c.a;
+                sb += c.b;
+                ++n;
+                if (!config_.colours.empty()) {
+                    const double hue = std::atan2(c.b, c.a) * 180.0 / std::numbers::pi;
+                    const double chroma = std::hypot(c.a, c.b);
+                    bool any = false;
+                    for (const FruitColour& fc : config_.colours)
+                        any = any || fc.contains(hue, chroma);
+                    inFruit += any;
+                }
+            }
+        }
+        if (n > 0) {
+            d.hueDeg = std::atan2(sb / n, sa / n) * 180.0 / std::numbers::pi;
+            if (d.hueDeg < 0)
+                d.hueDeg += 360;
+            d.chroma = std::hypot(sa / n, sb / n);
+            d.fruitColourShare = config_.colours.empty() ? 1.0 : double(inFruit) / n;
+            if (d.fruitColourShare < config_.minFruitColourShare)
+                d.flags |= kFlagNotFruit;
+        }
+    }
+    d.flags |= shapeFlags;
 
     regions::reserveFor(d.outline, contour.size());
     d.outline.resize(contour.size());

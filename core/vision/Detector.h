@@ -23,6 +23,17 @@ namespace sorter {
 
 enum class Equalization { None, Global, Clahe };
 
+// A colour a fruit can have: a range of CIELAB hue (deg, 0 red, 90 yellow, 180 green; the range
+// may wrap through 0) at a least chroma.
+struct FruitColour {
+    std::string name;
+    double hueFromDeg = 0, hueToDeg = 360;
+    double minChroma = 0;
+    bool contains(double hueDeg, double chroma) const;
+};
+// Tomatoes and oranges of every ripeness: red to orange, yellow, and green, each saturated.
+std::vector<FruitColour> defaultFruitColours();
+
 struct DetectorConfig {
     // The paper's steps, each switchable. Equalisation works on the colour feature the segmentation
     // thresholds; the median filter's aperture is in pixels of the working image (0 = off).
@@ -39,6 +50,21 @@ struct DetectorConfig {
     bool separateTouching = true;
     double minSolidity = 0.95;    // below this a blob is taken for touching fruit
     double minEllipticity = 0.97; // or when its pixel count falls this short of its moment ellipse
+    // What a fruit's outline can be: not elongated beyond this (major over minor axis of its
+    // moment ellipse; the real plum tomatoes reach 1.67, a leaf 1.9 or more, a banana 3), and
+    // about convex (pixel count over its hull, the lower of that and the ellipticity above for a
+    // whole blob).
+    double maxAspect = 1.85;
+    double minRoundSolidity = 0.88;
+    double maxEllipseResidual = 0.15; // real tomatoes reach 0.12, a banana 0.3, soil 0.5
+    // A split of touching fruit holds only where each part is about the disc inscribed in it
+    // (touching spheres image as nearly whole discs): a part's area at most this multiple of
+    // pi r^2. A piece of a banana is far longer than wide, and the banana stays whole.
+    double maxPartDiscRatio = 1.4;
+    // The colours the profile's fruit can have; a detection with less than `minFruitColourShare`
+    // of its pixels in them is not fruit (soil, a hand, a sticker). Empty: any colour.
+    std::vector<FruitColour> colours = defaultFruitColours();
+    double minFruitColourShare = 0.5;
     double minDiameterMm = 25, maxDiameterMm = 130;
     // The same limits when the camera has no scale (pixels only), as fractions of the frame's
     // shorter side.
@@ -65,6 +91,8 @@ enum DetectionFlag : std::uint32_t {
     kFlagTooSmall = 1u << 1, // smaller than minDiameterMm
     kFlagTooLarge = 1u << 2, // larger than maxDiameterMm
     kFlagMerged = 1u << 3,   // not a single fruit's outline and could not be split
+    kFlagNotRound = 1u << 4, // elongated or irregular: not a fruit's outline (banana, leaf, stem)
+    kFlagNotFruit = 1u << 5, // of a colour the profile's fruit cannot have (soil, hand, sticker)
 };
 std::vector<std::string> flagNames(std::uint32_t flags); // "partial", "too_small", ...
 
@@ -79,7 +107,16 @@ struct Detection {
     int grade = -1; // paper mode: 0 small, 1 medium, 2 large; physical: index into the grade table
     Rgb color = kUngradedColor;
     std::uint32_t flags = kFlagNone;
-    double diameterPx = 0;          // equivalent diameter of the outline, 2 sqrt(N / pi)
+    double diameterPx = 0; // equivalent diameter of the outline, 2 sqrt(N / pi)
+    // The outline's shape: major over minor axis of its moment ellipse, and the pixel count over
+    // the area of its convex hull.
+    double aspect = 1, solidity = 1;
+    // How far the outline strays from its moment ellipse: the RMS of (elliptic radius - 1) over
+    // the outline, 0 for an exact ellipse (a leaf's tips, a sticker's corners stray).
+    double ellipseResidual = 0;
+    // Its colour: CIELAB hue (deg, 0 = red, 90 = yellow, 180 = green) and chroma of the mean of
+    // its pixels, and the share of its pixels whose colour a fruit of the profile can have.
+    double hueDeg = 0, chroma = 0, fruitColourShare = 1;
     double confidence = 0;          // solidity of the outline: 1 for a clean ellipse
     bool located = false;           // false when the blob does not invert to a fruit on the table
     std::vector<cv::Point> outline; // full-resolution contour, for overlays
@@ -148,9 +185,13 @@ class Detector {
     static void prepareBlobWork(BlobWork& w, cv::Size roi, int factor);
     // Measures working contour `blob` of contours_ into w.found.
     void measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const;
+    // `shapeFlags`: what the blob's split already found (merged, not round).
     void measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
                      const std::vector<cv::Point>& contour, const cv::Mat& blobMask,
-                     const cv::Rect& roi, double solidity, bool merged) const;
+                     const cv::Rect& roi, double solidity, std::uint32_t shapeFlags) const;
+    // The flag of a suspicious blob left whole: not round when its outline is no fruit's, else
+    // merged (fruit that could not be told apart).
+    std::uint32_t wholeBlobFlag(const cv::Moments& m, double solidity, double ellipticity) const;
     // Sub-pixel edge points of a part's outline where it borders the table, in ideal (undistorted)
     // pixel coordinates, into w.edges. Returns how many were found.
     int edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,

@@ -90,6 +90,10 @@ Lab bgrToLab(int b, int g, int r) {
     return linearToLab(lin[std::size_t(r)], lin[std::size_t(g)], lin[std::size_t(b)]);
 }
 
+const Lab& bgrToLabQuantised(int b, int g, int r) {
+    return cubeLab()[std::size_t((b >> 2) << 12 | (g >> 2) << 6 | (r >> 2))];
+}
+
 TableColourModel::TableColourModel() : lut_(kCells, 0) {
     (void)cubeLab(); // built here, not inside the first frame
 }

@@ -20,8 +20,10 @@ struct Lab {
     float L = 0, a = 0, b = 0; // CIELAB, D65: L in [0, 100]
 };
 
-// CIELAB of an 8-bit sRGB colour (exact, not quantised).
+// CIELAB of an 8-bit sRGB colour (exact, not quantised), and of its cell of the 6-bit colour cube
+// (a lookup, within about 1 Delta E).
 Lab bgrToLab(int b, int g, int r);
+const Lab& bgrToLabQuantised(int b, int g, int r);
 
 class TableColourModel {
   public:
