@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 namespace sorter::cli {
@@ -34,8 +35,20 @@ double median(std::vector<double> v) {
 
 // The scene variety of eval-vision: lighting and noise drawn per scene, 4 to 10 fruit, every third
 // scene with touching pairs, tomatoes and oranges alternating.
-SceneSpec evalSpec(std::uint64_t seed, int index, double maxFlattening, bool vary) {
+// With `realistic`, what the real photos show as well: the table's surface in turn (plain,
+// concrete, granite with two lamp reflections), shadows every other triple, two distractors of
+// kinds in turn, and tomatoes of every ripeness.
+SceneSpec evalSpec(std::uint64_t seed, int index, double maxFlattening, bool vary,
+                   bool realistic = false) {
     SceneSpec s;
+    if (realistic) {
+        s.surface = TableSurface(index % 3);
+        s.lampReflections = s.surface == TableSurface::Granite ? 2 : 0;
+        s.shadows = (index / 3) % 2 == 1;
+        s.distractors = 2;
+        s.firstDistractor = 2 * index;
+        s.anyRipeness = true;
+    }
     s.maxFlattening = maxFlattening;
     s.seed = seed * 1000003ull + std::uint64_t(index);
     s.fruits = 4 + index % 7;
@@ -81,6 +94,19 @@ int runRenderScene(const QStringList& args) {
     cmd.addOption({QStringLiteral("blur"),
                    QStringLiteral("Optical blur sigma in px (default 0.6)."),
                    QStringLiteral("SIGMA")});
+    cmd.addOption({QStringLiteral("distractors"),
+                   QStringLiteral("Things that are not fruit (banana, leaf, stem, sticker, soil "
+                                  "in turn; default 0)."),
+                   QStringLiteral("K")});
+    cmd.addOption({QStringLiteral("surface"),
+                   QStringLiteral("The table: plain (default), concrete or granite."),
+                   QStringLiteral("KIND")});
+    cmd.addOption({QStringLiteral("shadows"), QStringLiteral("Fruit cast shadows on the table.")});
+    cmd.addOption({QStringLiteral("lamps"),
+                   QStringLiteral("Reflections of the lamp on the table (default 0)."),
+                   QStringLiteral("N")});
+    cmd.addOption({QStringLiteral("ripeness"),
+                   QStringLiteral("Tomatoes of every ripeness (green to red), not red only.")});
     cmd.addOption({QStringLiteral("out"), QStringLiteral("Image file to write (PNG)."),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("truth"), QStringLiteral("Ground truth JSON to write."),
@@ -117,6 +143,28 @@ int runRenderScene(const QStringList& args) {
     spec.touchingPairs = int(*touching);
     spec.maxFlattening = *flat;
     spec.varyLighting = spec.varyNoise = cmd.isSet(QStringLiteral("vary"));
+    const auto distractors = cmd.optionNumber(QStringLiteral("distractors"), 0);
+    const auto lamps = distractors ? cmd.optionNumber(QStringLiteral("lamps"), 0) : std::nullopt;
+    if (!lamps)
+        return kExitUsage;
+    if (*distractors < 0 || *distractors > 50 || *lamps < 0 || *lamps > 10)
+        return cmd.usageError(
+            QStringLiteral("need 0 <= --distractors <= 50 and 0 <= --lamps <= 10"));
+    spec.distractors = int(*distractors);
+    spec.lampReflections = int(*lamps);
+    spec.shadows = cmd.isSet(QStringLiteral("shadows"));
+    spec.anyRipeness = cmd.isSet(QStringLiteral("ripeness"));
+    if (cmd.isSet(QStringLiteral("surface"))) {
+        const QString surface = cmd.value(QStringLiteral("surface"));
+        if (surface == QLatin1String("plain"))
+            spec.surface = TableSurface::Plain;
+        else if (surface == QLatin1String("concrete"))
+            spec.surface = TableSurface::Concrete;
+        else if (surface == QLatin1String("granite"))
+            spec.surface = TableSurface::Granite;
+        else
+            return cmd.usageError(QStringLiteral("--surface must be plain, concrete or granite"));
+    }
     const QString kind = cmd.isSet(QStringLiteral("fruit")) ? cmd.value(QStringLiteral("fruit"))
                                                             : QStringLiteral("tomato");
     if (kind == QLatin1String("mixed"))
@@ -179,7 +227,19 @@ int runRenderScene(const QStringList& args) {
             {QStringLiteral("bbox_px"), QJsonArray{t.boundingBox.x, t.boundingBox.y,
                                                    t.boundingBox.width, t.boundingBox.height}}});
     }
+    QJsonArray distractorsJson;
+    for (const SceneDistractor& d : scene.distractors) {
+        const auto px = camera->tableToPixel({d.xyMm.x(), d.xyMm.y(), 0.0});
+        distractorsJson.append(QJsonObject{
+            {QStringLiteral("kind"), QString::fromLatin1(toString(d.kind))},
+            {QStringLiteral("centre_mm"), QJsonArray{d.xyMm.x(), d.xyMm.y()}},
+            {QStringLiteral("length_mm"), d.lengthMm},
+            {QStringLiteral("width_mm"), d.widthMm},
+            {QStringLiteral("centroid_px"), px ? QJsonValue(toJson(*px)) : QJsonValue()}});
+    }
     QJsonObject truthJson{
+        {QStringLiteral("distractors"), distractorsJson},
+        {QStringLiteral("surface"), QString::fromLatin1(toString(scene.surface))},
         {QStringLiteral("seed"), double(spec.seed)},
         {QStringLiteral("image"), out},
         {QStringLiteral("size"), QJsonArray{camera->imageWidth, camera->imageHeight}},
@@ -325,6 +385,10 @@ int runEvalVision(const QStringList& args) {
                    QStringLiteral("F")});
     cmd.addOption({QStringLiteral("steady"),
                    QStringLiteral("Keep lighting, noise and blur at their defaults.")});
+    cmd.addOption({QStringLiteral("realistic"),
+                   QStringLiteral("What real photos show too: concrete and granite tables, lamp "
+                                  "reflections, shadows, distractors, tomatoes of every "
+                                  "ripeness; reported case by case.")});
     cmd.addOption({QStringLiteral("outliers"),
                    QStringLiteral("List fruit whose centre is off by more than MM, with the "
                                   "render-scene line of their scene."),
@@ -390,9 +454,18 @@ int runEvalVision(const QStringList& args) {
         if (!outlierMm)
             return kExitUsage;
     }
+    const bool realistic = cmd.isSet(QStringLiteral("realistic"));
+    // Case by case: fruit found usable per table surface and in shadowed scenes; distractors
+    // placed and those that came out as usable fruit; other usable detections of no fruit.
+    struct CaseCount {
+        int tests = 0, usable = 0;
+    };
+    std::map<QString, CaseCount> perCase;
+    std::map<QString, std::array<int, 2>> perDistractor; // placed, usable (taken for fruit)
+    int usableMatched = 0, falseFruit = 0;
     for (int i = 0; i < int(*scenes); ++i) {
         const SceneSpec spec = evalSpec(static_cast<std::uint64_t>(*seed), i, *flattening,
-                                        !cmd.isSet(QStringLiteral("steady")));
+                                        !cmd.isSet(QStringLiteral("steady")), realistic);
         const Scene scene = generateScene(spec, *camera);
         renderer.render(scene, image, &labels, &truth);
         if (const std::string err = detector.detect(image, detections); !err.empty())
@@ -430,6 +503,35 @@ int runEvalVision(const QStringList& args) {
             }
         totalTruth += int(truth.size());
         totalDetections += int(detections.size());
+        {
+            const QString surface = QString::fromLatin1(toString(scene.surface));
+            int usable = 0;
+            for (std::size_t t = 0; t < truth.size(); ++t)
+                usable += truthTo[t] >= 0 && detections[std::size_t(truthTo[t])].usable();
+            usableMatched += usable;
+            for (const QString& c :
+                 {surface, scene.shadows ? QStringLiteral("shadows") : QString()}) {
+                if (c.isEmpty())
+                    continue;
+                perCase[c].tests += int(truth.size());
+                perCase[c].usable += usable;
+            }
+            for (const SceneDistractor& dis : scene.distractors)
+                ++perDistractor[QString::fromLatin1(toString(dis.kind))][0];
+            for (std::size_t k = 0; k < detections.size(); ++k) {
+                if (detTo[k] >= 0 || !detections[k].usable())
+                    continue;
+                ++falseFruit;
+                const auto onTable = camera->pixelToTable(detections[k].centroidPx.x(),
+                                                          detections[k].centroidPx.y(), 0.0);
+                for (const SceneDistractor& dis : scene.distractors)
+                    if (onTable &&
+                        (onTable->head<2>() - dis.xyMm).norm() < dis.boundingRadiusMm()) {
+                        ++perDistractor[QString::fromLatin1(toString(dis.kind))][1];
+                        break;
+                    }
+            }
+        }
         for (std::size_t t = 0; t < truth.size(); ++t) {
             const int cls = table.classify(truth[t].diameterMm);
             if (cls >= 0)
@@ -528,10 +630,33 @@ int runEvalVision(const QStringList& args) {
         ts << "  outlier: " << formatNumber(o[QStringLiteral("error_mm")].toDouble(), 2)
            << " mm, fruit " << o[QStringLiteral("fruit_id")].toInt() << " of sorter-cli "
            << o[QStringLiteral("render")].toString() << '\n';
+    QJsonObject cases, distractorsJson;
+    ts << "  usable (unflagged) recall "
+       << formatNumber(totalTruth ? double(usableMatched) / totalTruth : 1.0, 4)
+       << ", usable detections of no fruit " << falseFruit << '\n';
+    for (const auto& [name, c] : perCase) {
+        cases.insert(name, QJsonObject{{QStringLiteral("tests"), c.tests},
+                                       {QStringLiteral("usable"), c.usable},
+                                       {QStringLiteral("recall"),
+                                        c.tests ? double(c.usable) / c.tests : 1.0}});
+        if (realistic)
+            ts << "  case " << name.leftJustified(9) << ": " << c.usable << " of " << c.tests
+               << " fruit found usable\n";
+    }
+    for (const auto& [name, c] : perDistractor) {
+        distractorsJson.insert(name, QJsonObject{{QStringLiteral("placed"), c[0]},
+                                                 {QStringLiteral("taken_for_fruit"), c[1]}});
+        ts << "  distractor " << name.leftJustified(8) << ": " << c[0] << " placed, " << c[1]
+           << " taken for fruit\n";
+    }
     ts << "  detection time median " << formatNumber(timeMedian, 2) << " ms, max "
        << formatNumber(timeMax, 2) << " ms\n";
 
     QJsonObject o{
+        {QStringLiteral("usable_recall"), totalTruth ? double(usableMatched) / totalTruth : 1.0},
+        {QStringLiteral("false_fruit"), falseFruit},
+        {QStringLiteral("cases"), cases},
+        {QStringLiteral("distractors"), distractorsJson},
         {QStringLiteral("scenes"), int(*scenes)},
         {QStringLiteral("size"), QJsonArray{camera->imageWidth, camera->imageHeight}},
         {QStringLiteral("touching_scenes"), touchingScenes},

@@ -47,6 +47,44 @@ cv::Vec3b clampBgr(float b, float g, float r) {
     return {c(b), c(g), c(r)};
 }
 
+// The colour of a textured table at table point (x, y) mm, before lighting.
+void surfaceColour(TableSurface surface, float x, float y, float c[3]) {
+    if (surface == TableSurface::Concrete) {
+        // Grey aggregate: coarse and fine speckle, dark pores.
+        const float coarse = valueNoise(x / 3.0f, y / 3.0f, 11, 13);
+        const float fine = valueNoise(x / 0.8f, y / 0.8f, 12, 13);
+        const float pore = valueNoise(x / 1.2f, y / 1.2f, 13, 13) > 0.55f ? -45.0f : 0.0f;
+        const float base = 128 + 22 * coarse + 18 * fine + pore;
+        c[0] = base + 2;
+        c[1] = base;
+        c[2] = base - 1;
+    } else {
+        // Black granite: dark mottles, a few pale flecks.
+        const float mottle = valueNoise(x / 6.0f, y / 6.0f, 21, 17);
+        const float fleck = valueNoise(x / 1.0f, y / 1.0f, 22, 17) > 0.7f ? 55.0f : 0.0f;
+        const float base = 34 + 8 * mottle + fleck;
+        c[0] = base + 3;
+        c[1] = base + 1;
+        c[2] = base;
+    }
+}
+
+// How much light reaches table point (x, y): fruit cast soft shadows away from the light.
+float shadowFactor(const Scene& scene, const Eigen::Vector3f& L, float x, float y) {
+    float f = 1.0f;
+    for (const SceneFruit& fruit : scene.fruits) {
+        const float h = float(fruit.centreHeightMm()) / std::max(0.2f, L.z());
+        const float sx = float(fruit.xyMm.x()) - h * L.x(), sy = float(fruit.xyMm.y()) - h * L.y();
+        const float r = float(fruit.radiusMm);
+        const float d = std::hypot(x - sx, y - sy) / r;
+        if (d < 1.4f) {
+            const float t = std::clamp((1.4f - d) / 0.6f, 0.0f, 1.0f);
+            f = std::min(f, 1.0f - 0.45f * t * t * (3 - 2 * t));
+        }
+    }
+    return f;
+}
+
 } // namespace
 
 SceneRenderer::SceneRenderer(const CameraModel& camera) : camera_(camera) {
@@ -131,12 +169,41 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
                             fy = std::clamp(ty - y0, 0.0f, 1.0f);
                 const cv::Vec3b* r0 = tableTexture_.ptr<cv::Vec3b>(y0) + x0;
                 const cv::Vec3b* r1 = tableTexture_.ptr<cv::Vec3b>(y0 + 1) + x0;
-                const float lit = level * (1.0f + grad.x() * X + grad.y() * Y) * tableShade;
+                float lit = level * (1.0f + grad.x() * X + grad.y() * Y) * tableShade;
                 float c[3];
+                if (scene.surface == TableSurface::Plain) {
+                    for (int k = 0; k < 3; ++k)
+                        c[k] = (r0[0][k] * (1 - fx) + r0[1][k] * fx) * (1 - fy) +
+                               (r1[0][k] * (1 - fx) + r1[1][k] * fx) * fy;
+                } else {
+                    surfaceColour(scene.surface, X, Y, c);
+                }
+                if (scene.shadows)
+                    lit *= shadowFactor(scene, L, X, Y);
+                const Eigen::Vector2d at(X, Y);
+                for (const SceneDistractor& dis : scene.distractors)
+                    if (const auto cover = dis.coverAt(at)) {
+                        const float grain =
+                            1.0f + 0.06f * valueNoise(X / 2, Y / 2, 5, std::uint32_t(dis.seed));
+                        const float shade = float(*cover) * grain;
+                        c[0] = dis.color.b * shade;
+                        c[1] = dis.color.g * shade;
+                        c[2] = dis.color.r * shade;
+                    }
                 for (int k = 0; k < 3; ++k)
-                    c[k] = ((r0[0][k] * (1 - fx) + r0[1][k] * fx) * (1 - fy) +
-                            (r1[0][k] * (1 - fx) + r1[1][k] * fx) * fy) *
-                           lit;
+                    c[k] *= lit;
+                for (const Eigen::Vector3d& lamp : scene.lampReflections) {
+                    // A soft, nearly white reflection of the lamp on the glossy top.
+                    const float r2 =
+                        float(((X - lamp.x()) * (X - lamp.x()) + (Y - lamp.y()) * (Y - lamp.y())) /
+                              (lamp.z() * lamp.z()));
+                    if (r2 < 4.0f) {
+                        const float glow = 200.0f * level * std::exp(-2.0f * r2);
+                        c[0] += glow;
+                        c[1] += glow;
+                        c[2] += 0.97f * glow;
+                    }
+                }
                 out[u] = clampBgr(c[0], c[1], c[2]);
             }
         }

@@ -2,6 +2,7 @@
 #include "SyntheticScene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -68,6 +69,14 @@ struct Placer {
         f.color = f.kind == FruitKind::Tomato
                       ? Rgb{jitter(170, 225), jitter(18, 45), jitter(12, 32)}
                       : Rgb{jitter(232, 250), jitter(115, 160), jitter(8, 35)};
+        if (spec.anyRipeness && f.kind == FruitKind::Tomato) {
+            // Green, breaker, turning, orange and red tomatoes alike.
+            static constexpr std::array<std::array<int, 3>, 5> kStages{
+                {{95, 150, 55}, {160, 170, 60}, {215, 140, 50}, {230, 95, 30}, {200, 32, 22}}};
+            const auto& c = kStages[std::size_t(std::min(4.0, 5.0 * u01(rng)))];
+            f.color = Rgb{jitter(c[0] - 12, c[0] + 12), jitter(c[1] - 12, c[1] + 12),
+                          jitter(c[2] - 10, c[2] + 10)};
+        }
         f.stemAngleRad = 2.0 * std::numbers::pi * u01(rng);
         f.textureSeed = rng();
         return f;
@@ -160,7 +169,149 @@ Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
         scene.blurSigmaPx = 0.4 + 0.8 * u01(rng);
     }
     addRandomFruit(scene, spec, camera, spec.fruits);
+    scene.surface = spec.surface;
+    scene.shadows = spec.shadows;
+    // What the real photos add, from a generator of its own: scenes without it stay as they were.
+    std::mt19937_64 extra(spec.seed ^ 0x5DEECE66Dull);
+    std::uniform_real_distribution<double> e01(0.0, 1.0);
+    const Eigen::AlignedBox2d view = visibleTableArea(camera, 0.0);
+    for (int i = 0; i < spec.lampReflections; ++i)
+        scene.lampReflections.emplace_back(view.min().x() + view.sizes().x() * e01(extra),
+                                           view.min().y() + view.sizes().y() * e01(extra),
+                                           15.0 + 30.0 * e01(extra));
+    for (int i = 0; i < spec.distractors; ++i) {
+        SceneDistractor d;
+        d.kind = DistractorKind((spec.firstDistractor + i) % 5);
+        d.angleRad = std::numbers::pi * e01(extra);
+        d.seed = extra();
+        switch (d.kind) {
+        case DistractorKind::Banana:
+            d.lengthMm = 160 + 50 * e01(extra);
+            d.widthMm = 32 + 8 * e01(extra);
+            d.color = {235, 205, 45};
+            break;
+        case DistractorKind::Leaf:
+            d.lengthMm = 70 + 50 * e01(extra);
+            d.widthMm = 28 + 14 * e01(extra);
+            d.color = {60, 135, 45};
+            break;
+        case DistractorKind::Stem:
+            d.lengthMm = 50 + 40 * e01(extra);
+            d.widthMm = 4 + 3 * e01(extra);
+            d.color = {95, 110, 45};
+            break;
+        case DistractorKind::Sticker:
+            d.lengthMm = 26 + 12 * e01(extra);
+            d.widthMm = 18 + 6 * e01(extra);
+            d.color = e01(extra) < 0.5 ? Rgb{30, 80, 200} : Rgb{250, 210, 30};
+            break;
+        case DistractorKind::SoilClod:
+            d.lengthMm = d.widthMm = 30 + 25 * e01(extra);
+            d.color = {95, 70, 50};
+            break;
+        }
+        // Clear of the fruit, the other distractors and the image border.
+        bool placed = false;
+        for (int attempt = 0; attempt < 2000 && !placed; ++attempt) {
+            const double r = d.boundingRadiusMm();
+            d.xyMm = {view.min().x() + r + (view.sizes().x() - 2 * r) * e01(extra),
+                      view.min().y() + r + (view.sizes().y() - 2 * r) * e01(extra)};
+            placed = true;
+            for (const SceneFruit& f : scene.fruits)
+                placed = placed && (f.xyMm - d.xyMm).norm() > f.radiusMm + r + spec.marginMm;
+            for (const SceneDistractor& o : scene.distractors)
+                placed = placed && (o.xyMm - d.xyMm).norm() > o.boundingRadiusMm() + r;
+            for (double sx : {-1.0, 1.0})
+                for (double sy : {-1.0, 1.0}) {
+                    const auto px =
+                        camera.tableToPixel({d.xyMm.x() + sx * r, d.xyMm.y() + sy * r, 0});
+                    placed = placed && px && px->x() > 2 && px->y() > 2 &&
+                             px->x() < camera.imageWidth - 3 && px->y() < camera.imageHeight - 3;
+                }
+        }
+        if (placed)
+            scene.distractors.push_back(d);
+    }
     return scene;
+}
+
+const char* toString(DistractorKind kind) {
+    switch (kind) {
+    case DistractorKind::Banana:
+        return "banana";
+    case DistractorKind::Leaf:
+        return "leaf";
+    case DistractorKind::Stem:
+        return "stem";
+    case DistractorKind::Sticker:
+        return "sticker";
+    case DistractorKind::SoilClod:
+        return "soil";
+    }
+    return "?";
+}
+
+const char* toString(TableSurface surface) {
+    switch (surface) {
+    case TableSurface::Plain:
+        return "plain";
+    case TableSurface::Concrete:
+        return "concrete";
+    case TableSurface::Granite:
+        return "granite";
+    }
+    return "?";
+}
+
+std::optional<double> SceneDistractor::coverAt(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d q = p - xyMm;
+    const double c = std::cos(angleRad), s = std::sin(angleRad);
+    const double u = c * q.x() + s * q.y(), v = -s * q.x() + c * q.y();
+    const double half = 0.5 * lengthMm, halfW = 0.5 * widthMm;
+    if (std::abs(u) > half + halfW)
+        return std::nullopt;
+    const double t = std::clamp(u / half, -1.0, 1.0);
+    switch (kind) {
+    case DistractorKind::Banana: {
+        // Curved along a parabola, thick in the middle, tapering to its ends.
+        if (std::abs(u) > half)
+            return std::nullopt;
+        const double centre = 0.22 * lengthMm * (1 - t * t) - 0.11 * lengthMm;
+        const double w = halfW * std::pow(1 - t * t, 0.35);
+        const double across = (v - centre) / std::max(w, 1e-6);
+        if (std::abs(across) > 1)
+            return std::nullopt;
+        return 1.0 - 0.45 * across * across;
+    }
+    case DistractorKind::Leaf:
+    case DistractorKind::Stem: {
+        if (std::abs(u) > half)
+            return std::nullopt;
+        const double w = kind == DistractorKind::Leaf ? halfW * (1 - t * t) : halfW;
+        if (std::abs(v) > w)
+            return std::nullopt;
+        return kind == DistractorKind::Leaf && std::abs(v) < 0.06 * halfW ? 1.25 : 1.0;
+    }
+    case DistractorKind::Sticker: {
+        // A rounded rectangle.
+        const double rr = 2.0;
+        const double du = std::max(0.0, std::abs(u) - (half - rr)),
+                     dv = std::max(0.0, std::abs(v) - (halfW - rr));
+        if (du * du + dv * dv > rr * rr)
+            return std::nullopt;
+        return 1.0;
+    }
+    case DistractorKind::SoilClod: {
+        // Irregular: the radius varies with the angle.
+        const double phi = std::atan2(v, u);
+        const double r = halfW * (0.8 + 0.12 * std::sin(3 * phi + double(seed % 7)) +
+                                  0.08 * std::cos(5 * phi + double(seed % 11)));
+        if (std::hypot(u, v) > r)
+            return std::nullopt;
+        return 0.9 + 0.1 * std::cos(7 * phi);
+    }
+    }
+    return std::nullopt;
 }
 
 int addRandomFruit(Scene& scene, const SceneSpec& spec, const CameraModel& camera, int count) {

@@ -35,6 +35,26 @@ struct SceneFruit {
     Eigen::Vector3d centreTableMm() const { return {xyMm.x(), xyMm.y(), centreHeightMm()}; }
 };
 
+// Things on a table that are not fruit, as real photos show them: each must be told from fruit.
+enum class DistractorKind { Banana, Leaf, Stem, Sticker, SoilClod };
+const char* toString(DistractorKind kind); // "banana", "leaf", ...
+
+struct SceneDistractor {
+    DistractorKind kind = DistractorKind::Banana;
+    Eigen::Vector2d xyMm = Eigen::Vector2d::Zero(); // centre of its footprint on the table
+    double angleRad = 0;                            // of its long axis
+    double lengthMm = 180, widthMm = 36;
+    Rgb color{230, 200, 40};
+    std::uint64_t seed = 0;
+    // Whether table point (x, y) lies on it; its shading there (1 in the middle) when it does.
+    std::optional<double> coverAt(const Eigen::Vector2d& xyMm) const;
+    double boundingRadiusMm() const { return 0.5 * std::max(lengthMm, widthMm) + 2.0; }
+};
+
+// The table's surface: the synthetic camera's light neutral top, or what the real photos show.
+enum class TableSurface { Plain, Concrete, Granite };
+const char* toString(TableSurface surface); // "plain", "concrete", "granite"
+
 struct SceneLighting {
     double level = 1.0;                                      // overall brightness factor
     Eigen::Vector2d gradientPerMm = Eigen::Vector2d::Zero(); // relative change of brightness per mm
@@ -49,6 +69,11 @@ struct Scene {
     double blurSigmaPx = 0.6; // optics, px of the rendered frame
     std::uint64_t seed = 0;   // noise seed
     int nextId = 1;
+    std::vector<SceneDistractor> distractors;
+    TableSurface surface = TableSurface::Plain;
+    bool shadows = false; // each fruit casts a soft shadow on the table, away from the light
+    // Reflections of the lamp on a glossy table: (x, y, radius) in mm.
+    std::vector<Eigen::Vector3d> lampReflections;
 
     const SceneFruit* find(int id) const;
     bool remove(int id);
@@ -70,6 +95,15 @@ struct SceneSpec {
     bool varyLighting = false;   // level, gradient and light direction drawn at random
     bool varyNoise = false;      // noise and blur drawn at random
     double marginMm = 4.0;       // gap between fruit that do not touch, and to the image border
+    // What the real photos show besides: distractors placed clear of the fruit (kinds in turn,
+    // starting at `firstDistractor`), the table's surface, shadows, lamp reflections, and tomatoes
+    // of every ripeness (green, breaker, orange, red) instead of red only.
+    int distractors = 0;
+    int firstDistractor = 0;
+    TableSurface surface = TableSurface::Plain;
+    bool shadows = false;
+    int lampReflections = 0;
+    bool anyRipeness = false;
     // Where fruit may lie besides in view (the cell simulation: within the arm's reach, clear of
     // the bins). Empty: anywhere in view.
     std::function<bool(const SceneFruit&)> placeable;

@@ -52,6 +52,11 @@ class TestVision : public QObject {
     void otherResolutionOfTheSameSensorIsScaled();
     void regradingFollowsTheThresholds();
     void overlayDrawsInTheGradeColour();
+    void distractorsAreFlaggedNotFruit();
+    void bananaIsNeverCutIntoFruit();
+    void fruitOfEveryRipenessOnTexturedTablesIsFound();
+    void letterboxBarsAreNotTheTable();
+    void anyFrameIsDescribedByAGenericCamera();
 };
 
 void TestVision::renderingIsDeterministicForASeed() {
@@ -376,3 +381,178 @@ void TestVision::overlayDrawsInTheGradeColour() {
 
 QTEST_GUILESS_MAIN(TestVision)
 #include "tst_vision.moc"
+
+namespace {
+
+// Usable detections that match no fruit of the truth.
+int usableNonFruit(const std::vector<Detection>& detections, const std::vector<FruitTruth>& truth,
+                   bool report = true) {
+    int n = 0;
+    for (const Detection& d : detections) {
+        if (!d.usable())
+            continue;
+        bool fruit = false;
+        for (const FruitTruth& t : truth)
+            fruit = fruit || (d.centroidPx - t.centroidPx).norm() <
+                                 0.5 * std::sqrt(t.pixels / std::numbers::pi);
+        if (!fruit && report)
+            qInfo("usable but no fruit: at (%.0f, %.0f) px, %.0f px across, aspect %.2f, "
+                  "solidity %.3f, residual %.3f, hue %.0f, chroma %.0f",
+                  d.centroidPx.x(), d.centroidPx.y(), d.diameterPx, d.aspect, d.solidity,
+                  d.ellipseResidual, d.hueDeg, d.chroma);
+        n += !fruit;
+    }
+    return n;
+}
+
+} // namespace
+
+void TestVision::distractorsAreFlaggedNotFruit() {
+    // Each kind of distractor (banana, leaf, stem, sticker, soil) beside fruit: every distractor
+    // flagged, every fruit usable.
+    SceneRenderer renderer(kCamera);
+    Detector detector(kCamera, physical());
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> detections;
+    int placed = 0;
+    for (int kind = 0; kind < 5; ++kind)
+        for (std::uint64_t seed : {3u, 4u}) {
+            SceneSpec spec;
+            spec.seed = seed;
+            spec.fruits = 4;
+            spec.distractors = 2;
+            spec.firstDistractor = kind;
+            const Scene scene = generateScene(spec, kCamera);
+            placed += int(scene.distractors.size());
+            renderer.render(scene, image, nullptr, &truth);
+            QCOMPARE(detector.detect(image, detections), std::string());
+            QCOMPARE(usableNonFruit(detections, truth), 0);
+            for (const FruitTruth& t : truth) {
+                const int m = match(detections, t);
+                QVERIFY(m >= 0);
+                QVERIFY2(detections[std::size_t(m)].usable(),
+                         flagNames(detections[std::size_t(m)].flags).empty()
+                             ? "not located"
+                             : flagNames(detections[std::size_t(m)].flags)[0].c_str());
+            }
+        }
+    QCOMPARE(placed, 20);
+}
+
+void TestVision::bananaIsNeverCutIntoFruit() {
+    // A banana's distance transform has several peaks; cut along them its pieces look like small
+    // fruit. The split holds only where each part is about its inscribed disc.
+    SceneRenderer renderer(kCamera);
+    Detector detector(kCamera, physical());
+    DetectorConfig permissive = physical(); // the checks off: what the old detector did
+    permissive.maxPartDiscRatio = 100;
+    permissive.maxAspect = 100;
+    permissive.minRoundSolidity = 0.01;
+    permissive.maxEllipseResidual = 100;
+    Detector old(kCamera, permissive);
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> detections;
+    int oldPieces = 0;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+        SceneSpec spec;
+        spec.seed = seed;
+        spec.fruits = 2;
+        spec.distractors = 3;
+        spec.firstDistractor = 0; // banana, leaf, stem
+        const Scene scene = generateScene(spec, kCamera);
+        renderer.render(scene, image, nullptr, &truth);
+        QCOMPARE(detector.detect(image, detections), std::string());
+        QCOMPARE(usableNonFruit(detections, truth), 0);
+        QCOMPARE(old.detect(image, detections), std::string());
+        oldPieces += usableNonFruit(detections, truth, false);
+    }
+    // Without the checks the same scenes give fruit that are not: the test can tell.
+    QVERIFY(oldPieces > 0);
+}
+
+void TestVision::fruitOfEveryRipenessOnTexturedTablesIsFound() {
+    SceneRenderer renderer(kCamera);
+    Detector detector(kCamera, physical());
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> detections;
+    int fruit = 0, usable = 0;
+    for (TableSurface surface : {TableSurface::Concrete, TableSurface::Granite})
+        for (std::uint64_t seed = 10; seed < 16; ++seed) {
+            SceneSpec spec;
+            spec.seed = seed;
+            spec.fruits = 6;
+            spec.surface = surface;
+            spec.shadows = true;
+            spec.lampReflections = surface == TableSurface::Granite ? 2 : 0;
+            spec.anyRipeness = true;
+            renderer.render(generateScene(spec, kCamera), image, nullptr, &truth);
+            QCOMPARE(detector.detect(image, detections), std::string());
+            QCOMPARE(usableNonFruit(detections, truth), 0);
+            for (const FruitTruth& t : truth) {
+                ++fruit;
+                const int m = match(detections, t);
+                usable += m >= 0 && detections[std::size_t(m)].usable();
+            }
+        }
+    // 72 fruit, green to red, in shadow, on concrete and granite with the lamp's reflections:
+    // at most one lost (eval-vision --realistic finds 99 % usable over 60 scenes).
+    QCOMPARE(fruit, 72);
+    QVERIFY2(usable >= fruit - 1, qPrintable(QString::number(usable)));
+}
+
+void TestVision::letterboxBarsAreNotTheTable() {
+    // A scene inside black bars (a phone's letterboxed frame): the bars are cut off, the table is
+    // read inside them, and a fruit by a bar is cut by the picture's edge.
+    SceneRenderer renderer(kCamera);
+    SceneSpec spec;
+    spec.seed = 21;
+    spec.fruits = 5;
+    cv::Mat image;
+    std::vector<FruitTruth> truth;
+    renderer.render(generateScene(spec, kCamera), image, nullptr, &truth);
+    cv::Mat framed(image.rows + 300, image.cols, CV_8UC3, cv::Scalar(0, 0, 0));
+    image.copyTo(framed.rowRange(150, 150 + image.rows));
+    Detector detector(CameraModel::genericFor(framed.cols, framed.rows), physical());
+    std::vector<Detection> detections;
+    QCOMPARE(detector.detect(framed, detections), std::string());
+    int found = 0;
+    for (const FruitTruth& t : truth) {
+        FruitTruth shifted = t;
+        shifted.centroidPx.y() += 150;
+        const int m = match(detections, shifted);
+        found += m >= 0 && detections[std::size_t(m)].flags == kFlagNone;
+    }
+    QCOMPARE(found, 5);
+    // The table's colour is the scene's grey, not the bars' black.
+    QVERIFY(detector.tableColours().colours()[0].L > 50);
+}
+
+void TestVision::anyFrameIsDescribedByAGenericCamera() {
+    // No scale: found and measured in pixels, not located, not graded; every size and aspect.
+    for (const cv::Size size : {cv::Size(320, 240), cv::Size(1280, 720), cv::Size(600, 900)}) {
+        const CameraModel cam = kCamera.scaledTo(size.width, size.width * 3 / 4);
+        SceneSpec spec;
+        spec.seed = 8;
+        spec.fruits = 3;
+        SceneRenderer renderer(cam);
+        cv::Mat image;
+        std::vector<FruitTruth> truth;
+        renderer.render(generateScene(spec, cam), image, nullptr, &truth);
+        cv::Mat frame(size, CV_8UC3);
+        cv::resize(image, frame, size, 0, 0, cv::INTER_AREA);
+        Detector detector(CameraModel::genericFor(size.width, size.height), physical());
+        std::vector<Detection> detections;
+        QCOMPARE(detector.detect(frame, detections), std::string());
+        QCOMPARE(int(detections.size()), 3);
+        for (const Detection& d : detections) {
+            QVERIFY(!d.located);
+            QCOMPARE(d.grade, -1);
+            QVERIFY(d.diameterPx > 0);
+        }
+        QCOMPARE(detector.camera().imageWidth, size.width);
+        QCOMPARE(detector.camera().cx, 0.5 * (size.width - 1));
+    }
+}
