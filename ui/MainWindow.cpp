@@ -388,6 +388,9 @@ bool MainWindow::loadProfileFile(const QString& path) {
     c.paper = p->paper;
     c.table = p->table;
     c.shape = p->shape;
+    c.colours = p->colours;
+    c.maxAspect = p->maxAspect;
+    c.minConfidence = p->minConfidence;
     setGrading(c);
     profileName_ = QString::fromStdString(p->name);
     toLoop([l = cell_.loop, k = p->fruit] { l->setFruitKind(k); });
@@ -416,6 +419,9 @@ void MainWindow::saveProfileAs(const QString& name) {
     p.paper = cell_.config.detector.paper;
     p.table = cell_.config.detector.table;
     p.shape = cell_.config.detector.shape;
+    p.colours = cell_.config.detector.colours;
+    p.maxAspect = cell_.config.detector.maxAspect;
+    p.minConfidence = cell_.config.detector.minConfidence;
     p.fruit = cell_.config.batchSpec.kind;
     const QString path = dir + QLatin1Char('/') +
                          QString(name).replace(QLatin1Char(' '), QLatin1Char('_')) +

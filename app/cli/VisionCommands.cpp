@@ -276,6 +276,10 @@ int runDetect(const QStringList& args) {
                    QStringLiteral("Run N times and report the median time."), QStringLiteral("N")});
     cmd.addOption({QStringLiteral("overlay"), QStringLiteral("Write the annotated frame here."),
                    QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("background"),
+                   QStringLiteral("A photo of the empty table from the same camera: each pixel is "
+                                  "compared with it instead of with the table's colours."),
+                   QStringLiteral("EMPTY")});
     if (!cmd.parse(1, 1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
@@ -298,6 +302,24 @@ int runDetect(const QStringList& args) {
         return code;
 
     Detector detector(camera->model, *config);
+    if (cmd.isSet(QStringLiteral("background"))) {
+        const QString emptyPath = cmd.value(QStringLiteral("background"));
+        const Result<cv::Mat> empty = readColorImage(emptyPath.toStdString());
+        if (!empty)
+            return cmd.failure(QString::fromStdString(empty.error()));
+        if (empty->size() != image->size())
+            return cmd.failure(
+                QStringLiteral("%1 is %2 x %3 but %4 is %5 x %6: the empty table must come from "
+                               "the same camera, at the same size and orientation")
+                    .arg(emptyPath)
+                    .arg(empty->cols)
+                    .arg(empty->rows)
+                    .arg(path)
+                    .arg(image->cols)
+                    .arg(image->rows));
+        if (const std::string err = detector.setBackground(empty.value()); !err.empty())
+            return cmd.failure(emptyPath + QStringLiteral(": ") + QString::fromStdString(err));
+    }
     std::vector<Detection> detections;
     std::vector<double> times;
     for (int i = 0; i < int(*repeat); ++i) {
@@ -354,6 +376,8 @@ int runDetect(const QStringList& args) {
         {QStringLiteral("image_size"), QJsonArray{image->cols, image->rows}},
         {QStringLiteral("exif_orientation"), exif.exifOrientation},
         {QStringLiteral("camera"), camera->kind},
+        {QStringLiteral("background"),
+         detector.usedBackground() ? QStringLiteral("learned") : QStringLiteral("table_colours")},
         {QStringLiteral("camera_model"), photoCameraJson(*camera)},
         {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
         {QStringLiteral("detections"), list},

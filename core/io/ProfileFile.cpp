@@ -51,6 +51,36 @@ Result<Profile> loadProfile(const std::string& path) {
         if (const std::string bad = p.shape.validate("centre_height_ratio", "centre_height_sigma");
             !bad.empty())
             return Result<Profile>::failure(path + ": " + bad);
+        if (!root["max_aspect"].empty() &&
+            !yaml::number(root, "max_aspect", p.maxAspect, path, err))
+            return Result<Profile>::failure(err);
+        if (!root["min_confidence"].empty() &&
+            !yaml::number(root, "min_confidence", p.minConfidence, path, err))
+            return Result<Profile>::failure(err);
+        if (!(p.maxAspect >= 1 && p.maxAspect <= 10))
+            return Result<Profile>::failure(path + ": max_aspect must be between 1 and 10");
+        if (!(p.minConfidence >= 0 && p.minConfidence < 1))
+            return Result<Profile>::failure(path + ": min_confidence must be in [0, 1)");
+        if (const cv::FileNode colours = root["colours"]; !colours.empty()) {
+            if (!colours.isSeq() || colours.size() == 0)
+                return Result<Profile>::failure(
+                    path + ": colours must be a list of {name, hue_from_deg, hue_to_deg, "
+                           "min_chroma}");
+            p.colours.clear();
+            for (const cv::FileNode& c : colours) {
+                FruitColour fc;
+                if (!yaml::text(c, "name", fc.name, path, err) ||
+                    !yaml::number(c, "hue_from_deg", fc.hueFromDeg, path, err) ||
+                    !yaml::number(c, "hue_to_deg", fc.hueToDeg, path, err) ||
+                    !yaml::number(c, "min_chroma", fc.minChroma, path, err))
+                    return Result<Profile>::failure(err);
+                if (fc.hueFromDeg < 0 || fc.hueFromDeg > 360 || fc.hueToDeg < 0 ||
+                    fc.hueToDeg > 360 || fc.minChroma < 0)
+                    return Result<Profile>::failure(path + ": colour '" + fc.name +
+                                                    "': hues in [0, 360] deg, chroma >= 0");
+                p.colours.push_back(fc);
+            }
+        }
         const std::filesystem::path table =
             std::filesystem::path(path).parent_path() / p.gradeTableFile;
         const Result<GradeTable> t = loadGradeTable(table.string());
@@ -84,6 +114,15 @@ std::string saveProfile(const Profile& p, const std::string& path) {
     fs << "grade_table" << tableName;
     fs << "centre_height_ratio" << p.shape.mean;
     fs << "centre_height_sigma" << p.shape.sigma;
+    fs << "max_aspect" << p.maxAspect;
+    fs << "min_confidence" << p.minConfidence;
+    fs << "colours"
+       << "[";
+    for (const FruitColour& c : p.colours)
+        fs << "{"
+           << "name" << c.name << "hue_from_deg" << c.hueFromDeg << "hue_to_deg" << c.hueToDeg
+           << "min_chroma" << c.minChroma << "}";
+    fs << "]";
     return writeFileAtomically(path, fs.releaseAndGetString());
 }
 

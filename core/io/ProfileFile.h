@@ -6,6 +6,7 @@
 #include "../FruitGeometry.h"
 #include "../Grading.h"
 #include "../Result.h"
+#include "../vision/Detector.h"
 #include "../vision/SyntheticScene.h"
 
 #include <string>
@@ -22,6 +23,12 @@ struct Profile {
     // The fruit's shape (optional keys; a sphere when absent): centre height over equatorial
     // radius, and its spread from fruit to fruit.
     FlatteningPrior shape;
+    // What the fruit can look like (optional keys; the defaults when absent): its colours
+    // (`colours`: each `name`, `hue_from_deg`, `hue_to_deg`, `min_chroma`, CIELAB), its most
+    // elongated outline (`max_aspect`) and the least confidence the loop picks (`min_confidence`).
+    std::vector<FruitColour> colours = defaultFruitColours();
+    double maxAspect = DetectorConfig{}.maxAspect;
+    double minConfidence = DetectorConfig{}.minConfidence;
     std::string gradeTableFile; // as written in the profile (relative to its folder)
 };
 

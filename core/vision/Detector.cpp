@@ -31,8 +31,12 @@ constexpr std::size_t kTypicalFruit = 32;
 constexpr int kMaxThreads = 16;
 
 // A row or column of the frame's edge whose every channel spans at most this many levels is a
-// letterbox bar or a flat margin, not the scene.
-constexpr int kFlatRange = 10;
+// letterbox bar or a flat margin (a camera's noise alone spreads a table's row wider than this).
+constexpr int kFlatRange = 6;
+// Bars are cut off only up to this share of the frame on each side, and only where the picture
+// begins after them: a flat table filling the frame is the table, not a bar.
+constexpr double kMaxBarShare = 0.4;
+
 // Table colour samples from the border ring, at most about this many.
 constexpr std::size_t kTableSamples = 20000;
 
@@ -53,8 +57,8 @@ template <class Body> void forRowChunks(WorkerPool& pool, int rows, Body&& body)
 
 // The histogram of an 8-bit image, by row chunks in parallel (one partial histogram per chunk,
 // kept in `partial`), summed into its first.
-const std::array<double, 256>& histogram(WorkerPool& pool, const cv::Mat& image,
-                                         std::vector<std::array<double, 256>>& partial) {
+std::array<double, 256>& histogram(WorkerPool& pool, const cv::Mat& image,
+                                   std::vector<std::array<double, 256>>& partial) {
     const int chunks = rowChunks(pool);
     if (int(partial.size()) < chunks)
         partial.resize(std::size_t(chunks));
@@ -93,6 +97,30 @@ void keepOnly(cv::Mat& mask, const regions::RunScratch& runs, int label) {
         }
 }
 
+// The colour feature against the learned empty table, pixel by pixel.
+void backgroundFeature(WorkerPool& pool, const cv::Mat& bgr, const cv::Mat& background, int factor,
+                       const cv::Rect& valid, cv::Mat& out) {
+    out.create(bgr.rows / factor, bgr.cols / factor, CV_8U);
+    const int step = 3 * factor;
+    forRowChunks(pool, out.rows, [&](int, int begin, int end) {
+        for (int y = begin; y < end; ++y) {
+            auto* o = out.ptr<uchar>(y);
+            if (y < valid.y || y >= valid.y + valid.height) {
+                std::fill_n(o, out.cols, uchar(0));
+                continue;
+            }
+            const uchar* in = bgr.ptr<uchar>(y * factor);
+            const uchar* bg = background.ptr<uchar>(y * factor);
+            for (int x = 0; x < out.cols; ++x, in += step, bg += step)
+                o[x] =
+                    x >= valid.x && x < valid.x + valid.width
+                        ? TableColourModel::featureBetween(bgrToLabQuantised(in[0], in[1], in[2]),
+                                                           bgrToLabQuantised(bg[0], bg[1], bg[2]))
+                        : uchar(0);
+        }
+    });
+}
+
 void colourFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, const TableColourModel& table,
                    const cv::Rect& valid, cv::Mat& out) {
     out.create(bgr.rows / factor, bgr.cols / factor, CV_8U);
@@ -129,19 +157,27 @@ bool flatLine(const cv::Mat& bgr, int factor, bool row, int at, int from, int to
 }
 
 // The picture within the frame, in working pixels: flat rows and columns at the edges (letterbox
-// bars, a flat margin) cut off, never below a quarter of the frame each way.
+// bars, a flat margin) cut off where the picture begins within kMaxBarShare of each side.
 cv::Rect pictureArea(const cv::Mat& bgr, int factor) {
     const int w = bgr.cols / factor, h = bgr.rows / factor;
     int x0 = 0, x1 = w, y0 = 0, y1 = h;
-    const int minW = std::max(16, w / 4), minH = std::max(16, h / 4);
-    while (y1 - y0 > minH && flatLine(bgr, factor, true, y0, x0, x1))
-        ++y0;
-    while (y1 - y0 > minH && flatLine(bgr, factor, true, y1 - 1, x0, x1))
-        --y1;
-    while (x1 - x0 > minW && flatLine(bgr, factor, false, x0, y0, y1))
-        ++x0;
-    while (x1 - x0 > minW && flatLine(bgr, factor, false, x1 - 1, y0, y1))
-        --x1;
+    const int maxRows = int(kMaxBarShare * h), maxCols = int(kMaxBarShare * w);
+    // How many lines from this side are flat; the bar is kept only if the picture follows.
+    auto bar = [&](bool row, bool fromStart, int limit, int from, int to) {
+        int n = 0;
+        while (n <= limit) {
+            const int at =
+                row ? (fromStart ? y0 + n : y1 - 1 - n) : (fromStart ? x0 + n : x1 - 1 - n);
+            if (!flatLine(bgr, factor, row, at, from, to))
+                return n;
+            ++n;
+        }
+        return 0; // flat beyond the limit: no bar, a flat table
+    };
+    y0 += bar(true, true, maxRows, x0, x1);
+    y1 -= bar(true, false, maxRows, x0, x1);
+    x0 += bar(false, true, maxCols, y0, y1);
+    x1 -= bar(false, false, maxCols, y0, y1);
     return {x0, y0, x1 - x0, y1 - y0};
 }
 
@@ -181,7 +217,16 @@ std::string DetectorConfig::validate() const {
         return "working width must be at least 160 px";
     if (!(minSolidity > 0 && minSolidity <= 1) || !(minEllipticity > 0 && minEllipticity <= 1) ||
         !(minRoundSolidity > 0 && minRoundSolidity <= 1))
-        return "minimum solidity and ellipticity must be in (0, 1]";
+        return "minimum solidity, ellipticity and round solidity must be in (0, 1]";
+    if (!(minFruitColourShare >= 0 && minFruitColourShare <= 1))
+        return "the least share of fruit colours must be in [0, 1]";
+    for (const FruitColour& c : colours)
+        if (!(c.minChroma >= 0) || !std::isfinite(c.hueFromDeg) || !std::isfinite(c.hueToDeg) ||
+            c.hueFromDeg < 0 || c.hueFromDeg > 360 || c.hueToDeg < 0 || c.hueToDeg > 360)
+            return "fruit colour '" + c.name +
+                   "': hues must be in [0, 360] deg and the chroma at least 0";
+    if (!(minConfidence >= 0 && minConfidence < 1))
+        return "the least confidence must be in [0, 1)";
     if (!(maxEllipseResidual > 0))
         return "the largest ellipse residual must be positive";
     if (!(maxAspect >= 1) || !(maxPartDiscRatio >= 1))
@@ -207,6 +252,39 @@ int DetectorConfig::binOf(int grade) const {
         return grade >= 0 && grade < kBinCount ? grade : -1;
     return grade >= 0 && grade < int(table.grades.size()) ? table.grades[std::size_t(grade)].bin
                                                           : -1;
+}
+
+namespace {
+
+// Fitted by sorter-cli eval-real ../shared/real/tomatoes --fit-confidence (logistic regression,
+// ridge 1, on every detection of the 198 photos, a fruit where it matches a label).
+constexpr std::array<double, ConfidenceModel::kFeatures> kFittedWeights{
+    3.336754, -2.522151, -1.917550, -1.726485, -2.376531, -2.362555, -4.885991};
+
+} // namespace
+
+std::array<double, ConfidenceModel::kFeatures> ConfidenceModel::features(const Detection& d) {
+    return {1.0,
+            d.aspect - 1.0,
+            1.0 - d.solidity,
+            d.ellipseResidual,
+            1.0 - d.fruitColourShare,
+            (d.flags & kFlagPartial) ? 1.0 : 0.0,
+            (d.flags & (kFlagTooSmall | kFlagTooLarge)) ? 1.0 : 0.0};
+}
+
+double ConfidenceModel::operator()(const Detection& d) const {
+    const auto x = features(d);
+    double z = 0;
+    for (int i = 0; i < kFeatures; ++i)
+        z += weights[std::size_t(i)] * x[std::size_t(i)];
+    return 1.0 / (1.0 + std::exp(-z));
+}
+
+ConfidenceModel ConfidenceModel::fitted() {
+    ConfidenceModel m;
+    m.weights = kFittedWeights;
+    return m;
 }
 
 bool FruitColour::contains(double hueDeg, double chroma) const {
@@ -235,11 +313,24 @@ std::vector<std::string> flagNames(std::uint32_t flags) {
         names.emplace_back("not_round");
     if (flags & kFlagNotFruit)
         names.emplace_back("not_fruit");
+    if (flags & kFlagLowConfidence)
+        names.emplace_back("low_confidence");
     return names;
 }
 
 Detector::Detector(const CameraModel& camera, const DetectorConfig& config)
     : baseCamera_(camera), camera_(camera), config_(config) {}
+
+std::string Detector::setBackground(const cv::Mat& emptyTableBgr) {
+    if (emptyTableBgr.empty()) {
+        background_.release();
+        return {};
+    }
+    if (emptyTableBgr.type() != CV_8UC3)
+        return "the empty table must be an 8-bit colour (BGR) image";
+    emptyTableBgr.copyTo(background_);
+    return {};
+}
 
 void Detector::setCamera(const CameraModel& camera) {
     baseCamera_ = camera;
@@ -412,7 +503,11 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         }
         table_.fit(tableSamples_.data(), tableSamples_.size() / 3);
     }
-    colourFeature(*pool_, bgr, factor, table_, valid_, feature_);
+    usedBackground_ = background_.size() == bgr.size();
+    if (usedBackground_)
+        backgroundFeature(*pool_, bgr, background_, factor, valid_, feature_);
+    else
+        colourFeature(*pool_, bgr, factor, table_, valid_, feature_);
     timings_.featureMs = msSince(t);
 
     const cv::Mat* raw = &feature_;
@@ -442,7 +537,9 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     double fruitMean = 0, tableMean = 0;
     mask_.create(raw->size(), CV_8U);
     if (config_.equalization != Equalization::Clahe) {
-        const std::array<double, 256>& hist = histogram(*pool_, *raw, histChunks_);
+        std::array<double, 256>& hist = histogram(*pool_, *raw, histChunks_);
+        // Outside the picture the feature is 0 by decree, not table: not counted.
+        hist[0] = std::max(0.0, hist[0] - (double(raw->total()) - double(valid_.area())));
         std::array<uchar, 256> table{};
         for (int v = 0; v < 256; ++v)
             table[v] = uchar(v);
@@ -657,6 +754,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         const int gy = (roi.y + y) / factor - gateRect.y;
         const uchar* grow = gy >= 0 && gy < gateRect.height ? w.gate.ptr<uchar>(gy) : nullptr;
         const auto* in = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
+        const auto* bgRow = usedBackground_ ? background_.ptr<cv::Vec3b>(roi.y + y) + roi.x : in;
         uchar* m = w.mask.ptr<uchar>(y);
         // The working column of full-resolution column roi.x + x, stepped without dividing.
         int gx = roi.x / factor - gateRect.x, phase = roi.x % factor;
@@ -670,7 +768,12 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
                 m[x] = g == 2 ? 255 : 0;
                 continue;
             }
-            m[x] = table_.feature(in[x][0], in[x][1], in[x][2]) > cut ? 255 : 0;
+            const uchar f = usedBackground_
+                                ? TableColourModel::featureBetween(
+                                      bgrToLabQuantised(in[x][0], in[x][1], in[x][2]),
+                                      bgrToLabQuantised(bgRow[x][0], bgRow[x][1], bgRow[x][2]))
+                                : table_.feature(in[x][0], in[x][1], in[x][2]);
+            m[x] = f > cut ? 255 : 0;
         }
     }
     {
@@ -842,15 +945,18 @@ std::uint32_t Detector::wholeBlobFlag(const cv::Moments& m, double solidity,
 
 namespace {
 
-// R - B at a sub-pixel position (bilinear): linear in how much of a pixel the fruit covers, so a
-// blurred edge is a blurred step of this feature whatever the fruit's shading.
-float redMinusBlue(const cv::Mat& bgr, float x, float y) {
+// The colour at a sub-pixel position (bilinear), projected on the direction from the table's
+// colour to the fruit's: linear in how much of a pixel the fruit covers, so a blurred edge is a
+// blurred step of this feature whatever the fruit's colour (red, orange, green) and the table's.
+float towardsFruit(const cv::Mat& bgr, float x, float y, const std::array<float, 3>& dir) {
     const int x0 = std::clamp(int(std::floor(x)), 0, bgr.cols - 2);
     const int y0 = std::clamp(int(std::floor(y)), 0, bgr.rows - 2);
     const float fx = std::clamp(x - x0, 0.0f, 1.0f), fy = std::clamp(y - y0, 0.0f, 1.0f);
     const cv::Vec3b* r0 = bgr.ptr<cv::Vec3b>(y0) + x0;
     const cv::Vec3b* r1 = bgr.ptr<cv::Vec3b>(y0 + 1) + x0;
-    auto f = [](const cv::Vec3b& p) { return float(p[2]) - float(p[0]); };
+    auto f = [&](const cv::Vec3b& p) {
+        return dir[0] * float(p[0]) + dir[1] * float(p[1]) + dir[2] * float(p[2]);
+    };
     return (f(r0[0]) * (1 - fx) + f(r0[1]) * fx) * (1 - fy) +
            (f(r1[0]) * (1 - fx) + f(r1[1]) * fx) * fy;
 }
@@ -859,7 +965,8 @@ float redMinusBlue(const cv::Mat& bgr, float x, float y) {
 
 int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
                          const cv::Mat& blobMask, const cv::Rect& roi,
-                         const Eigen::Vector2d& centroid) const {
+                         const Eigen::Vector2d& centroid,
+                         const std::array<float, 3>& towards) const {
     w.edges.clear();
     regions::reserveFor(w.edges, std::min<std::size_t>(contour.size(), 2 * 180));
     if (contour.size() < 8)
@@ -893,8 +1000,8 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
             const float s = -kHalfSpan + k * kStep;
             float sum = 0;
             for (float t : {-1.0f, 0.0f, 1.0f})
-                sum += redMinusBlue(bgr, px + s * dir.x() + t * across.x(),
-                                    py + s * dir.y() + t * across.y());
+                sum += towardsFruit(bgr, px + s * dir.x() + t * across.x(),
+                                    py + s * dir.y() + t * across.y(), towards);
             profile[k] = sum / 3.0f;
         }
         // Derivative of Gaussian (sigma 0.5 px = 1 sample): its extremum stays on the edge of a
@@ -993,7 +1100,6 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     d.pixels = m.m00;
     d.centroidPx = {roi.x + m.m10 / m.m00, roi.y + m.m01 / m.m00};
     d.sensorAreaMm2 = sensorAreaMm2(d.pixels, camera_.pixelPitchXMm, camera_.pixelPitchYMm);
-    d.confidence = std::clamp(solidity, 0.0, 1.0);
     d.solidity = solidity;
     {
         const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
@@ -1023,10 +1129,14 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     if (d.aspect > config_.maxAspect || solidity < config_.minRoundSolidity ||
         d.ellipseResidual > config_.maxEllipseResidual)
         d.flags |= kFlagNotRound;
+    // The colour direction from the table to the fruit, for the sub-pixel edges: R - B (unit)
+    // where neither is measured.
+    std::array<float, 3> towards{-0.70710678f, 0.0f, 0.70710678f};
     {
         // The colour of its pixels, a few thousand of them.
         const int stride = std::max(1, int(std::sqrt(m.m00 / 3000.0)));
         double sa = 0, sb = 0;
+        std::array<double, 3> fruitSum{};
         int n = 0, inFruit = 0;
         for (int y = 0; y < partMask.rows; y += stride) {
             const uchar* pm = partMask.ptr<uchar>(y);
@@ -1035,6 +1145,8 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                 if (!pm[x])
                     continue;
                 const Lab& c = bgrToLabQuantised(px[x][0], px[x][1], px[x][2]);
+                for (int k = 0; k < 3; ++k)
+                    fruitSum[std::size_t(k)] += px[x][k];
                 sa += c.a;
                 sb += c.b;
                 ++n;
@@ -1047,6 +1159,30 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                     inFruit += any;
                 }
             }
+        }
+        // The table's colour around it: the rectangle's pixels outside the blob.
+        std::array<double, 3> tableSum{};
+        int nt = 0;
+        for (int y = 0; y < blobMask.rows; y += stride) {
+            const uchar* bm = blobMask.ptr<uchar>(y);
+            const cv::Vec3b* px = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
+            for (int x = 0; x < blobMask.cols; x += stride)
+                if (!bm[x]) {
+                    for (int k = 0; k < 3; ++k)
+                        tableSum[std::size_t(k)] += px[x][k];
+                    ++nt;
+                }
+        }
+        if (n > 0 && nt > 0) {
+            double norm = 0;
+            for (int k = 0; k < 3; ++k) {
+                const double diff = fruitSum[std::size_t(k)] / n - tableSum[std::size_t(k)] / nt;
+                towards[std::size_t(k)] = float(diff);
+                norm += diff * diff;
+            }
+            norm = std::sqrt(norm);
+            for (float& v : towards)
+                v = norm > 1 ? float(v / norm) : 0.0f;
         }
         if (n > 0) {
             d.hueDeg = std::atan2(sb / n, sa / n) * 180.0 / std::numbers::pi;
@@ -1079,7 +1215,7 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     // exact, and it does not depend on where a threshold cuts the blurred edge. Where the edge
     // cannot be measured (too few points), the ellipse of equal moments of the mask stands in.
     std::optional<FruitMeasurement> fruit;
-    if (edgePoints(w, bgr, contour, blobMask, roi, d.centroidPx) >= 16) {
+    if (edgePoints(w, bgr, contour, blobMask, roi, d.centroidPx, towards) >= 16) {
         regions::Ellipse e = regions::fitEllipseDirect(w.edges);
         // One pass of outlier rejection: points far off the first fit (a stem at the rim, a
         // neighbour's shadow) are dropped and the ellipse fitted again.
@@ -1173,6 +1309,9 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         if (d.diameterMm > config_.maxDiameterMm)
             d.flags |= kFlagTooLarge;
     }
+    d.confidence = config_.confidence(d);
+    if (d.flags == kFlagNone && d.confidence < config_.minConfidence)
+        d.flags |= kFlagLowConfidence;
     grade(d);
 }
 
@@ -1200,6 +1339,8 @@ std::string Detector::gradeName(const Detection& d) const {
     if (config_.mode == GradingMode::Paper)
         return d.grade >= 0 && d.grade <= 2 ? toString(static_cast<SizeClass>(d.grade))
                                             : "ungraded";
+    if (!d.located)
+        return "ungraded"; // no size in mm to grade by
     return d.grade >= 0 && d.grade < int(config_.table.grades.size())
                ? config_.table.grades[d.grade].name
                : "out_of_grade";

@@ -34,6 +34,22 @@ struct FruitColour {
 // Tomatoes and oranges of every ripeness: red to orange, yellow, and green, each saturated.
 std::vector<FruitColour> defaultFruitColours();
 
+struct Detection;
+
+// How likely a detection is a whole fruit of the profile: logistic in its shape, colour and
+// flags, fitted to people's labels of real photos (sorter-cli eval-real --fit-confidence), so
+// that of detections with confidence 0.9 about 9 in 10 are fruit.
+struct ConfidenceModel {
+    static constexpr int kFeatures = 7;
+    // 1, aspect - 1, 1 - solidity, ellipse residual, 1 - fruit colour share, partial, too small
+    // or too large.
+    static std::array<double, kFeatures> features(const Detection& d);
+    std::array<double, kFeatures> weights{};
+    double operator()(const Detection& d) const;
+    // Fitted on ../shared/real/tomatoes (198 photos): see kFittedWeights in Detector.cpp.
+    static ConfidenceModel fitted();
+};
+
 struct DetectorConfig {
     // The paper's steps, each switchable. Equalisation works on the colour feature the segmentation
     // thresholds; the median filter's aperture is in pixels of the working image (0 = off).
@@ -65,6 +81,9 @@ struct DetectorConfig {
     // of its pixels in them is not fruit (soil, a hand, a sticker). Empty: any colour.
     std::vector<FruitColour> colours = defaultFruitColours();
     double minFruitColourShare = 0.5;
+    // Below this confidence an otherwise clean detection is flagged low_confidence (not picked).
+    ConfidenceModel confidence = ConfidenceModel::fitted();
+    double minConfidence = 0.5;
     double minDiameterMm = 25, maxDiameterMm = 130;
     // The same limits when the camera has no scale (pixels only), as fractions of the frame's
     // shorter side.
@@ -93,6 +112,7 @@ enum DetectionFlag : std::uint32_t {
     kFlagMerged = 1u << 3,   // not a single fruit's outline and could not be split
     kFlagNotRound = 1u << 4, // elongated or irregular: not a fruit's outline (banana, leaf, stem)
     kFlagNotFruit = 1u << 5, // of a colour the profile's fruit cannot have (soil, hand, sticker)
+    kFlagLowConfidence = 1u << 6, // clean, but less likely a fruit than the profile asks
 };
 std::vector<std::string> flagNames(std::uint32_t flags); // "partial", "too_small", ...
 
@@ -117,7 +137,7 @@ struct Detection {
     // Its colour: CIELAB hue (deg, 0 = red, 90 = yellow, 180 = green) and chroma of the mean of
     // its pixels, and the share of its pixels whose colour a fruit of the profile can have.
     double hueDeg = 0, chroma = 0, fruitColourShare = 1;
-    double confidence = 0;          // solidity of the outline: 1 for a clean ellipse
+    double confidence = 0;          // probability that it is a whole fruit (ConfidenceModel)
     bool located = false;           // false when the blob does not invert to a fruit on the table
     std::vector<cv::Point> outline; // full-resolution contour, for overlays
 
@@ -146,6 +166,15 @@ class Detector {
     const DetectionTimings& timings() const { return timings_; }
     // The table's colours found in the last frame.
     const TableColourModel& tableColours() const { return table_; }
+    // The empty table, learned from a frame with no fruit (a fixed camera): each pixel is then
+    // measured against the same pixel of it, so the table's texture, soil and a lamp's steady
+    // reflection are table. An empty image forgets it. Refused (with the reason, nothing
+    // changed) unless 8-bit colour; frames of another size are measured against the table's
+    // colours instead.
+    std::string setBackground(const cv::Mat& emptyTableBgr);
+    bool hasBackground() const { return !background_.empty(); }
+    // Whether the last frame was measured against the learned empty table.
+    bool usedBackground() const { return usedBackground_; }
 
     // Re-applies the current grading to detections (no image work).
     void grade(Detection& d) const;
@@ -193,10 +222,11 @@ class Detector {
     // merged (fruit that could not be told apart).
     std::uint32_t wholeBlobFlag(const cv::Moments& m, double solidity, double ellipticity) const;
     // Sub-pixel edge points of a part's outline where it borders the table, in ideal (undistorted)
-    // pixel coordinates, into w.edges. Returns how many were found.
+    // pixel coordinates, into w.edges: steepest change of the colour along `towards` (unit, BGR:
+    // from the table's colour to the fruit's). Returns how many were found.
     int edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
-                   const cv::Mat& blobMask, const cv::Rect& roi,
-                   const Eigen::Vector2d& centroid) const;
+                   const cv::Mat& blobMask, const cv::Rect& roi, const Eigen::Vector2d& centroid,
+                   const std::array<float, 3>& towards) const;
 
     CameraModel baseCamera_;
     CameraModel camera_; // scaled to the frames seen
@@ -206,6 +236,8 @@ class Detector {
     int factor_ = 1; // working-image reduction of the current frame
     cv::Mat feature_, featureEq_, filtered_, mask_;
     TableColourModel table_;
+    cv::Mat background_; // the learned empty table (BGR, full resolution), or empty
+    bool usedBackground_ = false;
     std::vector<std::uint8_t> tableSamples_; // b, g, r of the frame's border ring
     // The part of the frame that holds the picture (letterbox bars and flat margins cut off), in
     // working pixels and at full resolution: its edge is the frame's edge for the partial flag.

@@ -176,8 +176,11 @@ int TableColourModel::fit(const std::uint8_t* bgr, std::size_t count) {
         int kept = 0;
         for (int k = 0; k < found; ++k) {
             Lab m;
-            if (medianOfAssigned(k, m) >= minCount || k == 0)
+            const std::size_t n = medianOfAssigned(k, m);
+            if (n >= minCount || (k == 0 && n > 0))
                 refined[std::size_t(kept++)] = m;
+            else if (k == 0)
+                refined[std::size_t(kept++)] = colours_[0]; // none nearest: the first estimate
         }
         colours_ = refined;
         found = kept;
@@ -185,6 +188,10 @@ int TableColourModel::fit(const std::uint8_t* bgr, std::size_t count) {
     count_ = found;
     rebuild();
     return count_;
+}
+
+double TableColourModel::distanceBetween(const Lab& p, const Lab& q) {
+    return weightedDistance(p, q);
 }
 
 double TableColourModel::distance(const Lab& c) const {

@@ -50,6 +50,12 @@ class TableColourModel {
     // The weighted distance to the nearest table colour, in Delta E (exact, slow) and as the
     // 8-bit feature (kFeatureScale per Delta E, saturated; the lookup).
     double distance(const Lab& c) const;
+    // The same weighted distance between two colours, and as the 8-bit feature.
+    static double distanceBetween(const Lab& p, const Lab& q);
+    static std::uint8_t featureBetween(const Lab& p, const Lab& q) {
+        const double d = distanceBetween(p, q) * kFeatureScale;
+        return d >= 255.0 ? std::uint8_t(255) : std::uint8_t(d + 0.5);
+    }
     std::uint8_t feature(int b, int g, int r) const {
         return lut_[std::size_t((b >> 2) << 12 | (g >> 2) << 6 | (r >> 2))];
     }

@@ -322,6 +322,17 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     QCOMPARE(back->table.grades[2].minMm, 71.0);
     QCOMPARE(back->shape.mean, 0.9);
     QCOMPARE(back->shape.sigma, 0.03);
+    // What an orange can look like travels with it.
+    QCOMPARE(orange->maxAspect, 1.5);
+    QCOMPARE(int(back->colours.size()), int(orange->colours.size()));
+    QCOMPARE(back->colours[0].name, orange->colours[0].name);
+    QCOMPARE(back->colours[0].hueFromDeg, orange->colours[0].hueFromDeg);
+    QCOMPARE(back->colours[0].minChroma, orange->colours[0].minChroma);
+    QCOMPARE(back->maxAspect, 1.5);
+    QCOMPARE(back->minConfidence, orange->minConfidence);
+    QCOMPARE(tomato->colours[0].hueFromDeg, 345.0); // a range through red wraps past 0
+    QVERIFY(tomato->colours[0].contains(10, 40));
+    QVERIFY(!tomato->colours[0].contains(200, 40));
     QCOMPARE(int(findProfiles({dir.path().toStdString()}).size()), 1); // the table is not one
     // A profile without the shape keys is of spheres.
     const std::string old = writeTemp(dir, "old.yaml",
@@ -364,6 +375,18 @@ void TestConfigFiles::malformedProfilesAreRefused() {
         {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
          "t.yaml\ncentre_height_ratio: round\n",
          "centre_height_ratio"},
+        {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
+         "t.yaml\ncolours:\n  - { name: red, hue_from_deg: 400, hue_to_deg: 10, min_chroma: 5 }\n",
+         "hues in [0, 360]"},
+        {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
+         "t.yaml\ncolours: red\n",
+         "colours must be a list"},
+        {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
+         "t.yaml\nmin_confidence: 1.5\n",
+         "min_confidence"},
+        {"name: x\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\ngrade_table: "
+         "t.yaml\nmax_aspect: 0.5\n",
+         "max_aspect"},
     };
     for (const auto& c : cases) {
         const std::string path = writeTemp(dir, "p.yaml", c.text);

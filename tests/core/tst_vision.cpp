@@ -57,6 +57,8 @@ class TestVision : public QObject {
     void fruitOfEveryRipenessOnTexturedTablesIsFound();
     void letterboxBarsAreNotTheTable();
     void anyFrameIsDescribedByAGenericCamera();
+    void learnedEmptyTableMakesItsTextureTable();
+    void lowConfidenceIsFlaggedAtTheProfilesThreshold();
 };
 
 void TestVision::renderingIsDeterministicForASeed() {
@@ -555,4 +557,80 @@ void TestVision::anyFrameIsDescribedByAGenericCamera() {
         QCOMPARE(detector.camera().imageWidth, size.width);
         QCOMPARE(detector.camera().cx, 0.5 * (size.width - 1));
     }
+}
+
+void TestVision::learnedEmptyTableMakesItsTextureTable() {
+    // Concrete with clods of soil and the lamp's reflections, seen empty first: measured against
+    // that frame, soil and reflections are table (no detection at all), the fruit are found.
+    SceneRenderer renderer(kCamera);
+    SceneSpec spec;
+    spec.seed = 31;
+    spec.fruits = 5;
+    spec.surface = TableSurface::Concrete;
+    spec.lampReflections = 2;
+    spec.distractors = 3;
+    spec.firstDistractor = 4; // soil, banana, leaf
+    const Scene scene = generateScene(spec, kCamera);
+    QCOMPARE(int(scene.distractors.size()), 3);
+    Scene emptyScene = scene;
+    emptyScene.fruits.clear();
+    emptyScene.seed = scene.seed + 1; // another frame: its own sensor noise
+    cv::Mat image, empty;
+    std::vector<FruitTruth> truth;
+    renderer.render(scene, image, nullptr, &truth);
+    renderer.render(emptyScene, empty);
+    Detector detector(kCamera, physical());
+    std::vector<Detection> detections;
+    QCOMPARE(detector.detect(image, detections), std::string());
+    QVERIFY(!detector.usedBackground());
+    const std::size_t withoutBackground = detections.size();
+    QVERIFY(withoutBackground > truth.size()); // the distractors, flagged
+    QCOMPARE(detector.setBackground(empty), std::string());
+    QCOMPARE(detector.detect(image, detections), std::string());
+    QVERIFY(detector.usedBackground());
+    QCOMPARE(detections.size(), truth.size());
+    for (const FruitTruth& t : truth) {
+        const int m = match(detections, t);
+        QVERIFY(m >= 0);
+        QVERIFY(detections[std::size_t(m)].usable());
+        QVERIFY(std::abs(detections[std::size_t(m)].diameterMm - t.diameterMm) < 1.5);
+    }
+    // A frame of another size falls back to the table's colours; a grey image is refused.
+    cv::Mat half;
+    cv::resize(image, half, cv::Size(500, 375), 0, 0, cv::INTER_AREA);
+    QCOMPARE(detector.detect(half, detections), std::string());
+    QVERIFY(!detector.usedBackground());
+    cv::Mat grey(10, 10, CV_8UC1, cv::Scalar(0));
+    QVERIFY(!detector.setBackground(grey).empty());
+    QVERIFY(detector.hasBackground());
+    QCOMPARE(detector.setBackground(cv::Mat()), std::string());
+    QVERIFY(!detector.hasBackground());
+}
+
+void TestVision::lowConfidenceIsFlaggedAtTheProfilesThreshold() {
+    SceneRenderer renderer(kCamera);
+    SceneSpec spec;
+    spec.seed = 5;
+    spec.fruits = 6;
+    cv::Mat image;
+    renderer.render(generateScene(spec, kCamera), image);
+    Detector detector(kCamera, physical());
+    std::vector<Detection> detections;
+    QCOMPARE(detector.detect(image, detections), std::string());
+    QCOMPARE(int(detections.size()), 6);
+    for (const Detection& d : detections) {
+        // A clean fruit: confident, and usable at the default threshold.
+        QVERIFY2(d.confidence > 0.9, qPrintable(QString::number(d.confidence)));
+        QVERIFY(d.usable());
+        QCOMPARE(d.confidence, detector.config().confidence(d));
+    }
+    DetectorConfig strict = physical();
+    strict.minConfidence = 0.99;
+    detector.setConfig(strict);
+    QCOMPARE(detector.detect(image, detections), std::string());
+    for (const Detection& d : detections) {
+        QCOMPARE(d.flags, std::uint32_t(kFlagLowConfidence));
+        QVERIFY(!d.usable());
+    }
+    QCOMPARE(flagNames(kFlagLowConfidence), std::vector<std::string>{"low_confidence"});
 }
