@@ -22,6 +22,8 @@
 #include <cmath>
 #include <map>
 
+#include <Eigen/Dense>
+
 namespace sorter::cli {
 namespace {
 
@@ -44,7 +46,8 @@ double medianOf(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// Intersection over union of a labelled outline and a detection's, rasterised at 1/8 px.
+// Intersection over union of a labelled outline and a detection's, filled on the pixel grid
+// (vertices placed to 1/8 px).
 double outlineIou(const std::vector<cv::Point2d>& truth, const std::vector<cv::Point>& found) {
     constexpr int kShift = 3;
     constexpr double kScale = 1 << kShift;
@@ -80,6 +83,9 @@ int runEvalReal(const QStringList& args) {
     addCameraOptions(cmd);
     addPhotoCameraOptions(cmd);
     addDetectorOptions(cmd);
+    cmd.addOption({QStringLiteral("fit-confidence"),
+                   QStringLiteral("Fit the confidence model to these labels and print its "
+                                  "weights (for core/vision/Detector.cpp).")});
     cmd.addOption({QStringLiteral("max-images"),
                    QStringLiteral("Evaluate only the first N images (name order)."),
                    QStringLiteral("N")});
@@ -120,6 +126,11 @@ int runEvalReal(const QStringList& args) {
     std::vector<double> ious, diaErrPx, diaErrRel, times;
     int images = 0, objects = 0, found = 0, unflagged = 0, flaggedDetections = 0;
     std::vector<Detection> detections;
+    // Every detection's confidence features and whether it is a fruit (centroid in a label's box,
+    // equivalent radius within the tolerance, whatever its flags), for the fit and the
+    // calibration.
+    std::vector<std::array<double, ConfidenceModel::kFeatures>> features;
+    std::vector<double> isFruit, confidences;
     for (const QString& file : files) {
         const QJsonObject entry = truthJson.value(file).toObject();
         auto skip = [&](const QString& reason) {
@@ -141,6 +152,10 @@ int runEvalReal(const QStringList& args) {
                                cv::Point2d(b[2].toDouble(), b[3].toDouble()));
             const QJsonValue eq = o.value(QStringLiteral("equivalent_diameter_px"));
             t.diameterPx = eq.isDouble() ? eq.toDouble() : 0.5 * (t.box.width + t.box.height);
+            if (!(t.diameterPx > 0) || !(t.box.width > 0) || !(t.box.height > 0)) {
+                malformed = true;
+                break;
+            }
             for (const QJsonValue& p : o.value(QStringLiteral("polygon_px")).toArray()) {
                 const QJsonArray xy = p.toArray();
                 if (xy.size() == 2)
@@ -149,7 +164,7 @@ int runEvalReal(const QStringList& args) {
             truth.push_back(t);
         }
         if (malformed) {
-            skip(QStringLiteral("an object without a bbox_px of four numbers"));
+            skip(QStringLiteral("an object without a bbox_px [x0, y0, x1, y1] of positive size"));
             continue;
         }
         ImageInfo exif;
@@ -209,7 +224,7 @@ int runEvalReal(const QStringList& args) {
                 const Detection& d = detections[std::size_t(best)];
                 diaErrPx.push_back(d.diameterPx - t.diameterPx);
                 diaErrRel.push_back(d.diameterPx / t.diameterPx - 1.0);
-                if (t.polygon.size() >= 3)
+                if (t.polygon.size() >= 3 && d.outline.size() >= 3)
                     ious.push_back(outlineIou(t.polygon, d.outline));
                 continue;
             }
@@ -227,6 +242,22 @@ int runEvalReal(const QStringList& args) {
             missed.append(QJsonObject{{QStringLiteral("image"), file},
                                       {QStringLiteral("class"), t.cls},
                                       {QStringLiteral("reason"), reason}});
+        }
+        {
+            std::vector<bool> fruitTaken(truth.size(), false);
+            for (const Detection& d : detections) {
+                bool fruit = false;
+                for (std::size_t t = 0; t < truth.size() && !fruit; ++t)
+                    if (!fruitTaken[t] &&
+                        truth[t].box.contains(cv::Point2d(d.centroidPx.x(), d.centroidPx.y())) &&
+                        std::abs(d.diameterPx / truth[t].diameterPx - 1.0) <= kRadiusTolerance) {
+                        fruitTaken[t] = true;
+                        fruit = true;
+                    }
+                features.push_back(ConfidenceModel::features(d));
+                isFruit.push_back(fruit ? 1.0 : 0.0);
+                confidences.push_back(d.confidence);
+            }
         }
         for (std::size_t i = 0; i < detections.size(); ++i) {
             const Detection& d = detections[i];
@@ -269,6 +300,64 @@ int runEvalReal(const QStringList& args) {
     const double iouMedian = medianOf(ious);
     const double iouMin = ious.empty() ? 0 : *std::min_element(ious.begin(), ious.end());
 
+    // Calibration: detections binned by confidence, each bin's mean confidence against the share
+    // of it that is fruit; the expected calibration error weighs the gaps by the bins' counts.
+    QJsonArray bins;
+    double ece = 0;
+    for (int b = 0; b < 10; ++b) {
+        int n = 0;
+        double sumConf = 0, sumFruit = 0;
+        for (std::size_t i = 0; i < confidences.size(); ++i)
+            if (std::min(9, int(confidences[i] * 10)) == b) {
+                ++n;
+                sumConf += confidences[i];
+                sumFruit += isFruit[i];
+            }
+        if (n == 0)
+            continue;
+        ece += std::abs(sumConf - sumFruit) / double(confidences.size());
+        bins.append(QJsonObject{{QStringLiteral("from"), b / 10.0},
+                                {QStringLiteral("to"), (b + 1) / 10.0},
+                                {QStringLiteral("count"), n},
+                                {QStringLiteral("mean_confidence"), sumConf / n},
+                                {QStringLiteral("fruit_share"), sumFruit / n}});
+    }
+    QJsonObject fit;
+    if (cmd.isSet(QStringLiteral("fit-confidence"))) {
+        // Logistic regression by Newton's method (IRLS), with a ridge that keeps the weights
+        // finite where the labels separate the detections cleanly.
+        constexpr int K = ConfidenceModel::kFeatures;
+        constexpr double kRidge = 1.0;
+        Eigen::Matrix<double, K, 1> w = Eigen::Matrix<double, K, 1>::Zero();
+        double logLoss = 0;
+        for (int it = 0; it < 50; ++it) {
+            Eigen::Matrix<double, K, K> H = kRidge * Eigen::Matrix<double, K, K>::Identity();
+            H(0, 0) = 1e-9; // the bias is not shrunk
+            Eigen::Matrix<double, K, 1> g = -kRidge * w;
+            g(0) = 0;
+            logLoss = 0;
+            for (std::size_t i = 0; i < features.size(); ++i) {
+                const Eigen::Map<const Eigen::Matrix<double, K, 1>> x(features[i].data());
+                const double p = 1.0 / (1.0 + std::exp(-w.dot(x)));
+                g += (isFruit[i] - p) * x;
+                H += p * (1 - p) * x * x.transpose();
+                logLoss -= isFruit[i] > 0.5 ? std::log(std::max(p, 1e-12))
+                                            : std::log(std::max(1 - p, 1e-12));
+            }
+            const Eigen::Matrix<double, K, 1> step = H.ldlt().solve(g);
+            w += step;
+            if (step.norm() < 1e-10)
+                break;
+        }
+        QJsonArray weights;
+        for (int k = 0; k < K; ++k)
+            weights.append(w(k));
+        fit = QJsonObject{{QStringLiteral("weights"), weights},
+                          {QStringLiteral("log_loss_per_detection"),
+                           features.empty() ? 0.0 : logLoss / double(features.size())},
+                          {QStringLiteral("detections"), int(features.size())}};
+    }
+
     QJsonObject classes;
     QString text;
     QTextStream ts(&text);
@@ -307,9 +396,24 @@ int runEvalReal(const QStringList& args) {
     for (const QJsonValue& s : skipped)
         ts << "  skipped: " << s[QStringLiteral("image")].toString() << ": "
            << s[QStringLiteral("reason")].toString() << '\n';
+    ts << "  confidence calibration (expected error " << formatNumber(ece, 4) << "):\n";
+    for (const QJsonValue& b : bins)
+        ts << "    " << formatNumber(b[QStringLiteral("from")].toDouble(), 1) << " - "
+           << formatNumber(b[QStringLiteral("to")].toDouble(), 1) << ": "
+           << b[QStringLiteral("count")].toInt() << " detections, mean confidence "
+           << formatNumber(b[QStringLiteral("mean_confidence")].toDouble(), 3) << ", fruit "
+           << formatNumber(b[QStringLiteral("fruit_share")].toDouble(), 3) << '\n';
+    if (!fit.isEmpty()) {
+        ts << "  fitted confidence weights:";
+        for (const QJsonValue& v : fit[QStringLiteral("weights")].toArray())
+            ts << ' ' << formatNumber(v.toDouble(), 6);
+        ts << " (log loss "
+           << formatNumber(fit[QStringLiteral("log_loss_per_detection")].toDouble(), 4)
+           << " per detection)\n";
+    }
     ts << "  detection time median " << formatNumber(medianOf(times), 1) << " ms\n";
 
-    const QJsonObject o{
+    QJsonObject o{
         {QStringLiteral("folder"), dir.path()},
         {QStringLiteral("images"), images},
         {QStringLiteral("fruits"), objects},
@@ -330,7 +434,11 @@ int runEvalReal(const QStringList& args) {
                      {QStringLiteral("mean"), mean},
                      {QStringLiteral("median_abs_relative"), medianOf(absRel)}}},
         {QStringLiteral("skipped"), skipped},
+        {QStringLiteral("confidence_calibration"),
+         QJsonObject{{QStringLiteral("bins"), bins}, {QStringLiteral("expected_error"), ece}}},
         {QStringLiteral("detect_ms"), QJsonObject{{QStringLiteral("median"), medianOf(times)}}}};
+    if (!fit.isEmpty())
+        o.insert(QStringLiteral("confidence_fit"), fit);
     return cmd.success(o, text);
 }
 

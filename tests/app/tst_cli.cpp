@@ -365,7 +365,7 @@ void TestCli::renderThenDetect() {
         QVERIFY(det.value("diameter_mm").isNull());
         QVERIFY(det.value("table_mm").isNull());
         QVERIFY(det.value("bin").isNull());
-        QCOMPARE(det.value("grade").toString(), QStringLiteral("out_of_grade"));
+        QCOMPARE(det.value("grade").toString(), QStringLiteral("ungraded"));
         // The equivalent diameter of the blob, within 3 % of the true blob's (pixel count).
         double best = INFINITY;
         for (const QJsonValue& f : fruits) {
@@ -384,6 +384,21 @@ void TestCli::renderThenDetect() {
              2);
     QCOMPARE(cli({"detect", png, "--camera", "paper", "--px-per-mm", "2"}).exitCode, 2);
     QCOMPARE(cli({"detect", png, "--camera", "fisheye"}).exitCode, 2);
+    // The empty table as a background: the same size, or a reported failure.
+    QCOMPARE(
+        cli({"render-scene", "--seed", "11", "--fruits", "0", "--out", dir.filePath("empty.png")})
+            .exitCode,
+        0);
+    const Run b = cli({"detect", png, "--background", dir.filePath("empty.png"), "--json"});
+    QCOMPARE(b.exitCode, 0);
+    QCOMPARE(b.json().value("background").toString(), QStringLiteral("learned"));
+    QCOMPARE(b.json().value("detections").toArray().size(), 5);
+    QCOMPARE(go.value("background").toString(), QStringLiteral("table_colours"));
+    const cv::Mat e = cv::imread(dir.filePath("empty.png").toStdString());
+    QVERIFY(cv::imwrite(dir.filePath("small.png").toStdString(), e.rowRange(0, 300)));
+    const Run bad = cli({"detect", png, "--background", dir.filePath("small.png"), "--json"});
+    QCOMPARE(bad.exitCode, 1);
+    QVERIFY(bad.json().value("error").toString().contains(QLatin1String("same camera")));
 }
 
 void TestCli::detectRefusesBadImages() {
@@ -574,6 +589,16 @@ void TestCli::evalRealFindsTheTomatoesOfRealPhotos() {
     QVERIFY2(
         o.value("outline_iou").toObject().value("median").toDouble() >= 0.90,
         qPrintable(QString::number(o.value("outline_iou").toObject().value("median").toDouble())));
+    // The confidence means what it says: binned, each bin's fruit share is near its mean
+    // confidence (expected calibration error within 0.05), and the top bin is nearly all fruit.
+    const QJsonObject cal = o.value("confidence_calibration").toObject();
+    QVERIFY2(cal.value("expected_error").toDouble() <= 0.05,
+             qPrintable(QString::number(cal.value("expected_error").toDouble())));
+    const QJsonArray bins = cal.value("bins").toArray();
+    QVERIFY(!bins.isEmpty());
+    const QJsonObject top = bins.last().toObject();
+    QCOMPARE(top.value("from").toDouble(), 0.9);
+    QVERIFY(top.value("fruit_share").toDouble() >= 0.9);
     // Every labelled class is counted.
     int tests = 0;
     for (const QJsonValue& c : o.value("per_class").toObject())
