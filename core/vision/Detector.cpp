@@ -38,7 +38,7 @@ constexpr int kFlatRange = 6;
 constexpr double kMaxBarShare = 0.4;
 
 // Table colour samples from the border ring, at most about this many.
-constexpr std::size_t kTableSamples = 20000;
+constexpr std::size_t kTableSamples = 2000;
 
 // Row chunks per pool thread: enough that a thread held up elsewhere does not hold up the rest.
 int rowChunks(const WorkerPool& pool) {
@@ -132,11 +132,11 @@ void colourFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, const Table
                 std::fill_n(o, out.cols, uchar(0));
                 continue;
             }
-            const uchar* in = bgr.ptr<uchar>(y * factor);
-            for (int x = 0; x < out.cols; ++x, in += step)
-                o[x] = x >= valid.x && x < valid.x + valid.width
-                           ? table.feature(in[0], in[1], in[2])
-                           : uchar(0);
+            std::fill_n(o, valid.x, uchar(0));
+            std::fill(o + valid.x + valid.width, o + out.cols, uchar(0));
+            const uchar* in = bgr.ptr<uchar>(y * factor) + std::ptrdiff_t(valid.x) * step;
+            for (int x = valid.x; x < valid.x + valid.width; ++x, in += step)
+                o[x] = table.feature(in[0], in[1], in[2]);
         }
     });
 }
@@ -290,7 +290,8 @@ ConfidenceModel ConfidenceModel::fitted() {
 bool FruitColour::contains(double hueDeg, double chroma) const {
     if (chroma < minChroma)
         return false;
-    const double h = std::fmod(std::fmod(hueDeg, 360.0) + 360.0, 360.0);
+    const double h =
+        hueDeg >= 0 && hueDeg < 360 ? hueDeg : std::fmod(std::fmod(hueDeg, 360.0) + 360.0, 360.0);
     return hueFromDeg <= hueToDeg ? h >= hueFromDeg && h <= hueToDeg
                                   : h >= hueFromDeg || h <= hueToDeg;
 }
@@ -608,6 +609,26 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     // than all the rest.
     const int regionCount = regions::findComponents(mask_, components_, runs_);
     timings_.contoursMs = msSince(t);
+    // Which cells of the colour cube a fruit of the profile can have: a lookup per pixel for the
+    // blobs' colour checks, made again only when the profile's colours change.
+    if (fruitColourCells_.empty() || fruitColourCellsFor_ != config_.colours) {
+        fruitColourCells_.assign(std::size_t(1) << (3 * TableColourModel::kBits), 1);
+        if (!config_.colours.empty())
+            for (int b = 0; b < 256; b += 1 << TableColourModel::kShift)
+                for (int g = 0; g < 256; g += 1 << TableColourModel::kShift)
+                    for (int r = 0; r < 256; r += 1 << TableColourModel::kShift) {
+                        const Lab& c = bgrToLabQuantised(b, g, r);
+                        double hue = std::atan2(c.b, c.a) * (180.0 / std::numbers::pi);
+                        if (hue < 0)
+                            hue += 360.0;
+                        const double chroma = std::hypot(c.a, c.b);
+                        bool any = false;
+                        for (const FruitColour& fc : config_.colours)
+                            any = any || fc.contains(hue, chroma);
+                        fruitColourCells_[TableColourModel::cellOf(b, g, r)] = any;
+                    }
+        fruitColourCellsFor_ = config_.colours;
+    }
 
     if (regionCount > 0) {
         // Blobs smaller than a quarter of the smallest fruit's image at this scale are noise.
@@ -839,8 +860,10 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
             break;
     }
     if (n < 2) {
+        // One peak: one fruit whose outline a highlight, the calyx or the table's texture
+        // roughened, unless its shape says otherwise.
         measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
-                    wholeBlobFlag(bm, solidity, ellipticity));
+                    wholeBlobFlag(bm, solidity, ellipticity, true));
         return;
     }
     // One circle (x, y, radius) per peak region: its highest point.
@@ -928,8 +951,8 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
     }
 }
 
-std::uint32_t Detector::wholeBlobFlag(const cv::Moments& m, double solidity,
-                                      double ellipticity) const {
+std::uint32_t Detector::wholeBlobFlag(const cv::Moments& m, double solidity, double ellipticity,
+                                      bool onePeak) const {
     const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
     const double mean = 0.5 * (cxx + cyy),
                  diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
@@ -937,6 +960,13 @@ std::uint32_t Detector::wholeBlobFlag(const cv::Moments& m, double solidity,
     // Elongated or concave; or convex but no ellipse (a square images at 0.955 of its moment
     // ellipse, a sticker or a box): no fruit's outline. Otherwise fruit not told apart.
     const bool polygon = solidity >= config_.minSolidity && ellipticity < config_.minEllipticity;
+    // A single peak and nearly an ellipse (two fruit overlapping so far that they make one peak
+    // fall well short of their moment ellipse): one fruit.
+    constexpr double kOneFruitEllipticity = 0.96; // a rectangle, a sticker, makes 0.955
+    if (onePeak && !polygon && aspect <= config_.maxAspect &&
+        std::min(solidity, ellipticity) >= std::max(config_.minRoundSolidity, 0.9) &&
+        ellipticity >= kOneFruitEllipticity)
+        return kFlagNone;
     return aspect > config_.maxAspect ||
                    std::min(solidity, ellipticity) < config_.minRoundSolidity || polygon
                ? kFlagNotRound
@@ -1133,9 +1163,8 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     // where neither is measured.
     std::array<float, 3> towards{-0.70710678f, 0.0f, 0.70710678f};
     {
-        // The colour of its pixels, a few thousand of them.
-        const int stride = std::max(1, int(std::sqrt(m.m00 / 3000.0)));
-        double sa = 0, sb = 0;
+        // The colour of its pixels, about 1500 of them (the share of fruit colours to 1.3 %).
+        const int stride = std::max(1, int(std::sqrt(m.m00 / 1500.0)));
         std::array<double, 3> fruitSum{};
         int n = 0, inFruit = 0;
         for (int y = 0; y < partMask.rows; y += stride) {
@@ -1144,20 +1173,11 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
             for (int x = 0; x < partMask.cols; x += stride) {
                 if (!pm[x])
                     continue;
-                const Lab& c = bgrToLabQuantised(px[x][0], px[x][1], px[x][2]);
                 for (int k = 0; k < 3; ++k)
                     fruitSum[std::size_t(k)] += px[x][k];
-                sa += c.a;
-                sb += c.b;
                 ++n;
-                if (!config_.colours.empty()) {
-                    const double hue = std::atan2(c.b, c.a) * 180.0 / std::numbers::pi;
-                    const double chroma = std::hypot(c.a, c.b);
-                    bool any = false;
-                    for (const FruitColour& fc : config_.colours)
-                        any = any || fc.contains(hue, chroma);
-                    inFruit += any;
-                }
+                inFruit +=
+                    fruitColourCells_[TableColourModel::cellOf(px[x][0], px[x][1], px[x][2])];
             }
         }
         // The table's colour around it: the rectangle's pixels outside the blob.
@@ -1185,10 +1205,14 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                 v = norm > 1 ? float(v / norm) : 0.0f;
         }
         if (n > 0) {
-            d.hueDeg = std::atan2(sb / n, sa / n) * 180.0 / std::numbers::pi;
+            // Of its mean colour.
+            const Lab c =
+                bgrToLab(int(std::lround(fruitSum[0] / n)), int(std::lround(fruitSum[1] / n)),
+                         int(std::lround(fruitSum[2] / n)));
+            d.hueDeg = std::atan2(c.b, c.a) * 180.0 / std::numbers::pi;
             if (d.hueDeg < 0)
                 d.hueDeg += 360;
-            d.chroma = std::hypot(sa / n, sb / n);
+            d.chroma = std::hypot(c.a, c.b);
             d.fruitColourShare = config_.colours.empty() ? 1.0 : double(inFruit) / n;
             if (d.fruitColourShare < config_.minFruitColourShare)
                 d.flags |= kFlagNotFruit;

@@ -30,6 +30,7 @@ struct FruitColour {
     double hueFromDeg = 0, hueToDeg = 360;
     double minChroma = 0;
     bool contains(double hueDeg, double chroma) const;
+    bool operator==(const FruitColour&) const = default;
 };
 // Tomatoes and oranges of every ripeness: red to orange, yellow, and green, each saturated.
 std::vector<FruitColour> defaultFruitColours();
@@ -134,8 +135,8 @@ struct Detection {
     // How far the outline strays from its moment ellipse: the RMS of (elliptic radius - 1) over
     // the outline, 0 for an exact ellipse (a leaf's tips, a sticker's corners stray).
     double ellipseResidual = 0;
-    // Its colour: CIELAB hue (deg, 0 = red, 90 = yellow, 180 = green) and chroma of the mean of
-    // its pixels, and the share of its pixels whose colour a fruit of the profile can have.
+    // Its colour: CIELAB hue (deg, 0 = red, 90 = yellow, 180 = green) and chroma of its pixels'
+    // mean colour, and the share of its pixels whose colour a fruit of the profile can have.
     double hueDeg = 0, chroma = 0, fruitColourShare = 1;
     double confidence = 0;          // probability that it is a whole fruit (ConfidenceModel)
     bool located = false;           // false when the blob does not invert to a fruit on the table
@@ -220,7 +221,9 @@ class Detector {
                      const cv::Rect& roi, double solidity, std::uint32_t shapeFlags) const;
     // The flag of a suspicious blob left whole: not round when its outline is no fruit's, else
     // merged (fruit that could not be told apart).
-    std::uint32_t wholeBlobFlag(const cv::Moments& m, double solidity, double ellipticity) const;
+    // `onePeak`: its distance transform has a single peak, so no split was possible.
+    std::uint32_t wholeBlobFlag(const cv::Moments& m, double solidity, double ellipticity,
+                                bool onePeak = false) const;
     // Sub-pixel edge points of a part's outline where it borders the table, in ideal (undistorted)
     // pixel coordinates, into w.edges: steepest change of the colour along `towards` (unit, BGR:
     // from the table's colour to the fruit's). Returns how many were found.
@@ -237,6 +240,10 @@ class Detector {
     cv::Mat feature_, featureEq_, filtered_, mask_;
     TableColourModel table_;
     cv::Mat background_; // the learned empty table (BGR, full resolution), or empty
+    // 1 for the cells of the colour cube in config_.colours (all 1 when it is empty), and the
+    // colours it was made for.
+    std::vector<std::uint8_t> fruitColourCells_;
+    std::vector<FruitColour> fruitColourCellsFor_;
     bool usedBackground_ = false;
     std::vector<std::uint8_t> tableSamples_; // b, g, r of the frame's border ring
     // The part of the frame that holds the picture (letterbox bars and flat margins cut off), in

@@ -38,7 +38,7 @@ Lab linearToLab(double r, double g, double b) {
     return {float(116 * fy - 16), float(500 * (fx - fy)), float(200 * (fy - fz))};
 }
 
-// CIELAB of the centre of every cell of the 6-bit cube, indexed as the feature lookup.
+// CIELAB of the centre of every cell of the cube, indexed as the feature lookup.
 const std::vector<Lab>& cubeLab() {
     static const std::vector<Lab> cube = [] {
         std::vector<Lab> out(kCells);
@@ -46,17 +46,19 @@ const std::vector<Lab>& cubeLab() {
             // The cell's mean 8-bit level, through the transfer function.
             const auto& lin = linearTable();
             double sum = 0;
-            for (int k = 0; k < 4; ++k)
-                sum += lin[std::size_t(4 * q + k)];
-            return sum / 4;
+            constexpr int kLevels = 1 << TableColourModel::kShift;
+            for (int k = 0; k < kLevels; ++k)
+                sum += lin[std::size_t(kLevels * q + k)];
+            return sum / kLevels;
         };
-        std::array<double, 64> lin{};
-        for (int q = 0; q < 64; ++q)
+        constexpr int kSide = 1 << TableColourModel::kBits, kBits = TableColourModel::kBits;
+        std::array<double, kSide> lin{};
+        for (int q = 0; q < kSide; ++q)
             lin[std::size_t(q)] = level(q);
-        for (int b = 0; b < 64; ++b)
-            for (int g = 0; g < 64; ++g)
-                for (int r = 0; r < 64; ++r)
-                    out[std::size_t(b << 12 | g << 6 | r)] =
+        for (int b = 0; b < kSide; ++b)
+            for (int g = 0; g < kSide; ++g)
+                for (int r = 0; r < kSide; ++r)
+                    out[std::size_t(b << (2 * kBits) | g << kBits | r)] =
                         linearToLab(lin[std::size_t(r)], lin[std::size_t(g)], lin[std::size_t(b)]);
         return out;
     }();
@@ -91,7 +93,7 @@ Lab bgrToLab(int b, int g, int r) {
 }
 
 const Lab& bgrToLabQuantised(int b, int g, int r) {
-    return cubeLab()[std::size_t((b >> 2) << 12 | (g >> 2) << 6 | (r >> 2))];
+    return cubeLab()[TableColourModel::cellOf(b, g, r)];
 }
 
 TableColourModel::TableColourModel() : lut_(kCells, 0) {
@@ -120,7 +122,7 @@ int TableColourModel::fit(const std::uint8_t* bgr, std::size_t count) {
     }
     auto labAt = [&](std::size_t i) -> const Lab& {
         const std::uint8_t* p = bgr + 3 * i;
-        return cube[std::size_t((p[0] >> 2) << 12 | (p[1] >> 2) << 6 | (p[2] >> 2))];
+        return cube[TableColourModel::cellOf(p[0], p[1], p[2])];
     };
     // Median of the samples assigned to `colour` (every sample for -1).
     auto medianOfAssigned = [&](int colour, Lab& out) {

@@ -27,7 +27,12 @@ const Lab& bgrToLabQuantised(int b, int g, int r);
 
 class TableColourModel {
   public:
-    static constexpr int kBits = 6;                 // per channel in the lookup
+    static constexpr int kBits = 6;          // per channel in the lookup
+    static constexpr int kShift = 8 - kBits; // of an 8-bit level to its cell
+    // The lookup's cell of an 8-bit colour.
+    static constexpr std::size_t cellOf(int b, int g, int r) {
+        return std::size_t((b >> kShift) << (2 * kBits) | (g >> kShift) << kBits | (r >> kShift));
+    }
     static constexpr int kMaxColours = 3;           // of the table
     static constexpr double kFeatureScale = 3.0;    // feature units (8 bits) per Delta E
     static constexpr double kLightnessWeight = 0.3; // a shadow is darker table, not fruit
@@ -56,9 +61,7 @@ class TableColourModel {
         const double d = distanceBetween(p, q) * kFeatureScale;
         return d >= 255.0 ? std::uint8_t(255) : std::uint8_t(d + 0.5);
     }
-    std::uint8_t feature(int b, int g, int r) const {
-        return lut_[std::size_t((b >> 2) << 12 | (g >> 2) << 6 | (r >> 2))];
-    }
+    std::uint8_t feature(int b, int g, int r) const { return lut_[cellOf(b, g, r)]; }
 
   private:
     void rebuild();
