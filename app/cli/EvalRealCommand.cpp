@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include <Eigen/Dense>
 
@@ -126,6 +127,7 @@ int runEvalReal(const QStringList& args) {
     std::vector<double> ious, diaErrPx, diaErrRel, times;
     int images = 0, objects = 0, found = 0, unflagged = 0, flaggedDetections = 0;
     std::vector<Detection> detections;
+    std::unique_ptr<Detector> detector;
     // Every detection's confidence features and whether it is a fruit (centroid in a label's box,
     // equivalent radius within the tolerance, whatever its flags), for the fit and the
     // calibration.
@@ -186,13 +188,17 @@ int runEvalReal(const QStringList& args) {
         const auto camera = photoCameraFromOptions(cmd, image->size(), exif, code);
         if (!camera)
             return code;
-        Detector detector(camera->model, *config);
-        if (const std::string err = detector.detect(image.value(), detections); !err.empty()) {
+        // One detector for the folder (its threads and buffers kept), on each photo's camera.
+        if (!detector)
+            detector = std::make_unique<Detector>(camera->model, *config);
+        else
+            detector->setCamera(camera->model);
+        if (const std::string err = detector->detect(image.value(), detections); !err.empty()) {
             skip(QString::fromStdString(err));
             continue;
         }
         ++images;
-        times.push_back(detector.timings().totalMs);
+        times.push_back(detector->timings().totalMs);
         // One-to-one: each truth takes the unflagged detection inside its box nearest its size.
         std::vector<bool> taken(detections.size(), false);
         for (const TruthObject& t : truth) {
