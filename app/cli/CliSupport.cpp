@@ -1,6 +1,8 @@
 // sorter-cli plumbing.
 #include "CliSupport.h"
 
+#include <algorithm>
+
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QRegularExpression>
@@ -146,6 +148,14 @@ QString formatNumber(double v, int precision) {
     if (std::abs(v) < 0.5 * std::pow(10.0, -precision))
         v = 0; // no "-0.000"
     return QString::number(v, 'f', precision);
+}
+
+double medianOf(std::vector<double> v) {
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 } // namespace sorter::cli

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace sorter::cli {
 
@@ -57,5 +58,7 @@ class Command {
 QJsonArray toJson(const Eigen::Vector3d& v);
 QJsonArray toJson(const Eigen::Vector2d& v);
 QString formatNumber(double v, int precision = 6);
+// The median (0 for none).
+double medianOf(std::vector<double> v);
 
 } // namespace sorter::cli

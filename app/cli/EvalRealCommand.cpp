@@ -39,14 +39,6 @@ struct TruthObject {
     std::vector<cv::Point2d> polygon;
 };
 
-double medianOf(std::vector<double> v) {
-    if (v.empty())
-        return 0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // Intersection over union of a labelled outline and a detection's, filled on the pixel grid
 // (vertices placed to 1/8 px).
 double outlineIou(const std::vector<cv::Point2d>& truth, const std::vector<cv::Point>& found) {

@@ -25,14 +25,6 @@
 namespace sorter::cli {
 namespace {
 
-double median(std::vector<double> v) {
-    if (v.empty())
-        return 0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // The scene variety of eval-vision: lighting and noise drawn per scene, 4 to 10 fruit, every third
 // scene with touching pairs, tomatoes and oranges alternating.
 // With `realistic`, what the real photos show as well: the table's surface in turn (plain,
@@ -367,7 +359,7 @@ int runDetect(const QStringList& args) {
             ts << " [" << QString::fromStdString(f) << "]";
         ts << '\n';
     }
-    const double elapsed = median(times);
+    const double elapsed = medianOf(times);
     ts << "detection: " << formatNumber(elapsed, 2) << " ms" << (*repeat > 1 ? " (median)" : "")
        << '\n';
     const DetectionTimings& t = detector.timings();
@@ -619,7 +611,7 @@ int runEvalVision(const QStringList& args) {
     const double xyRms = matched ? std::sqrt(xySq / matched) : 0.0;
     const Eigen::Vector3d posMean =
         matched ? Eigen::Vector3d(posSum / matched) : Eigen::Vector3d::Zero();
-    const double timeMedian = median(times);
+    const double timeMedian = medianOf(times);
     const double timeMax = times.empty() ? 0 : *std::max_element(times.begin(), times.end());
 
     QJsonObject classes;

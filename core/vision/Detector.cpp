@@ -181,6 +181,19 @@ cv::Rect pictureArea(const cv::Mat& bgr, int factor) {
     return {x0, y0, x1 - x0, y1 - y0};
 }
 
+// The ellipse of a region's second moments: the variances along its axes (l1 >= l2 > 0), the
+// major axis's angle, and their ratio's square root, the aspect.
+struct MomentEllipse {
+    double l1 = 1, l2 = 1, angle = 0;
+    double aspect() const { return std::sqrt(l1 / l2); }
+};
+MomentEllipse momentEllipse(const cv::Moments& m) {
+    const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
+    const double mean = 0.5 * (cxx + cyy),
+                 diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+    return {mean + diff, std::max(mean - diff, 1e-12), 0.5 * std::atan2(2 * cxy, cxx - cyy)};
+}
+
 // The next element of `v` to fill, reset but keeping its outline buffer; appended when needed.
 Detection& nextSlot(std::vector<Detection>& v, std::size_t& used) {
     if (used == v.size()) {
@@ -953,10 +966,7 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
 
 std::uint32_t Detector::wholeBlobFlag(const cv::Moments& m, double solidity, double ellipticity,
                                       bool onePeak) const {
-    const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
-    const double mean = 0.5 * (cxx + cyy),
-                 diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-    const double aspect = std::sqrt((mean + diff) / std::max(mean - diff, 1e-12));
+    const double aspect = momentEllipse(m).aspect();
     // Elongated or concave; or convex but no ellipse (a square images at 0.955 of its moment
     // ellipse, a sticker or a box): no fruit's outline. Otherwise fruit not told apart.
     const bool polygon = solidity >= config_.minSolidity && ellipticity < config_.minEllipticity;
@@ -1132,13 +1142,10 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     d.sensorAreaMm2 = sensorAreaMm2(d.pixels, camera_.pixelPitchXMm, camera_.pixelPitchYMm);
     d.solidity = solidity;
     {
-        const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
-        const double mean = 0.5 * (cxx + cyy),
-                     diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-        d.aspect = std::sqrt((mean + diff) / std::max(mean - diff, 1e-12));
+        const MomentEllipse me = momentEllipse(m);
+        d.aspect = me.aspect();
         // The moment ellipse scaled to the pixel count, and the outline's elliptic radius on it.
-        const double l1 = mean + diff, l2 = std::max(mean - diff, 1e-12);
-        const double angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        const double l1 = me.l1, l2 = me.l2, angle = me.angle;
         const double k = std::sqrt(m.m00 / (std::numbers::pi * 4 * std::sqrt(l1 * l2)));
         const double a = 2 * std::sqrt(l1) * k, b = 2 * std::sqrt(l2) * k;
         const double ca = std::cos(angle), sa = std::sin(angle);
@@ -1290,11 +1297,8 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         }
     }
     if (!fruit) {
-        const double cxx = m.mu20 / m.m00, cyy = m.mu02 / m.m00, cxy = m.mu11 / m.m00;
-        const double mean = 0.5 * (cxx + cyy),
-                     diff = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-        const double l1 = mean + diff, l2 = std::max(mean - diff, 1e-12);
-        const double angle = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        const MomentEllipse me = momentEllipse(m);
+        const double l1 = me.l1, l2 = me.l2, angle = me.angle;
         // Semi-axes of the uniform ellipse with these second moments, scaled to the pixel count.
         double a = 2 * std::sqrt(l1), b = 2 * std::sqrt(l2);
         const double k = std::sqrt(d.pixels / (std::numbers::pi * a * b));
