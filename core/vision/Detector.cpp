@@ -11,6 +11,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <thread>
 
@@ -790,24 +791,26 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         const auto* in = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
         const auto* bgRow = usedBackground_ ? background_.ptr<cv::Vec3b>(roi.y + y) + roi.x : in;
         uchar* m = w.mask.ptr<uchar>(y);
-        // The working column of full-resolution column roi.x + x, stepped without dividing.
-        int gx = roi.x / factor - gateRect.x, phase = roi.x % factor;
-        for (int x = 0; x < roi.width; ++x, ++phase) {
-            if (phase == factor) {
-                phase = 0;
-                ++gx;
-            }
+        // Whole working pixels at a time: inside and outside the band, a run of `factor`
+        // full-resolution pixels takes the gate's value; in the band the colour decides.
+        int gx = roi.x / factor - gateRect.x;
+        int spanEnd = factor - roi.x % factor; // where the next working column starts
+        for (int x = 0; x < roi.width; x = spanEnd, spanEnd += factor, ++gx) {
+            const int end = std::min(spanEnd, roi.width);
             const uchar g = grow && gx >= 0 && gx < gateRect.width ? grow[gx] : 0;
             if (g != 1) {
-                m[x] = g == 2 ? 255 : 0;
+                std::memset(m + x, g == 2 ? 255 : 0, std::size_t(end - x));
                 continue;
             }
-            const uchar f = usedBackground_
-                                ? TableColourModel::featureBetween(
-                                      bgrToLabQuantised(in[x][0], in[x][1], in[x][2]),
-                                      bgrToLabQuantised(bgRow[x][0], bgRow[x][1], bgRow[x][2]))
-                                : table_.feature(in[x][0], in[x][1], in[x][2]);
-            m[x] = f > cut ? 255 : 0;
+            for (int xi = x; xi < end; ++xi) {
+                const uchar f =
+                    usedBackground_
+                        ? TableColourModel::featureBetween(
+                              bgrToLabQuantised(in[xi][0], in[xi][1], in[xi][2]),
+                              bgrToLabQuantised(bgRow[xi][0], bgRow[xi][1], bgRow[xi][2]))
+                        : table_.feature(in[xi][0], in[xi][1], in[xi][2]);
+                m[xi] = f > cut ? 255 : 0;
+            }
         }
     }
     {
