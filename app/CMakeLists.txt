@@ -15,6 +15,7 @@ add_library(sorter_cli_commands STATIC
   cli/Models.h cli/Models.cpp
   cli/KinematicsCommands.cpp
   cli/CameraCommands.cpp
+  cli/CameraDeviceCommand.cpp
   cli/VisionCommands.cpp
   cli/VisionOptions.h cli/VisionOptions.cpp
   cli/EvalRealCommand.cpp

@@ -137,7 +137,8 @@ CalibrationWorker* CellRuntime::newCalibrationWorker(QString* why) const {
         break;
     case Camera::Device:
     case Camera::VideoFile:
-        source = std::make_unique<VideoCaptureSource>(sources_.cameraPath.toStdString());
+        source = std::make_unique<VideoCaptureSource>(sources_.cameraPath.toStdString(),
+                                                      sources_.controls);
         break;
     case Camera::ImageFolder:
         source = std::make_unique<ImageFolderSource>(sources_.cameraPath.toStdString());
@@ -197,7 +198,7 @@ QString CellRuntime::apply(const ui::ConnectionSettings& s, ui::MainWindow* wind
     case Camera::VideoFile:
         if (s.cameraPath.isEmpty())
             return tr("give the camera device (0, /dev/video0) or the video file");
-        source = std::make_unique<VideoCaptureSource>(s.cameraPath.toStdString());
+        source = std::make_unique<VideoCaptureSource>(s.cameraPath.toStdString(), s.controls);
         break;
     case Camera::ImageFolder:
         if (s.cameraPath.isEmpty())

@@ -62,6 +62,16 @@ void saveConnection(QSettings& s, const ui::ConnectionSettings& c) {
     s.setValue(QStringLiteral("camera_path"), c.cameraPath);
     s.setValue(QStringLiteral("serial_port"), c.serialPort);
     s.setValue(QStringLiteral("baud"), c.baudRate);
+    s.setValue(QStringLiteral("lock_camera"), c.controls.lock);
+    auto put = [&s](const QString& key, const std::optional<int>& v) {
+        if (v)
+            s.setValue(key, *v);
+        else
+            s.remove(key);
+    };
+    put(QStringLiteral("exposure"), c.controls.exposure);
+    put(QStringLiteral("gain"), c.controls.gain);
+    put(QStringLiteral("white_balance_k"), c.controls.whiteBalanceK);
     s.endGroup();
 }
 
@@ -74,6 +84,16 @@ ui::ConnectionSettings loadConnection(QSettings& s) {
     c.cameraPath = s.value(QStringLiteral("camera_path")).toString();
     c.serialPort = s.value(QStringLiteral("serial_port")).toString();
     c.baudRate = s.value(QStringLiteral("baud"), 115200).toInt();
+    c.controls.lock = s.value(QStringLiteral("lock_camera"), true).toBool();
+    // A stored value that is not a whole number >= 0 is dropped: "as found".
+    auto get = [&s](const QString& key) -> std::optional<int> {
+        bool ok = false;
+        const int v = s.value(key).toInt(&ok);
+        return ok && v >= 0 ? std::optional<int>(v) : std::nullopt;
+    };
+    c.controls.exposure = get(QStringLiteral("exposure"));
+    c.controls.gain = get(QStringLiteral("gain"));
+    c.controls.whiteBalanceK = get(QStringLiteral("white_balance_k"));
     s.endGroup();
     return c;
 }

@@ -1,6 +1,7 @@
 // Connection panel.
 #include "ConnectionPanel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QFormLayout>
 #include <QGroupBox>
@@ -9,6 +10,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSerialPortInfo>
+#include <QSpinBox>
 #include <QVBoxLayout>
 
 namespace sorter::ui {
@@ -28,6 +30,43 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
     cf->addRow(tr("Source"), camera_);
     cf->addRow(tr("Device / path"), path_);
     cf->addRow(tr("State"), cameraState_);
+    // A camera device's automatic modes: locked by default, since auto exposure changes an
+    // outline's size and so the grade. A value left at "as found" keeps what the automatic
+    // mode had settled on when the camera opened.
+    lock_ = new QCheckBox(tr("Lock exposure, gain and white balance"), cam);
+    lock_->setObjectName(QStringLiteral("lockCamera"));
+    lock_->setChecked(true);
+    lock_->setToolTip(tr("Automatic exposure makes a fruit's outline grow and shrink with the "
+                         "light, and so its grade. Applies to camera devices (V4L2)."));
+    auto spin = [cam](const QString& name, int maximum, const QString& suffix) {
+        auto* b = new QSpinBox(cam);
+        b->setObjectName(name);
+        b->setRange(-1, maximum);
+        b->setSpecialValueText(tr("as found"));
+        b->setValue(-1);
+        b->setSuffix(suffix);
+        return b;
+    };
+    exposure_ = spin(QStringLiteral("exposure"), 100000, tr(" x 100 us"));
+    gain_ = spin(QStringLiteral("gain"), 10000, QString());
+    whiteBalance_ = spin(QStringLiteral("whiteBalance"), 15000, tr(" K"));
+    cameraControls_ = new QLabel(cam);
+    cameraControls_->setObjectName(QStringLiteral("cameraControls"));
+    cameraControls_->setWordWrap(true);
+    cf->addRow(QString(), lock_);
+    cf->addRow(tr("Exposure"), exposure_);
+    cf->addRow(tr("Gain"), gain_);
+    cf->addRow(tr("White balance"), whiteBalance_);
+    cf->addRow(tr("Controls"), cameraControls_);
+    auto enableValues = [this] {
+        const bool device = camera_->currentIndex() == int(ConnectionSettings::Camera::Device);
+        lock_->setEnabled(device);
+        for (QSpinBox* b : {exposure_, gain_, whiteBalance_})
+            b->setEnabled(device && lock_->isChecked());
+    };
+    connect(lock_, &QCheckBox::toggled, this, enableValues);
+    connect(camera_, &QComboBox::currentIndexChanged, this, enableValues);
+    enableValues();
     layout->addWidget(cam);
 
     auto* servo = new QGroupBox(tr("Servo controller"), this);
@@ -89,6 +128,13 @@ ConnectionSettings ConnectionPanel::settings() const {
     ConnectionSettings s;
     s.camera = ConnectionSettings::Camera(camera_->currentIndex());
     s.cameraPath = path_->text().trimmed();
+    s.controls.lock = lock_->isChecked();
+    auto value = [](const QSpinBox* b) {
+        return b->value() < 0 ? std::nullopt : std::optional<int>(b->value());
+    };
+    s.controls.exposure = value(exposure_);
+    s.controls.gain = value(gain_);
+    s.controls.whiteBalanceK = value(whiteBalance_);
     s.serialPort = port_->currentData().toString();
     s.baudRate = baud_->currentData().toInt();
     return s;
@@ -97,6 +143,10 @@ ConnectionSettings ConnectionPanel::settings() const {
 void ConnectionPanel::setSettings(const ConnectionSettings& s) {
     camera_->setCurrentIndex(int(s.camera));
     path_->setText(s.cameraPath);
+    lock_->setChecked(s.controls.lock);
+    exposure_->setValue(s.controls.exposure.value_or(-1));
+    gain_->setValue(s.controls.gain.value_or(-1));
+    whiteBalance_->setValue(s.controls.whiteBalanceK.value_or(-1));
     int i = port_->findData(s.serialPort);
     if (i < 0 && !s.serialPort.isEmpty()) {
         port_->addItem(s.serialPort, s.serialPort); // a port not present now (e.g. a pty)
@@ -119,6 +169,12 @@ void ConnectionPanel::setServoState(ServoState state, const QString& message) {
 
 void ConnectionPanel::setCameraState(const QString& text) {
     cameraState_->setText(text);
+}
+
+void ConnectionPanel::setCameraControls(const QString& note, const QString& warning) {
+    cameraControls_->setText(warning.isEmpty() ? note : tr("%1\nWarning: %2").arg(note, warning));
+    cameraControls_->setStyleSheet(warning.isEmpty() ? QString()
+                                                     : QStringLiteral("color: #b00000"));
 }
 
 } // namespace sorter::ui

@@ -4,11 +4,14 @@
 #pragma once
 
 #include "core/hw/ServoController.h"
+#include "core/io/CameraControls.h"
 
 #include <QWidget>
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
+class QSpinBox;
 class QLineEdit;
 class QPushButton;
 
@@ -17,8 +20,9 @@ namespace sorter::ui {
 struct ConnectionSettings {
     enum class Camera { Synthetic, Device, VideoFile, ImageFolder };
     Camera camera = Camera::Synthetic;
-    QString cameraPath; // device ("0", "/dev/video0"), file or folder
-    QString serialPort; // empty: the simulated controller
+    QString cameraPath;             // device ("0", "/dev/video0"), file or folder
+    CameraControlSettings controls; // a device's exposure, gain and white balance
+    QString serialPort;             // empty: the simulated controller
     qint32 baudRate = 115200;
 };
 
@@ -30,6 +34,8 @@ class ConnectionPanel : public QWidget {
     void setSettings(const ConnectionSettings& s);
     void setServoState(ServoState state, const QString& message);
     void setCameraState(const QString& text);
+    // What opening the camera set, and what it could not lock (shown in red; empty: none).
+    void setCameraControls(const QString& note, const QString& warning);
 
   signals:
     void applyRequested(const sorter::ui::ConnectionSettings& settings);
@@ -42,7 +48,10 @@ class ConnectionPanel : public QWidget {
 
     QComboBox *camera_ = nullptr, *port_ = nullptr, *baud_ = nullptr;
     QLineEdit* path_ = nullptr;
+    QCheckBox* lock_ = nullptr;
+    QSpinBox *exposure_ = nullptr, *gain_ = nullptr, *whiteBalance_ = nullptr;
     QLabel *servoState_ = nullptr, *servoMessage_ = nullptr, *cameraState_ = nullptr;
+    QLabel* cameraControls_ = nullptr;
 };
 
 } // namespace sorter::ui

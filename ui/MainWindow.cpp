@@ -192,6 +192,13 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
             [this](const CycleReport& r) { grading_->addHandled(r.diameterMm, r.sensorAreaMm2); });
     connect(loop, &SortingLoop::cellChanged, cellView_, &CellView::setSnapshot);
     connect(loop, &SortingLoop::logMessage, log_, &LogPanel::append);
+    connect(loop, &SortingLoop::cameraOpened, connection_,
+            [this](const QString& what, const QString& note, const QString& warning) {
+                connection_->setCameraControls(note.isEmpty()
+                                                   ? tr("%1 (nothing to lock)").arg(what)
+                                                   : QStringLiteral("%1: %2").arg(what, note),
+                                               warning);
+            });
     connect(stats_, &StatisticsPanel::resetRequested, this,
             [this] { toLoop([l = cell_.loop] { l->resetStatistics(); }); });
     connect(grading_, &GradingPanel::configChanged, this, [this](const DetectorConfig& c) {

@@ -44,6 +44,8 @@ const Subcommand kCommands[] = {
      sorter::cli::runEvalVision},
     {"eval-real", "detection against people's labels over a folder of real photos (truth.json)",
      sorter::cli::runEvalReal},
+    {"camera", "open a camera device, lock exposure, gain and white balance, read a frame",
+     sorter::cli::runCamera},
 };
 
 void printUsage(FILE* stream) {

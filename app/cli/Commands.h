@@ -13,6 +13,7 @@ int runRenderScene(const QStringList& args);
 int runDetect(const QStringList& args);
 int runEvalVision(const QStringList& args);
 int runEvalReal(const QStringList& args);
+int runCamera(const QStringList& args);
 int runCalibrate(const QStringList& args);
 int runTablePose(const QStringList& args);
 int runRenderBoard(const QStringList& args);

@@ -199,7 +199,7 @@ void SortingLoop::start() {
             QStringLiteral("start refused: the settings are unusable: %1").arg(e.c_str()));
         return;
     }
-    if (camera_->state() != SourceState::Open && !camera_->open()) {
+    if (camera_->state() != SourceState::Open && !openCamera()) {
         setState(LoopState::Faulted, QStringLiteral("the camera cannot be opened: %1")
                                          .arg(QString::fromStdString(camera_->message())));
         return;
@@ -323,12 +323,9 @@ void SortingLoop::setCamera(FrameSource* camera) {
         log(LogLevel::Info, QStringLiteral("camera: %1, opened when the calibration wizard "
                                            "gives the camera back")
                                 .arg(QString::fromStdString(camera_->describe())));
-    else if (!camera_->open())
+    else if (!openCamera())
         log(LogLevel::Error, QStringLiteral("camera: %1; check the device or path")
                                  .arg(QString::fromStdString(camera_->message())));
-    else
-        log(LogLevel::Info,
-            QStringLiteral("camera: %1").arg(QString::fromStdString(camera_->describe())));
     if (state() == LoopState::Faulted)
         setState(LoopState::Idle, QStringLiteral("camera changed"));
 }
@@ -479,6 +476,22 @@ bool SortingLoop::clearLeftovers() {
     return removed > 0;
 }
 
+bool SortingLoop::openCamera() {
+    if (!camera_->open())
+        return false;
+    const QString what = QString::fromStdString(camera_->describe());
+    log(LogLevel::Info,
+        camera_->note().empty()
+            ? QStringLiteral("camera: %1").arg(what)
+            : QStringLiteral("camera: %1, %2").arg(what, QString::fromStdString(camera_->note())));
+    if (!camera_->warning().empty())
+        log(LogLevel::Warning,
+            QStringLiteral("camera: %1").arg(QString::fromStdString(camera_->warning())));
+    emit cameraOpened(what, QString::fromStdString(camera_->note()),
+                      QString::fromStdString(camera_->warning()));
+    return true;
+}
+
 bool SortingLoop::grab(double& detectMs) {
     if (!camera_->read(frame_)) {
         setState(LoopState::Faulted, QStringLiteral("the camera stopped: %1 (%2); reconnect it")
@@ -548,7 +561,7 @@ void SortingLoop::grabLiveFrame() {
     startLive(); // the view runs at the camera's rate from the first frame on
     if (cameraLent_.load())
         return;
-    if (camera_->state() != SourceState::Open && !camera_->open())
+    if (camera_->state() != SourceState::Open && !openCamera())
         return;
     double ms = 0;
     if (grab(ms))

@@ -179,6 +179,8 @@ class SortingLoop : public QObject {
     void statisticsChanged(const sorter::LoopStatistics& statistics);
     void cellChanged(const sorter::CellSnapshot& snapshot);
     void logMessage(sorter::LogLevel level, const QString& text);
+    // The camera opened: what it set (a device's locked exposure...) and what it could not.
+    void cameraOpened(const QString& description, const QString& note, const QString& warning);
 
   private:
     QString leftOnTable(const std::vector<Detection>& found) const;
@@ -206,6 +208,7 @@ class SortingLoop : public QObject {
     void setState(LoopState s, const QString& message);
     void log(LogLevel level, const QString& text);
     void beginCycle();
+    bool openCamera();           // opens it, and logs what it set and what it could not
     bool grab(double& detectMs); // the frame into frame_, its detections into lastDetections_
     void publishFrame(const std::vector<Detection>& detections, int target, double detectMs);
     void verify(const std::vector<Detection>& detections);

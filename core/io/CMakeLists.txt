@@ -4,6 +4,7 @@ add_library(sorter_io STATIC
   AtomicFile.h AtomicFile.cpp
   GradeTableFile.h GradeTableFile.cpp
   CalibrationFile.h CalibrationFile.cpp
+  CameraControls.h CameraControls.cpp
   FrameSource.h FrameSource.cpp
   PtyServoSimulator.h PtyServoSimulator.cpp
   ProfileFile.h ProfileFile.cpp

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 
 namespace sorter {
 
@@ -45,7 +46,8 @@ void FrameSource::stamp(Frame& frame, double timestampMs) {
 
 // --- camera or video file ---
 
-VideoCaptureSource::VideoCaptureSource(std::string deviceOrFile) : path_(std::move(deviceOrFile)) {
+VideoCaptureSource::VideoCaptureSource(std::string deviceOrFile, CameraControlSettings controls)
+    : path_(std::move(deviceOrFile)), controls_(std::move(controls)) {
     if (!path_.empty() &&
         std::all_of(path_.begin(), path_.end(), [](unsigned char c) { return std::isdigit(c); }))
         deviceIndex_ = std::stoi(path_);
@@ -53,9 +55,12 @@ VideoCaptureSource::VideoCaptureSource(std::string deviceOrFile) : path_(std::mo
 
 bool VideoCaptureSource::open() {
     close();
+    setNotes({}, {});
     bool ok = false;
     try {
-        ok = deviceIndex_ >= 0 ? capture_.open(deviceIndex_, cv::CAP_V4L2) : capture_.open(path_);
+        ok = deviceIndex_ >= 0 ? capture_.open(deviceIndex_, cv::CAP_V4L2)
+             : isDevice()      ? capture_.open(path_, cv::CAP_V4L2)
+                               : capture_.open(path_);
     } catch (const cv::Exception& e) {
         setState(SourceState::Failed, describe() + ": " + e.err);
         return false;
@@ -70,6 +75,30 @@ bool VideoCaptureSource::open() {
                            "OpenCV can decode?)");
         return false;
     }
+    controlReport_ = {};
+    if (isDevice() && controls_.lock) {
+        // Let the automatic modes settle on the scene first (about a second of frames), unless
+        // every value is given.
+        if (!controls_.exposure || !controls_.gain || !controls_.whiteBalanceK) {
+            const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1200);
+            for (int i = 0; i < 30 && std::chrono::steady_clock::now() < until; ++i)
+                if (!capture_.grab())
+                    break;
+        }
+        V4l2ControlDevice device(v4l2DevicePath(path_));
+        if (!device.error().empty())
+            controlReport_.warnings.push_back("exposure, gain and white balance: " +
+                                              device.error());
+        else
+            controlReport_ = applyCameraControls(device, controls_);
+    }
+    std::string warning;
+    for (const std::string& w : controlReport_.warnings)
+        warning += (warning.empty() ? "" : "; ") + w;
+    setNotes(warning.empty() ? warning
+                             : warning + " (auto exposure changes an outline's size and so the "
+                                         "grade: light the table steadily)",
+             isDevice() ? controlReport_.summary() : std::string());
     restartClock();
     setState(SourceState::Open);
     return true;

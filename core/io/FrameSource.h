@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/CameraModel.h"
+#include "core/io/CameraControls.h"
 #include "core/vision/SceneRenderer.h"
 
 #include <opencv2/core.hpp>
@@ -43,23 +44,35 @@ class FrameSource {
 
     SourceState state() const { return state_; }
     const std::string& message() const { return message_; }
+    // After a successful open: what the operator should know (a camera whose exposure could not
+    // be locked), empty if nothing; and what was set, for the log.
+    const std::string& warning() const { return warning_; }
+    const std::string& note() const { return note_; }
 
   protected:
     void setState(SourceState state, std::string message = {});
+    void setNotes(std::string warning, std::string note) {
+        warning_ = std::move(warning);
+        note_ = std::move(note);
+    }
     void stamp(Frame& frame, double timestampMs = -1);
     void restartClock();
 
   private:
     SourceState state_ = SourceState::Closed;
-    std::string message_;
+    std::string message_, warning_, note_;
     std::int64_t sequence_ = 0;
     std::chrono::steady_clock::time_point opened_;
 };
 
-// A V4L2 camera ("0", "/dev/video0") or a video file, through cv::VideoCapture.
+// A V4L2 camera ("0", "/dev/video0") or a video file, through cv::VideoCapture. A camera's
+// exposure, gain and white balance are locked at open as the settings say (see CameraControls.h);
+// what could not be locked is warning().
 class VideoCaptureSource final : public FrameSource {
   public:
-    explicit VideoCaptureSource(std::string deviceOrFile);
+    explicit VideoCaptureSource(std::string deviceOrFile, CameraControlSettings controls = {});
+    const CameraControlSettings& controls() const { return controls_; }
+    const CameraControlReport& controlReport() const { return controlReport_; }
     bool open() override;
     void close() override;
     bool read(Frame& frame) override;
@@ -69,6 +82,8 @@ class VideoCaptureSource final : public FrameSource {
   private:
     std::string path_;
     int deviceIndex_ = -1;
+    CameraControlSettings controls_;
+    CameraControlReport controlReport_;
     cv::VideoCapture capture_;
     cv::Mat raw_;
 };

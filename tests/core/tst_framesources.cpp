@@ -1,10 +1,15 @@
 // Frame sources: image folders in order and looped, video files to their end and reopened, cameras
 // that are not there, and the synthetic camera with a scene that changes.
+#include "core/io/CameraControls.h"
 #include "core/io/FrameSource.h"
 #include "core/io/ImageFile.h"
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+
+#include <linux/videodev2.h>
+
+#include <map>
 
 #include <QFile>
 #include <QTemporaryDir>
@@ -21,6 +26,86 @@ cv::Mat numbered(int index) {
     return m;
 }
 
+// What a UVC webcam does with its controls, as far as the lock is concerned: while an automatic
+// mode is on it moves its value by itself and refuses writes to it (EBUSY); values are clamped
+// to range by refusal (ERANGE). No camera is attached in CI, so the device's side is modelled
+// here; the real node's ioctls are checked against /dev/null below.
+class ModelCamera final : public ControlDevice {
+  public:
+    struct Control {
+        ControlInfo info;
+        int value = 0;
+    };
+    std::map<std::uint32_t, Control> controls;
+    std::uint32_t refuseWrites = 0; // a control whose writes fail (EACCES)
+    int reads = 0;
+
+    ModelCamera(bool exposure = true, bool gain = true, bool whiteBalance = true) {
+        if (exposure) {
+            controls[V4L2_CID_EXPOSURE_AUTO] = {{0, 3, 1, 3}, 3}; // aperture priority
+            controls[V4L2_CID_EXPOSURE_ABSOLUTE] = {{3, 2047, 1, 250}, 156};
+        }
+        if (gain) {
+            controls[V4L2_CID_AUTOGAIN] = {{0, 1, 1, 1}, 1};
+            controls[V4L2_CID_GAIN] = {{0, 255, 1, 64}, 90};
+        }
+        if (whiteBalance) {
+            controls[V4L2_CID_AUTO_WHITE_BALANCE] = {{0, 1, 1, 1}, 1};
+            controls[V4L2_CID_WHITE_BALANCE_TEMPERATURE] = {{2800, 6500, 10, 4600}, 5120};
+        }
+    }
+    bool automatic(std::uint32_t valueId) const {
+        auto on = [&](std::uint32_t id, int manual) {
+            auto it = controls.find(id);
+            return it != controls.end() && it->second.value != manual;
+        };
+        return (valueId == V4L2_CID_EXPOSURE_ABSOLUTE && on(V4L2_CID_EXPOSURE_AUTO, 1)) ||
+               (valueId == V4L2_CID_GAIN && on(V4L2_CID_AUTOGAIN, 0)) ||
+               (valueId == V4L2_CID_WHITE_BALANCE_TEMPERATURE &&
+                on(V4L2_CID_AUTO_WHITE_BALANCE, 0));
+    }
+    std::optional<ControlInfo> query(std::uint32_t id) override {
+        auto it = controls.find(id);
+        return it == controls.end() ? std::nullopt : std::optional(it->second.info);
+    }
+    std::optional<int> get(std::uint32_t id, std::string& error) override {
+        auto it = controls.find(id);
+        if (it == controls.end()) {
+            error = "Invalid argument";
+            return std::nullopt;
+        }
+        ++reads;
+        if (automatic(id)) // the automatic mode keeps adjusting
+            it->second.value = std::min(it->second.info.maximum, it->second.value + 1);
+        return it->second.value;
+    }
+    bool set(std::uint32_t id, int value, std::string& error) override {
+        auto it = controls.find(id);
+        if (it == controls.end() || id == refuseWrites) {
+            error = it == controls.end() ? "Invalid argument" : "Permission denied";
+            return false;
+        }
+        if (automatic(id)) {
+            error = "Device or resource busy";
+            return false;
+        }
+        if (value < it->second.info.minimum || value > it->second.info.maximum) {
+            error = "Numerical result out of range";
+            return false;
+        }
+        it->second.value = value - (value - it->second.info.minimum) % it->second.info.step;
+        return true;
+    }
+    int value(std::uint32_t id) const { return controls.at(id).value; }
+};
+
+bool mentions(const std::vector<std::string>& lines, const std::string& word) {
+    for (const std::string& l : lines)
+        if (l.find(word) != std::string::npos)
+            return true;
+    return false;
+}
+
 } // namespace
 
 class TestFrameSources : public QObject {
@@ -32,6 +117,11 @@ class TestFrameSources : public QObject {
     void videoFilePlaysToItsEndAndReopens();
     void missingVideoAndCameraFailWithAMessage();
     void syntheticCameraFollowsItsScene();
+    void lockKeepsWhatTheAutomaticModesFound();
+    void lockSetsGivenValuesAndSaysWhenOutOfRange();
+    void lockWarnsForWhatTheCameraCannotLock();
+    void noLockLeavesTheCameraAutomatic();
+    void aNodeThatIsNotV4l2IsReportedNotLocked();
 };
 
 void TestFrameSources::imageFolderPlaysInNameOrderAndLoops() {
@@ -161,6 +251,90 @@ void TestFrameSources::syntheticCameraFollowsItsScene() {
     QCOMPARE(addRandomFruit(src.scene(), spec, cam, 2), 2);
     QVERIFY(src.read(b));
     QCOMPARE(src.truth().size(), size_t(5));
+}
+
+void TestFrameSources::lockKeepsWhatTheAutomaticModesFound() {
+    ModelCamera cam;
+    const int exposureBefore = cam.value(V4L2_CID_EXPOSURE_ABSOLUTE);
+    const CameraControlReport r = applyCameraControls(cam, CameraControlSettings{});
+    QVERIFY2(r.warnings.empty(), r.summary().c_str());
+    QCOMPARE(r.locked.size(), std::size_t(3));
+    QCOMPARE(cam.value(V4L2_CID_EXPOSURE_AUTO), int(V4L2_EXPOSURE_MANUAL));
+    QCOMPARE(cam.value(V4L2_CID_AUTOGAIN), 0);
+    QCOMPARE(cam.value(V4L2_CID_AUTO_WHITE_BALANCE), 0);
+    // The value the automatic mode had reached when the lock was taken (it moves by one a read
+    // while automatic), and it no longer moves.
+    const int locked = cam.value(V4L2_CID_EXPOSURE_ABSOLUTE);
+    QCOMPARE(locked, exposureBefore + 1);
+    std::string error;
+    QCOMPARE(cam.get(V4L2_CID_EXPOSURE_ABSOLUTE, error).value(), locked);
+    QCOMPARE(cam.get(V4L2_CID_EXPOSURE_ABSOLUTE, error).value(), locked);
+    QVERIFY(mentions(r.locked, "exposure " + std::to_string(locked) + " x 100 us"));
+    QVERIFY(mentions(r.locked, "as the automatic mode found it"));
+    QVERIFY(r.summary().rfind("locked: ", 0) == 0);
+}
+
+void TestFrameSources::lockSetsGivenValuesAndSaysWhenOutOfRange() {
+    ModelCamera cam;
+    CameraControlSettings s;
+    s.exposure = 99999; // beyond 2047
+    s.gain = 40;
+    s.whiteBalanceK = 4005; // the camera's step is 10 K
+    const CameraControlReport r = applyCameraControls(cam, s);
+    QCOMPARE(cam.value(V4L2_CID_EXPOSURE_ABSOLUTE), 2047);
+    QCOMPARE(cam.value(V4L2_CID_GAIN), 40);
+    QCOMPARE(cam.value(V4L2_CID_WHITE_BALANCE_TEMPERATURE), 4000);
+    QCOMPARE(r.warnings.size(), std::size_t(1));
+    QVERIFY2(mentions(r.warnings, "outside the camera's range 3 - 2047; 2047 is used"),
+             r.summary().c_str());
+    QVERIFY(mentions(r.locked, "gain 40"));
+    QVERIFY(mentions(r.locked, "white balance 4000 K"));
+}
+
+void TestFrameSources::lockWarnsForWhatTheCameraCannotLock() {
+    // A camera without gain or white balance controls, whose automatic exposure cannot be
+    // switched off.
+    ModelCamera cam(true, false, false);
+    cam.refuseWrites = V4L2_CID_EXPOSURE_AUTO;
+    const CameraControlReport r = applyCameraControls(cam, CameraControlSettings{});
+    QVERIFY(r.locked.empty());
+    QCOMPARE(r.warnings.size(), std::size_t(3));
+    QVERIFY2(mentions(r.warnings, "automatic exposure could not be switched off (Permission "
+                                  "denied)"),
+             r.summary().c_str());
+    QVERIFY(mentions(r.warnings, "gain: the camera has no such control"));
+    QVERIFY(mentions(r.warnings, "white balance: the camera has no such control"));
+    QVERIFY(r.summary().find("not locked: ") != std::string::npos);
+    QCOMPARE(cam.value(V4L2_CID_EXPOSURE_AUTO), 3); // untouched
+}
+
+void TestFrameSources::noLockLeavesTheCameraAutomatic() {
+    ModelCamera cam;
+    CameraControlSettings s;
+    s.lock = false;
+    const CameraControlReport r = applyCameraControls(cam, s);
+    QVERIFY(r.locked.empty() && r.warnings.empty());
+    QCOMPARE(cam.reads, 0);
+    QCOMPARE(cam.value(V4L2_CID_EXPOSURE_AUTO), 3);
+    QCOMPARE(cam.value(V4L2_CID_AUTOGAIN), 1);
+    QCOMPARE(r.summary(), std::string("automatic exposure, gain and white balance"));
+}
+
+void TestFrameSources::aNodeThatIsNotV4l2IsReportedNotLocked() {
+    QCOMPARE(v4l2DevicePath("2"), std::string("/dev/video2"));
+    QCOMPARE(v4l2DevicePath("/dev/video1"), std::string("/dev/video1"));
+    // The real ioctls on a node that answers as no V4L2 device does.
+    V4l2ControlDevice null("/dev/null");
+    QVERIFY2(null.error().find("/dev/null is not a V4L2 device") != std::string::npos,
+             null.error().c_str());
+    QVERIFY(!null.query(V4L2_CID_EXPOSURE_AUTO));
+    const CameraControlReport r = applyCameraControls(null, CameraControlSettings{});
+    QCOMPARE(r.warnings.size(), std::size_t(3));
+    V4l2ControlDevice missing("/dev/video-none-here");
+    QVERIFY2(missing.error().find("No such file") != std::string::npos, missing.error().c_str());
+    std::string error;
+    QVERIFY(!missing.set(V4L2_CID_GAIN, 1, error));
+    QVERIFY(!error.empty());
 }
 
 QTEST_GUILESS_MAIN(TestFrameSources)

@@ -198,6 +198,9 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     k.cameraPath = QStringLiteral("/srv/frames");
     k.serialPort = QStringLiteral("/dev/ttyUSB0");
     k.baudRate = 57600;
+    k.controls.lock = false;
+    k.controls.exposure = 156;
+    k.controls.whiteBalanceK = 4600;
     app::saveConnection(s, k);
     s.sync();
     const DetectorConfig back = app::loadGrading(s, DetectorConfig{});
@@ -210,6 +213,8 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     QCOMPARE(kb.cameraPath, k.cameraPath);
     QCOMPARE(kb.serialPort, k.serialPort);
     QCOMPARE(kb.baudRate, 57600);
+    QVERIFY(kb.controls == k.controls); // gain stays "as found"
+    QVERIFY(!kb.controls.gain);
     // A table of seven grades into three bins comes back whole: names, bounds, colours, bins.
     const Result<GradeTable> codes =
         loadGradeTable(SORTER_RESOURCES "/grades/tomato-size-codes.yaml");
