@@ -14,6 +14,7 @@ add_library(sorter_core STATIC
   servo/Ssc32Protocol.h servo/Ssc32Protocol.cpp
   servo/SimulatedServos.h servo/SimulatedServos.cpp
   vision/Detector.h vision/Detector.cpp
+  vision/EmptyTableLearner.h vision/EmptyTableLearner.cpp
   vision/Overlay.h vision/Overlay.cpp
   vision/Regions.h vision/Regions.cpp
   vision/TableColourModel.h vision/TableColourModel.cpp

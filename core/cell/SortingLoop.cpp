@@ -312,6 +312,7 @@ void SortingLoop::setCamera(FrameSource* camera) {
     }
     world_.reset(); // it referred to the old synthetic camera's scene
     camera_ = std::move(owned);
+    forgetEmptyTable(); // another camera sees another table
     if (auto* synthetic = dynamic_cast<SyntheticCameraSource*>(camera_.get()))
         detector_.setCamera(synthetic->camera());
     lastDetections_.clear();
@@ -509,7 +510,44 @@ bool SortingLoop::grab(double& detectMs) {
                  QStringLiteral("the frame cannot be processed: %1").arg(e.c_str()));
         return false;
     }
+    const LoopState s = state();
+    if (config_.learnEmptyTable && (s == LoopState::Idle || s == LoopState::Detecting))
+        learnEmptyTable();
     return true;
+}
+
+void SortingLoop::learnEmptyTable() {
+    // Clear: nothing found. Against a learned table, a fruit taken away from where it lay when
+    // the table was learned leaves a ghost of the table's own colour (flagged, never picked);
+    // then the table's colours alone decide, so that a ghost cannot keep the table from being
+    // learned again.
+    bool clear = lastDetections_.empty();
+    if (!clear && detector_.usedBackground() &&
+        std::none_of(lastDetections_.begin(), lastDetections_.end(),
+                     [](const Detection& d) { return d.flags == kFlagNone; })) {
+        detector_.setUseBackground(false);
+        clear = detector_.detect(frame_.bgr, tableCheck_).empty() && tableCheck_.empty();
+        detector_.setUseBackground(true);
+    }
+    if (!emptyTableClock_.isValid())
+        emptyTableClock_.start();
+    if (!emptyTable_.offer(frame_.bgr, clear, double(emptyTableClock_.elapsed()) / 1000.0))
+        return;
+    const std::string e = detector_.setBackground(emptyTable_.emptyTable());
+    if (!e.empty())
+        log(LogLevel::Warning, QStringLiteral("empty table not used: %1").arg(e.c_str()));
+    else if (emptyTable_.learnings() == 1)
+        log(LogLevel::Info,
+            QStringLiteral("learned the empty table (%1 x %2, from still frames with no fruit); "
+                           "fruit are now measured against it, and it is refreshed while the "
+                           "table is clear")
+                .arg(frame_.bgr.cols)
+                .arg(frame_.bgr.rows));
+}
+
+void SortingLoop::forgetEmptyTable() {
+    emptyTable_.reset();
+    detector_.setBackground({});
 }
 
 void SortingLoop::publishFrame(const std::vector<Detection>& detections, int target,

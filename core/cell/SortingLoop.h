@@ -13,6 +13,7 @@
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
 #include "core/vision/Detector.h"
+#include "core/vision/EmptyTableLearner.h"
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -50,6 +51,9 @@ struct LoopConfig {
     // kept for the fruit after (the servos' static error shifts the claw's height systematically).
     double retryHeightStepMm = 10;
     bool learnGraspHeight = true;
+    // Learn the empty table from still frames with no fruit (Idle or waiting for fruit), refresh
+    // it while the table stays clear, and measure fruit against it.
+    bool learnEmptyTable = true;
     double matchRadiusMm = 20; // a detection this close to the last target is that fruit
     int liveFps = 10;          // frames for the view between and during cycles; 0: none
     // Simulation: fruit arrive in batches of this many while fewer than `totalFruit` have come
@@ -232,6 +236,11 @@ class SortingLoop : public QObject {
     SimulatedServoController* simServos_ = nullptr;
     std::unique_ptr<CellWorld> world_;
     Detector detector_;
+    EmptyTableLearner emptyTable_;
+    QElapsedTimer emptyTableClock_;
+    std::vector<Detection> tableCheck_; // detections without the empty table (see grab)
+    void learnEmptyTable();
+    void forgetEmptyTable();
     QTimer* liveTimer_ = nullptr;
 
     std::atomic<LoopState> state_{LoopState::Idle};

@@ -518,7 +518,7 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         }
         table_.fit(tableSamples_.data(), tableSamples_.size() / 3);
     }
-    usedBackground_ = background_.size() == bgr.size();
+    usedBackground_ = useBackground_ && background_.size() == bgr.size();
     if (usedBackground_)
         backgroundFeature(*pool_, bgr, background_, factor, valid_, feature_);
     else

@@ -174,6 +174,9 @@ class Detector {
     // colours instead.
     std::string setBackground(const cv::Mat& emptyTableBgr);
     bool hasBackground() const { return !background_.empty(); }
+    // Whether detect() uses the empty table (on by default when there is one): off, the table's
+    // colours alone decide, as without one.
+    void setUseBackground(bool use) { useBackground_ = use; }
     // Whether the last frame was measured against the learned empty table.
     bool usedBackground() const { return usedBackground_; }
 
@@ -243,6 +246,7 @@ class Detector {
     // 1 for the cells of the colour cube in config_.colours (all 1 when it is empty), and the
     // colours it was made for.
     std::vector<std::uint8_t> fruitColourCells_;
+    bool useBackground_ = true;
     std::vector<FruitColour> fruitColourCellsFor_;
     bool usedBackground_ = false;
     std::vector<std::uint8_t> tableSamples_; // b, g, r of the frame's border ring

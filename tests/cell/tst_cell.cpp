@@ -106,6 +106,7 @@ class TestCell : public QObject {
     void clawRefusesWhatItCannotHold();
     void releasedFruitLandsInTheBinBelow();
     void startSortsTheWholeTableAndTheStatisticsMatchTheBins();
+    void theEmptyTableIsLearnedAndFruitAreSortedAgainstIt();
     void eachGradeGoesToItsBinWhenGradesShareBins();
     void fruitOutsideEveryGradeStayWithTheReason();
     void eStopStopsASortAtOnceAndNeedsRearming();
@@ -338,6 +339,49 @@ void TestCell::startSortsTheWholeTableAndTheStatisticsMatchTheBins() {
                  (t.grasped - t.sorted),
              6);
     QVERIFY(stats.meanCycleS() > 0.5 && stats.meanCycleS() < 10);
+}
+
+void TestCell::theEmptyTableIsLearnedAndFruitAreSortedAgainstIt() {
+    Cell cell(0, 12);
+    QSignalSpy logs(cell.loop, &SortingLoop::logMessage);
+    QVERIFY(cell.waitServo(ServoState::Enabled));
+    auto learnedCount = [&] {
+        int n = 0;
+        for (const QList<QVariant>& l : logs)
+            n += l.at(1).toString().startsWith(QStringLiteral("learned the empty table"));
+        return n;
+    };
+    // The live view of an empty table while idle: five still frames with no fruit.
+    for (int k = 0; k < 4; ++k)
+        cell.call([l = cell.loop] { l->grabLiveFrame(); });
+    QTest::qWait(300);
+    QCOMPARE(learnedCount(), 0); // the first frame has nothing to be still against: 3 so far
+    for (int k = 0; k < 3; ++k)
+        cell.call([l = cell.loop] { l->grabLiveFrame(); });
+    QTRY_COMPARE_WITH_TIMEOUT(learnedCount(), 1, 5000);
+    // Fruit dropped on it are found against it and sorted, each into its class's bin.
+    int dropped = 0; // what fits of 6 (read in the loop's thread)
+    QMetaObject::invokeMethod(
+        cell.loop,
+        [&] {
+            cell.loop->addFruit(6);
+            dropped = int(cell.loop->world()->scene().fruits.size());
+        },
+        Qt::BlockingQueuedConnection);
+    QVERIFY(dropped >= 3);
+    cell.call([l = cell.loop] { l->start(); });
+    QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
+    QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
+    const LoopStatistics stats = cell.loop->statistics();
+    QCOMPARE(stats.total().tests, dropped);
+    const CellWorld* world = cell.loop->world();
+    QVERIFY(world->scene().fruits.empty());
+    for (int c = 0; c < 3; ++c)
+        for (const SceneFruit& f : world->bins()[std::size_t(c)])
+            QCOMPARE(trueGrade(f, GradeTable::threeClass()), c);
+    for (const QList<QVariant>& l : logs)
+        QVERIFY2(!l.at(1).toString().startsWith(QStringLiteral("empty table not used")),
+                 qPrintable(l.at(1).toString()));
 }
 
 void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {

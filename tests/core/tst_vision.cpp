@@ -1,6 +1,7 @@
 // Vision: the synthetic camera's ground truth, and the detector against it: every fruit found once,
 // graded, located; touching fruit split; bad frames refused with a reason.
 #include "core/vision/Detector.h"
+#include "core/vision/EmptyTableLearner.h"
 #include "core/vision/Overlay.h"
 #include "core/vision/SceneRenderer.h"
 
@@ -58,6 +59,7 @@ class TestVision : public QObject {
     void letterboxBarsAreNotTheTable();
     void anyFrameIsDescribedByAGenericCamera();
     void learnedEmptyTableMakesItsTextureTable();
+    void emptyTableIsLearnedFromStillClearFramesOnly();
     void lowConfidenceIsFlaggedAtTheProfilesThreshold();
 };
 
@@ -605,6 +607,74 @@ void TestVision::learnedEmptyTableMakesItsTextureTable() {
     QVERIFY(detector.hasBackground());
     QCOMPARE(detector.setBackground(cv::Mat()), std::string());
     QVERIFY(!detector.hasBackground());
+}
+
+void TestVision::emptyTableIsLearnedFromStillClearFramesOnly() {
+    // Frames of one empty concrete table, each with its own sensor noise.
+    SceneRenderer renderer(kCamera);
+    SceneSpec spec;
+    spec.seed = 41;
+    spec.fruits = 0;
+    spec.surface = TableSurface::Concrete;
+    const Scene table = generateScene(spec, kCamera);
+    auto frame = [&](int k) {
+        Scene s = table;
+        s.seed = table.seed + std::uint64_t(k) + 1;
+        cv::Mat m;
+        renderer.render(s, m);
+        return m;
+    };
+    EmptyTableConfig config;
+    config.frames = 4;
+    config.refreshS = 10;
+    EmptyTableLearner learner(config);
+    // The first frame has nothing to be still against; then three clear, still frames are not
+    // yet enough.
+    double t = 0;
+    for (int k = 0; k < 4; ++k, t += 0.1)
+        QVERIFY(!learner.offer(frame(k), true, t));
+    QVERIFY(!learner.learned());
+    // A frame with fruit breaks the run; so does motion (a hand over a quarter of the table).
+    QVERIFY(!learner.offer(frame(4), false, t += 0.1));
+    cv::Mat hand = frame(5);
+    cv::rectangle(hand, cv::Rect(0, 0, hand.cols / 2, hand.rows / 2), cv::Scalar(90, 120, 170),
+                  cv::FILLED);
+    for (int k = 6; k < 9; ++k)
+        QVERIFY(!learner.offer(frame(k), true, t += 0.1));
+    QVERIFY(!learner.offer(hand, true, t += 0.1));     // moved in
+    QVERIFY(!learner.offer(frame(9), true, t += 0.1)); // moved out: not still either
+    for (int k = 10; k < 13; ++k)
+        QVERIFY(!learner.offer(frame(k), true, t += 0.1));
+    QVERIFY(learner.offer(frame(13), true, t += 0.1)); // four in a row
+    QCOMPARE(learner.learnings(), 1);
+    // The mean of four frames: closer to the noise-free table than any one frame is.
+    Scene clean = table;
+    clean.noiseSigma = 0;
+    cv::Mat truth;
+    renderer.render(clean, truth);
+    auto meanAbs = [&](const cv::Mat& m) {
+        cv::Mat d;
+        cv::absdiff(m, truth, d);
+        const cv::Scalar e = cv::mean(d);
+        return (e[0] + e[1] + e[2]) / 3;
+    };
+    const double one = meanAbs(frame(20)), mean = meanAbs(learner.emptyTable());
+    QVERIFY2(mean < 0.75 * one, qPrintable(QStringLiteral("%1 vs %2").arg(mean).arg(one)));
+    // No new learning before the refresh time, one after it.
+    for (int k = 0; k < 8; ++k)
+        QVERIFY(!learner.offer(frame(30 + k), true, t += 0.1));
+    t += config.refreshS;
+    bool refreshed = false;
+    for (int k = 0; k < 5 && !refreshed; ++k)
+        refreshed = learner.offer(frame(40 + k), true, t += 0.1);
+    QVERIFY(refreshed);
+    QCOMPARE(learner.learnings(), 2);
+    // Another frame size: the learned table is forgotten.
+    cv::Mat half;
+    cv::resize(frame(50), half, cv::Size(500, 375), 0, 0, cv::INTER_AREA);
+    QVERIFY(!learner.offer(half, true, t += 0.1));
+    QVERIFY(!learner.learned());
+    QVERIFY(!learner.offer(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), true, t));
 }
 
 void TestVision::lowConfidenceIsFlaggedAtTheProfilesThreshold() {
