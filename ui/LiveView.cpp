@@ -103,11 +103,14 @@ void LiveView::paintEvent(QPaintEvent*) {
         const QString grade = d.grade >= 0 && d.grade < gradeNames_.size()
                                   ? gradeNames_[d.grade]
                                   : (d.flags ? tr("flagged") : tr("ungraded"));
-        const QString text = QStringLiteral("%1 %2 mm (%3, %4)")
-                                 .arg(grade)
-                                 .arg(d.diameterMm, 0, 'f', 1)
-                                 .arg(d.tableMm.x(), 0, 'f', 0)
-                                 .arg(d.tableMm.y(), 0, 'f', 0);
+        // Without a scale (an uncalibrated camera) the size is in pixels and there is no place.
+        const QString text =
+            d.located ? QStringLiteral("%1 %2 mm (%3, %4) mm")
+                            .arg(grade)
+                            .arg(d.diameterMm, 0, 'f', 1)
+                            .arg(d.tableMm.x(), 0, 'f', 0)
+                            .arg(d.tableMm.y(), 0, 'f', 0)
+                      : QStringLiteral("%1 %2 px").arg(grade).arg(d.diameterPx, 0, 'f', 0);
         const QSizeF size(fm.horizontalAdvance(text) + 6, fm.height() + 2);
         const bool first = i == frame_.targetIndex;
         shown.insert(first ? shown.begin() : shown.end(), i);

@@ -188,6 +188,13 @@ void SortingLoop::start() {
                                               "camera; finish or close it first"));
         return;
     }
+    if (!detector_.camera().metric) {
+        log(LogLevel::Error,
+            QStringLiteral("start refused: the camera is not calibrated, so fruit can be neither "
+                           "measured in mm nor located on the table; calibrate it (Calibrate "
+                           "camera...) or load a calibration"));
+        return;
+    }
     if (servos_->state() != ServoState::Enabled) {
         log(LogLevel::Error, QStringLiteral("start refused: the arm is %1; connect and enable it "
                                             "first")
@@ -313,8 +320,16 @@ void SortingLoop::setCamera(FrameSource* camera) {
     world_.reset(); // it referred to the old synthetic camera's scene
     camera_ = std::move(owned);
     forgetEmptyTable(); // another camera sees another table
-    if (auto* synthetic = dynamic_cast<SyntheticCameraSource*>(camera_.get()))
+    if (auto* synthetic = dynamic_cast<SyntheticCameraSource*>(camera_.get())) {
         detector_.setCamera(synthetic->camera());
+    } else if (!calibrated_) {
+        // A real camera nobody has calibrated: its frames are described by the generic model
+        // (any size; sizes in pixels) until a calibration comes. Sorting needs one.
+        detector_.setCamera(CameraModel::genericFor(640, 480));
+        log(LogLevel::Warning,
+            QStringLiteral("the camera is not calibrated: fruit are shown in pixels and cannot "
+                           "be sorted until it is (Calibrate camera..., or load a calibration)"));
+    }
     lastDetections_.clear();
     {
         QMutexLocker lock(&statsMutex_);
@@ -368,6 +383,7 @@ bool SortingLoop::setCell(const CellFile& cell) {
 }
 
 void SortingLoop::setCameraModel(const CameraModel& camera) {
+    calibrated_ = true;
     detector_.setCamera(camera);
     log(LogLevel::Info, QStringLiteral("camera model: fc = (%1, %2) px, %3 mm above the table")
                             .arg(camera.fx, 0, 'f', 2)

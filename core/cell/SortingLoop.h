@@ -236,6 +236,7 @@ class SortingLoop : public QObject {
     SimulatedServoController* simServos_ = nullptr;
     std::unique_ptr<CellWorld> world_;
     Detector detector_;
+    bool calibrated_ = false; // a calibration was given (setCameraModel)
     EmptyTableLearner emptyTable_;
     QElapsedTimer emptyTableClock_;
     std::vector<Detection> tableCheck_; // detections without the empty table (see grab)

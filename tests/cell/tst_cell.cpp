@@ -8,8 +8,11 @@
 #include "core/cell/SortingLoop.h"
 #include "core/hw/SimulatedServoController.h"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <QScopeGuard>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
 
@@ -107,6 +110,7 @@ class TestCell : public QObject {
     void releasedFruitLandsInTheBinBelow();
     void startSortsTheWholeTableAndTheStatisticsMatchTheBins();
     void theEmptyTableIsLearnedAndFruitAreSortedAgainstIt();
+    void anUncalibratedCameraShowsPixelsAndDoesNotSort();
     void eachGradeGoesToItsBinWhenGradesShareBins();
     void fruitOutsideEveryGradeStayWithTheReason();
     void eStopStopsASortAtOnceAndNeedsRearming();
@@ -382,6 +386,56 @@ void TestCell::theEmptyTableIsLearnedAndFruitAreSortedAgainstIt() {
     for (const QList<QVariant>& l : logs)
         QVERIFY2(!l.at(1).toString().startsWith(QStringLiteral("empty table not used")),
                  qPrintable(l.at(1).toString()));
+}
+
+void TestCell::anUncalibratedCameraShowsPixelsAndDoesNotSort() {
+    // Photos of a table in a folder, 1280 x 720 (no 4:3 model fits them), and no calibration.
+    QTemporaryDir dir;
+    SceneSpec spec;
+    spec.seed = 5;
+    spec.fruits = 4;
+    SceneRenderer renderer(CameraModel::paper().scaledTo(1280, 960));
+    cv::Mat frame;
+    renderer.render(generateScene(spec, CameraModel::paper().scaledTo(1280, 960)), frame);
+    QVERIFY(cv::imwrite(dir.filePath(QStringLiteral("a.png")).toStdString(),
+                        frame(cv::Rect(0, 120, 1280, 720))));
+    Cell cell(0, 3);
+    QVERIFY(cell.waitServo(ServoState::Enabled));
+    QSignalSpy logs(cell.loop, &SortingLoop::logMessage);
+    QSignalSpy frames(cell.loop, &SortingLoop::liveFrame);
+    cell.call(
+        [l = cell.loop, p = dir.path().toStdString()] { l->setCamera(new ImageFolderSource(p)); });
+    cell.call([l = cell.loop] { l->grabLiveFrame(); });
+    QTRY_VERIFY_WITH_TIMEOUT(frames.count() >= 1, 5000);
+    const LiveFrame live = frames.last().at(0).value<LiveFrame>();
+    QCOMPARE(int(live.detections.size()), 4);
+    for (const Detection& d : live.detections) {
+        QVERIFY(!d.located);
+        QVERIFY(d.diameterPx > 20);
+        QCOMPARE(d.grade, -1);
+    }
+    cell.call([l = cell.loop] { l->start(); });
+    auto said = [&](const QString& start) {
+        for (const QList<QVariant>& l : logs)
+            if (l.at(1).toString().startsWith(start))
+                return true;
+        return false;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(said(QStringLiteral("start refused: the camera is not calibrated")),
+                             5000);
+    QVERIFY(said(QStringLiteral("the camera is not calibrated: fruit are shown in pixels")));
+    QCOMPARE(cell.loop->state(), LoopState::Idle);
+    // With a calibration the same frames are measured in mm.
+    cell.call([l = cell.loop] {
+        CameraModel c = CameraModel::paper().scaledTo(1280, 960);
+        c.cy -= 120; // the middle 720 rows of that sensor
+        c.imageHeight = 720;
+        l->setCameraModel(c);
+        l->grabLiveFrame();
+    });
+    QTRY_VERIFY_WITH_TIMEOUT(frames.last().at(0).value<LiveFrame>().detections.size() == 4 &&
+                                 frames.last().at(0).value<LiveFrame>().detections[0].located,
+                             5000);
 }
 
 void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {
