@@ -357,7 +357,13 @@ void MainWindow::refreshProfiles() {
     std::vector<std::string> folders;
     for (const QString& f : cell_.profileFolders)
         folders.push_back(f.toStdString());
-    grading_->setProfiles(findProfiles(folders), profileName_);
+    std::vector<std::string> skipped;
+    grading_->setProfiles(findProfiles(folders, &skipped), profileName_);
+    for (const std::string& why : skipped)
+        log_->append(LogLevel::Warning,
+                     tr("profile left out: %1 (fix or remove the file; the other profiles and "
+                        "the defaults are in use)")
+                         .arg(QString::fromStdString(why)));
 }
 
 void MainWindow::showGrading() {

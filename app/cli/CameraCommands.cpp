@@ -43,7 +43,8 @@ int runLocate(const QStringList& args) {
         return code;
     const auto u = cmd.number(cmd.positional()[0], QStringLiteral("U"));
     const auto v = u ? cmd.number(cmd.positional()[1], QStringLiteral("V")) : std::nullopt;
-    const auto height = v ? cmd.optionNumber(QStringLiteral("height"), 0.0) : std::nullopt;
+    const auto height =
+        v ? cmd.optionNumber(QStringLiteral("height"), 0.0, -1000, 5000, "mm") : std::nullopt;
     if (!height)
         return kExitUsage;
     if (!insideImage(*camera, *u, *v))
@@ -93,7 +94,9 @@ int runGrade(const QStringList& args) {
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     if (!cmd.isSet(QStringLiteral("pixels")))
         return cmd.usageError(QStringLiteral("--pixels N is required"));
-    const auto pixels = cmd.number(cmd.value(QStringLiteral("pixels")), QStringLiteral("--pixels"));
+    // At most the largest image read (InputLimits::kImagePixels).
+    const auto pixels =
+        cmd.number(cmd.value(QStringLiteral("pixels")), QStringLiteral("--pixels"), 0, 120e6, "px");
     if (!pixels)
         return kExitUsage;
     if (*pixels <= 0)

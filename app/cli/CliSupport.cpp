@@ -108,6 +108,27 @@ std::optional<double> Command::optionNumber(const QString& option, double fallba
     return number(parser_.value(option), QStringLiteral("--") + option);
 }
 
+std::optional<double> Command::number(const QString& text, const QString& what, double lo,
+                                      double hi, const char* unit) {
+    const auto v = number(text, what);
+    if (v && (*v < lo || *v > hi)) {
+        usageError(QStringLiteral("%1 is %2; it must be within %3 to %4 %5")
+                       .arg(what, text)
+                       .arg(lo)
+                       .arg(hi)
+                       .arg(QLatin1String(unit)));
+        return std::nullopt;
+    }
+    return v;
+}
+
+std::optional<double> Command::optionNumber(const QString& option, double fallback, double lo,
+                                            double hi, const char* unit) {
+    if (!parser_.isSet(option))
+        return fallback;
+    return number(parser_.value(option), QStringLiteral("--") + option, lo, hi, unit);
+}
+
 int Command::usageError(const QString& message) {
     print(stderr, QStringLiteral("sorter-cli %1: %2\nusage: %3\n(see sorter-cli %1 --help)\n")
                       .arg(name_, message, synopsis_));

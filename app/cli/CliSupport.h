@@ -37,6 +37,12 @@ class Command {
     // Number parsing with a usage error that names the argument.
     std::optional<double> number(const QString& text, const QString& what);
     std::optional<double> optionNumber(const QString& option, double fallback);
+    // The same within a physical range [lo, hi] (`unit` for the message); outside, a usage
+    // error that states the range.
+    std::optional<double> number(const QString& text, const QString& what, double lo, double hi,
+                                 const char* unit);
+    std::optional<double> optionNumber(const QString& option, double fallback, double lo, double hi,
+                                       const char* unit);
 
     int usageError(const QString& message);
     // A reported failure: exit 1, with "error" (and any extra keys) in the JSON.

@@ -56,7 +56,7 @@ int runFk(const QStringList& args) {
     QJsonArray qDeg; // echoed as given, not through a radian round trip
     const QStringList pos = cmd.positional();
     for (int i = 0; i < kArmJoints; ++i) {
-        const auto v = cmd.number(pos[i], QStringLiteral("Q%1").arg(i + 1));
+        const auto v = cmd.number(pos[i], QStringLiteral("Q%1").arg(i + 1), -360, 360, "deg");
         if (!v)
             return kExitUsage;
         q[i] = degToRad(*v);
@@ -130,12 +130,12 @@ int runIk(const QStringList& args) {
     IkRequest req;
     const QStringList pos = cmd.positional();
     for (int i = 0; i < 3; ++i) {
-        const auto v = cmd.number(pos[i], QString(QLatin1Char("XYZ"[i])));
+        const auto v = cmd.number(pos[i], QString(QLatin1Char("XYZ"[i])), -5000, 5000, "mm");
         if (!v)
             return kExitUsage;
         req.positionMm[i] = *v;
     }
-    const auto pitch = cmd.optionNumber(QStringLiteral("pitch"), -90.0);
+    const auto pitch = cmd.optionNumber(QStringLiteral("pitch"), -90.0, -180, 180, "deg");
     if (!pitch)
         return kExitUsage;
     req.pitchRad = degToRad(*pitch);
@@ -157,8 +157,8 @@ int runIk(const QStringList& args) {
         if (parts.size() != kArmJoints)
             return cmd.usageError(QStringLiteral("--current takes four angles: Q1,Q2,Q3,Q4"));
         for (int i = 0; i < kArmJoints; ++i) {
-            const auto v =
-                cmd.number(parts[i].trimmed(), QStringLiteral("--current Q%1").arg(i + 1));
+            const auto v = cmd.number(parts[i].trimmed(),
+                                      QStringLiteral("--current Q%1").arg(i + 1), -360, 360, "deg");
             if (!v)
                 return kExitUsage;
             current[i] = degToRad(*v);

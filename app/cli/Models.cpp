@@ -45,8 +45,8 @@ std::optional<ArmModel> armFromOptions(Command& cmd, int& exitCode) {
 }
 
 std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode) {
-    const auto height =
-        cmd.optionNumber(QStringLiteral("camera-height"), CameraModel::kDefaultHeightMm);
+    const auto height = cmd.optionNumber(QStringLiteral("camera-height"),
+                                         CameraModel::kDefaultHeightMm, 0, 10000, "mm");
     if (!height) {
         exitCode = kExitUsage;
         return std::nullopt;

@@ -7,7 +7,13 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
+
 namespace sorter {
+
+namespace {
+constexpr double kMaxLinkMm = 2000; // |a|, |d| of a D-H row: a 2 m link is no desk arm
+} // namespace
 
 Result<ArmModel> loadArmModel(const std::string& path) {
     cv::FileStorage fs;
@@ -31,10 +37,11 @@ Result<ArmModel> loadArmModel(const std::string& path) {
             double a, d, alpha, offset;
             if (!row.isMap())
                 return Result<ArmModel>::failure(where + ": must be a mapping");
-            if (!yaml::number(row, "a_mm", a, where, err) ||
-                !yaml::number(row, "d_mm", d, where, err) ||
-                !yaml::number(row, "alpha_deg", alpha, where, err) ||
-                !yaml::number(row, "theta_offset_deg", offset, where, err))
+            // A desk arm's links are a few hundred mm; angles within a turn either way.
+            if (!yaml::numberIn(row, "a_mm", -kMaxLinkMm, kMaxLinkMm, "mm", a, where, err) ||
+                !yaml::numberIn(row, "d_mm", -kMaxLinkMm, kMaxLinkMm, "mm", d, where, err) ||
+                !yaml::numberIn(row, "alpha_deg", -360, 360, "deg", alpha, where, err) ||
+                !yaml::numberIn(row, "theta_offset_deg", -360, 360, "deg", offset, where, err))
                 return Result<ArmModel>::failure(err);
             arm.dh[i] = {a, d, degToRad(alpha), degToRad(offset)};
             ++i;
@@ -50,6 +57,10 @@ Result<ArmModel> loadArmModel(const std::string& path) {
             if (!yaml::numbers(pair, 2, v, path + ": joint_limits_deg " + std::to_string(i + 1),
                                err))
                 return Result<ArmModel>::failure(err);
+            if (std::abs(v[0]) > 360 || std::abs(v[1]) > 360)
+                return Result<ArmModel>::failure(path + ": joint_limits_deg " +
+                                                 std::to_string(i + 1) +
+                                                 ": each limit must be within -360 to 360 deg");
             arm.limits[i] = {degToRad(v[0]), degToRad(v[1])};
             ++i;
         }
@@ -59,9 +70,9 @@ Result<ArmModel> loadArmModel(const std::string& path) {
         if (!pitch.isMap())
             return Result<ArmModel>::failure(where + ": must be a mapping with min, max and step");
         double lo, hi, step;
-        if (!yaml::number(pitch, "min", lo, where, err) ||
-            !yaml::number(pitch, "max", hi, where, err) ||
-            !yaml::number(pitch, "step", step, where, err))
+        if (!yaml::numberIn(pitch, "min", -180, 180, "deg", lo, where, err) ||
+            !yaml::numberIn(pitch, "max", -180, 180, "deg", hi, where, err) ||
+            !yaml::numberIn(pitch, "step", 0.01, 90, "deg", step, where, err))
             return Result<ArmModel>::failure(err);
         arm.pitchSearchMinRad = degToRad(lo);
         arm.pitchSearchMaxRad = degToRad(hi);

@@ -10,6 +10,7 @@ add_library(sorter_io STATIC
   ProfileFile.h ProfileFile.cpp
   CellFile.h CellFile.cpp
   ImageFile.h ImageFile.cpp
+  InputFile.h InputFile.cpp
   YamlNodes.h YamlNodes.cpp
 )
 # EXIF (orientation, focal length) of photos read from files.

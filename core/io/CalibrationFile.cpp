@@ -71,12 +71,22 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
         if (!yaml::integer(root, "image_width", r.imageWidth, path, err) ||
             !yaml::integer(root, "image_height", r.imageHeight, path, err))
             return Result<CalibrationRecord>::failure(err);
-        cv::Mat K, D;
-        root["camera_matrix"] >> K;
-        root["distortion_coefficients"] >> D;
-        if (K.rows != 3 || K.cols != 3)
+        if (r.imageWidth < 16 || r.imageHeight < 16 || r.imageWidth > 30000 ||
+            r.imageHeight > 30000)
             return Result<CalibrationRecord>::failure(
-                path + ": missing or malformed 'camera_matrix' (3 x 3)");
+                path + ": image_width and image_height must be within 16 to 30000 px");
+        cv::Mat K, D;
+        if (!yaml::matrix(root, "camera_matrix", 3, 3, 3, false, K, path, err))
+            return Result<CalibrationRecord>::failure(err);
+        // (k1, k2, p1, p2[, k3]) as a row or a column.
+        const cv::FileNode dn = root["distortion_coefficients"];
+        const bool column = dn.isMap() && dn["cols"].isInt() && int(dn["cols"]) == 1;
+        if (column
+                ? !yaml::matrix(root, "distortion_coefficients",
+                                int(dn["rows"]) >= 4 && int(dn["rows"]) <= 5 ? int(dn["rows"]) : 5,
+                                1, 1, false, D, path, err)
+                : !yaml::matrix(root, "distortion_coefficients", 1, -1, 5, false, D, path, err))
+            return Result<CalibrationRecord>::failure(err);
         if (D.total() < 4 || D.total() > 5)
             return Result<CalibrationRecord>::failure(
                 path + ": 'distortion_coefficients' must hold 4 or 5 numbers "
@@ -114,8 +124,13 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
                 v["rms_px"].isReal() || v["rms_px"].isInt() ? v["rms_px"].real() : 0.0);
         }
         cv::Mat R, t;
-        root["R_cam_table"] >> R;
-        root["t_cam_table_mm"] >> t;
+        if (!yaml::matrix(root, "R_cam_table", 3, 3, 3, true, R, path, err))
+            return Result<CalibrationRecord>::failure(err);
+        const cv::FileNode tn = root["t_cam_table_mm"];
+        const bool tColumn = tn.isMap() && tn["cols"].isInt() && int(tn["cols"]) == 1;
+        if (!yaml::matrix(root, "t_cam_table_mm", tColumn ? 3 : 1, tColumn ? 1 : 3, 3, true, t,
+                          path, err))
+            return Result<CalibrationRecord>::failure(err);
         if (!R.empty() || !t.empty()) {
             if (R.rows != 3 || R.cols != 3 || t.total() != 3)
                 return Result<CalibrationRecord>::failure(

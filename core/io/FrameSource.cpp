@@ -2,6 +2,7 @@
 #include "FrameSource.h"
 
 #include "ImageFile.h"
+#include "InputFile.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -57,10 +58,18 @@ bool VideoCaptureSource::open() {
     close();
     setNotes({}, {});
     bool ok = false;
+    if (deviceIndex_ < 0 && !isDevice()) {
+        // A file: refused by type and size first; then FFmpeg alone, so that no camera backend
+        // (gphoto2) is probed for it.
+        if (const std::string e = checkInputFile(path_, InputKind::Video); !e.empty()) {
+            setState(SourceState::Failed, describe() + ": " + e);
+            return false;
+        }
+    }
     try {
         ok = deviceIndex_ >= 0 ? capture_.open(deviceIndex_, cv::CAP_V4L2)
              : isDevice()      ? capture_.open(path_, cv::CAP_V4L2)
-                               : capture_.open(path_);
+                               : capture_.open(path_, cv::CAP_FFMPEG);
     } catch (const cv::Exception& e) {
         setState(SourceState::Failed, describe() + ": " + e.err);
         return false;
@@ -162,7 +171,8 @@ bool ImageFolderSource::open() {
     static const std::vector<std::string> kExtensions{".png", ".jpg", ".jpeg",
                                                       ".bmp", ".tif", ".tiff"};
     for (const auto& entry : std::filesystem::directory_iterator(folder_, ec)) {
-        if (!entry.is_regular_file())
+        std::error_code typeError;
+        if (!entry.is_regular_file(typeError))
             continue;
         std::string ext = entry.path().extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(),

@@ -2,14 +2,14 @@
 #include "ImageFile.h"
 
 #include "AtomicFile.h"
+#include "InputFile.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <libexif/exif-data.h>
 
-#include <fstream>
-#include <iterator>
+#include <cstdlib>
 #include <memory>
 
 namespace sorter {
@@ -79,14 +79,22 @@ void applyExifOrientation(cv::Mat& image, int orientation) {
 }
 
 Result<cv::Mat> readImage8Bit(const std::string& path, ImageInfo* info) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return Result<cv::Mat>::failure(
-            path + ": cannot open the file (does it exist and is it readable?)");
-    const std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
+    // OpenCV's own limit on decoded pixels, for the formats whose headers are not read here
+    // (TIFF, WebP, ...): read once, at its first decode, unless the environment sets it.
+    static const bool limited = [] {
+        ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", std::to_string(InputLimits::kImagePixels).c_str(),
+                 0);
+        return true;
+    }();
+    (void)limited;
+    const Result<std::vector<unsigned char>> read = readInputFile(path, InputKind::Image);
+    if (!read)
+        return Result<cv::Mat>::failure(read.error());
+    const std::vector<uchar>& bytes = read.value();
     if (bytes.empty())
         return Result<cv::Mat>::failure(path + ": the file is empty");
+    if (const std::string e = checkImageHeader(readImageHeader(bytes), path); !e.empty())
+        return Result<cv::Mat>::failure(e);
     cv::Mat image;
     const ImageInfo exif = readImageInfo(bytes);
     try {

@@ -127,7 +127,7 @@ std::string saveProfile(const Profile& p, const std::string& path) {
 }
 
 std::vector<std::pair<std::string, std::string>>
-findProfiles(const std::vector<std::string>& folders) {
+findProfiles(const std::vector<std::string>& folders, std::vector<std::string>* skipped) {
     std::map<std::string, std::string> byName;
     for (const std::string& folder : folders) {
         std::error_code ec;
@@ -138,6 +138,8 @@ findProfiles(const std::vector<std::string>& folders) {
             const Result<Profile> p = loadProfile(entry.path().string());
             if (p)
                 byName[p->name] = entry.path().string();
+            else if (skipped)
+                skipped->push_back(p.error());
         }
     }
     return {byName.begin(), byName.end()};

@@ -35,8 +35,10 @@ struct Profile {
 Result<Profile> loadProfile(const std::string& path);
 // Writes the profile and its grade table (`<stem>-grades.yaml` beside it), both atomically.
 std::string saveProfile(const Profile& profile, const std::string& path);
-// The profiles (*.yaml with a 'fruit' key) in these folders, by name; later folders win.
+// The profiles (*.yaml with a 'fruit' key) in these folders, by name; later folders win. A file
+// that cannot be read as a profile is left out; with `skipped`, its reason is added there.
 std::vector<std::pair<std::string, std::string>>
-findProfiles(const std::vector<std::string>& folders); // (name, path)
+findProfiles(const std::vector<std::string>& folders,
+             std::vector<std::string>* skipped = nullptr); // (name, path)
 
 } // namespace sorter

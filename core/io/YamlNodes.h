@@ -22,6 +22,15 @@ bool integer(const cv::FileNode& parent, const char* key, int& out, const std::s
              std::string& error);
 bool text(const cv::FileNode& parent, const char* key, std::string& out, const std::string& where,
           std::string& error);
+// A required number within [lo, hi] (`unit` for the message: "mm", "deg").
+bool numberIn(const cv::FileNode& parent, const char* key, double lo, double hi, const char* unit,
+              double& out, const std::string& where, std::string& error);
+// An OpenCV matrix node (`!!opencv-matrix`) read only when its declared rows and cols are
+// `rows` x `cols` (a `cols` of -1: any from 1 to `maxCols`): a file that declares 99999999999 rows
+// is refused before OpenCV allocates for it. An absent key leaves `out` empty and returns true
+// only when `optional`.
+bool matrix(const cv::FileNode& parent, const char* key, int rows, int cols, int maxCols,
+            bool optional, cv::Mat& out, const std::string& where, std::string& error);
 // A sequence of exactly `count` numbers (count < 0: any length >= 1).
 bool numbers(const cv::FileNode& node, int count, std::vector<double>& out,
              const std::string& where, std::string& error);

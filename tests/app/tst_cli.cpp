@@ -10,8 +10,10 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+
 #include <QTemporaryDir>
 #include <QtTest>
+#include <sys/stat.h>
 
 using namespace sorter;
 
@@ -270,6 +272,13 @@ void TestCli::badUsageExitsTwo_data() {
     QTest::newRow("bad size") << QStringList{"locate", "1", "2", "--size", "big"};
     QTest::newRow("size of another aspect")
         << QStringList{"locate", "1", "2", "--size", "1920x1080"};
+    // Out of their physical ranges (before: accepted, fk printed 9.25e307 mm, "large").
+    QTest::newRow("fk joint 1e308") << QStringList{"fk", "1e308", "0", "0", "0"};
+    QTest::newRow("ik target 1e9 mm") << QStringList{"ik", "1e9", "0", "0"};
+    QTest::newRow("locate height -1e9") << QStringList{"locate", "500", "300", "--height", "-1e9"};
+    QTest::newRow("grade 1e20 pixels") << QStringList{"grade", "--pixels", "99999999999999999999"};
+    QTest::newRow("camera 1e9 mm high")
+        << QStringList{"locate", "500", "300", "--camera-height", "1e9"};
 }
 
 void TestCli::badUsageExitsTwo() {
@@ -411,6 +420,21 @@ void TestCli::detectRefusesBadImages() {
     Run r = cli({"detect", corrupt, "--json"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY(r.json().value("error").toString().contains(corrupt));
+    // A directory, a device and a FIFO are refused by what they are, at once: before, they gave
+    // "internal error", grew past 1 GB, or blocked for ever.
+    QCOMPARE(::mkfifo(dir.filePath("pipe.png").toLocal8Bit().constData(), 0600), 0);
+    for (const auto& [path, says] :
+         {std::pair{dir.path(), QStringLiteral("is a directory, not an image")},
+          std::pair{QStringLiteral("/dev/zero"), QStringLiteral("is a character device")},
+          std::pair{dir.filePath("pipe.png"), QStringLiteral("is a FIFO")}}) {
+        r = cli({"detect", path, "--json"});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.json().value("error").toString().contains(says), r.out.constData());
+        r = cli({"fk", "0", "0", "0", "0", "--arm", path, "--json"});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.json().value("error").toString().contains(path), r.out.constData());
+        QVERIFY(!r.err.contains("internal error"));
+    }
     r = cli({"detect", dir.filePath("missing.png"), "--json"});
     QCOMPARE(r.exitCode, 1);
     QVERIFY(r.json().value("error").toString().contains(QLatin1String("cannot open")));

@@ -2,9 +2,13 @@
 // round-trip and are atomic; malformed files are refused with a reason that names the problem.
 #include "core/Angles.h"
 #include "core/io/ArmModelFile.h"
+#include "core/io/CalibrationFile.h"
 #include "core/io/CellFile.h"
 #include "core/io/GradeTableFile.h"
+#include "core/io/InputFile.h"
 #include "core/io/ProfileFile.h"
+
+#include <sys/stat.h>
 
 #include <QDir>
 #include <QFile>
@@ -79,6 +83,10 @@ class TestConfigFiles : public QObject {
     void gradeTableBins();
     void malformedGradeTablesAreRefused();
     void failedSaveLeavesNothingBehind();
+    void everyReaderRefusesWhatIsNotARegularFile();
+    void everyReaderRefusesOversizeNulAndDuplicateKeys();
+    void aProfileWhoseGradeTableIsAFolderIsLeftOutWithItsReason();
+    void valuesOutsideTheirPhysicalRangeAreRefusedWithTheRange();
 };
 
 void TestConfigFiles::shippedArmIsThePaperArm() {
@@ -458,6 +466,166 @@ void TestConfigFiles::cellFileRoundTripAndRefusals() {
         QVERIFY(!r.ok());
         QVERIFY2(QString::fromStdString(r.error()).contains(QLatin1String(k.expected)),
                  r.error().c_str());
+    }
+}
+
+namespace {
+
+// Every YAML reader, by name, on one path.
+std::vector<std::pair<std::string, std::string>> readAll(const std::string& path) {
+    const ArmModel arm = ArmModel::paper();
+    std::vector<std::pair<std::string, std::string>> out;
+    auto add = [&](const char* name, const auto& r) {
+        out.emplace_back(name, r.ok() ? std::string() : r.error());
+    };
+    add("arm", loadArmModel(path));
+    add("calibration", loadCalibration(path));
+    add("cell", loadCellFile(path, arm));
+    add("grade table", loadGradeTable(path));
+    add("profile", loadProfile(path));
+    return out;
+}
+
+std::string readFile(const std::string& path) {
+    QFile f(QString::fromStdString(path));
+    if (!f.open(QIODevice::ReadOnly))
+        qFatal("cannot read %s", path.c_str());
+    return f.readAll().toStdString();
+}
+
+void writeFile(const QString& path, const std::string& text) {
+    QFile f(path);
+    if (!f.open(QIODevice::WriteOnly) ||
+        f.write(text.data(), qint64(text.size())) != qint64(text.size()))
+        qFatal("cannot write %s", qPrintable(path));
+}
+
+} // namespace
+
+void TestConfigFiles::everyReaderRefusesWhatIsNotARegularFile() {
+    // Before: a directory threw std::ios_base::failure out of every reader (the GUI aborted at
+    // start), /dev/zero grew past 1 GB, a FIFO blocked for ever.
+    QTemporaryDir dir;
+    const std::string fifo = dir.filePath(QStringLiteral("pipe.yaml")).toStdString();
+    QCOMPARE(::mkfifo(fifo.c_str(), 0600), 0);
+    const struct {
+        std::string path, says;
+    } cases[] = {
+        {dir.path().toStdString(), "is a directory"},
+        {"/dev/zero", "is a character device"},
+        {fifo, "is a FIFO"},
+        {dir.filePath(QStringLiteral("missing.yaml")).toStdString(), "No such file or directory"}};
+    for (const auto& c : cases)
+        for (const auto& [reader, error] : readAll(c.path))
+            QVERIFY2(error.find(c.path) != std::string::npos &&
+                         error.find(c.says) != std::string::npos,
+                     (reader + " on " + c.path + ": " + error).c_str());
+}
+
+void TestConfigFiles::everyReaderRefusesOversizeNulAndDuplicateKeys() {
+    QTemporaryDir dir;
+    const std::string arm = readFile(kResources + "/arm/paper.yaml");
+    // Too large: the shipped file padded with a comment past the limit.
+    const QString big = dir.filePath(QStringLiteral("big.yaml"));
+    writeFile(big, arm + "\n#" + std::string(InputLimits::kYamlBytes, 'x') + "\n");
+    for (const auto& [reader, error] : readAll(big.toStdString()))
+        QVERIFY2(error.find("is read only up to 2.0 MB") != std::string::npos,
+                 (reader + ": " + error).c_str());
+    // A NUL byte, which ended the file silently for the parser.
+    const QString nul = dir.filePath(QStringLiteral("nul.yaml"));
+    std::string withNul = arm;
+    withNul.insert(withNul.find("servo_count"), 1, '\0');
+    writeFile(nul, withNul);
+    for (const auto& [reader, error] : readAll(nul.toStdString()))
+        QVERIFY2(error.find("a NUL byte at line") != std::string::npos,
+                 (reader + ": " + error).c_str());
+    // A key given twice, at the top and nested in a sequence's mapping.
+    const QString dup = dir.filePath(QStringLiteral("dup.yaml"));
+    writeFile(dup, "%YAML:1.0\nname: a\nname: b\n");
+    for (const auto& [reader, error] : readAll(dup.toStdString()))
+        QVERIFY2(error.find("the key 'name' is given twice") != std::string::npos,
+                 (reader + ": " + error).c_str());
+    std::string nested = readFile(kResources + "/grades/three-class.yaml");
+    const auto at = nested.find("min_mm: 0.,");
+    QVERIFY(at != std::string::npos);
+    nested.insert(at, "min_mm: 1., "); // in the first grade's mapping
+    const QString dupNested = dir.filePath(QStringLiteral("dup-nested.yaml"));
+    writeFile(dupNested, nested);
+    const Result<GradeTable> t = loadGradeTable(dupNested.toStdString());
+    QVERIFY(!t);
+    QVERIFY2(t.error().find("the key 'grades.0.min_mm' is given twice") != std::string::npos,
+             t.error().c_str());
+    // The shipped files themselves pass.
+    QVERIFY(loadGradeTable(kResources + "/grades/three-class.yaml").ok());
+    QVERIFY(loadArmModel(kResources + "/arm/paper.yaml").ok());
+}
+
+void TestConfigFiles::aProfileWhoseGradeTableIsAFolderIsLeftOutWithItsReason() {
+    // The profile that aborted every start of sorter: grade_table: .
+    QTemporaryDir dir;
+    std::string profile = readFile(kResources + "/profiles/tomato.yaml");
+    const auto key = profile.find("grade_table:");
+    QVERIFY(key != std::string::npos);
+    profile.replace(key, profile.find('\n', key) - key, "grade_table: .");
+    writeFile(dir.filePath(QStringLiteral("mine.yaml")), profile);
+    std::vector<std::string> skipped;
+    const auto found = findProfiles({kResources + "/profiles", dir.path().toStdString()}, &skipped);
+    QCOMPARE(found.size(), std::size_t(2)); // the shipped tomato and orange
+    QCOMPARE(skipped.size(), std::size_t(1));
+    QVERIFY2(skipped[0].find("is a directory") != std::string::npos, skipped[0].c_str());
+}
+
+void TestConfigFiles::valuesOutsideTheirPhysicalRangeAreRefusedWithTheRange() {
+    QTemporaryDir dir;
+    const std::string arm = readFile(kResources + "/arm/paper.yaml");
+    auto armWith = [&](const std::string& from, const std::string& to) {
+        std::string text = arm;
+        const auto at = text.find(from);
+        if (at == std::string::npos)
+            qFatal("no '%s' in the arm file", from.c_str());
+        text.replace(at, from.size(), to);
+        const QString path = dir.filePath(QStringLiteral("arm.yaml"));
+        writeFile(path, text);
+        const Result<ArmModel> r = loadArmModel(path.toStdString());
+        return r.ok() ? std::string("accepted") : r.error();
+    };
+    // Before: fk printed 9.25e307 mm for a_mm 1e308.
+    QVERIFY(armWith("a_mm: 80.", "a_mm: 1e308")
+                .find("'a_mm' is 1e+308; it must be within -2000 "
+                      "to 2000 mm") != std::string::npos);
+    QVERIFY(armWith("alpha_deg: 0.", "alpha_deg: 400.").find("-360 to 360 deg") !=
+            std::string::npos);
+    QVERIFY(armWith("step: 1.", "step: 0.").find("'step' is 0") != std::string::npos);
+    // A whole number past 32 bits, which OpenCV wraps silently (99999999999 -> 1215752191;
+    // 4294967306 -> 10 would have passed every range).
+    QVERIFY(armWith("theta_offset_deg: 0.", "theta_offset_deg: 4294967306")
+                .find("line 8: the whole number 4294967306 is too large") != std::string::npos);
+    QCOMPARE(armWith("a_mm: 80.", "a_mm: 80."), std::string("accepted"));
+    // A calibration whose matrix declares 99999999999 rows asked OpenCV for 29 GB; one that
+    // declares 300000 rows with 9 numbers is refused by its declared shape.
+    CalibrationRecord rec;
+    rec.imageWidth = 1000;
+    rec.imageHeight = 750;
+    rec.fx = rec.fy = 900;
+    rec.cx = 499.5;
+    rec.cy = 374.5;
+    const std::string calib = dir.filePath(QStringLiteral("c.yaml")).toStdString();
+    QCOMPARE(saveCalibration(rec, calib), std::string());
+    QVERIFY(loadCalibration(calib).ok());
+    const std::string text = readFile(calib);
+    const auto rows = text.find("rows: 3");
+    QVERIFY(rows != std::string::npos);
+    for (const auto& [declared, says] :
+         {std::pair{std::string("rows: 99999999999"), std::string("too large to be read exactly")},
+          std::pair{std::string("rows: 300000"),
+                    std::string("'camera_matrix' must be 3 x 3 (the file declares 300000 x 3")}}) {
+        std::string bad = text;
+        bad.replace(rows, 7, declared);
+        const QString path = dir.filePath(QStringLiteral("bad.yaml"));
+        writeFile(path, bad);
+        const Result<CalibrationRecord> r = loadCalibration(path.toStdString());
+        QVERIFY(!r);
+        QVERIFY2(r.error().find(says) != std::string::npos, r.error().c_str());
     }
 }
 

@@ -3,13 +3,16 @@
 #include "core/io/CameraControls.h"
 #include "core/io/FrameSource.h"
 #include "core/io/ImageFile.h"
+#include "core/io/InputFile.h"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <linux/videodev2.h>
 
 #include <map>
+#include <sys/stat.h>
 
 #include <QFile>
 #include <QTemporaryDir>
@@ -122,6 +125,8 @@ class TestFrameSources : public QObject {
     void lockWarnsForWhatTheCameraCannotLock();
     void noLockLeavesTheCameraAutomatic();
     void aNodeThatIsNotV4l2IsReportedNotLocked();
+    void imagesAreReadOnlyFromRegularCompleteFilesOfSaneSize();
+    void aVideoThatIsNoFileIsRefusedWithoutProbingCameras();
 };
 
 void TestFrameSources::imageFolderPlaysInNameOrderAndLoops() {
@@ -335,6 +340,84 @@ void TestFrameSources::aNodeThatIsNotV4l2IsReportedNotLocked() {
     std::string error;
     QVERIFY(!missing.set(V4L2_CID_GAIN, 1, error));
     QVERIFY(!error.empty());
+}
+
+void TestFrameSources::imagesAreReadOnlyFromRegularCompleteFilesOfSaneSize() {
+    QTemporaryDir dir;
+    auto path = [&](const char* name) {
+        return dir.filePath(QString::fromLatin1(name)).toStdString();
+    };
+    auto refused = [](const std::string& p, const std::string& says) {
+        const Result<cv::Mat> r = readColorImage(p);
+        if (r.ok())
+            return std::string("read: ") + p;
+        return r.error().find(says) != std::string::npos ? std::string() : r.error();
+    };
+    // Not regular files: before, a directory threw out of the reader, /dev/zero grew past 1 GB
+    // and a FIFO blocked for ever.
+    QCOMPARE(::mkfifo(path("pipe.jpg").c_str(), 0600), 0);
+    QCOMPARE(refused(dir.path().toStdString(), "is a directory, not an image"), std::string());
+    QCOMPARE(refused("/dev/zero", "is a character device"), std::string());
+    QCOMPARE(refused(path("pipe.jpg"), "is a FIFO"), std::string());
+    // Truncated: a JPEG cut short decoded to a grey-bottomed frame and "0 fruit"; a PNG too.
+    cv::Mat photo(480, 640, CV_8UC3);
+    cv::randu(photo, cv::Scalar::all(0), cv::Scalar::all(255));
+    for (const char* ext : {".jpg", ".png"}) {
+        std::vector<uchar> bytes;
+        QVERIFY(cv::imencode(ext, photo, bytes));
+        const std::string whole = path("whole") + ext, cut = path("cut") + ext;
+        QVERIFY(cv::imwrite(whole, photo));
+        QFile f(QString::fromStdString(cut));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(reinterpret_cast<const char*>(bytes.data()), qint64(bytes.size() * 6 / 10));
+        f.close();
+        QVERIFY2(readColorImage(whole).ok(), whole.c_str());
+        QCOMPARE(refused(cut, "file is truncated (its data stops before the image's end)"),
+                 std::string());
+    }
+    // Huge: the header says 20000 x 20000, refused before any decoding (it took 1.2-1.7 GB and
+    // 15 s to be decoded first).
+    {
+        std::vector<uchar> png;
+        QVERIFY(cv::imencode(".png", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), png));
+        auto put32 = [&](std::size_t at, std::uint32_t v) {
+            for (int k = 0; k < 4; ++k)
+                png[at + std::size_t(k)] = uchar(v >> (24 - 8 * k));
+        };
+        put32(16, 20000); // IHDR width and height (the CRC no longer matches: no decoder reads it)
+        put32(20, 20000);
+        QFile f(QString::fromStdString(path("huge.png")));
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(reinterpret_cast<const char*>(png.data()), qint64(png.size()));
+        f.close();
+        QCOMPARE(refused(path("huge.png"), "the image is 20000 x 20000; at most 120 megapixels"),
+                 std::string());
+        const ImageHeader h = readImageHeader(png);
+        QCOMPARE(h.format, std::string("png"));
+        QCOMPARE(h.width, 20000);
+        QVERIFY(h.complete);
+    }
+    // The header reader agrees with the encoder on every format it reads.
+    for (const char* ext : {".jpg", ".png", ".bmp"}) {
+        std::vector<uchar> bytes;
+        QVERIFY(cv::imencode(ext, photo, bytes));
+        const ImageHeader h = readImageHeader(bytes);
+        QVERIFY2(h.width == 640 && h.height == 480 && h.complete, ext);
+    }
+}
+
+void TestFrameSources::aVideoThatIsNoFileIsRefusedWithoutProbingCameras() {
+    QTemporaryDir dir;
+    VideoCaptureSource folder(dir.path().toStdString());
+    QVERIFY(!folder.open());
+    QVERIFY2(folder.message().find("is a directory, not a video") != std::string::npos,
+             folder.message().c_str());
+    VideoCaptureSource zero("/dev/zero"); // a device path: V4L2, not a file
+    QVERIFY(!zero.open());
+    VideoCaptureSource missing(dir.filePath(QStringLiteral("clip.avi")).toStdString());
+    QVERIFY(!missing.open());
+    QVERIFY2(missing.message().find("No such file or directory") != std::string::npos,
+             missing.message().c_str());
 }
 
 QTEST_GUILESS_MAIN(TestFrameSources)
