@@ -6,6 +6,12 @@
 #include <QSerialPort>
 #include <QThread>
 
+#include <cerrno>
+#include <cstring>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -156,6 +162,8 @@ Ssc32Controller::Io Ssc32Controller::ask(const std::string& command, ssc32::Repl
     while (rx_.size() < staleBytes_ && stale.elapsed() < s_.replyTimeoutMs)
         if (pump(1, error) == Io::Failed)
             return Io::Failed;
+    if (rx_.size() < staleBytes_ && pump(0, error) == Io::Failed) // a late wake-up: look again
+        return Io::Failed;
     if (rx_.size() < staleBytes_) {
         staleBytes_ = 0;
         error = QStringLiteral("no answer from the controller on %1 within %2 ms (to Q): check "
@@ -195,6 +203,13 @@ Ssc32Controller::Io Ssc32Controller::ask(const std::string& command, ssc32::Repl
             return Io::Interrupted;
         }
         if (t.elapsed() >= s_.replyTimeoutMs) {
+            // This thread may have woken late on a busy machine: what has arrived by now counts
+            // before the board is called silent.
+            const std::size_t had = rx_.size();
+            if (pump(0, error) == Io::Failed)
+                return Io::Failed;
+            if (rx_.size() > had)
+                continue;
             error = QStringLiteral("no answer from the controller on %1 within %2 ms (to %3%4): "
                                    "check power, cable and baud rate (%5), then Reconnect")
                         .arg(s_.portName)
@@ -228,6 +243,20 @@ std::optional<ServoPulses> Ssc32Controller::readPulses(QString& error) {
     return p;
 }
 
+void Ssc32Controller::raiseThreadPriority() {
+    // A late thread of ours must not be taken for a dead board: the serial thread runs at nice
+    // -5 where the process may raise it (root, CAP_SYS_NICE); elsewhere it stays as it is.
+    if (priorityTried_)
+        return;
+    priorityTried_ = true;
+    errno = 0;
+    if (::setpriority(PRIO_PROCESS, pid_t(::syscall(SYS_gettid)), -5) != 0)
+        priorityNote_ = QStringLiteral("the serial thread keeps its priority (%1)")
+                            .arg(QString::fromLocal8Bit(std::strerror(errno)));
+    else
+        priorityNote_ = QStringLiteral("the serial thread runs at nice -5");
+}
+
 void Ssc32Controller::connectController() {
     closePort();
     if (const std::string bad = s_.map.validate(); !bad.empty()) {
@@ -236,6 +265,7 @@ void Ssc32Controller::connectController() {
             QStringLiteral("the servo map is unusable: %1").arg(QString::fromStdString(bad)));
         return;
     }
+    raiseThreadPriority();
     port_ = new QSerialPort(this); // created here, in the thread that uses it
     port_->setPortName(s_.portName);
     port_->setBaudRate(s_.baudRate);
@@ -279,9 +309,10 @@ void Ssc32Controller::connectController() {
     segFrom_ = segTo_ = *p;
     moving_ = false;
     publishPulses(*p);
-    publishState(ServoState::Connected, QStringLiteral("%1 on %2 at %3 baud")
+    publishState(ServoState::Connected, QStringLiteral("%1 on %2 at %3 baud (%4)")
                                             .arg(QString::fromStdString(ver.version), s_.portName)
-                                            .arg(s_.baudRate));
+                                            .arg(s_.baudRate)
+                                            .arg(priorityNote_));
 }
 
 void Ssc32Controller::disconnectController() {
@@ -443,7 +474,9 @@ void Ssc32Controller::move(quint64 id, const QList<ServoSegment>& segments) {
         segClock_.start();
         moving_ = true;
         r.commanded = seg.pulses;
-        scheduleMs += seg.durationMs;
+        // The board runs a segment from when it gets it: the plan's clock follows the bytes
+        // that actually went out, not the time this thread meant to send them.
+        scheduleMs = std::max(scheduleMs, total.elapsed()) + seg.durationMs;
         qint64 nextPollMs = std::min(total.elapsed() + s_.pollIntervalMs, scheduleMs);
         while (true) {
             if (estop_)
@@ -453,6 +486,7 @@ void Ssc32Controller::move(quint64 id, const QList<ServoSegment>& segments) {
                 break; // the next segment takes over from wherever this one is
             if (elapsed >= nextPollMs) {
                 ssc32::Reply q;
+                const qint64 askedAt = total.elapsed(); // what the answer describes
                 const Io io =
                     ask(ssc32::queryMovement(), ssc32::ReplyKind::Movement, q, error, true);
                 if (io == Io::Interrupted)
@@ -462,7 +496,7 @@ void Ssc32Controller::move(quint64 id, const QList<ServoSegment>& segments) {
                 const qint64 now = total.elapsed();
                 if (last && !q.moving)
                     break;
-                if (last && now > scheduleMs + s_.moveMarginMs)
+                if (last && askedAt > scheduleMs + s_.moveMarginMs)
                     return failed(QStringLiteral("the controller on %1 still reports motion %2 ms "
                                                  "after the move should have ended: check for a "
                                                  "stalled servo, then Reconnect")

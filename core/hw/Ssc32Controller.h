@@ -53,6 +53,9 @@ class Ssc32Controller : public ServoController {
     Io ask(const std::string& command, ssc32::ReplyKind kind, ssc32::Reply& reply, QString& error,
            bool interruptible);
     Io pump(int waitMs, QString& error);
+    void raiseThreadPriority();
+    bool priorityTried_ = false;
+    QString priorityNote_;
     std::optional<ServoPulses> readPulses(QString& error);
     bool serviceEStop();
     void fault(const QString& message);
