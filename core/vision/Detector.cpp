@@ -98,32 +98,12 @@ void keepOnly(cv::Mat& mask, const regions::RunScratch& runs, int label) {
         }
 }
 
-// The colour feature against the learned empty table, pixel by pixel.
-void backgroundFeature(WorkerPool& pool, const cv::Mat& bgr, const cv::Mat& background, int factor,
-                       const cv::Rect& valid, cv::Mat& out) {
-    out.create(bgr.rows / factor, bgr.cols / factor, CV_8U);
-    const int step = 3 * factor;
-    forRowChunks(pool, out.rows, [&](int, int begin, int end) {
-        for (int y = begin; y < end; ++y) {
-            auto* o = out.ptr<uchar>(y);
-            if (y < valid.y || y >= valid.y + valid.height) {
-                std::fill_n(o, out.cols, uchar(0));
-                continue;
-            }
-            const uchar* in = bgr.ptr<uchar>(y * factor);
-            const uchar* bg = background.ptr<uchar>(y * factor);
-            for (int x = 0; x < out.cols; ++x, in += step, bg += step)
-                o[x] =
-                    x >= valid.x && x < valid.x + valid.width
-                        ? TableColourModel::featureBetween(bgrToLabQuantised(in[0], in[1], in[2]),
-                                                           bgrToLabQuantised(bg[0], bg[1], bg[2]))
-                        : uchar(0);
-        }
-    });
-}
-
-void colourFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, const TableColourModel& table,
-                   const cv::Rect& valid, cv::Mat& out) {
+// A feature of every factor-th pixel of every factor-th row, inside `valid` (working pixels);
+// 0 outside it. `feature(pixel, fullRow, offset)` gets the pixel's BGR bytes, its full-resolution
+// row and its byte offset in that row.
+template <class PixelFeature>
+void sampledFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, const cv::Rect& valid,
+                    cv::Mat& out, const PixelFeature& feature) {
     out.create(bgr.rows / factor, bgr.cols / factor, CV_8U);
     const int step = 3 * factor;
     forRowChunks(pool, out.rows, [&](int, int begin, int end) {
@@ -135,10 +115,30 @@ void colourFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, const Table
             }
             std::fill_n(o, valid.x, uchar(0));
             std::fill(o + valid.x + valid.width, o + out.cols, uchar(0));
-            const uchar* in = bgr.ptr<uchar>(y * factor) + std::ptrdiff_t(valid.x) * step;
-            for (int x = valid.x; x < valid.x + valid.width; ++x, in += step)
-                o[x] = table.feature(in[0], in[1], in[2]);
+            const uchar* row = bgr.ptr<uchar>(y * factor);
+            std::size_t at = std::size_t(valid.x) * std::size_t(step);
+            for (int x = valid.x; x < valid.x + valid.width; ++x, at += std::size_t(step))
+                o[x] = feature(row + at, y * factor, at);
         }
+    });
+}
+
+// The colour feature against the learned empty table, pixel by pixel.
+void backgroundFeature(WorkerPool& pool, const cv::Mat& bgr, const cv::Mat& background, int factor,
+                       const cv::Rect& valid, cv::Mat& out) {
+    sampledFeature(
+        pool, bgr, factor, valid, out, [&](const uchar* in, int fullRow, std::size_t at) {
+            const uchar* bg = background.ptr<uchar>(fullRow) + at;
+            return TableColourModel::featureBetween(bgrToLabQuantised(in[0], in[1], in[2]),
+                                                    bgrToLabQuantised(bg[0], bg[1], bg[2]));
+        });
+}
+
+// The colour feature against the table's colours: one lookup per pixel.
+void colourFeature(WorkerPool& pool, const cv::Mat& bgr, int factor, const TableColourModel& table,
+                   const cv::Rect& valid, cv::Mat& out) {
+    sampledFeature(pool, bgr, factor, valid, out, [&](const uchar* in, int, std::size_t) {
+        return table.feature(in[0], in[1], in[2]);
     });
 }
 

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <utility>
 
 namespace sorter {
 
@@ -25,18 +26,17 @@ bool EmptyTableLearner::offer(const cv::Mat& bgr, bool clear, double timeS) {
         return false;
     if (!emptyTable_.empty() && emptyTable_.size() != bgr.size())
         reset(); // another camera mode: the old table says nothing about this one
-    // Stillness against the previous frame, at a scale where sensor noise averages out.
-    cv::Mat small;
+    // Stillness against the previous frame, at a scale where sensor noise averages out. The
+    // buffers are kept: nothing is allocated per frame once the size is known.
     const cv::Size smallSize(std::max(1, bgr.cols / 16), std::max(1, bgr.rows / 16));
-    cv::resize(bgr, small, smallSize, 0, 0, cv::INTER_AREA);
+    cv::resize(bgr, small_, smallSize, 0, 0, cv::INTER_AREA);
     bool still = false;
-    if (previousSmall_.size() == small.size()) {
-        cv::Mat diff;
-        cv::absdiff(small, previousSmall_, diff);
-        const cv::Scalar change = cv::mean(diff);
+    if (previousSmall_.size() == small_.size()) {
+        cv::absdiff(small_, previousSmall_, diff_);
+        const cv::Scalar change = cv::mean(diff_);
         still = std::max({change[0], change[1], change[2]}) <= config_.maxChangeLevels;
     }
-    small.copyTo(previousSmall_);
+    std::swap(small_, previousSmall_);
     if (!clear || !still) {
         restartRun();
         return false;

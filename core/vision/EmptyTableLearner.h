@@ -33,6 +33,7 @@ class EmptyTableLearner {
     EmptyTableConfig config_;
     cv::Mat sum_;           // CV_32FC3 over the current run of clear, still frames
     cv::Mat previousSmall_; // the last frame at 1/16 scale, for stillness
+    cv::Mat small_, diff_;  // this frame at 1/16 scale, and its difference from the last
     int run_ = 0;           // frames in sum_
     cv::Mat emptyTable_;
     double learnedAtS_ = -1e300;
