@@ -7,7 +7,13 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
+
 namespace sorter {
+namespace {
+// The SSC-32 generates 500 - 2500 us; a cell, a table or bins beyond 5 m are typing errors.
+constexpr double kMinPulse = 500, kMaxPulse = 2500, kMaxMm = 5000;
+} // namespace
 
 CellFile CellFile::defaults(const ArmModel& arm) {
     CellFile c;
@@ -35,12 +41,15 @@ Result<CellFile> loadCellFile(const std::string& path, const ArmModel& arm) {
             std::vector<double> pulses, angles;
             if (!s.isMap() || !yaml::text(s, "name", ch.name, where, err) ||
                 !yaml::integer(s, "channel", ch.channel, where, err) ||
-                !yaml::number(s, "pulse_at_zero_us", ch.pulseAtZeroUs, where, err) ||
-                !yaml::number(s, "us_per_deg", ch.usPerDeg, where, err) ||
-                !yaml::numbers(s["pulse_limits_us"], 2, pulses, where + ": pulse_limits_us", err) ||
-                !yaml::numbers(s["angle_limits_deg"], 2, angles, where + ": angle_limits_deg",
-                               err) ||
-                !yaml::number(s, "max_speed_deg_per_s", ch.maxSpeedDegPerS, where, err))
+                !yaml::numberIn(s, "pulse_at_zero_us", kMinPulse, kMaxPulse, "us", ch.pulseAtZeroUs,
+                                where, err) ||
+                !yaml::numberIn(s, "us_per_deg", -50, 50, "us/deg", ch.usPerDeg, where, err) ||
+                !yaml::numbersIn(s["pulse_limits_us"], 2, kMinPulse, kMaxPulse, "us", pulses,
+                                 where + ": pulse_limits_us", err) ||
+                !yaml::numbersIn(s["angle_limits_deg"], 2, -360, 360, "deg", angles,
+                                 where + ": angle_limits_deg", err) ||
+                !yaml::numberIn(s, "max_speed_deg_per_s", 0.1, 5000, "deg/s", ch.maxSpeedDegPerS,
+                                where, err))
                 return Result<CellFile>::failure(err.empty() ? where + ": must be a mapping" : err);
             ch.minPulseUs = pulses[0];
             ch.maxPulseUs = pulses[1];
@@ -57,20 +66,31 @@ Result<CellFile> loadCellFile(const std::string& path, const ArmModel& arm) {
         i = 0;
         for (const cv::FileNode& b : bins) {
             std::vector<double> v;
-            if (!yaml::numbers(b, 3, v, path + ": bins_mm " + std::to_string(i + 1), err))
+            if (!yaml::numbersIn(b, 3, -kMaxMm, kMaxMm, "mm", v,
+                                 path + ": bins_mm " + std::to_string(i + 1), err))
                 return Result<CellFile>::failure(err);
             c.pick.binsMm[std::size_t(i++)] = Eigen::Vector3d(v[0], v[1], v[2]);
         }
         std::vector<double> wait, base;
-        if (!yaml::number(root, "bin_radius_mm", c.binRadiusMm, path, err) ||
-            !yaml::numbers(root["wait_pose_deg"], kArmJoints, wait, path + ": wait_pose_deg",
-                           err) ||
-            !yaml::number(root, "gripper_open_deg", c.pick.gripperOpenDeg, path, err) ||
-            !yaml::number(root, "gripper_closed_deg", c.pick.gripperClosedDeg, path, err) ||
-            !yaml::number(root, "approach_above_mm", c.pick.approachAboveMm, path, err) ||
+        if (!yaml::numberIn(root, "bin_radius_mm", 0, 1000, "mm", c.binRadiusMm, path, err) ||
+            !yaml::numbersIn(root["wait_pose_deg"], kArmJoints, -360, 360, "deg", wait,
+                             path + ": wait_pose_deg", err) ||
+            !yaml::numberIn(root, "gripper_open_deg", -360, 360, "deg", c.pick.gripperOpenDeg, path,
+                            err) ||
+            !yaml::numberIn(root, "gripper_closed_deg", -360, 360, "deg", c.pick.gripperClosedDeg,
+                            path, err) ||
+            !yaml::numberIn(root, "approach_above_mm", 0, 1000, "mm", c.pick.approachAboveMm, path,
+                            err) ||
             !yaml::numbers(root["base_on_table"], 3, base, path + ": base_on_table (x, y, yaw)",
                            err))
             return Result<CellFile>::failure(err);
+        for (int k = 0; k < 3; ++k) {
+            const double limit = k < 2 ? kMaxMm : 360;
+            if (std::abs(base[std::size_t(k)]) > limit)
+                return Result<CellFile>::failure(
+                    path + ": base_on_table: " + (k < 2 ? "x and y" : "the yaw") +
+                    " must be within " + (k < 2 ? "-5000 to 5000 mm" : "-360 to 360 deg"));
+        }
         for (int k = 0; k < kArmJoints; ++k)
             c.pick.waitPose[k] = degToRad(wait[std::size_t(k)]);
         c.baseXyMm = Eigen::Vector2d(base[0], base[1]);

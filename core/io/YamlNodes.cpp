@@ -276,4 +276,19 @@ bool numbers(const cv::FileNode& node, int count, std::vector<double>& out,
     return true;
 }
 
+bool numbersIn(const cv::FileNode& node, int count, double lo, double hi, const char* unit,
+               std::vector<double>& out, const std::string& where, std::string& error) {
+    if (!numbers(node, count, out, where, error))
+        return false;
+    for (std::size_t i = 0; i < out.size(); ++i)
+        if (out[i] < lo || out[i] > hi) {
+            char text[160];
+            std::snprintf(text, sizeof text, ": entry %zu is %.6g; it must be within %g to %g %s",
+                          i + 1, out[i], lo, hi, unit);
+            error = where + text;
+            return false;
+        }
+    return true;
+}
+
 } // namespace sorter::yaml

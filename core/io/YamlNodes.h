@@ -34,5 +34,8 @@ bool matrix(const cv::FileNode& parent, const char* key, int rows, int cols, int
 // A sequence of exactly `count` numbers (count < 0: any length >= 1).
 bool numbers(const cv::FileNode& node, int count, std::vector<double>& out,
              const std::string& where, std::string& error);
+// The same, each number within [lo, hi].
+bool numbersIn(const cv::FileNode& node, int count, double lo, double hi, const char* unit,
+               std::vector<double>& out, const std::string& where, std::string& error);
 
 } // namespace sorter::yaml

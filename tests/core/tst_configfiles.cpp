@@ -601,6 +601,36 @@ void TestConfigFiles::valuesOutsideTheirPhysicalRangeAreRefusedWithTheRange() {
     QVERIFY(armWith("theta_offset_deg: 0.", "theta_offset_deg: 4294967306")
                 .find("line 8: the whole number 4294967306 is too large") != std::string::npos);
     QCOMPARE(armWith("a_mm: 80.", "a_mm: 80."), std::string("accepted"));
+    // The cell file: pulses the SSC-32 cannot generate, speeds no servo has, places beyond 5 m.
+    const std::string cell = readFile(kResources + "/cell/default.yaml");
+    auto cellWith = [&](const std::string& from, const std::string& to) {
+        std::string text = cell;
+        const auto at = text.find(from);
+        if (at == std::string::npos)
+            qFatal("no '%s' in the cell file", from.c_str());
+        text.replace(at, from.size(), to);
+        const QString path = dir.filePath(QStringLiteral("cell.yaml"));
+        writeFile(path, text);
+        const Result<CellFile> r = loadCellFile(path.toStdString(), ArmModel::paper());
+        return r.ok() ? std::string("accepted") : r.error();
+    };
+    QVERIFY(cellWith("pulse_at_zero_us: 1500.", "pulse_at_zero_us: 1e9")
+                .find("servo 1: 'pulse_at_zero_us' is 1e+09; it must be within 500 to 2500 us") !=
+            std::string::npos);
+    QVERIFY(cellWith("pulse_limits_us: [ 500., 2500. ]", "pulse_limits_us: [ 500., 25000. ]")
+                .find("pulse_limits_us: entry 2 is 25000; it must be within 500 to 2500 us") !=
+            std::string::npos);
+    QVERIFY(cellWith("max_speed_deg_per_s: 180.", "max_speed_deg_per_s: 1e12")
+                .find("within 0.1 to 5000 deg/s") != std::string::npos);
+    QVERIFY(cellWith("us_per_deg: 11.111111111111111", "us_per_deg: 1e6")
+                .find("within -50 to 50 us/deg") != std::string::npos);
+    QVERIFY(cellWith("[ 30., -150., 90. ]", "[ 30., -1e9, 90. ]")
+                .find("bins_mm 1: entry 2 is -1e+09; it must be within -5000 to 5000 mm") !=
+            std::string::npos);
+    QVERIFY(cellWith("base_on_table: [ 0., -250., 90. ]", "base_on_table: [ 0., -250., 9e9 ]")
+                .find("the yaw must be within -360 to 360 deg") != std::string::npos);
+    QCOMPARE(cellWith("max_speed_deg_per_s: 180.", "max_speed_deg_per_s: 540."),
+             std::string("accepted"));
     // A calibration whose matrix declares 99999999999 rows asked OpenCV for 29 GB; one that
     // declares 300000 rows with 9 numbers is refused by its declared shape.
     CalibrationRecord rec;
