@@ -17,6 +17,25 @@ void addArmOptions(Command& cmd) {
                    QStringLiteral("FILE")});
 }
 
+void addCellOption(Command& cmd) {
+    cmd.addOption({QStringLiteral("cell"),
+                   QStringLiteral("Cell file: servo map, bins, waiting pose, base (default: the "
+                                  "built-in cell, resources/cell/default.yaml)."),
+                   QStringLiteral("FILE")});
+}
+
+std::optional<CellFile> cellFromOptions(Command& cmd, const ArmModel& arm, int& exitCode) {
+    if (!cmd.isSet(QStringLiteral("cell")))
+        return CellFile::defaults(arm);
+    const Result<CellFile> cell =
+        loadCellFile(cmd.value(QStringLiteral("cell")).toStdString(), arm);
+    if (!cell) {
+        exitCode = cmd.failure(QString::fromStdString(cell.error()));
+        return std::nullopt;
+    }
+    return cell.value();
+}
+
 void addCameraOptions(Command& cmd) {
     cmd.addOption({QStringLiteral("camera-height"),
                    QStringLiteral("Camera height above the table in mm (default %1).")

@@ -7,12 +7,15 @@
 #include "core/CameraModel.h"
 #include "core/FruitGeometry.h"
 #include "core/Grading.h"
+#include "core/io/CellFile.h"
 
 #include <optional>
 
 namespace sorter::cli {
 
 void addArmOptions(Command& cmd);
+// --cell FILE: the cell's servo map, bins, waiting pose and gripper angles.
+void addCellOption(Command& cmd);
 // --mode, --g, --m, --grade-table, --height-ratio, --height-sigma.
 void addGradingOptions(Command& cmd);
 void addCameraOptions(Command& cmd);
@@ -20,6 +23,8 @@ void addCameraOptions(Command& cmd);
 // Empty optional: the error was already reported (exit code in `exitCode`).
 std::optional<ArmModel> armFromOptions(Command& cmd, int& exitCode);
 std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode);
+// The cell file given with --cell, or the built-in cell for `arm`.
+std::optional<CellFile> cellFromOptions(Command& cmd, const ArmModel& arm, int& exitCode);
 
 struct GradingOptions {
     GradingMode mode = GradingMode::Paper;

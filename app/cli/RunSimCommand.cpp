@@ -54,10 +54,7 @@ int runRunSim(const QStringList& args) {
                    QStringLiteral("Largest static error of a servo in deg (default 3, the "
                                   "paper's)."),
                    QStringLiteral("DEG")});
-    cmd.addOption({QStringLiteral("cell"),
-                   QStringLiteral("Cell file: servo map, bins, waiting pose, base (default: the "
-                                  "built-in cell, resources/cell/default.yaml)."),
-                   QStringLiteral("FILE")});
+    addCellOption(cmd);
     cmd.addOption({QStringLiteral("grade-table"),
                    QStringLiteral("Grade table file: grades by diameter and the bin of each "
                                   "(default: the three classes, small to large)."),
@@ -107,11 +104,10 @@ int runRunSim(const QStringList& args) {
     config.maxAttempts = int(*attempts);
     config.liveFps = 0; // no view: frames only when the loop needs one
     if (cmd.isSet(QStringLiteral("cell"))) {
-        const auto cell =
-            loadCellFile(cmd.value(QStringLiteral("cell")).toStdString(), ArmModel::paper());
+        const auto cell = cellFromOptions(cmd, ArmModel::paper(), code);
         if (!cell)
-            return cmd.failure(QString::fromStdString(cell.error()));
-        applyCellFile(cell.value(), config);
+            return code;
+        applyCellFile(*cell, config);
     }
     if (!gradeTableFromOption(cmd, config.detector.table, code))
         return code;

@@ -167,10 +167,11 @@ std::optional<qint32> baudFromOptions(Command& cmd) {
 int runMove(const QStringList& args) {
     Command cmd(QStringLiteral("move"),
                 QStringLiteral("sorter-cli move --port DEV --joints Q1 Q2 Q3 Q4 [--gripper "
-                               "open|closed] [--baud RATE] [--arm FILE] [--json]"),
+                               "open|closed] [--baud RATE] [--arm FILE] [--cell FILE] [--json]"),
                 args);
     addPortOptions(cmd);
     addArmOptions(cmd);
+    addCellOption(cmd);
     cmd.addOption({QStringLiteral("joints"),
                    QStringLiteral("The four joint angles in deg follow (Q1 Q2 Q3 Q4).")});
     cmd.addOption({QStringLiteral("gripper"), QStringLiteral("open or closed (default: as it is)."),
@@ -191,7 +192,15 @@ int runMove(const QStringList& args) {
             return kExitUsage;
         target.jointsRad[i] = degToRad(*v);
     }
-    const PickPlaceConfig config;
+    int code = kExitOk;
+    const auto arm = armFromOptions(cmd, code);
+    if (!arm)
+        return code;
+    const auto cell = cellFromOptions(cmd, *arm, code);
+    if (!cell)
+        return code;
+    const PickPlaceConfig& config = cell->pick;
+    const ServoMap& map = cell->map;
     std::optional<double> gripper;
     if (cmd.isSet(QStringLiteral("gripper"))) {
         const QString g = cmd.value(QStringLiteral("gripper"));
@@ -202,11 +211,6 @@ int runMove(const QStringList& args) {
         else
             return cmd.usageError(QStringLiteral("--gripper must be open or closed"));
     }
-    int code = kExitOk;
-    const auto arm = armFromOptions(cmd, code);
-    if (!arm)
-        return code;
-    const ServoMap map = ServoMap::defaults(*arm);
 
     Session session(cmd.value(QStringLiteral("port")), *baud, map);
     if (const QString e = session.start(); !e.isEmpty())
@@ -237,10 +241,11 @@ int runMove(const QStringList& args) {
 int runPick(const QStringList& args) {
     Command cmd(QStringLiteral("pick"),
                 QStringLiteral("sorter-cli pick --port DEV --at X Y Z --grade small|medium|large "
-                               "[--baud RATE] [--arm FILE] [--json]"),
+                               "[--baud RATE] [--arm FILE] [--cell FILE] [--json]"),
                 args);
     addPortOptions(cmd);
     addArmOptions(cmd);
+    addCellOption(cmd);
     cmd.addOption({QStringLiteral("at"),
                    QStringLiteral("The fruit's centre in the base frame, mm, follows (X Y Z).")});
     cmd.addOption({QStringLiteral("grade"), QStringLiteral("small, medium or large: the bin."),
@@ -270,8 +275,11 @@ int runPick(const QStringList& args) {
     const auto arm = armFromOptions(cmd, code);
     if (!arm)
         return code;
-    const ServoMap map = ServoMap::defaults(*arm);
-    const PickPlaceConfig config;
+    const auto cell = cellFromOptions(cmd, *arm, code);
+    if (!cell)
+        return code;
+    const ServoMap& map = cell->map;
+    const PickPlaceConfig& config = cell->pick;
 
     Session session(cmd.value(QStringLiteral("port")), *baud, map);
     if (const QString e = session.start(); !e.isEmpty())

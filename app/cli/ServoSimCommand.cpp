@@ -2,6 +2,7 @@
 #include "Commands.h"
 
 #include "CliSupport.h"
+#include "Models.h"
 #include "core/io/PtyServoSimulator.h"
 
 #include <QJsonObject>
@@ -24,7 +25,8 @@ extern "C" void stopSimulator(int) {
 int runServoSim(const QStringList& args) {
     Command cmd(QStringLiteral("servo-sim"),
                 QStringLiteral("sorter-cli servo-sim [--seed S] [--fault "
-                               "none|drop|delay|garbage|hangup|stall] [--json]"),
+                               "none|drop|delay|garbage|hangup|stall] [--arm FILE] [--cell FILE] "
+                               "[--json]"),
                 args);
     cmd.addOption({QStringLiteral("seed"),
                    QStringLiteral("Seed of the servos' static error (default 1)."),
@@ -35,6 +37,8 @@ int runServoSim(const QStringList& args) {
                         "late), garbage (random bytes), hangup (closes after 3 commands), "
                         "stall (stops taking bytes after 3 commands)."),
          QStringLiteral("FAULT")});
+    addArmOptions(cmd); // the servos' speeds and limits: as the cell the driver is given
+    addCellOption(cmd);
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     const auto seed = cmd.optionNumber(QStringLiteral("seed"), 1);
@@ -47,7 +51,14 @@ int runServoSim(const QStringList& args) {
         !simFaultFromString(cmd.value(QStringLiteral("fault")).toStdString(), fault))
         return cmd.usageError(
             QStringLiteral("--fault must be none, drop, delay, garbage, hangup or stall"));
-    PtyServoSimulator sim(static_cast<std::uint64_t>(*seed), fault);
+    int code = kExitOk;
+    const auto arm = armFromOptions(cmd, code);
+    if (!arm)
+        return code;
+    const auto cell = cellFromOptions(cmd, *arm, code);
+    if (!cell)
+        return code;
+    PtyServoSimulator sim(static_cast<std::uint64_t>(*seed), fault, cell->map);
     if (!sim.open())
         return cmd.failure(QString::fromStdString(sim.error()));
     const QString device = QString::fromStdString(sim.devicePath());
@@ -61,9 +72,9 @@ int runServoSim(const QStringList& args) {
     gRunning = &sim;
     std::signal(SIGTERM, stopSimulator);
     std::signal(SIGINT, stopSimulator);
-    const int code = sim.serve();
+    const int served = sim.serve();
     gRunning = nullptr;
-    return code;
+    return served;
 }
 
 } // namespace sorter::cli
