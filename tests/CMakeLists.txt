@@ -1,9 +1,24 @@
 # One Qt Test executable per area, mirroring the source folders.
+#
+# Waits inside the tests are multiplied by SORTER_TEST_TIME_FACTOR (tests/support/TestTime.h), and
+# so are ctest's timeouts here: a sanitizer build runs the same tests several times slower.
+set(SORTER_TEST_TIME_FACTOR 1 CACHE STRING "Multiplier of the tests' waits and ctest timeouts")
+find_package(Qt6 REQUIRED COMPONENTS SerialPort)
+
 function(sorter_add_test name source label)
   qt_add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE Qt6::Test sorter_warnings ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS ${label})
+  set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT
+               SORTER_TEST_TIME_FACTOR=${SORTER_TEST_TIME_FACTOR})
+  sorter_test_timeout(${name} 600)
+endfunction()
+
+function(sorter_test_timeout name seconds)
+  math(EXPR scaled "${seconds} * ${SORTER_TEST_TIME_FACTOR}")
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${scaled})
 endfunction()
 
 sorter_add_test(tst_kinematics core/tst_kinematics.cpp unit sorter_core)
@@ -14,15 +29,17 @@ sorter_add_test(tst_motion core/tst_motion.cpp unit sorter_core)
 sorter_add_test(tst_vision core/tst_vision.cpp unit sorter_core)
 sorter_add_test(tst_regions core/tst_regions.cpp unit sorter_core)
 target_sources(tst_regions PRIVATE support/AllocationCounter.cpp support/AllocationCounter.h)
-target_include_directories(tst_regions PRIVATE ${PROJECT_SOURCE_DIR})
 sorter_add_test(tst_detectoralloc core/tst_detectoralloc.cpp unit sorter_core)
 target_sources(tst_detectoralloc PRIVATE support/AllocationCounter.cpp support/AllocationCounter.h)
-target_include_directories(tst_detectoralloc PRIVATE ${PROJECT_SOURCE_DIR})
 sorter_add_test(tst_framesources core/tst_framesources.cpp unit sorter_io)
 sorter_add_test(tst_configfiles core/tst_configfiles.cpp unit sorter_io)
 target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
 sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_calibration sorter_io)
+sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
+sorter_test_timeout(tst_cell 300)
+sorter_add_test(tst_servocontroller hw/tst_servocontroller.cpp integration sorter_hw sorter_io)
+
 sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io)
 # Real photographs with their labels live beside the checkout (shared/real), never inside it.
 set(SORTER_REAL_PHOTOS "${PROJECT_SOURCE_DIR}/../shared/real")
@@ -31,21 +48,16 @@ target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>
                            SORTER_REAL_PHOTOS="${SORTER_REAL_PHOTOS}")
 add_dependencies(tst_cli sorter-cli)
 
-find_package(Qt6 REQUIRED COMPONENTS SerialPort)
 sorter_add_test(tst_servosim app/tst_servosim.cpp integration Qt6::SerialPort sorter_core)
-set_tests_properties(tst_servosim PROPERTIES TIMEOUT 120)
 target_compile_definitions(tst_servosim PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
                            SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(tst_servosim sorter-cli)
-sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
-set_tests_properties(tst_cell PROPERTIES TIMEOUT 300)
-sorter_add_test(tst_servocontroller hw/tst_servocontroller.cpp integration sorter_hw sorter_io)
-set_tests_properties(tst_servocontroller PROPERTIES TIMEOUT 120)
 
 sorter_add_test(tst_labellayout ui/tst_labellayout.cpp unit sorter_ui)
-set_tests_properties(tst_labellayout PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+set_property(TEST tst_labellayout APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 sorter_add_test(tst_mainwindow ui/tst_mainwindow.cpp gui sorter_runtime sorter_ui opencv_imgcodecs)
-set_tests_properties(tst_mainwindow PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen TIMEOUT 300)
+set_property(TEST tst_mainwindow APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+sorter_test_timeout(tst_mainwindow 300)
 target_compile_definitions(tst_mainwindow PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
 # The real binary on a real X server: starts, shows its window, exits cleanly.

@@ -2,6 +2,8 @@
 #include "core/Angles.h"
 #include "core/Kinematics.h"
 
+#include "tests/support/TestTime.h"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -16,6 +18,8 @@
 #include <sys/stat.h>
 
 using namespace sorter;
+
+using sorter::testing::scaledMs;
 
 namespace {
 
@@ -34,7 +38,7 @@ struct Run {
 Run cli(const QStringList& args) {
     QProcess p;
     p.start(QStringLiteral(SORTER_CLI), args);
-    if (!p.waitForFinished(30000))
+    if (!p.waitForFinished(scaledMs(30000)))
         qFatal("sorter-cli did not finish");
     Run r;
     r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;

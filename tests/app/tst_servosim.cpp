@@ -5,6 +5,8 @@
 #include "core/motion/ServoMap.h"
 #include "core/servo/Ssc32Protocol.h"
 
+#include "tests/support/TestTime.h"
+
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -20,6 +22,8 @@
 
 using namespace sorter;
 
+using sorter::testing::scaledMs;
+
 namespace {
 
 struct Sim {
@@ -28,7 +32,7 @@ struct Sim {
 
     explicit Sim(const QStringList& args) {
         process.start(QStringLiteral(SORTER_CLI), QStringList{"servo-sim"} + args);
-        if (process.waitForReadyRead(5000))
+        if (process.waitForReadyRead(scaledMs(5000)))
             device = QString::fromUtf8(process.readLine()).trimmed();
     }
     ~Sim() {
@@ -72,7 +76,7 @@ Run cli(const QStringList& args) {
     QProcess p;
     p.start(QStringLiteral(SORTER_CLI), args);
     Run r;
-    if (!p.waitForFinished(30000)) {
+    if (!p.waitForFinished(scaledMs(30000))) {
         p.kill();
         return r;
     }

@@ -11,6 +11,8 @@
 #include "core/io/CalibrationFile.h"
 #include "core/io/ImageFile.h"
 
+#include "tests/support/TestTime.h"
+
 #include <QDir>
 
 #include <QFile>
@@ -25,6 +27,8 @@
 #include <QtTest>
 
 using namespace sorter;
+
+using sorter::testing::scaledMs;
 
 namespace {
 
@@ -89,7 +93,7 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     for (int i = 0; i < count; ++i)
         QMetaObject::invokeMethod(
             worker, [worker] { worker->grab(kBoard); }, Qt::QueuedConnection);
-    QTRY_COMPARE_WITH_TIMEOUT(frames.count(), count, 60000);
+    QTRY_COMPARE_WITH_TIMEOUT(frames.count(), count, scaledMs(60000));
     std::vector<CalibrationView> views;
     for (int i = 0; i < count; ++i) {
         const auto f = frames.at(i).at(0).value<BoardFrame>();
@@ -110,7 +114,7 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     job.board = kBoard;
     job.imageSize = cv::Size(1000, 750);
     QMetaObject::invokeMethod(worker, [worker, job] { worker->calibrate(job); });
-    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 1, 60000);
+    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 1, scaledMs(60000));
     const auto ok = outcomes.at(0).at(0).value<CalibrationOutcome>();
     QVERIFY2(ok.ok, qPrintable(ok.error));
     QVERIFY2(std::abs(ok.result.fx - cam.fx) < 0.005 * cam.fx,
@@ -126,7 +130,7 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     CalibrationJob second = job;
     second.id = 2;
     QMetaObject::invokeMethod(worker, [worker, second] { worker->calibrate(second); });
-    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 2, 60000);
+    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 2, scaledMs(60000));
     disconnect(cancelOnce);
     const auto cancelled = outcomes.at(1).at(0).value<CalibrationOutcome>();
     QVERIFY(!cancelled.ok);
@@ -143,7 +147,7 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     CalibrationJob next = job;
     next.id = 6;
     QMetaObject::invokeMethod(worker, [worker, next] { worker->calibrate(next); });
-    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 4, 60000);
+    QTRY_COMPARE_WITH_TIMEOUT(outcomes.count(), 4, scaledMs(60000));
     QVERIFY(outcomes.at(2).at(0).value<CalibrationOutcome>().cancelled);
     QVERIFY(outcomes.at(3).at(0).value<CalibrationOutcome>().ok);
 
@@ -155,7 +159,7 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     table.calibrated.cx = ok.result.cx;
     table.calibrated.cy = ok.result.cy;
     QMetaObject::invokeMethod(worker, [worker, table] { worker->findTable(table); });
-    QTRY_COMPARE_WITH_TIMEOUT(tables.count(), 1, 30000);
+    QTRY_COMPARE_WITH_TIMEOUT(tables.count(), 1, scaledMs(30000));
     const auto found = tables.at(0).at(0).value<TableOutcome>();
     QVERIFY2(found.pose.has_value(), qPrintable(found.error));
     qInfo("table: camera %.2f mm above it (true %.2f), fx %.2f px (true %.2f)",

@@ -8,6 +8,8 @@
 #include "core/cell/SortingLoop.h"
 #include "core/hw/SimulatedServoController.h"
 
+#include "tests/support/TestTime.h"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <QScopeGuard>
@@ -21,6 +23,8 @@
 #include <set>
 
 using namespace sorter;
+
+using sorter::testing::scaledMs;
 
 namespace {
 
@@ -85,14 +89,14 @@ struct Cell {
     bool waitServo(ServoState s, int ms = 3000) {
         QElapsedTimer t;
         t.start();
-        while (servos->state() != s && t.elapsed() < ms)
+        while (servos->state() != s && t.elapsed() < scaledMs(ms))
             QTest::qWait(5);
         return servos->state() == s;
     }
     bool waitLoop(LoopState s, int ms) {
         QElapsedTimer t;
         t.start();
-        while (loop->state() != s && t.elapsed() < ms)
+        while (loop->state() != s && t.elapsed() < scaledMs(ms))
             QTest::qWait(5);
         return loop->state() == s;
     }
@@ -161,9 +165,9 @@ void TestCell::aLentCameraStopsTheLoopUntilItComesBack() {
         },
         Qt::DirectConnection);
     cell.call([l = cell.loop] { l->start(); });
-    QTRY_VERIFY_WITH_TIMEOUT(lentWhilePicking->load() != -1, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(lentWhilePicking->load() != -1, scaledMs(10000));
     QCOMPARE(lentWhilePicking->load(), 0);
-    QTRY_VERIFY_WITH_TIMEOUT(cell.cycles->count() >= 1, 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(cell.cycles->count() >= 1, scaledMs(30000));
 }
 
 void TestCell::jogSolverAnswersFromItsThread() {
@@ -362,7 +366,7 @@ void TestCell::theEmptyTableIsLearnedAndFruitAreSortedAgainstIt() {
     QCOMPARE(learnedCount(), 0); // the first frame has nothing to be still against: 3 so far
     for (int k = 0; k < 3; ++k)
         cell.call([l = cell.loop] { l->grabLiveFrame(); });
-    QTRY_COMPARE_WITH_TIMEOUT(learnedCount(), 1, 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(learnedCount(), 1, scaledMs(5000));
     // Fruit dropped on it are found against it and sorted, each into its class's bin.
     int dropped = 0; // what fits of 6 (read in the loop's thread)
     QMetaObject::invokeMethod(
@@ -406,7 +410,7 @@ void TestCell::anUncalibratedCameraShowsPixelsAndDoesNotSort() {
     cell.call(
         [l = cell.loop, p = dir.path().toStdString()] { l->setCamera(new ImageFolderSource(p)); });
     cell.call([l = cell.loop] { l->grabLiveFrame(); });
-    QTRY_VERIFY_WITH_TIMEOUT(frames.count() >= 1, 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(frames.count() >= 1, scaledMs(5000));
     const LiveFrame live = frames.last().at(0).value<LiveFrame>();
     QCOMPARE(int(live.detections.size()), 4);
     for (const Detection& d : live.detections) {
@@ -422,7 +426,7 @@ void TestCell::anUncalibratedCameraShowsPixelsAndDoesNotSort() {
         return false;
     };
     QTRY_VERIFY_WITH_TIMEOUT(said(QStringLiteral("start refused: the camera is not calibrated")),
-                             5000);
+                             scaledMs(5000));
     QVERIFY(said(QStringLiteral("the camera is not calibrated: fruit are shown in pixels")));
     QCOMPARE(cell.loop->state(), LoopState::Idle);
     // With a calibration the same frames are measured in mm.
@@ -435,7 +439,7 @@ void TestCell::anUncalibratedCameraShowsPixelsAndDoesNotSort() {
     });
     QTRY_VERIFY_WITH_TIMEOUT(frames.last().at(0).value<LiveFrame>().detections.size() == 4 &&
                                  frames.last().at(0).value<LiveFrame>().detections[0].located,
-                             5000);
+                             scaledMs(5000));
 }
 
 void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {
@@ -490,7 +494,7 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     QTRY_VERIFY_WITH_TIMEOUT(
         cell.states->count() > 0 &&
             cell.states->last().at(1).toString().contains(QLatin1String("3 outside every grade")),
-        5000);
+        scaledMs(5000));
     QCOMPARE(cell.loop->state(), LoopState::Idle);
     QCOMPARE(int(cell.loop->world()->scene().fruits.size()), 3);
     // Each is left once with its reason, and counted as left rightly (truly outside, too).
@@ -511,7 +515,7 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     QTRY_VERIFY_WITH_TIMEOUT(
         cell.states->count() > stops + 1 &&
             cell.states->last().at(1).toString().contains(QLatin1String("nothing left to pick")),
-        5000);
+        scaledMs(5000));
     QCOMPARE(cell.cycles->count(), 3);
     QCOMPARE(cell.loop->statistics().outOfGrade, 3);
     // After a reset of the statistics they are counted again, once, and never below zero.
@@ -519,7 +523,7 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     QTRY_COMPARE(cell.loop->statistics().outOfGrade, 0);
     const qsizetype cyclesBefore = cell.cycles->count();
     cell.call([l = cell.loop] { l->start(); });
-    QTRY_COMPARE_WITH_TIMEOUT(cell.loop->statistics().outOfGrade, 3, 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(cell.loop->statistics().outOfGrade, 3, scaledMs(5000));
     QTRY_VERIFY(cell.loop->state() == LoopState::Idle);
     QCOMPARE(cell.cycles->count(), cyclesBefore + 3);
     // A grade table that takes them: judged again, and sorted.

@@ -17,7 +17,9 @@
 #include "ui/LiveView.h"
 #include "ui/LogPanel.h"
 
+#include "tests/support/TestTime.h"
 #include "ui/StatisticsPanel.h"
+
 #include <QScopeGuard>
 
 #include <QComboBox>
@@ -40,6 +42,8 @@
 #include <thread>
 
 using namespace sorter;
+
+using sorter::testing::scaledMs;
 
 namespace {
 
@@ -74,7 +78,7 @@ struct Rig {
     bool waitFor(const std::function<bool()>& done, int ms) {
         QElapsedTimer t;
         t.start();
-        while (!done() && t.elapsed() < ms)
+        while (!done() && t.elapsed() < scaledMs(ms))
             QTest::qWait(10);
         return done();
     }
