@@ -98,27 +98,35 @@ int main(int argc, char** argv) {
     options.initialFruit = parseMs(fruits, 8);
     options.timeScale = std::max(1, parseMs(speed, 1));
     options.autoStart = !parser.isSet(noStart);
-    // The cell file: given, or the one used last; a file that does not load stops the start with
-    // the reason (the arm must not run on a servo map it was not given).
+    // The cell file: given, or the one used last. A file given with --cell that does not load
+    // stops the start with the reason (the arm must not run on a servo map it was not given). One
+    // remembered from the last session that no longer loads is set aside: the app starts on the
+    // built-in cell, says so, and does not connect the arm by itself.
     QSettings early;
+    const bool cellGiven = parser.isSet(cellFile);
     const QString cellPath =
-        parser.isSet(cellFile)
+        cellGiven
             ? parser.value(cellFile)
             : (parser.isSet(noSettings) ? QString()
                                         : early.value(QStringLiteral("cell/path")).toString());
+    QString cellProblem;
     if (!cellPath.isEmpty()) {
         const auto cell = sorter::loadCellFile(cellPath.toStdString(), sorter::ArmModel::paper());
-        if (!cell) {
+        if (!cell && cellGiven) {
             std::fprintf(stderr,
                          "sorter: the cell file cannot be used: %s\n(fix it, or start "
                          "with --cell and another file)\n",
                          cell.error().c_str());
             return 1;
         }
-        options.cell = cell.value();
-        options.cellPath = QFileInfo(cellPath).absoluteFilePath();
-        if (!parser.isSet(noSettings))
-            early.setValue(QStringLiteral("cell/path"), QFileInfo(cellPath).absoluteFilePath());
+        if (!cell) {
+            cellProblem = QString::fromStdString(cell.error());
+        } else {
+            options.cell = cell.value();
+            options.cellPath = QFileInfo(cellPath).absoluteFilePath();
+            if (!parser.isSet(noSettings))
+                early.setValue(QStringLiteral("cell/path"), QFileInfo(cellPath).absoluteFilePath());
+        }
     }
     sorter::app::CellRuntime runtime(options);
     sorter::ui::MainWindow window(runtime.handles());
@@ -131,6 +139,13 @@ int main(int argc, char** argv) {
     else
         window.logPanel()->append(sorter::LogLevel::Info,
                                   QStringLiteral("log file: %1/sorter.log").arg(logDir));
+    if (!cellProblem.isEmpty())
+        window.warnAtStart(
+            QStringLiteral("cell file"),
+            QStringLiteral("the cell file used last cannot be used (%1); the built-in cell is in "
+                           "use and the arm is not connected by itself. Fix the file, or set the "
+                           "cell up in the Cell tab and save it.")
+                .arg(cellProblem));
     // Preferences: restored now, written when they change. Screenshots and demonstrations start
     // from the defaults (--no-settings).
     const bool useSettings = !parser.isSet(noSettings);
@@ -142,27 +157,47 @@ int main(int argc, char** argv) {
             std::vector<std::string> folders;
             for (const QString& f : runtime.handles().profileFolders)
                 folders.push_back(f.toStdString());
+            bool found = false;
             for (const auto& [name, path] : sorter::findProfiles(folders))
-                if (QString::fromStdString(name) == profile)
-                    window.loadProfileFile(QString::fromStdString(path));
+                if (QString::fromStdString(name) == profile) {
+                    found = true;
+                    if (!window.loadProfileFile(QString::fromStdString(path)))
+                        window.warnAtStart(QStringLiteral("profile"),
+                                           QStringLiteral("the profile '%1' used last did not "
+                                                          "load; the defaults are in use")
+                                               .arg(profile));
+                }
+            if (!found)
+                window.warnAtStart(QStringLiteral("profile"),
+                                   QStringLiteral("the profile '%1' used last is not among the "
+                                                  "profiles (removed, or left out above); the "
+                                                  "defaults are in use")
+                                       .arg(profile));
         }
         QString damaged;
         window.setGrading(
             sorter::app::loadGrading(settings, runtime.handles().config.detector, &damaged));
         if (!damaged.isEmpty())
-            window.logPanel()->append(
-                sorter::LogLevel::Warning,
+            window.warnAtStart(
+                QStringLiteral("grading"),
                 QStringLiteral("the stored grading was damaged (%1); starting from the profile's. "
                                "Set it again in the Grading tab.")
                     .arg(damaged));
         const QString calibration = settings.value(QStringLiteral("calibration/path")).toString();
-        if (!calibration.isEmpty())
-            window.loadCalibrationFile(calibration);
+        if (!calibration.isEmpty() && !window.loadCalibrationFile(calibration))
+            window.warnAtStart(QStringLiteral("calibration"),
+                               QStringLiteral("the calibration used last (%1) is not applied; "
+                                              "the camera model is the built-in one. Calibrate "
+                                              "again, or open a calibration that loads.")
+                                   .arg(calibration));
         const sorter::ui::ConnectionSettings sources = sorter::app::loadConnection(settings);
         window.connectionPanel()->setSettings(sources);
-        if (sources.camera != sorter::ui::ConnectionSettings::Camera::Synthetic ||
-            !sources.serialPort.isEmpty()) {
-            const QString e = runtime.apply(sources, &window);
+        sorter::ui::ConnectionSettings restored = sources;
+        if (!cellProblem.isEmpty())
+            restored.serialPort.clear(); // not the arm on a servo map it was not given
+        if (restored.camera != sorter::ui::ConnectionSettings::Camera::Synthetic ||
+            !restored.serialPort.isEmpty()) {
+            const QString e = runtime.apply(restored, &window);
             window.logPanel()->append(e.isEmpty() ? sorter::LogLevel::Info
                                                   : sorter::LogLevel::Warning,
                                       e.isEmpty() ? QStringLiteral("sources restored") : e);

@@ -60,6 +60,12 @@ set_property(TEST tst_mainwindow APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=off
 sorter_test_timeout(tst_mainwindow 300)
 target_compile_definitions(tst_mainwindow PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
+# The real binary on what it finds at start: settings and data folders of its own.
+sorter_add_test(tst_appstart app/tst_appstart.cpp gui)
+target_compile_definitions(tst_appstart PRIVATE SORTER_APP="$<TARGET_FILE:sorter>"
+                           SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
+add_dependencies(tst_appstart sorter)
+
 # The real binary on a real X server: starts, shows its window, exits cleanly.
 find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME sorter_starts_under_xvfb

@@ -1,6 +1,8 @@
 // Log pane.
 #include "LogPanel.h"
 
+#include <algorithm>
+
 #include <QComboBox>
 #include <QDateTime>
 #include <QHBoxLayout>
@@ -55,6 +57,12 @@ bool LogPanel::setLogFile(const QString& path, QString* error) {
             *error = file_.errorString();
         return false;
     }
+    // What was said before there was a file (at start, before the log folder is known) goes in
+    // first, in order.
+    for (qsizetype i = lines_.size() - std::min(unwritten_, lines_.size()); i < lines_.size(); ++i)
+        file_.write(lines_[i].text.toUtf8() + '\n');
+    unwritten_ = 0;
+    file_.flush();
     return true;
 }
 
@@ -66,6 +74,8 @@ void LogPanel::append(LogLevel level, const QString& text) {
     if (file_.isOpen()) {
         file_.write(line.toUtf8() + '\n');
         file_.flush();
+    } else {
+        ++unwritten_;
     }
     lines_.append({level, line});
     if (lines_.size() > 5000)

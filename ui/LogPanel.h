@@ -30,6 +30,7 @@ class LogPanel : public QWidget {
         QString text;
     };
     QList<Line> lines_;
+    qsizetype unwritten_ = 0; // the last lines, said while no file was open
     void refilter();
 };
 

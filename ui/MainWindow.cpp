@@ -176,6 +176,11 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     statusBar()->addWidget(loopLabel_);
     statusBar()->addWidget(servoLabel_);
     statusBar()->addPermanentWidget(rateLabel_);
+    startupLabel_ = new QLabel(this);
+    startupLabel_->setObjectName(QStringLiteral("startupWarning"));
+    startupLabel_->setStyleSheet(QStringLiteral("color: #b00020; font-weight: bold"));
+    startupLabel_->hide();
+    statusBar()->addPermanentWidget(startupLabel_);
 
     // The loop's signals: frames, states, statistics, the cell, the log.
     SortingLoop* loop = cell.loop;
@@ -213,7 +218,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     connect(cell_.jogSolver, &JogSolver::poseChanged, jog_, &JogPanel::setPose);
     connect(grading_, &GradingPanel::profileRequested, this, &MainWindow::loadProfileFile);
     connect(grading_, &GradingPanel::saveProfileRequested, this, &MainWindow::saveProfileAs);
-    refreshProfiles();
+    refreshProfiles(true);
     connect(connection_, &ConnectionPanel::applyRequested, this,
             &MainWindow::sourcesChangeRequested);
     connect(connection_, &ConnectionPanel::connectRequested, this, [this] {
@@ -353,17 +358,33 @@ bool MainWindow::loadCalibrationFile(const QString& path) {
     return true;
 }
 
-void MainWindow::refreshProfiles() {
+void MainWindow::warnAtStart(const QString& what, const QString& message) {
+    log_->append(LogLevel::Warning, message);
+    if (!startupProblems_.contains(what))
+        startupProblems_ << what;
+    startupLabel_->setText(tr("Started with problems: %1 (see the Log)")
+                               .arg(startupProblems_.join(QStringLiteral(", "))));
+    startupLabel_->setToolTip(startupLabel_->toolTip().isEmpty()
+                                  ? message
+                                  : startupLabel_->toolTip() + QLatin1Char('\n') + message);
+    startupLabel_->show();
+}
+
+void MainWindow::refreshProfiles(bool atStart) {
     std::vector<std::string> folders;
     for (const QString& f : cell_.profileFolders)
         folders.push_back(f.toStdString());
     std::vector<std::string> skipped;
     grading_->setProfiles(findProfiles(folders, &skipped), profileName_);
-    for (const std::string& why : skipped)
-        log_->append(LogLevel::Warning,
-                     tr("profile left out: %1 (fix or remove the file; the other profiles and "
-                        "the defaults are in use)")
-                         .arg(QString::fromStdString(why)));
+    for (const std::string& why : skipped) {
+        const QString message = tr("profile left out: %1 (fix or remove the file; the other "
+                                   "profiles and the defaults are in use)")
+                                    .arg(QString::fromStdString(why));
+        if (atStart)
+            warnAtStart(tr("profile"), message);
+        else
+            log_->append(LogLevel::Warning, message);
+    }
 }
 
 void MainWindow::showGrading() {

@@ -62,6 +62,11 @@ class MainWindow : public QMainWindow {
     void cellApplied(const CellFile& cell);
     void cellRefused(const QString& why);
     LogPanel* logPanel() const { return log_; }
+    // A file found at start (a remembered cell, calibration or profile) that cannot be used: the
+    // reason goes to the log and `what` ("calibration", "cell file") to a warning that stays in
+    // the status bar, so that a start on defaults is never silent.
+    void warnAtStart(const QString& what, const QString& message);
+    QStringList startupProblems() const { return startupProblems_; }
     // Brings a panel to the front by its tab's name (case-insensitive); false if there is none.
     bool showPanel(const QString& name);
     CalibrationWizard* openCalibrationWizard();
@@ -111,14 +116,16 @@ class MainWindow : public QMainWindow {
     QTabWidget* tabs_ = nullptr;
     QPushButton *start_ = nullptr, *pause_ = nullptr, *stop_ = nullptr, *step_ = nullptr,
                 *rearm_ = nullptr, *estop_ = nullptr, *addFruit_ = nullptr;
-    QLabel *loopLabel_ = nullptr, *servoLabel_ = nullptr, *rateLabel_ = nullptr;
+    QLabel *loopLabel_ = nullptr, *servoLabel_ = nullptr, *rateLabel_ = nullptr,
+           *startupLabel_ = nullptr;
+    QStringList startupProblems_;
     LoopState loopState_ = LoopState::Idle;
     ServoState servoState_ = ServoState::Disconnected;
     quint64 jogId_ = quint64(1) << 40; // distinct from the loop's move ids
     QList<QMetaObject::Connection> servoConnections_;
     QPointer<CalibrationWizard> wizard_;
     QString profileName_;
-    void refreshProfiles();
+    void refreshProfiles(bool atStart = false);
     void saveProfileAs(const QString& name);
 };
 
