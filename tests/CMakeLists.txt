@@ -52,6 +52,12 @@ sorter_add_test(tst_servosim app/tst_servosim.cpp integration Qt6::SerialPort so
 target_compile_definitions(tst_servosim PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
                            SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(tst_servosim sorter-cli)
+# Busy threads on every core for about two minutes: alone, so that it loads no other test.
+sorter_add_test(tst_servoload hw/tst_servoload.cpp load sorter_hw sorter_io)
+target_compile_definitions(tst_servoload PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
+                           SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
+add_dependencies(tst_servoload sorter-cli)
+set_tests_properties(tst_servoload PROPERTIES RUN_SERIAL TRUE)
 
 sorter_add_test(tst_labellayout ui/tst_labellayout.cpp unit sorter_ui)
 set_property(TEST tst_labellayout APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)

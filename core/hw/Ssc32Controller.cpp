@@ -249,6 +249,10 @@ void Ssc32Controller::raiseThreadPriority() {
     if (priorityTried_)
         return;
     priorityTried_ = true;
+    if (!s_.raisePriority) {
+        priorityNote_ = QStringLiteral("the serial thread keeps its priority (not raised)");
+        return;
+    }
     errno = 0;
     if (::setpriority(PRIO_PROCESS, pid_t(::syscall(SYS_gettid)), -5) != 0)
         priorityNote_ = QStringLiteral("the serial thread keeps its priority (%1)")

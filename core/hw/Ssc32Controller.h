@@ -25,6 +25,9 @@ struct Ssc32Settings {
     int pollIntervalMs = 20;      // Q while a move runs
     int moveMarginMs = 500;       // a move must be confirmed this long after its planned end
     int readbackToleranceUs = 10; // QP reports the pulse / 10, rounded
+    // The serial thread at nice -5 where the process may raise it (root, CAP_SYS_NICE). Off: it
+    // keeps the priority it has, as for an operator without those rights.
+    bool raisePriority = true;
     ServoMap map;
     ServoPulses restPulses{1500, 1500, 1500, 1500, 1500}; // for channels that generate nothing
 };
