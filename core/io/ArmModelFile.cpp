@@ -83,6 +83,8 @@ Result<ArmModel> loadArmModel(const std::string& path) {
         return Result<ArmModel>::success(arm);
     } catch (const cv::Exception& e) {
         return Result<ArmModel>::failure(path + ": malformed file: " + e.err);
+    } catch (const std::exception& e) { // OpenCV's nodes let std::length_error and others out
+        return Result<ArmModel>::failure(path + ": malformed file: " + e.what());
     }
 }
 

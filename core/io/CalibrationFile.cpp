@@ -155,6 +155,8 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
         return Result<CalibrationRecord>::success(r);
     } catch (const cv::Exception& e) {
         return Result<CalibrationRecord>::failure(path + ": malformed file: " + e.err);
+    } catch (const std::exception& e) { // OpenCV's nodes let std::length_error and others out
+        return Result<CalibrationRecord>::failure(path + ": malformed file: " + e.what());
     }
 }
 

@@ -107,6 +107,8 @@ Result<CellFile> loadCellFile(const std::string& path, const ArmModel& arm) {
         return Result<CellFile>::success(c);
     } catch (const cv::Exception& e) {
         return Result<CellFile>::failure(path + ": malformed file: " + e.err);
+    } catch (const std::exception& e) { // OpenCV's nodes let std::length_error and others out
+        return Result<CellFile>::failure(path + ": malformed file: " + e.what());
     }
 }
 

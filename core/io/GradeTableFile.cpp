@@ -69,6 +69,8 @@ Result<GradeTable> readGradeTable(cv::FileStorage& fs, const std::string& path) 
         return Result<GradeTable>::success(t);
     } catch (const cv::Exception& e) {
         return Result<GradeTable>::failure(path + ": malformed file: " + e.err);
+    } catch (const std::exception& e) { // OpenCV's nodes let std::length_error and others out
+        return Result<GradeTable>::failure(path + ": malformed file: " + e.what());
     }
 }
 

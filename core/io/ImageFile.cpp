@@ -102,6 +102,8 @@ Result<cv::Mat> readImage8Bit(const std::string& path, ImageInfo* info) {
         image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
         return Result<cv::Mat>::failure(path + ": not a readable image: " + e.err);
+    } catch (const std::exception& e) { // a decoder's own exception
+        return Result<cv::Mat>::failure(path + ": not a readable image: " + e.what());
     }
     if (image.empty())
         return Result<cv::Mat>::failure(path +

@@ -90,6 +90,8 @@ Result<Profile> loadProfile(const std::string& path) {
         return Result<Profile>::success(p);
     } catch (const cv::Exception& e) {
         return Result<Profile>::failure(path + ": malformed file: " + e.err);
+    } catch (const std::exception& e) { // OpenCV's nodes let std::length_error and others out
+        return Result<Profile>::failure(path + ": malformed file: " + e.what());
     }
 }
 

@@ -5,11 +5,17 @@
 
 #include <opencv2/core.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
-
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <thread>
 
 namespace sorter::yaml {
 
@@ -103,6 +109,47 @@ std::string duplicateKey(const cv::FileNode& node, const std::string& prefix, in
     return {};
 }
 
+enum class Probe { Parsed, Refused, TooSlow, NotRun };
+
+// OpenCV 4.6's YAML reader never returns on some malformed text (found by fuzzing: "{ :", an
+// indented "a: -b" followed by two plain lines, a stray "]" at the start of a line), and
+// cv::FileStorage cannot be stopped from outside. So the text is parsed first in a child
+// process, which is killed when it has not finished in time; only text that parsed there is
+// parsed here. The child only parses and leaves with _exit (no handlers, no flushing).
+Probe parseInChild(const std::string& text, int format, int timeoutMs) {
+    const pid_t pid = ::fork();
+    if (pid < 0)
+        return Probe::NotRun;
+    if (pid == 0) {
+        int code = 1;
+        try {
+            cv::FileStorage fs;
+            code = fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | format) ? 0 : 1;
+        } catch (...) {
+            code = 1;
+        }
+        ::_exit(code);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeoutMs);
+    auto pause = std::chrono::microseconds(50);
+    while (true) {
+        int status = 0;
+        const pid_t done = ::waitpid(pid, &status, WNOHANG);
+        if (done == pid)
+            return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? Probe::Parsed : Probe::Refused;
+        if (done < 0 && errno != EINTR)
+            return Probe::NotRun; // reaped elsewhere: parse here as before
+        if (std::chrono::steady_clock::now() >= deadline) {
+            ::kill(pid, SIGKILL);
+            while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            return Probe::TooSlow;
+        }
+        std::this_thread::sleep_for(pause);
+        pause = std::min(pause * 2, std::chrono::microseconds(5000));
+    }
+}
+
 } // namespace
 
 bool openText(std::string text, const std::string& where, bool yaml, cv::FileStorage& fs,
@@ -128,14 +175,27 @@ bool openText(std::string text, const std::string& where, bool yaml, cv::FileSto
     // none.
     if (yaml && text.rfind("%YAML", 0) != 0)
         text = "%YAML:1.0\n" + text;
+    const int format = yaml ? cv::FileStorage::FORMAT_YAML : cv::FileStorage::FORMAT_AUTO;
+    // A 2 MB file (the largest read) parses in well under a second; a second per MB beyond the
+    // first two is slack for a busy machine.
+    const int timeoutMs = 2000 + int(text.size() / 1000);
+    if (parseInChild(text, format, timeoutMs) == Probe::TooSlow) {
+        error = where + ": malformed file: OpenCV's reader did not finish it within " +
+                std::to_string(timeoutMs / 1000) +
+                " s (it loops on some broken files); check its syntax near the last change";
+        return false;
+    }
     try {
-        const int format = yaml ? cv::FileStorage::FORMAT_YAML : cv::FileStorage::FORMAT_AUTO;
         if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | format)) {
             error = where + ": not a YAML, JSON or XML file that OpenCV can read";
             return false;
         }
     } catch (const cv::Exception& e) {
         error = where + ": malformed file (not valid YAML, JSON or XML): " + e.err;
+        return false;
+    } catch (const std::exception& e) {
+        // OpenCV's parser also lets std::length_error out (found by fuzzing).
+        error = where + ": malformed file (not valid YAML, JSON or XML): " + e.what();
         return false;
     }
     if (const std::string d = duplicateKey(fs.root(), ""); !d.empty()) {

@@ -87,6 +87,8 @@ class TestConfigFiles : public QObject {
     void everyReaderRefusesOversizeNulAndDuplicateKeys();
     void aProfileWhoseGradeTableIsAFolderIsLeftOutWithItsReason();
     void valuesOutsideTheirPhysicalRangeAreRefusedWithTheRange();
+    void whatOpenCvsParserChokesOnIsRefused_data();
+    void whatOpenCvsParserChokesOnIsRefused();
 };
 
 void TestConfigFiles::shippedArmIsThePaperArm() {
@@ -657,6 +659,58 @@ void TestConfigFiles::valuesOutsideTheirPhysicalRangeAreRefusedWithTheRange() {
         QVERIFY(!r);
         QVERIFY2(r.error().find(says) != std::string::npos, r.error().c_str());
     }
+}
+
+// Found by the fuzz targets (fuzz/): OpenCV 4.6's YAML reader never returned on the first two
+// (the readers hung for ever) and let std::length_error out of cv::FileStorage on the others
+// (the process aborted). Each reader must now refuse them with a message, in bounded time.
+void TestConfigFiles::whatOpenCvsParserChokesOnIsRefused_data() {
+    QTest::addColumn<QByteArray>("text");
+    QTest::addColumn<bool>("hangs");
+    QTest::newRow("indented '-' value, two plain lines") << QByteArray(" L:-n\nn\nn") << true;
+    QTest::newRow("stray ']' at a line's start")
+        << QByteArray("%YAML:1.0\n---\n# Rou0, 0 ], bin: 1 }\n   - { name: \"code 5\", n: 2 }\n ]  "
+                      "- { nact ch\n# grade says wh: 3 }\n")
+        << true;
+    // Hangs in one build, throws std::length_error in another (OpenCV reads a size it never set).
+    QTest::newRow("'{ :'") << QByteArray("{ :") << false;
+    QTest::newRow("indented key, then ' :'") << QByteArray(" n:g\n :") << false;
+    QTest::newRow("the same, as a file") << QByteArray(" n:g\n :\n") << false;
+}
+
+void TestConfigFiles::whatOpenCvsParserChokesOnIsRefused() {
+    QFETCH(QByteArray, text);
+    QFETCH(bool, hangs);
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("broken.yaml"));
+    writeFile(path, text.toStdString());
+    const std::string p = path.toStdString();
+    std::vector<std::pair<const char*, std::string>> refusals;
+    QElapsedTimer clock;
+    clock.start();
+    const auto arm = loadArmModel(p);
+    refusals.push_back({"arm", arm ? std::string() : arm.error()});
+    if (!hangs) { // each hanging text costs the 2 s deadline per reader: two readers suffice
+        const auto cell = loadCellFile(p, ArmModel::paper());
+        refusals.push_back({"cell", cell ? std::string() : cell.error()});
+        const auto profile = loadProfile(p);
+        refusals.push_back({"profile", profile ? std::string() : profile.error()});
+        const auto calibration = loadCalibration(p);
+        refusals.push_back({"calibration", calibration ? std::string() : calibration.error()});
+        const auto table = loadGradeTable(p);
+        refusals.push_back({"grade table", table ? std::string() : table.error()});
+    }
+    const auto fromText = gradeTableFromYaml(text.toStdString(), "the editor");
+    refusals.push_back({"grade table text", fromText ? std::string() : fromText.error()});
+    for (const auto& [reader, error] : refusals) {
+        QVERIFY2(!error.empty(), reader);
+        QVERIFY2(error.find("malformed") != std::string::npos, error.c_str());
+    }
+    if (hangs)
+        QVERIFY2(refusals.front().second.find("did not finish it within 2 s") != std::string::npos,
+                 refusals.front().second.c_str());
+    // At most six readers at a 2 s deadline each, with slack; a hang never returns.
+    QVERIFY2(clock.elapsed() < 20000, qPrintable(QString::number(clock.elapsed())));
 }
 
 QTEST_GUILESS_MAIN(TestConfigFiles)
