@@ -170,9 +170,11 @@ ImageHeader bmpHeader(const std::vector<unsigned char>& b) {
         return h;
     }
     const std::uint32_t declared = std::uint32_t(le32(&b[2]));
-    h.width = std::abs(le32(&b[18]));
-    const std::int32_t rawHeight = le32(&b[22]);
-    h.height = rawHeight == INT32_MIN ? INT32_MAX : std::abs(rawHeight);
+    // A negative height means rows stored top-down; either may be INT32_MIN, whose std::abs is
+    // undefined (it stayed negative: found by fuzzing), so that one counts as the largest.
+    auto magnitude = [](std::int32_t v) { return v == INT32_MIN ? INT32_MAX : std::abs(v); };
+    h.width = magnitude(le32(&b[18]));
+    h.height = magnitude(le32(&b[22]));
     // The file size the header declares (0 is allowed by some writers).
     h.complete = declared == 0 || b.size() >= declared;
     return h;

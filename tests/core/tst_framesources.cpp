@@ -397,6 +397,18 @@ void TestFrameSources::imagesAreReadOnlyFromRegularCompleteFilesOfSaneSize() {
         QCOMPARE(h.width, 20000);
         QVERIFY(h.complete);
     }
+    // Found by fuzzing: a BMP whose width is INT32_MIN read as a negative width. Either side at
+    // INT32_MIN counts as the largest, and the image is refused before decoding.
+    for (const std::size_t at : {std::size_t(18), std::size_t(22)}) {
+        std::vector<uchar> bmp;
+        QVERIFY(cv::imencode(".bmp", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), bmp));
+        bmp[at] = bmp[at + 1] = bmp[at + 2] = 0;
+        bmp[at + 3] = 0x80;
+        const ImageHeader h = readImageHeader(bmp);
+        QVERIFY(h.width > 0 && h.height > 0);
+        QVERIFY(std::max(h.width, h.height) == INT32_MAX);
+        QVERIFY(!checkImageHeader(h, "x.bmp").empty());
+    }
     // The header reader agrees with the encoder on every format it reads.
     for (const char* ext : {".jpg", ".png", ".bmp"}) {
         std::vector<uchar> bytes;
