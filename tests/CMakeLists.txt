@@ -40,6 +40,11 @@ sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
 sorter_test_timeout(tst_cell 300)
 sorter_add_test(tst_servocontroller hw/tst_servocontroller.cpp integration sorter_hw sorter_io)
 
+# The command line and the window: not built in a sanitizer build (SORTER_BUILD_GUI off).
+if(NOT SORTER_BUILD_GUI)
+  return()
+endif()
+
 sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io)
 # Real photographs with their labels live beside the checkout (shared/real), never inside it.
 set(SORTER_REAL_PHOTOS "${PROJECT_SOURCE_DIR}/../shared/real")

@@ -15,7 +15,7 @@ add_library(sorter_io STATIC
 )
 # EXIF (orientation, focal length) of photos read from files.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIBEXIF REQUIRED IMPORTED_TARGET libexif)
+pkg_check_modules(LIBEXIF REQUIRED IMPORTED_TARGET GLOBAL libexif)
 target_link_libraries(sorter_io
   PUBLIC sorter_core Qt6::Core opencv_imgcodecs opencv_videoio
   PRIVATE sorter_warnings PkgConfig::LIBEXIF)
