@@ -36,6 +36,16 @@ std::optional<CellFile> cellFromOptions(Command& cmd, const ArmModel& arm, int& 
     return cell.value();
 }
 
+std::optional<ArmAndCell> armAndCellFromOptions(Command& cmd, int& exitCode) {
+    const auto arm = armFromOptions(cmd, exitCode);
+    if (!arm)
+        return std::nullopt;
+    const auto cell = cellFromOptions(cmd, *arm, exitCode);
+    if (!cell)
+        return std::nullopt;
+    return ArmAndCell{*arm, *cell};
+}
+
 void addCameraOptions(Command& cmd) {
     cmd.addOption({QStringLiteral("camera-height"),
                    QStringLiteral("Camera height above the table in mm (default %1).")

@@ -25,6 +25,12 @@ std::optional<ArmModel> armFromOptions(Command& cmd, int& exitCode);
 std::optional<CameraModel> cameraFromOptions(Command& cmd, int& exitCode);
 // The cell file given with --cell, or the built-in cell for `arm`.
 std::optional<CellFile> cellFromOptions(Command& cmd, const ArmModel& arm, int& exitCode);
+// --arm and --cell together.
+struct ArmAndCell {
+    ArmModel arm;
+    CellFile cell;
+};
+std::optional<ArmAndCell> armAndCellFromOptions(Command& cmd, int& exitCode);
 
 struct GradingOptions {
     GradingMode mode = GradingMode::Paper;

@@ -193,14 +193,12 @@ int runMove(const QStringList& args) {
         target.jointsRad[i] = degToRad(*v);
     }
     int code = kExitOk;
-    const auto arm = armFromOptions(cmd, code);
-    if (!arm)
+    const auto models = armAndCellFromOptions(cmd, code);
+    if (!models)
         return code;
-    const auto cell = cellFromOptions(cmd, *arm, code);
-    if (!cell)
-        return code;
-    const PickPlaceConfig& config = cell->pick;
-    const ServoMap& map = cell->map;
+    const CellFile& cell = models->cell;
+    const PickPlaceConfig& config = cell.pick;
+    const ServoMap& map = cell.map;
     std::optional<double> gripper;
     if (cmd.isSet(QStringLiteral("gripper"))) {
         const QString g = cmd.value(QStringLiteral("gripper"));
@@ -272,14 +270,13 @@ int runPick(const QStringList& args) {
     if (grade < 0)
         return cmd.usageError(QStringLiteral("--grade must be small, medium or large"));
     int code = kExitOk;
-    const auto arm = armFromOptions(cmd, code);
-    if (!arm)
+    const auto models = armAndCellFromOptions(cmd, code);
+    if (!models)
         return code;
-    const auto cell = cellFromOptions(cmd, *arm, code);
-    if (!cell)
-        return code;
-    const ServoMap& map = cell->map;
-    const PickPlaceConfig& config = cell->pick;
+    const ArmModel& arm = models->arm;
+    const CellFile& cell = models->cell;
+    const ServoMap& map = cell.map;
+    const PickPlaceConfig& config = cell.pick;
 
     Session session(cmd.value(QStringLiteral("port")), *baud, map);
     if (const QString e = session.start(); !e.isEmpty())
@@ -289,8 +286,7 @@ int runPick(const QStringList& args) {
         return cmd.failure(QStringLiteral("the arm's present pose is unusable (%1): bring it "
                                           "into its limits with sorter-cli move first")
                                .arg(QString::fromStdString(current.error())));
-    const Result<PickPlan> plan =
-        planPickAndPlace(*arm, map, config, fruit, grade, current.value());
+    const Result<PickPlan> plan = planPickAndPlace(arm, map, config, fruit, grade, current.value());
     if (!plan)
         return cmd.failure(QString::fromStdString(plan.error()));
 

@@ -52,13 +52,11 @@ int runServoSim(const QStringList& args) {
         return cmd.usageError(
             QStringLiteral("--fault must be none, drop, delay, garbage, hangup or stall"));
     int code = kExitOk;
-    const auto arm = armFromOptions(cmd, code);
-    if (!arm)
+    const auto models = armAndCellFromOptions(cmd, code);
+    if (!models)
         return code;
-    const auto cell = cellFromOptions(cmd, *arm, code);
-    if (!cell)
-        return code;
-    PtyServoSimulator sim(static_cast<std::uint64_t>(*seed), fault, cell->map);
+    const CellFile& cell = models->cell;
+    PtyServoSimulator sim(static_cast<std::uint64_t>(*seed), fault, cell.map);
     if (!sim.open())
         return cmd.failure(QString::fromStdString(sim.error()));
     const QString device = QString::fromStdString(sim.devicePath());

@@ -192,12 +192,7 @@ void TestServoLoad::picksSucceedOnABusyMachine() {
 }
 
 void TestServoLoad::faultsEndFaultedInTimeOnABusyMachine_data() {
-    QTest::addColumn<int>("fault");
-    QTest::addColumn<QString>("expected");
-    QTest::newRow("no answer") << int(SimFault::Drop) << "no answer";
-    QTest::newRow("late answer") << int(SimFault::Delay) << "no answer";
-    QTest::newRow("garbage") << int(SimFault::Garbage) << "garbage";
-    QTest::newRow("stalled write") << int(SimFault::Stall) << "stopped taking bytes";
+    sorter::testing::addFaultRows();
 }
 
 void TestServoLoad::faultsEndFaultedInTimeOnABusyMachine() {

@@ -127,4 +127,15 @@ struct Rig {
     }
 };
 
+// The faults the simulated board injects, with a word the driver's message must contain: the
+// rows (columns "fault", "expected") of a data-driven test.
+inline void addFaultRows() {
+    QTest::addColumn<int>("fault");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("no answer") << int(SimFault::Drop) << "no answer";
+    QTest::newRow("late answer") << int(SimFault::Delay) << "no answer";
+    QTest::newRow("garbage") << int(SimFault::Garbage) << "garbage";
+    QTest::newRow("stalled write") << int(SimFault::Stall) << "stopped taking bytes";
+}
+
 } // namespace sorter::testing
