@@ -40,6 +40,12 @@ sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
 sorter_test_timeout(tst_cell 300)
 sorter_add_test(tst_servocontroller hw/tst_servocontroller.cpp integration sorter_hw sorter_io)
 
+# Label placement is geometry over QRectF alone: built from its one source, so that the sanitizer
+# build, which has no window, runs it too.
+sorter_add_test(tst_labellayout ui/tst_labellayout.cpp unit Qt6::Core)
+target_sources(tst_labellayout PRIVATE ${PROJECT_SOURCE_DIR}/ui/LabelLayout.cpp)
+set_property(TEST tst_labellayout APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
 # The command line and the window: not built in a sanitizer build (SORTER_BUILD_GUI off).
 if(NOT SORTER_BUILD_GUI)
   return()
@@ -64,8 +70,6 @@ target_compile_definitions(tst_servoload PRIVATE SORTER_CLI="$<TARGET_FILE:sorte
 add_dependencies(tst_servoload sorter-cli)
 set_tests_properties(tst_servoload PROPERTIES RUN_SERIAL TRUE)
 
-sorter_add_test(tst_labellayout ui/tst_labellayout.cpp unit sorter_ui)
-set_property(TEST tst_labellayout APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 sorter_add_test(tst_mainwindow ui/tst_mainwindow.cpp gui sorter_runtime sorter_ui opencv_imgcodecs)
 set_property(TEST tst_mainwindow APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 sorter_test_timeout(tst_mainwindow 300)
