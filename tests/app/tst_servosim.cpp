@@ -5,6 +5,7 @@
 #include "core/motion/ServoMap.h"
 #include "core/servo/Ssc32Protocol.h"
 
+#include "tests/support/ServoSimProcess.h"
 #include "tests/support/TestTime.h"
 
 #include <QJsonArray>
@@ -26,20 +27,9 @@ using sorter::testing::scaledMs;
 
 namespace {
 
-struct Sim {
-    QProcess process;
-    QString device;
-
-    explicit Sim(const QStringList& args) {
-        process.start(QStringLiteral(SORTER_CLI), QStringList{"servo-sim"} + args);
-        if (process.waitForReadyRead(scaledMs(5000)))
-            device = QString::fromUtf8(process.readLine()).trimmed();
-    }
-    ~Sim() {
-        process.terminate();
-        if (!process.waitForFinished(3000))
-            process.kill();
-    }
+// servo-sim from the sorter-cli under test.
+struct Sim : sorter::testing::ServoSimProcess {
+    explicit Sim(const QStringList& args) : ServoSimProcess(QStringLiteral(SORTER_CLI), args) {}
 };
 
 bool openPort(QSerialPort& port, const QString& device) {

@@ -8,6 +8,7 @@
 #include "core/motion/PickPlace.h"
 #include "core/servo/Ssc32Protocol.h"
 #include "tests/support/ServoRig.h"
+#include "tests/support/ServoSimProcess.h"
 
 #include <QFile>
 #include <QProcess>
@@ -26,6 +27,7 @@ using namespace sorter;
 using sorter::testing::PtySim;
 using sorter::testing::Rig;
 using sorter::testing::scaledMs;
+using sorter::testing::ServoSimProcess;
 
 namespace {
 
@@ -58,21 +60,6 @@ class LoadGenerator {
     std::atomic<bool> stop_{false};
     std::atomic<std::uint64_t> sink_{0};
     std::vector<std::thread> threads_;
-};
-
-struct SimProcess {
-    QProcess process;
-    QString device;
-    explicit SimProcess(const QStringList& args) {
-        process.start(QStringLiteral(SORTER_CLI), QStringList{"servo-sim"} + args);
-        if (process.waitForReadyRead(scaledMs(5000)))
-            device = QString::fromUtf8(process.readLine()).trimmed();
-    }
-    ~SimProcess() {
-        process.terminate();
-        if (!process.waitForFinished(3000))
-            process.kill();
-    }
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -118,7 +105,7 @@ void TestServoLoad::picksSucceedOnABusyMachine() {
     QVERIFY2(cell, cell ? "" : cell.error().c_str());
     cell.value().pick.gripperTimeS = 0.1;
 
-    SimProcess sim({"--seed", "11", "--cell", cellPath});
+    ServoSimProcess sim(QStringLiteral(SORTER_CLI), {"--seed", "11", "--cell", cellPath});
     QVERIFY2(!sim.device.isEmpty(), sim.process.readAllStandardError().constData());
     Ssc32Settings settings;
     settings.portName = sim.device;
