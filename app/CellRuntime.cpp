@@ -4,9 +4,9 @@
 #include "calibration/CalibrationWorker.h"
 #include "calibration/SimulatedBoardCamera.h"
 #include "core/Angles.h"
-#include "core/hw/SimulatedServoController.h"
-#include "core/hw/Ssc32Controller.h"
-#include "core/io/FrameSource.h"
+#include "io/FrameSource.h"
+#include "servo/ssc32/SimulatedServoController.h"
+#include "servo/ssc32/Ssc32Controller.h"
 #include "ui/LogPanel.h"
 
 #include <QCoreApplication>

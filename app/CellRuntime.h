@@ -3,7 +3,7 @@
 // another camera or serial port. The only place (with main.cpp) that creates threads.
 #pragma once
 
-#include "core/io/CellFile.h"
+#include "io/CellFile.h"
 #include "ui/MainWindow.h"
 
 #include <atomic>

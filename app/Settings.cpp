@@ -1,7 +1,7 @@
 // Settings keys are grouped: grading/..., sources/....
 #include "Settings.h"
 
-#include "core/io/GradeTableFile.h"
+#include "io/GradeTableFile.h"
 
 namespace sorter::app {
 

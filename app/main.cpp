@@ -1,8 +1,8 @@
 // sorter: the operator application. With no arguments it runs the cell in simulation.
 #include "CellRuntime.h"
 #include "Settings.h"
-#include "core/io/CellFile.h"
-#include "core/io/ProfileFile.h"
+#include "io/CellFile.h"
+#include "io/ProfileFile.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/LogPanel.h"
 #include "ui/MainWindow.h"

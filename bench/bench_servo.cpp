@@ -3,9 +3,9 @@
 // cancel byte and the hold command as they arrive. Reported: the median and worst of each, per
 // request; the iteration time is the hold's latency (the hold is what stops the board's motion;
 // the cancel only drops a half-sent command).
-#include "core/hw/Ssc32Controller.h"
-#include "core/io/PtyServoSimulator.h"
-#include "core/servo/Ssc32Protocol.h"
+#include "servo/ssc32/PtyServoSimulator.h"
+#include "servo/ssc32/Ssc32Controller.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 
 #include <QCoreApplication>
 #include <QThread>

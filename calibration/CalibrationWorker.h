@@ -10,7 +10,7 @@
 #include "Calibrator.h"
 #include "TablePose.h"
 #include "core/CameraModel.h"
-#include "core/io/FrameSource.h"
+#include "io/FrameSource.h"
 
 #include <QObject>
 #include <QString>

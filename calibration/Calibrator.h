@@ -4,7 +4,7 @@
 
 #include "BoardSpec.h"
 #include "core/Result.h"
-#include "core/io/CalibrationFile.h"
+#include "io/CalibrationFile.h"
 
 #include <opencv2/core.hpp>
 

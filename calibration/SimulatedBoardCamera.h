@@ -6,7 +6,7 @@
 
 #include "BoardRenderer.h"
 #include "BoardSpec.h"
-#include "core/io/FrameSource.h"
+#include "io/FrameSource.h"
 
 #include <optional>
 

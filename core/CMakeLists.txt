@@ -1,4 +1,5 @@
-# sorter_core: the geometry core and the vision algorithms (pure computation, no I/O).
+# sorter_core: geometry, motion planning, grading and vision (pure computation: Eigen, OpenCV; no
+# I/O, no Qt).
 add_library(sorter_core STATIC
   Angles.h
   ArmModel.h ArmModel.cpp
@@ -11,8 +12,6 @@ add_library(sorter_core STATIC
   Workspace.h Workspace.cpp
   motion/PickPlace.h motion/PickPlace.cpp
   motion/ServoMap.h motion/ServoMap.cpp
-  servo/Ssc32Protocol.h servo/Ssc32Protocol.cpp
-  servo/SimulatedServos.h servo/SimulatedServos.cpp
   vision/Detector.h vision/Detector.cpp
   vision/EmptyTableLearner.h vision/EmptyTableLearner.cpp
   vision/Overlay.h vision/Overlay.cpp
@@ -27,6 +26,3 @@ target_link_libraries(sorter_core
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
   PRIVATE sorter_warnings)
 
-add_subdirectory(io)
-add_subdirectory(hw)
-add_subdirectory(cell)

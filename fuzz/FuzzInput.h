@@ -1,4 +1,4 @@
-// What the fuzz targets share: the readers take paths (the gate in core/io/InputFile checks the
+// What the fuzz targets share: the readers take paths (the gate in io/InputFile checks the
 // file before anything reads it), so each input is written to a file of this process first.
 #pragma once
 

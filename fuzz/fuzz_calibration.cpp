@@ -1,6 +1,6 @@
 // The camera calibration reader (OpenCV matrices among the keys).
 #include "FuzzInput.h"
-#include "core/io/CalibrationFile.h"
+#include "io/CalibrationFile.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const auto record =

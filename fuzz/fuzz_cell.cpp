@@ -1,7 +1,7 @@
 // The cell file reader (arm, servo map, table, bins, camera mount).
 #include "FuzzInput.h"
 #include "core/ArmModel.h"
-#include "core/io/CellFile.h"
+#include "io/CellFile.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const auto cell = sorter::loadCellFile(sorter::fuzz::asFile(data, size, "cell.yaml"),

@@ -1,6 +1,6 @@
 // The grade table reader, from a file and from text (the Grading tab's editor).
 #include "FuzzInput.h"
-#include "core/io/GradeTableFile.h"
+#include "io/GradeTableFile.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const auto table = sorter::loadGradeTable(sorter::fuzz::asFile(data, size, "grades.yaml"));

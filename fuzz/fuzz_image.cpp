@@ -1,7 +1,7 @@
 // The image reader: the header check (dimensions, truncation) and EXIF before OpenCV decodes.
 #include "FuzzInput.h"
-#include "core/io/ImageFile.h"
-#include "core/io/InputFile.h"
+#include "io/ImageFile.h"
+#include "io/InputFile.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::vector<unsigned char> bytes(data, data + size);

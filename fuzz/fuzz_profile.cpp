@@ -1,6 +1,6 @@
 // The fruit profile reader; a profile names its grade table, which is read too when it exists.
 #include "FuzzInput.h"
-#include "core/io/ProfileFile.h"
+#include "io/ProfileFile.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const auto profile = sorter::loadProfile(sorter::fuzz::asFile(data, size, "profile.yaml"));

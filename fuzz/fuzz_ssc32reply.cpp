@@ -1,6 +1,6 @@
 // The SSC-32 reply parser, fed what a board (or line noise) might send, in pieces of any size.
 // The first byte chooses what is asked for and how the bytes are split.
-#include "core/servo/Ssc32Protocol.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 
 #include <cstddef>
 #include <cstdint>

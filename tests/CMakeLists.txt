@@ -24,21 +24,21 @@ endfunction()
 sorter_add_test(tst_kinematics core/tst_kinematics.cpp unit sorter_core)
 sorter_add_test(tst_cameramodel core/tst_cameramodel.cpp unit sorter_core opencv_calib3d)
 sorter_add_test(tst_grading core/tst_grading.cpp unit sorter_core)
-sorter_add_test(tst_ssc32 core/tst_ssc32.cpp unit sorter_core)
+sorter_add_test(tst_ssc32 servo/tst_ssc32.cpp unit sorter_ssc32)
 sorter_add_test(tst_motion core/tst_motion.cpp unit sorter_core)
 sorter_add_test(tst_vision core/tst_vision.cpp unit sorter_core)
 sorter_add_test(tst_regions core/tst_regions.cpp unit sorter_core)
 target_sources(tst_regions PRIVATE support/AllocationCounter.cpp support/AllocationCounter.h)
 sorter_add_test(tst_detectoralloc core/tst_detectoralloc.cpp unit sorter_core)
 target_sources(tst_detectoralloc PRIVATE support/AllocationCounter.cpp support/AllocationCounter.h)
-sorter_add_test(tst_framesources core/tst_framesources.cpp unit sorter_io)
-sorter_add_test(tst_configfiles core/tst_configfiles.cpp unit sorter_io)
+sorter_add_test(tst_framesources io/tst_framesources.cpp unit sorter_io)
+sorter_add_test(tst_configfiles io/tst_configfiles.cpp unit sorter_io)
 target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
 sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_calibration sorter_io)
 sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
 sorter_test_timeout(tst_cell 300)
-sorter_add_test(tst_servocontroller hw/tst_servocontroller.cpp integration sorter_hw sorter_io)
+sorter_add_test(tst_servocontroller servo/tst_servocontroller.cpp integration sorter_ssc32)
 
 # Label placement is geometry over QRectF alone: built from its one source, so that the sanitizer
 # build, which has no window, runs it too.
@@ -59,12 +59,12 @@ target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>
                            SORTER_REAL_PHOTOS="${SORTER_REAL_PHOTOS}")
 add_dependencies(tst_cli sorter-cli)
 
-sorter_add_test(tst_servosim app/tst_servosim.cpp integration Qt6::SerialPort sorter_core)
+sorter_add_test(tst_servosim app/tst_servosim.cpp integration sorter_ssc32)
 target_compile_definitions(tst_servosim PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
                            SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(tst_servosim sorter-cli)
 # Busy threads on every core for about two minutes: alone, so that it loads no other test.
-sorter_add_test(tst_servoload hw/tst_servoload.cpp load sorter_hw sorter_io)
+sorter_add_test(tst_servoload servo/tst_servoload.cpp load sorter_ssc32 sorter_io)
 target_compile_definitions(tst_servoload PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
                            SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(tst_servoload sorter-cli)

@@ -13,7 +13,7 @@
 #include "calibration/CalibrationWorker.h"
 #include "calibration/CaptureGuide.h"
 #include "core/CameraModel.h"
-#include "core/io/CalibrationFile.h"
+#include "io/CalibrationFile.h"
 
 #include <QImage>
 #include <QWizard>

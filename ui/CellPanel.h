@@ -8,7 +8,7 @@
 #pragma once
 
 #include "core/ArmModel.h"
-#include "core/io/CellFile.h"
+#include "io/CellFile.h"
 
 #include <QWidget>
 

@@ -3,8 +3,8 @@
 // connect, disconnect, enable; each side's state and last error.
 #pragma once
 
-#include "core/hw/ServoController.h"
-#include "core/io/CameraControls.h"
+#include "io/CameraControls.h"
+#include "servo/ServoController.h"
 
 #include <QWidget>
 

@@ -1,7 +1,7 @@
 // Grading panel: slider units are 1e-4 mm^2 (paper) and 0.5 mm (physical).
 #include "GradingPanel.h"
 
-#include "core/io/GradeTableFile.h"
+#include "io/GradeTableFile.h"
 
 #include <QChart>
 #include <QChartView>

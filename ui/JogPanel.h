@@ -4,7 +4,7 @@
 // run in the JogSolver's thread: the panel sends requests and shows the answers.
 #pragma once
 
-#include "core/cell/JogSolver.h"
+#include "cell/JogSolver.h"
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
 

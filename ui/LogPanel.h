@@ -2,7 +2,7 @@
 // log file (appended, one line per message).
 #pragma once
 
-#include "core/cell/SortingLoop.h"
+#include "cell/SortingLoop.h"
 
 #include <QFile>
 #include <QWidget>

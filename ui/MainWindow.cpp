@@ -10,8 +10,8 @@
 #include "LogPanel.h"
 #include "StatisticsPanel.h"
 #include "core/Angles.h"
-#include "core/hw/SimulatedServoController.h"
-#include "core/io/ProfileFile.h"
+#include "io/ProfileFile.h"
+#include "servo/ssc32/SimulatedServoController.h"
 
 #include <QDir>
 #include <QDockWidget>

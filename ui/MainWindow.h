@@ -5,9 +5,9 @@
 #pragma once
 
 #include "ConnectionPanel.h"
-#include "core/cell/JogSolver.h"
-#include "core/cell/SortingLoop.h"
-#include "core/io/CellFile.h"
+#include "cell/JogSolver.h"
+#include "cell/SortingLoop.h"
+#include "io/CellFile.h"
 
 #include <QMainWindow>
 #include <QPointer>

@@ -5,7 +5,7 @@
 #include "Models.h"
 #include "core/FruitGeometry.h"
 #include "core/Grading.h"
-#include "core/io/GradeTableFile.h"
+#include "io/GradeTableFile.h"
 
 #include <QJsonArray>
 #include <QJsonObject>

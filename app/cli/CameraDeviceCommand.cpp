@@ -3,7 +3,7 @@
 #include "CliSupport.h"
 #include "Commands.h"
 
-#include "core/io/FrameSource.h"
+#include "io/FrameSource.h"
 
 #include <QJsonArray>
 

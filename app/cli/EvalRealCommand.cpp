@@ -6,8 +6,8 @@
 #include "CliSupport.h"
 #include "Models.h"
 #include "VisionOptions.h"
-#include "core/io/ImageFile.h"
 #include "core/vision/Detector.h"
+#include "io/ImageFile.h"
 
 #include <QDir>
 #include <QFile>

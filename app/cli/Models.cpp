@@ -1,9 +1,9 @@
 // Building models from sorter-cli options.
 #include "Models.h"
 
-#include "core/io/ArmModelFile.h"
-#include "core/io/CalibrationFile.h"
-#include "core/io/GradeTableFile.h"
+#include "io/ArmModelFile.h"
+#include "io/CalibrationFile.h"
+#include "io/GradeTableFile.h"
 
 #include <QRegularExpression>
 

@@ -7,7 +7,7 @@
 #include "core/CameraModel.h"
 #include "core/FruitGeometry.h"
 #include "core/Grading.h"
-#include "core/io/CellFile.h"
+#include "io/CellFile.h"
 
 #include <optional>
 

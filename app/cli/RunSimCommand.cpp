@@ -5,8 +5,8 @@
 
 #include "CliSupport.h"
 #include "Models.h"
-#include "core/cell/SortingLoop.h"
-#include "core/hw/SimulatedServoController.h"
+#include "cell/SortingLoop.h"
+#include "servo/ssc32/SimulatedServoController.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>

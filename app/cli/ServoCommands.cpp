@@ -5,9 +5,9 @@
 #include "CliSupport.h"
 #include "Models.h"
 #include "core/Angles.h"
-#include "core/hw/SimulatedServoController.h"
-#include "core/hw/Ssc32Controller.h"
 #include "core/motion/PickPlace.h"
+#include "servo/ssc32/SimulatedServoController.h"
+#include "servo/ssc32/Ssc32Controller.h"
 
 #include <QElapsedTimer>
 #include <QJsonArray>

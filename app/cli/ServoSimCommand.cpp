@@ -3,7 +3,7 @@
 
 #include "CliSupport.h"
 #include "Models.h"
-#include "core/io/PtyServoSimulator.h"
+#include "servo/ssc32/PtyServoSimulator.h"
 
 #include <QJsonObject>
 

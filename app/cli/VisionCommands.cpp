@@ -4,12 +4,12 @@
 #include "CliSupport.h"
 #include "Models.h"
 #include "VisionOptions.h"
-#include "core/io/AtomicFile.h"
-#include "core/io/GradeTableFile.h"
-#include "core/io/ImageFile.h"
 #include "core/vision/Detector.h"
 #include "core/vision/Overlay.h"
 #include "core/vision/SceneRenderer.h"
+#include "io/AtomicFile.h"
+#include "io/GradeTableFile.h"
+#include "io/ImageFile.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>

@@ -4,8 +4,8 @@
 
 #include "CliSupport.h"
 #include "core/CameraModel.h"
-#include "core/io/ImageFile.h"
 #include "core/vision/Detector.h"
+#include "io/ImageFile.h"
 
 #include <opencv2/core.hpp>
 

@@ -3,7 +3,7 @@
 #include "core/Angles.h"
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
-#include "core/servo/Ssc32Protocol.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 
 #include "tests/support/ServoSimProcess.h"
 #include "tests/support/TestTime.h"

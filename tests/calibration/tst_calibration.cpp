@@ -8,8 +8,8 @@
 #include "calibration/SimulatedBoardCamera.h"
 #include "calibration/TablePose.h"
 #include "core/Angles.h"
-#include "core/io/CalibrationFile.h"
-#include "core/io/ImageFile.h"
+#include "io/CalibrationFile.h"
+#include "io/ImageFile.h"
 
 #include "tests/support/TestTime.h"
 

@@ -1,12 +1,12 @@
 // The simulated cell: the claw's contact model, and the sorting loop in its worker thread driving
 // the simulated servos (in their own thread) over the synthetic camera, as the application runs
 // it.
+#include "cell/JogSolver.h"
+#include "cell/SortingLoop.h"
 #include "core/Angles.h"
 #include "core/InverseKinematics.h"
 #include "core/Kinematics.h"
-#include "core/cell/JogSolver.h"
-#include "core/cell/SortingLoop.h"
-#include "core/hw/SimulatedServoController.h"
+#include "servo/ssc32/SimulatedServoController.h"
 
 #include "tests/support/TestTime.h"
 

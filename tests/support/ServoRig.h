@@ -3,8 +3,8 @@
 #pragma once
 
 #include "core/ArmModel.h"
-#include "core/hw/ServoController.h"
-#include "core/io/PtyServoSimulator.h"
+#include "servo/ServoController.h"
+#include "servo/ssc32/PtyServoSimulator.h"
 #include "tests/support/TestTime.h"
 
 #include <QElapsedTimer>

@@ -1,9 +1,9 @@
 // Cell files with cv::FileStorage. Every key is required: a cell file never half-applies.
 #include "CellFile.h"
 
-#include "../Angles.h"
 #include "AtomicFile.h"
 #include "YamlNodes.h"
+#include "core/Angles.h"
 
 #include <opencv2/core.hpp>
 

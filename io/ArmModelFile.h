@@ -1,8 +1,8 @@
 // The arm model as an OpenCV YAML file (angles in degrees, lengths in mm).
 #pragma once
 
-#include "../ArmModel.h"
-#include "../Result.h"
+#include "core/ArmModel.h"
+#include "core/Result.h"
 
 #include <string>
 

@@ -4,8 +4,8 @@
 // and for the cell simulation.
 #pragma once
 
-#include "ServoController.h"
-#include "core/servo/SimulatedServos.h"
+#include "servo/ServoController.h"
+#include "servo/ssc32/SimulatedServos.h"
 
 #include <QElapsedTimer>
 #include <QPair>

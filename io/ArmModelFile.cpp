@@ -1,9 +1,9 @@
 // Reading and writing the arm model with cv::FileStorage.
 #include "ArmModelFile.h"
 
-#include "../Angles.h"
 #include "AtomicFile.h"
 #include "YamlNodes.h"
+#include "core/Angles.h"
 
 #include <opencv2/core.hpp>
 

@@ -4,9 +4,9 @@
 // an engineer sets once per cell and keeps.
 #pragma once
 
-#include "../Result.h"
-#include "../motion/PickPlace.h"
-#include "../motion/ServoMap.h"
+#include "core/Result.h"
+#include "core/motion/PickPlace.h"
+#include "core/motion/ServoMap.h"
 
 #include <Eigen/Core>
 #include <string>

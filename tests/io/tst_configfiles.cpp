@@ -1,12 +1,12 @@
 // Configuration files: the shipped arm model and grade tables load to the built-in defaults; saves
 // round-trip and are atomic; malformed files are refused with a reason that names the problem.
 #include "core/Angles.h"
-#include "core/io/ArmModelFile.h"
-#include "core/io/CalibrationFile.h"
-#include "core/io/CellFile.h"
-#include "core/io/GradeTableFile.h"
-#include "core/io/InputFile.h"
-#include "core/io/ProfileFile.h"
+#include "io/ArmModelFile.h"
+#include "io/CalibrationFile.h"
+#include "io/CellFile.h"
+#include "io/GradeTableFile.h"
+#include "io/InputFile.h"
+#include "io/ProfileFile.h"
 
 #include <sys/stat.h>
 

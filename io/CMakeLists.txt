@@ -6,7 +6,6 @@ add_library(sorter_io STATIC
   CalibrationFile.h CalibrationFile.cpp
   CameraControls.h CameraControls.cpp
   FrameSource.h FrameSource.cpp
-  PtyServoSimulator.h PtyServoSimulator.cpp
   ProfileFile.h ProfileFile.cpp
   CellFile.h CellFile.cpp
   ImageFile.h ImageFile.cpp

@@ -3,11 +3,11 @@
 // profile when the line changes fruit.
 #pragma once
 
-#include "../FruitGeometry.h"
-#include "../Grading.h"
-#include "../Result.h"
-#include "../vision/Detector.h"
-#include "../vision/SyntheticScene.h"
+#include "core/FruitGeometry.h"
+#include "core/Grading.h"
+#include "core/Result.h"
+#include "core/vision/Detector.h"
+#include "core/vision/SyntheticScene.h"
 
 #include <string>
 #include <vector>

@@ -5,8 +5,8 @@
 #pragma once
 
 #include "core/ArmModel.h"
-#include "core/hw/ServoController.h" // ServoPulses as a meta-type
 #include "core/motion/ServoMap.h"
+#include "servo/ServoController.h" // ServoPulses as a meta-type
 
 #include <QObject>
 #include <QString>

@@ -3,7 +3,7 @@
 #include "SortingLoop.h"
 
 #include "core/Angles.h"
-#include "core/hw/SimulatedServoController.h"
+#include "servo/ssc32/SimulatedServoController.h"
 
 #include <QMetaObject>
 #include <QMutexLocker>

@@ -76,8 +76,10 @@ class ServoController : public QObject {
 
     // True (with the reason published) unless the state allows enabling: Connected or EStopped.
     bool refuseEnable();
-    // Refusal text for a move, or empty: state and limits checked before anything is sent.
-    QString checkMove(const ServoMap& map, const QList<ServoSegment>& segments) const;
+    // Refusal text for a move, or empty: state, the servo map's limits and the board's pulse
+    // range [boardMinUs, boardMaxUs] checked before anything is sent.
+    QString checkMove(const ServoMap& map, const QList<ServoSegment>& segments, int boardMinUs,
+                      int boardMaxUs) const;
 
   private:
     std::atomic<ServoState> state_{ServoState::Disconnected};

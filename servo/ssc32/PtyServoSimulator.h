@@ -4,7 +4,7 @@
 #pragma once
 
 #include "core/motion/ServoMap.h"
-#include "core/servo/SimulatedServos.h"
+#include "servo/ssc32/SimulatedServos.h"
 
 #include <atomic>
 #include <chrono>

@@ -1,6 +1,6 @@
 // The SSC-32 protocol: the bytes of each command, the board's timing rules and answers, the reply
 // parser on good and bad bytes, and a fuzz of both with a fixed seed.
-#include "core/servo/Ssc32Protocol.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 
 #include <QtTest>
 

@@ -3,10 +3,10 @@
 // two per core, compete for the processor and its memory; then each injected fault, under the
 // same load, still ends Faulted within the time it takes on an idle machine.
 #include "core/Angles.h"
-#include "core/hw/Ssc32Controller.h"
-#include "core/io/CellFile.h"
 #include "core/motion/PickPlace.h"
-#include "core/servo/Ssc32Protocol.h"
+#include "io/CellFile.h"
+#include "servo/ssc32/Ssc32Controller.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 #include "tests/support/ServoRig.h"
 #include "tests/support/ServoSimProcess.h"
 

@@ -1,8 +1,8 @@
 // Grade tables (physical grading) as OpenCV YAML files.
 #pragma once
 
-#include "../Grading.h"
-#include "../Result.h"
+#include "core/Grading.h"
+#include "core/Result.h"
 
 #include <string>
 

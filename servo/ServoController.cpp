@@ -1,8 +1,6 @@
 // State publication and the checks every controller applies before a move goes out.
 #include "ServoController.h"
 
-#include "core/servo/Ssc32Protocol.h"
-
 #include <QMutexLocker>
 
 #include <algorithm>
@@ -64,7 +62,8 @@ bool ServoController::refuseEnable() {
     return true;
 }
 
-QString ServoController::checkMove(const ServoMap& map, const QList<ServoSegment>& segments) const {
+QString ServoController::checkMove(const ServoMap& map, const QList<ServoSegment>& segments,
+                                   int boardMinUs, int boardMaxUs) const {
     switch (state()) {
     case ServoState::Enabled:
         break;
@@ -93,11 +92,13 @@ QString ServoController::checkMove(const ServoMap& map, const QList<ServoSegment
                 .arg(k + 1)
                 .arg(QString::fromStdString(a.error()));
         for (const int p : s.pulses)
-            if (p < ssc32::kMinPulseUs || p > ssc32::kMaxPulseUs)
+            if (p < boardMinUs || p > boardMaxUs)
                 return QStringLiteral("motion refused: segment %1 sends %2 us; the board takes "
-                                      "500 - 2500 us")
+                                      "%3 - %4 us")
                     .arg(k + 1)
-                    .arg(p);
+                    .arg(p)
+                    .arg(boardMinUs)
+                    .arg(boardMaxUs);
     }
     return {};
 }

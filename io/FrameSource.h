@@ -3,8 +3,8 @@
 #pragma once
 
 #include "core/CameraModel.h"
-#include "core/io/CameraControls.h"
 #include "core/vision/SceneRenderer.h"
+#include "io/CameraControls.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>

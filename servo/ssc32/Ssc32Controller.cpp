@@ -433,7 +433,7 @@ void Ssc32Controller::move(quint64 id, const QList<ServoSegment>& segments) {
     serviceEStop(); // a stop requested before this move started wins
     for (const ServoSegment& s : segments)
         r.plannedMs += s.durationMs;
-    r.error = checkMove(s_.map, segments);
+    r.error = checkMove(s_.map, segments, ssc32::kMinPulseUs, ssc32::kMaxPulseUs);
     if (!r.error.isEmpty()) {
         emit moveFinished(r);
         return;

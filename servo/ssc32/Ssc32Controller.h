@@ -4,8 +4,8 @@
 // message, and a reconnect starts afresh.
 #pragma once
 
-#include "ServoController.h"
-#include "core/servo/Ssc32Protocol.h"
+#include "servo/ServoController.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 
 #include <QElapsedTimer>
 

@@ -7,13 +7,13 @@
 
 #include "CellWorld.h"
 #include "core/ArmModel.h"
-#include "core/hw/ServoController.h"
-#include "core/io/CellFile.h"
-#include "core/io/FrameSource.h"
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
 #include "core/vision/Detector.h"
 #include "core/vision/EmptyTableLearner.h"
+#include "io/CellFile.h"
+#include "io/FrameSource.h"
+#include "servo/ServoController.h"
 
 #include <QElapsedTimer>
 #include <QObject>

@@ -2,7 +2,7 @@
 // sends, and a 2 ms timer advances it.
 #include "SimulatedServoController.h"
 
-#include "core/servo/Ssc32Protocol.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 
 #include <QMetaObject>
 #include <QMutexLocker>
@@ -147,7 +147,7 @@ void SimulatedServoController::move(quint64 id, const QList<ServoSegment>& segme
         queue_.append({id, segments});
         return;
     }
-    r.error = checkMove(servos_.map(), segments);
+    r.error = checkMove(servos_.map(), segments, ssc32::kMinPulseUs, ssc32::kMaxPulseUs);
     if (!r.error.isEmpty()) {
         emit moveFinished(r);
         return;

@@ -1,9 +1,9 @@
 // Frame sources: image folders in order and looped, video files to their end and reopened, cameras
 // that are not there, and the synthetic camera with a scene that changes.
-#include "core/io/CameraControls.h"
-#include "core/io/FrameSource.h"
-#include "core/io/ImageFile.h"
-#include "core/io/InputFile.h"
+#include "io/CameraControls.h"
+#include "io/FrameSource.h"
+#include "io/ImageFile.h"
+#include "io/InputFile.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

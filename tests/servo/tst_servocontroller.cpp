@@ -1,10 +1,10 @@
 // The servo controllers in their worker threads: the SSC-32 driver over QSerialPort against the
 // simulated board on a real pseudo-terminal, and the in-process simulation, through the same tests.
 #include "core/Angles.h"
-#include "core/hw/SimulatedServoController.h"
-#include "core/hw/Ssc32Controller.h"
-#include "core/io/PtyServoSimulator.h"
-#include "core/servo/Ssc32Protocol.h"
+#include "servo/ssc32/PtyServoSimulator.h"
+#include "servo/ssc32/SimulatedServoController.h"
+#include "servo/ssc32/Ssc32Controller.h"
+#include "servo/ssc32/Ssc32Protocol.h"
 #include "tests/support/ServoRig.h"
 
 #include <QtTest>

@@ -1,0 +1,10 @@
+# sorter_cell: the sorting loop (a worker over the camera, the detector and a servo controller)
+# and the cell simulation's physics.
+add_library(sorter_cell STATIC
+  CellWorld.h CellWorld.cpp
+  JogSolver.h JogSolver.cpp
+  SortingLoop.h SortingLoop.cpp
+)
+target_link_libraries(sorter_cell
+  PUBLIC sorter_core sorter_io sorter_servo sorter_ssc32 Qt6::Core
+  PRIVATE sorter_warnings)
