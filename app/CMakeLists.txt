@@ -1,7 +1,7 @@
 # The executables: sorter (GUI) and sorter-cli (command line).
 add_library(sorter_runtime STATIC CellRuntime.h CellRuntime.cpp Settings.h Settings.cpp)
 target_include_directories(sorter_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_runtime PUBLIC sorter_ui sorter_cell sorter_servo sorter_ssc32 PRIVATE sorter_warnings)
+target_link_libraries(sorter_runtime PUBLIC sorter_ui sorter_cell sorter_servo PRIVATE sorter_warnings)
 target_compile_definitions(sorter_runtime PRIVATE
                            SORTER_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
@@ -25,7 +25,7 @@ add_library(sorter_cli_commands STATIC
   cli/RunSimCommand.cpp
 )
 target_include_directories(sorter_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_cli_commands PUBLIC sorter_core sorter_io sorter_calibration sorter_servo sorter_ssc32 sorter_cell Qt6::Core PRIVATE sorter_warnings)
+target_link_libraries(sorter_cli_commands PUBLIC sorter_core sorter_io sorter_calibration sorter_servo sorter_cell Qt6::Core PRIVATE sorter_warnings)
 
 qt_add_executable(sorter-cli cli/CliMain.cpp)
 target_link_libraries(sorter-cli PRIVATE sorter_cli_commands sorter_warnings)

@@ -6,5 +6,5 @@ add_library(sorter_cell STATIC
   SortingLoop.h SortingLoop.cpp
 )
 target_link_libraries(sorter_cell
-  PUBLIC sorter_core sorter_io sorter_servo sorter_ssc32 Qt6::Core
+  PUBLIC sorter_core sorter_io sorter_servo Qt6::Core
   PRIVATE sorter_warnings)

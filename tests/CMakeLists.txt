@@ -24,7 +24,7 @@ endfunction()
 sorter_add_test(tst_kinematics core/tst_kinematics.cpp unit sorter_core)
 sorter_add_test(tst_cameramodel core/tst_cameramodel.cpp unit sorter_core opencv_calib3d)
 sorter_add_test(tst_grading core/tst_grading.cpp unit sorter_core)
-sorter_add_test(tst_ssc32 servo/tst_ssc32.cpp unit sorter_ssc32)
+sorter_add_test(tst_ssc32 servo/tst_ssc32.cpp unit sorter_servo)
 sorter_add_test(tst_motion core/tst_motion.cpp unit sorter_core)
 sorter_add_test(tst_vision core/tst_vision.cpp unit sorter_core)
 sorter_add_test(tst_regions core/tst_regions.cpp unit sorter_core)
@@ -38,7 +38,7 @@ target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_S
 sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_calibration sorter_io)
 sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
 sorter_test_timeout(tst_cell 300)
-sorter_add_test(tst_servocontroller servo/tst_servocontroller.cpp integration sorter_ssc32)
+sorter_add_test(tst_servocontroller servo/tst_servocontroller.cpp integration sorter_servo)
 
 # Label placement is geometry over QRectF alone: built from its one source, so that the sanitizer
 # build, which has no window, runs it too.
@@ -59,12 +59,12 @@ target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>
                            SORTER_REAL_PHOTOS="${SORTER_REAL_PHOTOS}")
 add_dependencies(tst_cli sorter-cli)
 
-sorter_add_test(tst_servosim app/tst_servosim.cpp integration sorter_ssc32)
+sorter_add_test(tst_servosim app/tst_servosim.cpp integration sorter_servo)
 target_compile_definitions(tst_servosim PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
                            SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(tst_servosim sorter-cli)
 # Busy threads on every core for about two minutes: alone, so that it loads no other test.
-sorter_add_test(tst_servoload servo/tst_servoload.cpp load sorter_ssc32 sorter_io)
+sorter_add_test(tst_servoload servo/tst_servoload.cpp load sorter_servo sorter_io)
 target_compile_definitions(tst_servoload PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"
                            SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(tst_servoload sorter-cli)

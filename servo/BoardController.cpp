@@ -1,0 +1,325 @@
+// The life cycle and the moves, over any board: blocking exchanges inside the worker thread, in
+// slices of a millisecond or two so that an e-stop from another thread is seen at once.
+#include "servo/BoardController.h"
+
+#include <QMetaObject>
+#include <QThread>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sorter {
+
+BoardController::BoardController(const BoardControllerSettings& settings,
+                                 std::unique_ptr<ServoBoard> board, QObject* parent)
+    : ServoController(parent), s_(settings), board_(std::move(board)) {
+    board_->setInterruptFlag(&estop_);
+}
+
+BoardController::~BoardController() {
+    board_->close();
+}
+
+void BoardController::replaceBoard(const BoardControllerSettings& settings,
+                                   std::unique_ptr<ServoBoard> board, const QString& message) {
+    board_->close();
+    s_ = settings;
+    board_ = std::move(board);
+    board_->setInterruptFlag(&estop_);
+    prepared_ = false;
+    moving_ = false;
+    publishState(ServoState::Disconnected, message);
+}
+
+void BoardController::fault(const QString& message) {
+    // A move may still run on the board: cancel and hold where it should be by now, if the line
+    // still takes bytes. Best effort; the fault is what gets reported.
+    if (moving_ && board_->isOpen())
+        board_->abandon(estimatePulses());
+    moving_ = false;
+    board_->close();
+    publishState(ServoState::Faulted, message);
+}
+
+ServoPulses BoardController::estimatePulses() const {
+    if (!moving_ || segMs_ <= 0)
+        return segTo_;
+    const double f = std::clamp(double(segClock_.nsecsElapsed()) / 1e6 / segMs_, 0.0, 1.0);
+    ServoPulses p{};
+    for (std::size_t i = 0; i < p.size(); ++i)
+        p[i] = int(std::lround(segFrom_[i] + f * (segTo_[i] - segFrom_[i])));
+    return p;
+}
+
+GroupMove BoardController::holdAt(const ServoPulses& p) const {
+    GroupMove hold;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        hold.pulses[i] = p[i] >= board_->minPulseUs() && p[i] <= board_->maxPulseUs() ? p[i] : 0;
+    return hold;
+}
+
+QString BoardController::checkReadback(const ServoPulses& p) const {
+    const int tolerance = board_->readbackToleranceUs();
+    for (int i = 0; i < kServoCount; ++i) {
+        const ServoChannel& c = s_.map.servos[std::size_t(i)];
+        const int v = p[std::size_t(i)];
+        if (v != 0 && (v < c.minPulseUs - tolerance || v > c.maxPulseUs + tolerance))
+            return QStringLiteral("servo %1 reads %2 us on %3, outside its limits [%4, %5] us: "
+                                  "check the servo map and the board, then Reconnect")
+                .arg(QString::fromStdString(c.name))
+                .arg(v)
+                .arg(board_->link())
+                .arg(c.minPulseUs)
+                .arg(c.maxPulseUs);
+    }
+    return {};
+}
+
+std::optional<ServoPulses> BoardController::readPulses(QString& error) {
+    ServoPulses p{};
+    if (board_->readPulses(p, error) != BoardIo::Ok)
+        return std::nullopt;
+    // What the board says it generates is checked before anything is commanded from it.
+    if (const QString bad = checkReadback(p); !bad.isEmpty()) {
+        error = bad;
+        return std::nullopt;
+    }
+    return p;
+}
+
+void BoardController::connectController() {
+    board_->close();
+    moving_ = false;
+    if (const std::string bad = s_.map.validate(); !bad.empty()) {
+        publishState(
+            ServoState::Faulted,
+            QStringLiteral("the servo map is unusable: %1").arg(QString::fromStdString(bad)));
+        return;
+    }
+    if (!prepared_) {
+        prepared_ = true;
+        threadNote_ = board_->prepareThread();
+    }
+    QString identity, error;
+    if (board_->open(identity, error) != BoardIo::Ok) {
+        fault(error);
+        return;
+    }
+    const std::optional<ServoPulses> p = readPulses(error);
+    if (!p) {
+        fault(error);
+        return;
+    }
+    segFrom_ = segTo_ = *p;
+    publishPulses(*p);
+    publishState(ServoState::Connected, threadNote_.isEmpty()
+                                            ? identity
+                                            : QStringLiteral("%1 (%2)").arg(identity, threadNote_));
+}
+
+void BoardController::disconnectController() {
+    board_->close();
+    moving_ = false;
+    publishState(ServoState::Disconnected,
+                 QStringLiteral("disconnected from %1").arg(board_->link()));
+}
+
+void BoardController::enable() {
+    if (refuseEnable())
+        return;
+    if (serviceEStop())
+        return; // an e-stop pressed after this Enable wins
+    QString error;
+    const std::optional<ServoPulses> p = readPulses(error);
+    if (!p) {
+        fault(error);
+        return;
+    }
+    // Hold what is generated (no jump); bring silent servos to rest at a quarter speed.
+    GroupMove start;
+    for (std::size_t i = 0; i < std::size_t(kServoCount); ++i) {
+        const ServoChannel& c = s_.map.servos[i];
+        // The read-back has the board's resolution: where it agrees with the last command, hold
+        // that exactly.
+        const int known = segTo_[i];
+        const int read = (*p)[i];
+        start.pulses[i] =
+            known > 0 && std::abs(read - known) <= board_->readbackToleranceUs() ? known : read;
+        if (start.pulses[i] == 0) {
+            start.pulses[i] = s_.restPulses[i];
+            start.speedUsPerS[i] = std::max(1, int(std::abs(c.usPerDeg) * c.maxSpeedDegPerS / 4));
+        }
+        if (start.pulses[i] < board_->minPulseUs() || start.pulses[i] > board_->maxPulseUs()) {
+            fault(QStringLiteral("enable: servo %1 would be held at %2 us, outside the board's "
+                                 "%3 - %4 us: check the servo map's rest pulses, then Reconnect")
+                      .arg(QString::fromStdString(c.name))
+                      .arg(start.pulses[i])
+                      .arg(board_->minPulseUs())
+                      .arg(board_->maxPulseUs()));
+            return;
+        }
+    }
+    if (serviceEStop())
+        return;
+    if (board_->send(start, error) != BoardIo::Ok) {
+        fault(error);
+        return;
+    }
+    segFrom_ = segTo_ = start.pulses;
+    moving_ = false;
+    publishPulses(start.pulses);
+    publishState(ServoState::Enabled, QStringLiteral("enabled on %1").arg(board_->link()));
+}
+
+void BoardController::disable() {
+    if (state() == ServoState::Enabled)
+        publishState(ServoState::Connected,
+                     QStringLiteral("disabled: motion refused until Enable"));
+}
+
+void BoardController::emergencyStop() {
+    estop_ = true;
+    // Idle, the worker's event loop runs this at once; in a move, its wait loop sees the flag.
+    QMetaObject::invokeMethod(
+        this, [this] { serviceEStop(); }, Qt::QueuedConnection);
+}
+
+bool BoardController::serviceEStop() {
+    if (!estop_.exchange(false))
+        return false;
+    const ServoState st = state();
+    // Already held (a second press, or the loop's stop after the GUI's), or no link: nothing
+    // more to put on the wire.
+    if (!board_->isOpen() || (st != ServoState::Enabled && st != ServoState::Connected))
+        return true;
+    // At once: the cancel drops any half-sent command, and the hold (every servo to where the
+    // trajectory has it now, without a time) stops the board's interpolation.
+    const ServoPulses hold = estimatePulses();
+    QString error;
+    if (board_->cancel(error) != BoardIo::Ok) {
+        fault(QStringLiteral("e-stop could not reach the controller: ") + error);
+        return true;
+    }
+    if (const GroupMove h = holdAt(hold);
+        std::any_of(h.pulses.begin(), h.pulses.end(), [](int v) { return v > 0; }) &&
+        board_->send(h, error) != BoardIo::Ok) {
+        fault(QStringLiteral("e-stop: the hold could not be sent: ") + error);
+        return true;
+    }
+    moving_ = false;
+    segFrom_ = segTo_ = hold;
+    // Then check where the board holds.
+    const std::optional<ServoPulses> p = readPulses(error);
+    if (!p) {
+        fault(QStringLiteral("e-stop sent, but the positions could not be read back: ") + error);
+        return true;
+    }
+    publishPulses(*p);
+    publishState(ServoState::EStopped,
+                 QStringLiteral("E-STOP: motion cancelled, the servos hold where they are; "
+                                "motion is refused until Enable"));
+    return true;
+}
+
+void BoardController::move(quint64 id, const QList<ServoSegment>& segments) {
+    MoveResult r;
+    r.id = id;
+    serviceEStop(); // a stop requested before this move started wins
+    for (const ServoSegment& s : segments)
+        r.plannedMs += s.durationMs;
+    r.error = checkMove(s_.map, segments, board_->minPulseUs(), board_->maxPulseUs());
+    if (!r.error.isEmpty()) {
+        emit moveFinished(r);
+        return;
+    }
+    QElapsedTimer total;
+    total.start();
+    QString error;
+    auto stopped = [&] {
+        serviceEStop();
+        r.stopped = true;
+        r.error = QStringLiteral("stopped by the e-stop");
+        r.elapsedMs = double(total.nsecsElapsed()) / 1e6;
+        r.readback = lastPulses();
+        emit moveFinished(r);
+    };
+    auto failed = [&](const QString& why) {
+        r.error = why;
+        r.elapsedMs = double(total.nsecsElapsed()) / 1e6;
+        fault(why);
+        emit moveFinished(r);
+    };
+    // Segments follow one another on time, so a sampled line is one continuous motion; the board
+    // is asked meanwhile to watch the link, and confirms the end of the last segment, finely once
+    // it is due.
+    qint64 scheduleMs = 0;
+    for (int k = 0; k < segments.size(); ++k) {
+        const ServoSegment& seg = segments[k];
+        const bool last = k + 1 == segments.size();
+        GroupMove cmd;
+        cmd.pulses = seg.pulses;
+        cmd.durationMs = seg.durationMs;
+        if (estop_)
+            return stopped();
+        segFrom_ = estimatePulses();
+        if (board_->send(cmd, error) != BoardIo::Ok)
+            return failed(error);
+        segTo_ = seg.pulses;
+        segMs_ = seg.durationMs;
+        segClock_.start();
+        moving_ = true;
+        r.commanded = seg.pulses;
+        // The board runs a segment from when it gets it: the plan's clock follows the bytes
+        // that actually went out, not the time this thread meant to send them.
+        scheduleMs = std::max(scheduleMs, total.elapsed()) + seg.durationMs;
+        qint64 nextPollMs = std::min(total.elapsed() + s_.pollIntervalMs, scheduleMs);
+        while (true) {
+            if (estop_)
+                return stopped();
+            const qint64 elapsed = total.elapsed();
+            if (!last && elapsed >= scheduleMs)
+                break; // the next segment takes over from wherever this one is
+            if (elapsed >= nextPollMs) {
+                bool underWay = true;
+                const qint64 askedAt = total.elapsed(); // what the answer describes
+                const BoardIo io = board_->moving(underWay, error);
+                if (io == BoardIo::Interrupted)
+                    continue;
+                if (io == BoardIo::Failed)
+                    return failed(error);
+                const qint64 now = total.elapsed();
+                if (last && !underWay)
+                    break;
+                if (last && askedAt > scheduleMs + s_.moveMarginMs)
+                    return failed(QStringLiteral("the controller on %1 still reports motion %2 ms "
+                                                 "after the move should have ended: check for a "
+                                                 "stalled servo, then Reconnect")
+                                      .arg(board_->link())
+                                      .arg(now - scheduleMs));
+                nextPollMs =
+                    now >= scheduleMs ? now + 2 : std::min(now + s_.pollIntervalMs, scheduleMs);
+            }
+            QThread::usleep(500);
+        }
+    }
+    moving_ = false;
+    const std::optional<ServoPulses> rb = readPulses(error);
+    if (!rb)
+        return failed(error);
+    r.readback = *rb;
+    r.elapsedMs = double(total.nsecsElapsed()) / 1e6;
+    publishPulses(*rb);
+    for (int i = 0; i < kServoCount; ++i)
+        if (std::abs((*rb)[std::size_t(i)] - r.commanded[std::size_t(i)]) >
+            board_->readbackToleranceUs())
+            return failed(QStringLiteral("servo %1 reads back %2 us after the move, but %3 us was "
+                                         "commanded: the board did not take the command; check "
+                                         "the board and its firmware, then Reconnect")
+                              .arg(QString::fromStdString(s_.map.servos[std::size_t(i)].name))
+                              .arg((*rb)[std::size_t(i)])
+                              .arg(r.commanded[std::size_t(i)]));
+    r.ok = true;
+    emit moveFinished(r);
+}
+
+} // namespace sorter
