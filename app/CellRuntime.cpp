@@ -5,8 +5,8 @@
 #include "calibration/SimulatedBoardCamera.h"
 #include "core/Angles.h"
 #include "io/FrameSource.h"
+#include "servo/ControllerFactory.h"
 #include "servo/ssc32/SimulatedServoController.h"
-#include "servo/ssc32/Ssc32Controller.h"
 #include "ui/LogPanel.h"
 
 #include <QCoreApplication>
@@ -19,7 +19,6 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     : QObject(parent), options_(options),
       camera_(CameraModel::paper().scaledTo(options.width, options.height)) {
     registerLoopMetaTypes();
-    qRegisterMetaType<Ssc32Settings>();
     config_.detector.mode = GradingMode::Paper; // the paper's thresholds, as an operator knows them
     config_.liveFps = options.liveFps;
     config_.batchSpec.seed = options.seed;
@@ -31,10 +30,13 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     if (options.cell)
         applyCellFile(*options.cell, config_);
 
-    auto* sim = new SimulatedServoController(config_.map, options.seed, options.servoErrorDeg);
-    sim->setTimeScale(options.timeScale);
+    Result<std::unique_ptr<ServoController>> made =
+        makeController(controllerSpec(true, {}, 115200, config_.map));
+    if (!made) // the servo map was checked when the cell file was read
+        qFatal("the simulated controller cannot be built: %s", made.error().c_str());
+    servos_ = made.value().release();
+    auto* sim = qobject_cast<SimulatedServoController*>(servos_);
     simulated_ = sim;
-    servos_ = sim;
     servos_->moveToThread(&servoThread_);
 
     Scene scene;
@@ -228,25 +230,38 @@ QString CellRuntime::applyCell(const CellFile& cell, ui::MainWindow* window) {
     return {}; // answered by window->cellApplied() or cellRefused()
 }
 
+ControllerSpec CellRuntime::controllerSpec(bool simulated, const QString& port, int baud,
+                                           const ServoMap& map) const {
+    ControllerSpec spec;
+    spec.kind = simulated ? QStringLiteral("simulated") : QStringLiteral("ssc32");
+    spec.port = port;
+    spec.baudRate = baud;
+    spec.map = map;
+    spec.seed = options_.seed;
+    spec.servoErrorDeg = options_.servoErrorDeg;
+    spec.timeScale = options_.timeScale;
+    return spec;
+}
+
 void CellRuntime::replaceController(bool simulated, const QString& port, int baud,
                                     const ServoMap& map, ui::MainWindow* window,
                                     std::optional<CellFile> cell) {
     ServoController* old = servos_;
-    ServoController* next = nullptr;
-    SimulatedServoController* nextSim = nullptr;
-    if (simulated) {
-        nextSim = new SimulatedServoController(map, options_.seed, options_.servoErrorDeg);
-        nextSim->setTimeScale(options_.timeScale);
-        if (simulated_) // the same simulated arm: it stays where the old controller left it
-            nextSim->holdAt(simulated_->generatedPulses());
-        next = nextSim;
-    } else {
-        Ssc32Settings ss;
-        ss.portName = port;
-        ss.baudRate = baud;
-        ss.map = map;
-        next = new Ssc32Controller(ss);
+    ControllerSpec spec = controllerSpec(simulated, port, baud, map);
+    if (simulated_) // the same simulated arm: it stays where the old controller left it
+        spec.startPulses = simulated_->generatedPulses();
+    Result<std::unique_ptr<ServoController>> made = makeController(spec);
+    if (!made) {
+        const QString why = QString::fromStdString(made.error());
+        if (window && cell)
+            window->cellRefused(why);
+        else if (window)
+            window->logPanel()->append(LogLevel::Warning,
+                                       tr("controller not changed: %1").arg(why));
+        return;
     }
+    ServoController* next = made.value().release();
+    auto* nextSim = qobject_cast<SimulatedServoController*>(next);
     next->moveToThread(&servoThread_);
     // In the loop's thread, where its state cannot change under the check: the loop takes the
     // cell and the controller only at rest. Then the window switches over, and only then does

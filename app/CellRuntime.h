@@ -4,6 +4,7 @@
 #pragma once
 
 #include "io/CellFile.h"
+#include "servo/ControllerFactory.h"
 #include "ui/MainWindow.h"
 
 #include <atomic>
@@ -60,6 +61,9 @@ class CellRuntime : public QObject {
     ServoController* servos() const { return servos_; }
 
   private:
+    // The controller the window's sources ask for: the simulation, or an SSC-32 on `port`.
+    ControllerSpec controllerSpec(bool simulated, const QString& port, int baud,
+                                  const ServoMap& map) const;
     // A new controller of that kind on `map`, with `cell` (when given) for the loop and the jog;
     // taken in the loop's thread only if the loop is at rest there.
     void replaceController(bool simulated, const QString& port, int baud, const ServoMap& map,

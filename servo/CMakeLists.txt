@@ -1,6 +1,6 @@
 # sorter_servo: the servo controllers. The ServoController interface (life cycle, states, the servo
-# map's limits), the shared controller over a ServoBoard (the moves, the e-stop, faults), and
-# one subfolder per board family: ssc32/ holds the
+# map's limits), the shared controller over a ServoBoard (the moves, the e-stop, faults), the
+# factory with the table of controller kinds, and one subfolder per board family: ssc32/ holds the
 # SSC-32's protocol and board model, its driver, its simulator on a pseudo-terminal and the
 # in-process simulated controller.
 find_package(Qt6 REQUIRED COMPONENTS SerialPort)
@@ -8,6 +8,7 @@ add_library(sorter_servo STATIC
   ServoController.h ServoController.cpp
   ServoBoard.h
   BoardController.h BoardController.cpp
+  ControllerFactory.h ControllerFactory.cpp
   ssc32/Ssc32Protocol.h ssc32/Ssc32Protocol.cpp
   ssc32/SimulatedServos.h ssc32/SimulatedServos.cpp
   ssc32/Ssc32Controller.h ssc32/Ssc32Controller.cpp

@@ -6,8 +6,7 @@
 #include "Models.h"
 #include "core/Angles.h"
 #include "core/motion/PickPlace.h"
-#include "servo/ssc32/SimulatedServoController.h"
-#include "servo/ssc32/Ssc32Controller.h"
+#include "servo/ControllerFactory.h"
 
 #include <QElapsedTimer>
 #include <QJsonArray>
@@ -43,17 +42,19 @@ class Session {
   public:
     Session(const QString& port, qint32 baud, const ServoMap& map) {
         registerServoMetaTypes();
-        if (port == QLatin1String("sim")) {
-            ctl_ = new SimulatedServoController(map, 1);
-            device_ = QStringLiteral("in-process simulation");
-        } else {
-            Ssc32Settings s;
-            s.portName = port;
-            s.baudRate = baud;
-            s.map = map;
-            ctl_ = new Ssc32Controller(s);
-            device_ = port;
+        ControllerSpec spec;
+        spec.kind =
+            port == QLatin1String("sim") ? QStringLiteral("simulated") : QStringLiteral("ssc32");
+        spec.port = port == QLatin1String("sim") ? QString() : port;
+        spec.baudRate = baud;
+        spec.map = map;
+        Result<std::unique_ptr<ServoController>> made = makeController(spec);
+        device_ = spec.port.isEmpty() ? QStringLiteral("in-process simulation") : spec.port;
+        if (!made) { // start() says why; nothing else is called then
+            error_ = QString::fromStdString(made.error());
+            return;
         }
+        ctl_ = made.value().release();
         QObject::connect(
             ctl_, &ServoController::moveFinished, ctl_,
             [this](const MoveResult& r) {
@@ -66,6 +67,8 @@ class Session {
         thread_.start();
     }
     ~Session() {
+        if (!ctl_)
+            return;
         QMetaObject::invokeMethod(ctl_, &ServoController::disconnectController,
                                   Qt::BlockingQueuedConnection);
         thread_.quit();
@@ -74,6 +77,8 @@ class Session {
 
     // Connect and enable; the reason when either fails.
     QString start() {
+        if (!error_.isEmpty())
+            return error_;
         QMetaObject::invokeMethod(ctl_, &ServoController::connectController, Qt::QueuedConnection);
         if (!waitState(ServoState::Connected, 5000))
             return failureText(QStringLiteral("connect"));
@@ -136,7 +141,7 @@ class Session {
 
     ServoController* ctl_ = nullptr;
     QThread thread_;
-    QString device_, version_;
+    QString device_, version_, error_;
     QMutex mutex_;
     std::optional<MoveResult> result_;
     quint64 lastId_ = 0;

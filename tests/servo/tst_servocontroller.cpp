@@ -1,10 +1,14 @@
-// The servo controllers in their worker threads: the SSC-32 driver over QSerialPort against the
-// simulated board on a real pseudo-terminal, and the in-process simulation, through the same tests.
+// The servo controllers in their worker threads, through the same tests: the SSC-32 driver over
+// QSerialPort against the simulated board on a real pseudo-terminal, the in-process simulation,
+// and a board in memory registered from here (what a new board family needs: one ServoBoard and
+// one registration), each built by the controller factory.
 #include "core/Angles.h"
+#include "servo/ControllerFactory.h"
 #include "servo/ssc32/PtyServoSimulator.h"
 #include "servo/ssc32/SimulatedServoController.h"
 #include "servo/ssc32/Ssc32Controller.h"
 #include "servo/ssc32/Ssc32Protocol.h"
+#include "tests/support/FakeBoard.h"
 #include "tests/support/ServoRig.h"
 
 #include <QtTest>
@@ -50,13 +54,20 @@ class TestServoController : public QObject {
     void missingPortFaultsWithTheReason();
     void everyCommandSentIsAcceptedAndWithinLimits();
     void simulatedArmCarriesTheServoError();
+    void aBoardsFaultEndsFaultedAndReconnectWorks_data();
+    void aBoardsFaultEndsFaultedAndReconnectWorks();
+    void factoryRefusesWhatItCannotBuild();
 
   private:
     std::unique_ptr<PtySim> pty_;
     std::unique_ptr<Rig> rig_;
     SimulatedServoController* simCtl_ = nullptr;
-    // Builds the controller under test: the SSC-32 driver on a pty, or the in-process simulation.
-    bool makeRig(bool overPty);
+    std::shared_ptr<sorter::testing::FakeBoardState> fake_;
+    // Builds the controller under test through the factory: "ssc32" on a pty, "simulated", or
+    // "fake"; connected and enabled.
+    bool makeRig(const QString& kind);
+    // The pulses the board under test generates now.
+    ServoPulses generated() const;
 };
 
 void TestServoController::init() {
@@ -67,20 +78,29 @@ void TestServoController::cleanup() {
     rig_.reset();
     pty_.reset();
     simCtl_ = nullptr;
+    fake_.reset();
 }
 
-bool TestServoController::makeRig(bool overPty) {
-    const ServoMap map = ServoMap::defaults(ArmModel::paper());
-    if (overPty) {
-        pty_ = std::make_unique<PtySim>(7, map);
+bool TestServoController::makeRig(const QString& kind) {
+    ControllerSpec spec;
+    spec.kind = kind;
+    spec.map = ServoMap::defaults(ArmModel::paper());
+    spec.seed = 7;
+    if (kind == QLatin1String("ssc32")) {
+        pty_ = std::make_unique<PtySim>(7, spec.map);
         if (!pty_->ok)
             return false;
-        rig_ = std::make_unique<Rig>(
-            new Ssc32Controller(settingsFor(QString::fromStdString(pty_->sim.devicePath()))));
-    } else {
-        simCtl_ = new SimulatedServoController(map, 7);
-        rig_ = std::make_unique<Rig>(simCtl_);
+        spec.port = QString::fromStdString(pty_->sim.devicePath());
+    } else if (kind == QLatin1String("fake")) {
+        fake_ = std::make_shared<sorter::testing::FakeBoardState>();
+        sorter::testing::registerFakeBoard(fake_);
     }
+    Result<std::unique_ptr<ServoController>> made = makeController(spec);
+    if (!made)
+        return false;
+    ServoController* ctl = made.value().release();
+    simCtl_ = qobject_cast<SimulatedServoController*>(ctl);
+    rig_ = std::make_unique<Rig>(ctl);
     rig_->connectController();
     if (!rig_->waitState(ServoState::Connected, 2000))
         return false;
@@ -93,19 +113,24 @@ bool TestServoController::makeRig(bool overPty) {
     });
 }
 
+ServoPulses TestServoController::generated() const {
+    return pty_ ? pty_->sim.pulses() : fake_ ? fake_->pulses() : simCtl_->generatedPulses();
+}
+
 static bool isHold(const std::string& c) {
     return !c.empty() && c[0] == '#' && c.find('T') == std::string::npos;
 }
 
 void TestServoController::moveArrivesWithTheRightBytesAndTiming_data() {
-    QTest::addColumn<bool>("overPty");
-    QTest::newRow("ssc32 over a pty") << true;
-    QTest::newRow("in-process simulation") << false;
+    QTest::addColumn<QString>("kind");
+    QTest::newRow("ssc32 over a pty") << QStringLiteral("ssc32");
+    QTest::newRow("in-process simulation") << QStringLiteral("simulated");
+    QTest::newRow("a board in memory") << QStringLiteral("fake");
 }
 
 void TestServoController::moveArrivesWithTheRightBytesAndTiming() {
-    QFETCH(bool, overPty);
-    QVERIFY(makeRig(overPty));
+    QFETCH(QString, kind);
+    QVERIFY(makeRig(kind));
     if (pty_)
         pty_->sim.clearReceived();
     const ServoPulses target = pulses(1800, 1300, 1650, 1420, 1900);
@@ -135,7 +160,14 @@ void TestServoController::moveArrivesWithTheRightBytesAndTiming() {
         QCOMPARE(queries, kServoCount);
         QCOMPARE(pty_->sim.pulses(), target);
     } else {
-        QCOMPARE(simCtl_->generatedPulses(), target);
+        QCOMPARE(generated(), target);
+    }
+    if (fake_) { // the board got one timed group move, after the enable's hold
+        const std::vector<GroupMove> got = fake_->received();
+        QCOMPARE(got.size(), std::size_t(2));
+        QVERIFY(!got.front().durationMs);
+        QCOMPARE(got.back().pulses, target);
+        QCOMPARE(got.back().durationMs, std::optional<int>(300));
     }
     // A multi-segment move runs its segments in order and ends at the last.
     const ServoPulses second = pulses(1500, 1500, 1500, 1500, 1500);
@@ -151,8 +183,8 @@ void TestServoController::eStopStopsAMoveInFlightAndNeedsEnable_data() {
 }
 
 void TestServoController::eStopStopsAMoveInFlightAndNeedsEnable() {
-    QFETCH(bool, overPty);
-    QVERIFY(makeRig(overPty));
+    QFETCH(QString, kind);
+    QVERIFY(makeRig(kind));
     if (pty_)
         pty_->sim.clearReceived();
     const ServoPulses target = pulses(2300, 700, 2300, 700, 2300);
@@ -171,9 +203,9 @@ void TestServoController::eStopStopsAMoveInFlightAndNeedsEnable() {
             return isHold(c) && c.find("P2300") == std::string::npos;
         }));
     // Motion stopped: the outputs hold, short of the target.
-    const ServoPulses held = pty_ ? pty_->sim.pulses() : simCtl_->generatedPulses();
+    const ServoPulses held = generated();
     QTest::qWait(200);
-    QCOMPARE(pty_ ? pty_->sim.pulses() : simCtl_->generatedPulses(), held);
+    QCOMPARE(generated(), held);
     QVERIFY(held[0] < 2250 && held[0] > 1500);
     if (pty_) {
         // Order on the wire: the move, polls, then <esc>, the position queries and the hold.
@@ -207,7 +239,7 @@ void TestServoController::eStopStopsAMoveInFlightAndNeedsEnable() {
     rig_->enable();
     QVERIFY(rig_->waitState(ServoState::Enabled, 1000));
     // Enabling holds where the arm is: no jump.
-    QCOMPARE(pty_ ? pty_->sim.pulses() : simCtl_->generatedPulses(), held);
+    QCOMPARE(generated(), held);
     rig_->move(3, {ServoSegment{pulses(1500, 1500, 1500, 1500, 1500), 100}});
     const auto after = rig_->waitMove(2000);
     QVERIFY(after && after->ok);
@@ -218,8 +250,8 @@ void TestServoController::eStopAfterEnableWins_data() {
 }
 
 void TestServoController::eStopAfterEnableWins() {
-    QFETCH(bool, overPty);
-    QVERIFY(makeRig(overPty));
+    QFETCH(QString, kind);
+    QVERIFY(makeRig(kind));
     rig_->ctl->emergencyStop();
     QVERIFY(rig_->waitState(ServoState::EStopped, 1000));
     // Enable, then at once E-STOP: the later press wins, whatever the worker was doing.
@@ -239,8 +271,8 @@ void TestServoController::refusesMotionOutsideTheLimitsOrWhenNotEnabled_data() {
 }
 
 void TestServoController::refusesMotionOutsideTheLimitsOrWhenNotEnabled() {
-    QFETCH(bool, overPty);
-    QVERIFY(makeRig(overPty));
+    QFETCH(QString, kind);
+    QVERIFY(makeRig(kind));
     const std::size_t before = pty_ ? pty_->sim.received().size() : 0;
     rig_->move(1, {ServoSegment{pulses(1500, 1500, 2600, 1500, 1500), 100}});
     auto r = rig_->waitMove(1000);
@@ -270,7 +302,7 @@ void TestServoController::eachFaultEndsFaultedAndReconnectWorks_data() {
 void TestServoController::eachFaultEndsFaultedAndReconnectWorks() {
     QFETCH(int, fault);
     QFETCH(QString, expected);
-    QVERIFY(makeRig(true));
+    QVERIFY(makeRig(QStringLiteral("ssc32")));
     pty_->sim.setFault(SimFault(fault));
     QElapsedTimer t;
     t.start();
@@ -310,7 +342,7 @@ void TestServoController::eachFaultEndsFaultedAndReconnectWorks() {
 }
 
 void TestServoController::unpluggedBoardFaultsAndAnotherPortReconnects() {
-    QVERIFY(makeRig(true));
+    QVERIFY(makeRig(QStringLiteral("ssc32")));
     pty_->sim.setFault(SimFault::Hangup);
     rig_->move(1, {ServoSegment{pulses(1600, 1500, 1500, 1500, 1500), 200}});
     const auto r = rig_->waitMove(3000);
@@ -416,7 +448,7 @@ void TestServoController::everyCommandSentIsAcceptedAndWithinLimits() {
 }
 
 void TestServoController::simulatedArmCarriesTheServoError() {
-    QVERIFY(makeRig(false));
+    QVERIFY(makeRig(QStringLiteral("simulated")));
     const ServoMap map = ServoMap::defaults(ArmModel::paper());
     const ServoPulses target = pulses(1700, 1400, 1600, 1500, 1500);
     rig_->move(1, {ServoSegment{target, 50}});
@@ -434,6 +466,92 @@ void TestServoController::simulatedArmCarriesTheServoError() {
         anyError |= std::abs(err) > 1e-3;
     }
     QVERIFY(anyError);
+}
+
+void TestServoController::aBoardsFaultEndsFaultedAndReconnectWorks_data() {
+    QTest::addColumn<int>("fault");
+    QTest::addColumn<QString>("expected");
+    using sorter::testing::FakeFault;
+    QTest::newRow("silent") << int(FakeFault::Silent) << QStringLiteral("no answer from fake0");
+    QTest::newRow("vanished") << int(FakeFault::Vanished) << QStringLiteral("went away");
+    QTest::newRow("garbage") << int(FakeFault::Garbage) << QStringLiteral("outside its limits");
+}
+
+void TestServoController::aBoardsFaultEndsFaultedAndReconnectWorks() {
+    // The shared controller's fault handling, over a board that is not the SSC-32: its message is
+    // the one the operator sees, the move under way is cancelled and held, and a reconnect after
+    // the cause has gone works.
+    QFETCH(int, fault);
+    QFETCH(QString, expected);
+    QVERIFY(makeRig(QStringLiteral("fake")));
+    rig_->move(1, {ServoSegment{pulses(2100, 1500, 1500, 1500, 1500), 1000}});
+    QTest::qWait(100);
+    fake_->setFault(sorter::testing::FakeFault(fault));
+    const auto r = rig_->waitMove(3000);
+    QVERIFY(r);
+    QVERIFY(!r->ok && !r->stopped);
+    QVERIFY2(r->error.contains(expected), qPrintable(r->error));
+    QCOMPARE(rig_->ctl->state(), ServoState::Faulted);
+    QVERIFY2(rig_->ctl->lastMessage().contains(QLatin1String("Reconnect")),
+             qPrintable(rig_->ctl->lastMessage()));
+    // A board that stops answering mid-move still takes the stop; a garbled read-back comes once
+    // the move has ended, and a board that went away takes nothing.
+    if (fault == int(sorter::testing::FakeFault::Silent)) {
+        QVERIFY(fake_->cancels() >= 1);
+        const ServoPulses afterFault = generated();
+        QTest::qWait(100);
+        QCOMPARE(generated(), afterFault);
+        QVERIFY(afterFault[0] < 2050);
+    }
+    fake_->setFault(sorter::testing::FakeFault::Absent);
+    QMetaObject::invokeMethod(rig_->ctl, &ServoController::disconnectController,
+                              Qt::QueuedConnection);
+    QVERIFY(rig_->waitState(ServoState::Disconnected, 1000));
+    rig_->connectController();
+    QVERIFY(rig_->waitState(ServoState::Faulted, 2000));
+    QVERIFY2(rig_->ctl->lastMessage().contains(QLatin1String("cannot open fake0")),
+             qPrintable(rig_->ctl->lastMessage()));
+    fake_->setFault(sorter::testing::FakeFault::None);
+    rig_->connectController();
+    QVERIFY2(rig_->waitState(ServoState::Connected, 2000), qPrintable(rig_->ctl->lastMessage()));
+    QVERIFY(rig_->ctl->lastMessage().contains(QLatin1String("fake board 1.0")));
+    rig_->enable();
+    QVERIFY(rig_->waitState(ServoState::Enabled, 2000));
+    rig_->move(2, {ServoSegment{pulses(1400, 1500, 1500, 1500, 1500), 100}});
+    const auto again = rig_->waitMove(2000);
+    QVERIFY(again);
+    QVERIFY2(again->ok, qPrintable(again->error));
+    QCOMPARE(generated(), pulses(1400, 1500, 1500, 1500, 1500));
+}
+
+void TestServoController::factoryRefusesWhatItCannotBuild() {
+    ControllerSpec spec;
+    spec.map = ServoMap::defaults(ArmModel::paper());
+    spec.kind = QStringLiteral("lsc16");
+    Result<std::unique_ptr<ServoController>> r = makeController(spec);
+    QVERIFY(!r);
+    QVERIFY2(QString::fromStdString(r.error()).contains(QLatin1String("simulated, ssc32")),
+             r.error().c_str());
+    spec.kind = QStringLiteral("ssc32");
+    r = makeController(spec);
+    QVERIFY(!r);
+    QVERIFY2(r.error().find("serial port") != std::string::npos, r.error().c_str());
+    spec.port = QStringLiteral("/dev/ttyUSB0");
+    spec.map.servos[2].minPulseUs = 2600; // above its own maximum
+    r = makeController(spec);
+    QVERIFY(!r);
+    QVERIFY2(r.error().find("servo map") != std::string::npos, r.error().c_str());
+    spec.map = ServoMap::defaults(ArmModel::paper());
+    r = makeController(spec);
+    QVERIFY(r);
+    QVERIFY(qobject_cast<Ssc32Controller*>(r.value().get()));
+    // The built-in kinds come first, in the table's order.
+    const std::vector<ControllerKind> kinds = controllerKinds();
+    QVERIFY(kinds.size() >= 2);
+    QCOMPARE(kinds[0].name, QStringLiteral("simulated"));
+    QVERIFY(kinds[0].simulated && !kinds[0].onPort);
+    QCOMPARE(kinds[1].name, QStringLiteral("ssc32"));
+    QVERIFY(kinds[1].onPort);
 }
 
 QTEST_GUILESS_MAIN(TestServoController)

@@ -1,0 +1,58 @@
+// Which servo controller to build, as a value, and the one place that builds it. The kinds are one
+// table (ControllerFactory.cpp); a new board family is one ServoBoard class and one line there, or
+// one registerControllerKind() call (a test's double, a plug-in).
+#pragma once
+
+#include "core/Result.h"
+#include "core/motion/ServoMap.h"
+#include "servo/ServoController.h"
+
+#include <QString>
+#include <QVariantMap>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace sorter {
+
+struct ControllerSpec {
+    QString kind = QStringLiteral("simulated"); // a name from controllerKinds()
+    QString port;                               // the serial port, for kinds on a port
+    qint32 baudRate = 115200;
+    ServoMap map;
+    // Simulated kinds: the servos' static error (seeded, up to servoErrorDeg), the clock (2: moves
+    // twice as fast), and the pulses the board already generates when it replaces another
+    // controller on the same arm (none: a board fresh from power-up).
+    std::uint64_t seed = 1;
+    double servoErrorDeg = 3.0;
+    double timeScale = 1.0;
+    std::optional<ServoPulses> startPulses;
+    // Settings of one board family by name (ssc32: raise_priority, reply_timeout_ms,
+    // write_timeout_ms, poll_interval_ms, move_margin_ms).
+    QVariantMap options;
+
+    bool operator==(const ControllerSpec&) const = default;
+};
+
+struct ControllerKind {
+    QString name;        // "ssc32"
+    QString description; // "Lynxmotion SSC-32 / SSC-32U on a serial port"
+    bool onPort = true;  // needs ControllerSpec::port
+    bool simulated = false;
+    std::function<std::unique_ptr<ServoController>(const ControllerSpec&)> make;
+};
+
+// The kinds known, built-in first.
+std::vector<ControllerKind> controllerKinds();
+std::optional<ControllerKind> controllerKind(const QString& name);
+// Adds a kind, or replaces the one of that name. Thread-safe.
+void registerControllerKind(const ControllerKind& kind);
+
+// The controller `spec` describes, not yet connected (its owner moves it to its thread), or why
+// there is none: an unknown kind, a kind on a port without one, a servo map that does not hold.
+Result<std::unique_ptr<ServoController>> makeController(const ControllerSpec& spec);
+
+} // namespace sorter
