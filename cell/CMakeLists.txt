@@ -3,6 +3,7 @@
 add_library(sorter_cell STATIC
   CellWorld.h CellWorld.cpp
   JogSolver.h JogSolver.cpp
+  TargetPicker.h TargetPicker.cpp
   SortingLoop.h SortingLoop.cpp
 )
 target_link_libraries(sorter_cell

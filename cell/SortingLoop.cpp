@@ -118,7 +118,7 @@ void registerLoopMetaTypes() {
 SortingLoop::SortingLoop(const LoopConfig& config, std::unique_ptr<FrameSource> camera,
                          ServoController* servos, QObject* parent)
     : QObject(parent), config_(config), camera_(std::move(camera)), servos_(servos),
-      detector_(CameraModel::paper(), config.detector) {
+      detector_(CameraModel::paper(), config.detector), picker_(pickerConfig()) {
     registerLoopMetaTypes();
     if (auto* synthetic = dynamic_cast<SyntheticCameraSource*>(camera_.get()))
         detector_.setCamera(synthetic->camera());
@@ -286,7 +286,7 @@ void SortingLoop::resetStatistics() {
     }
     // Fruit left outside every grade are counted again in the new statistics (and are never
     // taken off counts they were not in).
-    outOfGrade_.clear();
+    picker_.forgetOutOfGrade();
     emit statisticsChanged(statistics());
 }
 
@@ -297,11 +297,11 @@ void SortingLoop::setDetectorConfig(const DetectorConfig& config) {
     detector_.setConfig(config);
     // Fruit left as outside every grade are judged again by the new grading (a wider table
     // sorts them); until then they are not counted as left.
-    if (!outOfGrade_.empty()) {
+    if (const int left = picker_.outOfGradeCount(); left > 0) {
         QMutexLocker lock(&statsMutex_);
-        stats_.outOfGrade -= int(outOfGrade_.size());
-        stats_.skipped -= int(outOfGrade_.size());
-        outOfGrade_.clear();
+        stats_.outOfGrade -= left;
+        stats_.skipped -= left;
+        picker_.forgetOutOfGrade();
     }
     // Re-grade what is on screen at once; no new image work.
     for (Detection& d : lastDetections_)
@@ -377,7 +377,7 @@ bool SortingLoop::setCell(const CellFile& cell) {
         finishTest(*retry_, false, -1, "the cell changed before it was tried again", 0);
         retry_.reset();
     }
-    givenUp_.clear(); // judged for the old arm's reach: tried again
+    picker_.forgetGivenUp(); // judged for the old arm's reach: tried again
     log(LogLevel::Info, QStringLiteral("the arm now runs on the new cell"));
     return true;
 }
@@ -397,6 +397,7 @@ void SortingLoop::setFruitKind(FruitKind kind) {
 
 void SortingLoop::setTargetOrder(TargetOrder order) {
     config_.order = order;
+    picker_.setOrder(order);
 }
 
 SceneSpec SortingLoop::placementSpec() const {
@@ -474,17 +475,18 @@ bool SortingLoop::clearLeftovers() {
     // Simulation of a run in batches: the fruit the arm left are taken off by the operator, as on
     // a line, so that the run goes on with room for the next batch. Otherwise they stay, and the
     // loop says why when it stops.
-    if (!world_ || config_.totalFruit <= 0 || (givenUp_.empty() && outOfGrade_.empty()))
+    if (!world_ || config_.totalFruit <= 0 || !picker_.anyLeft())
         return false;
     std::vector<SceneFruit>& fruits = world_->scene().fruits;
     const std::size_t before = fruits.size();
     fruits.erase(std::remove_if(fruits.begin(), fruits.end(),
                                 [&](const SceneFruit& f) {
-                                    return givenUpAt(f.xyMm) || leftOutOfGradeAt(f.xyMm);
+                                    return picker_.givenUpAt(f.xyMm) ||
+                                           picker_.leftOutOfGradeAt(f.xyMm);
                                 }),
                  fruits.end());
-    givenUp_.clear();
-    outOfGrade_.clear();
+    picker_.forgetGivenUp();
+    picker_.forgetOutOfGrade();
     const std::size_t removed = before - fruits.size();
     if (removed > 0)
         log(LogLevel::Info,
@@ -641,32 +643,12 @@ void SortingLoop::publishCell() {
     emit cellChanged(s);
 }
 
-bool SortingLoop::givenUpAt(const Eigen::Vector2d& tableMm) const {
-    return std::any_of(givenUp_.begin(), givenUp_.end(), [&](const LeftPlace& p) {
-        return (p.at - tableMm).norm() < config_.matchRadiusMm;
-    });
-}
-
-bool SortingLoop::leftOutOfGradeAt(const Eigen::Vector2d& tableMm) const {
-    return std::any_of(outOfGrade_.begin(), outOfGrade_.end(), [&](const LeftPlace& p) {
-        return (p.at - tableMm).norm() < config_.matchRadiusMm;
-    });
-}
-
-void SortingLoop::freeEmptyPlaces(const std::vector<Detection>& found) {
-    // The operator took the fruit away: the place is free after a few frames without it.
-    for (std::vector<LeftPlace>* places : {&givenUp_, &outOfGrade_}) {
-        for (LeftPlace& p : *places) {
-            const bool seen = std::any_of(found.begin(), found.end(), [&](const Detection& d) {
-                return d.located && (d.tableMm.head<2>() - p.at).norm() < config_.matchRadiusMm;
-            });
-            p.unseen = seen ? 0 : p.unseen + 1;
-        }
-        places->erase(
-            std::remove_if(places->begin(), places->end(),
-                           [](const LeftPlace& p) { return p.unseen >= kFreedAfterFrames; }),
-            places->end());
-    }
+PickerConfig SortingLoop::pickerConfig() const {
+    PickerConfig c;
+    c.order = config_.order;
+    c.matchRadiusMm = config_.matchRadiusMm;
+    c.retryHeightStepMm = config_.retryHeightStepMm;
+    return c;
 }
 
 QString SortingLoop::leftOnTable(const std::vector<Detection>& found) const {
@@ -680,7 +662,7 @@ QString SortingLoop::leftOnTable(const std::vector<Detection>& found) const {
                 ++why[f];
         else if (d.grade < 0)
             ++why["outside every grade (widen the grade table to sort them)"];
-        else if (givenUpAt(d.tableMm.head<2>()))
+        else if (picker_.givenUpAt(d.tableMm.head<2>()))
             ++why["given up (out of reach, or not held after every attempt)"];
     }
     if (why.empty())
@@ -735,139 +717,66 @@ void SortingLoop::beginCycle() {
 std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<Detection>& found,
                                                              int& chosen) {
     chosen = -1;
-    const Eigen::Isometry3d T_base_table = config_.layout.T_base_table();
-    ServoAngles now;
-    now.jointsRad = config_.pick.waitPose;
+    PickContext context;
+    context.arm = config_.arm;
+    context.map = config_.map;
+    context.pick = config_.pick;
+    context.T_base_table = config_.layout.T_base_table();
+    context.now.jointsRad = config_.pick.waitPose;
     if (const auto a = pulsesToAngles(config_.map, servos_->lastPulses()))
-        now = a.value();
-
-    std::vector<int> order;
-    for (int i = 0; i < int(found.size()); ++i)
-        if (found[std::size_t(i)].usable() && found[std::size_t(i)].grade >= 0)
-            order.push_back(i);
-    auto baseOf = [&](int i) { return T_base_table * found[std::size_t(i)].tableMm; };
-    // A fruit whose grasp just failed goes first; then the configured order.
-    std::optional<Eigen::Vector2d> retry;
+        context.now = a.value();
+    context.binOf = [this](int grade) { return config_.detector.binOf(grade); };
+    context.graspHeightCorrectionMm = graspHeightCorrectionMm_;
+    std::optional<PendingRetry> retry;
     if (retry_)
-        retry = retry_->detection.tableMm.head<2>();
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-        const Detection& da = found[std::size_t(a)];
-        const Detection& db = found[std::size_t(b)];
-        if (retry) {
-            const double ra = (da.tableMm.head<2>() - *retry).norm();
-            const double rb = (db.tableMm.head<2>() - *retry).norm();
-            const bool ia = ra < config_.matchRadiusMm, ib = rb < config_.matchRadiusMm;
-            if (ia != ib)
-                return ia;
-        }
-        switch (config_.order) {
-        case TargetOrder::NearestFirst:
-            return baseOf(a).head<2>().norm() < baseOf(b).head<2>().norm();
-        case TargetOrder::LargestFirst:
-            return da.diameterMm > db.diameterMm;
-        case TargetOrder::LeftToRight:
-            return da.tableMm.x() < db.tableMm.x();
-        }
-        return false;
-    });
-    const std::optional<Target> retrying = retry_;
+        retry = PendingRetry{retry_->detection.tableMm.head<2>(), retry_->attempt};
+    const PickChoice choice = picker_.choose(found, retry, context);
 
-    freeEmptyPlaces(found);
-    // A fruit outside every grade has no bin: it is left once, with the reason, and counted.
-    for (const Detection& d : found) {
-        const Eigen::Vector2d at = d.tableMm.head<2>();
-        if (!d.usable() || d.grade >= 0 || leftOutOfGradeAt(at) || givenUpAt(at))
-            continue;
-        outOfGrade_.push_back({at, 0});
-        {
+    for (const LeftFruit& left : choice.left) {
+        Target t;
+        if (left.retry && retry_) { // the failed grasp's test ends here
+            t = *retry_;
+            retry_.reset();
+        } else {
+            t.detection = left.detection;
+            t.attempt = left.attempt;
+            t.bin = left.bin;
+            identify(t);
+        }
+        if (left.why != LeftFruit::Why::RetryVanished) {
             QMutexLocker lock(&statsMutex_);
             ++stats_.skipped;
         }
-        const std::string why = QStringLiteral("outside every grade (%1 mm): take it away, or "
-                                               "widen the grade table to sort it")
-                                    .arg(d.diameterMm, 0, 'f', 1)
-                                    .toStdString();
-        // The fruit of a failed grasp, out of grade now (pushed, or the grading changed): that
-        // test ends here.
-        if (retry_ && (retry_->detection.tableMm.head<2>() - at).norm() < config_.matchRadiusMm) {
-            finishTest(*retry_, false, -1, why, 0);
-            retry_.reset();
-            continue;
-        }
-        Target left;
-        left.detection = d;
-        identify(left);
-        finishTest(left, false, -1, why, 0);
-    }
-
-    for (int i : order) {
-        const Detection& d = found[std::size_t(i)];
-        if (givenUpAt(d.tableMm.head<2>()))
-            continue;
-        Target t;
-        t.detection = d;
-        const bool isRetry =
-            retrying && (d.tableMm.head<2>() - retrying->detection.tableMm.head<2>()).norm() <
-                            config_.matchRadiusMm;
-        t.attempt = isRetry ? retrying->attempt + 1 : 1;
-        // Attempt 1 at the learned height, then higher, lower, higher by two steps, ...
-        const int k = t.attempt - 1;
-        const double search =
-            k == 0 ? 0.0 : ((k + 1) / 2) * config_.retryHeightStepMm * (k % 2 == 1 ? 1.0 : -1.0);
-        const int bin = config_.detector.binOf(d.grade);
-        t.bin = bin;
-        // At the edge of the reach a shifted grasp may be out of it: then nearer the detected
-        // height.
-        Result<PickPlan> plan = Result<PickPlan>::failure("no grasp height tried");
-        for (const double offset :
-             {graspHeightCorrectionMm_ + search, graspHeightCorrectionMm_, 0.0}) {
-            t.heightOffsetMm = offset;
-            t.baseMm = baseOf(i) + Eigen::Vector3d(0, 0, offset);
-            const Result<PickPlan> p =
-                planPickAndPlace(config_.arm, config_.map, config_.pick, t.baseMm, bin, now);
-            if (p || offset == 0.0) {
-                plan = p;
-                break;
-            }
-        }
-        if (!plan) {
-            givenUp_.push_back({d.tableMm.head<2>(), 0});
-            {
-                QMutexLocker lock(&statsMutex_);
-                ++stats_.skipped;
-            }
+        if (left.why == LeftFruit::Why::Unreachable) {
             log(LogLevel::Warning, QStringLiteral("skipped the fruit at (%1, %2) mm: %3")
-                                       .arg(d.tableMm.x(), 0, 'f', 1)
-                                       .arg(d.tableMm.y(), 0, 'f', 1)
-                                       .arg(QString::fromStdString(plan.error())));
-            // It counts: a fruit the cell cannot take is a test it failed.
-            Target failed = isRetry ? *retrying : t;
-            if (!isRetry)
-                identify(failed);
-            failed.positionedWell = false;
-            finishTest(failed, false, -1, "cannot be reached: " + plan.error(), 0);
-            if (isRetry)
-                retry_.reset();
-            continue;
+                                       .arg(left.detection.tableMm.x(), 0, 'f', 1)
+                                       .arg(left.detection.tableMm.y(), 0, 'f', 1)
+                                       .arg(QString::fromStdString(left.reason)));
+            t.positionedWell = false;
         }
-        t.plan = plan.value();
-        if (isRetry) {
-            t.fruitId = retrying->fruitId;
-            t.trueDiameterMm = retrying->trueDiameterMm;
-            judge(t); // by the grading in force now, as the plan's bin is
-            t.positionedWell = retrying->positionedWell;
-        } else {
-            identify(t);
-        }
-        chosen = i;
-        retry_.reset();
-        return t;
+        finishTest(t, false, -1, left.reason, 0);
     }
-    if (retrying && retry_) { // the fruit vanished from view after the failed grasp
-        retry_.reset();
-        finishTest(*retrying, false, -1, "the fruit left the view after a failed grasp", 0);
+    if (!choice.target)
+        return std::nullopt;
+    const PickTarget& p = *choice.target;
+    Target t;
+    t.detection = p.detection;
+    t.baseMm = p.baseMm;
+    t.plan = p.plan;
+    t.attempt = p.attempt;
+    t.bin = p.bin;
+    t.heightOffsetMm = p.heightOffsetMm;
+    if (p.isRetry && retry_) {
+        t.fruitId = retry_->fruitId;
+        t.trueDiameterMm = retry_->trueDiameterMm;
+        judge(t); // by the grading in force now, as the plan's bin is
+        t.positionedWell = retry_->positionedWell;
+    } else {
+        identify(t);
     }
-    return std::nullopt;
+    retry_.reset();
+    chosen = p.index;
+    return t;
 }
 
 void SortingLoop::identify(Target& t) const {
@@ -1050,7 +959,7 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
         emit statisticsChanged(statistics());
         return;
     }
-    givenUp_.push_back({at, 0});
+    picker_.giveUp(at);
     finishTest(p.target, false, -1,
                "still on the table after " + std::to_string(p.target.attempt) + " attempts",
                p.cycleTimeS);

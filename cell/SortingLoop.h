@@ -6,6 +6,7 @@
 #pragma once
 
 #include "CellWorld.h"
+#include "cell/TargetPicker.h"
 #include "core/ArmModel.h"
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
@@ -36,8 +37,6 @@ const char* loopStateName(LoopState state);
 constexpr bool atRest(LoopState s) {
     return s == LoopState::Idle || s == LoopState::Faulted || s == LoopState::EStopped;
 }
-
-enum class TargetOrder { NearestFirst, LargestFirst, LeftToRight };
 
 struct LoopConfig {
     ArmModel arm = ArmModel::paper();
@@ -188,8 +187,6 @@ class SortingLoop : public QObject {
 
   private:
     QString leftOnTable(const std::vector<Detection>& found) const;
-    bool givenUpAt(const Eigen::Vector2d& tableMm) const;
-    bool leftOutOfGradeAt(const Eigen::Vector2d& tableMm) const;
     struct Target {
         Detection detection;
         Eigen::Vector3d baseMm;
@@ -257,16 +254,9 @@ class SortingLoop : public QObject {
     quint64 moveId_ = 0;
     bool moveInFlight_ = false;
     double cycleMotionS_ = 0, cycleProcessingS_ = 0;
-    // Places of fruit left on the table: given up (out of reach, or not held after every
-    // attempt), or outside every grade. A place is freed after kFreedAfterFrames frames in a row
-    // without a fruit there (one missed detection does not count the fruit twice).
-    struct LeftPlace {
-        Eigen::Vector2d at;
-        int unseen = 0;
-    };
-    static constexpr int kFreedAfterFrames = 3;
-    std::vector<LeftPlace> givenUp_, outOfGrade_;
-    void freeEmptyPlaces(const std::vector<Detection>& found);
+    // Which fruit next; it remembers the places of fruit left on the table.
+    TargetPicker picker_;
+    PickerConfig pickerConfig() const;
     int introduced_ = 0;
     bool classesPlanned_ = false;
     std::deque<int> pendingClasses_;     // the run's fruit still to come, by class
