@@ -818,9 +818,9 @@ void SortingLoop::runStep() {
     if (!current_)
         return;
     const MotionStep& step = current_->plan.steps[stepIndex_];
-    const LoopState s = stepIndex_ <= 3   ? LoopState::Picking
-                        : stepIndex_ <= 5 ? LoopState::Placing
-                                          : LoopState::Homing;
+    const LoopState s = step.kind <= StepKind::Lift      ? LoopState::Picking
+                        : step.kind <= StepKind::Release ? LoopState::Placing
+                                                         : LoopState::Homing;
     if (state() != s)
         setState(s, {});
     moveInFlight_ = true;
@@ -849,16 +849,17 @@ void SortingLoop::onMoveFinished(const MoveResult& r) {
         return;
     }
     cycleMotionS_ += (simServos_ ? r.plannedMs : r.elapsedMs) / 1000.0;
+    const StepKind kind = current_->plan.steps[stepIndex_].kind;
     const std::string& name = current_->plan.steps[stepIndex_].name;
     if (world_ && simServos_) {
         const JointVector actual = simServos_->actualAngles().jointsRad;
-        if (name == "close gripper") {
+        if (kind == StepKind::CloseGripper) {
             const GraspOutcome g = world_->closeClaw(actual);
             graspedInWorld_ = g.grasped;
             if (!g.grasped)
                 log(LogLevel::Debug,
                     QStringLiteral("simulation: %1").arg(QString::fromStdString(g.reason)));
-        } else if (name == "release") {
+        } else if (kind == StepKind::Release) {
             const ReleaseOutcome o = world_->openClaw(actual);
             releasedBin_ = o.bin;
             if (o.bin < 0 && !o.reason.empty() && graspedInWorld_)

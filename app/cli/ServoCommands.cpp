@@ -271,8 +271,9 @@ int runPick(const QStringList& args) {
     }
     const QStringList grades{QStringLiteral("small"), QStringLiteral("medium"),
                              QStringLiteral("large")};
-    const int grade = int(grades.indexOf(cmd.value(QStringLiteral("grade"))));
-    if (grade < 0)
+    // The three classes' bins, in the cell file's order.
+    const int bin = int(grades.indexOf(cmd.value(QStringLiteral("grade"))));
+    if (bin < 0)
         return cmd.usageError(QStringLiteral("--grade must be small, medium or large"));
     int code = kExitOk;
     const auto models = armAndCellFromOptions(cmd, code);
@@ -291,7 +292,7 @@ int runPick(const QStringList& args) {
         return cmd.failure(QStringLiteral("the arm's present pose is unusable (%1): bring it "
                                           "into its limits with sorter-cli move first")
                                .arg(QString::fromStdString(current.error())));
-    const Result<PickPlan> plan = planPickAndPlace(arm, map, config, fruit, grade, current.value());
+    const Result<PickPlan> plan = planPickAndPlace(arm, map, config, fruit, bin, current.value());
     if (!plan)
         return cmd.failure(QString::fromStdString(plan.error()));
 
@@ -323,7 +324,7 @@ int runPick(const QStringList& args) {
         {QStringLiteral("cycle_time_ms"), std::round(measured * 10) / 10},
         {QStringLiteral("planned_cycle_time_ms"), std::round(plan->cycleTimeS * 10000) / 10},
         {QStringLiteral("grasp_pitch_deg"), std::round(radToDeg(plan->pitchRad) * 1e6) / 1e6},
-        {QStringLiteral("grade"), grades[grade]},
+        {QStringLiteral("grade"), grades[bin]},
         {QStringLiteral("steps"), steps},
         {QStringLiteral("controller"), session.version()}};
     return cmd.success(out, QStringLiteral("picked at (%1, %2, %3) mm, %4 bin, grasp pitch %5 "
@@ -331,7 +332,7 @@ int runPick(const QStringList& args) {
                                 .arg(fruit.x())
                                 .arg(fruit.y())
                                 .arg(fruit.z())
-                                .arg(grades[grade])
+                                .arg(grades[bin])
                                 .arg(radToDeg(plan->pitchRad), 0, 'f', 1)
                                 .arg(text)
                                 .arg(measured, 0, 'f', 1)

@@ -44,13 +44,35 @@ Result<std::vector<JointVector>> straightLine(const ArmModel& arm, const Eigen::
     return Result<std::vector<JointVector>>::success(out);
 }
 
+const char* stepName(StepKind kind) {
+    switch (kind) {
+    case StepKind::Approach:
+        return "approach";
+    case StepKind::Descend:
+        return "descend";
+    case StepKind::CloseGripper:
+        return "close gripper";
+    case StepKind::Lift:
+        return "lift";
+    case StepKind::MoveToBin:
+        return "move to the bin";
+    case StepKind::Release:
+        return "release";
+    case StepKind::ReturnToWait:
+        return "return to wait";
+    }
+    return "?";
+}
+
 namespace {
 
 // A step from the last pose: its waypoints as angles and pulses, its time at the speed limits.
-Result<MotionStep> makeStep(const ServoMap& map, const std::string& name, const ServoAngles& from,
+Result<MotionStep> makeStep(const ServoMap& map, StepKind kind, const ServoAngles& from,
                             const std::vector<ServoAngles>& waypoints, double minDurationS) {
     MotionStep s;
-    s.name = name;
+    s.kind = kind;
+    s.name = stepName(kind);
+    const std::string& name = s.name;
     ServoAngles prev = from;
     for (const ServoAngles& w : waypoints) {
         const Result<ServoPulses> p = anglesToPulses(map, w);
@@ -77,10 +99,11 @@ Result<MotionStep> makeStep(const ServoMap& map, const std::string& name, const 
 } // namespace
 
 Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
-                                  const PickPlaceConfig& c, const Eigen::Vector3d& fruitMm,
-                                  int grade, const ServoAngles& current) {
-    if (grade < 0 || grade > 2)
-        return Result<PickPlan>::failure("grade must be 0 (small), 1 (medium) or 2 (large)");
+                                  const PickPlaceConfig& c, const Eigen::Vector3d& fruitMm, int bin,
+                                  const ServoAngles& current) {
+    if (bin < 0 || bin >= int(c.binsMm.size()))
+        return Result<PickPlan>::failure("the bin must be 1, 2 or 3 (index 0 - 2), not index " +
+                                         std::to_string(bin));
     if (const std::string bad = map.validate(); !bad.empty())
         return Result<PickPlan>::failure(bad);
     PickPlan plan;
@@ -116,9 +139,8 @@ Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
 
     auto angles = [](const JointVector& q, double gripper) { return ServoAngles{q, gripper}; };
     ServoAngles pose = current;
-    auto add = [&](const std::string& name, const std::vector<ServoAngles>& wps,
-                   double minS) -> std::string {
-        Result<MotionStep> s = makeStep(map, name, pose, wps, minS);
+    auto add = [&](StepKind kind, const std::vector<ServoAngles>& wps, double minS) -> std::string {
+        Result<MotionStep> s = makeStep(map, kind, pose, wps, minS);
         if (!s)
             return s.error();
         pose = s->waypoints.back();
@@ -138,30 +160,32 @@ Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
 
     std::string err;
     std::vector<ServoAngles> wps;
-    if (!(err = add("approach", {angles(descent.front(), c.gripperOpenDeg)}, 0)).empty())
+    if (!(err = add(StepKind::Approach, {angles(descent.front(), c.gripperOpenDeg)}, 0)).empty())
         return Result<PickPlan>::failure(err);
     for (std::size_t k = 1; k < descent.size(); ++k)
         wps.push_back(angles(descent[k], c.gripperOpenDeg));
-    if (!(err = add("descend", wps, 0)).empty())
+    if (!(err = add(StepKind::Descend, wps, 0)).empty())
         return Result<PickPlan>::failure("descend: " + err);
-    if (!(err = add("close gripper", {angles(pose.jointsRad, c.gripperClosedDeg)}, c.gripperTimeS))
+    if (!(err = add(StepKind::CloseGripper, {angles(pose.jointsRad, c.gripperClosedDeg)},
+                    c.gripperTimeS))
              .empty())
         return Result<PickPlan>::failure(err);
     wps.clear();
     if (!(err = line(fruitMm, above, c.gripperClosedDeg, wps)).empty() ||
-        !(err = add("lift", wps, 0)).empty())
+        !(err = add(StepKind::Lift, wps, 0)).empty())
         return Result<PickPlan>::failure("lift: " + err);
-    IkRequest bin;
-    bin.positionMm = c.binsMm[std::size_t(grade)];
-    const IkResult b = solveIk(arm, bin, pose.jointsRad);
+    IkRequest drop;
+    drop.positionMm = c.binsMm[std::size_t(bin)];
+    const IkResult b = solveIk(arm, drop, pose.jointsRad);
     if (!b.ok())
         return Result<PickPlan>::failure("move to the bin: " + describe(arm, b));
-    if (!(err = add("move to the bin", {angles(b.chosenSolution()->q, c.gripperClosedDeg)}, 0))
+    if (!(err = add(StepKind::MoveToBin, {angles(b.chosenSolution()->q, c.gripperClosedDeg)}, 0))
              .empty())
         return Result<PickPlan>::failure(err);
-    if (!(err = add("release", {angles(pose.jointsRad, c.gripperOpenDeg)}, c.gripperTimeS)).empty())
+    if (!(err = add(StepKind::Release, {angles(pose.jointsRad, c.gripperOpenDeg)}, c.gripperTimeS))
+             .empty())
         return Result<PickPlan>::failure(err);
-    if (!(err = add("return to wait", {angles(c.waitPose, c.gripperOpenDeg)}, 0)).empty())
+    if (!(err = add(StepKind::ReturnToWait, {angles(c.waitPose, c.gripperOpenDeg)}, 0)).empty())
         return Result<PickPlan>::failure(err);
     return Result<PickPlan>::success(plan);
 }

@@ -39,8 +39,14 @@ struct PickPlaceConfig {
     double stepMm = 5;          // Cartesian sampling
 };
 
+// The steps of a pick and place, in their order.
+enum class StepKind { Approach, Descend, CloseGripper, Lift, MoveToBin, Release, ReturnToWait };
+// "approach", "descend", "close gripper", "lift", "move to the bin", "release", "return to wait".
+const char* stepName(StepKind kind);
+
 struct MotionStep {
-    std::string name;
+    StepKind kind = StepKind::Approach;
+    std::string name;                   // stepName(kind), for people
     std::vector<ServoAngles> waypoints; // the step ends at the last one
     std::vector<ServoPulses> pulses;    // the same, as pulses
     std::vector<double> segmentS;       // time to reach each waypoint from the one before
@@ -53,11 +59,11 @@ struct PickPlan {
     double pitchRad = 0; // the grasp pitch the IK found
 };
 
-// Plans the whole cycle for a fruit whose centre is at `fruitMm` (base frame), graded `grade`
-// (0 small, 1 medium, 2 large), from `current`. Refused with the step and the reason when any part
-// of it cannot be reached or leaves a servo's limits.
+// Plans the whole cycle for a fruit whose centre is at `fruitMm` (base frame), dropped into `bin`
+// (0, 1 or 2: an index into `config.binsMm`), from `current`. Refused with the step and the reason
+// when any part of it cannot be reached or leaves a servo's limits.
 Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
                                   const PickPlaceConfig& config, const Eigen::Vector3d& fruitMm,
-                                  int grade, const ServoAngles& current);
+                                  int bin, const ServoAngles& current);
 
 } // namespace sorter

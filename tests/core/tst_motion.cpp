@@ -109,13 +109,16 @@ void TestMotion::pickAndPlaceCycleStaysWithinLimits() {
     const ServoMap map = ServoMap::defaults(arm);
     const PickPlaceConfig config;
     const ServoAngles start{config.waitPose, config.gripperOpenDeg};
-    for (int grade = 0; grade < 3; ++grade) {
+    for (int bin = 0; bin < 3; ++bin) {
         const Eigen::Vector3d fruit(140, 30, 28);
-        const auto plan = planPickAndPlace(arm, map, config, fruit, grade, start);
+        const auto plan = planPickAndPlace(arm, map, config, fruit, bin, start);
         QVERIFY2(plan.ok(), plan.error().c_str());
         QStringList names;
         double sum = 0;
+        int kind = 0;
         for (const MotionStep& s : plan->steps) {
+            QCOMPARE(int(s.kind), kind++); // the kinds in their order, each named
+            QCOMPARE(s.name, std::string(stepName(s.kind)));
             names << QString::fromStdString(s.name);
             sum += s.durationS;
             QCOMPARE(s.waypoints.size(), s.pulses.size());
@@ -132,10 +135,10 @@ void TestMotion::pickAndPlaceCycleStaysWithinLimits() {
         QVERIFY((grasp - fruit).norm() < 1e-6);
         const Eigen::Vector3d drop =
             forwardKinematics(arm, plan->steps[5].waypoints.back().jointsRad).translation();
-        QVERIFY((drop - config.binsMm[std::size_t(grade)]).norm() < 1e-6);
+        QVERIFY((drop - config.binsMm[std::size_t(bin)]).norm() < 1e-6);
         QCOMPARE(plan->steps[2].waypoints.back().gripperDeg, config.gripperClosedDeg);
         QVERIFY(plan->steps[2].durationS >= config.gripperTimeS);
-        qInfo("grade %d: cycle %.2f s", grade, plan->cycleTimeS);
+        qInfo("bin %d: cycle %.2f s", bin + 1, plan->cycleTimeS);
     }
 }
 
@@ -151,6 +154,7 @@ void TestMotion::unreachableFruitIsRefusedWithTheStep() {
     QVERIFY(QString::fromStdString(plan.error()).contains(QLatin1String("out of reach")));
     plan = planPickAndPlace(arm, map, config, Eigen::Vector3d(140, 30, 28), 5, start);
     QVERIFY(!plan.ok());
+    QVERIFY2(plan.error().find("bin") != std::string::npos, plan.error().c_str());
 }
 
 QTEST_GUILESS_MAIN(TestMotion)

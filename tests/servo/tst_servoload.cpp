@@ -140,9 +140,9 @@ void TestServoLoad::picksSucceedOnABusyMachine() {
     while (picks < kPicks && unplannable < 1000) {
         const double r = reach(rng), b = degToRad(bearing(rng));
         const Eigen::Vector3d fruit(r * std::cos(b), r * std::sin(b), height(rng));
-        const int grade = int(rng() % 3);
+        const int bin = int(rng() % 3);
         const Result<PickPlan> plan =
-            planPickAndPlace(arm, cell->map, cell->pick, fruit, grade, current);
+            planPickAndPlace(arm, cell->map, cell->pick, fruit, bin, current);
         if (!plan) {
             ++unplannable; // out of reach or of a servo's limits: not a pick
             continue;
