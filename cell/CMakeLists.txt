@@ -3,6 +3,7 @@
 add_library(sorter_cell STATIC
   CellWorld.h CellWorld.cpp
   JogSolver.h JogSolver.cpp
+  SortStatistics.h SortStatistics.cpp
   TargetPicker.h TargetPicker.cpp
   SortingLoop.h SortingLoop.cpp
 )

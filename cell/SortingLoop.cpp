@@ -67,47 +67,12 @@ void applyCellFile(const CellFile& c, LoopConfig& config) {
     config.layout.T_table_base = T;
 }
 
-ClassCounts LoopStatistics::total() const {
-    ClassCounts t;
-    for (const ClassCounts& c : perClass) {
-        t.tests += c.tests;
-        t.positioned += c.positioned;
-        t.grasped += c.grasped;
-        t.sorted += c.sorted;
-        t.classified += c.classified;
-    }
-    return t;
-}
-
-double LoopStatistics::meanCycleS() const {
-    if (cycleTimesS.empty())
-        return 0;
-    return std::accumulate(cycleTimesS.begin(), cycleTimesS.end(), 0.0) /
-           double(cycleTimesS.size());
-}
-
-double LoopStatistics::percentileCycleS(double p) const {
-    if (cycleTimesS.empty())
-        return 0;
-    std::vector<double> v = cycleTimesS;
-    std::sort(v.begin(), v.end());
-    // Nearest rank.
-    const std::size_t k =
-        std::size_t(std::clamp(std::ceil(p / 100.0 * double(v.size())), 1.0, double(v.size())));
-    return v[k - 1];
-}
-
-double LoopStatistics::fruitPerMinute() const {
-    const double t = std::accumulate(cycleTimesS.begin(), cycleTimesS.end(), 0.0);
-    return t > 0 ? total().sorted * 60.0 / t : 0;
-}
-
 void registerLoopMetaTypes() {
     registerServoMetaTypes();
     qRegisterMetaType<LoopState>();
     qRegisterMetaType<LiveFrame>();
     qRegisterMetaType<CycleReport>();
-    qRegisterMetaType<LoopStatistics>();
+    qRegisterMetaType<SortStatistics>();
     qRegisterMetaType<CellSnapshot>();
     qRegisterMetaType<LogLevel>();
     qRegisterMetaType<DetectorConfig>();
@@ -142,7 +107,7 @@ void SortingLoop::enableSimulation(SimulatedServoController* servos, const ClawM
     stats_.simulated = true;
 }
 
-LoopStatistics SortingLoop::statistics() const {
+SortStatistics SortingLoop::statistics() const {
     QMutexLocker lock(&statsMutex_);
     return stats_;
 }
@@ -281,7 +246,7 @@ void SortingLoop::resetStatistics() {
     {
         QMutexLocker lock(&statsMutex_);
         const bool sim = stats_.simulated;
-        stats_ = LoopStatistics{};
+        stats_ = SortStatistics{};
         stats_.simulated = sim;
     }
     // Fruit left outside every grade are counted again in the new statistics (and are never
@@ -299,8 +264,7 @@ void SortingLoop::setDetectorConfig(const DetectorConfig& config) {
     // sorts them); until then they are not counted as left.
     if (const int left = picker_.outOfGradeCount(); left > 0) {
         QMutexLocker lock(&statsMutex_);
-        stats_.outOfGrade -= left;
-        stats_.skipped -= left;
+        stats_.judgeAgain(left);
         picker_.forgetOutOfGrade();
     }
     // Re-grade what is on screen at once; no new image work.
@@ -745,7 +709,7 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
         }
         if (left.why != LeftFruit::Why::RetryVanished) {
             QMutexLocker lock(&statsMutex_);
-            ++stats_.skipped;
+            stats_.addSkipped();
         }
         if (left.why == LeftFruit::Why::Unreachable) {
             log(LogLevel::Warning, QStringLiteral("skipped the fruit at (%1, %2) mm: %3")
@@ -921,10 +885,7 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
     }
     {
         QMutexLocker lock(&statsMutex_);
-        stats_.cycleTimesS.push_back(p.cycleTimeS);
-        ++stats_.attempts;
-        if (!stillThere && p.target.attempt == 1)
-            ++stats_.firstAttemptGrasps;
+        stats_.addAttempt(p.cycleTimeS, p.target.attempt, !stillThere);
     }
     if (!stillThere) {
         if (p.target.attempt > 1 && config_.learnGraspHeight &&
@@ -981,23 +942,15 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.grasped = grasped;
     // Counted by bin: where the fruit belongs (simulation; where it was sent when it belongs
     // nowhere) or where it was sent (hardware).
-    const int cls = world_ && t.trueBin >= 0 ? t.trueBin : t.bin;
+    r.countedBin = world_ && t.trueBin >= 0 ? t.trueBin : t.bin;
     r.sorted = grasped && (world_ ? bin >= 0 && bin == t.trueBin : true);
+    r.classified = world_ ? t.detection.grade == t.trueGrade : true;
     r.reason = reason;
     r.cycleTimeS = cycleTimeS;
-    LoopStatistics copy;
+    SortStatistics copy;
     {
         QMutexLocker lock(&statsMutex_);
-        if (cls < 0 || cls >= kBinCount) {
-            ++stats_.outOfGrade; // left, and rightly: it belongs in no bin
-        } else {
-            ClassCounts& c = stats_.perClass[std::size_t(cls)];
-            ++c.tests;
-            c.positioned += r.positioned;
-            c.grasped += r.grasped;
-            c.sorted += r.sorted;
-            c.classified += world_ ? (t.detection.grade == t.trueGrade) : 1;
-        }
+        stats_.addTest(r);
         copy = stats_;
     }
     if (!grasped)

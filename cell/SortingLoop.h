@@ -6,6 +6,7 @@
 #pragma once
 
 #include "CellWorld.h"
+#include "cell/SortStatistics.h"
 #include "cell/TargetPicker.h"
 #include "core/ArmModel.h"
 #include "core/motion/PickPlace.h"
@@ -67,40 +68,6 @@ struct LoopConfig {
 // The cell file's servo map, bins, waiting pose, gripper and base, into a loop configuration.
 void applyCellFile(const CellFile& cell, LoopConfig& config);
 
-struct ClassCounts {
-    int tests = 0, positioned = 0, grasped = 0, sorted = 0, classified = 0;
-};
-
-// The paper's Table 5, plus cycle times. Per bin: the bin the fruit's true size calls for in
-// simulation (or, for a fruit truly outside every grade, the bin it was sent to); the bin it was
-// sent to on hardware (where classification cannot be checked).
-struct LoopStatistics {
-    std::array<ClassCounts, kBinCount> perClass{};
-    std::vector<double> cycleTimesS; // every cycle, failed attempts included
-    int attempts = 0, firstAttemptGrasps = 0, skipped = 0;
-    int outOfGrade = 0; // fruit left on the table because they are outside every grade (and are)
-    double graspHeightCorrectionMm = 0;
-    bool simulated = false;
-
-    ClassCounts total() const;
-    double meanCycleS() const;
-    double percentileCycleS(double p) const;
-    double fruitPerMinute() const; // sorted fruit over the time of all cycles
-};
-
-struct CycleReport {
-    int fruitId = -1;                         // simulation: the scene's id
-    int trueGrade = -1;                       // simulation
-    double trueDiameterMm = 0;                // simulation
-    int grade = -1;                           // as detected
-    double diameterMm = 0, sensorAreaMm2 = 0; // as measured
-    Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
-    int attempt = 1;
-    bool positioned = false, grasped = false, sorted = false;
-    std::string reason;
-    double cycleTimeS = 0;
-};
-
 // What the view shows: the frame, its detections, the next target.
 struct LiveFrame {
     // The frame for display, reduced in the loop's thread to at most kMaxDisplayWidth pixels
@@ -140,7 +107,7 @@ class SortingLoop : public QObject {
 
     LoopState state() const { return state_.load(); }
     // Thread-safe copy.
-    LoopStatistics statistics() const;
+    SortStatistics statistics() const;
     const CellWorld* world() const { return world_.get(); }
 
   public slots:
@@ -179,7 +146,7 @@ class SortingLoop : public QObject {
     void stateChanged(sorter::LoopState state, const QString& message);
     void liveFrame(const sorter::LiveFrame& frame);
     void cycleFinished(const sorter::CycleReport& report);
-    void statisticsChanged(const sorter::LoopStatistics& statistics);
+    void statisticsChanged(const sorter::SortStatistics& statistics);
     void cellChanged(const sorter::CellSnapshot& snapshot);
     void logMessage(sorter::LogLevel level, const QString& text);
     // The camera opened: what it set (a device's locked exposure...) and what it could not.
@@ -268,7 +235,7 @@ class SortingLoop : public QObject {
     double fps_ = 0;
 
     mutable QMutex statsMutex_;
-    LoopStatistics stats_;
+    SortStatistics stats_;
 };
 
 void registerLoopMetaTypes();
@@ -278,7 +245,7 @@ void registerLoopMetaTypes();
 Q_DECLARE_METATYPE(sorter::LoopState)
 Q_DECLARE_METATYPE(sorter::LiveFrame)
 Q_DECLARE_METATYPE(sorter::CycleReport)
-Q_DECLARE_METATYPE(sorter::LoopStatistics)
+Q_DECLARE_METATYPE(sorter::SortStatistics)
 Q_DECLARE_METATYPE(sorter::CellSnapshot)
 Q_DECLARE_METATYPE(sorter::LogLevel)
 Q_DECLARE_METATYPE(sorter::DetectorConfig)

@@ -37,6 +37,7 @@ target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_S
 
 sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_calibration sorter_io)
 sorter_add_test(tst_targetpicker cell/tst_targetpicker.cpp unit sorter_cell)
+sorter_add_test(tst_sortstatistics cell/tst_sortstatistics.cpp unit sorter_cell)
 sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
 sorter_test_timeout(tst_cell 300)
 sorter_add_test(tst_servocontroller servo/tst_servocontroller.cpp integration sorter_servo)

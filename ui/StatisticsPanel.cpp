@@ -39,7 +39,7 @@ StatisticsPanel::StatisticsPanel(QWidget* parent) : QWidget(parent) {
     reset->setObjectName(QStringLiteral("resetStatistics"));
     connect(reset, &QPushButton::clicked, this, &StatisticsPanel::resetRequested);
     layout->addWidget(reset, 0, Qt::AlignLeft);
-    setStatistics(LoopStatistics{});
+    setStatistics(SortStatistics{});
 }
 
 int StatisticsPanel::tableValue(int row, int column) const {
@@ -53,7 +53,7 @@ void StatisticsPanel::setBins(const QStringList& labels, const QString& legend) 
     legend_->setVisible(!legend.isEmpty());
 }
 
-void StatisticsPanel::setStatistics(const LoopStatistics& s) {
+void StatisticsPanel::setStatistics(const SortStatistics& s) {
     auto put = [&](int r, int c, const QString& text) {
         auto* item = new QTableWidgetItem(text);
         item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);

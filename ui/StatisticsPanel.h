@@ -15,7 +15,7 @@ class StatisticsPanel : public QWidget {
     Q_OBJECT
   public:
     explicit StatisticsPanel(QWidget* parent = nullptr);
-    void setStatistics(const LoopStatistics& stats);
+    void setStatistics(const SortStatistics& stats);
     // The rows are the cell's bins: a label for each, and which grades each takes when they
     // share bins (empty when not).
     void setBins(const QStringList& labels, const QString& legend);

@@ -194,7 +194,7 @@ int runRunSim(const QStringList& args) {
     QMetaObject::invokeMethod(servos, &ServoController::connectController);
     QCoreApplication::exec();
     const double wallS = double(wall.nsecsElapsed()) / 1e9;
-    const LoopStatistics stats = loop->statistics();
+    const SortStatistics stats = loop->statistics();
     QJsonArray errors;
     for (int i = 0; i < kServoCount; ++i)
         errors.append(std::round(servos->servoErrorDeg(i) * 1000) / 1000);

@@ -329,7 +329,7 @@ void TestCell::startSortsTheWholeTableAndTheStatisticsMatchTheBins() {
     cell.call([l = cell.loop] { l->start(); });
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const LoopStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.loop->statistics();
     const ClassCounts t = stats.total();
     QCOMPARE(t.tests, 6);
     QCOMPARE(int(cell.cycles->count()), 6);
@@ -380,7 +380,7 @@ void TestCell::theEmptyTableIsLearnedAndFruitAreSortedAgainstIt() {
     cell.call([l = cell.loop] { l->start(); });
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const LoopStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.loop->statistics();
     QCOMPARE(stats.total().tests, dropped);
     const CellWorld* world = cell.loop->world();
     QVERIFY(world->scene().fruits.empty());
@@ -461,7 +461,7 @@ void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {
     cell.call([l = cell.loop] { l->start(); });
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const LoopStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.loop->statistics();
     QCOMPARE(stats.total().tests, 6);
     const CellWorld* world = cell.loop->world();
     std::set<int> gradesSeen;
@@ -505,7 +505,7 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
         QVERIFY2(QString::fromStdString(r.reason).contains(QLatin1String("outside every grade")),
                  r.reason.c_str());
     }
-    const LoopStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.loop->statistics();
     QCOMPARE(stats.outOfGrade, 3);
     QCOMPARE(stats.skipped, 3);
     QCOMPARE(stats.total().tests, 0);
@@ -533,7 +533,7 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     cell.call([l = cell.loop] { l->start(); });
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const LoopStatistics after = cell.loop->statistics();
+    const SortStatistics after = cell.loop->statistics();
     QCOMPARE(after.outOfGrade, 0);
     QCOMPARE(after.skipped, 0);
     QCOMPARE(after.total().tests, 3);
@@ -590,7 +590,7 @@ void TestCell::stepSortsOneFruitAndPauseHolds() {
 }
 
 void TestCell::statisticsFollowThePapersTable() {
-    LoopStatistics s;
+    SortStatistics s;
     s.perClass[0] = {60, 57, 55, 54, 60};
     s.perClass[2] = {60, 60, 56, 56, 59};
     s.cycleTimesS = {1.0, 2.0, 3.0, 4.0};

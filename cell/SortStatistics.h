@@ -1,0 +1,66 @@
+// The paper's Table 5 and the cycle times, built from the cell's finished tests: a value with no
+// threads and no clock, which the loop feeds and publishes as copies.
+#pragma once
+
+#include "core/Grading.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sorter {
+
+// One finished test: a fruit sorted, missed after its attempts, or left (out of reach, outside
+// every grade).
+struct CycleReport {
+    int fruitId = -1;                         // simulation: the scene's id
+    int trueGrade = -1;                       // simulation
+    double trueDiameterMm = 0;                // simulation
+    int grade = -1;                           // as detected
+    double diameterMm = 0, sensorAreaMm2 = 0; // as measured
+    Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
+    int attempt = 1;
+    bool positioned = false, grasped = false, sorted = false;
+    // Whether the detected grade was the true one (simulation; on hardware it cannot be checked
+    // and counts as classified).
+    bool classified = false;
+    // The bin it is counted under: where it belongs (simulation; where it was sent when it
+    // belongs nowhere) or where it was sent (hardware). -1: it belongs in no bin, and was rightly
+    // left.
+    int countedBin = -1;
+    std::string reason;
+    double cycleTimeS = 0;
+};
+
+struct ClassCounts {
+    int tests = 0, positioned = 0, grasped = 0, sorted = 0, classified = 0;
+};
+
+struct SortStatistics {
+    std::array<ClassCounts, kBinCount> perClass{};
+    std::vector<double> cycleTimesS; // every cycle, failed attempts included
+    int attempts = 0, firstAttemptGrasps = 0, skipped = 0;
+    int outOfGrade = 0; // fruit left on the table because they are outside every grade (and are)
+    double graspHeightCorrectionMm = 0;
+    bool simulated = false;
+
+    // A test ended.
+    void addTest(const CycleReport& report);
+    // A grasp was made and its outcome seen: its cycle's time, and whether the fruit left the
+    // table.
+    void addAttempt(double cycleTimeS, int attempt, bool fruitLeftTable);
+    // A fruit left without an attempt (out of reach, outside every grade).
+    void addSkipped() { ++skipped; }
+    // `count` fruit left as outside every grade are judged again (the grading changed): they no
+    // longer count as left.
+    void judgeAgain(int count);
+
+    ClassCounts total() const;
+    double meanCycleS() const;
+    double percentileCycleS(double p) const; // nearest rank; 0 without cycles
+    double fruitPerMinute() const;           // sorted fruit over the time of all cycles
+};
+
+} // namespace sorter

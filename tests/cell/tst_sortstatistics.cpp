@@ -1,0 +1,105 @@
+// The statistics as a fold over finished tests and attempts, without threads: Table 5's counts per
+// bin, the tests outside every grade, the first-attempt rate, cycle times and their percentiles.
+#include "cell/SortStatistics.h"
+
+#include <QtTest>
+
+using namespace sorter;
+
+namespace {
+
+CycleReport test(int bin, bool positioned, bool grasped, bool sorted, bool classified) {
+    CycleReport r;
+    r.countedBin = bin;
+    r.positioned = positioned;
+    r.grasped = grasped;
+    r.sorted = sorted;
+    r.classified = classified;
+    return r;
+}
+
+} // namespace
+
+class TestSortStatistics : public QObject {
+    Q_OBJECT
+  private slots:
+    void countsEachTestUnderItsBin();
+    void outsideEveryGradeIsCountedApartAndJudgedAgain();
+    void attemptsGiveTheFirstAttemptRateAndCycleTimes();
+    void percentilesAreNearestRank();
+    void emptyStatisticsAreZeroNotNan();
+};
+
+void TestSortStatistics::countsEachTestUnderItsBin() {
+    SortStatistics s;
+    s.addTest(test(0, true, true, true, true));
+    s.addTest(test(0, true, false, false, true));   // missed after its attempts
+    s.addTest(test(2, false, false, false, false)); // out of reach, misjudged
+    s.addTest(test(1, true, true, false, false));   // held, dropped in the wrong bin
+    QCOMPARE(s.perClass[0].tests, 2);
+    QCOMPARE(s.perClass[0].grasped, 1);
+    QCOMPARE(s.perClass[0].sorted, 1);
+    QCOMPARE(s.perClass[0].classified, 2);
+    QCOMPARE(s.perClass[1].tests, 1);
+    QCOMPARE(s.perClass[1].sorted, 0);
+    QCOMPARE(s.perClass[2].positioned, 0);
+    const ClassCounts t = s.total();
+    QCOMPARE(t.tests, 4);
+    QCOMPARE(t.positioned, 3);
+    QCOMPARE(t.grasped, 2);
+    QCOMPARE(t.sorted, 1);
+    QCOMPARE(t.classified, 2);
+    QCOMPARE(s.outOfGrade, 0);
+}
+
+void TestSortStatistics::outsideEveryGradeIsCountedApartAndJudgedAgain() {
+    SortStatistics s;
+    for (int k = 0; k < 3; ++k) {
+        s.addSkipped();
+        s.addTest(test(-1, false, false, false, false));
+    }
+    s.addTest(test(kBinCount, false, false, false, false)); // no such bin: belongs nowhere
+    QCOMPARE(s.outOfGrade, 4);
+    QCOMPARE(s.total().tests, 0);
+    QCOMPARE(s.skipped, 3);
+    s.judgeAgain(2); // a wider grade table: two of them are sorted now
+    QCOMPARE(s.outOfGrade, 2);
+    QCOMPARE(s.skipped, 1);
+}
+
+void TestSortStatistics::attemptsGiveTheFirstAttemptRateAndCycleTimes() {
+    SortStatistics s;
+    s.addAttempt(2.0, 1, true);  // taken at once
+    s.addAttempt(1.5, 1, false); // missed ...
+    s.addAttempt(2.5, 2, true);  // ... taken at the second attempt
+    s.addAttempt(1.0, 1, false);
+    QCOMPARE(s.attempts, 4);
+    QCOMPARE(s.firstAttemptGrasps, 1);
+    QCOMPARE(s.cycleTimesS.size(), std::size_t(4));
+    QCOMPARE(s.meanCycleS(), 7.0 / 4);
+    // Two sorted fruit over 7 s of cycles: 60 * 2 / 7 a minute.
+    s.addTest(test(0, true, true, true, true));
+    s.addTest(test(1, true, true, true, true));
+    QCOMPARE(s.fruitPerMinute(), 120.0 / 7);
+}
+
+void TestSortStatistics::percentilesAreNearestRank() {
+    SortStatistics s;
+    for (int k = 20; k >= 1; --k) // out of order on purpose
+        s.addAttempt(double(k), 1, true);
+    QCOMPARE(s.percentileCycleS(95), 19.0); // rank ceil(0.95 * 20) = 19
+    QCOMPARE(s.percentileCycleS(50), 10.0);
+    QCOMPARE(s.percentileCycleS(100), 20.0);
+    QCOMPARE(s.percentileCycleS(0), 1.0); // the rank is at least 1
+}
+
+void TestSortStatistics::emptyStatisticsAreZeroNotNan() {
+    const SortStatistics s;
+    QCOMPARE(s.meanCycleS(), 0.0);
+    QCOMPARE(s.percentileCycleS(95), 0.0);
+    QCOMPARE(s.fruitPerMinute(), 0.0);
+    QCOMPARE(s.total().tests, 0);
+}
+
+QTEST_GUILESS_MAIN(TestSortStatistics)
+#include "tst_sortstatistics.moc"
