@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
             restored.serialPort.clear(); // not the arm on a servo map it was not given
         if (restored.camera != sorter::ui::ConnectionSettings::Camera::Synthetic ||
             !restored.serialPort.isEmpty()) {
-            const QString e = runtime.apply(restored, &window);
+            const QString e = runtime.apply(restored);
             window.logPanel()->append(e.isEmpty() ? sorter::LogLevel::Info
                                                   : sorter::LogLevel::Warning,
                                       e.isEmpty() ? QStringLiteral("sources restored") : e);
@@ -229,7 +229,7 @@ int main(int argc, char** argv) {
                      });
     runtime.attach(&window);
     QObject::connect(&runtime, &sorter::app::CellRuntime::sourcesApplied, &window,
-                     [&](const sorter::ui::ConnectionSettings& s) {
+                     [&](const sorter::SourceSettings& s) {
                          if (useSettings)
                              sorter::app::saveConnection(settings, s);
                      });

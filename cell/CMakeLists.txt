@@ -1,6 +1,10 @@
-# sorter_cell: the sorting loop (a worker over the camera, the detector and a servo controller)
+# sorter_cell: the Cell (the one owner of the threads, the camera, the controller and the loop),
+# the sorting loop (a worker over the camera, the detector and a servo controller)
 # and the cell simulation's physics.
 add_library(sorter_cell STATIC
+  Cell.h Cell.cpp
+  CellLayout.h
+  CellTypes.h
   CellWorld.h CellWorld.cpp
   JogSolver.h JogSolver.cpp
   SortStatistics.h SortStatistics.cpp
@@ -8,5 +12,5 @@ add_library(sorter_cell STATIC
   SortingLoop.h SortingLoop.cpp
 )
 target_link_libraries(sorter_cell
-  PUBLIC sorter_core sorter_io sorter_servo Qt6::Core
+  PUBLIC sorter_core sorter_io sorter_servo sorter_calibration Qt6::Core
   PRIVATE sorter_warnings)

@@ -4,6 +4,7 @@
 // computation, no clock and no threads.
 #pragma once
 
+#include "cell/CellLayout.h"
 #include "core/ArmModel.h"
 #include "core/motion/PickPlace.h"
 #include "core/vision/SyntheticScene.h"
@@ -16,17 +17,6 @@
 #include <vector>
 
 namespace sorter {
-
-// Where the arm stands on the table and where its bins are.
-struct CellLayout {
-    // The base's frame in the table frame: the base stands at the near edge of the camera's view,
-    // its x axis pointing into the view (table +y).
-    Eigen::Isometry3d T_table_base = defaultTableBase();
-    double binRadiusMm = 60; // a bin's opening around its drop point
-
-    Eigen::Isometry3d T_base_table() const { return T_table_base.inverse(); }
-    static Eigen::Isometry3d defaultTableBase();
-};
 
 // The claw: two jaws closing across the arm's vertical plane.
 // The claw: two jaws closing across the arm's vertical plane. Each jaw's pad is a strip

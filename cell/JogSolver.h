@@ -4,6 +4,7 @@
 // requests and shows its answers.
 #pragma once
 
+#include "cell/CellTypes.h"
 #include "core/ArmModel.h"
 #include "core/motion/ServoMap.h"
 #include "servo/ServoController.h" // ServoPulses as a meta-type
@@ -12,29 +13,6 @@
 #include <QString>
 
 namespace sorter {
-
-struct CartesianJog {
-    quint64 id = 0;
-    Eigen::Vector3d positionMm = Eigen::Vector3d::Zero(); // tool point, base frame
-    double pitchDeg = -90;
-    ServoAngles from; // where the arm is: seeds the IK's choice; the gripper stays as it is
-};
-
-struct CartesianJogAnswer {
-    quint64 id = 0;
-    bool ok = false;
-    ServoAngles target;
-    double reachedPitchDeg = 0;
-    QString message; // why not (ok == false), or a note on what was reached instead
-};
-
-struct ArmPose {
-    bool known = false;
-    QString why; // when not known
-    ServoAngles angles;
-    Eigen::Vector3d toolMm = Eigen::Vector3d::Zero();
-    double toolPitchDeg = 0;
-};
 
 class JogSolver : public QObject {
     Q_OBJECT
@@ -59,10 +37,4 @@ class JogSolver : public QObject {
     ServoMap map_;
 };
 
-void registerJogMetaTypes();
-
 } // namespace sorter
-
-Q_DECLARE_METATYPE(sorter::CartesianJog)
-Q_DECLARE_METATYPE(sorter::CartesianJogAnswer)
-Q_DECLARE_METATYPE(sorter::ArmPose)

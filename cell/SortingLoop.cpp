@@ -604,7 +604,22 @@ void SortingLoop::publishCell() {
     for (int b = 0; b < 3; ++b)
         s.binCounts[std::size_t(b)] = int(world_->bins()[std::size_t(b)].size());
     s.onTable = world_->scene().fruits;
+    s.dropped = world_->dropped();
     emit cellChanged(s);
+}
+
+std::optional<CellSnapshot> SortingLoop::simulationSnapshot() const {
+    if (!world_)
+        return std::nullopt;
+    CellSnapshot s;
+    s.held = world_->held();
+    for (int b = 0; b < 3; ++b) {
+        s.binCounts[std::size_t(b)] = int(world_->bins()[std::size_t(b)].size());
+        s.inBins[std::size_t(b)] = world_->bins()[std::size_t(b)];
+    }
+    s.onTable = world_->scene().fruits;
+    s.dropped = world_->dropped();
+    return s;
 }
 
 PickerConfig SortingLoop::pickerConfig() const {

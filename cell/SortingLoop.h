@@ -5,23 +5,19 @@
 // drives the cell's physics (the claw takes or misses the fruit, the bins fill).
 #pragma once
 
-#include "CellWorld.h"
-#include "cell/SortStatistics.h"
+#include "cell/CellTypes.h"
+#include "cell/CellWorld.h"
 #include "cell/TargetPicker.h"
-#include "core/ArmModel.h"
-#include "core/motion/PickPlace.h"
-#include "core/motion/ServoMap.h"
-#include "core/vision/Detector.h"
 #include "core/vision/EmptyTableLearner.h"
-#include "io/CellFile.h"
 #include "io/FrameSource.h"
 #include "servo/ServoController.h"
 
 #include <QElapsedTimer>
+#include <QMutex>
 #include <QObject>
 #include <QTimer>
 
-#include <array>
+#include <atomic>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -30,68 +26,6 @@
 namespace sorter {
 
 class SimulatedServoController;
-
-enum class LoopState { Idle, Detecting, Picking, Placing, Homing, Paused, Faulted, EStopped };
-const char* loopStateName(LoopState state);
-// Not sorting and not in a paused cycle: Idle, Faulted or E-stopped. Only then may the camera,
-// the controller or the camera's loan to the calibration wizard change.
-constexpr bool atRest(LoopState s) {
-    return s == LoopState::Idle || s == LoopState::Faulted || s == LoopState::EStopped;
-}
-
-struct LoopConfig {
-    ArmModel arm = ArmModel::paper();
-    ServoMap map = ServoMap::defaults(ArmModel::paper());
-    PickPlaceConfig pick;
-    CellLayout layout;
-    DetectorConfig detector;
-    TargetOrder order = TargetOrder::NearestFirst;
-    int maxAttempts = 3; // a fruit still on the table after this many is left, with the reason
-    // A retry grasps higher, then lower, by this step; the height at which a retry succeeds is
-    // kept for the fruit after (the servos' static error shifts the claw's height systematically).
-    double retryHeightStepMm = 10;
-    bool learnGraspHeight = true;
-    // Learn the empty table from still frames with no fruit (Idle or waiting for fruit), refresh
-    // it while the table stays clear, and measure fruit against it.
-    bool learnEmptyTable = true;
-    double matchRadiusMm = 20; // a detection this close to the last target is that fruit
-    int liveFps = 10;          // frames for the view between and during cycles; 0: none
-    // Simulation: fruit arrive in batches of this many while fewer than `totalFruit` have come
-    // (0: the table is not refilled).
-    int batchSize = 6;
-    int totalFruit = 0;
-    SceneSpec batchSpec;
-
-    std::string validate() const;
-};
-
-// The cell file's servo map, bins, waiting pose, gripper and base, into a loop configuration.
-void applyCellFile(const CellFile& cell, LoopConfig& config);
-
-// What the view shows: the frame, its detections, the next target.
-struct LiveFrame {
-    // The frame for display, reduced in the loop's thread to at most kMaxDisplayWidth pixels
-    // across (so that the GUI thread converts and paints a bounded image whatever the camera);
-    // not shared with the camera. Detections stay in full-resolution pixels.
-    static constexpr int kMaxDisplayWidth = 1600;
-    cv::Mat bgr;
-    double displayScale = 1.0; // display pixels per frame pixel
-    std::vector<Detection> detections;
-    int targetIndex = -1;
-    std::int64_t sequence = -1;
-    double detectMs = 0;
-    double fps = 0;
-};
-
-// What the drawing of the simulated cell shows.
-struct CellSnapshot {
-    ServoAngles actual;
-    std::optional<SceneFruit> held;
-    std::array<int, 3> binCounts{};
-    std::vector<SceneFruit> onTable;
-};
-
-enum class LogLevel { Debug, Info, Warning, Error };
 
 class SortingLoop : public QObject {
     Q_OBJECT
@@ -109,6 +43,8 @@ class SortingLoop : public QObject {
     // Thread-safe copy.
     SortStatistics statistics() const;
     const CellWorld* world() const { return world_.get(); }
+    // The simulated cell as it is (call at rest: the loop's thread changes it while sorting).
+    std::optional<CellSnapshot> simulationSnapshot() const;
 
   public slots:
     void start(); // from Idle or Paused
@@ -238,16 +174,4 @@ class SortingLoop : public QObject {
     SortStatistics stats_;
 };
 
-void registerLoopMetaTypes();
-
 } // namespace sorter
-
-Q_DECLARE_METATYPE(sorter::LoopState)
-Q_DECLARE_METATYPE(sorter::LiveFrame)
-Q_DECLARE_METATYPE(sorter::CycleReport)
-Q_DECLARE_METATYPE(sorter::SortStatistics)
-Q_DECLARE_METATYPE(sorter::CellSnapshot)
-Q_DECLARE_METATYPE(sorter::LogLevel)
-Q_DECLARE_METATYPE(sorter::DetectorConfig)
-Q_DECLARE_METATYPE(sorter::TargetOrder)
-Q_DECLARE_METATYPE(sorter::CameraModel)

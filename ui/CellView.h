@@ -3,7 +3,7 @@
 // simulated servos as they really move (servo error included).
 #pragma once
 
-#include "cell/SortingLoop.h"
+#include "cell/CellTypes.h"
 
 #include <QWidget>
 

@@ -3,7 +3,7 @@
 // connect, disconnect, enable; each side's state and last error.
 #pragma once
 
-#include "io/CameraControls.h"
+#include "cell/CellTypes.h"
 #include "servo/ServoController.h"
 
 #include <QWidget>
@@ -17,14 +17,8 @@ class QPushButton;
 
 namespace sorter::ui {
 
-struct ConnectionSettings {
-    enum class Camera { Synthetic, Device, VideoFile, ImageFolder };
-    Camera camera = Camera::Synthetic;
-    QString cameraPath;             // device ("0", "/dev/video0"), file or folder
-    CameraControlSettings controls; // a device's exposure, gain and white balance
-    QString serialPort;             // empty: the simulated controller
-    qint32 baudRate = 115200;
-};
+// The sources the panel edits: the cell's own value.
+using ConnectionSettings = SourceSettings;
 
 class ConnectionPanel : public QWidget {
     Q_OBJECT
@@ -38,7 +32,7 @@ class ConnectionPanel : public QWidget {
     void setCameraControls(const QString& note, const QString& warning);
 
   signals:
-    void applyRequested(const sorter::ui::ConnectionSettings& settings);
+    void applyRequested(const sorter::SourceSettings& settings);
     void connectRequested();
     void disconnectRequested();
     void enableRequested();

@@ -1,10 +1,10 @@
 // The jog panel: each joint and the gripper on a slider and a spin box in degrees with its limits
 // shown; Cartesian jog (X, Y, Z, pitch in the base frame) through the IK, with the reason shown
 // when the target is out of reach; Home; the arm's current pose. The IK and the forward kinematics
-// run in the JogSolver's thread: the panel sends requests and shows the answers.
+// run in the cell's thread: the panel sends requests and shows the answers.
 #pragma once
 
-#include "cell/JogSolver.h"
+#include "cell/CellTypes.h"
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
 

@@ -3,7 +3,7 @@
 // double-click to fit. The GUI thread only paints: frames arrive ready from the loop's thread.
 #pragma once
 
-#include "cell/SortingLoop.h"
+#include "cell/CellTypes.h"
 
 #include <QImage>
 #include <QWidget>

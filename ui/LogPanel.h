@@ -2,7 +2,7 @@
 // log file (appended, one line per message).
 #pragma once
 
-#include "cell/SortingLoop.h"
+#include "cell/CellTypes.h"
 
 #include <QFile>
 #include <QWidget>

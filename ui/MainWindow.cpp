@@ -11,7 +11,6 @@
 #include "StatisticsPanel.h"
 #include "core/Angles.h"
 #include "io/ProfileFile.h"
-#include "servo/ssc32/SimulatedServoController.h"
 
 #include <QDir>
 #include <QDockWidget>
@@ -104,12 +103,8 @@ QScrollArea* scrolled(QWidget* panel, QWidget* parent) {
 
 } // namespace
 
-template <class F> void MainWindow::toLoop(F f) {
-    QMetaObject::invokeMethod(cell_.loop, f, Qt::QueuedConnection);
-}
-
 MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
-    : QMainWindow(parent), cell_(cell) {
+    : QMainWindow(parent), cell_(cell), c_(cell.cell) {
     setObjectName(QStringLiteral("mainWindow"));
     setWindowTitle(tr("Sorter - fruit sorting cell"));
     registerLoopMetaTypes();
@@ -182,65 +177,53 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     startupLabel_->hide();
     statusBar()->addPermanentWidget(startupLabel_);
 
-    // The loop's signals: frames, states, statistics, the cell, the log.
-    SortingLoop* loop = cell.loop;
-    connect(loop, &SortingLoop::liveFrame, this, [this](const LiveFrame& f) {
+    // The cell's signals: frames, states, statistics, the drawing, the log.
+    connect(c_, &Cell::liveFrame, this, [this](const LiveFrame& f) {
         live_->setFrame(f);
         grading_->setCurrent(f.detections);
         connection_->setCameraState(tr("frame %1 at %2 fps").arg(f.sequence).arg(f.fps, 0, 'f', 1));
         rateLabel_->setText(
             tr("%1 fps, detection %2 ms").arg(f.fps, 0, 'f', 1).arg(f.detectMs, 0, 'f', 1));
     });
-    connect(loop, &SortingLoop::stateChanged, this, &MainWindow::onLoopState);
-    connect(loop, &SortingLoop::statisticsChanged, stats_, &StatisticsPanel::setStatistics);
-    connect(loop, &SortingLoop::cycleFinished, this,
+    connect(c_, &Cell::loopStateChanged, this, &MainWindow::onLoopState);
+    connect(c_, &Cell::servoStateChanged, this, &MainWindow::onServoState);
+    connect(c_, &Cell::statisticsChanged, stats_, &StatisticsPanel::setStatistics);
+    connect(c_, &Cell::cycleFinished, this,
             [this](const CycleReport& r) { grading_->addHandled(r.diameterMm, r.sensorAreaMm2); });
-    connect(loop, &SortingLoop::cellChanged, cellView_, &CellView::setSnapshot);
-    connect(loop, &SortingLoop::logMessage, log_, &LogPanel::append);
-    connect(loop, &SortingLoop::cameraOpened, connection_,
+    connect(c_, &Cell::cellChanged, cellView_, &CellView::setSnapshot);
+    connect(c_, &Cell::armMoved, cellView_, &CellView::setAngles);
+    connect(c_, &Cell::logMessage, log_, &LogPanel::append);
+    connect(c_, &Cell::cellApplied, this, &MainWindow::cellApplied);
+    connect(c_, &Cell::cellRefused, this, &MainWindow::cellRefused);
+    connect(c_, &Cell::controllerReplaced, this,
+            [this](bool simulated) { addFruit_->setVisible(simulated); });
+    connect(c_, &Cell::cameraOpened, connection_,
             [this](const QString& what, const QString& note, const QString& warning) {
                 connection_->setCameraControls(note.isEmpty()
                                                    ? tr("%1 (nothing to lock)").arg(what)
                                                    : QStringLiteral("%1: %2").arg(what, note),
                                                warning);
             });
-    connect(stats_, &StatisticsPanel::resetRequested, this,
-            [this] { toLoop([l = cell_.loop] { l->resetStatistics(); }); });
+    connect(stats_, &StatisticsPanel::resetRequested, c_, &Cell::resetStatistics);
     connect(grading_, &GradingPanel::configChanged, this, [this](const DetectorConfig& c) {
         cell_.config.detector = c;
         showGrading();
-        toLoop([l = cell_.loop, c] { l->setDetectorConfig(c); });
+        c_->setGrading(c);
         emit gradingChanged(c);
     });
-    connect(jog_, &JogPanel::jogRequested, this, &MainWindow::jog);
-    connect(jog_, &JogPanel::cartesianJogRequested, cell_.jogSolver, &JogSolver::solve);
-    connect(cell_.jogSolver, &JogSolver::solved, jog_, &JogPanel::showCartesianAnswer);
-    connect(cell_.jogSolver, &JogSolver::poseChanged, jog_, &JogPanel::setPose);
+    connect(jog_, &JogPanel::jogRequested, c_, &Cell::jog);
+    connect(jog_, &JogPanel::cartesianJogRequested, c_, &Cell::jogCartesian);
+    connect(c_, &Cell::jogAnswered, jog_, &JogPanel::showCartesianAnswer);
+    connect(c_, &Cell::poseChanged, jog_, &JogPanel::setPose);
     connect(grading_, &GradingPanel::profileRequested, this, &MainWindow::loadProfileFile);
     connect(grading_, &GradingPanel::saveProfileRequested, this, &MainWindow::saveProfileAs);
     refreshProfiles(true);
     connect(connection_, &ConnectionPanel::applyRequested, this,
             &MainWindow::sourcesChangeRequested);
-    connect(connection_, &ConnectionPanel::connectRequested, this, [this] {
-        QMetaObject::invokeMethod(cell_.servos, &ServoController::connectController,
-                                  Qt::QueuedConnection);
-    });
-    connect(connection_, &ConnectionPanel::disconnectRequested, this, [this] {
-        QMetaObject::invokeMethod(cell_.servos, &ServoController::disconnectController,
-                                  Qt::QueuedConnection);
-    });
-    connect(connection_, &ConnectionPanel::enableRequested, this, [this] {
-        QMetaObject::invokeMethod(cell_.servos, &ServoController::enable, Qt::QueuedConnection);
-    });
-    setServos(cell.servos, cell.simulated);
-
-    // The simulated arm moves smoothly in the drawing: its real angles, 30 times a second.
-    auto* armTimer = new QTimer(this);
-    connect(armTimer, &QTimer::timeout, this, [this] {
-        if (cell_.simulated)
-            cellView_->setAngles(cell_.simulated->actualAngles());
-    });
-    armTimer->start(33);
+    connect(connection_, &ConnectionPanel::connectRequested, c_, &Cell::connectController);
+    connect(connection_, &ConnectionPanel::disconnectRequested, c_, &Cell::disconnectController);
+    connect(connection_, &ConnectionPanel::enableRequested, c_, &Cell::enableController);
+    addFruit_->setVisible(c_->simulatedController());
 
     // E-STOP anywhere in the window.
     auto* key = new QShortcut(QKeySequence(Qt::Key_Escape), this);
@@ -250,8 +233,8 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     key2->setContext(Qt::WindowShortcut);
     connect(key2, &QShortcut::activated, this, &MainWindow::emergencyStop);
 
-    onLoopState(loop->state(), {});
-    onServoState(cell.servos->state(), cell.servos->lastMessage());
+    onLoopState(c_->loopState(), {});
+    onServoState(c_->servoState(), c_->servoMessage());
 }
 
 MainWindow::~MainWindow() = default;
@@ -291,40 +274,13 @@ void MainWindow::buildToolBar() {
     spacer->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
     bar->addWidget(spacer);
     bar->addWidget(estop_);
-    connect(start_, &QPushButton::clicked, this,
-            [this] { toLoop([l = cell_.loop] { l->start(); }); });
-    connect(pause_, &QPushButton::clicked, this,
-            [this] { toLoop([l = cell_.loop] { l->pause(); }); });
-    connect(stop_, &QPushButton::clicked, this,
-            [this] { toLoop([l = cell_.loop] { l->stop(); }); });
-    connect(step_, &QPushButton::clicked, this,
-            [this] { toLoop([l = cell_.loop] { l->step(); }); });
-    connect(rearm_, &QPushButton::clicked, this, [this] {
-        if (loopState_ == LoopState::EStopped || loopState_ == LoopState::Faulted)
-            toLoop([l = cell_.loop] { l->rearm(); });
-        else if (servoState_ == ServoState::EStopped || servoState_ == ServoState::Connected)
-            QMetaObject::invokeMethod(cell_.servos, &ServoController::enable, Qt::QueuedConnection);
-    });
-    connect(addFruit_, &QPushButton::clicked, this,
-            [this] { toLoop([l = cell_.loop] { l->addFruit(6); }); });
+    connect(start_, &QPushButton::clicked, c_, &Cell::start);
+    connect(pause_, &QPushButton::clicked, c_, &Cell::pause);
+    connect(stop_, &QPushButton::clicked, c_, &Cell::stop);
+    connect(step_, &QPushButton::clicked, c_, &Cell::step);
+    connect(rearm_, &QPushButton::clicked, c_, &Cell::rearm);
+    connect(addFruit_, &QPushButton::clicked, c_, [this] { c_->addFruit(6); });
     connect(estop_, &QPushButton::pressed, this, &MainWindow::emergencyStop);
-}
-
-void MainWindow::setServos(ServoController* servos, SimulatedServoController* simulated) {
-    for (const auto& c : servoConnections_)
-        disconnect(c);
-    servoConnections_.clear();
-    cell_.servos = servos;
-    cell_.simulated = simulated;
-    servoConnections_ << connect(servos, &ServoController::stateChanged, this,
-                                 &MainWindow::onServoState);
-    servoConnections_ << connect(servos, &ServoController::pulsesChanged, cell_.jogSolver,
-                                 &JogSolver::describePulses);
-    addFruit_->setVisible(simulated != nullptr);
-    QMetaObject::invokeMethod(
-        cell_.jogSolver, [j = cell_.jogSolver, p = servos->lastPulses()] { j->describePulses(p); },
-        Qt::QueuedConnection);
-    onServoState(servos->state(), servos->lastMessage());
 }
 
 void MainWindow::cellApplied(const CellFile& cell) {
@@ -348,7 +304,7 @@ bool MainWindow::loadCalibrationFile(const QString& path) {
         return false;
     }
     const CameraModel camera = rec->applyTo(cell_.camera);
-    toLoop([l = cell_.loop, camera] { l->setCameraModel(camera); });
+    c_->setCameraModel(camera);
     log_->append(LogLevel::Info,
                  tr("calibration %1 applied (RMS %2 px%3)")
                      .arg(path)
@@ -427,7 +383,7 @@ bool MainWindow::loadProfileFile(const QString& path) {
     c.minConfidence = p->minConfidence;
     setGrading(c);
     profileName_ = QString::fromStdString(p->name);
-    toLoop([l = cell_.loop, k = p->fruit] { l->setFruitKind(k); });
+    c_->setFruitKind(p->fruit);
     refreshProfiles();
     log_->append(LogLevel::Info, tr("profile '%1' (%2): %3 grading")
                                      .arg(profileName_, QLatin1String(toString(p->fruit)),
@@ -476,14 +432,13 @@ void MainWindow::setGrading(const DetectorConfig& config) {
     cell_.config.detector = config;
     grading_->setConfig(config);
     showGrading();
-    toLoop([l = cell_.loop, config] { l->setDetectorConfig(config); });
+    c_->setGrading(config);
 }
 
 CalibrationWizard* MainWindow::openCalibrationWizard() {
     if (!wizard_) {
         QString why;
-        CalibrationWorker* worker =
-            cell_.newCalibrationWorker ? cell_.newCalibrationWorker(&why) : nullptr;
+        CalibrationWorker* worker = c_->newCalibrationWorker(&why);
         if (!worker) {
             log_->append(LogLevel::Warning, tr("calibration wizard not opened: %1").arg(why));
             return nullptr;
@@ -515,29 +470,8 @@ bool MainWindow::showPanel(const QString& name) {
 void MainWindow::emergencyStop() {
     // The controller first, from this thread (it is thread-safe and puts the stop on the wire at
     // once); then the loop, which drops its cycle.
-    cell_.servos->emergencyStop();
-    toLoop([l = cell_.loop] { l->eStop(); });
+    c_->emergencyStop();
     log_->append(LogLevel::Error, tr("E-STOP pressed"));
-}
-
-void MainWindow::jog(const ServoAngles& target) {
-    if (loopState_ != LoopState::Idle && loopState_ != LoopState::Paused) {
-        log_->append(
-            LogLevel::Warning,
-            tr("jog refused: the loop is %1").arg(QLatin1String(loopStateName(loopState_))));
-        return;
-    }
-    const Result<ServoSegment> segment =
-        segmentTo(cell_.config.map, cell_.servos->lastPulses(), target);
-    if (!segment) {
-        log_->append(LogLevel::Warning,
-                     tr("jog refused: %1").arg(QString::fromStdString(segment.error())));
-        return;
-    }
-    const QList<ServoSegment> segs{segment.value()};
-    const quint64 id = ++jogId_;
-    QMetaObject::invokeMethod(
-        cell_.servos, [c = cell_.servos, id, segs] { c->move(id, segs); }, Qt::QueuedConnection);
 }
 
 void MainWindow::onLoopState(LoopState state, const QString& message) {

@@ -1,12 +1,12 @@
 // The operator's main window: the live view with grade overlays, the run controls and the
 // E-STOP, and the panels (run statistics and the cell's drawing, grading, jog, connection, the
-// hardware model), with the log below. It owns no worker: the loop and the servo controller live
-// in their own threads, reached by queued calls and heard through their signals.
+// hardware model), with the log below. It owns no worker and holds no pointer to one: it sends
+// requests to the Cell and shows the values the Cell's signals carry.
 #pragma once
 
 #include "ConnectionPanel.h"
-#include "cell/JogSolver.h"
-#include "cell/SortingLoop.h"
+#include "cell/Cell.h"
+#include "cell/CellTypes.h"
 #include "io/CellFile.h"
 
 #include <QMainWindow>
@@ -17,11 +17,6 @@
 class QLabel;
 class QPushButton;
 class QTabWidget;
-
-namespace sorter {
-class CalibrationWorker;
-class SimulatedServoController;
-} // namespace sorter
 
 namespace sorter::ui {
 
@@ -35,13 +30,7 @@ class LogPanel;
 class StatisticsPanel;
 
 struct CellHandles {
-    SortingLoop* loop = nullptr;
-    ServoController* servos = nullptr;
-    SimulatedServoController* simulated = nullptr; // null on hardware
-    JogSolver* jogSolver = nullptr;                // in a worker thread: the jog's IK and FK
-    // A calibration worker in its thread over the camera chosen; null with the reason when the
-    // camera cannot be had now.
-    std::function<CalibrationWorker*(QString* why)> newCalibrationWorker;
+    Cell* cell = nullptr; // the cell shown: requests go to it, its signals come back
     LoopConfig config;
     CameraModel camera = CameraModel::paper();
     Eigen::AlignedBox2d viewMm; // the table area the camera sees
@@ -56,9 +45,7 @@ class MainWindow : public QMainWindow {
     explicit MainWindow(const CellHandles& cell, QWidget* parent = nullptr);
     ~MainWindow() override;
 
-    // After the application swapped the controller (another port, or the simulation).
-    void setServos(ServoController* servos, SimulatedServoController* simulated);
-    // After the application put the arm on another cell (or refused to).
+    // After the cell put the arm on another cell (or refused to).
     void cellApplied(const CellFile& cell);
     void cellRefused(const QString& why);
     LogPanel* logPanel() const { return log_; }
@@ -87,7 +74,7 @@ class MainWindow : public QMainWindow {
     void emergencyStop();
 
   signals:
-    void sourcesChangeRequested(const sorter::ui::ConnectionSettings& settings);
+    void sourcesChangeRequested(const sorter::SourceSettings& settings);
     void gradingChanged(const sorter::DetectorConfig& config);
     void profileChanged(const QString& name);
     void calibrationChanged(const QString& path);
@@ -100,11 +87,9 @@ class MainWindow : public QMainWindow {
     void buildToolBar();
     void onLoopState(LoopState state, const QString& message);
     void onServoState(ServoState state, const QString& message);
-    void jog(const ServoAngles& target);
     void updateEnables();
-    template <class F> void toLoop(F f);
-
     CellHandles cell_;
+    Cell* c_ = nullptr;
     LiveView* live_ = nullptr;
     GradingPanel* grading_ = nullptr;
     JogPanel* jog_ = nullptr;
@@ -121,8 +106,6 @@ class MainWindow : public QMainWindow {
     QStringList startupProblems_;
     LoopState loopState_ = LoopState::Idle;
     ServoState servoState_ = ServoState::Disconnected;
-    quint64 jogId_ = quint64(1) << 40; // distinct from the loop's move ids
-    QList<QMetaObject::Connection> servoConnections_;
     QPointer<CalibrationWizard> wizard_;
     QString profileName_;
     void refreshProfiles(bool atStart = false);

@@ -2,7 +2,7 @@
 // grasped and sorted counts, the rates, cycle times (last, mean) and fruit per minute; Reset.
 #pragma once
 
-#include "cell/SortingLoop.h"
+#include "cell/CellTypes.h"
 
 #include <QWidget>
 

@@ -5,8 +5,7 @@
 
 #include "CliSupport.h"
 #include "Models.h"
-#include "cell/SortingLoop.h"
-#include "servo/ssc32/SimulatedServoController.h"
+#include "cell/Cell.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -121,23 +120,19 @@ int runRunSim(const QStringList& args) {
     if (const std::string e = config.validate(); !e.empty())
         return cmd.failure(QString::fromStdString(e));
 
-    registerLoopMetaTypes();
-    Scene empty;
-    empty.seed = std::uint64_t(*seed);
-    auto source = std::make_unique<SyntheticCameraSource>(*camera, empty);
-    auto* servos = new SimulatedServoController(config.map, std::uint64_t(*seed), *servoError);
-    servos->setTimeScale(1000); // simulated time: the board's clock runs 1000 x
-    QThread servoThread, loopThread;
-    servos->moveToThread(&servoThread);
-    auto* loop = new SortingLoop(config, std::move(source), servos);
-    loop->enableSimulation(servos, ClawModel{}, std::uint64_t(*seed) ^ 0x5EEDull);
-    loop->moveToThread(&loopThread);
-    QObject::connect(&servoThread, &QThread::finished, servos, &QObject::deleteLater);
-    QObject::connect(&loopThread, &QThread::finished, loop, &QObject::deleteLater);
+    CellSetup setup;
+    setup.config = config;
+    setup.camera = *camera;
+    setup.seed = std::uint64_t(*seed);
+    setup.worldSeed = std::uint64_t(*seed) ^ 0x5EEDull;
+    setup.servoErrorDeg = *servoError;
+    setup.timeScale = 1000; // simulated time: the board's clock runs 1000 x
+    setup.autoEnable = setup.autoStart = true;
+    Cell cell(setup);
 
     QString failure;
     QStringList cycleLines;
-    QObject::connect(loop, &SortingLoop::cycleFinished, qApp, [&](const CycleReport& r) {
+    QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
         auto gradeName = [&](int g) {
             return g >= 0 ? QString::fromStdString(table.grades[std::size_t(g)].name)
                           : QStringLiteral("out of grade");
@@ -164,10 +159,10 @@ int runRunSim(const QStringList& args) {
                                    : QStringLiteral(": ") + QString::fromStdString(r.reason));
     });
     if (cmd.isSet(QStringLiteral("verbose")))
-        QObject::connect(loop, &SortingLoop::logMessage, qApp, [](LogLevel, const QString& text) {
+        QObject::connect(&cell, &Cell::logMessage, qApp, [](LogLevel, const QString& text) {
             std::fprintf(stderr, "%s\n", qPrintable(text));
         });
-    QObject::connect(loop, &SortingLoop::stateChanged, qApp,
+    QObject::connect(&cell, &Cell::loopStateChanged, qApp,
                      [&](LoopState s, const QString& message) {
                          if (s == LoopState::Idle && !message.isEmpty())
                              qApp->quit();
@@ -176,32 +171,22 @@ int runRunSim(const QStringList& args) {
                              qApp->quit();
                          }
                      });
-    QObject::connect(servos, &ServoController::stateChanged, qApp,
+    QObject::connect(&cell, &Cell::servoStateChanged, qApp,
                      [&](ServoState s, const QString& message) {
                          if (s == ServoState::Faulted) {
                              failure = message;
                              qApp->quit();
                          }
-                         if (s == ServoState::Connected)
-                             QMetaObject::invokeMethod(servos, &ServoController::enable);
-                         if (s == ServoState::Enabled)
-                             QMetaObject::invokeMethod(loop, &SortingLoop::start);
                      });
-    servoThread.start();
-    loopThread.start();
     QElapsedTimer wall;
     wall.start();
-    QMetaObject::invokeMethod(servos, &ServoController::connectController);
+    cell.begin();
     QCoreApplication::exec();
     const double wallS = double(wall.nsecsElapsed()) / 1e9;
-    const SortStatistics stats = loop->statistics();
+    const SortStatistics stats = cell.statistics();
     QJsonArray errors;
-    for (int i = 0; i < kServoCount; ++i)
-        errors.append(std::round(servos->servoErrorDeg(i) * 1000) / 1000);
-    loopThread.quit();
-    loopThread.wait(5000);
-    servoThread.quit();
-    servoThread.wait(5000);
+    for (const double e : cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{}))
+        errors.append(std::round(e * 1000) / 1000);
 
     const ClassCounts t = stats.total();
     // What each bin (small, medium, large: per_class's rows) takes.

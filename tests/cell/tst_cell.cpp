@@ -1,12 +1,13 @@
 // The simulated cell: the claw's contact model, and the sorting loop in its worker thread driving
 // the simulated servos (in their own thread) over the synthetic camera, as the application runs
 // it.
+#include "cell/Cell.h"
+#include "cell/CellWorld.h"
 #include "cell/JogSolver.h"
-#include "cell/SortingLoop.h"
 #include "core/Angles.h"
 #include "core/InverseKinematics.h"
 #include "core/Kinematics.h"
-#include "servo/ssc32/SimulatedServoController.h"
+#include "io/FrameSource.h"
 
 #include "tests/support/TestTime.h"
 
@@ -49,58 +50,43 @@ SceneFruit fruitAt(int id, double x, double y, double diameter) {
     return f;
 }
 
-struct Cell {
-    QThread servoThread, loopThread;
-    SimulatedServoController* servos = nullptr;
-    SortingLoop* loop = nullptr;
+// The cell as the application builds it: sorter::Cell over the synthetic camera and the simulated
+// servos (40 times real time), connected and enabled.
+struct Rig {
+    std::unique_ptr<sorter::Cell> cell;
     std::unique_ptr<QSignalSpy> cycles, states;
 
-    Cell(int fruits, std::uint64_t seed, double servoErrorDeg = 3.0, double timeScale = 40) {
-        registerLoopMetaTypes();
-        LoopConfig config;
-        config.detector.mode = GradingMode::Physical;
-        config.liveFps = 0;
-        config.batchSpec.seed = seed;
-        servos = new SimulatedServoController(config.map, seed, servoErrorDeg);
-        servos->setTimeScale(timeScale);
-        servos->moveToThread(&servoThread);
-        QObject::connect(&servoThread, &QThread::finished, servos, &QObject::deleteLater);
-        auto camera = std::make_unique<SyntheticCameraSource>(
-            CameraModel::paper().scaledTo(1000, 750), Scene{});
-        loop = new SortingLoop(config, std::move(camera), servos);
-        loop->enableSimulation(servos, ClawModel{}, seed);
-        loop->addFruit(fruits);
-        loop->moveToThread(&loopThread);
-        QObject::connect(&loopThread, &QThread::finished, loop, &QObject::deleteLater);
-        cycles = std::make_unique<QSignalSpy>(loop, &SortingLoop::cycleFinished);
-        states = std::make_unique<QSignalSpy>(loop, &SortingLoop::stateChanged);
-        servoThread.start();
-        loopThread.start();
-        QMetaObject::invokeMethod(servos, &ServoController::connectController);
-        QMetaObject::invokeMethod(servos, &ServoController::enable);
-    }
-    ~Cell() {
-        servos->emergencyStop();
-        loopThread.quit();
-        loopThread.wait();
-        servoThread.quit();
-        servoThread.wait();
+    Rig(int fruits, std::uint64_t seed, double servoErrorDeg = 3.0, double timeScale = 40) {
+        CellSetup setup;
+        setup.config.detector.mode = GradingMode::Physical;
+        setup.config.liveFps = 0;
+        setup.config.batchSpec.seed = seed;
+        setup.camera = CameraModel::paper().scaledTo(1000, 750);
+        setup.seed = setup.worldSeed = seed;
+        setup.servoErrorDeg = servoErrorDeg;
+        setup.timeScale = timeScale;
+        setup.initialFruit = fruits;
+        setup.autoEnable = true;
+        cell = std::make_unique<sorter::Cell>(setup);
+        cycles = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::cycleFinished);
+        states = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::loopStateChanged);
+        cell->connectController();
     }
     bool waitServo(ServoState s, int ms = 3000) {
         QElapsedTimer t;
         t.start();
-        while (servos->state() != s && t.elapsed() < scaledMs(ms))
+        while (cell->servoState() != s && t.elapsed() < scaledMs(ms))
             QTest::qWait(5);
-        return servos->state() == s;
+        return cell->servoState() == s;
     }
     bool waitLoop(LoopState s, int ms) {
         QElapsedTimer t;
         t.start();
-        while (loop->state() != s && t.elapsed() < scaledMs(ms))
+        while (cell->loopState() != s && t.elapsed() < scaledMs(ms))
             QTest::qWait(5);
-        return loop->state() == s;
+        return cell->loopState() == s;
     }
-    template <class F> void call(F f) { QMetaObject::invokeMethod(loop, f, Qt::QueuedConnection); }
+    std::vector<SceneFruit> onTable() const { return cell->simulationSnapshot()->onTable; }
 };
 
 } // namespace
@@ -127,17 +113,17 @@ class TestCell : public QObject {
 void TestCell::aLentCameraStopsTheLoopUntilItComesBack() {
     // The calibration wizard borrows the line's camera: the loop shows no frame and will not
     // start while it is lent, and carries on when it comes back.
-    Cell cell(2, 5);
+    Rig cell(2, 5);
     QVERIFY(cell.waitServo(ServoState::Enabled));
-    QSignalSpy frames(cell.loop, &SortingLoop::liveFrame);
-    QSignalSpy logs(cell.loop, &SortingLoop::logMessage);
-    cell.call([l = cell.loop] { l->lendCamera(true); });
-    QTRY_VERIFY(cell.loop->cameraLent());
-    cell.call([l = cell.loop] { l->grabLiveFrame(); });
-    cell.call([l = cell.loop] { l->start(); });
+    QSignalSpy frames(cell.cell.get(), &sorter::Cell::liveFrame);
+    QSignalSpy logs(cell.cell.get(), &sorter::Cell::logMessage);
+    cell.cell->lendCamera(true);
+    QTRY_VERIFY(cell.cell->cameraLent());
+    cell.cell->grabFrame();
+    cell.cell->start();
     QTest::qWait(300);
     QCOMPARE(frames.count(), 0);
-    QCOMPARE(cell.loop->state(), LoopState::Idle);
+    QCOMPARE(cell.cell->loopState(), LoopState::Idle);
     bool refused = false;
     for (const auto& args : logs)
         refused |=
@@ -145,29 +131,28 @@ void TestCell::aLentCameraStopsTheLoopUntilItComesBack() {
     QVERIFY(refused);
     // A second borrower (a new wizard while the old one's worker has not gone yet): the first
     // one's return leaves the camera lent.
-    cell.call([l = cell.loop] { l->lendCamera(true); });
-    cell.call([l = cell.loop] { l->lendCamera(false); });
-    cell.call([l = cell.loop] { l->grabLiveFrame(); });
+    cell.cell->lendCamera(true);
+    cell.cell->lendCamera(false);
+    cell.cell->grabFrame();
     QTest::qWait(200);
-    QVERIFY(cell.loop->cameraLent());
+    QVERIFY(cell.cell->cameraLent());
     QCOMPARE(frames.count(), 0);
-    cell.call([l = cell.loop] { l->lendCamera(false); }); // back, with a frame at once
+    cell.cell->lendCamera(false); // back, with a frame at once
     QTRY_VERIFY(frames.count() >= 1);
-    QVERIFY(!cell.loop->cameraLent());
-    cell.call([l = cell.loop] { l->start(); });
+    QVERIFY(!cell.cell->cameraLent());
+    cell.cell->start();
     // Not while it sorts: asked in the loop's thread as it starts picking.
-    auto lentWhilePicking = std::make_shared<std::atomic<int>>(-1);
-    connect(
-        cell.loop, &SortingLoop::stateChanged, cell.loop,
-        [l = cell.loop, lentWhilePicking](LoopState st) {
-            if (st == LoopState::Picking && lentWhilePicking->load() == -1)
-                lentWhilePicking->store(l->lendCamera(true) || l->cameraLent() ? 1 : 0);
-        },
-        Qt::DirectConnection);
-    cell.call([l = cell.loop] { l->start(); });
-    QTRY_VERIFY_WITH_TIMEOUT(lentWhilePicking->load() != -1, scaledMs(10000));
-    QCOMPARE(lentWhilePicking->load(), 0);
+    bool asked = false;
+    connect(cell.cell.get(), &sorter::Cell::loopStateChanged, this, [&](LoopState st) {
+        if (st == LoopState::Picking && !asked) {
+            asked = true;
+            cell.cell->lendCamera(true); // reaches the loop while it picks: refused there
+        }
+    });
+    cell.cell->start();
+    QTRY_VERIFY_WITH_TIMEOUT(asked, scaledMs(10000));
     QTRY_VERIFY_WITH_TIMEOUT(cell.cycles->count() >= 1, scaledMs(30000));
+    QVERIFY(!cell.cell->cameraLent());
 }
 
 void TestCell::jogSolverAnswersFromItsThread() {
@@ -324,34 +309,32 @@ void TestCell::releasedFruitLandsInTheBinBelow() {
 }
 
 void TestCell::startSortsTheWholeTableAndTheStatisticsMatchTheBins() {
-    Cell cell(6, 11);
+    Rig cell(6, 11);
     QVERIFY(cell.waitServo(ServoState::Enabled));
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const SortStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.cell->statistics();
     const ClassCounts t = stats.total();
     QCOMPARE(t.tests, 6);
     QCOMPARE(int(cell.cycles->count()), 6);
-    const CellWorld* world = cell.loop->world();
-    QVERIFY(world->scene().fruits.empty()); // the table is clear
+    const CellSnapshot world = *cell.cell->simulationSnapshot();
+    QVERIFY(world.onTable.empty()); // the table is clear
     for (int c = 0; c < 3; ++c) {
         // Each bin holds exactly the fruit the statistics call sorted for that class, and only
         // fruit of that class.
-        const auto& bin = world->bins()[std::size_t(c)];
+        const auto& bin = world.inBins[std::size_t(c)];
         QCOMPARE(int(bin.size()), stats.perClass[std::size_t(c)].sorted);
         for (const SceneFruit& f : bin)
             QCOMPARE(trueGrade(f, GradeTable::threeClass()), c);
     }
-    QCOMPARE(t.sorted + world->dropped() + int(world->scene().fruits.size()) +
-                 (t.grasped - t.sorted),
-             6);
+    QCOMPARE(t.sorted + world.dropped + int(world.onTable.size()) + (t.grasped - t.sorted), 6);
     QVERIFY(stats.meanCycleS() > 0.5 && stats.meanCycleS() < 10);
 }
 
 void TestCell::theEmptyTableIsLearnedAndFruitAreSortedAgainstIt() {
-    Cell cell(0, 12);
-    QSignalSpy logs(cell.loop, &SortingLoop::logMessage);
+    Rig cell(0, 12);
+    QSignalSpy logs(cell.cell.get(), &sorter::Cell::logMessage);
     QVERIFY(cell.waitServo(ServoState::Enabled));
     auto learnedCount = [&] {
         int n = 0;
@@ -361,31 +344,27 @@ void TestCell::theEmptyTableIsLearnedAndFruitAreSortedAgainstIt() {
     };
     // The live view of an empty table while idle: five still frames with no fruit.
     for (int k = 0; k < 4; ++k)
-        cell.call([l = cell.loop] { l->grabLiveFrame(); });
+        cell.cell->grabFrame();
     QTest::qWait(300);
     QCOMPARE(learnedCount(), 0); // the first frame has nothing to be still against: 3 so far
     for (int k = 0; k < 3; ++k)
-        cell.call([l = cell.loop] { l->grabLiveFrame(); });
+        cell.cell->grabFrame();
     QTRY_COMPARE_WITH_TIMEOUT(learnedCount(), 1, scaledMs(5000));
     // Fruit dropped on it are found against it and sorted, each into its class's bin.
-    int dropped = 0; // what fits of 6 (read in the loop's thread)
-    QMetaObject::invokeMethod(
-        cell.loop,
-        [&] {
-            cell.loop->addFruit(6);
-            dropped = int(cell.loop->world()->scene().fruits.size());
-        },
-        Qt::BlockingQueuedConnection);
+    QSignalSpy drawn(cell.cell.get(), &sorter::Cell::cellChanged);
+    cell.cell->addFruit(6);
+    QTRY_VERIFY_WITH_TIMEOUT(drawn.count() >= 1, scaledMs(2000));
+    const int dropped = int(drawn.last().at(0).value<CellSnapshot>().onTable.size()); // of 6
     QVERIFY(dropped >= 3);
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const SortStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.cell->statistics();
     QCOMPARE(stats.total().tests, dropped);
-    const CellWorld* world = cell.loop->world();
-    QVERIFY(world->scene().fruits.empty());
+    const CellSnapshot world = *cell.cell->simulationSnapshot();
+    QVERIFY(world.onTable.empty());
     for (int c = 0; c < 3; ++c)
-        for (const SceneFruit& f : world->bins()[std::size_t(c)])
+        for (const SceneFruit& f : world.inBins[std::size_t(c)])
             QCOMPARE(trueGrade(f, GradeTable::threeClass()), c);
     for (const QList<QVariant>& l : logs)
         QVERIFY2(!l.at(1).toString().startsWith(QStringLiteral("empty table not used")),
@@ -403,13 +382,15 @@ void TestCell::anUncalibratedCameraShowsPixelsAndDoesNotSort() {
     renderer.render(generateScene(spec, CameraModel::paper().scaledTo(1280, 960)), frame);
     QVERIFY(cv::imwrite(dir.filePath(QStringLiteral("a.png")).toStdString(),
                         frame(cv::Rect(0, 120, 1280, 720))));
-    Cell cell(0, 3);
+    Rig cell(0, 3);
     QVERIFY(cell.waitServo(ServoState::Enabled));
-    QSignalSpy logs(cell.loop, &SortingLoop::logMessage);
-    QSignalSpy frames(cell.loop, &SortingLoop::liveFrame);
-    cell.call(
-        [l = cell.loop, p = dir.path().toStdString()] { l->setCamera(new ImageFolderSource(p)); });
-    cell.call([l = cell.loop] { l->grabLiveFrame(); });
+    QSignalSpy logs(cell.cell.get(), &sorter::Cell::logMessage);
+    QSignalSpy frames(cell.cell.get(), &sorter::Cell::liveFrame);
+    SourceSettings photos;
+    photos.camera = SourceSettings::Camera::ImageFolder;
+    photos.cameraPath = dir.path();
+    QCOMPARE(cell.cell->applySources(photos), QString());
+    cell.cell->grabFrame();
     QTRY_VERIFY_WITH_TIMEOUT(frames.count() >= 1, scaledMs(5000));
     const LiveFrame live = frames.last().at(0).value<LiveFrame>();
     QCOMPARE(int(live.detections.size()), 4);
@@ -418,7 +399,7 @@ void TestCell::anUncalibratedCameraShowsPixelsAndDoesNotSort() {
         QVERIFY(d.diameterPx > 20);
         QCOMPARE(d.grade, -1);
     }
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->start();
     auto said = [&](const QString& start) {
         for (const QList<QVariant>& l : logs)
             if (l.at(1).toString().startsWith(start))
@@ -428,15 +409,13 @@ void TestCell::anUncalibratedCameraShowsPixelsAndDoesNotSort() {
     QTRY_VERIFY_WITH_TIMEOUT(said(QStringLiteral("start refused: the camera is not calibrated")),
                              scaledMs(5000));
     QVERIFY(said(QStringLiteral("the camera is not calibrated: fruit are shown in pixels")));
-    QCOMPARE(cell.loop->state(), LoopState::Idle);
+    QCOMPARE(cell.cell->loopState(), LoopState::Idle);
     // With a calibration the same frames are measured in mm.
-    cell.call([l = cell.loop] {
-        CameraModel c = CameraModel::paper().scaledTo(1280, 960);
-        c.cy -= 120; // the middle 720 rows of that sensor
-        c.imageHeight = 720;
-        l->setCameraModel(c);
-        l->grabLiveFrame();
-    });
+    CameraModel calibrated = CameraModel::paper().scaledTo(1280, 960);
+    calibrated.cy -= 120; // the middle 720 rows of that sensor
+    calibrated.imageHeight = 720;
+    cell.cell->setCameraModel(calibrated);
+    cell.cell->grabFrame();
     QTRY_VERIFY_WITH_TIMEOUT(frames.last().at(0).value<LiveFrame>().detections.size() == 4 &&
                                  frames.last().at(0).value<LiveFrame>().detections[0].located,
                              scaledMs(5000));
@@ -455,18 +434,18 @@ void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {
                       {"D", 57, 63, kSmallColor, 0},
                       {"E", 63, inf, kMediumColor, 2}};
     QCOMPARE(c.validate(), std::string());
-    Cell cell(6, 11);
+    Rig cell(6, 11);
     QVERIFY(cell.waitServo(ServoState::Enabled));
-    cell.call([l = cell.loop, c] { l->setDetectorConfig(c); });
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->setGrading(c);
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const SortStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.cell->statistics();
     QCOMPARE(stats.total().tests, 6);
-    const CellWorld* world = cell.loop->world();
+    const CellSnapshot world = *cell.cell->simulationSnapshot();
     std::set<int> gradesSeen;
     for (int b = 0; b < kBinCount; ++b) {
-        const auto& bin = world->bins()[std::size_t(b)];
+        const auto& bin = world.inBins[std::size_t(b)];
         QCOMPARE(int(bin.size()), stats.perClass[std::size_t(b)].sorted);
         for (const SceneFruit& f : bin) {
             const int g = c.table.classify(f.diameterMm());
@@ -487,16 +466,16 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     c.mode = GradingMode::Physical;
     c.table.name = "tiny";
     c.table.grades = {{"tiny", 0, 30, kSmallColor, 0}};
-    Cell cell(3, 13);
+    Rig cell(3, 13);
     QVERIFY(cell.waitServo(ServoState::Enabled));
-    cell.call([l = cell.loop, c] { l->setDetectorConfig(c); });
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->setGrading(c);
+    cell.cell->start();
     QTRY_VERIFY_WITH_TIMEOUT(
         cell.states->count() > 0 &&
             cell.states->last().at(1).toString().contains(QLatin1String("3 outside every grade")),
         scaledMs(5000));
-    QCOMPARE(cell.loop->state(), LoopState::Idle);
-    QCOMPARE(int(cell.loop->world()->scene().fruits.size()), 3);
+    QCOMPARE(cell.cell->loopState(), LoopState::Idle);
+    QCOMPARE(int(cell.onTable().size()), 3);
     // Each is left once with its reason, and counted as left rightly (truly outside, too).
     QCOMPARE(cell.cycles->count(), 3);
     for (const auto& args : *cell.cycles) {
@@ -505,86 +484,85 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
         QVERIFY2(QString::fromStdString(r.reason).contains(QLatin1String("outside every grade")),
                  r.reason.c_str());
     }
-    const SortStatistics stats = cell.loop->statistics();
+    const SortStatistics stats = cell.cell->statistics();
     QCOMPARE(stats.outOfGrade, 3);
     QCOMPARE(stats.skipped, 3);
     QCOMPARE(stats.total().tests, 0);
     // Started again: the same fruit are not counted twice.
     const qsizetype stops = cell.states->count();
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->start();
     QTRY_VERIFY_WITH_TIMEOUT(
         cell.states->count() > stops + 1 &&
             cell.states->last().at(1).toString().contains(QLatin1String("nothing left to pick")),
         scaledMs(5000));
     QCOMPARE(cell.cycles->count(), 3);
-    QCOMPARE(cell.loop->statistics().outOfGrade, 3);
+    QCOMPARE(cell.cell->statistics().outOfGrade, 3);
     // After a reset of the statistics they are counted again, once, and never below zero.
-    cell.call([l = cell.loop] { l->resetStatistics(); });
-    QTRY_COMPARE(cell.loop->statistics().outOfGrade, 0);
+    cell.cell->resetStatistics();
+    QTRY_COMPARE(cell.cell->statistics().outOfGrade, 0);
     const qsizetype cyclesBefore = cell.cycles->count();
-    cell.call([l = cell.loop] { l->start(); });
-    QTRY_COMPARE_WITH_TIMEOUT(cell.loop->statistics().outOfGrade, 3, scaledMs(5000));
-    QTRY_VERIFY(cell.loop->state() == LoopState::Idle);
+    cell.cell->start();
+    QTRY_COMPARE_WITH_TIMEOUT(cell.cell->statistics().outOfGrade, 3, scaledMs(5000));
+    QTRY_VERIFY(cell.cell->loopState() == LoopState::Idle);
     QCOMPARE(cell.cycles->count(), cyclesBefore + 3);
     // A grade table that takes them: judged again, and sorted.
     DetectorConfig wide = c;
     wide.table = GradeTable::threeClass();
-    cell.call([l = cell.loop, wide] { l->setDetectorConfig(wide); });
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->setGrading(wide);
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    const SortStatistics after = cell.loop->statistics();
+    const SortStatistics after = cell.cell->statistics();
     QCOMPARE(after.outOfGrade, 0);
     QCOMPARE(after.skipped, 0);
     QCOMPARE(after.total().tests, 3);
     QCOMPARE(after.total().sorted, 3);
-    QVERIFY(cell.loop->world()->scene().fruits.empty());
+    QVERIFY(cell.onTable().empty());
 }
 
 void TestCell::eStopStopsASortAtOnceAndNeedsRearming() {
-    Cell cell(4, 12, 3.0, 5); // slower motion: time to stop it mid-move
+    Rig cell(4, 12, 3.0, 5); // slower motion: time to stop it mid-move
     QVERIFY(cell.waitServo(ServoState::Enabled));
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QTest::qWait(30);
     // As the GUI does: the controller first (from this thread), then the loop.
-    cell.servos->emergencyStop();
-    cell.call([l = cell.loop] { l->eStop(); });
+    cell.cell->emergencyStop();
     QVERIFY(cell.waitServo(ServoState::EStopped, 100)); // one 2 ms tick, with scheduling slack
     QVERIFY(cell.waitLoop(LoopState::EStopped, 500));
-    const ServoPulses held = cell.servos->generatedPulses();
+    const ServoPulses held = cell.cell->simulatedPulses();
     QTest::qWait(200);
-    QCOMPARE(cell.servos->generatedPulses(), held); // nothing moves
+    QCOMPARE(cell.cell->simulatedPulses(), held); // nothing moves
     // Start is refused until re-armed.
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->start();
     QTest::qWait(100);
-    QCOMPARE(cell.loop->state(), LoopState::EStopped);
-    cell.call([l = cell.loop] { l->rearm(); });
+    QCOMPARE(cell.cell->loopState(), LoopState::EStopped);
+    cell.cell->rearm();
     QVERIFY(cell.waitLoop(LoopState::Idle, 2000));
-    QCOMPARE(cell.servos->state(), ServoState::Enabled);
-    cell.call([l = cell.loop] { l->start(); });
+    QCOMPARE(cell.cell->servoState(), ServoState::Enabled);
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
-    QVERIFY(cell.loop->world()->scene().fruits.empty()); // the rest was sorted after the stop
+    QVERIFY(cell.onTable().empty()); // the rest was sorted after the stop
 }
 
 void TestCell::stepSortsOneFruitAndPauseHolds() {
-    Cell cell(3, 13);
+    Rig cell(3, 13);
     QVERIFY(cell.waitServo(ServoState::Enabled));
-    cell.call([l = cell.loop] { l->step(); });
+    cell.cell->step();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
     QVERIFY(cell.waitLoop(LoopState::Idle, 20000));
     QCOMPARE(int(cell.cycles->count()), 1);
-    QCOMPARE(int(cell.loop->world()->scene().fruits.size()), 2);
+    QCOMPARE(int(cell.onTable().size()), 2);
     // Pause during a pick: the arm stops after its move; Start resumes and finishes.
-    cell.call([l = cell.loop] { l->start(); });
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
-    cell.call([l = cell.loop] { l->pause(); });
+    cell.cell->pause();
     QVERIFY(cell.waitLoop(LoopState::Paused, 5000));
-    const ServoPulses held = cell.servos->generatedPulses();
+    const ServoPulses held = cell.cell->simulatedPulses();
     QTest::qWait(150);
-    QCOMPARE(cell.servos->generatedPulses(), held);
-    cell.call([l = cell.loop] { l->start(); });
+    QCOMPARE(cell.cell->simulatedPulses(), held);
+    cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Idle, 60000));
     QCOMPARE(int(cell.cycles->count()), 3);
 }

@@ -9,7 +9,6 @@
 #include "io/CalibrationFile.h"
 #include "io/GradeTableFile.h"
 #include "servo/ssc32/PtyServoSimulator.h"
-#include "servo/ssc32/SimulatedServoController.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/CellPanel.h"
 #include "ui/GradingPanel.h"
@@ -83,7 +82,7 @@ struct Rig {
         return done();
     }
     bool armEnabled(int ms = 3000) {
-        return waitFor([&] { return runtime->servos()->state() == ServoState::Enabled; }, ms);
+        return waitFor([&] { return runtime->cell()->servoState() == ServoState::Enabled; }, ms);
     }
 };
 
@@ -133,13 +132,13 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
         s.serialPort = QString::fromStdString(sim.devicePath());
         rig.window->connectionPanel()->setSettings(s);
         rig.find<QPushButton>(QStringLiteral("applySources"))->click();
-        QVERIFY(rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Connected; },
+        QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Connected; },
                             3000));
-        QVERIFY(rig.runtime->servos()->lastMessage().contains(QLatin1String("SSC32")));
+        QVERIFY(rig.runtime->cell()->servoMessage().contains(QLatin1String("SSC32")));
         QTRY_COMPARE(rig.find<QLabel>(QStringLiteral("servoState"))->text(),
                      QStringLiteral("connected")); // the signal follows the state
         rig.find<QPushButton>(QStringLiteral("enableServos"))->click();
-        QVERIFY(rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Enabled; },
+        QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Enabled; },
                             3000));
         // A jog goes out on the wire, once the window lets the operator jog (it learns the arm's
         // and the loop's states from queued signals, after the controller itself).
@@ -159,9 +158,9 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
         // And back to the simulation.
         rig.window->connectionPanel()->setSettings(ui::ConnectionSettings{});
         rig.find<QPushButton>(QStringLiteral("applySources"))->click();
-        QVERIFY(rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Connected; },
+        QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Connected; },
                             3000));
-        QVERIFY(rig.runtime->servos()->lastMessage().contains(QLatin1String("simulated")));
+        QVERIFY(rig.runtime->cell()->servoMessage().contains(QLatin1String("simulated")));
     }
 }
 
@@ -317,7 +316,7 @@ void TestMainWindow::wizardCalibratesFromAFolderOfPhotographs() {
     ui::ConnectionSettings s;
     s.camera = ui::ConnectionSettings::Camera::ImageFolder;
     s.cameraPath = photos.path();
-    QCOMPARE(rig.runtime->apply(s, rig.window.get()), QString());
+    QCOMPARE(rig.runtime->apply(s), QString());
     ui::CalibrationWizard* wiz = rig.window->openCalibrationWizard();
     QVERIFY(wiz);
     QVERIFY2(rig.find<QLabel>(QStringLiteral("wizardSource"))->text().contains(photos.path()),
@@ -355,14 +354,15 @@ void TestMainWindow::wizardCalibratesFromAFolderOfPhotographs() {
     QCOMPARE(back->imageWidth, 800);
     // Back to the synthetic camera under way: refused with the reason, and nothing changes (the
     // controller stays, the wizard keeps the folder).
-    ServoController* before = rig.runtime->servos();
+    QSignalSpy replaced(rig.runtime->cell(), &Cell::controllerReplaced);
     ui::ConnectionSettings simulated;
     simulated.serialPort = QStringLiteral("/dev/ttyUSB7"); // not even tried
-    const QString refused = rig.runtime->apply(simulated, rig.window.get());
+    const QString refused = rig.runtime->apply(simulated);
     QVERIFY2(refused.contains(QLatin1String("new start")), qPrintable(refused));
-    QCOMPARE(rig.runtime->servos(), before);
+    QTest::qWait(100);
+    QCOMPARE(replaced.count(), 0);
     QString why;
-    auto* worker = rig.runtime->newCalibrationWorker(&why);
+    auto* worker = rig.runtime->cell()->newCalibrationWorker(&why);
     QVERIFY(worker);
     QVERIFY2(worker->sourceDescription().contains(photos.path()),
              qPrintable(worker->sourceDescription()));
@@ -424,14 +424,14 @@ void TestMainWindow::cellPanelUseNowPutsTheArmOnTheEditedCell() {
         Rig rig(6, true);
         QVERIFY(
             rig.waitFor([&] { return rig.window->liveView()->frame().targetIndex >= 0; }, 5000));
-        ServoController* before = rig.runtime->servos();
+        QSignalSpy replaced(rig.runtime->cell(), &Cell::controllerReplaced);
         rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_0"))->setValue(1600);
         rig.find<QPushButton>(QStringLiteral("cellUseNow"))->click();
         auto* panel = rig.find<ui::CellPanel>(QStringLiteral("cellPanel"));
         QVERIFY2(panel->status().contains(QLatin1String("stop sorting first")),
                  qPrintable(panel->status()));
         QTest::qWait(200);
-        QCOMPARE(rig.runtime->servos(), before);
+        QCOMPARE(replaced.count(), 0);
     }
     Rig rig(0);
     QVERIFY(rig.armEnabled());
@@ -443,34 +443,34 @@ void TestMainWindow::cellPanelUseNowPutsTheArmOnTheEditedCell() {
     rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_0"))->setValue(1600);
     rig.find<QDoubleSpinBox>(QStringLiteral("cellServo0_5"))->setValue(60);
     auto* baseX = rig.find<QDoubleSpinBox>(QStringLiteral("cellBaseX"));
-    const double x0 = rig.runtime->loop()->world()->layout().T_table_base.translation().x();
+    Cell* cell = rig.runtime->cell();
+    const double x0 = cell->simulatedLayout()->T_table_base.translation().x();
     baseX->setValue(baseX->value() + 10);
-    ServoController* before = rig.runtime->servos();
-    auto* oldSim = rig.runtime->handles().simulated;
-    QVERIFY(rig.waitFor([&] { return oldSim->generatedPulses()[0] == 2389; }, 3000)); // 80 deg
+    QSignalSpy replaced(cell, &Cell::controllerReplaced);
+    QVERIFY(rig.waitFor([&] { return cell->simulatedPulses()[0] == 2389; }, 3000)); // 80 deg
     auto* jog = rig.find<ui::JogPanel>(QStringLiteral("jogPanel"));
     QSignalSpy jogs(jog, &ui::JogPanel::jogRequested);
     rig.find<QPushButton>(QStringLiteral("cellUseNow"))->click();
     // A new controller, on the new servo map; the loop's simulated cell has the base moved.
-    QVERIFY(rig.waitFor([&] { return rig.runtime->servos() != before; }, 3000));
+    QVERIFY(rig.waitFor([&] { return replaced.count() == 1; }, 3000));
+    QCOMPARE(replaced.front().front().toBool(), true); // the simulation still
     auto* panel = rig.find<ui::CellPanel>(QStringLiteral("cellPanel"));
     QVERIFY2(panel->status().contains(QLatin1String("In use now")), qPrintable(panel->status()));
-    QCOMPARE(rig.runtime->loop()->world()->layout().T_table_base.translation().x(), x0 + 10);
+    QCOMPARE(cell->simulatedLayout()->T_table_base.translation().x(), x0 + 10);
     QCOMPARE(slider->maximum(), 600);
     QCOMPARE(jogs.count(), 0); // the slider clamped to the new limit moves nothing by itself
     // The same simulated arm: the new controller holds the pulses the old one left.
-    QCOMPARE(rig.runtime->handles().simulated->generatedPulses()[0], 2389);
+    QCOMPARE(cell->simulatedPulses()[0], 2389);
     QVERIFY(
-        rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::Connected; }, 3000));
+        rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Connected; }, 3000));
     // Enabled again by the operator, a jog of the base to 10 deg puts out 1600 + 10 x 11.11 us.
     rig.find<QPushButton>(QStringLiteral("enableServos"))->click();
     QVERIFY(rig.armEnabled());
     QTRY_VERIFY(slider->isEnabled());
     slider->setValue(100);
-    auto* sim = rig.runtime->handles().simulated;
-    QVERIFY(sim);
+    QVERIFY(cell->simulatedController());
     // Pulses are whole microseconds: 1711.1 goes out as 1711.
-    QVERIFY(rig.waitFor([&] { return sim->generatedPulses()[0] == 1711; }, 3000));
+    QVERIFY(rig.waitFor([&] { return cell->simulatedPulses()[0] == 1711; }, 3000));
     // And the pose shown is read through the new map too (the old one would say 19.0 deg).
     auto* pose = rig.find<QLabel>(QStringLiteral("armPose"));
     QVERIFY2(rig.waitFor([&] { return pose->text().contains(QLatin1String("q = (10.0,")); }, 3000),
@@ -625,18 +625,21 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
 void TestMainWindow::jogSliderMovesTheSimulatedJoint() {
     Rig rig(0);
     QVERIFY(rig.armEnabled());
-    auto* sim = rig.runtime->handles().simulated;
-    QVERIFY(sim);
+    Cell* cell = rig.runtime->cell();
+    QVERIFY(cell->simulatedController());
     auto* slider = rig.find<QSlider>(QStringLiteral("jogSlider0"));
     QTRY_VERIFY(slider->isEnabled());
     slider->setValue(300); // 30.0 deg, as a keyboard step would set it
     // One microsecond of pulse is 0.09 deg: the joint lands within 0.1 deg of the slider.
-    QVERIFY(rig.waitFor(
-        [&] { return std::abs(radToDeg(sim->commandedAngles().jointsRad[0]) - 30.0) < 0.1; },
-        3000));
+    const ServoMap map = cell->config().map;
+    auto commandedDeg = [&] {
+        const Result<ServoAngles> a = pulsesToAngles(map, cell->simulatedPulses());
+        return a ? radToDeg(a->jointsRad[0]) : 1e9;
+    };
+    QVERIFY(rig.waitFor([&] { return std::abs(commandedDeg() - 30.0) < 0.1; }, 3000));
     // The real joint is there too, up to its static error.
-    QVERIFY(std::abs(radToDeg(sim->actualAngles().jointsRad[0]) - 30.0) <=
-            std::abs(sim->servoErrorDeg(0)) + 0.1);
+    QVERIFY(std::abs(radToDeg(cell->simulatedAngles().jointsRad[0]) - 30.0) <=
+            std::abs((*cell->servoErrorsDeg())[0]) + 0.1);
 }
 
 void TestMainWindow::unreachableCartesianJogShowsTheReason() {
@@ -647,17 +650,17 @@ void TestMainWindow::unreachableCartesianJogShowsTheReason() {
     rig.find<QDoubleSpinBox>(QStringLiteral("cartesian0"))->setValue(500);
     auto* go = rig.find<QPushButton>(QStringLiteral("cartesianGo"));
     QTRY_VERIFY(go->isEnabled());
-    const ServoPulses before = rig.runtime->servos()->lastPulses();
+    const ServoPulses before = rig.runtime->cell()->servoPulses();
     go->click();
     // The IK runs in the solver's thread; the panel says so until the answer comes.
     QTRY_VERIFY2(jog->reason().contains(QLatin1String("Out of reach")), qPrintable(jog->reason()));
     QVERIFY2(jog->reason().contains(QLatin1String("reaches")), qPrintable(jog->reason()));
     QTest::qWait(200);
-    QCOMPARE(rig.runtime->servos()->lastPulses(), before); // nothing moved
+    QCOMPARE(rig.runtime->cell()->servoPulses(), before); // nothing moved
     // A reachable target clears it and moves the arm there.
     rig.find<QDoubleSpinBox>(QStringLiteral("cartesian0"))->setValue(150);
     go->click();
-    QTRY_VERIFY2(rig.runtime->servos()->lastPulses() != before, qPrintable(jog->reason()));
+    QTRY_VERIFY2(rig.runtime->cell()->servoPulses() != before, qPrintable(jog->reason()));
     QVERIFY2(!jog->reason().contains(QLatin1String("Out of reach")), qPrintable(jog->reason()));
     QVERIFY2(!jog->reason().contains(QLatin1String("Solving")), qPrintable(jog->reason()));
     // The pose shown comes from the controller's pulses, through the solver's FK: it ends at
@@ -674,23 +677,22 @@ void TestMainWindow::eStopStopsARunningSortAndNeedsRearming() {
     auto* start = rig.find<QPushButton>(QStringLiteral("startButton"));
     QTRY_VERIFY(start->isEnabled());
     start->click();
-    SortingLoop* loop = rig.runtime->loop();
-    QVERIFY(rig.waitFor([&] { return loop->state() == LoopState::Picking; }, 5000));
+    Cell* cell = rig.runtime->cell();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
     QTest::qWait(50);
     rig.find<QPushButton>(QStringLiteral("estopButton"))->pressed();
     // The controller stops on its next 2 ms tick; the bound leaves room for scheduling.
     QVERIFY(
-        rig.waitFor([&] { return rig.runtime->servos()->state() == ServoState::EStopped; }, 100));
-    QVERIFY(rig.waitFor([&] { return loop->state() == LoopState::EStopped; }, 1000));
-    auto* sim = rig.runtime->handles().simulated;
-    const ServoPulses held = sim->generatedPulses();
+        rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::EStopped; }, 100));
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::EStopped; }, 1000));
+    const ServoPulses held = cell->simulatedPulses();
     QTest::qWait(200);
-    QCOMPARE(sim->generatedPulses(), held);
+    QCOMPARE(cell->simulatedPulses(), held);
     QTRY_VERIFY(!start->isEnabled());
     auto* rearm = rig.find<QPushButton>(QStringLiteral("rearmButton"));
     QTRY_VERIFY(rearm->isEnabled());
     rearm->click();
-    QVERIFY(rig.waitFor([&] { return loop->state() == LoopState::Idle; }, 3000));
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 3000));
     QVERIFY(rig.armEnabled(1000));
     QTRY_VERIFY(start->isEnabled());
 }
@@ -701,23 +703,24 @@ void TestMainWindow::startSortsTheTableAndTheStatisticsMatchTheBins() {
     auto* start = rig.find<QPushButton>(QStringLiteral("startButton"));
     QTRY_VERIFY(start->isEnabled());
     start->click();
-    SortingLoop* loop = rig.runtime->loop();
-    QVERIFY(rig.waitFor([&] { return loop->state() == LoopState::Picking; }, 5000));
-    QVERIFY(rig.waitFor([&] { return loop->state() == LoopState::Idle; }, 90000));
-    const CellWorld* world = loop->world();
-    QVERIFY(world->scene().fruits.empty());
+    Cell* cell = rig.runtime->cell();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 90000));
+    const std::optional<CellSnapshot> world = cell->simulationSnapshot();
+    QVERIFY(world);
+    QVERIFY(world->onTable.empty());
     auto* panel = rig.window->findChild<ui::StatisticsPanel*>(QStringLiteral("statisticsPanel"));
     QVERIFY(panel);
     QTest::qWait(100); // the last statistics signal
     int sortedShown = 0, testsShown = 0;
     for (int c = 0; c < 3; ++c) {
         // The window shows, per grade, as many sorted as that bin holds.
-        QCOMPARE(panel->tableValue(c, 3), int(world->bins()[std::size_t(c)].size()));
+        QCOMPARE(panel->tableValue(c, 3), world->binCounts[std::size_t(c)]);
         sortedShown += panel->tableValue(c, 3);
         testsShown += panel->tableValue(c, 0);
     }
     QCOMPARE(testsShown, 5);
-    QCOMPARE(sortedShown + world->dropped(), 5);
+    QCOMPARE(sortedShown + world->dropped, 5);
 }
 
 QTEST_MAIN(TestMainWindow)

@@ -1,0 +1,467 @@
+// The cell's wiring: threads, the controller, the loop, the jog, and swapping them on request.
+#include "cell/Cell.h"
+
+#include "calibration/CalibrationWorker.h"
+#include "calibration/SimulatedBoardCamera.h"
+#include "cell/JogSolver.h"
+#include "cell/SortingLoop.h"
+#include "io/FrameSource.h"
+#include "servo/ssc32/SimulatedServoController.h"
+
+#include <QPointer>
+#include <QTimer>
+
+namespace sorter {
+
+template <class F> void Cell::toLoop(F f) {
+    QMetaObject::invokeMethod(loop_, f, Qt::QueuedConnection);
+}
+
+Cell::Cell(const CellSetup& setup, QObject* parent)
+    : QObject(parent), setup_(setup), config_(setup.config), cellFile_(setup.cellFile) {
+    registerLoopMetaTypes();
+    registerJogMetaTypes();
+    qRegisterMetaType<SourceSettings>();
+    Result<std::unique_ptr<ServoController>> made =
+        makeController(controllerSpec(true, {}, 115200, config_.map));
+    if (!made) // the servo map was checked when the cell file was read
+        qFatal("the simulated controller cannot be built: %s", made.error().c_str());
+    servos_ = made.value().release();
+    simulated_ = qobject_cast<SimulatedServoController*>(servos_);
+    servos_->moveToThread(&servoThread_);
+
+    Scene scene;
+    scene.seed = setup.seed;
+    auto source = std::make_unique<SyntheticCameraSource>(setup.camera, scene);
+    loop_ = new SortingLoop(config_, std::move(source), servos_);
+    loop_->enableSimulation(simulated_, ClawModel{}, setup.worldSeed);
+    loop_->addFruit(setup.initialFruit);
+    loop_->moveToThread(&loopThread_);
+    connect(&loopThread_, &QThread::finished, loop_, &QObject::deleteLater);
+    jogSolver_ = new JogSolver(config_.arm, config_.map);
+    jogSolver_->moveToThread(&loopThread_);
+    connect(&loopThread_, &QThread::finished, jogSolver_, &QObject::deleteLater);
+
+    // What the loop and the jog say, as values in this thread.
+    connect(loop_, &SortingLoop::stateChanged, this, [this](LoopState st, const QString& m) {
+        shownState_ = st;
+        emit loopStateChanged(st, m);
+    });
+    connect(loop_, &SortingLoop::liveFrame, this, &Cell::liveFrame);
+    connect(loop_, &SortingLoop::cycleFinished, this, &Cell::cycleFinished);
+    connect(loop_, &SortingLoop::statisticsChanged, this, &Cell::statisticsChanged);
+    connect(loop_, &SortingLoop::cellChanged, this, &Cell::cellChanged);
+    connect(loop_, &SortingLoop::logMessage, this, &Cell::logMessage);
+    connect(loop_, &SortingLoop::cameraOpened, this, &Cell::cameraOpened);
+    connect(jogSolver_, &JogSolver::solved, this, &Cell::jogAnswered);
+    connect(jogSolver_, &JogSolver::poseChanged, this, &Cell::poseChanged);
+    watch(servos_);
+
+    // The simulated arm moves smoothly in the drawing: its real angles, 30 times a second. Read
+    // here, where the controller is replaced, so that it is never read after it has gone.
+    armTimer_ = new QTimer(this);
+    connect(armTimer_, &QTimer::timeout, this, [this] {
+        if (simulated_)
+            emit armMoved(simulated_->actualAngles());
+    });
+    armTimer_->start(33);
+
+    servoThread_.setObjectName(QStringLiteral("servo"));
+    loopThread_.setObjectName(QStringLiteral("cell"));
+    calibrationThread_ = std::make_unique<QThread>();
+    calibrationThread_->setObjectName(QStringLiteral("calibration"));
+    servoThread_.start();
+    loopThread_.start();
+    calibrationThread_->start();
+}
+
+Cell::~Cell() {
+    // Stop the arm where it is, let go of the port, then end the threads (bounded waits).
+    servos_->emergencyStop();
+    QMetaObject::invokeMethod(servos_, &ServoController::disconnectController,
+                              Qt::BlockingQueuedConnection);
+    // A wizard's worker still there is deleted with its thread's last events; the window (and
+    // so the wizard) went first and cancelled its calibrations, which stop within one round.
+    calibrationThread_->quit();
+    if (!calibrationThread_->wait(30000)) {
+        qWarning("the calibration thread did not finish in 30 s; left to the process's exit");
+        (void)calibrationThread_.release(); // destroying a running QThread would abort
+    }
+    loopThread_.quit();
+    loopThread_.wait(5000);
+    QMetaObject::invokeMethod(
+        servos_, [s = servos_] { delete s; }, Qt::BlockingQueuedConnection);
+    servoThread_.quit();
+    servoThread_.wait(5000);
+}
+
+void Cell::watch(ServoController* servos) {
+    for (const auto& c : servoConnections_)
+        disconnect(c);
+    servoConnections_.clear();
+    servoConnections_ << connect(
+        servos, &ServoController::stateChanged, this,
+        [this, servos](ServoState s, const QString& message) {
+            if (servos != servos_)
+                return; // a late report of a controller since let go
+            emit servoStateChanged(s, message);
+            // Only the controller of the start: one put in later is enabled by the operator.
+            if (s == ServoState::Connected && simulated_ && setup_.autoEnable && firstController_)
+                QMetaObject::invokeMethod(servos, &ServoController::enable, Qt::QueuedConnection);
+            if (s == ServoState::Enabled && simulated_ && setup_.autoStart && !autoStarted_) {
+                autoStarted_ = true;
+                toLoop([l = loop_] { l->start(); });
+            }
+        });
+    servoConnections_ << connect(servos, &ServoController::pulsesChanged, jogSolver_,
+                                 &JogSolver::describePulses);
+    QMetaObject::invokeMethod(
+        jogSolver_, [j = jogSolver_, p = servos->lastPulses()] { j->describePulses(p); },
+        Qt::QueuedConnection);
+}
+
+LoopState Cell::loopState() const {
+    return shownState_;
+}
+
+ServoState Cell::servoState() const {
+    return servos_->state();
+}
+
+QString Cell::servoMessage() const {
+    return servos_->lastMessage();
+}
+
+ServoPulses Cell::servoPulses() const {
+    return servos_->lastPulses();
+}
+
+SortStatistics Cell::statistics() const {
+    return loop_->statistics();
+}
+
+std::optional<std::array<double, kServoCount>> Cell::servoErrorsDeg() const {
+    if (!simulated_)
+        return std::nullopt;
+    std::array<double, kServoCount> e{};
+    for (int i = 0; i < kServoCount; ++i)
+        e[std::size_t(i)] = simulated_->servoErrorDeg(i);
+    return e;
+}
+
+std::optional<CellLayout> Cell::simulatedLayout() const {
+    // Set in the loop's thread only at rest (setCell), which is when a caller asks.
+    if (const CellWorld* w = loop_->world())
+        return w->layout();
+    return std::nullopt;
+}
+
+ServoAngles Cell::simulatedAngles() const {
+    return simulated_ ? simulated_->actualAngles() : ServoAngles{};
+}
+
+std::optional<CellSnapshot> Cell::simulationSnapshot() const {
+    return loop_->simulationSnapshot();
+}
+
+ServoPulses Cell::simulatedPulses() const {
+    return simulated_ ? simulated_->generatedPulses() : ServoPulses{};
+}
+
+void Cell::begin() {
+    grabFrame();
+    connectController();
+}
+
+void Cell::start() {
+    toLoop([l = loop_] { l->start(); });
+}
+
+void Cell::pause() {
+    toLoop([l = loop_] { l->pause(); });
+}
+
+void Cell::stop() {
+    toLoop([l = loop_] { l->stop(); });
+}
+
+void Cell::step() {
+    toLoop([l = loop_] { l->step(); });
+}
+
+void Cell::rearm() {
+    const LoopState s = loop_->state();
+    if (s == LoopState::EStopped || s == LoopState::Faulted)
+        toLoop([l = loop_] { l->rearm(); });
+    else if (servoState() == ServoState::EStopped || servoState() == ServoState::Connected)
+        enableController();
+}
+
+void Cell::resetStatistics() {
+    toLoop([l = loop_] { l->resetStatistics(); });
+}
+
+void Cell::addFruit(int count) {
+    toLoop([l = loop_, count] { l->addFruit(count); });
+}
+
+void Cell::connectController() {
+    QMetaObject::invokeMethod(servos_, &ServoController::connectController, Qt::QueuedConnection);
+}
+
+void Cell::disconnectController() {
+    QMetaObject::invokeMethod(servos_, &ServoController::disconnectController,
+                              Qt::QueuedConnection);
+}
+
+void Cell::enableController() {
+    QMetaObject::invokeMethod(servos_, &ServoController::enable, Qt::QueuedConnection);
+}
+
+void Cell::emergencyStop() {
+    // The controller first, from this thread (it is thread-safe and puts the stop on the wire at
+    // once); then the loop, which drops its cycle.
+    servos_->emergencyStop();
+    toLoop([l = loop_] { l->eStop(); });
+}
+
+void Cell::jog(const ServoAngles& target) {
+    const LoopState s = loop_->state(); // the loop's own state, not a copy
+    if (s != LoopState::Idle && s != LoopState::Paused) {
+        emit logMessage(LogLevel::Warning,
+                        tr("jog refused: the loop is %1").arg(QLatin1String(loopStateName(s))));
+        return;
+    }
+    const Result<ServoSegment> segment = segmentTo(config_.map, servos_->lastPulses(), target);
+    if (!segment) {
+        emit logMessage(LogLevel::Warning,
+                        tr("jog refused: %1").arg(QString::fromStdString(segment.error())));
+        return;
+    }
+    const QList<ServoSegment> segs{segment.value()};
+    const quint64 id = ++jogId_;
+    QMetaObject::invokeMethod(
+        servos_, [c = servos_, id, segs] { c->move(id, segs); }, Qt::QueuedConnection);
+}
+
+void Cell::jogCartesian(const CartesianJog& request) {
+    QMetaObject::invokeMethod(
+        jogSolver_, [j = jogSolver_, request] { j->solve(request); }, Qt::QueuedConnection);
+}
+
+void Cell::setGrading(const DetectorConfig& config) {
+    config_.detector = config;
+    toLoop([l = loop_, config] { l->setDetectorConfig(config); });
+}
+
+void Cell::setTargetOrder(TargetOrder order) {
+    config_.order = order;
+    toLoop([l = loop_, order] { l->setTargetOrder(order); });
+}
+
+void Cell::setCameraModel(const CameraModel& camera) {
+    toLoop([l = loop_, camera] { l->setCameraModel(camera); });
+}
+
+void Cell::setFruitKind(FruitKind kind) {
+    config_.batchSpec.kind = kind;
+    toLoop([l = loop_, kind] { l->setFruitKind(kind); });
+}
+
+void Cell::grabFrame() {
+    toLoop([l = loop_] { l->grabLiveFrame(); });
+}
+
+void Cell::lendCamera(bool lend) {
+    toLoop([l = loop_, lend] { l->lendCamera(lend); });
+}
+
+bool Cell::cameraLent() const {
+    return loop_->cameraLent();
+}
+
+CalibrationWorker* Cell::newCalibrationWorker(QString* why) {
+    using Camera = SourceSettings::Camera;
+    std::unique_ptr<FrameSource> source;
+    const bool device = sources_.camera == Camera::Device;
+    switch (sources_.camera) {
+    case Camera::Synthetic:
+        source = std::make_unique<SimulatedBoardCamera>(setup_.camera);
+        break;
+    case Camera::Device:
+    case Camera::VideoFile:
+        source = std::make_unique<VideoCaptureSource>(sources_.cameraPath.toStdString(),
+                                                      sources_.controls);
+        break;
+    case Camera::ImageFolder:
+        source = std::make_unique<ImageFolderSource>(sources_.cameraPath.toStdString());
+        break;
+    }
+    if (device && !atRest(loop_->state())) {
+        if (why)
+            *why = tr("stop sorting first: the calibration wizard needs the camera");
+        return nullptr;
+    }
+    auto* worker = new CalibrationWorker(std::move(source), device);
+    worker->moveToThread(calibrationThread_.get());
+    if (device) {
+        // The loop closes the device and only then lets the worker open it; if the loop has
+        // begun sorting meanwhile, the wizard says so instead. The device goes back to the loop
+        // when this worker, having closed it, goes (and only if this worker had it).
+        // The answer reaches the worker through a signal: Qt drops it if the worker has gone.
+        auto lent = std::make_shared<bool>(false); // touched in the loop's thread only
+        const quint64 token = ++lendToken_;
+        connect(this, &Cell::cameraLendAnswered, worker, [worker, token](quint64 t, bool ok) {
+            if (t == token)
+                worker->grant(ok, ok ? QString()
+                                     : tr("the loop began sorting and keeps the camera: stop "
+                                          "it, then close and reopen the wizard"));
+        });
+        toLoop([this, l = loop_, lent, token] {
+            *lent = l->lendCamera(true);
+            emit cameraLendAnswered(token, *lent);
+        });
+        connect(worker, &QObject::destroyed, loop_, [l = loop_, lent] {
+            if (*lent)
+                l->lendCamera(false);
+        });
+    }
+    return worker;
+}
+
+QString Cell::applySources(const SourceSettings& s) {
+    if (!atRest(loop_->state()))
+        return tr("stop sorting first: sources change only while the loop is idle");
+    // The camera is checked first: a refusal changes nothing, the controller included.
+    using Camera = SourceSettings::Camera;
+    std::unique_ptr<FrameSource> source;
+    switch (s.camera) {
+    case Camera::Synthetic:
+        // The simulated table stays as it is; once a real camera has replaced it, the
+        // simulation's physics are gone and only a new start brings them back.
+        if (sources_.camera != Camera::Synthetic)
+            return tr("the synthetic camera comes back only with a new start of sorter (the "
+                      "simulated table cannot be restored under way)");
+        break;
+    case Camera::Device:
+    case Camera::VideoFile:
+        if (s.cameraPath.isEmpty())
+            return tr("give the camera device (0, /dev/video0) or the video file");
+        source = std::make_unique<VideoCaptureSource>(s.cameraPath.toStdString(), s.controls);
+        break;
+    case Camera::ImageFolder:
+        if (s.cameraPath.isEmpty())
+            return tr("give the image folder");
+        source = std::make_unique<ImageFolderSource>(s.cameraPath.toStdString());
+        break;
+    }
+    // The controller: another kind, or another port.
+    const bool wantSim = s.serialPort.isEmpty();
+    if (wantSim != (simulated_ != nullptr) || !wantSim)
+        replaceController(wantSim, s.serialPort, s.baudRate, config_.map, std::nullopt);
+    if (source) // the loop takes it over (and discards it if it is not idle)
+        toLoop([l = loop_, camera = source.release()] { l->setCamera(camera); });
+    sources_ = s;
+    emit sourcesApplied(s);
+    return {};
+}
+
+void Cell::applyCell(const CellFile& cell) {
+    if (!atRest(loop_->state())) {
+        emit cellRefused(tr("stop sorting first: the cell changes only while the loop is idle"));
+        return;
+    }
+    LoopConfig next = config_;
+    applyCellFile(cell, next);
+    replaceController(simulated_ != nullptr, sources_.serialPort, sources_.baudRate, next.map,
+                      cell);
+}
+
+ControllerSpec Cell::controllerSpec(bool simulated, const QString& port, int baud,
+                                    const ServoMap& map) const {
+    ControllerSpec spec;
+    spec.kind = simulated ? QStringLiteral("simulated") : QStringLiteral("ssc32");
+    spec.port = port;
+    spec.baudRate = baud;
+    spec.map = map;
+    spec.seed = setup_.seed;
+    spec.servoErrorDeg = setup_.servoErrorDeg;
+    spec.timeScale = setup_.timeScale;
+    return spec;
+}
+
+void Cell::replaceController(bool simulated, const QString& port, int baud, const ServoMap& map,
+                             std::optional<CellFile> cell) {
+    ServoController* old = servos_;
+    ControllerSpec spec = controllerSpec(simulated, port, baud, map);
+    if (simulated_) // the same simulated arm: it stays where the old controller left it
+        spec.startPulses = simulated_->generatedPulses();
+    Result<std::unique_ptr<ServoController>> made = makeController(spec);
+    if (!made) {
+        const QString why = QString::fromStdString(made.error());
+        if (cell)
+            emit cellRefused(why);
+        else
+            emit logMessage(LogLevel::Warning, tr("controller not changed: %1").arg(why));
+        return;
+    }
+    ServoController* next = made.value().release();
+    auto* nextSim = qobject_cast<SimulatedServoController*>(next);
+    next->moveToThread(&servoThread_);
+    // In the loop's thread, where its state cannot change under the check: the loop takes the
+    // cell and the controller only at rest. Then this object switches over, and only then does
+    // the old controller go.
+    toLoop([this, l = loop_, j = jogSolver_, old, next, nextSim, map, cell] {
+        if (!atRest(l->state())) {
+            next->deleteLater();
+            QMetaObject::invokeMethod(
+                this,
+                [this, cell] {
+                    const QString why = tr("the loop started before the change could be made; "
+                                           "stop it and try again");
+                    if (cell)
+                        emit cellRefused(why);
+                    else
+                        emit logMessage(LogLevel::Warning,
+                                        tr("controller not changed: %1").arg(why));
+                },
+                Qt::QueuedConnection);
+            return;
+        }
+        if (cell) {
+            l->setCell(*cell);
+            j->setMap(map); // the jog's solver lives in this thread too
+        }
+        old->emergencyStop();
+        l->setServos(next, nextSim);
+        QMetaObject::invokeMethod(
+            this,
+            [this, old, next, nextSim, cell] {
+                servos_ = next;
+                simulated_ = nextSim;
+                firstController_ = false;
+                watch(next);
+                if (cell) {
+                    applyCellFile(*cell, config_);
+                    cellFile_ = *cell;
+                }
+                emit controllerReplaced(nextSim != nullptr);
+                emit servoStateChanged(next->state(), next->lastMessage());
+                if (cell)
+                    emit cellApplied(*cell);
+                // Neither the loop nor this object holds the old controller now: it goes, in
+                // its own thread, and the new one connects after it there.
+                QMetaObject::invokeMethod(
+                    old,
+                    [old, next] {
+                        old->disconnectController();
+                        old->deleteLater();
+                        next->connectController();
+                    },
+                    Qt::QueuedConnection);
+            },
+            Qt::QueuedConnection);
+    });
+}
+
+} // namespace sorter

@@ -1,0 +1,160 @@
+// The cell: the only place that builds and wires the threads, the camera, the servo controller, the
+// sorting loop and the jog's solver. The window, `sorter-cli run-sim` and the tests drive this one
+// object. It lives in its owner's thread (the GUI's), takes requests there and answers with
+// signals that carry values only; nothing outside it holds a pointer to a worker or calls one
+// across threads. emergencyStop() is callable from any thread and reaches the wire at once.
+#pragma once
+
+#include "cell/CellTypes.h"
+#include "servo/ControllerFactory.h"
+#include "servo/ServoController.h"
+
+#include <QObject>
+#include <QThread>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+
+class QTimer;
+
+namespace sorter {
+
+class CalibrationWorker;
+class JogSolver;
+class SimulatedServoController;
+class SortingLoop;
+
+struct CellSetup {
+    LoopConfig config;
+    CameraModel camera = CameraModel::paper(); // the synthetic camera's model
+    CellFile cellFile;                         // the cell the arm runs on (shown, and re-applied)
+    // The simulation: scene, servo errors and the claw's physics, all from these seeds.
+    std::uint64_t seed = 1, worldSeed = 1;
+    double servoErrorDeg = 3.0;
+    double timeScale = 1.0; // the simulated servos' clock
+    int initialFruit = 0;
+    // Simulated controller: enable it as soon as it has connected, and start sorting the first
+    // time it is enabled.
+    bool autoEnable = true, autoStart = false;
+};
+
+class Cell : public QObject {
+    Q_OBJECT
+  public:
+    explicit Cell(const CellSetup& setup, QObject* parent = nullptr);
+    ~Cell() override; // the arm stopped where it is, the port let go, the threads ended
+
+    // What the cell knows now: the loop's state as its signals have told it in this thread (so
+    // that every report sent before it has arrived too), and thread-safe copies.
+    LoopState loopState() const;
+    ServoState servoState() const;
+    QString servoMessage() const;
+    ServoPulses servoPulses() const; // the last pulses known to be generated
+    SortStatistics statistics() const;
+    bool simulatedController() const { return simulated_ != nullptr; }
+    bool cameraLent() const;
+    const SourceSettings& sources() const { return sources_; }
+    const LoopConfig& config() const { return config_; }
+    const CellFile& cellFile() const { return cellFile_; }
+    // The simulation's truth: each servo's static error (deg); none on hardware.
+    std::optional<std::array<double, kServoCount>> servoErrorsDeg() const;
+    // The simulated cell's layout (where the base stands); none once the simulation has gone.
+    std::optional<CellLayout> simulatedLayout() const;
+    ServoPulses simulatedPulses() const; // what the simulated board generates (0 on hardware)
+    ServoAngles simulatedAngles() const; // where the simulated arm really is (servo error in)
+    // The simulated table and bins; ask at rest. None on hardware.
+    std::optional<CellSnapshot> simulationSnapshot() const;
+
+    // A calibration worker, in the calibration thread, over the camera now chosen: the
+    // simulation's board camera, the same video or folder, or the line's camera device (lent by
+    // the loop until the worker goes). Null, with the reason, when the loop cannot lend it.
+    CalibrationWorker* newCalibrationWorker(QString* why);
+
+  public slots:
+    // Connects the controller and takes a first frame for the view.
+    void begin();
+    void start();
+    void pause();
+    void stop();
+    void step();
+    void rearm();
+    void resetStatistics();
+    void addFruit(int count); // simulation
+    void connectController();
+    void disconnectController();
+    void enableController();
+    // Thread-safe: the controller's stop goes out from the calling thread, then the loop drops
+    // its cycle.
+    void emergencyStop();
+    // One move to `target`, only while the loop is idle or paused; a refusal is logged.
+    void jog(const sorter::ServoAngles& target);
+    void jogCartesian(const sorter::CartesianJog& request);
+    void setGrading(const sorter::DetectorConfig& config);
+    void setTargetOrder(sorter::TargetOrder order);
+    void setCameraModel(const sorter::CameraModel& camera);
+    void setFruitKind(sorter::FruitKind kind);
+    void grabFrame(); // one frame for the view now
+    // The camera for calibration: closed and left alone while lent (no view, no start); lent
+    // only at rest, given back when every borrower has. cameraLent() says whether it is.
+    void lendCamera(bool lend);
+
+  public:
+    // Another camera or controller, only at rest. Empty, or why it was refused (nothing changed
+    // then); sourcesApplied() follows when the change is made.
+    QString applySources(const SourceSettings& sources);
+    // Another cell (servo map, bins, waiting pose, base), only at rest: the loop and the jog
+    // take it, on a new controller of the same kind built on its servo map (to be enabled
+    // again). Answered by cellApplied() or cellRefused().
+    void applyCell(const CellFile& cell);
+
+  signals:
+    void loopStateChanged(sorter::LoopState state, const QString& message);
+    void servoStateChanged(sorter::ServoState state, const QString& message);
+    void liveFrame(const sorter::LiveFrame& frame);
+    void cycleFinished(const sorter::CycleReport& report);
+    void statisticsChanged(const sorter::SortStatistics& statistics);
+    void cellChanged(const sorter::CellSnapshot& snapshot);
+    void logMessage(sorter::LogLevel level, const QString& text);
+    void cameraOpened(const QString& description, const QString& note, const QString& warning);
+    // The simulated arm where it really is (servo error included), 30 times a second.
+    void armMoved(const sorter::ServoAngles& actual);
+    void jogAnswered(const sorter::CartesianJogAnswer& answer);
+    void poseChanged(const sorter::ArmPose& pose);
+    // The controller was replaced (another port, the simulation, another cell).
+    void controllerReplaced(bool simulated);
+    void sourcesApplied(const sorter::SourceSettings& sources);
+    void cellApplied(const sorter::CellFile& cell);
+    void cellRefused(const QString& why);
+    // From the loop's thread: whether the camera lend `token` was granted.
+    void cameraLendAnswered(quint64 token, bool granted);
+
+  private:
+    ControllerSpec controllerSpec(bool simulated, const QString& port, int baud,
+                                  const ServoMap& map) const;
+    // A new controller of that kind on `map`, with `cell` (when given) for the loop and the jog;
+    // taken in the loop's thread only if the loop is at rest there.
+    void replaceController(bool simulated, const QString& port, int baud, const ServoMap& map,
+                           std::optional<CellFile> cell);
+    void watch(ServoController* servos);
+    template <class F> void toLoop(F f);
+
+    CellSetup setup_;
+    LoopConfig config_;
+    CellFile cellFile_;
+    SourceSettings sources_; // as last applied
+    QThread servoThread_, loopThread_;
+    std::unique_ptr<QThread> calibrationThread_;
+    ServoController* servos_ = nullptr;             // in servoThread_
+    SimulatedServoController* simulated_ = nullptr; // the same, when it is the simulation
+    SortingLoop* loop_ = nullptr;                   // in loopThread_
+    JogSolver* jogSolver_ = nullptr;                // in loopThread_
+    QTimer* armTimer_ = nullptr;
+    QList<QMetaObject::Connection> servoConnections_;
+    quint64 jogId_ = quint64(1) << 40; // distinct from the loop's move ids
+    mutable std::atomic<quint64> lendToken_{0};
+    LoopState shownState_ = LoopState::Idle;
+    bool autoStarted_ = false, firstController_ = true;
+};
+
+} // namespace sorter

@@ -1,0 +1,145 @@
+// The values the cell publishes and takes: the loop's states, its configuration, the frames for
+// the view, the drawing's snapshot, log levels and the jog's requests and answers. No worker here:
+// whoever shows the cell (the window, the command line, a test) includes this and cell/Cell.h.
+#pragma once
+
+#include "cell/CellLayout.h"
+#include "cell/SortStatistics.h"
+#include "cell/TargetPicker.h"
+#include "core/ArmModel.h"
+#include "core/CameraModel.h"
+#include "core/motion/PickPlace.h"
+#include "core/motion/ServoMap.h"
+#include "core/vision/Detector.h"
+#include "core/vision/SyntheticScene.h"
+#include "io/CameraControls.h"
+#include "io/CellFile.h"
+
+#include <QMetaType>
+#include <QString>
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace sorter {
+
+enum class LoopState { Idle, Detecting, Picking, Placing, Homing, Paused, Faulted, EStopped };
+const char* loopStateName(LoopState state);
+// Not sorting and not in a paused cycle: Idle, Faulted or E-stopped. Only then may the camera,
+// the controller or the camera's loan to the calibration wizard change.
+constexpr bool atRest(LoopState s) {
+    return s == LoopState::Idle || s == LoopState::Faulted || s == LoopState::EStopped;
+}
+
+struct LoopConfig {
+    ArmModel arm = ArmModel::paper();
+    ServoMap map = ServoMap::defaults(ArmModel::paper());
+    PickPlaceConfig pick;
+    CellLayout layout;
+    DetectorConfig detector;
+    TargetOrder order = TargetOrder::NearestFirst;
+    int maxAttempts = 3; // a fruit still on the table after this many is left, with the reason
+    // A retry grasps higher, then lower, by this step; the height at which a retry succeeds is
+    // kept for the fruit after (the servos' static error shifts the claw's height systematically).
+    double retryHeightStepMm = 10;
+    bool learnGraspHeight = true;
+    // Learn the empty table from still frames with no fruit (Idle or waiting for fruit), refresh
+    // it while the table stays clear, and measure fruit against it.
+    bool learnEmptyTable = true;
+    double matchRadiusMm = 20; // a detection this close to the last target is that fruit
+    int liveFps = 10;          // frames for the view between and during cycles; 0: none
+    // Simulation: fruit arrive in batches of this many while fewer than `totalFruit` have come
+    // (0: the table is not refilled).
+    int batchSize = 6;
+    int totalFruit = 0;
+    SceneSpec batchSpec;
+
+    std::string validate() const;
+};
+
+// The cell file's servo map, bins, waiting pose, gripper and base, into a loop configuration.
+void applyCellFile(const CellFile& cell, LoopConfig& config);
+
+// What the view shows: the frame, its detections, the next target.
+struct LiveFrame {
+    // The frame for display, reduced in the loop's thread to at most kMaxDisplayWidth pixels
+    // across (so that the GUI thread converts and paints a bounded image whatever the camera);
+    // not shared with the camera. Detections stay in full-resolution pixels.
+    static constexpr int kMaxDisplayWidth = 1600;
+    cv::Mat bgr;
+    double displayScale = 1.0; // display pixels per frame pixel
+    std::vector<Detection> detections;
+    int targetIndex = -1;
+    std::int64_t sequence = -1;
+    double detectMs = 0;
+    double fps = 0;
+};
+
+// What the drawing of the simulated cell shows.
+struct CellSnapshot {
+    ServoAngles actual;
+    std::optional<SceneFruit> held;
+    std::array<int, 3> binCounts{};
+    std::vector<SceneFruit> onTable;
+    int dropped = 0;                                       // released over no bin
+    std::array<std::vector<SceneFruit>, kBinCount> inBins; // what each bin holds
+};
+
+enum class LogLevel { Debug, Info, Warning, Error };
+
+// A Cartesian jog: where the tool should go, solved in the cell's thread.
+struct CartesianJog {
+    quint64 id = 0;
+    Eigen::Vector3d positionMm = Eigen::Vector3d::Zero(); // tool point, base frame
+    double pitchDeg = -90;
+    ServoAngles from; // where the arm is: seeds the IK's choice; the gripper stays as it is
+};
+
+struct CartesianJogAnswer {
+    quint64 id = 0;
+    bool ok = false;
+    ServoAngles target;
+    double reachedPitchDeg = 0;
+    QString message; // why not (ok == false), or a note on what was reached instead
+};
+
+struct ArmPose {
+    bool known = false;
+    QString why; // when not known
+    ServoAngles angles;
+    Eigen::Vector3d toolMm = Eigen::Vector3d::Zero();
+    double toolPitchDeg = 0;
+};
+
+// Where the cell's frames and motion come from: the camera, and the servo controller.
+struct SourceSettings {
+    enum class Camera { Synthetic, Device, VideoFile, ImageFolder };
+    Camera camera = Camera::Synthetic;
+    QString cameraPath;             // device ("0", "/dev/video0"), file or folder
+    CameraControlSettings controls; // a device's exposure, gain and white balance
+    QString serialPort;             // the SSC-32's port; empty: the simulated controller
+    qint32 baudRate = 115200;
+};
+
+void registerLoopMetaTypes();
+void registerJogMetaTypes();
+
+} // namespace sorter
+
+Q_DECLARE_METATYPE(sorter::LoopState)
+Q_DECLARE_METATYPE(sorter::LiveFrame)
+Q_DECLARE_METATYPE(sorter::CycleReport)
+Q_DECLARE_METATYPE(sorter::SortStatistics)
+Q_DECLARE_METATYPE(sorter::CellSnapshot)
+Q_DECLARE_METATYPE(sorter::LogLevel)
+Q_DECLARE_METATYPE(sorter::DetectorConfig)
+Q_DECLARE_METATYPE(sorter::TargetOrder)
+Q_DECLARE_METATYPE(sorter::CameraModel)
+Q_DECLARE_METATYPE(sorter::CartesianJog)
+Q_DECLARE_METATYPE(sorter::CartesianJogAnswer)
+Q_DECLARE_METATYPE(sorter::ArmPose)
+Q_DECLARE_METATYPE(sorter::SourceSettings)
