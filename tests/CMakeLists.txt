@@ -91,3 +91,14 @@ set_tests_properties(sorter_starts_under_xvfb PROPERTIES LABELS gui TIMEOUT 60)
 add_test(NAME sorter_starts_offscreen COMMAND $<TARGET_FILE:sorter> --quit-after 300)
 set_tests_properties(sorter_starts_offscreen PROPERTIES LABELS gui ENVIRONMENT QT_QPA_PLATFORM=offscreen
                      TIMEOUT 60)
+
+# The window reaches the cell only through cell/Cell.h: no concrete controller, camera source or
+# loop header in ui/. The second test shows the check fails on a folder that does include one.
+add_test(NAME ui_includes COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/ui
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/check_includes.cmake)
+add_test(NAME ui_includes_refuses_a_worker COMMAND ${CMAKE_COMMAND}
+         -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/ui/fixtures/concrete
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/ui/check_includes.cmake)
+set_tests_properties(ui_includes ui_includes_refuses_a_worker PROPERTIES LABELS unit)
+set_tests_properties(ui_includes_refuses_a_worker PROPERTIES PASS_REGULAR_EXPRESSION
+                     "concrete workers included.*Panel.cpp: #include \"servo/ssc32/")
