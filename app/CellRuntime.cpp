@@ -13,7 +13,8 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
       camera_(CameraModel::paper().scaledTo(options.width, options.height)) {
     CellSetup setup;
     LoopConfig& config = setup.config;
-    config.detector.mode = GradingMode::Paper; // the paper's thresholds, as an operator knows them
+    config.detector.grading.mode =
+        GradingMode::Paper; // the paper's thresholds, as an operator knows them
     config.liveFps = options.liveFps;
     config.batchSpec.seed = options.seed;
     config.batchSpec.varyLighting = false;

@@ -7,11 +7,12 @@ namespace sorter::app {
 
 void saveGrading(QSettings& s, const DetectorConfig& c) {
     s.beginGroup(QStringLiteral("grading"));
-    s.setValue(QStringLiteral("mode"), QString::fromLatin1(toString(c.mode)));
-    s.setValue(QStringLiteral("g_mm2"), c.paper.gMm2);
-    s.setValue(QStringLiteral("m_mm2"), c.paper.mMm2);
+    s.setValue(QStringLiteral("mode"), QString::fromLatin1(toString(c.grading.mode)));
+    s.setValue(QStringLiteral("g_mm2"), c.grading.paper.gMm2);
+    s.setValue(QStringLiteral("m_mm2"), c.grading.paper.mMm2);
     // The whole grade table, as its file would hold it.
-    s.setValue(QStringLiteral("grade_table"), QString::fromStdString(gradeTableToYaml(c.table)));
+    s.setValue(QStringLiteral("grade_table"),
+               QString::fromStdString(gradeTableToYaml(c.grading.table)));
     s.remove(QStringLiteral("small_below_mm")); // the three-class keys of earlier versions
     s.remove(QStringLiteral("large_from_mm"));
     s.endGroup();
@@ -22,15 +23,15 @@ DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base, QString* wh
     s.beginGroup(QStringLiteral("grading"));
     const QString mode = s.value(QStringLiteral("mode")).toString();
     if (mode == QLatin1String("paper"))
-        c.mode = GradingMode::Paper;
+        c.grading.mode = GradingMode::Paper;
     else if (mode == QLatin1String("physical"))
-        c.mode = GradingMode::Physical;
+        c.grading.mode = GradingMode::Physical;
     bool okG = false, okM = false, okS = false, okL = false;
     const double g = s.value(QStringLiteral("g_mm2")).toDouble(&okG);
     const double m = s.value(QStringLiteral("m_mm2")).toDouble(&okM);
     if (okG && okM) {
-        c.paper.gMm2 = g;
-        c.paper.mMm2 = m;
+        c.grading.paper.gMm2 = g;
+        c.grading.paper.mMm2 = m;
     }
     const double small = s.value(QStringLiteral("small_below_mm")).toDouble(&okS);
     const double large = s.value(QStringLiteral("large_from_mm")).toDouble(&okL);
@@ -43,9 +44,9 @@ DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base, QString* wh
                 *why = QString::fromStdString(t.error());
             return base;
         }
-        c.table = t.value();
+        c.grading.table = t.value();
     } else if (okS && okL && small < large) {
-        c.table = GradeTable::threeClass(small, large);
+        c.grading.table = GradeTable::threeClass(small, large);
     }
     // A damaged entry never half-applies.
     if (const std::string bad = c.validate(); !bad.empty()) {

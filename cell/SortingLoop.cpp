@@ -704,7 +704,7 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     context.now.jointsRad = config_.pick.waitPose;
     if (const auto a = pulsesToAngles(config_.map, servos_->lastPulses()))
         context.now = a.value();
-    context.binOf = [this](int grade) { return config_.detector.binOf(grade); };
+    context.binOf = [this](int grade) { return config_.detector.grading.binOf(grade); };
     context.graspHeightCorrectionMm = graspHeightCorrectionMm_;
     std::optional<PendingRetry> retry;
     if (retry_)
@@ -788,9 +788,9 @@ void SortingLoop::judge(Target& t) const {
     // (paper mode, whose area thresholds stand for them).
     static const GradeTable threeClasses = GradeTable::threeClass();
     const DetectorConfig& c = config_.detector;
-    t.trueGrade =
-        (c.mode == GradingMode::Physical ? c.table : threeClasses).classify(t.trueDiameterMm);
-    t.trueBin = c.binOf(t.trueGrade);
+    t.trueGrade = (c.grading.mode == GradingMode::Physical ? c.grading.table : threeClasses)
+                      .classify(t.trueDiameterMm);
+    t.trueBin = c.grading.binOf(t.trueGrade);
 }
 
 void SortingLoop::runStep() {

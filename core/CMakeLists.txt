@@ -5,6 +5,7 @@ add_library(sorter_core STATIC
   ArmModel.h ArmModel.cpp
   CameraModel.h CameraModel.cpp
   FruitGeometry.h FruitGeometry.cpp
+  Grader.h Grader.cpp
   Grading.h Grading.cpp
   InverseKinematics.h InverseKinematics.cpp
   Kinematics.h Kinematics.cpp

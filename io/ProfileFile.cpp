@@ -24,8 +24,8 @@ Result<Profile> loadProfile(const std::string& path) {
         if (!yaml::text(root, "name", p.name, path, err) ||
             !yaml::text(root, "fruit", fruit, path, err) ||
             !yaml::text(root, "mode", mode, path, err) ||
-            !yaml::number(root, "g_mm2", p.paper.gMm2, path, err) ||
-            !yaml::number(root, "m_mm2", p.paper.mMm2, path, err) ||
+            !yaml::number(root, "g_mm2", p.grading.paper.gMm2, path, err) ||
+            !yaml::number(root, "m_mm2", p.grading.paper.mMm2, path, err) ||
             !yaml::text(root, "grade_table", p.gradeTableFile, path, err))
             return Result<Profile>::failure(err);
         const auto kind = fruitKindFromString(fruit);
@@ -34,13 +34,13 @@ Result<Profile> loadProfile(const std::string& path) {
                                             fruit + "'");
         p.fruit = *kind;
         if (mode == "paper")
-            p.mode = GradingMode::Paper;
+            p.grading.mode = GradingMode::Paper;
         else if (mode == "physical")
-            p.mode = GradingMode::Physical;
+            p.grading.mode = GradingMode::Physical;
         else
             return Result<Profile>::failure(path + ": mode must be paper or physical, not '" +
                                             mode + "'");
-        if (const std::string bad = p.paper.validate(); !bad.empty())
+        if (const std::string bad = p.grading.paper.validate(); !bad.empty())
             return Result<Profile>::failure(path + ": " + bad);
         if (!root["centre_height_ratio"].empty() &&
             !yaml::number(root, "centre_height_ratio", p.shape.mean, path, err))
@@ -86,7 +86,7 @@ Result<Profile> loadProfile(const std::string& path) {
         const Result<GradeTable> t = loadGradeTable(table.string());
         if (!t)
             return Result<Profile>::failure(path + ": its grade table: " + t.error());
-        p.table = t.value();
+        p.grading.table = t.value();
         return Result<Profile>::success(p);
     } catch (const cv::Exception& e) {
         return Result<Profile>::failure(path + ": malformed file: " + e.err);
@@ -96,23 +96,24 @@ Result<Profile> loadProfile(const std::string& path) {
 }
 
 std::string saveProfile(const Profile& p, const std::string& path) {
-    if (const std::string bad = p.paper.validate(); !bad.empty())
+    if (const std::string bad = p.grading.paper.validate(); !bad.empty())
         return bad;
     if (const std::string bad = p.shape.validate(); !bad.empty())
         return bad;
-    if (const std::string bad = p.table.validate(); !bad.empty())
+    if (const std::string bad = p.grading.table.validate(); !bad.empty())
         return bad;
     const std::filesystem::path file(path);
     const std::string tableName = file.stem().string() + "-grades.yaml";
-    if (const std::string e = saveGradeTable(p.table, (file.parent_path() / tableName).string());
+    if (const std::string e =
+            saveGradeTable(p.grading.table, (file.parent_path() / tableName).string());
         !e.empty())
         return e;
     cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
     fs << "name" << p.name;
     fs << "fruit" << toString(p.fruit);
-    fs << "mode" << toString(p.mode);
-    fs << "g_mm2" << p.paper.gMm2;
-    fs << "m_mm2" << p.paper.mMm2;
+    fs << "mode" << toString(p.grading.mode);
+    fs << "g_mm2" << p.grading.paper.gMm2;
+    fs << "m_mm2" << p.grading.paper.mMm2;
     fs << "grade_table" << tableName;
     fs << "centre_height_ratio" << p.shape.mean;
     fs << "centre_height_sigma" << p.shape.sigma;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/FruitGeometry.h"
+#include "core/Grader.h"
 #include "core/Grading.h"
 #include "core/Result.h"
 #include "core/vision/Detector.h"
@@ -17,9 +18,7 @@ namespace sorter {
 struct Profile {
     std::string name;
     FruitKind fruit = FruitKind::Tomato;
-    GradingMode mode = GradingMode::Paper;
-    PaperThresholds paper;
-    GradeTable table = GradeTable::threeClass();
+    GradingConfig grading; // the mode, the paper's thresholds and the grade table
     // The fruit's shape (optional keys; a sphere when absent): centre height over equatorial
     // radius, and its spread from fruit to fruit.
     FlatteningPrior shape;

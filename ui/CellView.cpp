@@ -43,7 +43,8 @@ void CellView::setCell(const CellLayout& layout, const PickPlaceConfig& pick) {
 void CellView::setGrading(const DetectorConfig& grading) {
     // Paper mode grades by sensor area; the scene's truth is drawn by the three classes it
     // stands for.
-    table_ = grading.mode == GradingMode::Physical ? grading.table : GradeTable::threeClass();
+    table_ = grading.grading.mode == GradingMode::Physical ? grading.grading.table
+                                                           : GradeTable::threeClass();
     update();
 }
 

@@ -61,7 +61,7 @@ QDoubleSpinBox* diameterBox(QWidget* parent) {
 } // namespace
 
 GradingPanel::GradingPanel(const DetectorConfig& initial, QWidget* parent)
-    : QWidget(parent), config_(initial), draft_(initial.table) {
+    : QWidget(parent), config_(initial), draft_(initial.grading.table) {
     setObjectName(QStringLiteral("gradingPanel"));
     auto* layout = new QVBoxLayout(this);
     auto* form = new QFormLayout;
@@ -257,8 +257,8 @@ GradingPanel::GradingPanel(const DetectorConfig& initial, QWidget* parent)
     connect(mode_, &QComboBox::currentIndexChanged, this, [this](int) {
         if (updating_)
             return;
-        config_.mode = GradingMode(mode_->currentData().toInt());
-        const bool dropped = !problem_.isEmpty() && config_.mode == GradingMode::Paper;
+        config_.grading.mode = GradingMode(mode_->currentData().toInt());
+        const bool dropped = !problem_.isEmpty() && config_.grading.mode == GradingMode::Paper;
         showConfig();
         emitChange();
         if (dropped)
@@ -280,19 +280,19 @@ void GradingPanel::setProfiles(const std::vector<std::pair<std::string, std::str
 
 QStringList GradingPanel::gradeNames() const {
     QStringList names;
-    if (config_.mode == GradingMode::Paper)
+    if (config_.grading.mode == GradingMode::Paper)
         return {tr("small"), tr("medium"), tr("large")};
-    for (const Grade& g : config_.table.grades)
+    for (const Grade& g : config_.grading.table.grades)
         names << QString::fromStdString(g.name);
     return names;
 }
 
 QStringList GradingPanel::binNames() const {
-    if (config_.mode == GradingMode::Paper)
+    if (config_.grading.mode == GradingMode::Paper)
         return {tr("small"), tr("medium"), tr("large")};
     QStringList bins;
     for (int b = 0; b < kBinCount; ++b) {
-        const std::vector<std::string> names = config_.table.gradesInBin(b);
+        const std::vector<std::string> names = config_.grading.table.gradesInBin(b);
         bins << (names.size() == 1 ? QString::fromStdString(names.front())
                                    : tr("bin %1").arg(b + 1));
     }
@@ -300,13 +300,13 @@ QStringList GradingPanel::binNames() const {
 }
 
 QString GradingPanel::binLegend() const {
-    if (config_.mode == GradingMode::Paper)
+    if (config_.grading.mode == GradingMode::Paper)
         return {};
     QStringList parts;
     bool shared = false;
     for (int b = 0; b < kBinCount; ++b) {
         QStringList names;
-        for (const std::string& n : config_.table.gradesInBin(b))
+        for (const std::string& n : config_.grading.table.gradesInBin(b))
             names << QString::fromStdString(n);
         shared = shared || names.size() != 1;
         parts << tr("bin %1 takes %2")
@@ -327,8 +327,8 @@ bool GradingPanel::openGradeTable(const QString& path) {
         showProblem(tr("grade table not opened: %1").arg(QString::fromStdString(t.error())));
         return false;
     }
-    config_.mode = GradingMode::Physical;
-    config_.table = t.value();
+    config_.grading.mode = GradingMode::Physical;
+    config_.grading.table = t.value();
     showConfig();
     emit configChanged(config_);
     return true;
@@ -336,16 +336,16 @@ bool GradingPanel::openGradeTable(const QString& path) {
 
 void GradingPanel::showConfig() {
     updating_ = true;
-    const bool paper = config_.mode == GradingMode::Paper;
+    const bool paper = config_.grading.mode == GradingMode::Paper;
     mode_->setCurrentIndex(paper ? 0 : 1);
     paperRows_->setVisible(paper);
     tableBox_->setVisible(!paper);
-    lowSpin_->setValue(config_.paper.gMm2);
-    highSpin_->setValue(config_.paper.mMm2);
-    lowSlider_->setValue(int(std::lround(config_.paper.gMm2 / kAreaStep)));
-    highSlider_->setValue(int(std::lround(config_.paper.mMm2 / kAreaStep)));
+    lowSpin_->setValue(config_.grading.paper.gMm2);
+    highSpin_->setValue(config_.grading.paper.mMm2);
+    lowSlider_->setValue(int(std::lround(config_.grading.paper.gMm2 / kAreaStep)));
+    highSlider_->setValue(int(std::lround(config_.grading.paper.mMm2 / kAreaStep)));
     updating_ = false;
-    draft_ = config_.table;
+    draft_ = config_.grading.table;
     buildGradeRows();
     clearProblem();
     if (paper)
@@ -481,8 +481,9 @@ void GradingPanel::showGradeValues() {
 bool GradingPanel::sharedBound(int lower) const {
     // Whether grade `lower` ends where the next begins, in the table in use (an invalid draft in
     // between does not break the link) or, when grades were added or removed, in the draft.
-    const GradeTable& t =
-        config_.table.grades.size() == draft_.grades.size() ? config_.table : draft_;
+    const GradeTable& t = config_.grading.table.grades.size() == draft_.grades.size()
+                              ? config_.grading.table
+                              : draft_;
     return lower >= 0 && std::size_t(lower) + 1 < t.grades.size() &&
            t.grades[std::size_t(lower)].maxMm == t.grades[std::size_t(lower) + 1].minMm;
 }
@@ -524,7 +525,7 @@ void GradingPanel::editGrade(const std::function<void(GradeTable&)>& change) {
     clearProblem();
     note_->setText(tr("Applied: %1 grades. A fruit outside every grade stays on the table.")
                        .arg(draft_.grades.size()));
-    config_.table = draft_;
+    config_.grading.table = draft_;
     replot();
     emit configChanged(config_);
 }
@@ -561,14 +562,14 @@ void GradingPanel::showProblem(const QString& why) {
 
 void GradingPanel::emitChange() {
     DetectorConfig next = config_;
-    if (next.mode == GradingMode::Paper) {
-        next.paper.gMm2 = lowSpin_->value();
-        next.paper.mMm2 = highSpin_->value();
-        if (const std::string bad = next.paper.validate(); !bad.empty()) {
+    if (next.grading.mode == GradingMode::Paper) {
+        next.grading.paper.gMm2 = lowSpin_->value();
+        next.grading.paper.mMm2 = highSpin_->value();
+        if (const std::string bad = next.grading.paper.validate(); !bad.empty()) {
             showProblem(tr("G must stay below M: %1").arg(QString::fromStdString(bad)));
             return;
         }
-    } else if (const QString bad = tableProblem(next.table); !bad.isEmpty()) {
+    } else if (const QString bad = tableProblem(next.grading.table); !bad.isEmpty()) {
         showProblem(bad);
         return;
     }
@@ -596,7 +597,7 @@ void GradingPanel::setCurrent(const std::vector<Detection>& detections) {
 }
 
 void GradingPanel::replot() {
-    const bool paper = config_.mode == GradingMode::Paper;
+    const bool paper = config_.grading.mode == GradingMode::Paper;
     // The thresholds to draw, each in the colour of the grade it opens (or closes).
     struct Threshold {
         double at;

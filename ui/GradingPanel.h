@@ -74,7 +74,7 @@ class GradingPanel : public QWidget {
     int selectedGrade() const;
 
     DetectorConfig config_;
-    GradeTable draft_; // the table as edited; config_.table is the last valid one
+    GradeTable draft_; // the table as edited; config_.grading.table is the last valid one
     QComboBox* mode_ = nullptr;
     QComboBox* profile_ = nullptr;
     QSlider *lowSlider_ = nullptr, *highSlider_ = nullptr, *boundarySlider_ = nullptr;

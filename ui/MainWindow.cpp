@@ -359,10 +359,11 @@ bool MainWindow::loadGradeTableFile(const QString& path) {
         log_->append(LogLevel::Warning, grading_->problem());
         return false;
     }
-    log_->append(LogLevel::Info, tr("grade table '%1' (%2 grades) from %3")
-                                     .arg(QString::fromStdString(grading_->config().table.name))
-                                     .arg(grading_->config().table.grades.size())
-                                     .arg(path));
+    log_->append(LogLevel::Info,
+                 tr("grade table '%1' (%2 grades) from %3")
+                     .arg(QString::fromStdString(grading_->config().grading.table.name))
+                     .arg(grading_->config().grading.table.grades.size())
+                     .arg(path));
     return true;
 }
 
@@ -374,9 +375,7 @@ bool MainWindow::loadProfileFile(const QString& path) {
         return false;
     }
     DetectorConfig c = cell_.config.detector;
-    c.mode = p->mode;
-    c.paper = p->paper;
-    c.table = p->table;
+    c.grading = p->grading;
     c.shape = p->shape;
     c.colours = p->colours;
     c.maxAspect = p->maxAspect;
@@ -387,7 +386,7 @@ bool MainWindow::loadProfileFile(const QString& path) {
     refreshProfiles();
     log_->append(LogLevel::Info, tr("profile '%1' (%2): %3 grading")
                                      .arg(profileName_, QLatin1String(toString(p->fruit)),
-                                          QLatin1String(toString(p->mode))));
+                                          QLatin1String(toString(p->grading.mode))));
     emit profileChanged(profileName_);
     emit gradingChanged(c);
     return true;
@@ -405,9 +404,7 @@ void MainWindow::saveProfileAs(const QString& name) {
     QDir().mkpath(dir);
     Profile p;
     p.name = name.toStdString();
-    p.mode = cell_.config.detector.mode;
-    p.paper = cell_.config.detector.paper;
-    p.table = cell_.config.detector.table;
+    p.grading = cell_.config.detector.grading;
     p.shape = cell_.config.detector.shape;
     p.colours = cell_.config.detector.colours;
     p.maxAspect = cell_.config.detector.maxAspect;

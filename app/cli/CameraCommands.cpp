@@ -108,15 +108,15 @@ int runGrade(const QStringList& args) {
     const auto grading = gradingFromOptions(cmd, GradingMode::Paper, code);
     if (!grading)
         return code;
-    const QString mode = QString::fromLatin1(toString(grading->mode));
+    const QString mode = QString::fromLatin1(toString(grading->grading.mode));
 
     const double s = sensorAreaMm2(*pixels, camera->pixelPitchXMm, camera->pixelPitchYMm);
     QJsonObject o{{QStringLiteral("mode"), mode},
                   {QStringLiteral("pixels"), *pixels},
                   {QStringLiteral("sensor_area_mm2"), s}};
 
-    if (grading->mode == GradingMode::Paper) {
-        const PaperThresholds& t = grading->paper;
+    if (grading->grading.mode == GradingMode::Paper) {
+        const PaperThresholds& t = grading->grading.paper;
         const SizeClass c = *gradeBySensorArea(s, t); // s > 0: --pixels was checked
         const Rgb rgb = colorOf(c);
         o.insert(QStringLiteral("grade"), QString::fromLatin1(toString(c)));
@@ -131,7 +131,7 @@ int runGrade(const QStringList& args) {
                    .arg(formatNumber(s, 6), QString::fromLatin1(toString(c)), colorName(rgb)));
     }
 
-    const GradeTable& table = grading->table;
+    const GradeTable& table = grading->grading.table;
     Eigen::Vector2d at(camera->cx, camera->cy);
     if (cmd.isSet(QStringLiteral("at"))) {
         const QStringList parts = cmd.value(QStringLiteral("at")).split(QLatin1Char(','));

@@ -154,28 +154,28 @@ void addGradingOptions(Command& cmd) {
 std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,
                                                  int& exitCode) {
     GradingOptions g;
-    g.mode = defaultMode;
+    g.grading.mode = defaultMode;
     if (cmd.isSet(QStringLiteral("mode"))) {
         const QString m = cmd.value(QStringLiteral("mode"));
         if (m == QLatin1String("paper"))
-            g.mode = GradingMode::Paper;
+            g.grading.mode = GradingMode::Paper;
         else if (m == QLatin1String("physical"))
-            g.mode = GradingMode::Physical;
+            g.grading.mode = GradingMode::Physical;
         else {
             exitCode = cmd.usageError(QStringLiteral("--mode must be paper or physical"));
             return std::nullopt;
         }
     }
-    const auto gm = cmd.optionNumber(QStringLiteral("g"), g.paper.gMm2);
-    const auto mm = gm ? cmd.optionNumber(QStringLiteral("m"), g.paper.mMm2) : std::nullopt;
+    const auto gm = cmd.optionNumber(QStringLiteral("g"), g.grading.paper.gMm2);
+    const auto mm = gm ? cmd.optionNumber(QStringLiteral("m"), g.grading.paper.mMm2) : std::nullopt;
     const auto ratio = mm ? cmd.optionNumber(QStringLiteral("height-ratio"), 1.0) : std::nullopt;
     const auto sigma = ratio ? cmd.optionNumber(QStringLiteral("height-sigma"), 0.0) : std::nullopt;
     if (!sigma) {
         exitCode = kExitUsage;
         return std::nullopt;
     }
-    g.paper = {*gm, *mm};
-    if (const std::string bad = g.paper.validate(); !bad.empty()) {
+    g.grading.paper = {*gm, *mm};
+    if (const std::string bad = g.grading.paper.validate(); !bad.empty()) {
         exitCode = cmd.usageError(QString::fromStdString(bad));
         return std::nullopt;
     }
@@ -185,7 +185,7 @@ std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defau
         exitCode = cmd.usageError(QString::fromStdString(bad));
         return std::nullopt;
     }
-    if (!gradeTableFromOption(cmd, g.table, exitCode))
+    if (!gradeTableFromOption(cmd, g.grading.table, exitCode))
         return std::nullopt;
     return g;
 }

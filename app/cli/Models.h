@@ -6,6 +6,7 @@
 #include "core/ArmModel.h"
 #include "core/CameraModel.h"
 #include "core/FruitGeometry.h"
+#include "core/Grader.h"
 #include "core/Grading.h"
 #include "io/CellFile.h"
 
@@ -33,9 +34,7 @@ struct ArmAndCell {
 std::optional<ArmAndCell> armAndCellFromOptions(Command& cmd, int& exitCode);
 
 struct GradingOptions {
-    GradingMode mode = GradingMode::Paper;
-    PaperThresholds paper;
-    GradeTable table = GradeTable::threeClass();
+    GradingConfig grading; // --mode, --g, --m, --grade-table
     FlatteningPrior shape; // --height-ratio, --height-sigma
 };
 std::optional<GradingOptions> gradingFromOptions(Command& cmd, GradingMode defaultMode,

@@ -98,7 +98,7 @@ int runRunSim(const QStringList& args) {
         camera = camera->scaledTo(1000, 750);
 
     LoopConfig config;
-    config.detector.mode = GradingMode::Physical; // the three classes by diameter
+    config.detector.grading.mode = GradingMode::Physical; // the three classes by diameter
     config.detector.shape = flatteningOf(config.batchSpec);
     config.maxAttempts = int(*attempts);
     config.liveFps = 0; // no view: frames only when the loop needs one
@@ -108,9 +108,9 @@ int runRunSim(const QStringList& args) {
             return code;
         applyCellFile(*cell, config);
     }
-    if (!gradeTableFromOption(cmd, config.detector.table, code))
+    if (!gradeTableFromOption(cmd, config.detector.grading.table, code))
         return code;
-    const GradeTable& table = config.detector.table;
+    const GradeTable& table = config.detector.grading.table;
     config.batchSize = int(*batch);
     config.totalFruit = int(*fruits);
     config.batchSpec.seed = std::uint64_t(*seed);

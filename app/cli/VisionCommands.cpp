@@ -371,7 +371,7 @@ int runDetect(const QStringList& args) {
         {QStringLiteral("background"),
          detector.usedBackground() ? QStringLiteral("learned") : QStringLiteral("table_colours")},
         {QStringLiteral("camera_model"), photoCameraJson(*camera)},
-        {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
+        {QStringLiteral("mode"), QString::fromLatin1(toString(config->grading.mode))},
         {QStringLiteral("detections"), list},
         {QStringLiteral("elapsed_ms"), elapsed},
         {QStringLiteral("runs"), int(*repeat)},
@@ -446,9 +446,9 @@ int runEvalVision(const QStringList& args) {
     SceneRenderer renderer(*camera);
     Detector detector(*camera, *config);
     DetectorConfig paperConfig = *config;
-    paperConfig.mode = GradingMode::Paper;
+    paperConfig.grading.mode = GradingMode::Paper;
     Detector paperGrader(*camera, paperConfig);
-    const GradeTable& table = config->table;
+    const GradeTable& table = config->grading.table;
     const double pixelArea = camera->pixelPitchXMm * camera->pixelPitchYMm;
 
     cv::Mat image, labels;
@@ -565,7 +565,8 @@ int runEvalVision(const QStringList& args) {
             }
             Detection asPaper = d;
             paperGrader.grade(asPaper);
-            const auto truePaper = gradeBySensorArea(truth[t].pixels * pixelArea, config->paper);
+            const auto truePaper =
+                gradeBySensorArea(truth[t].pixels * pixelArea, config->grading.paper);
             if (truePaper && asPaper.grade == int(*truePaper))
                 ++paperOk;
             if (d.located) {
@@ -633,7 +634,7 @@ int runEvalVision(const QStringList& args) {
            << QString::number(k.graded).rightJustified(8) << '\n';
     }
     ts << "  recall " << formatNumber(recall, 4) << ", precision " << formatNumber(precision, 4)
-       << ", grade accuracy " << formatNumber(gradeAcc, 4) << " (" << toString(config->mode)
+       << ", grade accuracy " << formatNumber(gradeAcc, 4) << " (" << toString(config->grading.mode)
        << "), paper-mode grade accuracy " << formatNumber(paperAcc, 4) << '\n';
     ts << "  centre error rms " << formatNumber(posRms, 3) << " mm, max " << formatNumber(posMax, 3)
        << " mm (mean " << formatNumber(posMean.x(), 3) << ", " << formatNumber(posMean.y(), 3)
@@ -682,7 +683,7 @@ int runEvalVision(const QStringList& args) {
         {QStringLiteral("detection_recall"), recall},
         {QStringLiteral("detection_precision"), precision},
         {QStringLiteral("grade_accuracy"), gradeAcc},
-        {QStringLiteral("mode"), QString::fromLatin1(toString(config->mode))},
+        {QStringLiteral("mode"), QString::fromLatin1(toString(config->grading.mode))},
         {QStringLiteral("paper_grade_accuracy"), paperAcc},
         {QStringLiteral("position_error_mm"),
          QJsonObject{{QStringLiteral("rms"), posRms},

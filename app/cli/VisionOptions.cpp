@@ -24,9 +24,7 @@ std::optional<DetectorConfig> detectorFromOptions(Command& cmd, GradingMode defa
     if (!grading)
         return std::nullopt;
     DetectorConfig c;
-    c.mode = grading->mode;
-    c.paper = grading->paper;
-    c.table = grading->table;
+    c.grading = grading->grading;
     c.shape = grading->shape;
     const auto median = cmd.optionNumber(QStringLiteral("median"), c.medianAperture);
     if (!median) {
@@ -153,7 +151,7 @@ QJsonObject detectionJson(const Detection& d, const Detector& detector) {
     o.insert(QStringLiteral("sensor_area_mm2"),
              detector.camera().generic ? QJsonValue() : QJsonValue(d.sensorAreaMm2));
     // The cell's bin (1 to 3) the grade goes to; null for a fruit outside every grade.
-    const int bin = detector.config().binOf(d.grade);
+    const int bin = detector.config().grading.binOf(d.grade);
     o.insert(QStringLiteral("bin"), bin >= 0 ? QJsonValue(bin + 1) : QJsonValue());
     o.insert(QStringLiteral("table_mm"), d.located ? QJsonValue(toJson(d.tableMm)) : QJsonValue());
     o.insert(QStringLiteral("diameter_mm"), d.located ? QJsonValue(d.diameterMm) : QJsonValue());

@@ -254,18 +254,7 @@ std::string DetectorConfig::validate() const {
         return "diameter limits must satisfy 0 <= min < max";
     if (const std::string s = shape.validate(); !s.empty())
         return s;
-    if (const std::string p = paper.validate(); !p.empty())
-        return p;
-    if (mode == GradingMode::Physical)
-        return table.validate();
-    return {};
-}
-
-int DetectorConfig::binOf(int grade) const {
-    if (mode == GradingMode::Paper)
-        return grade >= 0 && grade < kBinCount ? grade : -1;
-    return grade >= 0 && grade < int(table.grades.size()) ? table.grades[std::size_t(grade)].bin
-                                                          : -1;
+    return grading.validate();
 }
 
 namespace {
@@ -334,7 +323,7 @@ std::vector<std::string> flagNames(std::uint32_t flags) {
 }
 
 Detector::Detector(const CameraModel& camera, const DetectorConfig& config)
-    : baseCamera_(camera), camera_(camera), config_(config) {}
+    : baseCamera_(camera), camera_(camera), config_(config), grader_(config.grading.grader()) {}
 
 std::string Detector::setBackground(const cv::Mat& emptyTableBgr) {
     if (emptyTableBgr.empty()) {
@@ -1347,34 +1336,21 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
 }
 
 void Detector::grade(Detection& d) const {
-    if (camera_.generic) {
-        // Neither the sensor's pixel pitch (paper mode) nor, without a scale, the fruit's size
-        // (physical mode) is known.
-        if (config_.mode == GradingMode::Paper || !d.located) {
-            d.grade = -1;
-            d.color = kUngradedColor;
-            return;
-        }
-    }
-    if (config_.mode == GradingMode::Paper) {
-        const auto c = gradeBySensorArea(d.sensorAreaMm2, config_.paper);
-        d.grade = c ? static_cast<int>(*c) : -1;
-        d.color = c ? colorOf(*c) : kUngradedColor;
-    } else {
-        d.grade = d.located ? config_.table.classify(d.diameterMm) : -1;
-        d.color = d.grade >= 0 ? config_.table.grades[d.grade].color : kUngradedColor;
-    }
+    Measurement m;
+    m.located = d.located;
+    m.scaled = !camera_.generic;
+    m.diameterMm = d.diameterMm;
+    m.sensorAreaMm2 = d.sensorAreaMm2;
+    m.flattening = d.flattening;
+    m.hueDeg = d.hueDeg;
+    m.chroma = d.chroma;
+    const GradeResult r = grader_->grade(m);
+    d.grade = r.grade;
+    d.color = r.colour;
 }
 
 std::string Detector::gradeName(const Detection& d) const {
-    if (config_.mode == GradingMode::Paper)
-        return d.grade >= 0 && d.grade <= 2 ? toString(static_cast<SizeClass>(d.grade))
-                                            : "ungraded";
-    if (!d.located)
-        return "ungraded"; // no size in mm to grade by
-    return d.grade >= 0 && d.grade < int(config_.table.grades.size())
-               ? config_.table.grades[d.grade].name
-               : "out_of_grade";
+    return grader_->gradeName(d.grade, d.located);
 }
 
 } // namespace sorter

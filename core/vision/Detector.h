@@ -5,6 +5,7 @@
 
 #include "core/CameraModel.h"
 #include "core/FruitGeometry.h"
+#include "core/Grader.h"
 #include "core/Grading.h"
 #include "core/vision/Regions.h"
 #include "core/vision/TableColourModel.h"
@@ -91,18 +92,14 @@ struct DetectorConfig {
     double minDiameterFraction = 0.03, maxDiameterFraction = 0.95;
     int borderMarginPx = 1; // a blob this close to the frame's edge is cut by it (partial)
 
-    GradingMode mode = GradingMode::Paper;
-    PaperThresholds paper;
-    GradeTable table = GradeTable::threeClass();
+    // How a measured fruit is graded: its own value, applied by a Grader after measurement.
+    GradingConfig grading;
     // The fruit's shape: centre height over equatorial radius (the flattening of an oblate
     // spheroid), and how much it varies between fruit (standard deviation; 0 = all alike). With a
     // spread, each fruit's own flattening is measured from its outline, weighed against this.
     FlatteningPrior shape;
 
     std::string validate() const;
-    // The bin (0-based) a fruit of this grade goes to: the class itself in paper mode, the grade's
-    // bin in physical mode; -1 for no grade.
-    int binOf(int grade) const;
 };
 
 enum DetectionFlag : std::uint32_t {
@@ -156,7 +153,10 @@ class Detector {
 
     const DetectorConfig& config() const { return config_; }
     // Grading settings may change between frames (the operator's sliders); the camera too.
-    void setConfig(const DetectorConfig& config) { config_ = config; }
+    void setConfig(const DetectorConfig& config) {
+        config_ = config;
+        grader_ = config.grading.grader();
+    }
     void setCamera(const CameraModel& camera);
     const CameraModel& camera() const { return camera_; }
 
@@ -237,6 +237,7 @@ class Detector {
     CameraModel baseCamera_;
     CameraModel camera_; // scaled to the frames seen
     DetectorConfig config_;
+    std::shared_ptr<const Grader> grader_; // config_.grading's (shared: the detector is copied)
     DetectionTimings timings_;
     // Scratch, reused from frame to frame.
     int factor_ = 1; // working-image reduction of the current frame

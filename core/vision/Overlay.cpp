@@ -25,7 +25,7 @@ void drawDetections(cv::Mat& frame, const std::vector<Detection>& detections,
         if (!style.labels)
             continue;
         char text[96];
-        if (detector.config().mode == GradingMode::Paper)
+        if (detector.config().grading.mode == GradingMode::Paper)
             std::snprintf(text, sizeof text, "%s S=%.4f", detector.gradeName(d).c_str(),
                           d.sensorAreaMm2);
         else

@@ -58,7 +58,7 @@ struct Rig {
 
     Rig(int fruits, std::uint64_t seed, double servoErrorDeg = 3.0, double timeScale = 40) {
         CellSetup setup;
-        setup.config.detector.mode = GradingMode::Physical;
+        setup.config.detector.grading.mode = GradingMode::Physical;
         setup.config.liveFps = 0;
         setup.config.batchSpec.seed = seed;
         setup.camera = CameraModel::paper().scaledTo(1000, 750);
@@ -425,14 +425,14 @@ void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {
     // Five grades into three bins, in an order neither "grade i, bin i" nor "the largest bins
     // share the last bin" would give.
     DetectorConfig c;
-    c.mode = GradingMode::Physical;
+    c.grading.mode = GradingMode::Physical;
     const double inf = std::numeric_limits<double>::infinity();
-    c.table.name = "five";
-    c.table.grades = {{"A", 0, 47, kSmallColor, 2},
-                      {"B", 47, 52, kMediumColor, 0},
-                      {"C", 52, 57, kLargeColor, 1},
-                      {"D", 57, 63, kSmallColor, 0},
-                      {"E", 63, inf, kMediumColor, 2}};
+    c.grading.table.name = "five";
+    c.grading.table.grades = {{"A", 0, 47, kSmallColor, 2},
+                              {"B", 47, 52, kMediumColor, 0},
+                              {"C", 52, 57, kLargeColor, 1},
+                              {"D", 57, 63, kSmallColor, 0},
+                              {"E", 63, inf, kMediumColor, 2}};
     QCOMPARE(c.validate(), std::string());
     Rig cell(6, 11);
     QVERIFY(cell.waitServo(ServoState::Enabled));
@@ -448,9 +448,9 @@ void TestCell::eachGradeGoesToItsBinWhenGradesShareBins() {
         const auto& bin = world.inBins[std::size_t(b)];
         QCOMPARE(int(bin.size()), stats.perClass[std::size_t(b)].sorted);
         for (const SceneFruit& f : bin) {
-            const int g = c.table.classify(f.diameterMm());
+            const int g = c.grading.table.classify(f.diameterMm());
             QVERIFY(g >= 0);
-            QCOMPARE(c.table.grades[std::size_t(g)].bin, b);
+            QCOMPARE(c.grading.table.grades[std::size_t(g)].bin, b);
             gradesSeen.insert(g);
         }
     }
@@ -463,9 +463,9 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     // A table that takes only fruit under 30 mm: the simulated ones (43 mm and up) stay, and
     // the loop says why it stops.
     DetectorConfig c;
-    c.mode = GradingMode::Physical;
-    c.table.name = "tiny";
-    c.table.grades = {{"tiny", 0, 30, kSmallColor, 0}};
+    c.grading.mode = GradingMode::Physical;
+    c.grading.table.name = "tiny";
+    c.grading.table.grades = {{"tiny", 0, 30, kSmallColor, 0}};
     Rig cell(3, 13);
     QVERIFY(cell.waitServo(ServoState::Enabled));
     cell.cell->setGrading(c);
@@ -507,7 +507,7 @@ void TestCell::fruitOutsideEveryGradeStayWithTheReason() {
     QCOMPARE(cell.cycles->count(), cyclesBefore + 3);
     // A grade table that takes them: judged again, and sorted.
     DetectorConfig wide = c;
-    wide.table = GradeTable::threeClass();
+    wide.grading.table = GradeTable::threeClass();
     cell.cell->setGrading(wide);
     cell.cell->start();
     QVERIFY(cell.waitLoop(LoopState::Picking, 5000));

@@ -2,6 +2,7 @@
 // measured from its exact image anywhere in the frame and at any camera height.
 #include "core/Angles.h"
 #include "core/FruitGeometry.h"
+#include "core/Grader.h"
 #include "core/Grading.h"
 #include "core/vision/Detector.h"
 
@@ -55,6 +56,7 @@ Blob sphereImage(const CameraModel& cam, const Eigen::Vector3d& centreTable, dou
 class TestGrading : public QObject {
     Q_OBJECT
   private slots:
+    void gradersMapAMeasurementToAGradeAndABin();
     void paperBoundariesAtExactlyGAndM();
     void paperAreasOfSectionIII();
     void sensorAreaIsEquation19();
@@ -253,22 +255,22 @@ void TestGrading::gradeTableValidation() {
 
 void TestGrading::binOfFollowsTheModeAndTheTable() {
     DetectorConfig c;
-    c.mode = GradingMode::Paper; // the class is the bin
-    QCOMPARE(c.binOf(0), 0);
-    QCOMPARE(c.binOf(2), 2);
-    QCOMPARE(c.binOf(-1), -1);
-    QCOMPARE(c.binOf(3), -1);
-    c.mode = GradingMode::Physical;
-    c.table.grades = {{"x", 0, 40, kSmallColor, 2},
-                      {"y", 40, 50, kMediumColor, 2},
-                      {"z", 50, 60, kLargeColor, 0},
-                      {"w", 60, 70, kLargeColor, 1}};
-    QCOMPARE(c.binOf(0), 2);
-    QCOMPARE(c.binOf(1), 2);
-    QCOMPARE(c.binOf(2), 0);
-    QCOMPARE(c.binOf(3), 1);
-    QCOMPARE(c.binOf(4), -1);
-    QCOMPARE(c.binOf(-1), -1);
+    c.grading.mode = GradingMode::Paper; // the class is the bin
+    QCOMPARE(c.grading.binOf(0), 0);
+    QCOMPARE(c.grading.binOf(2), 2);
+    QCOMPARE(c.grading.binOf(-1), -1);
+    QCOMPARE(c.grading.binOf(3), -1);
+    c.grading.mode = GradingMode::Physical;
+    c.grading.table.grades = {{"x", 0, 40, kSmallColor, 2},
+                              {"y", 40, 50, kMediumColor, 2},
+                              {"z", 50, 60, kLargeColor, 0},
+                              {"w", 60, 70, kLargeColor, 1}};
+    QCOMPARE(c.grading.binOf(0), 2);
+    QCOMPARE(c.grading.binOf(1), 2);
+    QCOMPARE(c.grading.binOf(2), 0);
+    QCOMPARE(c.grading.binOf(3), 1);
+    QCOMPARE(c.grading.binOf(4), -1);
+    QCOMPARE(c.grading.binOf(-1), -1);
 }
 
 void TestGrading::impossibleBlobsHaveNoMeasurement() {
@@ -447,6 +449,53 @@ void TestGrading::spheroidFitRefusesBadOutlines() {
     start.diameterMm = 60;
     const auto m = fitSpheroidOutline(cam, line, start, prior, cam.fx);
     QVERIFY(!m || (m->centreTableMm.allFinite() && m->diameterMm > 0));
+}
+
+void TestGrading::gradersMapAMeasurementToAGradeAndABin() {
+    // The paper's areas: by S alone, each class its own bin; nothing without the sensor's scale.
+    Measurement m;
+    m.located = true;
+    m.diameterMm = 80; // not looked at in paper mode
+    m.sensorAreaMm2 = 0.06;
+    const PaperAreaGrader paper(PaperThresholds{0.05, 0.07});
+    QCOMPARE(paper.grade(m).grade, 1);
+    QVERIFY(paper.grade(m).colour == kMediumColor);
+    QCOMPARE(paper.binOf(1), 1);
+    QCOMPARE(paper.gradeName(2, true), std::string("large"));
+    m.scaled = false;
+    QCOMPARE(paper.grade(m).grade, -1);
+    QVERIFY(paper.grade(m).colour == kUngradedColor);
+    // By diameter through a table whose grades share bins; nothing without a size in mm.
+    GradeTable t;
+    t.grades = {{"B", 40, 50, kSmallColor, 2}, {"A", 50, 60, kLargeColor, 2}};
+    const DiameterTableGrader table(t);
+    m.scaled = true;
+    m.diameterMm = 55;
+    QCOMPARE(table.grade(m).grade, 1);
+    QVERIFY(table.grade(m).colour == kLargeColor);
+    QCOMPARE(table.binOf(1), 2);
+    QCOMPARE(table.binOf(0), 2);
+    QCOMPARE(table.binOf(2), -1);
+    QCOMPARE(table.gradeName(0, true), std::string("B"));
+    QCOMPARE(table.gradeName(-1, true), std::string("out_of_grade"));
+    QCOMPARE(table.gradeName(-1, false), std::string("ungraded"));
+    m.diameterMm = 61; // outside every grade
+    QCOMPARE(table.grade(m).grade, -1);
+    m.diameterMm = 55;
+    m.located = false;
+    QCOMPARE(table.grade(m).grade, -1);
+    // The configuration chooses the grader, validates as a whole and gives the bin alike.
+    GradingConfig c;
+    c.mode = GradingMode::Physical;
+    c.table = t;
+    QVERIFY(c.validate().empty());
+    QCOMPARE(c.binOf(0), 2);
+    QVERIFY(dynamic_cast<DiameterTableGrader*>(c.grader().get()));
+    c.mode = GradingMode::Paper;
+    QCOMPARE(c.binOf(0), 0);
+    QVERIFY(dynamic_cast<PaperAreaGrader*>(c.grader().get()));
+    c.paper = {0.08, 0.07}; // G above M
+    QVERIFY(!c.validate().empty());
 }
 
 QTEST_GUILESS_MAIN(TestGrading)

@@ -33,7 +33,7 @@ int match(const std::vector<Detection>& detections, const FruitTruth& t) {
 
 DetectorConfig physical() {
     DetectorConfig c;
-    c.mode = GradingMode::Physical;
+    c.grading.mode = GradingMode::Physical;
     return c;
 }
 
@@ -161,7 +161,7 @@ void TestVision::detectsGradesAndLocatesEveryFruit() {
             ++found;
             const Detection& d = detections[m];
             QVERIFY(d.located);
-            graded += d.grade == config.table.classify(t.diameterMm);
+            graded += d.grade == config.grading.table.classify(t.diameterMm);
             const double e = (d.tableMm - t.centreTableMm).norm();
             const double exy = (d.tableMm - t.centreTableMm).head<2>().norm();
             sq += e * e;
@@ -343,14 +343,14 @@ void TestVision::regradingFollowsTheThresholds() {
     QCOMPARE(detector.detect(image, detections), std::string());
     QVERIFY(!detections.empty());
     // Thresholds below every fruit: all large; above every fruit: all small.
-    config.paper = {0.001, 0.002};
+    config.grading.paper = {0.001, 0.002};
     detector.setConfig(config);
     for (Detection& d : detections) {
         detector.grade(d);
         QCOMPARE(detector.gradeName(d), std::string("large"));
         QCOMPARE(d.color, kLargeColor);
     }
-    config.paper = {5.0, 6.0};
+    config.grading.paper = {5.0, 6.0};
     detector.setConfig(config);
     for (Detection& d : detections) {
         detector.grade(d);

@@ -304,9 +304,9 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     const auto tomato = loadProfile(found[1].second);
     QVERIFY2(tomato.ok(), tomato.error().c_str());
     QCOMPARE(tomato->fruit, FruitKind::Tomato);
-    QCOMPARE(tomato->mode, GradingMode::Paper);
-    QCOMPARE(tomato->paper.gMm2, 0.05);
-    QCOMPARE(int(tomato->table.grades.size()), 3);
+    QCOMPARE(tomato->grading.mode, GradingMode::Paper);
+    QCOMPARE(tomato->grading.paper.gMm2, 0.05);
+    QCOMPARE(int(tomato->grading.table.grades.size()), 3);
     // The shipped profiles describe the simulated fruit's shape.
     SceneSpec simulated;
     QCOMPARE(tomato->shape.mean, flatteningOf(simulated).mean);
@@ -314,13 +314,13 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     const auto orange = loadProfile(found[0].second);
     QVERIFY2(orange.ok(), orange.error().c_str());
     QCOMPARE(orange->fruit, FruitKind::Orange);
-    QCOMPARE(orange->mode, GradingMode::Physical);
+    QCOMPARE(orange->grading.mode, GradingMode::Physical);
     // Saved with its own grade table beside it, and read back the same.
     QTemporaryDir dir;
     Profile p = orange.value();
     p.name = "big oranges";
-    p.table = GradeTable::threeClass(62, 71);
-    p.paper = {0.06, 0.08};
+    p.grading.table = GradeTable::threeClass(62, 71);
+    p.grading.paper = {0.06, 0.08};
     p.shape = {0.9, 0.03};
     const std::string path = dir.filePath(QStringLiteral("big_oranges.yaml")).toStdString();
     QCOMPARE(saveProfile(p, path), std::string());
@@ -328,8 +328,8 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     const auto back = loadProfile(path);
     QVERIFY2(back.ok(), back.error().c_str());
     QCOMPARE(back->name, p.name);
-    QCOMPARE(back->paper.mMm2, 0.08);
-    QCOMPARE(back->table.grades[2].minMm, 71.0);
+    QCOMPARE(back->grading.paper.mMm2, 0.08);
+    QCOMPARE(back->grading.table.grades[2].minMm, 71.0);
     QCOMPARE(back->shape.mean, 0.9);
     QCOMPARE(back->shape.sigma, 0.03);
     // What an orange can look like travels with it.

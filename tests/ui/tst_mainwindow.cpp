@@ -132,14 +132,14 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
         s.serialPort = QString::fromStdString(sim.devicePath());
         rig.window->connectionPanel()->setSettings(s);
         rig.find<QPushButton>(QStringLiteral("applySources"))->click();
-        QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Connected; },
-                            3000));
+        QVERIFY(rig.waitFor(
+            [&] { return rig.runtime->cell()->servoState() == ServoState::Connected; }, 3000));
         QVERIFY(rig.runtime->cell()->servoMessage().contains(QLatin1String("SSC32")));
         QTRY_COMPARE(rig.find<QLabel>(QStringLiteral("servoState"))->text(),
                      QStringLiteral("connected")); // the signal follows the state
         rig.find<QPushButton>(QStringLiteral("enableServos"))->click();
-        QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Enabled; },
-                            3000));
+        QVERIFY(rig.waitFor(
+            [&] { return rig.runtime->cell()->servoState() == ServoState::Enabled; }, 3000));
         // A jog goes out on the wire, once the window lets the operator jog (it learns the arm's
         // and the loop's states from queued signals, after the controller itself).
         auto* slider = rig.find<QSlider>(QStringLiteral("jogSlider0"));
@@ -158,8 +158,8 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
         // And back to the simulation.
         rig.window->connectionPanel()->setSettings(ui::ConnectionSettings{});
         rig.find<QPushButton>(QStringLiteral("applySources"))->click();
-        QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Connected; },
-                            3000));
+        QVERIFY(rig.waitFor(
+            [&] { return rig.runtime->cell()->servoState() == ServoState::Connected; }, 3000));
         QVERIFY(rig.runtime->cell()->servoMessage().contains(QLatin1String("simulated")));
     }
 }
@@ -192,9 +192,9 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     QTemporaryDir dir;
     QSettings s(dir.filePath(QStringLiteral("sorter.ini")), QSettings::IniFormat);
     DetectorConfig c;
-    c.mode = GradingMode::Physical;
-    c.paper = {0.052, 0.074};
-    c.table = GradeTable::threeClass(48.5, 61.0);
+    c.grading.mode = GradingMode::Physical;
+    c.grading.paper = {0.052, 0.074};
+    c.grading.table = GradeTable::threeClass(48.5, 61.0);
     app::saveGrading(s, c);
     ui::ConnectionSettings k;
     k.camera = ui::ConnectionSettings::Camera::ImageFolder;
@@ -207,10 +207,10 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     app::saveConnection(s, k);
     s.sync();
     const DetectorConfig back = app::loadGrading(s, DetectorConfig{});
-    QCOMPARE(back.mode, GradingMode::Physical);
-    QCOMPARE(back.paper.gMm2, 0.052);
-    QCOMPARE(back.table.grades[1].minMm, 48.5);
-    QCOMPARE(back.table.grades[2].minMm, 61.0);
+    QCOMPARE(back.grading.mode, GradingMode::Physical);
+    QCOMPARE(back.grading.paper.gMm2, 0.052);
+    QCOMPARE(back.grading.table.grades[1].minMm, 48.5);
+    QCOMPARE(back.grading.table.grades[2].minMm, 61.0);
     const ui::ConnectionSettings kb = app::loadConnection(s);
     QCOMPARE(int(kb.camera), int(k.camera));
     QCOMPARE(kb.cameraPath, k.cameraPath);
@@ -222,29 +222,29 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     const Result<GradeTable> codes =
         loadGradeTable(SORTER_RESOURCES "/grades/tomato-size-codes.yaml");
     QVERIFY2(codes.ok(), codes.error().c_str());
-    c.table = codes.value();
+    c.grading.table = codes.value();
     app::saveGrading(s, c);
     const DetectorConfig seven = app::loadGrading(s, DetectorConfig{});
-    QCOMPARE(seven.table.grades.size(), size_t(7));
+    QCOMPARE(seven.grading.table.grades.size(), size_t(7));
     for (std::size_t i = 0; i < 7; ++i) {
-        QCOMPARE(seven.table.grades[i].name, codes->grades[i].name);
-        QCOMPARE(seven.table.grades[i].minMm, codes->grades[i].minMm);
-        QCOMPARE(seven.table.grades[i].maxMm, codes->grades[i].maxMm);
-        QCOMPARE(seven.table.grades[i].color, codes->grades[i].color);
-        QCOMPARE(seven.table.grades[i].bin, codes->grades[i].bin);
+        QCOMPARE(seven.grading.table.grades[i].name, codes->grades[i].name);
+        QCOMPARE(seven.grading.table.grades[i].minMm, codes->grades[i].minMm);
+        QCOMPARE(seven.grading.table.grades[i].maxMm, codes->grades[i].maxMm);
+        QCOMPARE(seven.grading.table.grades[i].color, codes->grades[i].color);
+        QCOMPARE(seven.grading.table.grades[i].bin, codes->grades[i].bin);
     }
     // A damaged table setting: the defaults, not part of it, and the reason.
     s.setValue(QStringLiteral("grading/grade_table"), QStringLiteral("name: x\ngrades: [ {"));
     QString why;
-    QCOMPARE(app::loadGrading(s, DetectorConfig{}, &why).table.grades.size(), size_t(3));
+    QCOMPARE(app::loadGrading(s, DetectorConfig{}, &why).grading.table.grades.size(), size_t(3));
     QVERIFY2(why.contains(QLatin1String("grade table setting")), qPrintable(why));
-    QCOMPARE(app::loadGrading(s, DetectorConfig{}).mode, DetectorConfig{}.mode);
+    QCOMPARE(app::loadGrading(s, DetectorConfig{}).grading.mode, DetectorConfig{}.grading.mode);
     app::saveGrading(s, c);
     // G above M is not a grading: the defaults stand, nothing half-applied.
     s.setValue(QStringLiteral("grading/g_mm2"), 0.09);
     const DetectorConfig damaged = app::loadGrading(s, DetectorConfig{});
-    QCOMPARE(damaged.paper.gMm2, DetectorConfig{}.paper.gMm2);
-    QCOMPARE(damaged.mode, DetectorConfig{}.mode);
+    QCOMPARE(damaged.grading.paper.gMm2, DetectorConfig{}.grading.paper.gMm2);
+    QCOMPARE(damaged.grading.mode, DetectorConfig{}.grading.mode);
 }
 
 void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
@@ -461,8 +461,8 @@ void TestMainWindow::cellPanelUseNowPutsTheArmOnTheEditedCell() {
     QCOMPARE(jogs.count(), 0); // the slider clamped to the new limit moves nothing by itself
     // The same simulated arm: the new controller holds the pulses the old one left.
     QCOMPARE(cell->simulatedPulses()[0], 2389);
-    QVERIFY(
-        rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Connected; }, 3000));
+    QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::Connected; },
+                        3000));
     // Enabled again by the operator, a jog of the base to 10 deg puts out 1600 + 10 x 11.11 us.
     rig.find<QPushButton>(QStringLiteral("enableServos"))->click();
     QVERIFY(rig.armEnabled());
@@ -577,7 +577,8 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
         qPrintable(rig.window->gradingProblem()));
     QVERIFY(rig.find<QLabel>(QStringLiteral("gradingNote"))->text().startsWith("Not applied"));
     auto* panel = rig.find<ui::GradingPanel>(QStringLiteral("gradingPanel"));
-    QCOMPARE(panel->config().table.grades[3].minMm, 66.0); // the table in use is the last valid
+    QCOMPARE(panel->config().grading.table.grades[3].minMm,
+             66.0); // the table in use is the last valid
     rig.find<QDoubleSpinBox>(QStringLiteral("gradeFrom3"))->setValue(57.0);
     moved.grades[2].maxMm = moved.grades[3].minMm = 57.0; // the shared bound moved back too
     QCOMPARE(rig.window->gradingProblem(), QString());
@@ -586,7 +587,7 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
 
     // A grade's bin: code 4 to bin 3. The statistics say which grades each bin takes.
     rig.find<QSpinBox>(QStringLiteral("gradeBin3"))->setValue(3);
-    QCOMPARE(panel->config().table.grades[3].bin, 2);
+    QCOMPARE(panel->config().grading.table.grades[3].bin, 2);
     auto* legend = rig.find<QLabel>(QStringLiteral("statisticsBins"));
     QVERIFY2(legend->text().contains(QLatin1String("bin 2 takes code 5;")),
              qPrintable(legend->text()));
@@ -595,29 +596,30 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
     // A renamed grade is applied (the overlay's labels and the statistics take the table's
     // names).
     table->item(3, 0)->setText(QStringLiteral("code four"));
-    QCOMPARE(panel->config().table.grades[3].name, std::string("code four"));
+    QCOMPARE(panel->config().grading.table.grades[3].name, std::string("code four"));
     QVERIFY(legend->text().contains(QLatin1String("bin 3 takes code four")));
     // Add a grade above the last, then take it away.
     rig.find<QPushButton>(QStringLiteral("addGrade"))->click();
     QCOMPARE(table->rowCount(), 8);
     QCOMPARE(rig.window->gradingProblem(), QString());
-    QCOMPARE(panel->config().table.grades.size(), size_t(8));
-    QCOMPARE(panel->config().table.grades[6].maxMm, 112.0); // code 1 now ends where it begins
+    QCOMPARE(panel->config().grading.table.grades.size(), size_t(8));
+    QCOMPARE(panel->config().grading.table.grades[6].maxMm,
+             112.0); // code 1 now ends where it begins
     // Only the last grade may be open above ("no limit" is 0 in its To box).
     QCOMPARE(rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo7"))->specialValueText(),
              QStringLiteral("no limit"));
     QVERIFY(rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo6"))->minimum() > 0);
     rig.find<QDoubleSpinBox>(QStringLiteral("gradeTo7"))->setValue(0);
-    QVERIFY(std::isinf(panel->config().table.grades[7].maxMm));
+    QVERIFY(std::isinf(panel->config().grading.table.grades[7].maxMm));
     rig.find<QPushButton>(QStringLiteral("removeGrade"))->click(); // the new one, selected
     QCOMPARE(table->rowCount(), 7);
-    QCOMPARE(panel->config().table.grades.back().name, std::string("code 1"));
+    QCOMPARE(panel->config().grading.table.grades.back().name, std::string("code 1"));
     QCOMPARE(table->selectedItems().front()->row(), 6); // the new last grade, not another
     // A middle grade removed leaves a gap (fruit there stay on the table), not an error.
     table->selectRow(2);
     rig.find<QPushButton>(QStringLiteral("removeGrade"))->click();
-    QCOMPARE(panel->config().table.grades.size(), size_t(6));
-    QCOMPARE(panel->config().table.classify(50.0), -1);
+    QCOMPARE(panel->config().grading.table.grades.size(), size_t(6));
+    QCOMPARE(panel->config().grading.table.classify(50.0), -1);
     QCOMPARE(rig.window->gradingProblem(), QString());
     QCOMPARE(rig.window->gradingProblem(), QString());
 }
@@ -682,8 +684,8 @@ void TestMainWindow::eStopStopsARunningSortAndNeedsRearming() {
     QTest::qWait(50);
     rig.find<QPushButton>(QStringLiteral("estopButton"))->pressed();
     // The controller stops on its next 2 ms tick; the bound leaves room for scheduling.
-    QVERIFY(
-        rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::EStopped; }, 100));
+    QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::EStopped; },
+                        100));
     QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::EStopped; }, 1000));
     const ServoPulses held = cell->simulatedPulses();
     QTest::qWait(200);
