@@ -26,7 +26,7 @@ void BoardController::replaceBoard(const BoardControllerSettings& settings,
     s_ = settings;
     board_ = std::move(board);
     board_->setInterruptFlag(&estop_);
-    prepared_ = false;
+    // The thread stays the same: what was done to it (its priority) still holds.
     moving_ = false;
     publishState(ServoState::Disconnected, message);
 }
@@ -35,7 +35,7 @@ void BoardController::fault(const QString& message) {
     // A move may still run on the board: cancel and hold where it should be by now, if the line
     // still takes bytes. Best effort; the fault is what gets reported.
     if (moving_ && board_->isOpen())
-        board_->abandon(estimatePulses());
+        board_->abandon(holdAt(estimatePulses()).pulses); // servos out of range left alone
     moving_ = false;
     board_->close();
     publishState(ServoState::Faulted, message);

@@ -97,7 +97,13 @@ Result<std::unique_ptr<ServoController>> makeController(const ControllerSpec& sp
                               .toStdString());
     if (const std::string bad = spec.map.validate(); !bad.empty())
         return R::failure("the servo map is unusable: " + bad);
-    return R::success(kind->make(spec));
+    std::unique_ptr<ServoController> made = kind->make(spec);
+    if (!made)
+        return R::failure(QStringLiteral("the %1 controller could not be built from these "
+                                         "settings: check the port and the options")
+                              .arg(spec.kind)
+                              .toStdString());
+    return R::success(std::move(made));
 }
 
 } // namespace sorter

@@ -33,8 +33,6 @@ struct ControllerSpec {
     // Settings of one board family by name (ssc32: raise_priority, reply_timeout_ms,
     // write_timeout_ms, poll_interval_ms, move_margin_ms).
     QVariantMap options;
-
-    bool operator==(const ControllerSpec&) const = default;
 };
 
 struct ControllerKind {

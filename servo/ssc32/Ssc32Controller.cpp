@@ -235,9 +235,7 @@ BoardIo Ssc32Board::readPulses(ServoPulses& p, QString& error) {
 BoardIo Ssc32Board::send(const GroupMove& move, QString& error) {
     const std::optional<std::string> cmd = encode(move);
     if (!cmd) {
-        error = QStringLiteral("internal: a group move for %1 did not encode (a pulse outside "
-                               "500 - 2500 us); Reconnect")
-                    .arg(s_.portName);
+        error = QStringLiteral("internal: a checked move did not encode");
         return BoardIo::Failed;
     }
     return write(*cmd, error);
