@@ -26,14 +26,15 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
         makeController(controllerSpec(true, {}, 115200, config_.map));
     if (!made) // the servo map was checked when the cell file was read
         qFatal("the simulated controller cannot be built: %s", made.error().c_str());
-    servos_ = made.value().release();
-    simulated_ = qobject_cast<SimulatedServoController*>(servos_);
-    servos_->moveToThread(&servoThread_);
+    ServoController* first = made.value().release();
+    servos_ = first;
+    simulated_ = qobject_cast<SimulatedServoController*>(first);
+    first->moveToThread(&servoThread_);
 
     Scene scene;
     scene.seed = setup.seed;
     auto source = std::make_unique<SyntheticCameraSource>(setup.camera, scene);
-    loop_ = new SortingLoop(config_, std::move(source), servos_);
+    loop_ = new SortingLoop(config_, std::move(source), first);
     loop_->enableSimulation(simulated_, ClawModel{}, setup.worldSeed);
     loop_->addFruit(setup.initialFruit);
     loop_->moveToThread(&loopThread_);
@@ -55,7 +56,7 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     connect(loop_, &SortingLoop::cameraOpened, this, &Cell::cameraOpened);
     connect(jogSolver_, &JogSolver::solved, this, &Cell::jogAnswered);
     connect(jogSolver_, &JogSolver::poseChanged, this, &Cell::poseChanged);
-    watch(servos_);
+    watch(first);
 
     // The simulated arm moves smoothly in the drawing: its real angles, 30 times a second. Read
     // here, where the controller is replaced, so that it is never read after it has gone.
@@ -77,8 +78,9 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
 
 Cell::~Cell() {
     // Stop the arm where it is, let go of the port, then end the threads (bounded waits).
-    servos_->emergencyStop();
-    QMetaObject::invokeMethod(servos_, &ServoController::disconnectController,
+    ServoController* servos = servos_.load();
+    servos->emergencyStop();
+    QMetaObject::invokeMethod(servos, &ServoController::disconnectController,
                               Qt::BlockingQueuedConnection);
     // A wizard's worker still there is deleted with its thread's last events; the window (and
     // so the wizard) went first and cancelled its calibrations, which stop within one round.
@@ -89,8 +91,16 @@ Cell::~Cell() {
     }
     loopThread_.quit();
     loopThread_.wait(5000);
+    // The controller in use and those replaced before (kept until now: another thread may still
+    // have been stopping one of them), deleted in their thread.
     QMetaObject::invokeMethod(
-        servos_, [s = servos_] { delete s; }, Qt::BlockingQueuedConnection);
+        servos,
+        [servos, retired = retired_] {
+            for (ServoController* r : retired)
+                delete r;
+            delete servos;
+        },
+        Qt::BlockingQueuedConnection);
     servoThread_.quit();
     servoThread_.wait(5000);
 }
@@ -102,7 +112,7 @@ void Cell::watch(ServoController* servos) {
     servoConnections_ << connect(
         servos, &ServoController::stateChanged, this,
         [this, servos](ServoState s, const QString& message) {
-            if (servos != servos_)
+            if (servos != servos_.load())
                 return; // a late report of a controller since let go
             emit servoStateChanged(s, message);
             // Only the controller of the start: one put in later is enabled by the operator.
@@ -125,15 +135,15 @@ LoopState Cell::loopState() const {
 }
 
 ServoState Cell::servoState() const {
-    return servos_->state();
+    return servos_.load()->state();
 }
 
 QString Cell::servoMessage() const {
-    return servos_->lastMessage();
+    return servos_.load()->lastMessage();
 }
 
 ServoPulses Cell::servoPulses() const {
-    return servos_->lastPulses();
+    return servos_.load()->lastPulses();
 }
 
 SortStatistics Cell::statistics() const {
@@ -206,22 +216,23 @@ void Cell::addFruit(int count) {
 }
 
 void Cell::connectController() {
-    QMetaObject::invokeMethod(servos_, &ServoController::connectController, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(servos_.load(), &ServoController::connectController,
+                              Qt::QueuedConnection);
 }
 
 void Cell::disconnectController() {
-    QMetaObject::invokeMethod(servos_, &ServoController::disconnectController,
+    QMetaObject::invokeMethod(servos_.load(), &ServoController::disconnectController,
                               Qt::QueuedConnection);
 }
 
 void Cell::enableController() {
-    QMetaObject::invokeMethod(servos_, &ServoController::enable, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(servos_.load(), &ServoController::enable, Qt::QueuedConnection);
 }
 
 void Cell::emergencyStop() {
     // The controller first, from this thread (it is thread-safe and puts the stop on the wire at
     // once); then the loop, which drops its cycle.
-    servos_->emergencyStop();
+    servos_.load()->emergencyStop();
     toLoop([l = loop_] { l->eStop(); });
 }
 
@@ -232,7 +243,8 @@ void Cell::jog(const ServoAngles& target) {
                         tr("jog refused: the loop is %1").arg(QLatin1String(loopStateName(s))));
         return;
     }
-    const Result<ServoSegment> segment = segmentTo(config_.map, servos_->lastPulses(), target);
+    ServoController* servos = servos_.load();
+    const Result<ServoSegment> segment = segmentTo(config_.map, servos->lastPulses(), target);
     if (!segment) {
         emit logMessage(LogLevel::Warning,
                         tr("jog refused: %1").arg(QString::fromStdString(segment.error())));
@@ -241,7 +253,7 @@ void Cell::jog(const ServoAngles& target) {
     const QList<ServoSegment> segs{segment.value()};
     const quint64 id = ++jogId_;
     QMetaObject::invokeMethod(
-        servos_, [c = servos_, id, segs] { c->move(id, segs); }, Qt::QueuedConnection);
+        servos, [servos, id, segs] { servos->move(id, segs); }, Qt::QueuedConnection);
 }
 
 void Cell::jogCartesian(const CartesianJog& request) {
@@ -392,7 +404,7 @@ ControllerSpec Cell::controllerSpec(bool simulated, const QString& port, int bau
 
 void Cell::replaceController(bool simulated, const QString& port, int baud, const ServoMap& map,
                              std::optional<CellFile> cell) {
-    ServoController* old = servos_;
+    ServoController* old = servos_.load();
     ControllerSpec spec = controllerSpec(simulated, port, baud, map);
     if (simulated_) // the same simulated arm: it stays where the old controller left it
         spec.startPulses = simulated_->generatedPulses();
@@ -449,13 +461,15 @@ void Cell::replaceController(bool simulated, const QString& port, int baud, cons
                 emit servoStateChanged(next->state(), next->lastMessage());
                 if (cell)
                     emit cellApplied(*cell);
-                // Neither the loop nor this object holds the old controller now: it goes, in
-                // its own thread, and the new one connects after it there.
+                // Neither the loop nor this object uses the old controller now: it lets go of
+                // its port in its own thread, and the new one connects after it there. It is
+                // deleted with the cell, since emergencyStop() from another thread may have
+                // taken it just before the switch.
+                retired_.push_back(old);
                 QMetaObject::invokeMethod(
                     old,
                     [old, next] {
                         old->disconnectController();
-                        old->deleteLater();
                         next->connectController();
                     },
                     Qt::QueuedConnection);

@@ -145,7 +145,9 @@ class Cell : public QObject {
     SourceSettings sources_; // as last applied
     QThread servoThread_, loopThread_;
     std::unique_ptr<QThread> calibrationThread_;
-    ServoController* servos_ = nullptr;             // in servoThread_
+    // In servoThread_; read from any thread (emergencyStop), written in this one.
+    std::atomic<ServoController*> servos_{nullptr};
+    QList<ServoController*> retired_;               // replaced controllers, deleted with the cell
     SimulatedServoController* simulated_ = nullptr; // the same, when it is the simulation
     SortingLoop* loop_ = nullptr;                   // in loopThread_
     JogSolver* jogSolver_ = nullptr;                // in loopThread_

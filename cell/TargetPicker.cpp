@@ -153,8 +153,11 @@ PickChoice TargetPicker::choose(const std::vector<Detection>& found,
     return out;
 }
 
-LeftFruit TargetPicker::retryEnded(const std::vector<Detection>& found,
-                                   const PendingRetry& retry) const {
+LeftFruit TargetPicker::retryEnded(const std::vector<Detection>& found, const PendingRetry& retry) {
+    // Its test ends here, once: the place is given up, so that the same fruit seen again (a
+    // frame that missed it, a flag that clears) is not a new test, until it has been gone for a
+    // few frames.
+    giveUp(retry.atMm);
     LeftFruit left;
     left.why = LeftFruit::Why::RetryVanished;
     left.attempt = retry.attempt;

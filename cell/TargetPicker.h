@@ -109,7 +109,7 @@ class TargetPicker {
     };
     bool near(const std::vector<Place>& places, const Eigen::Vector2d& at) const;
     void freeEmptyPlaces(const std::vector<Detection>& found);
-    LeftFruit retryEnded(const std::vector<Detection>& found, const PendingRetry& retry) const;
+    LeftFruit retryEnded(const std::vector<Detection>& found, const PendingRetry& retry);
     std::vector<int> candidates(const std::vector<Detection>& found,
                                 const std::optional<PendingRetry>& retry,
                                 const PickContext& context) const;

@@ -209,20 +209,31 @@ void TestTargetPicker::aRetryWhoseFruitVanishedEndsItsTest() {
     QCOMPARE(c.left[0].attempt, 2);
     QVERIFY(c.left[0].reason.find("left the view") != std::string::npos);
     // Still there but cut by the image border now: not taken, and the test says why.
+    TargetPicker second;
     Detection cut = fruit(-60, -60);
     cut.flags = kFlagPartial;
     const PickChoice flagged =
-        picker.choose({cut, fruit(40, -80)}, PendingRetry{Eigen::Vector2d(-60, -60), 2}, context());
+        second.choose({cut, fruit(40, -80)}, PendingRetry{Eigen::Vector2d(-60, -60), 2}, context());
     QCOMPARE(flagged.left.size(), std::size_t(1));
     QVERIFY2(flagged.left[0].reason.find("no longer taken: partial") != std::string::npos,
              flagged.left[0].reason.c_str());
+    // Its test has ended: the same fruit usable again in the next frame is not a second test
+    // (its place is given up until it has been gone for a few frames).
+    const PickChoice next =
+        second.choose({fruit(-60, -60), fruit(40, -80)}, std::nullopt, context());
+    QVERIFY(next.target);
+    QCOMPARE(next.target->index, 1);
+    QVERIFY(next.left.empty());
+    QVERIFY(second.givenUpAt(Eigen::Vector2d(-60, -60)));
     // With nothing else there, the same.
+    TargetPicker third;
     const PickChoice empty =
-        picker.choose({}, PendingRetry{Eigen::Vector2d(-60, -60), 2}, context());
+        third.choose({}, PendingRetry{Eigen::Vector2d(-60, -60), 2}, context());
     QVERIFY(!empty.target);
     QCOMPARE(empty.left.size(), std::size_t(1));
     // Out of grade now (the grading changed): the retry's test ends as out of grade, once.
-    const PickChoice out = picker.choose({fruit(-60, -60, 95, -1)},
+    TargetPicker fourth;
+    const PickChoice out = fourth.choose({fruit(-60, -60, 95, -1)},
                                          PendingRetry{Eigen::Vector2d(-60, -60), 2}, context());
     QCOMPARE(out.left.size(), std::size_t(1));
     QCOMPARE(out.left[0].why, LeftFruit::Why::OutOfGrade);
