@@ -21,6 +21,24 @@ function(sorter_test_timeout name seconds)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${scaled})
 endfunction()
 
+# Longest first: with no timing history (a fresh clone, as in CI) ctest runs tests in this order of
+# cost, so that a long test does not start last on a core of its own. The costs are seconds
+# measured in the main build on the CI machine (the sanitizer build keeps their order). Called
+# where the tests it names have been added: before the window's tests end a sanitizer build, and
+# at the end.
+function(sorter_test_costs)
+  foreach(pair IN ITEMS tst_mainwindow:95 tst_calibration:63 tst_cli:47 tst_vision:30
+                        tst_servosim:25 tst_cell:18 tst_appstart:17 tst_detectoralloc:17
+                        tst_servocontroller:12 tst_configfiles:8)
+    string(REPLACE ":" ";" nc "${pair}")
+    list(GET nc 0 name)
+    list(GET nc 1 cost)
+    if(TEST ${name})
+      set_tests_properties(${name} PROPERTIES COST ${cost})
+    endif()
+  endforeach()
+endfunction()
+
 sorter_add_test(tst_kinematics core/tst_kinematics.cpp unit sorter_core)
 sorter_add_test(tst_cameramodel core/tst_cameramodel.cpp unit sorter_core opencv_calib3d)
 sorter_add_test(tst_grading core/tst_grading.cpp unit sorter_core)
@@ -50,6 +68,7 @@ set_property(TEST tst_labellayout APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=of
 
 # The command line and the window: not built in a sanitizer build (SORTER_BUILD_GUI off).
 if(NOT SORTER_BUILD_GUI)
+  sorter_test_costs()
   return()
 endif()
 
@@ -102,3 +121,5 @@ add_test(NAME ui_includes_refuses_a_worker COMMAND ${CMAKE_COMMAND}
 set_tests_properties(ui_includes ui_includes_refuses_a_worker PROPERTIES LABELS unit)
 set_tests_properties(ui_includes_refuses_a_worker PROPERTIES PASS_REGULAR_EXPRESSION
                      "concrete workers included.*Panel.cpp: #include \"servo/ssc32/")
+
+sorter_test_costs()
