@@ -21,11 +21,12 @@ function(sorter_test_timeout name seconds)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${scaled})
 endfunction()
 
-# Longest first: with no timing history (a fresh clone, as in CI) ctest runs tests in this order of
-# cost, so that a long test does not start last on a core of its own. The costs are seconds
-# measured in the main build on the CI machine (the sanitizer build keeps their order). Called
-# where the tests it names have been added: before the window's tests end a sanitizer build, and
-# at the end.
+# Longest first, in the sanitizer build: with no timing history (a fresh clone, as in CI) ctest
+# runs tests in this order of cost, so that its tst_calibration (124 s there) does not start last
+# on a core of its own. The costs are seconds measured in the main build on the CI machine. The
+# main build keeps the order of the tests' numbers: there, running tst_mainwindow and
+# tst_calibration side by side slowed both (132 and 135 s, against 95 and 63 s) and the main
+# tests took 341 s instead of 285 s.
 function(sorter_test_costs)
   foreach(pair IN ITEMS tst_mainwindow:95 tst_calibration:63 tst_cli:47 tst_vision:30
                         tst_servosim:25 tst_cell:18 tst_appstart:17 tst_detectoralloc:17
@@ -121,5 +122,3 @@ add_test(NAME ui_includes_refuses_a_worker COMMAND ${CMAKE_COMMAND}
 set_tests_properties(ui_includes ui_includes_refuses_a_worker PROPERTIES LABELS unit)
 set_tests_properties(ui_includes_refuses_a_worker PROPERTIES PASS_REGULAR_EXPRESSION
                      "concrete workers included.*Panel.cpp: #include \"servo/ssc32/")
-
-sorter_test_costs()
