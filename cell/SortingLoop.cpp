@@ -598,13 +598,8 @@ void SortingLoop::liveTick() {
 void SortingLoop::publishCell() {
     if (!world_ || !simServos_)
         return;
-    CellSnapshot s;
+    CellSnapshot s = *simulationSnapshot();
     s.actual = simServos_->actualAngles();
-    s.held = world_->held();
-    for (int b = 0; b < 3; ++b)
-        s.binCounts[std::size_t(b)] = int(world_->bins()[std::size_t(b)].size());
-    s.onTable = world_->scene().fruits;
-    s.dropped = world_->dropped();
     emit cellChanged(s);
 }
 

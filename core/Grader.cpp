@@ -26,10 +26,6 @@ GradeResult DiameterTableGrader::grade(const Measurement& m) const {
     return {g, t_.grades[std::size_t(g)].color};
 }
 
-int DiameterTableGrader::binOf(int grade) const {
-    return grade >= 0 && grade < int(t_.grades.size()) ? t_.grades[std::size_t(grade)].bin : -1;
-}
-
 std::string DiameterTableGrader::gradeName(int grade, bool located) const {
     if (!located)
         return "ungraded";
@@ -43,11 +39,6 @@ std::string GradingConfig::validate() const {
     if (mode == GradingMode::Physical)
         return table.validate();
     return {};
-}
-
-int GradingConfig::binOf(int grade) const {
-    return mode == GradingMode::Paper ? PaperAreaGrader(paper).binOf(grade)
-                                      : DiameterTableGrader(table).binOf(grade);
 }
 
 std::unique_ptr<Grader> GradingConfig::grader() const {

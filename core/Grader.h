@@ -43,7 +43,9 @@ class PaperAreaGrader final : public Grader {
   public:
     explicit PaperAreaGrader(const PaperThresholds& t) : t_(t) {}
     GradeResult grade(const Measurement& m) const override;
-    int binOf(int grade) const override { return grade >= 0 && grade < kBinCount ? grade : -1; }
+    int binOf(int grade) const override { return binOfClass(grade); }
+    // Each size class is its own bin.
+    static int binOfClass(int grade) { return grade >= 0 && grade < kBinCount ? grade : -1; }
     std::string gradeName(int grade, bool located) const override;
     int gradeCount() const override { return kBinCount; }
 
@@ -56,7 +58,7 @@ class DiameterTableGrader final : public Grader {
   public:
     explicit DiameterTableGrader(const GradeTable& t) : t_(t) {}
     GradeResult grade(const Measurement& m) const override;
-    int binOf(int grade) const override;
+    int binOf(int grade) const override { return t_.binOf(grade); }
     std::string gradeName(int grade, bool located) const override;
     int gradeCount() const override { return int(t_.grades.size()); }
 
@@ -72,7 +74,10 @@ struct GradingConfig {
     std::string validate() const; // empty when usable
     // The grader this configuration describes.
     std::unique_ptr<Grader> grader() const;
-    int binOf(int grade) const; // as the grader does, without building one
+    // As the grader does, without building one (no copy of the table).
+    int binOf(int grade) const {
+        return mode == GradingMode::Paper ? PaperAreaGrader::binOfClass(grade) : table.binOf(grade);
+    }
 };
 
 } // namespace sorter

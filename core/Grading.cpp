@@ -95,6 +95,10 @@ std::string GradeTable::validate() const {
     return {};
 }
 
+int GradeTable::binOf(int grade) const {
+    return grade >= 0 && grade < int(grades.size()) ? grades[std::size_t(grade)].bin : -1;
+}
+
 std::vector<std::string> GradeTable::gradesInBin(int bin) const {
     std::vector<std::string> names;
     for (const Grade& g : grades)

@@ -64,6 +64,8 @@ struct GradeTable {
     std::string validate() const; // empty when usable (also: every bin is one of the cell's)
     // Index of the grade that holds `diameterMm`, or -1 when it is outside every grade.
     int classify(double diameterMm) const;
+    // The bin (0-based) of grade `grade`; -1 for no such grade.
+    int binOf(int grade) const;
     // The names of the grades that go to `bin`, smallest first.
     std::vector<std::string> gradesInBin(int bin) const;
 };

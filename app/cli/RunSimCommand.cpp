@@ -11,7 +11,6 @@
 #include <QElapsedTimer>
 #include <QJsonArray>
 #include <QJsonObject>
-#include <QThread>
 #include <QTimer>
 
 #include <cstdio>
