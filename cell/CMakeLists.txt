@@ -4,6 +4,8 @@
 add_library(sorter_cell STATIC
   Cell.h Cell.cpp
   CellLayout.h
+  CellEnvironment.h
+  CellSimulation.h CellSimulation.cpp
   CellTypes.h
   CellWorld.h CellWorld.cpp
   JogSolver.h JogSolver.cpp

@@ -3,6 +3,7 @@
 
 #include "calibration/CalibrationWorker.h"
 #include "calibration/SimulatedBoardCamera.h"
+#include "cell/CellSimulation.h"
 #include "cell/JogSolver.h"
 #include "cell/SortingLoop.h"
 #include "io/FrameSource.h"
@@ -34,8 +35,10 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     Scene scene;
     scene.seed = setup.seed;
     auto source = std::make_unique<SyntheticCameraSource>(setup.camera, scene);
+    Scene& rendered = source->scene(); // the simulation changes what the camera renders
     loop_ = new SortingLoop(config_, std::move(source), first);
-    loop_->enableSimulation(simulated_, ClawModel{}, setup.worldSeed);
+    loop_->setEnvironment(std::make_unique<CellSimulation>(
+        loop_->config(), rendered, setup.camera, simulated_, ClawModel{}, setup.worldSeed));
     loop_->addFruit(setup.initialFruit);
     loop_->moveToThread(&loopThread_);
     connect(&loopThread_, &QThread::finished, loop_, &QObject::deleteLater);
@@ -161,9 +164,7 @@ std::optional<std::array<double, kServoCount>> Cell::servoErrorsDeg() const {
 
 std::optional<CellLayout> Cell::simulatedLayout() const {
     // Set in the loop's thread only at rest (setCell), which is when a caller asks.
-    if (const CellWorld* w = loop_->world())
-        return w->layout();
-    return std::nullopt;
+    return loop_->simulatedLayout();
 }
 
 ServoAngles Cell::simulatedAngles() const {
@@ -445,7 +446,7 @@ void Cell::replaceController(bool simulated, const QString& port, int baud, cons
             j->setMap(map); // the jog's solver lives in this thread too
         }
         old->emergencyStop();
-        l->setServos(next, nextSim);
+        l->setServos(next);
         QMetaObject::invokeMethod(
             this,
             [this, old, next, nextSim, cell] {

@@ -3,7 +3,6 @@
 #include "SortingLoop.h"
 
 #include "core/Angles.h"
-#include "servo/ssc32/SimulatedServoController.h"
 
 #include <QMetaObject>
 #include <QMutexLocker>
@@ -14,7 +13,6 @@
 #include <cmath>
 #include <map>
 #include <numeric>
-#include <random>
 
 namespace sorter {
 
@@ -83,10 +81,11 @@ void registerLoopMetaTypes() {
 SortingLoop::SortingLoop(const LoopConfig& config, std::unique_ptr<FrameSource> camera,
                          ServoController* servos, QObject* parent)
     : QObject(parent), config_(config), camera_(std::move(camera)), servos_(servos),
-      detector_(CameraModel::paper(), config.detector), picker_(pickerConfig()) {
+      env_(std::make_unique<CellEnvironment>()), detector_(CameraModel::paper(), config.detector),
+      picker_(pickerConfig()) {
     registerLoopMetaTypes();
-    if (auto* synthetic = dynamic_cast<SyntheticCameraSource*>(camera_.get()))
-        detector_.setCamera(synthetic->camera());
+    if (const std::optional<CameraModel> known = camera_->knownModel())
+        detector_.setCamera(*known);
     connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
     connect(servos_, &ServoController::stateChanged, this, &SortingLoop::onServoState);
     fpsClock_.start();
@@ -94,17 +93,11 @@ SortingLoop::SortingLoop(const LoopConfig& config, std::unique_ptr<FrameSource> 
 
 SortingLoop::~SortingLoop() = default;
 
-void SortingLoop::enableSimulation(SimulatedServoController* servos, const ClawModel& claw,
-                                   std::uint64_t seed) {
-    auto* synthetic = dynamic_cast<SyntheticCameraSource*>(camera_.get());
-    if (!synthetic || !servos)
-        return;
-    simServos_ = servos;
-    world_ = std::make_unique<CellWorld>(synthetic->scene(), config_.arm, config_.layout,
-                                         config_.pick, claw, seed);
-    introduced_ = int(synthetic->scene().fruits.size());
+void SortingLoop::setEnvironment(std::unique_ptr<CellEnvironment> environment) {
+    env_ = environment ? std::move(environment) : std::make_unique<CellEnvironment>();
+    env_->setLog([this](LogLevel level, const QString& text) { log(level, text); });
     QMutexLocker lock(&statsMutex_);
-    stats_.simulated = true;
+    stats_.simulated = env_->knowsTruth();
 }
 
 SortStatistics SortingLoop::statistics() const {
@@ -221,8 +214,7 @@ void SortingLoop::rearm() {
     const LoopState s = state();
     if (s != LoopState::EStopped && s != LoopState::Faulted)
         return;
-    if (world_ && world_->held()) {
-        world_->returnHeldToTable();
+    if (env_->returnHeld()) {
         log(LogLevel::Warning, QStringLiteral("the fruit in the claw was put back on the table"));
     }
     current_.reset();
@@ -281,11 +273,11 @@ void SortingLoop::setCamera(FrameSource* camera) {
         log(LogLevel::Warning, QStringLiteral("the camera can be changed only while idle"));
         return;
     }
-    world_.reset(); // it referred to the old synthetic camera's scene
+    setEnvironment(nullptr); // the simulated cell was what the old camera showed
     camera_ = std::move(owned);
     forgetEmptyTable(); // another camera sees another table
-    if (auto* synthetic = dynamic_cast<SyntheticCameraSource*>(camera_.get())) {
-        detector_.setCamera(synthetic->camera());
+    if (const std::optional<CameraModel> known = camera_->knownModel()) {
+        detector_.setCamera(*known);
     } else if (!calibrated_) {
         // A real camera nobody has calibrated: its frames are described by the generic model
         // (any size; sizes in pixels) until a calibration comes. Sorting needs one.
@@ -295,10 +287,6 @@ void SortingLoop::setCamera(FrameSource* camera) {
                            "be sorted until it is (Calibrate camera..., or load a calibration)"));
     }
     lastDetections_.clear();
-    {
-        QMutexLocker lock(&statsMutex_);
-        stats_.simulated = false;
-    }
     if (cameraLent_.load())
         log(LogLevel::Info, QStringLiteral("camera: %1, opened when the calibration wizard "
                                            "gives the camera back")
@@ -310,7 +298,7 @@ void SortingLoop::setCamera(FrameSource* camera) {
         setState(LoopState::Idle, QStringLiteral("camera changed"));
 }
 
-bool SortingLoop::setServos(ServoController* servos, SimulatedServoController* simulated) {
+bool SortingLoop::setServos(ServoController* servos) {
     const LoopState s = state();
     if (!servos || !atRest(s))
         return false;
@@ -318,9 +306,8 @@ bool SortingLoop::setServos(ServoController* servos, SimulatedServoController* s
     servos_ = servos;
     connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
     connect(servos_, &ServoController::stateChanged, this, &SortingLoop::onServoState);
-    simServos_ = world_ ? simulated : nullptr;
-    if (!simulated)
-        world_.reset(); // the physics of the simulated cell cannot follow a real arm
+    if (!env_->followController(servos))
+        setEnvironment(nullptr); // the physics of the simulated cell cannot follow a real arm
     current_.reset();
     pending_.reset();
     moveInFlight_ = false;
@@ -333,8 +320,7 @@ bool SortingLoop::setCell(const CellFile& cell) {
     if (!atRest(state()))
         return false;
     applyCellFile(cell, config_);
-    if (world_)
-        world_->setCell(config_.layout, config_.pick);
+    env_->setCell(config_.layout, config_.pick);
     current_.reset();
     pending_.reset();
     if (retry_) { // a failed grasp's fruit is a test that ends here
@@ -364,99 +350,11 @@ void SortingLoop::setTargetOrder(TargetOrder order) {
     picker_.setOrder(order);
 }
 
-SceneSpec SortingLoop::placementSpec() const {
-    SceneSpec spec = config_.batchSpec;
-    spec.placeable = [this](const SceneFruit& f) {
-        const Eigen::Vector3d base = config_.layout.T_base_table() * f.centreTableMm();
-        for (int b = 0; b < 3; ++b)
-            if ((world_->binTableMm(b).head<2>() - f.xyMm).norm() <
-                config_.layout.binRadiusMm + f.radiusMm + 10)
-                return false;
-        // The arm's working area: where it grasps steeply (tool within 30 deg of vertical), also
-        // with the grasp raised by two retry steps. Fruit are fed there, as on a real line;
-        // beyond it the claw comes in flat and its tips meet the table before the fruit.
-        ServoAngles wait;
-        wait.jointsRad = config_.pick.waitPose;
-        for (const double dz : {0.0, 2 * config_.retryHeightStepMm}) {
-            const Result<PickPlan> p = planPickAndPlace(config_.arm, config_.map, config_.pick,
-                                                        base + Eigen::Vector3d(0, 0, dz), 1, wait);
-            if (!p || p->pitchRad > degToRad(-60))
-                return false;
-        }
-        return true;
-    };
-    return spec;
-}
-
 void SortingLoop::addFruit(int count) {
-    if (!world_ || count <= 0)
+    if (count <= 0)
         return;
-    auto* synthetic = static_cast<SyntheticCameraSource*>(camera_.get());
-    const int placed =
-        addRandomFruit(synthetic->scene(), placementSpec(), synthetic->camera(), count);
-    introduced_ += placed;
-    log(placed == count ? LogLevel::Info : LogLevel::Warning,
-        QStringLiteral("%1 fruit dropped on the table%2")
-            .arg(placed)
-            .arg(placed == count ? QString() : QStringLiteral(" (no room for more)")));
+    env_->addFruit(count);
     publishCell();
-}
-
-bool SortingLoop::refill() {
-    if (!world_ || config_.totalFruit <= 0)
-        return false;
-    // The run's fruit, a third of each class, in a seeded order; what finds no room now comes
-    // with the next batch.
-    if (!classesPlanned_) {
-        classesPlanned_ = true;
-        std::mt19937_64 rng(config_.batchSpec.seed ^ 0xC1A55E5ull);
-        for (int k = introduced_; k < config_.totalFruit; k += 3) {
-            std::vector<int> triple{0, 1, 2};
-            std::shuffle(triple.begin(), triple.end(), rng);
-            for (int c : triple)
-                if (int(pendingClasses_.size()) + introduced_ < config_.totalFruit)
-                    pendingClasses_.push_back(c);
-        }
-    }
-    if (pendingClasses_.empty())
-        return false;
-    const std::size_t n =
-        std::min<std::size_t>(std::size_t(config_.batchSize), pendingClasses_.size());
-    std::vector<int> batch(pendingClasses_.begin(), pendingClasses_.begin() + std::ptrdiff_t(n));
-    pendingClasses_.erase(pendingClasses_.begin(), pendingClasses_.begin() + std::ptrdiff_t(n));
-    auto* synthetic = static_cast<SyntheticCameraSource*>(camera_.get());
-    const int placed =
-        addFruitOfClasses(synthetic->scene(), placementSpec(), synthetic->camera(), batch);
-    introduced_ += placed;
-    pendingClasses_.insert(pendingClasses_.begin(), batch.begin(), batch.end()); // no room yet
-    if (placed > 0)
-        log(LogLevel::Info, QStringLiteral("%1 fruit dropped on the table").arg(placed));
-    publishCell();
-    return placed > 0;
-}
-
-bool SortingLoop::clearLeftovers() {
-    // Simulation of a run in batches: the fruit the arm left are taken off by the operator, as on
-    // a line, so that the run goes on with room for the next batch. Otherwise they stay, and the
-    // loop says why when it stops.
-    if (!world_ || config_.totalFruit <= 0 || !picker_.anyLeft())
-        return false;
-    std::vector<SceneFruit>& fruits = world_->scene().fruits;
-    const std::size_t before = fruits.size();
-    fruits.erase(std::remove_if(fruits.begin(), fruits.end(),
-                                [&](const SceneFruit& f) {
-                                    return picker_.givenUpAt(f.xyMm) ||
-                                           picker_.leftOutOfGradeAt(f.xyMm);
-                                }),
-                 fruits.end());
-    picker_.forgetGivenUp();
-    picker_.forgetOutOfGrade();
-    const std::size_t removed = before - fruits.size();
-    if (removed > 0)
-        log(LogLevel::Info,
-            QStringLiteral("simulation: the operator took away %1 fruit the arm left")
-                .arg(removed));
-    return removed > 0;
 }
 
 bool SortingLoop::openCamera() {
@@ -596,25 +494,8 @@ void SortingLoop::liveTick() {
 }
 
 void SortingLoop::publishCell() {
-    if (!world_ || !simServos_)
-        return;
-    CellSnapshot s = *simulationSnapshot();
-    s.actual = simServos_->actualAngles();
-    emit cellChanged(s);
-}
-
-std::optional<CellSnapshot> SortingLoop::simulationSnapshot() const {
-    if (!world_)
-        return std::nullopt;
-    CellSnapshot s;
-    s.held = world_->held();
-    for (int b = 0; b < 3; ++b) {
-        s.binCounts[std::size_t(b)] = int(world_->bins()[std::size_t(b)].size());
-        s.inBins[std::size_t(b)] = world_->bins()[std::size_t(b)];
-    }
-    s.onTable = world_->scene().fruits;
-    s.dropped = world_->dropped();
-    return s;
+    if (const std::optional<CellSnapshot> s = env_->snapshot())
+        emit cellChanged(*s);
 }
 
 PickerConfig SortingLoop::pickerConfig() const {
@@ -660,12 +541,12 @@ void SortingLoop::beginCycle() {
     std::optional<Target> target = chooseTarget(lastDetections_, chosen);
     publishFrame(lastDetections_, chosen, ms);
     if (!target) {
-        if (refill() || (clearLeftovers() && refill())) {
+        if (refill() || (env_->clearLeftovers(picker_) && refill())) {
             QMetaObject::invokeMethod(this, &SortingLoop::beginCycle, Qt::QueuedConnection);
             return;
         }
         singleStep_ = stopRequested_ = false;
-        if (config_.totalFruit > 0 && world_) {
+        if (env_->runOver()) {
             setState(LoopState::Idle,
                      QStringLiteral("done: every fruit of the run has been handled"));
             return;
@@ -754,26 +635,22 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
 }
 
 void SortingLoop::identify(Target& t) const {
-    if (!world_) {
-        t.positionedWell = true; // on hardware: located and planned
-        return;
-    }
-    // The truth behind the detection: the scene's fruit under it.
-    const SceneFruit* nearest = nullptr;
-    double best = 1e9;
-    for (const SceneFruit& f : world_->scene().fruits) {
-        const double dist = (f.xyMm - t.detection.tableMm.head<2>()).norm();
-        if (dist < best) {
-            best = dist;
-            nearest = &f;
-        }
-    }
-    if (nearest && best < config_.matchRadiusMm) {
-        t.fruitId = nearest->id;
-        t.trueDiameterMm = nearest->diameterMm();
+    // The truth behind the detection, where the environment knows it (on hardware: located and
+    // planned counts as positioned).
+    const FruitIdentity id = env_->identify(t.detection.tableMm, config_.matchRadiusMm);
+    t.positionedWell = id.positioned;
+    if (id.fruitId >= 0) {
+        t.fruitId = id.fruitId;
+        t.trueDiameterMm = id.diameterMm;
         judge(t);
-        t.positionedWell = (nearest->centreTableMm() - t.detection.tableMm).norm() < 5.0;
     }
+}
+
+bool SortingLoop::refill() {
+    if (!env_->refill())
+        return false;
+    publishCell();
+    return true;
 }
 
 void SortingLoop::judge(Target& t) const {
@@ -822,37 +699,18 @@ void SortingLoop::onMoveFinished(const MoveResult& r) {
         }
         return;
     }
-    cycleMotionS_ += (simServos_ ? r.plannedMs : r.elapsedMs) / 1000.0;
-    const StepKind kind = current_->plan.steps[stepIndex_].kind;
+    cycleMotionS_ += env_->moveSeconds(r);
     const std::string& name = current_->plan.steps[stepIndex_].name;
-    if (world_ && simServos_) {
-        const JointVector actual = simServos_->actualAngles().jointsRad;
-        if (kind == StepKind::CloseGripper) {
-            const GraspOutcome g = world_->closeClaw(actual);
-            graspedInWorld_ = g.grasped;
-            if (!g.grasped)
-                log(LogLevel::Debug,
-                    QStringLiteral("simulation: %1").arg(QString::fromStdString(g.reason)));
-        } else if (kind == StepKind::Release) {
-            const ReleaseOutcome o = world_->openClaw(actual);
-            releasedBin_ = o.bin;
-            if (o.bin < 0 && !o.reason.empty() && graspedInWorld_)
-                log(LogLevel::Warning,
-                    QStringLiteral("simulation: %1").arg(QString::fromStdString(o.reason)));
-        }
-        publishCell();
-    }
+    env_->stepFinished(current_->plan.steps[stepIndex_].kind);
+    publishCell();
     ++stepIndex_;
     if (stepIndex_ >= current_->plan.steps.size()) {
         Pending p;
         p.target = *current_;
         p.cycleTimeS = cycleProcessingS_ + cycleMotionS_;
-        p.graspedInWorld = graspedInWorld_;
-        p.bin = releasedBin_;
+        p.world = env_->takeCycle();
         pending_ = p;
         current_.reset();
-        graspedInWorld_ = false;
-        releasedBin_ = -1;
         if (stopRequested_ || singleStep_) {
             double ms = 0;
             if (!grab(ms))
@@ -883,16 +741,12 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
     const Pending p = *pending_;
     pending_.reset();
     const Eigen::Vector2d at = p.target.detection.tableMm.head<2>();
-    bool stillThere = false;
-    if (world_) {
-        // Simulation: the truth. The fruit left the table, or it did not.
-        stillThere = p.target.fruitId >= 0 ? world_->scene().find(p.target.fruitId) != nullptr
-                                           : !p.graspedInWorld;
-    } else {
-        stillThere = std::any_of(detections.begin(), detections.end(), [&](const Detection& d) {
-            return (d.tableMm.head<2>() - at).norm() < config_.matchRadiusMm;
-        });
-    }
+    // The environment's truth where it has one; otherwise the frame: a fruit still there.
+    const bool stillThere =
+        env_->stillOnTable(p.target.fruitId, p.world)
+            .value_or(std::any_of(detections.begin(), detections.end(), [&](const Detection& d) {
+                return (d.tableMm.head<2>() - at).norm() < config_.matchRadiusMm;
+            }));
     {
         QMutexLocker lock(&statsMutex_);
         stats_.addAttempt(p.cycleTimeS, p.target.attempt, !stillThere);
@@ -909,7 +763,7 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
                                                "at that height held the fruit)")
                                     .arg(graspHeightCorrectionMm_, 0, 'f', 1));
         }
-        finishTest(p.target, true, p.bin, {}, p.cycleTimeS);
+        finishTest(p.target, true, p.world.releasedBin, {}, p.cycleTimeS);
         return;
     }
     if (p.target.attempt < config_.maxAttempts) {
@@ -952,9 +806,10 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.grasped = grasped;
     // Counted by bin: where the fruit belongs (simulation; where it was sent when it belongs
     // nowhere) or where it was sent (hardware).
-    r.countedBin = world_ && t.trueBin >= 0 ? t.trueBin : t.bin;
-    r.sorted = grasped && (world_ ? bin >= 0 && bin == t.trueBin : true);
-    r.classified = world_ ? t.detection.grade == t.trueGrade : true;
+    const bool truth = env_->knowsTruth();
+    r.countedBin = truth && t.trueBin >= 0 ? t.trueBin : t.bin;
+    r.sorted = grasped && (truth ? bin >= 0 && bin == t.trueBin : true);
+    r.classified = truth ? t.detection.grade == t.trueGrade : true;
     r.reason = reason;
     r.cycleTimeS = cycleTimeS;
     SortStatistics copy;

@@ -1,12 +1,13 @@
 // The sorting loop: a worker object (moved to its own thread by the application) that takes a
 // fresh frame once the arm is out of the view, detects, picks the next target, plans the pick and
 // place, runs it on the servo controller and verifies it from the next frame. A state machine:
-// Idle, Detecting, Picking, Placing, Homing, Paused, Faulted, EStopped. In simulation it also
-// drives the cell's physics (the claw takes or misses the fruit, the bins fill).
+// Idle, Detecting, Picking, Placing, Homing, Paused, Faulted, EStopped. It reports its move events
+// to its CellEnvironment, which in simulation answers them with the cell's physics; the loop
+// itself does not know whether it runs on a simulated cell.
 #pragma once
 
+#include "cell/CellEnvironment.h"
 #include "cell/CellTypes.h"
-#include "cell/CellWorld.h"
 #include "cell/TargetPicker.h"
 #include "core/vision/EmptyTableLearner.h"
 #include "io/FrameSource.h"
@@ -18,14 +19,11 @@
 #include <QTimer>
 
 #include <atomic>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
 
 namespace sorter {
-
-class SimulatedServoController;
 
 class SortingLoop : public QObject {
     Q_OBJECT
@@ -35,16 +33,19 @@ class SortingLoop : public QObject {
                 ServoController* servos, QObject* parent = nullptr);
     ~SortingLoop() override;
 
-    // Simulation: the camera must be a SyntheticCameraSource; the world takes its scene.
-    void enableSimulation(SimulatedServoController* servos, const ClawModel& claw,
-                          std::uint64_t seed);
+    // What the loop learns beyond its camera and controller (a simulated cell's physics and
+    // truth); a plain CellEnvironment (knowing nothing) until one is given. Before the loop
+    // moves to its thread, or in that thread.
+    void setEnvironment(std::unique_ptr<CellEnvironment> environment);
+    const LoopConfig& config() const { return config_; }
 
     LoopState state() const { return state_.load(); }
     // Thread-safe copy.
     SortStatistics statistics() const;
-    const CellWorld* world() const { return world_.get(); }
-    // The simulated cell as it is (call at rest: the loop's thread changes it while sorting).
-    std::optional<CellSnapshot> simulationSnapshot() const;
+    // The simulated cell as it is, and its layout (call at rest: the loop's thread changes them
+    // while sorting). Nullopt on a real cell.
+    std::optional<CellSnapshot> simulationSnapshot() const { return env_->snapshot(); }
+    std::optional<CellLayout> simulatedLayout() const { return env_->layout(); }
 
   public slots:
     void start(); // from Idle or Paused
@@ -61,11 +62,12 @@ class SortingLoop : public QObject {
     // Simulation: the fruit of the batches to come (a profile change).
     void setFruitKind(sorter::FruitKind kind);
     void grabLiveFrame(); // one frame for the view now
-    // Another camera (owned from now on) or controller, while at rest (atRest()). A real camera or
-    // a real controller ends the simulation of the cell's physics.
+    // Another camera (owned from now on) or controller, while at rest (atRest()). Another camera
+    // ends the simulation of the cell's physics (it rendered the simulated table), and so does a
+    // controller the environment cannot follow.
     void setCamera(sorter::FrameSource* camera);
     // (False, changing nothing, when not at rest.)
-    bool setServos(sorter::ServoController* servos, sorter::SimulatedServoController* simulated);
+    bool setServos(sorter::ServoController* servos);
     // Another cell file (servo map, bins, waiting pose, base), while at rest; the application
     // gives the loop a controller built on the same servo map right after. Places given up are
     // tried again with the new arm (and counted again). False, changing nothing, when not at rest.
@@ -75,7 +77,7 @@ class SortingLoop : public QObject {
     // Faulted or E-stopped: true if this call lent it (or gave the last lend back).
     bool lendCamera(bool lend);
     bool cameraLent() const { return cameraLent_.load(); }
-    // Simulation: put `count` more fruit on the table.
+    // Simulation: put `count` more fruit on the table (nothing on a real cell).
     void addFruit(int count);
 
   signals:
@@ -105,8 +107,7 @@ class SortingLoop : public QObject {
     struct Pending { // a cycle whose outcome the next frame tells
         Target target;
         double cycleTimeS = 0;
-        bool graspedInWorld = false;
-        int bin = -1;
+        CycleOutcome world; // what the environment saw of it
     };
 
     void setState(LoopState s, const QString& message);
@@ -119,22 +120,19 @@ class SortingLoop : public QObject {
     void finishTest(const Target& t, bool grasped, int bin, const std::string& reason,
                     double cycleTimeS);
     std::optional<Target> chooseTarget(const std::vector<Detection>& detections, int& chosen);
-    void identify(Target& t) const; // simulation: the scene's fruit behind a detection
+    void identify(Target& t) const; // the environment's fruit behind a detection
     void runStep();
     void onMoveFinished(const sorter::MoveResult& result);
     void onServoState(sorter::ServoState state, const QString& message);
     void publishCell();
     void liveTick();
     void startLive();
-    bool refill();
-    bool clearLeftovers();
-    SceneSpec placementSpec() const; // within the arm's working area, clear of the bins
+    bool refill(); // the environment's next batch, shown
 
     LoopConfig config_;
     std::unique_ptr<FrameSource> camera_;
     ServoController* servos_;
-    SimulatedServoController* simServos_ = nullptr;
-    std::unique_ptr<CellWorld> world_;
+    std::unique_ptr<CellEnvironment> env_; // after camera_: it may refer to the camera's scene
     Detector detector_;
     bool calibrated_ = false; // a calibration was given (setCameraModel)
     EmptyTableLearner emptyTable_;
@@ -151,8 +149,7 @@ class SortingLoop : public QObject {
     std::optional<Target> current_;
     std::optional<Pending> pending_;
     std::optional<Target> retry_; // a missed fruit to take again first
-    bool rearming_ = false, graspedInWorld_ = false;
-    int releasedBin_ = -1;
+    bool rearming_ = false;
     std::size_t stepIndex_ = 0;
     quint64 moveId_ = 0;
     bool moveInFlight_ = false;
@@ -160,9 +157,6 @@ class SortingLoop : public QObject {
     // Which fruit next; it remembers the places of fruit left on the table.
     TargetPicker picker_;
     PickerConfig pickerConfig() const;
-    int introduced_ = 0;
-    bool classesPlanned_ = false;
-    std::deque<int> pendingClasses_;     // the run's fruit still to come, by class
     double graspHeightCorrectionMm_ = 0; // learned from retries that succeeded
 
     Frame frame_;

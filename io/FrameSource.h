@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ class FrameSource {
     // The next frame. False at the end of a stream or on a failure (see state() and message()).
     virtual bool read(Frame& frame) = 0;
     virtual std::string describe() const = 0;
+    // The camera model the frames are made through, when the source itself knows it (the
+    // synthetic camera renders through one); a real device must be calibrated instead.
+    virtual std::optional<CameraModel> knownModel() const { return std::nullopt; }
 
     SourceState state() const { return state_; }
     const std::string& message() const { return message_; }
@@ -117,6 +121,7 @@ class SyntheticCameraSource final : public FrameSource {
     void close() override;
     bool read(Frame& frame) override;
     std::string describe() const override;
+    std::optional<CameraModel> knownModel() const override { return renderer_.camera(); }
 
     Scene& scene() { return scene_; }
     const Scene& scene() const { return scene_; }

@@ -1,0 +1,62 @@
+// The simulated cell as the loop's environment: the physics of CellWorld (the claw takes or
+// misses the fruit, the bins fill) answered to the loop's move events, the table fed in batches
+// for a run, and the truth behind each detection. It changes the scene the synthetic camera
+// renders; the loop sees the result only through that camera, as on a real cell.
+#pragma once
+
+#include "cell/CellEnvironment.h"
+#include "cell/CellWorld.h"
+#include "core/CameraModel.h"
+#include "core/vision/SyntheticScene.h"
+
+#include <deque>
+#include <memory>
+
+namespace sorter {
+
+class SimulatedServoController;
+struct LoopConfig;
+
+class CellSimulation final : public CellEnvironment {
+  public:
+    // `config` is the loop's own (it outlives this object and changes only in the loop's
+    // thread); `scene` is the synthetic camera's, which it renders; `servos` the simulated arm.
+    CellSimulation(const LoopConfig& config, Scene& scene, const CameraModel& camera,
+                   SimulatedServoController* servos, const ClawModel& claw, std::uint64_t seed);
+    ~CellSimulation() override;
+
+    bool knowsTruth() const override { return true; }
+    bool followController(ServoController* servos) override;
+    void setCell(const CellLayout& layout, const PickPlaceConfig& pick) override;
+
+    void stepFinished(StepKind kind) override;
+    // The simulated arm runs on a scaled clock: its moves count at their planned length.
+    double moveSeconds(const MoveResult& r) const override { return r.plannedMs / 1000.0; }
+    CycleOutcome takeCycle() override;
+    std::optional<bool> stillOnTable(int fruitId, const CycleOutcome& c) const override;
+    FruitIdentity identify(const Eigen::Vector3d& tableMm, double radiusMm) const override;
+    bool returnHeld() override;
+
+    int addFruit(int count) override;
+    bool refill() override;
+    bool clearLeftovers(TargetPicker& picker) override;
+    bool runOver() const override;
+
+    std::optional<CellSnapshot> snapshot() const override;
+    std::optional<CellLayout> layout() const override { return world_.layout(); }
+
+  private:
+    SceneSpec placementSpec() const; // within the arm's working area, clear of the bins
+
+    const LoopConfig& config_;
+    Scene& scene_;
+    CameraModel camera_;
+    SimulatedServoController* servos_;
+    CellWorld world_;
+    CycleOutcome cycle_{true, false, -1};
+    int introduced_ = 0;
+    bool classesPlanned_ = false;
+    std::deque<int> pendingClasses_; // the run's fruit still to come, by class
+};
+
+} // namespace sorter
