@@ -19,11 +19,8 @@ void registerCalibrationMetaTypes() {
     qRegisterMetaType<TableOutcome>();
 }
 
-CalibrationWorker::CalibrationWorker(std::unique_ptr<FrameSource> source, bool awaitGrant,
-                                     QObject* parent)
-    : QObject(parent), source_(std::move(source)), granted_(!awaitGrant) {
-    if (awaitGrant)
-        refusal_ = tr("waiting for the sorting loop to hand over the camera...");
+CalibrationWorker::CalibrationWorker(std::unique_ptr<FrameSource> source, QObject* parent)
+    : QObject(parent), source_(std::move(source)) {
     registerCalibrationMetaTypes();
     description_ = QString::fromStdString(source_->describe());
     simulated_ = dynamic_cast<SimulatedBoardCamera*>(source_.get()) != nullptr;
@@ -31,20 +28,11 @@ CalibrationWorker::CalibrationWorker(std::unique_ptr<FrameSource> source, bool a
 }
 
 CalibrationWorker::~CalibrationWorker() {
-    source_->close(); // a device is free for the loop again
-}
-
-void CalibrationWorker::grant(bool granted, const QString& why) {
-    granted_ = granted;
-    refusal_ = why;
+    source_->close(); // a video or folder; the shared line camera stays open for the loop
 }
 
 BoardFrame CalibrationWorker::read(const BoardSpec& board) {
     BoardFrame f;
-    if (!granted_) {
-        f.error = refusal_;
-        return f;
-    }
     if (source_->state() != SourceState::Open && !source_->open()) {
         f.error = tr("camera: %1; check the device or path in Connection, or close whatever "
                      "else uses it")

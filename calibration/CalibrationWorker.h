@@ -63,10 +63,10 @@ class CalibrationWorker : public QObject {
   public:
     static constexpr double kStillPx = 1.0;
 
-    // `source` is owned; it is opened on the first grab (and again after a failure). With
-    // `awaitGrant` it is not opened before grant(true): a device another object must let go of.
-    explicit CalibrationWorker(std::unique_ptr<FrameSource> source, bool awaitGrant = false,
-                               QObject* parent = nullptr);
+    // `source` is owned; it is opened on the first grab (and again after a failure). The line's
+    // camera comes as a client of the cell's camera service, which may refuse it (the loop
+    // sorts), saying so.
+    explicit CalibrationWorker(std::unique_ptr<FrameSource> source, QObject* parent = nullptr);
     ~CalibrationWorker() override;
 
     // Fixed at construction: safe from any thread.
@@ -77,8 +77,6 @@ class CalibrationWorker : public QObject {
     void cancel(quint64 upTo = ~quint64(0)) { cancelledUpTo_.store(upTo); }
 
   public slots:
-    // The camera may be opened now (or, refused, why not).
-    void grant(bool granted, const QString& why);
     void grab(const sorter::BoardSpec& board);
     void calibrate(const sorter::CalibrationJob& job);
     void findTable(const sorter::TableJob& job);
@@ -96,8 +94,6 @@ class CalibrationWorker : public QObject {
     QString description_;
     bool simulated_ = false, photographs_ = false;
     std::atomic<quint64> cancelledUpTo_{0};
-    bool granted_ = true;
-    QString refusal_;
     Frame frame_;
     cv::Mat lastGrey_;
     std::vector<cv::Point2f> lastCorners_;

@@ -6,6 +6,7 @@
 #include "cell/CellSimulation.h"
 #include "cell/JogSolver.h"
 #include "cell/SortingLoop.h"
+#include "io/CameraService.h"
 #include "io/FrameSource.h"
 #include "servo/ssc32/SimulatedServoController.h"
 
@@ -36,7 +37,8 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     scene.seed = setup.seed;
     auto source = std::make_unique<SyntheticCameraSource>(setup.camera, scene);
     Scene& rendered = source->scene(); // the simulation changes what the camera renders
-    loop_ = new SortingLoop(config_, std::move(source), first);
+    camera_ = CameraService::create(std::move(source));
+    loop_ = new SortingLoop(config_, camera_, first);
     loop_->setEnvironment(std::make_unique<CellSimulation>(
         loop_->config(), rendered, setup.camera, simulated_, ClawModel{}, setup.worldSeed));
     loop_->addFruit(setup.initialFruit);
@@ -285,23 +287,30 @@ void Cell::grabFrame() {
     toLoop([l = loop_] { l->grabLiveFrame(); });
 }
 
-void Cell::lendCamera(bool lend) {
-    toLoop([l = loop_, lend] { l->lendCamera(lend); });
+bool Cell::cameraShared() const {
+    return camera_->clients() > 0;
 }
 
-bool Cell::cameraLent() const {
-    return loop_->cameraLent();
+std::unique_ptr<FrameSource> Cell::shareCamera() {
+    return camera_->share();
 }
 
 CalibrationWorker* Cell::newCalibrationWorker(QString* why) {
     using Camera = SourceSettings::Camera;
     std::unique_ptr<FrameSource> source;
-    const bool device = sources_.camera == Camera::Device;
     switch (sources_.camera) {
     case Camera::Synthetic:
         source = std::make_unique<SimulatedBoardCamera>(setup_.camera);
         break;
     case Camera::Device:
+        // The one the loop reads, through the service (which refuses it while the loop sorts).
+        if (!atRest(loop_->state())) {
+            if (why)
+                *why = tr("stop sorting first: the calibration wizard needs the camera");
+            return nullptr;
+        }
+        source = camera_->share();
+        break;
     case Camera::VideoFile:
         source = std::make_unique<VideoCaptureSource>(sources_.cameraPath.toStdString(),
                                                       sources_.controls);
@@ -310,35 +319,8 @@ CalibrationWorker* Cell::newCalibrationWorker(QString* why) {
         source = std::make_unique<ImageFolderSource>(sources_.cameraPath.toStdString());
         break;
     }
-    if (device && !atRest(loop_->state())) {
-        if (why)
-            *why = tr("stop sorting first: the calibration wizard needs the camera");
-        return nullptr;
-    }
-    auto* worker = new CalibrationWorker(std::move(source), device);
+    auto* worker = new CalibrationWorker(std::move(source));
     worker->moveToThread(calibrationThread_.get());
-    if (device) {
-        // The loop closes the device and only then lets the worker open it; if the loop has
-        // begun sorting meanwhile, the wizard says so instead. The device goes back to the loop
-        // when this worker, having closed it, goes (and only if this worker had it).
-        // The answer reaches the worker through a signal: Qt drops it if the worker has gone.
-        auto lent = std::make_shared<bool>(false); // touched in the loop's thread only
-        const quint64 token = ++lendToken_;
-        connect(this, &Cell::cameraLendAnswered, worker, [worker, token](quint64 t, bool ok) {
-            if (t == token)
-                worker->grant(ok, ok ? QString()
-                                     : tr("the loop began sorting and keeps the camera: stop "
-                                          "it, then close and reopen the wizard"));
-        });
-        toLoop([this, l = loop_, lent, token] {
-            *lent = l->lendCamera(true);
-            emit cameraLendAnswered(token, *lent);
-        });
-        connect(worker, &QObject::destroyed, loop_, [l = loop_, lent] {
-            if (*lent)
-                l->lendCamera(false);
-        });
-    }
     return worker;
 }
 

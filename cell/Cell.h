@@ -20,6 +20,9 @@ class QTimer;
 
 namespace sorter {
 
+class CameraService;
+class FrameSource;
+
 class CalibrationWorker;
 class JogSolver;
 class SimulatedServoController;
@@ -53,7 +56,9 @@ class Cell : public QObject {
     ServoPulses servoPulses() const; // the last pulses known to be generated
     SortStatistics statistics() const;
     bool simulatedController() const { return simulated_ != nullptr; }
-    bool cameraLent() const;
+    // The calibration wizard (or another client of shareCamera()) reads the camera: the live view
+    // waits and the loop does not start.
+    bool cameraShared() const;
     const SourceSettings& sources() const { return sources_; }
     const LoopConfig& config() const { return config_; }
     const CellFile& cellFile() const { return cellFile_; }
@@ -67,9 +72,12 @@ class Cell : public QObject {
     std::optional<CellSnapshot> simulationSnapshot() const;
 
     // A calibration worker, in the calibration thread, over the camera now chosen: the
-    // simulation's board camera, the same video or folder, or the line's camera device (lent by
-    // the loop until the worker goes). Null, with the reason, when the loop cannot lend it.
+    // simulation's board camera, the same video or folder, or the line's camera device (read
+    // through the cell's camera service). Null, with the reason, while the loop sorts.
     CalibrationWorker* newCalibrationWorker(QString* why);
+    // The cell's camera as a frame source for another thread (the calibration worker's, for a
+    // device): refused while the loop sorts; while it exists the loop does not start.
+    std::unique_ptr<FrameSource> shareCamera();
 
   public slots:
     // Connects the controller and takes a first frame for the view.
@@ -95,9 +103,6 @@ class Cell : public QObject {
     void setCameraModel(const sorter::CameraModel& camera);
     void setFruitKind(sorter::FruitKind kind);
     void grabFrame(); // one frame for the view now
-    // The camera for calibration: closed and left alone while lent (no view, no start); lent
-    // only at rest, given back when every borrower has. cameraLent() says whether it is.
-    void lendCamera(bool lend);
 
   public:
     // Another camera or controller, only at rest. Empty, or why it was refused (nothing changed
@@ -126,8 +131,6 @@ class Cell : public QObject {
     void sourcesApplied(const sorter::SourceSettings& sources);
     void cellApplied(const sorter::CellFile& cell);
     void cellRefused(const QString& why);
-    // From the loop's thread: whether the camera lend `token` was granted.
-    void cameraLendAnswered(quint64 token, bool granted);
 
   private:
     ControllerSpec controllerSpec(bool simulated, const QString& port, int baud,
@@ -149,12 +152,12 @@ class Cell : public QObject {
     std::atomic<ServoController*> servos_{nullptr};
     QList<ServoController*> retired_;               // replaced controllers, deleted with the cell
     SimulatedServoController* simulated_ = nullptr; // the same, when it is the simulation
+    std::shared_ptr<CameraService> camera_;         // the loop reads it in loopThread_
     SortingLoop* loop_ = nullptr;                   // in loopThread_
     JogSolver* jogSolver_ = nullptr;                // in loopThread_
     QTimer* armTimer_ = nullptr;
     QList<QMetaObject::Connection> servoConnections_;
     quint64 jogId_ = quint64(1) << 40; // distinct from the loop's move ids
-    mutable std::atomic<quint64> lendToken_{0};
     LoopState shownState_ = LoopState::Idle;
     bool autoStarted_ = false, firstController_ = true;
 };

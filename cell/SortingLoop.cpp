@@ -6,6 +6,7 @@
 
 #include <QMetaObject>
 #include <QMutexLocker>
+#include <QScopeGuard>
 
 #include <opencv2/imgproc.hpp>
 
@@ -78,7 +79,7 @@ void registerLoopMetaTypes() {
     qRegisterMetaType<CameraModel>();
 }
 
-SortingLoop::SortingLoop(const LoopConfig& config, std::unique_ptr<FrameSource> camera,
+SortingLoop::SortingLoop(const LoopConfig& config, std::shared_ptr<CameraService> camera,
                          ServoController* servos, QObject* parent)
     : QObject(parent), config_(config), camera_(std::move(camera)), servos_(servos),
       env_(std::make_unique<CellEnvironment>()), detector_(CameraModel::paper(), config.detector),
@@ -107,6 +108,8 @@ SortStatistics SortingLoop::statistics() const {
 
 void SortingLoop::setState(LoopState s, const QString& message) {
     state_ = s;
+    if (atRest(s))
+        camera_->endExclusive(); // the wizard may read it again
     emit stateChanged(s, message);
     if (!message.isEmpty())
         log(s == LoopState::Faulted || s == LoopState::EStopped ? LogLevel::Error : LogLevel::Info,
@@ -141,11 +144,16 @@ void SortingLoop::start() {
             QStringLiteral("start refused: the loop is %1").arg(QLatin1String(loopStateName(s))));
         return;
     }
-    if (cameraLent_.load()) {
-        log(LogLevel::Warning, QStringLiteral("start refused: the calibration wizard has the "
-                                              "camera; finish or close it first"));
+    std::string busy;
+    if (!camera_->beginExclusive(&busy)) {
+        log(LogLevel::Warning, QStringLiteral("start refused: %1").arg(busy.c_str()));
         return;
     }
+    bool started = false; // a refusal below gives the camera back
+    const auto giveBack = qScopeGuard([&] {
+        if (!started)
+            camera_->endExclusive();
+    });
     if (!detector_.camera().metric) {
         log(LogLevel::Error,
             QStringLiteral("start refused: the camera is not calibrated, so fruit can be neither "
@@ -170,6 +178,7 @@ void SortingLoop::start() {
         return;
     }
     stopRequested_ = pauseRequested_ = false;
+    started = true;
     beginCycle();
 }
 
@@ -274,7 +283,7 @@ void SortingLoop::setCamera(FrameSource* camera) {
         return;
     }
     setEnvironment(nullptr); // the simulated cell was what the old camera showed
-    camera_ = std::move(owned);
+    camera_->replace(std::move(owned));
     forgetEmptyTable(); // another camera sees another table
     if (const std::optional<CameraModel> known = camera_->knownModel()) {
         detector_.setCamera(*known);
@@ -287,11 +296,7 @@ void SortingLoop::setCamera(FrameSource* camera) {
                            "be sorted until it is (Calibrate camera..., or load a calibration)"));
     }
     lastDetections_.clear();
-    if (cameraLent_.load())
-        log(LogLevel::Info, QStringLiteral("camera: %1, opened when the calibration wizard "
-                                           "gives the camera back")
-                                .arg(QString::fromStdString(camera_->describe())));
-    else if (!openCamera())
+    if (!openCamera())
         log(LogLevel::Error, QStringLiteral("camera: %1; check the device or path")
                                  .arg(QString::fromStdString(camera_->message())));
     if (state() == LoopState::Faulted)
@@ -451,33 +456,15 @@ void SortingLoop::publishFrame(const std::vector<Detection>& detections, int tar
     emit liveFrame(f);
 }
 
-bool SortingLoop::lendCamera(bool lend) {
-    if (lend) {
-        if (lends_ == 0 && !atRest(state())) {
-            log(LogLevel::Warning, QStringLiteral("the camera stays with the loop while it "
-                                                  "sorts: stop it to calibrate"));
-            return false;
-        }
-        if (lends_++ == 0) {
-            camera_->close();
-            cameraLent_.store(true);
-            log(LogLevel::Info, QStringLiteral("camera lent to the calibration wizard"));
-        }
-        return true;
-    }
-    // Back only when the last borrower has given it back (a closed wizard's worker may go after
-    // the next wizard has borrowed it).
-    if (lends_ == 0 || --lends_ > 0)
-        return false;
-    cameraLent_.store(false);
-    log(LogLevel::Info, QStringLiteral("camera back from the calibration wizard"));
-    grabLiveFrame();
-    return true;
-}
-
 void SortingLoop::grabLiveFrame() {
     startLive(); // the view runs at the camera's rate from the first frame on
-    if (cameraLent_.load())
+    if (const bool shared = cameraShared(); shared != shownShared_) {
+        shownShared_ = shared;
+        log(LogLevel::Info, shared ? QStringLiteral("the calibration wizard reads the camera; "
+                                                    "the live view waits")
+                                   : QStringLiteral("camera back from the calibration wizard"));
+    }
+    if (shownShared_)
         return;
     if (camera_->state() != SourceState::Open && !openCamera())
         return;

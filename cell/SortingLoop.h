@@ -10,7 +10,7 @@
 #include "cell/CellTypes.h"
 #include "cell/TargetPicker.h"
 #include "core/vision/EmptyTableLearner.h"
-#include "io/FrameSource.h"
+#include "io/CameraService.h"
 #include "servo/ServoController.h"
 
 #include <QElapsedTimer>
@@ -28,8 +28,9 @@ namespace sorter {
 class SortingLoop : public QObject {
     Q_OBJECT
   public:
-    // `servos` lives in its own thread (or this one) and outlives the loop. `camera` is owned.
-    SortingLoop(const LoopConfig& config, std::unique_ptr<FrameSource> camera,
+    // `servos` lives in its own thread (or this one) and outlives the loop. `camera` is the
+    // cell's camera service (shared with the calibration wizard's clients).
+    SortingLoop(const LoopConfig& config, std::shared_ptr<CameraService> camera,
                 ServoController* servos, QObject* parent = nullptr);
     ~SortingLoop() override;
 
@@ -62,9 +63,9 @@ class SortingLoop : public QObject {
     // Simulation: the fruit of the batches to come (a profile change).
     void setFruitKind(sorter::FruitKind kind);
     void grabLiveFrame(); // one frame for the view now
-    // Another camera (owned from now on) or controller, while at rest (atRest()). Another camera
-    // ends the simulation of the cell's physics (it rendered the simulated table), and so does a
-    // controller the environment cannot follow.
+    // Another camera (the service's source from now on) or controller, while at rest (atRest()).
+    // Another camera ends the simulation of the cell's physics (it rendered the simulated table),
+    // and so does a controller the environment cannot follow.
     void setCamera(sorter::FrameSource* camera);
     // (False, changing nothing, when not at rest.)
     bool setServos(sorter::ServoController* servos);
@@ -72,11 +73,9 @@ class SortingLoop : public QObject {
     // gives the loop a controller built on the same servo map right after. Places given up are
     // tried again with the new arm (and counted again). False, changing nothing, when not at rest.
     bool setCell(const sorter::CellFile& cell);
-    // The camera device for the calibration wizard: closed and left alone (no live view, no
-    // start) while lent; reopened when every borrower has given it back. Lent only while Idle,
-    // Faulted or E-stopped: true if this call lent it (or gave the last lend back).
-    bool lendCamera(bool lend);
-    bool cameraLent() const { return cameraLent_.load(); }
+    // The calibration wizard reads the camera through the service: while it does, the live view
+    // waits and the loop does not start.
+    bool cameraShared() const { return camera_->clients() > 0; }
     // Simulation: put `count` more fruit on the table (nothing on a real cell).
     void addFruit(int count);
 
@@ -130,7 +129,7 @@ class SortingLoop : public QObject {
     bool refill(); // the environment's next batch, shown
 
     LoopConfig config_;
-    std::unique_ptr<FrameSource> camera_;
+    std::shared_ptr<CameraService> camera_;
     ServoController* servos_;
     std::unique_ptr<CellEnvironment> env_; // after camera_: it may refer to the camera's scene
     Detector detector_;
@@ -143,8 +142,7 @@ class SortingLoop : public QObject {
     QTimer* liveTimer_ = nullptr;
 
     std::atomic<LoopState> state_{LoopState::Idle};
-    std::atomic<bool> cameraLent_{false};
-    int lends_ = 0; // borrowers holding the camera (this thread only)
+    bool shownShared_ = false; // the log said the wizard has the camera
     bool pauseRequested_ = false, stopRequested_ = false, singleStep_ = false;
     std::optional<Target> current_;
     std::optional<Pending> pending_;

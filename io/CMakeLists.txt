@@ -5,6 +5,7 @@ add_library(sorter_io STATIC
   GradeTableFile.h GradeTableFile.cpp
   CalibrationFile.h CalibrationFile.cpp
   CameraControls.h CameraControls.cpp
+  CameraService.h CameraService.cpp
   FrameSource.h FrameSource.cpp
   ProfileFile.h ProfileFile.cpp
   CellFile.h CellFile.cpp

@@ -107,18 +107,22 @@ class TestCell : public QObject {
     void stepSortsOneFruitAndPauseHolds();
     void statisticsFollowThePapersTable();
     void jogSolverAnswersFromItsThread();
-    void aLentCameraStopsTheLoopUntilItComesBack();
+    void aSharedCameraStopsTheLoopUntilItIsBack();
 };
 
-void TestCell::aLentCameraStopsTheLoopUntilItComesBack() {
-    // The calibration wizard borrows the line's camera: the loop shows no frame and will not
-    // start while it is lent, and carries on when it comes back.
+void TestCell::aSharedCameraStopsTheLoopUntilItIsBack() {
+    // The calibration wizard reads the line's camera through the cell's camera service: the loop
+    // shows no frame and will not start while it does, and carries on when it is done.
     Rig cell(2, 5);
     QVERIFY(cell.waitServo(ServoState::Enabled));
     QSignalSpy frames(cell.cell.get(), &sorter::Cell::liveFrame);
     QSignalSpy logs(cell.cell.get(), &sorter::Cell::logMessage);
-    cell.cell->lendCamera(true);
-    QTRY_VERIFY(cell.cell->cameraLent());
+    std::unique_ptr<sorter::FrameSource> wizard = cell.cell->shareCamera();
+    QVERIFY(cell.cell->cameraShared());
+    QVERIFY(wizard->open());
+    sorter::Frame frame;
+    QVERIFY(wizard->read(frame)); // the loop's own camera, at rest: the wizard sees the table
+    QVERIFY(!frame.bgr.empty());
     cell.cell->grabFrame();
     cell.cell->start();
     QTest::qWait(300);
@@ -129,30 +133,35 @@ void TestCell::aLentCameraStopsTheLoopUntilItComesBack() {
         refused |=
             args.at(1).toString().contains(QLatin1String("calibration wizard has the camera"));
     QVERIFY(refused);
-    // A second borrower (a new wizard while the old one's worker has not gone yet): the first
-    // one's return leaves the camera lent.
-    cell.cell->lendCamera(true);
-    cell.cell->lendCamera(false);
+    // A second client (a new wizard while the old one's worker has not gone yet): the first
+    // one's going leaves the camera shared.
+    std::unique_ptr<sorter::FrameSource> second = cell.cell->shareCamera();
+    wizard.reset();
     cell.cell->grabFrame();
     QTest::qWait(200);
-    QVERIFY(cell.cell->cameraLent());
+    QVERIFY(cell.cell->cameraShared());
     QCOMPARE(frames.count(), 0);
-    cell.cell->lendCamera(false); // back, with a frame at once
+    second.reset(); // back, with a frame at once
+    cell.cell->grabFrame();
     QTRY_VERIFY(frames.count() >= 1);
-    QVERIFY(!cell.cell->cameraLent());
-    cell.cell->start();
-    // Not while it sorts: asked in the loop's thread as it starts picking.
-    bool asked = false;
+    QVERIFY(!cell.cell->cameraShared());
+    // Not while it sorts: a client made as it starts picking is refused, saying why, and the
+    // sort goes on.
+    std::unique_ptr<sorter::FrameSource> late;
+    bool lateOpened = true;
     connect(cell.cell.get(), &sorter::Cell::loopStateChanged, this, [&](LoopState st) {
-        if (st == LoopState::Picking && !asked) {
-            asked = true;
-            cell.cell->lendCamera(true); // reaches the loop while it picks: refused there
+        if (st == LoopState::Picking && !late) {
+            late = cell.cell->shareCamera();
+            lateOpened = late->open();
         }
     });
     cell.cell->start();
-    QTRY_VERIFY_WITH_TIMEOUT(asked, scaledMs(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(late != nullptr, scaledMs(10000));
+    QVERIFY(!lateOpened);
+    QVERIFY2(late->message().find("stop it to calibrate") != std::string::npos,
+             late->message().c_str());
     QTRY_VERIFY_WITH_TIMEOUT(cell.cycles->count() >= 1, scaledMs(30000));
-    QVERIFY(!cell.cell->cameraLent());
+    late.reset();
 }
 
 void TestCell::jogSolverAnswersFromItsThread() {

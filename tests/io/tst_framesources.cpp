@@ -1,6 +1,7 @@
 // Frame sources: image folders in order and looped, video files to their end and reopened, cameras
 // that are not there, and the synthetic camera with a scene that changes.
 #include "io/CameraControls.h"
+#include "io/CameraService.h"
 #include "io/FrameSource.h"
 #include "io/ImageFile.h"
 #include "io/InputFile.h"
@@ -127,6 +128,7 @@ class TestFrameSources : public QObject {
     void aNodeThatIsNotV4l2IsReportedNotLocked();
     void imagesAreReadOnlyFromRegularCompleteFilesOfSaneSize();
     void aVideoThatIsNoFileIsRefusedWithoutProbingCameras();
+    void cameraServiceSharesOneDeviceAndSortingHasItAlone();
 };
 
 void TestFrameSources::imageFolderPlaysInNameOrderAndLoops() {
@@ -430,6 +432,76 @@ void TestFrameSources::aVideoThatIsNoFileIsRefusedWithoutProbingCameras() {
     QVERIFY(!missing.open());
     QVERIFY2(missing.message().find("No such file or directory") != std::string::npos,
              missing.message().c_str());
+}
+
+void TestFrameSources::cameraServiceSharesOneDeviceAndSortingHasItAlone() {
+    // One source, read by its owner and by a client in turn (the frames come from the same
+    // sequence, so nobody opened a second device); sorting and a client exclude each other.
+    QTemporaryDir dir;
+    for (int i = 0; i < 4; ++i)
+        QCOMPARE(writeImageAtomically(dir.filePath(QStringLiteral("f%1.png").arg(i)).toStdString(),
+                                      numbered(i)),
+                 std::string());
+    std::shared_ptr<CameraService> camera =
+        CameraService::create(std::make_unique<ImageFolderSource>(dir.path().toStdString()));
+    QVERIFY(camera->open());
+    Frame f;
+    QVERIFY(camera->read(f));
+    QCOMPARE(int(f.bgr.at<cv::Vec3b>(0, 0)[0]), 0);
+
+    std::unique_ptr<FrameSource> client = camera->share();
+    QCOMPARE(camera->clients(), 1);
+    QVERIFY(client->describe() == camera->describe());
+    QVERIFY(client->open());
+    QVERIFY(client->read(f));
+    QCOMPARE(int(f.bgr.at<cv::Vec3b>(0, 0)[0]), 1); // the next frame of the same source
+    client->close();
+    QCOMPARE(camera->state(), SourceState::Open); // a client's close leaves it to the owner
+    QVERIFY(camera->read(f));
+    QCOMPARE(int(f.bgr.at<cv::Vec3b>(0, 0)[0]), 2);
+
+    // While a client is attached, sorting is refused with the reason.
+    std::string why;
+    QVERIFY(!camera->beginExclusive(&why));
+    QVERIFY2(why.find("calibration wizard") != std::string::npos, why.c_str());
+    QVERIFY(!camera->exclusive());
+    client.reset();
+    QCOMPARE(camera->clients(), 0);
+    QVERIFY(camera->beginExclusive(&why));
+
+    // While sorting, a client is refused, saying so, and reads nothing.
+    client = camera->share();
+    QVERIFY(!client->open());
+    QCOMPARE(client->state(), SourceState::Failed);
+    QVERIFY2(client->message().find("stop it to calibrate") != std::string::npos,
+             client->message().c_str());
+    QVERIFY(!client->read(f));
+    QVERIFY(camera->read(f)); // the owner still reads
+    QCOMPARE(int(f.bgr.at<cv::Vec3b>(0, 0)[0]), 3);
+    camera->endExclusive();
+    QVERIFY(client->open());
+    QVERIFY(client->read(f));
+
+    // Another camera: the old clients are refused (made for the old one); new ones read it.
+    QTemporaryDir other;
+    QCOMPARE(
+        writeImageAtomically(other.filePath(QStringLiteral("g.png")).toStdString(), numbered(9)),
+        std::string());
+    camera->replace(std::make_unique<ImageFolderSource>(other.path().toStdString()));
+    QVERIFY(!client->read(f));
+    QVERIFY2(client->message().find("camera was changed") != std::string::npos,
+             client->message().c_str());
+    std::unique_ptr<FrameSource> fresh = camera->share();
+    QVERIFY(fresh->open());
+    QVERIFY(fresh->read(f));
+    QCOMPARE(int(f.bgr.at<cv::Vec3b>(0, 0)[0]), 9);
+    // A client outlives nothing it needs: the service stays until the last one goes.
+    std::weak_ptr<CameraService> weak = camera;
+    camera.reset();
+    QVERIFY(fresh->read(f));
+    client.reset();
+    fresh.reset();
+    QVERIFY(weak.expired());
 }
 
 QTEST_GUILESS_MAIN(TestFrameSources)
