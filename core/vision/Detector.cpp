@@ -453,9 +453,7 @@ Detection& Detector::outSlot(std::vector<Detection>& out, std::size_t& used) {
     return out[used++];
 }
 
-std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out,
-                                 std::size_t& used) {
-    timings_ = {};
+std::string Detector::checkFrame(const cv::Mat& bgr) const {
     if (bgr.empty())
         return "the frame is empty (no image data)";
     if (bgr.type() != CV_8UC3)
@@ -466,6 +464,14 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         return "the frame is too small (at least 64 x 48 px)";
     if (const std::string bad = config_.validate(); !bad.empty())
         return "detector settings: " + bad;
+    return {};
+}
+
+std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out,
+                                 std::size_t& used) {
+    timings_ = {};
+    if (const std::string bad = checkFrame(bgr); !bad.empty())
+        return bad;
     if (const std::string bad = prepareCamera(bgr.size()); !bad.empty())
         return bad;
 
@@ -488,6 +494,34 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     validFull_ = cv::Rect(valid_.x * factor, valid_.y * factor, valid_.width * factor,
                           valid_.height * factor) &
                  cv::Rect(0, 0, bgr.cols, bgr.rows);
+    fitTableColours(bgr, factor);
+    usedBackground_ = useBackground_ && background_.size() == bgr.size();
+    if (usedBackground_)
+        backgroundFeature(*pool_, bgr, background_, factor, valid_, feature_);
+    else
+        colourFeature(*pool_, bgr, factor, table_, valid_, feature_);
+    timings_.featureMs = msSince(t);
+
+    const cv::Mat& raw = filterFeature();
+    timings_.medianMs = msSince(t);
+    const double thresholdRaw = segment(raw, t);
+    timings_.segmentMs = msSince(t);
+
+    // Blobs: the mask's 8-connected regions. Their holes (highlight, calyx) are filled at full
+    // resolution, in each blob's own rectangle; flooding the whole table here would cost more
+    // than all the rest.
+    const int regionCount = regions::findComponents(mask_, components_, runs_);
+    timings_.contoursMs = msSince(t);
+    updateFruitColourCells();
+    if (regionCount > 0)
+        measureBlobs(bgr, thresholdRaw, out, used);
+    timings_.measureMs = msSince(t);
+    timings_.totalMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return {};
+}
+
+void Detector::fitTableColours(const cv::Mat& bgr, int factor) {
     {
         const int ring = std::max(2, std::min(valid_.width, valid_.height) / 12);
         const double ringArea = 2.0 * ring * (valid_.width + valid_.height);
@@ -507,14 +541,9 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         }
         table_.fit(tableSamples_.data(), tableSamples_.size() / 3);
     }
-    usedBackground_ = useBackground_ && background_.size() == bgr.size();
-    if (usedBackground_)
-        backgroundFeature(*pool_, bgr, background_, factor, valid_, feature_);
-    else
-        colourFeature(*pool_, bgr, factor, table_, valid_, feature_);
-    timings_.featureMs = msSince(t);
+}
 
-    const cv::Mat* raw = &feature_;
+const cv::Mat& Detector::filterFeature() {
     if (config_.medianAperture > 0) {
         if (config_.medianAperture == 3) {
             // Ours, in the pool: OpenCV's runs on its own threads, which then spin against ours.
@@ -528,9 +557,12 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         } else {
             cv::medianBlur(feature_, filtered_, config_.medianAperture);
         }
-        raw = &filtered_;
+        return filtered_;
     }
-    timings_.medianMs = msSince(t);
+    return feature_;
+}
+
+double Detector::segment(const cv::Mat& raw, std::chrono::steady_clock::time_point& t) {
 
     // Otsu on the (equalised) feature, gated by the chroma floor on the raw feature. The
     // full-resolution threshold sits midway between fruit and table in raw chroma, which keeps
@@ -539,11 +571,11 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     // both means follow from one histogram of the raw feature.
     const double floorRaw = config_.minColourDistance * TableColourModel::kFeatureScale;
     double fruitMean = 0, tableMean = 0;
-    mask_.create(raw->size(), CV_8U);
+    mask_.create(raw.size(), CV_8U);
     if (config_.equalization != Equalization::Clahe) {
-        std::array<double, 256>& hist = histogram(*pool_, *raw, histChunks_);
+        std::array<double, 256>& hist = histogram(*pool_, raw, histChunks_);
         // Outside the picture the feature is 0 by decree, not table: not counted.
-        hist[0] = std::max(0.0, hist[0] - (double(raw->total()) - double(valid_.area())));
+        hist[0] = std::max(0.0, hist[0] - (double(raw.total()) - double(valid_.area())));
         std::array<uchar, 256> table{};
         for (int v = 0; v < 256; ++v)
             table[v] = uchar(v);
@@ -570,15 +602,15 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         bool isThreshold = true;
         for (int v = 0; v < 256; ++v)
             isThreshold = isThreshold && (fruit[v] != 0) == (v >= level);
-        forRowChunks(*pool_, raw->rows, [&](int, int begin, int end) {
+        forRowChunks(*pool_, raw.rows, [&](int, int begin, int end) {
             for (int y = begin; y < end; ++y) {
-                const uchar* r = raw->ptr<uchar>(y);
+                const uchar* r = raw.ptr<uchar>(y);
                 uchar* m = mask_.ptr<uchar>(y);
                 if (isThreshold)
-                    for (int x = 0; x < raw->cols; ++x)
+                    for (int x = 0; x < raw.cols; ++x)
                         m[x] = r[x] >= level ? 255 : 0;
                 else
-                    for (int x = 0; x < raw->cols; ++x)
+                    for (int x = 0; x < raw.cols; ++x)
                         m[x] = fruit[r[x]];
             }
         });
@@ -586,15 +618,15 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         // Local equalisation: through OpenCV, which allocates for it.
         if (!clahe_)
             clahe_ = cv::createCLAHE(2.0, cv::Size(8, 8));
-        clahe_->apply(*raw, featureEq_);
+        clahe_->apply(raw, featureEq_);
         timings_.equalizeMs = msSince(t);
         const int otsu = regions::otsuLevel(histogram(*pool_, featureEq_, histChunks_));
         double nf = 0, sf = 0, nt = 0, st = 0;
-        for (int y = 0; y < raw->rows; ++y) {
-            const uchar* r = raw->ptr<uchar>(y);
+        for (int y = 0; y < raw.rows; ++y) {
+            const uchar* r = raw.ptr<uchar>(y);
             const uchar* e = featureEq_.ptr<uchar>(y);
             uchar* m = mask_.ptr<uchar>(y);
-            for (int x = 0; x < raw->cols; ++x) {
+            for (int x = 0; x < raw.cols; ++x) {
                 const bool isFruit = e[x] > otsu && r[x] > floorRaw;
                 m[x] = isFruit ? 255 : 0;
                 (isFruit ? nf : nt) += 1;
@@ -604,14 +636,10 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
         fruitMean = nf > 0 ? sf / nf : 0;
         tableMean = nt > 0 ? st / nt : 0;
     }
-    const double thresholdRaw = std::max(floorRaw, 0.5 * (fruitMean + tableMean));
-    timings_.segmentMs = msSince(t);
+    return std::max(floorRaw, 0.5 * (fruitMean + tableMean));
+}
 
-    // Blobs: the mask's 8-connected regions. Their holes (highlight, calyx) are filled at full
-    // resolution, in each blob's own rectangle; flooding the whole table here would cost more
-    // than all the rest.
-    const int regionCount = regions::findComponents(mask_, components_, runs_);
-    timings_.contoursMs = msSince(t);
+void Detector::updateFruitColourCells() {
     // Which cells of the colour cube a fruit of the profile can have: a lookup per pixel for the
     // blobs' colour checks, made again only when the profile's colours change.
     if (fruitColourCells_.empty() || fruitColourCellsFor_ != config_.colours) {
@@ -632,8 +660,12 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
                     }
         fruitColourCellsFor_ = config_.colours;
     }
+}
 
-    if (regionCount > 0) {
+void Detector::measureBlobs(const cv::Mat& bgr, double thresholdRaw, std::vector<Detection>& out,
+                            std::size_t& used) {
+    const int factor = factor_;
+    {
         // Blobs smaller than a quarter of the smallest fruit's image at this scale are noise.
         const double minDiameterWorkingPx =
             camera_.metric
@@ -684,10 +716,6 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
             slot = found; // copy-assign: into the outline buffer it has
         }
     }
-    timings_.measureMs = msSince(t);
-    timings_.totalMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return {};
 }
 
 void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const {
@@ -701,7 +729,14 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
     roi &= cv::Rect(0, 0, bgr.cols, bgr.rows);
     if (roi.empty())
         return;
+    const cv::Rect gateRect = buildGate(w, region, roi);
+    fullResolutionMask(w, bgr, roi, gateRect, thresholdRaw);
+    measureMask(w, bgr, roi);
+}
 
+cv::Rect Detector::buildGate(BlobWork& w, const regions::Component& region,
+                             const cv::Rect& roi) const {
+    const int factor = factor_;
     // Full-resolution mask of this blob. The working region is good to a working pixel and a
     // half: within a band that wide around its boundary the chroma decides; inside the band the
     // pixel is fruit (holes would be filled anyway); outside it is not this blob's (a neighbour
@@ -771,7 +806,12 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         for (int gx = 0; gx < gateRect.width; ++gx)
             g[gx] = band[gx] ? 1 : inRegion(gx, gy) ? 2 : 0;
     }
+    return gateRect;
+}
 
+void Detector::fullResolutionMask(BlobWork& w, const cv::Mat& bgr, const cv::Rect& roi,
+                                  const cv::Rect& gateRect, double thresholdRaw) const {
+    const int factor = factor_;
     regions::viewOf(w.maskBuf, w.mask, roi.size(), CV_8U);
     const int cut = int(std::floor(thresholdRaw));
     for (int y = 0; y < roi.height; ++y) {
@@ -809,7 +849,9 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         regions::median3x3(w.mask, w.filtered, 0, w.mask.rows, w.medianScratch);
         w.mask = w.filtered; // a header: each buffer keeps its role
     }
+}
 
+void Detector::measureMask(BlobWork& w, const cv::Mat& bgr, const cv::Rect& roi) const {
     // Fill holes (highlight, calyx); keep the largest region, drop specks.
     regions::fillHoles(w.mask, w.runs);
     const int regionCount = regions::findComponents(w.mask, w.components, w.runs);
@@ -844,7 +886,25 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         return;
     }
 
+    const std::uint32_t whole = wholeBlobFlag(bm, solidity, ellipticity);
+    const double shape = std::min(solidity, ellipticity);
     // Touching fruit: one inscribed circle per distance-transform peak region.
+    const int n = peakCircles(w);
+    if (n < 0) {
+        // One peak: one fruit whose outline a highlight, the calyx or the table's texture
+        // roughened, unless its shape says otherwise.
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, shape,
+                    wholeBlobFlag(bm, solidity, ellipticity, true));
+        return;
+    }
+    if (n < 2 || !assignParts(w, n)) {
+        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, shape, whole);
+        return;
+    }
+    measureParts(w, bgr, roi, n);
+}
+
+int Detector::peakCircles(BlobWork& w) const {
     regions::distanceTransform(w.mask, w.distBuf, w.dist, w.distScratch);
     double maxDist = 0;
     cv::minMaxLoc(w.dist, nullptr, &maxDist);
@@ -864,13 +924,8 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         if (n >= 2)
             break;
     }
-    if (n < 2) {
-        // One peak: one fruit whose outline a highlight, the calyx or the table's texture
-        // roughened, unless its shape says otherwise.
-        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
-                    wholeBlobFlag(bm, solidity, ellipticity, true));
-        return;
-    }
+    if (n < 2)
+        return -1;
     // One circle (x, y, radius) per peak region: its highest point.
     w.circles.assign(n, cv::Vec3f(0, 0, 0));
     for (std::size_t r = 0; r < w.runs.runs.size(); ++r) {
@@ -893,12 +948,10 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
         if (!inside)
             w.kept.push_back(c);
     }
-    n = std::min(int(w.kept.size()), 254); // part labels are bytes
-    if (n < 2) {
-        measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
-                    wholeBlobFlag(bm, solidity, ellipticity));
-        return;
-    }
+    return std::min(int(w.kept.size()), 254); // part labels are bytes
+}
+
+bool Detector::assignParts(BlobWork& w, int n) const {
     // Power diagram: each fruit pixel goes to the circle of least |p - c|^2 - r^2.
     std::array<int, 256> partArea{};
     regions::viewOf(w.partsBuf, w.parts, w.mask.size(), CV_8U);
@@ -928,12 +981,13 @@ void Detector::measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thr
     // Each part about the disc inscribed in it, or the blob is no set of touching fruit.
     for (int k = 0; k < n; ++k) {
         const double r = w.kept[std::size_t(k)][2];
-        if (partArea[std::size_t(k)] > config_.maxPartDiscRatio * std::numbers::pi * r * r) {
-            measurePart(w, bgr, w.mask, w.contour, w.mask, roi, std::min(solidity, ellipticity),
-                        wholeBlobFlag(bm, solidity, ellipticity));
-            return;
-        }
+        if (partArea[std::size_t(k)] > config_.maxPartDiscRatio * std::numbers::pi * r * r)
+            return false;
     }
+    return true;
+}
+
+void Detector::measureParts(BlobWork& w, const cv::Mat& bgr, const cv::Rect& roi, int n) const {
     for (int k = 0; k < n; ++k) {
         for (int y = 0; y < w.parts.rows; ++y) {
             const uchar* p = w.parts.ptr<uchar>(y);
@@ -1119,6 +1173,10 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
     return int(w.edges.size());
 }
 
+// The outline's RMS distance from the moment ellipse scaled to the pixel count, in units of its
+// elliptic radius.
+static double ellipseResidual(const cv::Moments& m, const std::vector<cv::Point>& contour);
+
 void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
                            const std::vector<cv::Point>& contour, const cv::Mat& blobMask,
                            const cv::Rect& roi, double solidity, std::uint32_t shapeFlags) const {
@@ -1133,9 +1191,31 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     d.centroidPx = {roi.x + m.m10 / m.m00, roi.y + m.m01 / m.m00};
     d.sensorAreaMm2 = sensorAreaMm2(d.pixels, camera_.pixelPitchXMm, camera_.pixelPitchYMm);
     d.solidity = solidity;
+    d.aspect = momentEllipse(m).aspect();
+    d.ellipseResidual = ellipseResidual(m, contour);
+    if (d.aspect > config_.maxAspect || solidity < config_.minRoundSolidity ||
+        d.ellipseResidual > config_.maxEllipseResidual)
+        d.flags |= kFlagNotRound;
+    const std::array<float, 3> towards = measureColour(d, bgr, partMask, blobMask, roi, m.m00);
+    d.flags |= shapeFlags;
+    placeOutline(d, contour, roi);
+
+    // The outline's sub-pixel edge points, undistorted, fitted by an ellipse: for a sphere that is
+    // exact, and it does not depend on where a threshold cuts the blurred edge. Where the edge
+    // cannot be measured (too few points), the ellipse of equal moments of the mask stands in.
+    std::optional<FruitMeasurement> fruit = fitEdges(w, bgr, contour, blobMask, roi, d, towards);
+    if (!fruit)
+        fruit = momentOutline(m, d);
+    applySize(d, fruit);
+    d.confidence = config_.confidence(d);
+    if (d.flags == kFlagNone && d.confidence < config_.minConfidence)
+        d.flags |= kFlagLowConfidence;
+    grade(d);
+}
+
+static double ellipseResidual(const cv::Moments& m, const std::vector<cv::Point>& contour) {
     {
         const MomentEllipse me = momentEllipse(m);
-        d.aspect = me.aspect();
         // The moment ellipse scaled to the pixel count, and the outline's elliptic radius on it.
         const double l1 = me.l1, l2 = me.l2, angle = me.angle;
         const double k = std::sqrt(m.m00 / (std::numbers::pi * 4 * std::sqrt(l1 * l2)));
@@ -1153,17 +1233,19 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
             sum += (r - 1) * (r - 1);
             ++count;
         }
-        d.ellipseResidual = count > 0 ? std::sqrt(sum / count) : 0;
+        return count > 0 ? std::sqrt(sum / count) : 0;
     }
-    if (d.aspect > config_.maxAspect || solidity < config_.minRoundSolidity ||
-        d.ellipseResidual > config_.maxEllipseResidual)
-        d.flags |= kFlagNotRound;
+}
+
+std::array<float, 3> Detector::measureColour(Detection& d, const cv::Mat& bgr,
+                                             const cv::Mat& partMask, const cv::Mat& blobMask,
+                                             const cv::Rect& roi, double pixels) const {
     // The colour direction from the table to the fruit, for the sub-pixel edges: R - B (unit)
     // where neither is measured.
     std::array<float, 3> towards{-0.70710678f, 0.0f, 0.70710678f};
     {
         // The colour of its pixels, about 1500 of them (the share of fruit colours to 1.3 %).
-        const int stride = std::max(1, int(std::sqrt(m.m00 / 1500.0)));
+        const int stride = std::max(1, int(std::sqrt(pixels / 1500.0)));
         std::array<double, 3> fruitSum{};
         int n = 0, inFruit = 0;
         for (int y = 0; y < partMask.rows; y += stride) {
@@ -1217,8 +1299,11 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                 d.flags |= kFlagNotFruit;
         }
     }
-    d.flags |= shapeFlags;
+    return towards;
+}
 
+void Detector::placeOutline(Detection& d, const std::vector<cv::Point>& contour,
+                            const cv::Rect& roi) const {
     regions::reserveFor(d.outline, contour.size());
     d.outline.resize(contour.size());
     for (std::size_t i = 0; i < contour.size(); ++i)
@@ -1233,10 +1318,13 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         box.y + box.height >= picture.y + picture.height - margin)
         d.flags |= kFlagPartial;
     d.diameterPx = 2.0 * std::sqrt(d.pixels / std::numbers::pi);
+}
 
-    // The outline's sub-pixel edge points, undistorted, fitted by an ellipse: for a sphere that is
-    // exact, and it does not depend on where a threshold cuts the blurred edge. Where the edge
-    // cannot be measured (too few points), the ellipse of equal moments of the mask stands in.
+std::optional<FruitMeasurement> Detector::fitEdges(BlobWork& w, const cv::Mat& bgr,
+                                                   const std::vector<cv::Point>& contour,
+                                                   const cv::Mat& blobMask, const cv::Rect& roi,
+                                                   const Detection& d,
+                                                   const std::array<float, 3>& towards) const {
     std::optional<FruitMeasurement> fruit;
     if (edgePoints(w, bgr, contour, blobMask, roi, d.centroidPx, towards) >= 16) {
         regions::Ellipse e = regions::fitEllipseDirect(w.edges);
@@ -1288,7 +1376,12 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
                 fruit = spheroid;
         }
     }
-    if (!fruit) {
+    return fruit;
+}
+
+std::optional<FruitMeasurement> Detector::momentOutline(const cv::Moments& m,
+                                                        const Detection& d) const {
+    {
         const MomentEllipse me = momentEllipse(m);
         const double l1 = me.l1, l2 = me.l2, angle = me.angle;
         // Semi-axes of the uniform ellipse with these second moments, scaled to the pixel count.
@@ -1307,8 +1400,11 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
             const double ex = grow * a * std::cos(t), ey = grow * b * std::sin(t);
             ellipse[i] = d.centroidPx + Eigen::Vector2d(ca * ex - sa * ey, sa * ex + ca * ey);
         }
-        fruit = measureFruitOutline(camera_, ellipse, config_.shape.mean);
+        return measureFruitOutline(camera_, ellipse, config_.shape.mean);
     }
+}
+
+void Detector::applySize(Detection& d, std::optional<FruitMeasurement> fruit) const {
     if (!camera_.metric) {
         // No scale: the outline in pixels is the measurement; sizes against the frame.
         const double shorter = std::min(validFull_.width, validFull_.height);
@@ -1329,10 +1425,6 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
         if (d.diameterMm > config_.maxDiameterMm)
             d.flags |= kFlagTooLarge;
     }
-    d.confidence = config_.confidence(d);
-    if (d.flags == kFlagNone && d.confidence < config_.minConfidence)
-        d.flags |= kFlagLowConfidence;
-    grade(d);
 }
 
 void Detector::grade(Detection& d) const {

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -208,7 +209,19 @@ class Detector {
         std::size_t used = 0;
         int blob = -1; // being measured
     };
+    // The steps of a frame, in order: checks; the table's colours from the picture's border; the
+    // colour feature (against the table, or the learned empty table) and its median; the
+    // segmentation into mask_ (returns the full-resolution threshold of the raw feature); the
+    // blobs, each measured at full resolution into `out`.
     std::string detectInto(const cv::Mat& bgr, std::vector<Detection>& out, std::size_t& used);
+    std::string checkFrame(const cv::Mat& bgr) const;
+    void fitTableColours(const cv::Mat& bgr, int factor);
+    const cv::Mat& filterFeature();
+    double segment(const cv::Mat& raw, std::chrono::steady_clock::time_point& t);
+    // Which cells of the colour cube a fruit of the profile can have (on a change of colours).
+    void updateFruitColourCells();
+    void measureBlobs(const cv::Mat& bgr, double thresholdRaw, std::vector<Detection>& out,
+                      std::size_t& used);
     // The next element of the caller's `out` to fill: an outline buffer of its own or a spare.
     Detection& outSlot(std::vector<Detection>& out, std::size_t& used);
     // Outline buffers for a table of fruit up to the largest allowed, in every thread's results
@@ -216,12 +229,46 @@ class Detector {
     void reserveOutlines();
     // Every buffer of `w` ready for a blob in a rectangle of `roi` (full resolution).
     static void prepareBlobWork(BlobWork& w, cv::Size roi, int factor);
-    // Measures working contour `blob` of contours_ into w.found.
+    // Measures working contour `blob` of contours_ into w.found: the gate from the working
+    // region, the blob's full-resolution mask through it, then its outline and shape, split into
+    // touching fruit where the shape says so.
     void measureBlob(BlobWork& w, const cv::Mat& bgr, int blob, double thresholdRaw) const;
+    // Into w.gate over the returned rectangle (working pixels): 2 inside the region, 1 in the
+    // band around its boundary where the colour decides, 0 outside.
+    cv::Rect buildGate(BlobWork& w, const regions::Component& region, const cv::Rect& roi) const;
+    // Into w.mask (over `roi`, full resolution): the gate, with the colour deciding in the band.
+    void fullResolutionMask(BlobWork& w, const cv::Mat& bgr, const cv::Rect& roi,
+                            const cv::Rect& gateRect, double thresholdRaw) const;
+    void measureMask(BlobWork& w, const cv::Mat& bgr, const cv::Rect& roi) const;
+    // The inscribed circles of the mask's distance-transform peaks into w.kept; their number,
+    // or -1 when the peaks never separate (one peak).
+    int peakCircles(BlobWork& w) const;
+    // Into w.parts: each fruit pixel to the circle of least power. False when a part is far
+    // larger than its circle's disc (no set of touching fruit).
+    bool assignParts(BlobWork& w, int n) const;
+    void measureParts(BlobWork& w, const cv::Mat& bgr, const cv::Rect& roi, int n) const;
     // `shapeFlags`: what the blob's split already found (merged, not round).
     void measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partMask,
                      const std::vector<cv::Point>& contour, const cv::Mat& blobMask,
                      const cv::Rect& roi, double solidity, std::uint32_t shapeFlags) const;
+    // The steps of measurePart. The part's colour (hue, chroma, the share of fruit colours);
+    // returns the unit direction from the table's colour to the fruit's, for the edges.
+    std::array<float, 3> measureColour(Detection& d, const cv::Mat& bgr, const cv::Mat& partMask,
+                                       const cv::Mat& blobMask, const cv::Rect& roi,
+                                       double pixels) const;
+    // The outline in frame pixels, cut by the picture's edge or not, the equivalent diameter.
+    void placeOutline(Detection& d, const std::vector<cv::Point>& contour,
+                      const cv::Rect& roi) const;
+    // The fruit from its sub-pixel edges (an ellipse, then the spheroid), when they suffice.
+    std::optional<FruitMeasurement> fitEdges(BlobWork& w, const cv::Mat& bgr,
+                                             const std::vector<cv::Point>& contour,
+                                             const cv::Mat& blobMask, const cv::Rect& roi,
+                                             const Detection& d,
+                                             const std::array<float, 3>& towards) const;
+    // The fruit from the ellipse of equal moments of the mask (where the edges do not suffice).
+    std::optional<FruitMeasurement> momentOutline(const cv::Moments& m, const Detection& d) const;
+    // Where the fruit lies and its size, and the size flags.
+    void applySize(Detection& d, std::optional<FruitMeasurement> fruit) const;
     // The flag of a suspicious blob left whole: not round when its outline is no fruit's, else
     // merged (fruit that could not be told apart).
     // `onePeak`: its distance transform has a single peak, so no split was possible.
