@@ -4,6 +4,8 @@
 #include "ui/LogPanel.h"
 
 #include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
 #include <QStandardPaths>
 
 namespace sorter::app {
@@ -52,6 +54,17 @@ ui::CellHandles CellRuntime::handles() const {
     h.profileFolders << QStringLiteral(SORTER_SOURCE_RESOURCES "/profiles") << installed
                      << QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) +
                             QStringLiteral("/profiles");
+    // "Open table..." starts in the shipped grade tables, beside the first shipped profiles
+    // folder that exists.
+    for (const QString& f : h.profileFolders) {
+        const QString grades = QDir::cleanPath(QDir(f).filePath(QStringLiteral("../grades")));
+        if (QFileInfo(grades).isDir()) {
+            h.gradeTableFolder = grades;
+            break;
+        }
+    }
+    const QString data = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
+    h.calibrationPath = data + QStringLiteral("/calibration.yaml");
     return h;
 }
 

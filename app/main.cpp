@@ -1,7 +1,9 @@
 // sorter: the operator application. With no arguments it runs the cell in simulation.
 #include "CellRuntime.h"
 #include "Settings.h"
+#include "io/CalibrationFile.h"
 #include "io/CellFile.h"
+#include "io/GradeTableFile.h"
 #include "io/ProfileFile.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/LogPanel.h"
@@ -161,11 +163,15 @@ int main(int argc, char** argv) {
             for (const auto& [name, path] : sorter::findProfiles(folders))
                 if (QString::fromStdString(name) == profile) {
                     found = true;
-                    if (!window.loadProfileFile(QString::fromStdString(path)))
+                    // Read here, before the window shows; later reads go through the cell.
+                    const sorter::Result<sorter::Profile> p = sorter::loadProfile(path);
+                    if (p)
+                        window.applyProfile(p.value());
+                    else
                         window.warnAtStart(QStringLiteral("profile"),
                                            QStringLiteral("the profile '%1' used last did not "
-                                                          "load; the defaults are in use")
-                                               .arg(profile));
+                                                          "load (%2); the defaults are in use")
+                                               .arg(profile, QString::fromStdString(p.error())));
                 }
             if (!found)
                 window.warnAtStart(QStringLiteral("profile"),
@@ -184,12 +190,19 @@ int main(int argc, char** argv) {
                                "Set it again in the Grading tab.")
                     .arg(damaged));
         const QString calibration = settings.value(QStringLiteral("calibration/path")).toString();
-        if (!calibration.isEmpty() && !window.loadCalibrationFile(calibration))
-            window.warnAtStart(QStringLiteral("calibration"),
-                               QStringLiteral("the calibration used last (%1) is not applied; "
-                                              "the camera model is the built-in one. Calibrate "
-                                              "again, or open a calibration that loads.")
-                                   .arg(calibration));
+        if (!calibration.isEmpty()) {
+            const sorter::Result<sorter::CalibrationRecord> rec =
+                sorter::loadCalibration(calibration.toStdString());
+            if (rec)
+                window.applyCalibration(calibration, rec.value());
+            else
+                window.warnAtStart(
+                    QStringLiteral("calibration"),
+                    QStringLiteral("the calibration used last (%1) is not applied (%2); the "
+                                   "camera model is the built-in one. Calibrate again, or open a "
+                                   "calibration that loads.")
+                        .arg(calibration, QString::fromStdString(rec.error())));
+        }
         const sorter::ui::ConnectionSettings sources = sorter::app::loadConnection(settings);
         window.connectionPanel()->setSettings(sources);
         sorter::ui::ConnectionSettings restored = sources;
@@ -203,9 +216,14 @@ int main(int argc, char** argv) {
                                       e.isEmpty() ? QStringLiteral("sources restored") : e);
         }
     }
-    if (parser.isSet(gradeTable) && !window.loadGradeTableFile(parser.value(gradeTable))) {
-        std::fprintf(stderr, "sorter: %s\n", qPrintable(window.gradingProblem()));
-        return 1;
+    if (parser.isSet(gradeTable)) {
+        const sorter::Result<sorter::GradeTable> t =
+            sorter::loadGradeTable(parser.value(gradeTable).toStdString());
+        if (!t) {
+            std::fprintf(stderr, "sorter: grade table not opened: %s\n", t.error().c_str());
+            return 1;
+        }
+        window.applyGradeTable(parser.value(gradeTable), t.value());
     }
     QObject::connect(&window, &sorter::ui::MainWindow::calibrationChanged, &window,
                      [&](const QString& path) {

@@ -4,6 +4,7 @@
 #include "calibration/CalibrationWorker.h"
 #include "calibration/SimulatedBoardCamera.h"
 #include "cell/CellSimulation.h"
+#include "cell/Documents.h"
 #include "cell/JogSolver.h"
 #include "cell/SortingLoop.h"
 #include "io/CameraService.h"
@@ -65,6 +66,7 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
 
     // The simulated arm moves smoothly in the drawing: its real angles, 30 times a second. Read
     // here, where the controller is replaced, so that it is never read after it has gone.
+    documents_ = new Documents(this);
     armTimer_ = new QTimer(this);
     connect(armTimer_, &QTimer::timeout, this, [this] {
         if (simulated_)

@@ -21,6 +21,7 @@ class QTimer;
 namespace sorter {
 
 class CameraService;
+class Documents;
 class FrameSource;
 
 class CalibrationWorker;
@@ -78,6 +79,9 @@ class Cell : public QObject {
     // The cell's camera as a frame source for another thread (the calibration worker's, for a
     // device): refused while the loop sorts; while it exists the loop does not start.
     std::unique_ptr<FrameSource> shareCamera();
+    // The profiles, grade tables and calibrations the operator opens and saves, read and written
+    // off the caller's thread (in this object's thread; answers by its signals).
+    Documents* documents() const { return documents_; }
 
   public slots:
     // Connects the controller and takes a first frame for the view.
@@ -156,6 +160,7 @@ class Cell : public QObject {
     SortingLoop* loop_ = nullptr;                   // in loopThread_
     JogSolver* jogSolver_ = nullptr;                // in loopThread_
     QTimer* armTimer_ = nullptr;
+    Documents* documents_ = nullptr; // a child: in this object's thread
     QList<QMetaObject::Connection> servoConnections_;
     quint64 jogId_ = quint64(1) << 40; // distinct from the loop's move ids
     LoopState shownState_ = LoopState::Idle;

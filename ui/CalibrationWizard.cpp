@@ -10,7 +10,9 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
+#include <QDir>
 #include <QDoubleSpinBox>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -624,6 +626,7 @@ bool CalibrationWizard::save() {
         rec.T_cam_table = tablePose_->T_cam_table;
     }
     const QString path = path_->text().trimmed();
+    QDir().mkpath(QFileInfo(path).absolutePath()); // the app's data folder on a first save
     if (const std::string e = saveCalibration(rec, path.toStdString()); !e.empty()) {
         saveStatus_->setText(tr("Not saved: %1").arg(QString::fromStdString(e)));
         return false;

@@ -1,8 +1,6 @@
 // Grading panel: slider units are 1e-4 mm^2 (paper) and 0.5 mm (physical).
 #include "GradingPanel.h"
 
-#include "io/GradeTableFile.h"
-
 #include <QChart>
 #include <QChartView>
 #include <QColorDialog>
@@ -222,7 +220,7 @@ GradingPanel::GradingPanel(const DetectorConfig& initial, QWidget* parent)
             QFileDialog::getOpenFileName(this, tr("Open a grade table"), tableFolder_,
                                          tr("Grade tables (*.yaml *.yml);;All files (*)"));
         if (!path.isEmpty())
-            openGradeTable(path);
+            emit gradeTableRequested(path);
     });
 
     note_ = new QLabel(this);
@@ -321,17 +319,11 @@ void GradingPanel::setConfig(const DetectorConfig& config) {
     showConfig();
 }
 
-bool GradingPanel::openGradeTable(const QString& path) {
-    const Result<GradeTable> t = loadGradeTable(path.toStdString());
-    if (!t) {
-        showProblem(tr("grade table not opened: %1").arg(QString::fromStdString(t.error())));
-        return false;
-    }
+void GradingPanel::useGradeTable(const GradeTable& table) {
     config_.grading.mode = GradingMode::Physical;
-    config_.grading.table = t.value();
+    config_.grading.table = table;
     showConfig();
     emit configChanged(config_);
-    return true;
 }
 
 void GradingPanel::showConfig() {

@@ -47,8 +47,10 @@ class GradingPanel : public QWidget {
                      const QString& current);
     // Where "Open table..." starts (the shipped grade tables).
     void setGradeTableFolder(const QString& folder) { tableFolder_ = folder; }
-    // Loads a grade table file into the editor and applies it; false with the reason shown.
-    bool openGradeTable(const QString& path);
+    // A grade table (read from a file by the caller) into the editor, applied (configChanged).
+    void useGradeTable(const sorter::GradeTable& table);
+    // Shows why an edit or a file was not applied (problem() returns it).
+    void showProblem(const QString& why);
     // The reason the last edit was not applied, empty when it was.
     QString problem() const { return problem_; }
 
@@ -56,6 +58,9 @@ class GradingPanel : public QWidget {
     void configChanged(const sorter::DetectorConfig& config);
     void profileRequested(const QString& path);
     void saveProfileRequested(const QString& name);
+    // "Open table..." chose this file: the caller reads it and answers with useGradeTable() or
+    // showProblem().
+    void gradeTableRequested(const QString& path);
 
   private:
     void showConfig();
@@ -68,7 +73,6 @@ class GradingPanel : public QWidget {
     void moveLowerBound(int row, double mm);
     void moveUpperBound(int row, double mm);
     bool sharedBound(int lower) const;
-    void showProblem(const QString& why);
     void clearProblem();
     static QString tableProblem(const GradeTable& table);
     int selectedGrade() const;

@@ -10,11 +10,8 @@
 #include "LogPanel.h"
 #include "StatisticsPanel.h"
 #include "core/Angles.h"
-#include "io/ProfileFile.h"
 
-#include <QDir>
 #include <QDockWidget>
-#include <QFileInfo>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -123,15 +120,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     tabs_->addTab(run, tr("Run"));
 
     grading_ = new GradingPanel(cell.config.detector, tabs_);
-    // "Open table..." starts in the shipped grade tables: beside the first shipped profiles
-    // folder that exists (the source tree's, or the installed one).
-    for (const QString& f : cell.profileFolders) {
-        const QString grades = QDir::cleanPath(QDir(f).filePath(QStringLiteral("../grades")));
-        if (QFileInfo(grades).isDir()) {
-            grading_->setGradeTableFolder(grades);
-            break;
-        }
-    }
+    grading_->setGradeTableFolder(cell.gradeTableFolder); // where "Open table..." starts
     showGrading();
     tabs_->addTab(scrolled(grading_, tabs_), tr("Grading"));
     jog_ = new JogPanel(cell.config.map, cell.config.pick, tabs_);
@@ -217,6 +206,34 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     connect(c_, &Cell::poseChanged, jog_, &JogPanel::setPose);
     connect(grading_, &GradingPanel::profileRequested, this, &MainWindow::loadProfileFile);
     connect(grading_, &GradingPanel::saveProfileRequested, this, &MainWindow::saveProfileAs);
+    connect(grading_, &GradingPanel::gradeTableRequested, this, &MainWindow::loadGradeTableFile);
+    // Files are read and written by the cell's documents, off this thread; their answers here.
+    Documents* files = c_->documents();
+    connect(files, &Documents::profileRead, this,
+            [this](const QString&, const Profile& p, const QString& error) {
+                if (error.isEmpty())
+                    applyProfile(p);
+                else
+                    refuse(tr("profile not loaded: %1").arg(error));
+            });
+    connect(files, &Documents::profileWritten, this, &MainWindow::profileWritten);
+    connect(files, &Documents::profilesListed, this, &MainWindow::showProfiles);
+    connect(files, &Documents::calibrationRead, this,
+            [this](const QString& path, const CalibrationRecord& record, const QString& error) {
+                if (error.isEmpty())
+                    applyCalibration(path, record);
+                else
+                    refuse(tr("calibration not applied: %1").arg(error));
+            });
+    connect(files, &Documents::gradeTableRead, this,
+            [this](const QString& path, const GradeTable& table, const QString& error) {
+                if (error.isEmpty()) {
+                    applyGradeTable(path, table);
+                } else {
+                    grading_->showProblem(tr("grade table not opened: %1").arg(error));
+                    refuse(grading_->problem());
+                }
+            });
     refreshProfiles(true);
     connect(connection_, &ConnectionPanel::applyRequested, this,
             &MainWindow::sourcesChangeRequested);
@@ -296,22 +313,24 @@ void MainWindow::cellRefused(const QString& why) {
     log_->append(LogLevel::Warning, tr("cell not used: %1").arg(why));
 }
 
-bool MainWindow::loadCalibrationFile(const QString& path) {
-    const Result<CalibrationRecord> rec = loadCalibration(path.toStdString());
-    if (!rec) {
-        log_->append(LogLevel::Warning,
-                     tr("calibration not applied: %1").arg(QString::fromStdString(rec.error())));
-        return false;
-    }
-    const CameraModel camera = rec->applyTo(cell_.camera);
+void MainWindow::loadCalibrationFile(const QString& path) {
+    c_->documents()->readCalibration(path);
+}
+
+void MainWindow::applyCalibration(const QString& path, const CalibrationRecord& record) {
+    const CameraModel camera = record.applyTo(cell_.camera);
     c_->setCameraModel(camera);
     log_->append(LogLevel::Info,
                  tr("calibration %1 applied (RMS %2 px%3)")
                      .arg(path)
-                     .arg(rec->rmsPx, 0, 'f', 3)
-                     .arg(rec->hasTablePose ? tr(", with the table pose") : QString()));
+                     .arg(record.rmsPx, 0, 'f', 3)
+                     .arg(record.hasTablePose ? tr(", with the table pose") : QString()));
     emit calibrationChanged(path);
-    return true;
+}
+
+void MainWindow::refuse(const QString& message) {
+    log_->append(LogLevel::Warning, message);
+    emit fileRefused(message);
 }
 
 void MainWindow::warnAtStart(const QString& what, const QString& message) {
@@ -327,15 +346,16 @@ void MainWindow::warnAtStart(const QString& what, const QString& message) {
 }
 
 void MainWindow::refreshProfiles(bool atStart) {
-    std::vector<std::string> folders;
-    for (const QString& f : cell_.profileFolders)
-        folders.push_back(f.toStdString());
-    std::vector<std::string> skipped;
-    grading_->setProfiles(findProfiles(folders, &skipped), profileName_);
-    for (const std::string& why : skipped) {
+    c_->documents()->listProfiles(cell_.profileFolders, atStart ? 1 : 0);
+}
+
+void MainWindow::showProfiles(const ProfileList& profiles, const QStringList& skipped,
+                              int atStart) {
+    grading_->setProfiles(profiles, profileName_);
+    for (const QString& why : skipped) {
         const QString message = tr("profile left out: %1 (fix or remove the file; the other "
                                    "profiles and the defaults are in use)")
-                                    .arg(QString::fromStdString(why));
+                                    .arg(why);
         if (atStart)
             warnAtStart(tr("profile"), message);
         else
@@ -354,42 +374,39 @@ QString MainWindow::gradingProblem() const {
     return grading_->problem();
 }
 
-bool MainWindow::loadGradeTableFile(const QString& path) {
-    if (!grading_->openGradeTable(path)) { // applied through configChanged when it opens
-        log_->append(LogLevel::Warning, grading_->problem());
-        return false;
-    }
-    log_->append(LogLevel::Info,
-                 tr("grade table '%1' (%2 grades) from %3")
-                     .arg(QString::fromStdString(grading_->config().grading.table.name))
-                     .arg(grading_->config().grading.table.grades.size())
-                     .arg(path));
-    return true;
+void MainWindow::loadGradeTableFile(const QString& path) {
+    c_->documents()->readGradeTable(path);
 }
 
-bool MainWindow::loadProfileFile(const QString& path) {
-    const Result<Profile> p = loadProfile(path.toStdString());
-    if (!p) {
-        log_->append(LogLevel::Warning,
-                     tr("profile not loaded: %1").arg(QString::fromStdString(p.error())));
-        return false;
-    }
+void MainWindow::applyGradeTable(const QString& path, const GradeTable& table) {
+    grading_->useGradeTable(table); // applied through configChanged
+    log_->append(LogLevel::Info, tr("grade table '%1' (%2 grades) from %3")
+                                     .arg(QString::fromStdString(table.name))
+                                     .arg(table.grades.size())
+                                     .arg(path));
+    emit gradeTableApplied(path);
+}
+
+void MainWindow::loadProfileFile(const QString& path) {
+    c_->documents()->readProfile(path);
+}
+
+void MainWindow::applyProfile(const Profile& p) {
     DetectorConfig c = cell_.config.detector;
-    c.grading = p->grading;
-    c.shape = p->shape;
-    c.colours = p->colours;
-    c.maxAspect = p->maxAspect;
-    c.minConfidence = p->minConfidence;
+    c.grading = p.grading;
+    c.shape = p.shape;
+    c.colours = p.colours;
+    c.maxAspect = p.maxAspect;
+    c.minConfidence = p.minConfidence;
     setGrading(c);
-    profileName_ = QString::fromStdString(p->name);
-    c_->setFruitKind(p->fruit);
+    profileName_ = QString::fromStdString(p.name);
+    c_->setFruitKind(p.fruit);
     refreshProfiles();
     log_->append(LogLevel::Info, tr("profile '%1' (%2): %3 grading")
-                                     .arg(profileName_, QLatin1String(toString(p->fruit)),
-                                          QLatin1String(toString(p->grading.mode))));
+                                     .arg(profileName_, QLatin1String(toString(p.fruit)),
+                                          QLatin1String(toString(p.grading.mode))));
     emit profileChanged(profileName_);
     emit gradingChanged(c);
-    return true;
 }
 
 void MainWindow::saveProfileAs(const QString& name) {
@@ -400,8 +417,6 @@ void MainWindow::saveProfileAs(const QString& name) {
         log_->append(LogLevel::Warning, tr("profile names are letters, digits, spaces, - and _"));
         return;
     }
-    const QString dir = cell_.profileFolders.last();
-    QDir().mkpath(dir);
     Profile p;
     p.name = name.toStdString();
     p.grading = cell_.config.detector.grading;
@@ -410,16 +425,20 @@ void MainWindow::saveProfileAs(const QString& name) {
     p.maxAspect = cell_.config.detector.maxAspect;
     p.minConfidence = cell_.config.detector.minConfidence;
     p.fruit = cell_.config.batchSpec.kind;
-    const QString path = dir + QLatin1Char('/') +
-                         QString(name).replace(QLatin1Char(' '), QLatin1Char('_')) +
-                         QStringLiteral(".yaml");
-    if (const std::string e = saveProfile(p, path.toStdString()); !e.empty()) {
-        log_->append(LogLevel::Error, tr("profile not saved: %1").arg(QString::fromStdString(e)));
+    c_->documents()->writeProfile(p, cell_.profileFolders.last(),
+                                  QString(name).replace(QLatin1Char(' '), QLatin1Char('_')) +
+                                      QStringLiteral(".yaml"));
+}
+
+void MainWindow::profileWritten(const QString& path, const Profile& p, const QString& error) {
+    if (!error.isEmpty()) {
+        log_->append(LogLevel::Error, tr("profile not saved: %1").arg(error));
+        emit fileRefused(error);
         return;
     }
-    profileName_ = name;
+    profileName_ = QString::fromStdString(p.name);
     refreshProfiles();
-    log_->append(LogLevel::Info, tr("profile '%1' saved to %2").arg(name, path));
+    log_->append(LogLevel::Info, tr("profile '%1' saved to %2").arg(profileName_, path));
     emit profileChanged(profileName_);
 }
 
@@ -440,10 +459,7 @@ CalibrationWizard* MainWindow::openCalibrationWizard() {
             log_->append(LogLevel::Warning, tr("calibration wizard not opened: %1").arg(why));
             return nullptr;
         }
-        const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation);
-        QDir().mkpath(dir);
-        wizard_ = new CalibrationWizard(worker, cell_.camera,
-                                        dir + QStringLiteral("/calibration.yaml"), this);
+        wizard_ = new CalibrationWizard(worker, cell_.camera, cell_.calibrationPath, this);
         wizard_->setAttribute(Qt::WA_DeleteOnClose);
         connect(wizard_, &CalibrationWizard::calibrationSaved, this, [this](const QString& path) {
             log_->append(LogLevel::Info, tr("calibration saved to %1").arg(path));

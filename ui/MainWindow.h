@@ -7,6 +7,7 @@
 #include "ConnectionPanel.h"
 #include "cell/Cell.h"
 #include "cell/CellTypes.h"
+#include "cell/Documents.h"
 #include "io/CellFile.h"
 
 #include <QMainWindow>
@@ -35,6 +36,8 @@ struct CellHandles {
     CameraModel camera = CameraModel::paper();
     Eigen::AlignedBox2d viewMm; // the table area the camera sees
     QStringList profileFolders; // shipped profiles first; the last is the operator's own
+    QString gradeTableFolder;   // where "Open table..." starts (the shipped grade tables)
+    QString calibrationPath;    // where the wizard saves a calibration
     CellFile cellFile;          // the cell the arm runs on
     QString cellPath;           // its file; empty: the built-in cell
 };
@@ -59,14 +62,21 @@ class MainWindow : public QMainWindow {
     CalibrationWizard* openCalibrationWizard();
     // Restored settings: the grading shown and sent to the loop.
     void setGrading(const DetectorConfig& config);
-    // Loads a fruit profile (grading and fruit); false with the reason logged when it cannot.
-    bool loadProfileFile(const QString& path);
-    // Grades by this grade table file (physical mode); false with the reason logged when it cannot.
-    bool loadGradeTableFile(const QString& path);
+    // Files, read by the cell's documents off this thread; the answer comes later: applied
+    // (profileChanged, gradeTableApplied, calibrationChanged) or refused (fileRefused, with the
+    // reason in the log).
+    // A fruit profile (grading and fruit).
+    void loadProfileFile(const QString& path);
+    // Grades by this grade table file (physical mode).
+    void loadGradeTableFile(const QString& path);
+    // A calibration, for detection from the next frame.
+    void loadCalibrationFile(const QString& path);
+    // The same, read already (at start, by the application).
+    void applyProfile(const sorter::Profile& profile);
+    void applyGradeTable(const QString& path, const sorter::GradeTable& table);
+    void applyCalibration(const QString& path, const sorter::CalibrationRecord& record);
     QString gradingProblem() const; // why the last grading change was not applied
     QString currentProfile() const { return profileName_; }
-    // Applies a calibration file to detection; false with the reason logged when it cannot.
-    bool loadCalibrationFile(const QString& path);
     LiveView* liveView() const { return live_; }
     ConnectionPanel* connectionPanel() const { return connection_; }
 
@@ -79,6 +89,9 @@ class MainWindow : public QMainWindow {
     void profileChanged(const QString& name);
     void calibrationChanged(const QString& path);
     void cellFileSaved(const QString& path);
+    void gradeTableApplied(const QString& path);
+    // A file asked for could not be used: what and why (also in the log).
+    void fileRefused(const QString& message);
     // The Cell tab's Use now: the application answers with cellApplied() or cellRefused().
     void cellUseRequested(const sorter::CellFile& cell);
 
@@ -109,7 +122,10 @@ class MainWindow : public QMainWindow {
     QPointer<CalibrationWizard> wizard_;
     QString profileName_;
     void refreshProfiles(bool atStart = false);
+    void showProfiles(const sorter::ProfileList& profiles, const QStringList& skipped, int atStart);
     void saveProfileAs(const QString& name);
+    void profileWritten(const QString& path, const sorter::Profile& profile, const QString& error);
+    void refuse(const QString& message);
 };
 
 } // namespace sorter::ui

@@ -3,6 +3,7 @@
 // it.
 #include "cell/Cell.h"
 #include "cell/CellWorld.h"
+#include "cell/Documents.h"
 #include "cell/JogSolver.h"
 #include "core/Angles.h"
 #include "core/InverseKinematics.h"
@@ -107,6 +108,7 @@ class TestCell : public QObject {
     void stepSortsOneFruitAndPauseHolds();
     void statisticsFollowThePapersTable();
     void jogSolverAnswersFromItsThread();
+    void documentsAnswerLaterInOrderAndSayWhatFailed();
     void aSharedCameraStopsTheLoopUntilItIsBack();
 };
 
@@ -162,6 +164,67 @@ void TestCell::aSharedCameraStopsTheLoopUntilItIsBack() {
              late->message().c_str());
     QTRY_VERIFY_WITH_TIMEOUT(cell.cycles->count() >= 1, scaledMs(30000));
     late.reset();
+}
+
+void TestCell::documentsAnswerLaterInOrderAndSayWhatFailed() {
+    // Requests return before their answers; the answers come in this thread, in the order
+    // asked: a profile written (its folder made), the folder listed with it, read back, and a
+    // file that is no profile refused with the reason.
+    QTemporaryDir dir;
+    const QString folder = dir.filePath(QStringLiteral("new/profiles"));
+    sorter::Documents docs;
+    std::vector<QString> order;
+    sorter::Profile read;
+    QString readError, badError;
+    sorter::ProfileList listed;
+    connect(&docs, &sorter::Documents::profileWritten, this,
+            [&](const QString& path, const sorter::Profile&, const QString& e) {
+                QCOMPARE(QThread::currentThread(), thread());
+                QVERIFY2(e.isEmpty(), qPrintable(e));
+                QVERIFY(QFile::exists(path));
+                order.push_back(QStringLiteral("written"));
+            });
+    connect(&docs, &sorter::Documents::profilesListed, this,
+            [&](const sorter::ProfileList& p, const QStringList&, int tag) {
+                QCOMPARE(tag, 7);
+                listed = p;
+                order.push_back(QStringLiteral("listed"));
+            });
+    connect(&docs, &sorter::Documents::profileRead, this,
+            [&](const QString& path, const sorter::Profile& p, const QString& e) {
+                if (path.endsWith(QLatin1String("bad.yaml"))) {
+                    badError = e;
+                    order.push_back(QStringLiteral("bad"));
+                } else {
+                    read = p;
+                    readError = e;
+                    order.push_back(QStringLiteral("read"));
+                }
+            });
+    sorter::Profile p;
+    p.name = "plum";
+    p.fruit = sorter::FruitKind::Orange;
+    p.grading.mode = sorter::GradingMode::Physical;
+    p.grading.table = sorter::GradeTable::threeClass(45, 62);
+    docs.writeProfile(p, folder, QStringLiteral("plum.yaml"));
+    docs.listProfiles({folder}, 7);
+    docs.readProfile(folder + QStringLiteral("/plum.yaml"));
+    QFile bad(dir.filePath(QStringLiteral("bad.yaml")));
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("fruit: [unclosed\n");
+    bad.close();
+    docs.readProfile(bad.fileName());
+    QVERIFY(order.empty()); // nothing answered within the requests
+    QTRY_COMPARE(order.size(), std::size_t(4));
+    QCOMPARE(order, (std::vector<QString>{QStringLiteral("written"), QStringLiteral("listed"),
+                                          QStringLiteral("read"), QStringLiteral("bad")}));
+    QCOMPARE(listed.size(), std::size_t(1));
+    QCOMPARE(listed[0].first, std::string("plum"));
+    QVERIFY2(readError.isEmpty(), qPrintable(readError));
+    QCOMPARE(read.name, std::string("plum"));
+    QCOMPARE(read.fruit, sorter::FruitKind::Orange);
+    QCOMPARE(read.grading.table.grades.size(), p.grading.table.grades.size());
+    QVERIFY(!badError.isEmpty());
 }
 
 void TestCell::jogSolverAnswersFromItsThread() {

@@ -5,7 +5,8 @@ if(NOT DIR)
   message(FATAL_ERROR "give -DDIR=<folder to check>")
 endif()
 set(forbidden
-  "cell/SortingLoop.h" "cell/JogSolver.h" "cell/CellWorld.h"
+  "cell/SortingLoop.h" "cell/JogSolver.h" "cell/CellWorld.h" "cell/CellSimulation.h"
+  "cell/CellEnvironment.h" "io/CameraService.h"
   "servo/BoardController.h" "servo/ServoBoard.h" "servo/ControllerFactory.h" "servo/ssc32/"
   "io/FrameSource.h" "calibration/SimulatedBoardCamera.h")
 file(GLOB_RECURSE sources "${DIR}/*.h" "${DIR}/*.cpp")

@@ -167,12 +167,16 @@ void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
 void TestMainWindow::aProfileSwitchesTheGrading() {
     Rig rig(6);
     auto* combo = rig.find<QComboBox>(QStringLiteral("profile"));
-    QVERIFY(combo->findText(QStringLiteral("tomato")) >= 0);
+    // The profiles are listed off the GUI thread: the list comes soon after the window.
+    QVERIFY(rig.waitFor([&] { return combo->findText(QStringLiteral("tomato")) >= 0; }, 5000));
     const int orange = combo->findText(QStringLiteral("orange"));
     QVERIFY(orange >= 0);
     ui::LiveView* view = rig.window->liveView();
     QVERIFY(rig.waitFor([&] { return view->frame().detections.size() >= 6; }, 5000));
-    QVERIFY(rig.window->loadProfileFile(combo->itemData(orange).toString()));
+    QSignalSpy changed(rig.window.get(), &ui::MainWindow::profileChanged);
+    QSignalSpy refused(rig.window.get(), &ui::MainWindow::fileRefused);
+    rig.window->loadProfileFile(combo->itemData(orange).toString());
+    QVERIFY(changed.wait(5000));
     QCOMPARE(rig.window->currentProfile(), QStringLiteral("orange"));
     QCOMPARE(rig.find<QComboBox>(QStringLiteral("gradingMode"))->currentIndex(), 1); // physical
     // The overlay is graded by diameter now: each detection's grade is its diameter's class.
@@ -185,7 +189,12 @@ void TestMainWindow::aProfileSwitchesTheGrading() {
             return !view->frame().detections.empty();
         },
         2000));
-    QVERIFY(!rig.window->loadProfileFile(QStringLiteral("/nonexistent/profile.yaml")));
+    rig.window->loadProfileFile(QStringLiteral("/nonexistent/profile.yaml"));
+    QVERIFY(refused.wait(5000));
+    QVERIFY2(refused.last().at(0).toString().contains(QLatin1String("profile not loaded")),
+             qPrintable(refused.last().at(0).toString()));
+    QCOMPARE(rig.window->currentProfile(), QStringLiteral("orange")); // nothing changed
+    QCOMPARE(changed.count(), 1);
 }
 
 void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
@@ -289,8 +298,9 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     QVERIFY(back->hasTablePose);
     QCOMPARE(back->imageWidth, truth.imageWidth);
     QVERIFY(std::abs(back->fx - wiz->result()->fx) < 1e-6);
-    // The window applies it to detection at once.
-    QVERIFY(rig.window->logPanel()->text().contains(QLatin1String("applied")));
+    // The window applies it to detection at once (read back off the GUI thread).
+    QVERIFY(rig.waitFor(
+        [&] { return rig.window->logPanel()->text().contains(QLatin1String("applied")); }, 5000));
 }
 
 void TestMainWindow::wizardCalibratesFromAFolderOfPhotographs() {
@@ -538,9 +548,13 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
             },
             2000);
     };
-    QVERIFY(!rig.window->loadGradeTableFile(QStringLiteral("/nonexistent/grades.yaml")));
+    QSignalSpy refused(rig.window.get(), &ui::MainWindow::fileRefused);
+    QSignalSpy applied(rig.window.get(), &ui::MainWindow::gradeTableApplied);
+    rig.window->loadGradeTableFile(QStringLiteral("/nonexistent/grades.yaml"));
+    QVERIFY(refused.wait(5000));
     QVERIFY(rig.window->gradingProblem().contains(QLatin1String("cannot open")));
-    QVERIFY(rig.window->loadGradeTableFile(codesPath));
+    rig.window->loadGradeTableFile(codesPath);
+    QVERIFY(applied.wait(5000));
     QCOMPARE(rig.find<QComboBox>(QStringLiteral("gradingMode"))->currentIndex(), 1); // physical
     auto* table = rig.find<QTableWidget>(QStringLiteral("gradeTable"));
     QCOMPARE(table->rowCount(), 7);
