@@ -2,6 +2,7 @@
 # value structs and signals.
 find_package(Qt6 REQUIRED COMPONENTS Charts SerialPort)
 add_library(sorter_ui STATIC
+  CalibrationPages.h CalibrationPages.cpp
   CalibrationWizard.h CalibrationWizard.cpp
   CellPanel.h CellPanel.cpp
   CellView.h CellView.cpp

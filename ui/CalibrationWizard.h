@@ -10,27 +10,11 @@
 // work in its thread; the GUI thread only shows the answers.
 #pragma once
 
-#include "calibration/CalibrationWorker.h"
-#include "calibration/CaptureGuide.h"
-#include "core/CameraModel.h"
-#include "io/CalibrationFile.h"
+#include "ui/CalibrationPages.h"
 
-#include <QImage>
 #include <QWizard>
 
 #include <optional>
-
-class QCheckBox;
-class QComboBox;
-class QDoubleSpinBox;
-class QLabel;
-class QLineEdit;
-class QListWidget;
-class QProgressBar;
-class QPushButton;
-class QSpinBox;
-class QTimer;
-class QChartView;
 
 namespace sorter::ui {
 
@@ -47,74 +31,19 @@ class CalibrationWizard : public QWizard {
     ~CalibrationWizard() override;
 
     // For tests and for the operator's eyes.
-    int capturedViews() const { return int(views_.size()); }
-    const std::optional<CalibrationResult>& result() const { return result_; }
-    const std::optional<TablePose>& tablePose() const { return tablePose_; }
-    QString savedPath() const { return saved_; }
+    int capturedViews() const { return int(session_.views.size()); }
+    const std::optional<CalibrationResult>& result() const { return session_.result; }
+    const std::optional<TablePose>& tablePose() const { return session_.tablePose; }
+    QString savedPath() const { return session_.saved; }
     void setFrameIntervalMs(int ms);
-    bool busy() const;
+    bool busy() const { return session_.calibrating; }
 
   signals:
     void calibrationSaved(const QString& path);
 
-  protected:
-    void initializePage(int id) override;
-    bool validateCurrentPage() override;
-
   private:
-    void nextFrame();
-    void onFrame(const BoardFrame& f);
-    void capture(bool automatic);
-    void refreshViews();
-    void startCalibration();
-    void onCalibrated(const CalibrationOutcome& outcome);
-    void onTable(const TableOutcome& outcome);
-    void showResults();
-    void findTable();
-    bool save();
-    BoardSpec board() const;
-    QImage drawFrame(const BoardFrame& f) const;
-    cv::Size imageSize() const;
-
-    CalibrationWorker* worker_;
-    CameraModel camera_;
-    QString defaultPath_;
-    // Board page.
-    QSpinBox *cols_ = nullptr, *rows_ = nullptr;
-    QDoubleSpinBox* square_ = nullptr;
-    // Capture page.
-    QLabel *live_ = nullptr, *coverage_ = nullptr, *guidance_ = nullptr;
-    QListWidget* viewList_ = nullptr;
-    QCheckBox* auto_ = nullptr;
-    QPushButton *captureButton_ = nullptr, *removeButton_ = nullptr;
-    QTimer* frameTimer_ = nullptr;
-    bool grabbing_ = false; // a frame requested and not yet shown
-    std::optional<BoardFrame> last_;
-    std::vector<cv::Point2f> lastCaptured_; // the corners of the last view captured
-    std::vector<CalibrationView> views_;
-    std::vector<BoardDetection> viewQuality_;
-    int captureCount_ = 0;
-    // Calibrate page.
-    QComboBox* model_ = nullptr;
-    QProgressBar* progress_ = nullptr;
-    QLabel* calibrateStatus_ = nullptr;
-    QPushButton *calibrateButton_ = nullptr, *cancelButton_ = nullptr;
-    bool calibrating_ = false, cancelled_ = false;
-    quint64 jobId_ = 0;
-    std::optional<CalibrationResult> result_;
-    // Results page.
-    QLabel *intrinsics_ = nullptr, *verdict_ = nullptr, *preview_ = nullptr;
-    QChartView* perView_ = nullptr;
-    cv::Mat undistorted_;
-    // Table page.
-    QLabel *tableImage_ = nullptr, *tableStatus_ = nullptr;
-    QDoubleSpinBox *cornerX_ = nullptr, *cornerY_ = nullptr;
-    QPushButton* findButton_ = nullptr;
-    std::optional<TablePose> tablePose_;
-    // Save page.
-    QLineEdit* path_ = nullptr;
-    QLabel* saveStatus_ = nullptr;
-    QString saved_;
+    CalibrationSession session_;
+    ui::CapturePage* capture_ = nullptr;
 };
 
 } // namespace sorter::ui
