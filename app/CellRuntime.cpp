@@ -42,9 +42,7 @@ CellRuntime::~CellRuntime() = default;
 ui::CellHandles CellRuntime::handles() const {
     ui::CellHandles h;
     h.cell = cell_.get();
-    h.cellFile = cell_->cellFile();
     h.cellPath = cellPath_;
-    h.config = cell_->config();
     h.camera = camera_;
     h.viewMm = visibleTableArea(camera_, 0.0);
     // Shipped profiles: installed beside the binary's prefix, or in the source tree; then the

@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
         }
         QString damaged;
         window.setGrading(
-            sorter::app::loadGrading(settings, runtime.handles().config.detector, &damaged));
+            sorter::app::loadGrading(settings, runtime.cell()->config().detector, &damaged));
         if (!damaged.isEmpty())
             window.warnAtStart(
                 QStringLiteral("grading"),

@@ -105,6 +105,7 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     setObjectName(QStringLiteral("mainWindow"));
     setWindowTitle(tr("Sorter - fruit sorting cell"));
     registerLoopMetaTypes();
+    const LoopConfig& cfg = c_->config(); // the cell's: the one configuration shown and used
 
     live_ = new LiveView(this);
     tabs_ = new QTabWidget(this);
@@ -112,23 +113,22 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
 
     auto* run = new QWidget(tabs_);
     auto* rl = new QVBoxLayout(run);
-    cellView_ =
-        new CellView(cell.config.arm, cell.config.layout, cell.config.pick, cell.viewMm, run);
+    cellView_ = new CellView(cfg.arm, cfg.layout, cfg.pick, cell.viewMm, run);
     rl->addWidget(cellView_, 1);
     stats_ = new StatisticsPanel(run);
     rl->addWidget(stats_);
     tabs_->addTab(run, tr("Run"));
 
-    grading_ = new GradingPanel(cell.config.detector, tabs_);
+    grading_ = new GradingPanel(cfg.detector, tabs_);
     grading_->setGradeTableFolder(cell.gradeTableFolder); // where "Open table..." starts
     showGrading();
     tabs_->addTab(scrolled(grading_, tabs_), tr("Grading"));
-    jog_ = new JogPanel(cell.config.map, cell.config.pick, tabs_);
+    jog_ = new JogPanel(cfg.map, cfg.pick, tabs_);
     tabs_->addTab(scrolled(jog_, tabs_), tr("Jog"));
     connection_ = new ConnectionPanel(tabs_);
     tabs_->addTab(connection_, tr("Connection"));
-    tabs_->addTab(modelPanel(cell.config.arm, cell.camera, tabs_), tr("Model"));
-    cellPanel_ = new CellPanel(cell.config.arm, cell.cellFile, cell.cellPath, tabs_);
+    tabs_->addTab(modelPanel(cfg.arm, cell.camera, tabs_), tr("Model"));
+    cellPanel_ = new CellPanel(cfg.arm, c_->cellFile(), cell.cellPath, tabs_);
     tabs_->addTab(scrolled(cellPanel_, tabs_), tr("Cell"));
     connect(cellPanel_, &CellPanel::useRequested, this, &MainWindow::cellUseRequested);
     connect(cellPanel_, &CellPanel::cellSaved, this, [this](const QString& path) {
@@ -195,9 +195,8 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
             });
     connect(stats_, &StatisticsPanel::resetRequested, c_, &Cell::resetStatistics);
     connect(grading_, &GradingPanel::configChanged, this, [this](const DetectorConfig& c) {
-        cell_.config.detector = c;
+        c_->setGrading(c); // the cell's configuration is the one shown
         showGrading();
-        c_->setGrading(c);
         emit gradingChanged(c);
     });
     connect(jog_, &JogPanel::jogRequested, c_, &Cell::jog);
@@ -301,9 +300,10 @@ void MainWindow::buildToolBar() {
 }
 
 void MainWindow::cellApplied(const CellFile& cell) {
-    applyCellFile(cell, cell_.config);
-    jog_->setCell(cell_.config.map, cell_.config.pick);
-    cellView_->setCell(cell_.config.layout, cell_.config.pick);
+    // The cell has taken it into its configuration before saying so.
+    const LoopConfig& cfg = c_->config();
+    jog_->setCell(cfg.map, cfg.pick);
+    cellView_->setCell(cfg.layout, cfg.pick);
     cellPanel_->cellApplied(cell);
     log_->append(LogLevel::Info, tr("the arm runs on the edited cell now; enable it again"));
 }
@@ -392,7 +392,7 @@ void MainWindow::loadProfileFile(const QString& path) {
 }
 
 void MainWindow::applyProfile(const Profile& p) {
-    DetectorConfig c = cell_.config.detector;
+    DetectorConfig c = c_->config().detector;
     c.grading = p.grading;
     c.shape = p.shape;
     c.colours = p.colours;
@@ -419,12 +419,13 @@ void MainWindow::saveProfileAs(const QString& name) {
     }
     Profile p;
     p.name = name.toStdString();
-    p.grading = cell_.config.detector.grading;
-    p.shape = cell_.config.detector.shape;
-    p.colours = cell_.config.detector.colours;
-    p.maxAspect = cell_.config.detector.maxAspect;
-    p.minConfidence = cell_.config.detector.minConfidence;
-    p.fruit = cell_.config.batchSpec.kind;
+    const LoopConfig& cfg = c_->config();
+    p.grading = cfg.detector.grading;
+    p.shape = cfg.detector.shape;
+    p.colours = cfg.detector.colours;
+    p.maxAspect = cfg.detector.maxAspect;
+    p.minConfidence = cfg.detector.minConfidence;
+    p.fruit = cfg.batchSpec.kind;
     c_->documents()->writeProfile(p, cell_.profileFolders.last(),
                                   QString(name).replace(QLatin1Char(' '), QLatin1Char('_')) +
                                       QStringLiteral(".yaml"));
@@ -445,10 +446,9 @@ void MainWindow::profileWritten(const QString& path, const Profile& p, const QSt
 void MainWindow::setGrading(const DetectorConfig& config) {
     if (!config.validate().empty())
         return;
-    cell_.config.detector = config;
+    c_->setGrading(config);
     grading_->setConfig(config);
     showGrading();
-    c_->setGrading(config);
 }
 
 CalibrationWizard* MainWindow::openCalibrationWizard() {

@@ -31,15 +31,15 @@ class LogPanel;
 class StatisticsPanel;
 
 struct CellHandles {
-    Cell* cell = nullptr; // the cell shown: requests go to it, its signals come back
-    LoopConfig config;
+    // The cell shown: requests go to it, its signals come back. Its configuration and cell file
+    // (Cell::config(), Cell::cellFile()) are the ones the window shows; it keeps no copy.
+    Cell* cell = nullptr;
     CameraModel camera = CameraModel::paper();
     Eigen::AlignedBox2d viewMm; // the table area the camera sees
     QStringList profileFolders; // shipped profiles first; the last is the operator's own
     QString gradeTableFolder;   // where "Open table..." starts (the shipped grade tables)
     QString calibrationPath;    // where the wizard saves a calibration
-    CellFile cellFile;          // the cell the arm runs on
-    QString cellPath;           // its file; empty: the built-in cell
+    QString cellPath;           // the cell file's path; empty: the built-in cell
 };
 
 class MainWindow : public QMainWindow {
