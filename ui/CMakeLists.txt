@@ -7,12 +7,16 @@ add_library(sorter_ui STATIC
   CellPanel.h CellPanel.cpp
   CellView.h CellView.cpp
   ConnectionPanel.h ConnectionPanel.cpp
+  GradeTableEditor.h GradeTableEditor.cpp
   GradingPanel.h GradingPanel.cpp
   JogPanel.h JogPanel.cpp
   LabelLayout.h LabelLayout.cpp
   LiveView.h LiveView.cpp
   LogPanel.h LogPanel.cpp
   MainWindow.h MainWindow.cpp
+  PaperThresholds.h PaperThresholds.cpp
+  ProfileChooser.h ProfileChooser.cpp
+  SizeHistogram.h SizeHistogram.cpp
   StatisticsPanel.h StatisticsPanel.cpp
 )
 target_include_directories(sorter_ui PUBLIC ${PROJECT_SOURCE_DIR})

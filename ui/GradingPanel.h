@@ -1,30 +1,27 @@
-// The grading panel: the paper's thresholds G and M (paper mode) on sliders and spin boxes, or the
-// grade table (physical mode): each grade's name, diameter range, bin and colour, with a slider
-// for the boundary below the selected grade; and a live histogram of recent fruit sizes with every
-// threshold drawn on it. A valid change is sent at once and the loop re-grades the overlay; an
-// invalid one is shown with its reason and not sent.
+// The grading panel: the profile chooser, the mode, and the paper's thresholds G and M (paper mode)
+// on sliders and spin boxes, or the grade table (physical mode): each grade's name, diameter range,
+// bin and colour, with a slider for the boundary below the selected grade; and a live histogram of
+// recent fruit sizes with every threshold drawn on it. A valid change is sent at once and the loop
+// re-grades the overlay; an invalid one is shown with its reason and not sent.
 #pragma once
 
 #include "core/vision/Detector.h"
 
 #include <QWidget>
 
-#include <deque>
-#include <functional>
-
 class QComboBox;
-class QDoubleSpinBox;
 class QLabel;
-class QPushButton;
-class QSlider;
-class QTableWidget;
-class QTimer;
-class QChartView;
-class QLineSeries;
-class QValueAxis;
 
 namespace sorter::ui {
 
+class GradeTableEditor;
+class PaperThresholds;
+class ProfileChooser;
+class SizeHistogram;
+
+// Composed of widgets with one job each: ProfileChooser, PaperThresholds, GradeTableEditor and
+// SizeHistogram. This panel holds the grading in use, checks each edit and says why one is not
+// applied.
 class GradingPanel : public QWidget {
     Q_OBJECT
   public:
@@ -46,7 +43,7 @@ class GradingPanel : public QWidget {
     void setProfiles(const std::vector<std::pair<std::string, std::string>>& profiles,
                      const QString& current);
     // Where "Open table..." starts (the shipped grade tables).
-    void setGradeTableFolder(const QString& folder) { tableFolder_ = folder; }
+    void setGradeTableFolder(const QString& folder);
     // A grade table (read from a file by the caller) into the editor, applied (configChanged).
     void useGradeTable(const sorter::GradeTable& table);
     // Shows why an edit or a file was not applied (problem() returns it).
@@ -64,42 +61,19 @@ class GradingPanel : public QWidget {
 
   private:
     void showConfig();
-    void emitChange();
-    void replot();
-    // The grade table editor: rebuilt when the number of grades changes, else refreshed in place.
-    void buildGradeRows();
-    void showGradeValues();
-    void editGrade(const std::function<void(GradeTable&)>& change);
-    void moveLowerBound(int row, double mm);
-    void moveUpperBound(int row, double mm);
-    bool sharedBound(int lower) const;
+    void applyEdit(); // the mode and the paper thresholds shown, checked, in use
+    void tableEdited(const GradeTable& draft);
+    void drawThresholds(); // the grading in use, or the table being edited
     void clearProblem();
-    static QString tableProblem(const GradeTable& table);
-    int selectedGrade() const;
 
     DetectorConfig config_;
-    GradeTable draft_; // the table as edited; config_.grading.table is the last valid one
     QComboBox* mode_ = nullptr;
-    QComboBox* profile_ = nullptr;
-    QSlider *lowSlider_ = nullptr, *highSlider_ = nullptr, *boundarySlider_ = nullptr;
-    QDoubleSpinBox *lowSpin_ = nullptr, *highSpin_ = nullptr, *boundarySpin_ = nullptr;
-    QLabel *lowLabel_ = nullptr, *highLabel_ = nullptr, *boundaryLabel_ = nullptr;
-    QLabel *note_ = nullptr, *tableTitle_ = nullptr;
-    QWidget* paperRows_ = nullptr;
-    QWidget* tableBox_ = nullptr;
-    QTableWidget* grades_ = nullptr;
-    QPushButton* removeGrade_ = nullptr;
-    QChartView* chart_ = nullptr;
-    QLineSeries* bars_ = nullptr;
-    std::vector<QLineSeries*> thresholdLines_;
-    QValueAxis *axisX_ = nullptr, *axisY_ = nullptr;
-    QTimer* replotTimer_ = nullptr;
-    QString tableFolder_, problem_;
-    struct Size {
-        double diameterMm, areaMm2;
-    };
-    std::deque<Size> handled_;
-    std::vector<Size> current_;
+    ProfileChooser* profiles_ = nullptr;
+    PaperThresholds* paper_ = nullptr;
+    GradeTableEditor* table_ = nullptr;
+    SizeHistogram* histogram_ = nullptr;
+    QLabel* note_ = nullptr;
+    QString problem_;
     bool updating_ = false;
 };
 
