@@ -8,6 +8,7 @@ add_library(sorter_cell STATIC
   CellSimulation.h CellSimulation.cpp
   CellTypes.h
   CellWorld.h CellWorld.cpp
+  CycleVerdict.h CycleVerdict.cpp
   Documents.h Documents.cpp
   JogSolver.h JogSolver.cpp
   SortStatistics.h SortStatistics.cpp

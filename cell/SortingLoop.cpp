@@ -2,6 +2,8 @@
 // controller answers through queued signals, so this thread never waits on the arm.
 #include "SortingLoop.h"
 
+#include "cell/CycleVerdict.h"
+
 #include "core/Angles.h"
 
 #include <QMetaObject>
@@ -495,18 +497,7 @@ PickerConfig SortingLoop::pickerConfig() const {
 
 QString SortingLoop::leftOnTable(const std::vector<Detection>& found) const {
     // What the operator must take away by hand, and why the loop would not.
-    std::map<std::string, int> why;
-    for (const Detection& d : found) {
-        if (!d.located)
-            ++why["not located"];
-        else if (d.flags != kFlagNone)
-            for (const std::string& f : flagNames(d.flags))
-                ++why[f];
-        else if (d.grade < 0)
-            ++why["outside every grade (widen the grade table to sort them)"];
-        else if (picker_.givenUpAt(d.tableMm.head<2>()))
-            ++why["given up (out of reach, or not held after every attempt)"];
-    }
+    const std::map<std::string, int> why = picker_.whyLeft(found);
     if (why.empty())
         return {};
     QStringList parts;
@@ -728,20 +719,22 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
     const Pending p = *pending_;
     pending_.reset();
     const Eigen::Vector2d at = p.target.detection.tableMm.head<2>();
-    // The environment's truth where it has one; otherwise the frame: a fruit still there.
-    const bool stillThere =
-        env_->stillOnTable(p.target.fruitId, p.world)
-            .value_or(std::any_of(detections.begin(), detections.end(), [&](const Detection& d) {
-                return (d.tableMm.head<2>() - at).norm() < config_.matchRadiusMm;
-            }));
+    CycleRules rules;
+    rules.maxAttempts = config_.maxAttempts;
+    rules.learnGraspHeight = config_.learnGraspHeight;
+    rules.matchRadiusMm = config_.matchRadiusMm;
+    // The environment's truth where it has one; otherwise the frame.
+    const CycleVerdict v =
+        judgeCycle(at, p.target.attempt, p.target.heightOffsetMm, graspHeightCorrectionMm_,
+                   env_->stillOnTable(p.target.fruitId, p.world), detections, rules);
     {
         QMutexLocker lock(&statsMutex_);
-        stats_.addAttempt(p.cycleTimeS, p.target.attempt, !stillThere);
+        stats_.addAttempt(p.cycleTimeS, p.target.attempt, v.kind == CycleVerdict::Kind::Held);
     }
-    if (!stillThere) {
-        if (p.target.attempt > 1 && config_.learnGraspHeight &&
-            p.target.heightOffsetMm != graspHeightCorrectionMm_) {
-            graspHeightCorrectionMm_ = p.target.heightOffsetMm;
+    switch (v.kind) {
+    case CycleVerdict::Kind::Held:
+        if (v.learnedCorrectionMm) {
+            graspHeightCorrectionMm_ = *v.learnedCorrectionMm;
             {
                 QMutexLocker lock(&statsMutex_);
                 stats_.graspHeightCorrectionMm = graspHeightCorrectionMm_;
@@ -752,18 +745,10 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
         }
         finishTest(p.target, true, p.world.releasedBin, {}, p.cycleTimeS);
         return;
-    }
-    if (p.target.attempt < config_.maxAttempts) {
+    case CycleVerdict::Kind::TryAgain: {
         Target again = p.target;
-        // Where the fruit is now (a jaw may have pushed it).
-        double best = 1e9;
-        for (const Detection& d : detections) {
-            const double dist = (d.tableMm.head<2>() - at).norm();
-            if (dist < best) {
-                best = dist;
-                again.detection = d;
-            }
-        }
+        if (v.seenAt >= 0) // where the fruit is now (a jaw may have pushed it)
+            again.detection = detections[std::size_t(v.seenAt)];
         retry_ = again;
         log(LogLevel::Warning, QStringLiteral("the grasp missed the fruit at (%1, %2) mm; trying "
                                               "again")
@@ -772,10 +757,11 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
         emit statisticsChanged(statistics());
         return;
     }
-    picker_.giveUp(at);
-    finishTest(p.target, false, -1,
-               "still on the table after " + std::to_string(p.target.attempt) + " attempts",
-               p.cycleTimeS);
+    case CycleVerdict::Kind::GiveUp:
+        picker_.giveUp(at);
+        finishTest(p.target, false, -1, v.reason, p.cycleTimeS);
+        return;
+    }
 }
 
 void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::string& reason,

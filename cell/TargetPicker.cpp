@@ -179,4 +179,20 @@ LeftFruit TargetPicker::retryEnded(const std::vector<Detection>& found, const Pe
     return left;
 }
 
+std::map<std::string, int> TargetPicker::whyLeft(const std::vector<Detection>& found) const {
+    std::map<std::string, int> why;
+    for (const Detection& d : found) {
+        if (!d.located)
+            ++why["not located"];
+        else if (d.flags != kFlagNone)
+            for (const std::string& f : flagNames(d.flags))
+                ++why[f];
+        else if (d.grade < 0)
+            ++why["outside every grade (widen the grade table to sort them)"];
+        else if (givenUpAt(d.tableMm.head<2>()))
+            ++why["given up (out of reach, or not held after every attempt)"];
+    }
+    return why;
+}
+
 } // namespace sorter

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,6 +99,10 @@ class TargetPicker {
     void forgetOutOfGrade() { outOfGrade_.clear(); }
     // The arm changed: places given up for its reach are tried again.
     void forgetGivenUp() { givenUp_.clear(); }
+
+    // Why the fruit of `found` that nobody will pick stay (not located, each flag, outside every
+    // grade, given up), with how many: what the operator must take away by hand.
+    std::map<std::string, int> whyLeft(const std::vector<Detection>& found) const;
 
     // Where a retry grasps: attempt 1 at the learned height, then +1, -1, +2, -2 ... steps.
     double searchOffsetMm(int attempt) const;

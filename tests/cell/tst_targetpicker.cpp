@@ -2,6 +2,7 @@
 // freed, retries first and higher, and reach failures with their reason. Plans come from the real
 // planner on the paper arm and the default cell.
 #include "cell/CellWorld.h"
+#include "cell/CycleVerdict.h"
 #include "cell/TargetPicker.h"
 
 #include <QtTest>
@@ -46,6 +47,8 @@ class TestTargetPicker : public QObject {
     void aRetryGoesFirstAndGraspsHigherThenLower();
     void aRetryWhoseFruitVanishedEndsItsTest();
     void aRetryOutOfReachEndsAsTheRetry();
+    void aCycleIsHeldRetriedOrGivenUpByWhatIsSeen();
+    void theFruitLeftAreCountedByWhy();
 };
 
 void TestTargetPicker::ordersNearestLargestLeftToRight_data() {
@@ -250,6 +253,65 @@ void TestTargetPicker::aRetryOutOfReachEndsAsTheRetry() {
     QCOMPARE(c.left[0].why, LeftFruit::Why::Unreachable);
     QVERIFY(c.left[0].retry);
     QCOMPARE(c.left[0].attempt, 2);
+}
+
+void TestTargetPicker::aCycleIsHeldRetriedOrGivenUpByWhatIsSeen() {
+    CycleRules rules; // 3 attempts, learning, 20 mm
+    const Eigen::Vector2d at(-100, -150);
+    // Nothing within 20 mm of where it was: held. On a first attempt nothing is learned; on a
+    // retry at another height, that height is.
+    const std::vector<Detection> elsewhere{fruit(-100, -125)}; // 25 mm away
+    CycleVerdict v = judgeCycle(at, 1, 0, 0, std::nullopt, elsewhere, rules);
+    QCOMPARE(v.kind, CycleVerdict::Kind::Held);
+    QVERIFY(!v.learnedCorrectionMm);
+    v = judgeCycle(at, 2, 10, 0, std::nullopt, {}, rules);
+    QCOMPARE(v.kind, CycleVerdict::Kind::Held);
+    QCOMPARE(v.learnedCorrectionMm.value_or(-1), 10.0);
+    v = judgeCycle(at, 2, 10, 10, std::nullopt, {}, rules); // already that height
+    QVERIFY(!v.learnedCorrectionMm);
+    rules.learnGraspHeight = false;
+    QVERIFY(!judgeCycle(at, 2, 10, 0, std::nullopt, {}, rules).learnedCorrectionMm);
+    rules.learnGraspHeight = true;
+
+    // Still there (19 mm off, pushed by a jaw): tried again where it is now, the nearest one.
+    const std::vector<Detection> pushed{fruit(0, 0), fruit(-100, -131), fruit(-100, -172)};
+    v = judgeCycle(at, 1, 0, 0, std::nullopt, pushed, rules);
+    QCOMPARE(v.kind, CycleVerdict::Kind::TryAgain);
+    QCOMPARE(v.seenAt, 1);
+    // ... until the last attempt: given up, saying after how many.
+    v = judgeCycle(at, 3, -10, 0, std::nullopt, pushed, rules);
+    QCOMPARE(v.kind, CycleVerdict::Kind::GiveUp);
+    QCOMPARE(v.reason, std::string("still on the table after 3 attempts"));
+
+    // The world's answer wins over the frame (simulation): held although a fruit is seen there
+    // (another one rolled in), and missed although none is seen (hidden).
+    QCOMPARE(judgeCycle(at, 1, 0, 0, false, pushed, rules).kind, CycleVerdict::Kind::Held);
+    v = judgeCycle(at, 1, 0, 0, true, {}, rules);
+    QCOMPARE(v.kind, CycleVerdict::Kind::TryAgain);
+    QCOMPARE(v.seenAt, -1); // nothing seen: tried again where it was
+}
+
+void TestTargetPicker::theFruitLeftAreCountedByWhy() {
+    TargetPicker picker;
+    Detection unlocated = fruit(0, 0);
+    unlocated.located = false;
+    Detection merged = fruit(10, 10);
+    merged.flags = kFlagMerged;
+    Detection partialSmall = fruit(20, 20);
+    partialSmall.flags = kFlagPartial | kFlagTooSmall;
+    const Detection outside = fruit(30, 30, 60, -1);
+    const Detection givenUp = fruit(-100, -150);
+    const Detection pickable = fruit(-50, -150);
+    picker.giveUp({-100, -150});
+    const std::map<std::string, int> why =
+        picker.whyLeft({unlocated, merged, partialSmall, outside, givenUp, pickable});
+    QCOMPARE(why.at("not located"), 1);
+    QCOMPARE(why.at("merged"), 1);
+    QCOMPARE(why.at("partial"), 1);
+    QCOMPARE(why.at("too_small"), 1);
+    QCOMPARE(why.at("outside every grade (widen the grade table to sort them)"), 1);
+    QCOMPARE(why.at("given up (out of reach, or not held after every attempt)"), 1);
+    QCOMPARE(why.size(), std::size_t(6)); // the pickable one is not "left"
 }
 
 QTEST_GUILESS_MAIN(TestTargetPicker)
