@@ -1047,6 +1047,89 @@ float towardsFruit(const cv::Mat& bgr, float x, float y, const std::array<float,
            (f(r1[0]) * (1 - fx) + f(r1[1]) * fx) * fy;
 }
 
+constexpr float kHalfSpan = 6.0f, kStep = 0.5f; // edge profiles: +-6 px in half-pixel steps
+constexpr int kSamples = int(2 * kHalfSpan / kStep) + 1;
+
+// The edge along a profile of the colour feature (kSamples samples kStep px apart, from kHalfSpan
+// px inside the outline to kHalfSpan px outside): where it falls most steeply, to a fraction of a
+// sample, corrected for the blur's pull inwards; px from the outline pixel, outward. None when the
+// profile shows no edge of enough contrast.
+std::optional<float> edgeAlong(const float (&profile)[kSamples]) {
+    // Derivative of Gaussian (sigma 0.5 px = 1 sample): its extremum stays on the edge of a
+    // blurred step whatever the step's height; the smoothing keeps noise from moving it.
+    constexpr int kTaps = 4;
+    static const std::array<float, 2 * kTaps + 1> kernel = [] {
+        std::array<float, 2 * kTaps + 1> k{};
+        for (int j = -kTaps; j <= kTaps; ++j)
+            k[j + kTaps] = float(j) * std::exp(-0.5f * float(j * j));
+        return k;
+    }();
+    // sum j^2 w_j: turns the kernel's response to a ramp into a slope per sample.
+    static const float kSlopeNorm = [] {
+        float n = 0;
+        for (int j = -kTaps; j <= kTaps; ++j)
+            n += float(j) * kernel[j + kTaps];
+        return n;
+    }();
+    float slopeAt[kSamples] = {};
+    for (int k = kTaps; k + kTaps < kSamples; ++k) {
+        float acc = 0;
+        for (int j = -kTaps; j <= kTaps; ++j)
+            acc += kernel[j + kTaps] * profile[k - j]; // positive where the feature falls outward
+        slopeAt[k] = acc;
+    }
+    int best = -1;
+    float bestSlope = 0;
+    for (int k = kTaps + 1; k + kTaps + 1 < kSamples; ++k)
+        if (slopeAt[k] > bestSlope) {
+            bestSlope = slopeAt[k];
+            best = k;
+        }
+    const float contrast = profile[0] - profile[kSamples - 1];
+    if (best < 0 || contrast < 25.0f)
+        return std::nullopt;
+    const float sm = slopeAt[best - 1], s0 = bestSlope, sp = slopeAt[best + 1];
+    const float denom = sm - 2 * s0 + sp;
+    const float offset = denom < 0 ? std::clamp(0.5f * (sm - sp) / denom, -0.5f, 0.5f) : 0.0f;
+    float s = -kHalfSpan + (best + offset) * kStep;
+    // The fruit darkens towards its rim, so the feature inside the edge slopes up inwards; the
+    // blur then moves the steepest point inwards by a1 sigma^2 / step (a step of height `step`
+    // with interior slope a1, blurred by a Gaussian of sigma). All three are read off the
+    // profile itself: the table level beyond the edge, a line fitted just inside it, and sigma
+    // from the peak slope (step / (sqrt(2 pi) sigma)).
+    {
+        const float edgeIndex = best + offset;
+        float outside = 0;
+        int nOut = 0;
+        for (int k = int(std::ceil(edgeIndex + 3.0f / kStep)); k < kSamples; ++k, ++nOut)
+            outside += profile[k];
+        // Least-squares line over [edge - 5 px, edge - 2 px] against s (px).
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        int nIn = 0;
+        for (int k = std::max(0, int(std::floor(edgeIndex - 5.0f / kStep)));
+             k <= int(edgeIndex - 2.0f / kStep); ++k, ++nIn) {
+            const double x = (k - edgeIndex) * kStep;
+            sx += x;
+            sy += profile[k];
+            sxx += x * x;
+            sxy += x * profile[k];
+        }
+        const double det = nIn * sxx - sx * sx;
+        if (nOut >= 2 && nIn >= 4 && det > 0) {
+            const double slope = (nIn * sxy - sx * sy) / det; // d(feature)/ds, s outward
+            const double atEdge = (sy - slope * sx) / nIn;    // the line's value at the edge
+            const double step = atEdge - outside / nOut;
+            const double a1 = -slope; // rise per px inwards
+            const double peakPerPx = bestSlope / (kSlopeNorm * kStep);
+            if (step > 10 && peakPerPx > 0 && a1 > 0) {
+                const double sigma = step / (std::sqrt(2 * std::numbers::pi) * peakPerPx);
+                s += float(std::min(1.0, a1 * sigma * sigma / step));
+            }
+        }
+    }
+    return s;
+}
+
 } // namespace
 
 int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::Point>& contour,
@@ -1058,8 +1141,6 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
     if (contour.size() < 8)
         return 0;
     constexpr int kMaxPoints = 180;
-    constexpr float kHalfSpan = 6.0f, kStep = 0.5f; // profile: +-6 px in half-pixel steps
-    constexpr int kSamples = int(2 * kHalfSpan / kStep) + 1;
     const std::size_t stride = std::max<std::size_t>(1, contour.size() / kMaxPoints);
     w.edgeSpacingPx = double(stride);
     float profile[kSamples];
@@ -1090,79 +1171,10 @@ int Detector::edgePoints(BlobWork& w, const cv::Mat& bgr, const std::vector<cv::
                                     py + s * dir.y() + t * across.y(), towards);
             profile[k] = sum / 3.0f;
         }
-        // Derivative of Gaussian (sigma 0.5 px = 1 sample): its extremum stays on the edge of a
-        // blurred step whatever the step's height; the smoothing keeps noise from moving it.
-        constexpr int kTaps = 4;
-        static const std::array<float, 2 * kTaps + 1> kernel = [] {
-            std::array<float, 2 * kTaps + 1> k{};
-            for (int j = -kTaps; j <= kTaps; ++j)
-                k[j + kTaps] = float(j) * std::exp(-0.5f * float(j * j));
-            return k;
-        }();
-        // sum j^2 w_j: turns the kernel's response to a ramp into a slope per sample.
-        static const float kSlopeNorm = [] {
-            float n = 0;
-            for (int j = -kTaps; j <= kTaps; ++j)
-                n += float(j) * kernel[j + kTaps];
-            return n;
-        }();
-        float slopeAt[kSamples] = {};
-        for (int k = kTaps; k + kTaps < kSamples; ++k) {
-            float acc = 0;
-            for (int j = -kTaps; j <= kTaps; ++j)
-                acc +=
-                    kernel[j + kTaps] * profile[k - j]; // positive where the feature falls outward
-            slopeAt[k] = acc;
-        }
-        int best = -1;
-        float bestSlope = 0;
-        for (int k = kTaps + 1; k + kTaps + 1 < kSamples; ++k)
-            if (slopeAt[k] > bestSlope) {
-                bestSlope = slopeAt[k];
-                best = k;
-            }
-        const float contrast = profile[0] - profile[kSamples - 1];
-        if (best < 0 || contrast < 25.0f)
+        const std::optional<float> edge = edgeAlong(profile);
+        if (!edge)
             continue;
-        const float sm = slopeAt[best - 1], s0 = bestSlope, sp = slopeAt[best + 1];
-        const float denom = sm - 2 * s0 + sp;
-        const float offset = denom < 0 ? std::clamp(0.5f * (sm - sp) / denom, -0.5f, 0.5f) : 0.0f;
-        float s = -kHalfSpan + (best + offset) * kStep;
-        // The fruit darkens towards its rim, so the feature inside the edge slopes up inwards; the
-        // blur then moves the steepest point inwards by a1 sigma^2 / step (a step of height `step`
-        // with interior slope a1, blurred by a Gaussian of sigma). All three are read off the
-        // profile itself: the table level beyond the edge, a line fitted just inside it, and sigma
-        // from the peak slope (step / (sqrt(2 pi) sigma)).
-        {
-            const float edgeIndex = best + offset;
-            float outside = 0;
-            int nOut = 0;
-            for (int k = int(std::ceil(edgeIndex + 3.0f / kStep)); k < kSamples; ++k, ++nOut)
-                outside += profile[k];
-            // Least-squares line over [edge - 5 px, edge - 2 px] against s (px).
-            double sx = 0, sy = 0, sxx = 0, sxy = 0;
-            int nIn = 0;
-            for (int k = std::max(0, int(std::floor(edgeIndex - 5.0f / kStep)));
-                 k <= int(edgeIndex - 2.0f / kStep); ++k, ++nIn) {
-                const double x = (k - edgeIndex) * kStep;
-                sx += x;
-                sy += profile[k];
-                sxx += x * x;
-                sxy += x * profile[k];
-            }
-            const double det = nIn * sxx - sx * sx;
-            if (nOut >= 2 && nIn >= 4 && det > 0) {
-                const double slope = (nIn * sxy - sx * sy) / det; // d(feature)/ds, s outward
-                const double atEdge = (sy - slope * sx) / nIn;    // the line's value at the edge
-                const double step = atEdge - outside / nOut;
-                const double a1 = -slope; // rise per px inwards
-                const double peakPerPx = bestSlope / (kSlopeNorm * kStep);
-                if (step > 10 && peakPerPx > 0 && a1 > 0) {
-                    const double sigma = step / (std::sqrt(2 * std::numbers::pi) * peakPerPx);
-                    s += float(std::min(1.0, a1 * sigma * sigma / step));
-                }
-            }
-        }
+        const float s = *edge;
         const auto ideal = camera_.pixelToNormalized({px + s * dir.x(), py + s * dir.y()});
         if (!ideal)
             continue;
