@@ -140,7 +140,17 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
     labels.setTo(0);
     depth_.create(H, W, CV_32F);
     depth_.setTo(std::numeric_limits<float>::infinity());
+    renderTable(scene, bgr);
+    // Fruit, nearest first along each line of sight.
+    for (std::size_t k = 0; k < scene.fruits.size(); ++k)
+        renderFruit(scene, k, bgr, labels);
+    blurAndNoise(scene, bgr);
+    if (truth)
+        measureTruth(scene, labels, *truth);
+}
 
+void SceneRenderer::renderTable(const Scene& scene, cv::Mat& bgr) const {
+    const int W = camera_.imageWidth, H = camera_.imageHeight;
     const SceneLighting& light = scene.lighting;
     const Eigen::Vector3f L = light.lightDirection.normalized().cast<float>();
     const float level = float(light.level);
@@ -208,9 +218,15 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
             }
         }
     });
+}
 
-    // Fruit, nearest first along each line of sight.
-    for (std::size_t k = 0; k < scene.fruits.size(); ++k) {
+void SceneRenderer::renderFruit(const Scene& scene, std::size_t k, cv::Mat& bgr, cv::Mat& labels) {
+    const int W = camera_.imageWidth, H = camera_.imageHeight;
+    const SceneLighting& light = scene.lighting;
+    const Eigen::Vector3f L = light.lightDirection.normalized().cast<float>();
+    const float level = float(light.level);
+    const Eigen::Vector2f grad = light.gradientPerMm.cast<float>();
+    {
         const SceneFruit& f = scene.fruits[k];
         const float a = float(f.radiusMm), c = float(f.centreHeightMm());
         const Eigen::Vector3f C(float(f.xyMm.x()), float(f.xyMm.y()), c);
@@ -233,7 +249,7 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
         const int bu1 = std::min(W - 1, int(std::ceil(u1)) + 2),
                   bv1 = std::min(H - 1, int(std::ceil(v1)) + 2);
         if (bu1 < bu0 || bv1 < bv0)
-            continue;
+            return;
 
         const bool tomato = f.kind == FruitKind::Tomato;
         const float ks = tomato ? 0.55f : 0.22f, shininess = tomato ? 90.0f : 22.0f;
@@ -303,7 +319,10 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
             }
         });
     }
+}
 
+void SceneRenderer::blurAndNoise(const Scene& scene, cv::Mat& bgr) const {
+    const int W = camera_.imageWidth, H = camera_.imageHeight;
     if (scene.blurSigmaPx > 0)
         cv::GaussianBlur(bgr, bgr, cv::Size(), scene.blurSigmaPx);
     if (scene.noiseSigma > 0) {
@@ -312,8 +331,13 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
         rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(scene.noiseSigma));
         cv::add(bgr, noise, bgr, cv::noArray(), CV_8U);
     }
+}
 
-    if (truth) {
+void SceneRenderer::measureTruth(const Scene& scene, const cv::Mat& labels,
+                                 std::vector<FruitTruth>& out) const {
+    const int W = camera_.imageWidth, H = camera_.imageHeight;
+    std::vector<FruitTruth>* truth = &out;
+    {
         truth->assign(scene.fruits.size(), FruitTruth{});
         std::vector<double> su(scene.fruits.size()), sv(scene.fruits.size());
         std::vector<int> minU(scene.fruits.size(), W), minV(scene.fruits.size(), H),

@@ -33,6 +33,15 @@ class SceneRenderer {
                 std::vector<FruitTruth>* truth = nullptr);
 
   private:
+    // The steps of render(): the table (texture or surface, light, shadows, distractors, the
+    // lamp's reflections), each fruit into the z-buffer and the labels, the camera's blur and
+    // noise, and the truth from the labels.
+    void renderTable(const Scene& scene, cv::Mat& bgr) const;
+    void renderFruit(const Scene& scene, std::size_t k, cv::Mat& bgr, cv::Mat& labels);
+    void blurAndNoise(const Scene& scene, cv::Mat& bgr) const;
+    void measureTruth(const Scene& scene, const cv::Mat& labels,
+                      std::vector<FruitTruth>& truth) const;
+
     CameraModel camera_;
     Eigen::Matrix3f R_table_cam_;
     Eigen::Vector3f origin_; // optical centre in the table frame
