@@ -105,30 +105,42 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     setObjectName(QStringLiteral("mainWindow"));
     setWindowTitle(tr("Sorter - fruit sorting cell"));
     registerLoopMetaTypes();
-    const LoopConfig& cfg = c_->config(); // the cell's: the one configuration shown and used
-
     live_ = new LiveView(this);
+    buildPanels();
+    buildFrame();
+    connectCell();
+    connectPanels();
+    connectDocuments();
+    refreshProfiles(true);
+    addFruit_->setVisible(c_->simulatedController());
+    addShortcuts();
+    onLoopState(c_->loopState(), {});
+    onServoState(c_->servoState(), c_->servoMessage());
+}
+
+void MainWindow::buildPanels() {
+    const LoopConfig& cfg = c_->config(); // the cell's: the one configuration shown and used
     tabs_ = new QTabWidget(this);
     tabs_->setObjectName(QStringLiteral("panels"));
 
     auto* run = new QWidget(tabs_);
     auto* rl = new QVBoxLayout(run);
-    cellView_ = new CellView(cfg.arm, cfg.layout, cfg.pick, cell.viewMm, run);
+    cellView_ = new CellView(cfg.arm, cfg.layout, cfg.pick, cell_.viewMm, run);
     rl->addWidget(cellView_, 1);
     stats_ = new StatisticsPanel(run);
     rl->addWidget(stats_);
     tabs_->addTab(run, tr("Run"));
 
     grading_ = new GradingPanel(cfg.detector, tabs_);
-    grading_->setGradeTableFolder(cell.gradeTableFolder); // where "Open table..." starts
+    grading_->setGradeTableFolder(cell_.gradeTableFolder); // where "Open table..." starts
     showGrading();
     tabs_->addTab(scrolled(grading_, tabs_), tr("Grading"));
     jog_ = new JogPanel(cfg.map, cfg.pick, tabs_);
     tabs_->addTab(scrolled(jog_, tabs_), tr("Jog"));
     connection_ = new ConnectionPanel(tabs_);
     tabs_->addTab(connection_, tr("Connection"));
-    tabs_->addTab(modelPanel(cfg.arm, cell.camera, tabs_), tr("Model"));
-    cellPanel_ = new CellPanel(cfg.arm, c_->cellFile(), cell.cellPath, tabs_);
+    tabs_->addTab(modelPanel(cfg.arm, cell_.camera, tabs_), tr("Model"));
+    cellPanel_ = new CellPanel(cfg.arm, c_->cellFile(), cell_.cellPath, tabs_);
     tabs_->addTab(scrolled(cellPanel_, tabs_), tr("Cell"));
     connect(cellPanel_, &CellPanel::useRequested, this, &MainWindow::cellUseRequested);
     connect(cellPanel_, &CellPanel::cellSaved, this, [this](const QString& path) {
@@ -136,7 +148,9 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
                      tr("cell file saved to %1; the arm runs on it from the next start").arg(path));
         emit cellFileSaved(path);
     });
+}
 
+void MainWindow::buildFrame() {
     auto* split = new QSplitter(Qt::Horizontal, this);
     split->addWidget(live_);
     split->addWidget(tabs_);
@@ -165,7 +179,9 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     startupLabel_->setStyleSheet(QStringLiteral("color: #b00020; font-weight: bold"));
     startupLabel_->hide();
     statusBar()->addPermanentWidget(startupLabel_);
+}
 
+void MainWindow::connectCell() {
     // The cell's signals: frames, states, statistics, the drawing, the log.
     connect(c_, &Cell::liveFrame, this, [this](const LiveFrame& f) {
         live_->setFrame(f);
@@ -193,6 +209,10 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
                                                    : QStringLiteral("%1: %2").arg(what, note),
                                                warning);
             });
+}
+
+void MainWindow::connectPanels() {
+    // The panels' requests, to the cell.
     connect(stats_, &StatisticsPanel::resetRequested, c_, &Cell::resetStatistics);
     connect(grading_, &GradingPanel::configChanged, this, [this](const DetectorConfig& c) {
         c_->setGrading(c); // the cell's configuration is the one shown
@@ -206,6 +226,14 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     connect(grading_, &GradingPanel::profileRequested, this, &MainWindow::loadProfileFile);
     connect(grading_, &GradingPanel::saveProfileRequested, this, &MainWindow::saveProfileAs);
     connect(grading_, &GradingPanel::gradeTableRequested, this, &MainWindow::loadGradeTableFile);
+    connect(connection_, &ConnectionPanel::applyRequested, this,
+            &MainWindow::sourcesChangeRequested);
+    connect(connection_, &ConnectionPanel::connectRequested, c_, &Cell::connectController);
+    connect(connection_, &ConnectionPanel::disconnectRequested, c_, &Cell::disconnectController);
+    connect(connection_, &ConnectionPanel::enableRequested, c_, &Cell::enableController);
+}
+
+void MainWindow::connectDocuments() {
     // Files are read and written by the cell's documents, off this thread; their answers here.
     Documents* files = c_->documents();
     connect(files, &Documents::profileRead, this,
@@ -233,14 +261,9 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
                     refuse(grading_->problem());
                 }
             });
-    refreshProfiles(true);
-    connect(connection_, &ConnectionPanel::applyRequested, this,
-            &MainWindow::sourcesChangeRequested);
-    connect(connection_, &ConnectionPanel::connectRequested, c_, &Cell::connectController);
-    connect(connection_, &ConnectionPanel::disconnectRequested, c_, &Cell::disconnectController);
-    connect(connection_, &ConnectionPanel::enableRequested, c_, &Cell::enableController);
-    addFruit_->setVisible(c_->simulatedController());
+}
 
+void MainWindow::addShortcuts() {
     // E-STOP anywhere in the window.
     auto* key = new QShortcut(QKeySequence(Qt::Key_Escape), this);
     key->setContext(Qt::WindowShortcut);
@@ -248,9 +271,6 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     auto* key2 = new QShortcut(QKeySequence(Qt::Key_Pause), this);
     key2->setContext(Qt::WindowShortcut);
     connect(key2, &QShortcut::activated, this, &MainWindow::emergencyStop);
-
-    onLoopState(c_->loopState(), {});
-    onServoState(c_->servoState(), c_->servoMessage());
 }
 
 MainWindow::~MainWindow() = default;

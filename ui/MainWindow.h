@@ -97,6 +97,14 @@ class MainWindow : public QMainWindow {
 
   private:
     void showGrading();
+    // The constructor's steps: the tabs, the window's frame (splitter, log dock, tool bar, status
+    // bar), the cell's signals, the panels' requests, the documents' answers, the shortcuts.
+    void buildPanels();
+    void buildFrame();
+    void connectCell();
+    void connectPanels();
+    void connectDocuments();
+    void addShortcuts();
     void buildToolBar();
     void onLoopState(LoopState state, const QString& message);
     void onServoState(ServoState state, const QString& message);
