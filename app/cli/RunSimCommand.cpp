@@ -30,6 +30,30 @@ double round4(double v) {
 
 } // namespace
 
+// A run as the options ask for it.
+struct Run {
+    LoopConfig config;
+    CameraModel camera = CameraModel::paper();
+    std::uint64_t seed = 1;
+    double servoErrorDeg = 3;
+};
+
+// What the run gave.
+struct Outcome {
+    SortStatistics stats;
+    std::array<double, kServoCount> servoErrorsDeg{};
+    QStringList cycleLines; // one per finished test
+    QString failure;        // the fault or e-stop that ended it early
+    double wallS = 0;
+};
+
+// The steps of run-sim: the options into a run (or the exit code, said), the run on a Cell till
+// it is done, the report as JSON and as text.
+static std::optional<Run> runFromOptions(Command& cmd, int& code);
+static Outcome sortInCell(const Run& run, bool verbose);
+static QJsonObject reportJson(const Run& run, const Outcome& o);
+static QString reportText(const Run& run, const Outcome& o);
+
 int runRunSim(const QStringList& args) {
     Command cmd(QStringLiteral("run-sim"),
                 QStringLiteral("sorter-cli run-sim --fruits N --seed S [--size WxH] [--fruit "
@@ -65,34 +89,63 @@ int runRunSim(const QStringList& args) {
          QStringLiteral("Print the loop's log (every target, miss and skip) on stderr.")});
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
+    int code = kExitOk;
+    const std::optional<Run> run = runFromOptions(cmd, code);
+    if (!run)
+        return code;
+    const Outcome o = sortInCell(*run, cmd.isSet(QStringLiteral("verbose")));
+    const QJsonObject out = reportJson(*run, o);
+    if (!o.failure.isEmpty())
+        return cmd.failure(o.failure, out);
+    // Every fruit of the run counted once: as a test, or as left outside every grade.
+    const ClassCounts t = o.stats.total();
+    if (const int counted = t.tests + o.stats.outOfGrade; counted != run->config.totalFruit)
+        return cmd.failure(counted < run->config.totalFruit
+                               ? QStringLiteral("only %1 of %2 fruit were handled")
+                                     .arg(counted)
+                                     .arg(run->config.totalFruit)
+                               : QStringLiteral("%1 fruit were counted for %2 (a fruit counted "
+                                                "twice: please report it with --verbose)")
+                                     .arg(counted)
+                                     .arg(run->config.totalFruit),
+                           out);
+    return cmd.success(out, reportText(*run, o));
+}
+
+std::optional<Run> runFromOptions(Command& cmd, int& code) {
     const auto fruits = cmd.optionNumber(QStringLiteral("fruits"), 180);
     const auto seed = cmd.optionNumber(QStringLiteral("seed"), 1);
     const auto attempts = cmd.optionNumber(QStringLiteral("attempts"), 3);
     const auto servoError = cmd.optionNumber(QStringLiteral("servo-error"), 3.0);
     const auto batch = cmd.optionNumber(QStringLiteral("batch"), 6);
-    if (!fruits || !seed || !attempts || !servoError || !batch)
-        return kExitUsage;
+    auto usage = [&](const QString& why) {
+        code = cmd.usageError(why);
+        return std::nullopt;
+    };
+    if (!fruits || !seed || !attempts || !servoError || !batch) {
+        code = kExitUsage;
+        return std::nullopt;
+    }
     if (*fruits < 1 || *fruits > 100000)
-        return cmd.usageError(QStringLiteral("--fruits must be 1 - 100000"));
+        return usage(QStringLiteral("--fruits must be 1 - 100000"));
     if (*seed < 0)
-        return cmd.usageError(QStringLiteral("--seed must be >= 0"));
+        return usage(QStringLiteral("--seed must be >= 0"));
     if (*attempts < 1 || *attempts > 10)
-        return cmd.usageError(QStringLiteral("--attempts must be 1 - 10"));
+        return usage(QStringLiteral("--attempts must be 1 - 10"));
     if (*servoError < 0 || *servoError > 20)
-        return cmd.usageError(QStringLiteral("--servo-error must be 0 - 20 deg"));
+        return usage(QStringLiteral("--servo-error must be 0 - 20 deg"));
     if (*batch < 1 || *batch > 30)
-        return cmd.usageError(QStringLiteral("--batch must be 1 - 30"));
+        return usage(QStringLiteral("--batch must be 1 - 30"));
     FruitKind kind = FruitKind::Tomato;
     if (cmd.isSet(QStringLiteral("fruit"))) {
         const auto k = fruitKindFromString(cmd.value(QStringLiteral("fruit")).toStdString());
         if (!k)
-            return cmd.usageError(QStringLiteral("--fruit must be tomato or orange"));
+            return usage(QStringLiteral("--fruit must be tomato or orange"));
         kind = *k;
     }
-    int code = kExitOk;
     auto camera = cameraFromOptions(cmd, code);
     if (!camera)
-        return code;
+        return std::nullopt;
     if (!cmd.isSet(QStringLiteral("size")))
         camera = camera->scaledTo(1000, 750);
 
@@ -104,33 +157,44 @@ int runRunSim(const QStringList& args) {
     if (cmd.isSet(QStringLiteral("cell"))) {
         const auto cell = cellFromOptions(cmd, ArmModel::paper(), code);
         if (!cell)
-            return code;
+            return std::nullopt;
         applyCellFile(*cell, config);
     }
     if (!gradeTableFromOption(cmd, config.detector.grading.table, code))
-        return code;
-    const GradeTable& table = config.detector.grading.table;
+        return std::nullopt;
     config.batchSize = int(*batch);
     config.totalFruit = int(*fruits);
     config.batchSpec.seed = std::uint64_t(*seed);
     config.batchSpec.kind = kind;
     config.batchSpec.varyLighting = true;
     config.batchSpec.varyNoise = true;
-    if (const std::string e = config.validate(); !e.empty())
-        return cmd.failure(QString::fromStdString(e));
+    if (const std::string e = config.validate(); !e.empty()) {
+        code = cmd.failure(QString::fromStdString(e));
+        return std::nullopt;
+    }
+    Run run;
+    run.config = config;
+    run.camera = *camera;
+    run.seed = std::uint64_t(*seed);
+    run.servoErrorDeg = *servoError;
+    return run;
+}
 
+Outcome sortInCell(const Run& run, bool verbose) {
     CellSetup setup;
-    setup.config = config;
-    setup.camera = *camera;
-    setup.seed = std::uint64_t(*seed);
-    setup.worldSeed = std::uint64_t(*seed) ^ 0x5EEDull;
-    setup.servoErrorDeg = *servoError;
+    setup.config = run.config;
+    setup.camera = run.camera;
+    setup.seed = run.seed;
+    setup.worldSeed = run.seed ^ 0x5EEDull;
+    setup.servoErrorDeg = run.servoErrorDeg;
     setup.timeScale = 1000; // simulated time: the board's clock runs 1000 x
     setup.autoEnable = setup.autoStart = true;
     Cell cell(setup);
+    const GradeTable& table = run.config.detector.grading.table;
 
-    QString failure;
-    QStringList cycleLines;
+    Outcome o;
+    QString& failure = o.failure;
+    QStringList& cycleLines = o.cycleLines;
     QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
         auto gradeName = [&](int g) {
             return g >= 0 ? QString::fromStdString(table.grades[std::size_t(g)].name)
@@ -157,7 +221,7 @@ int runRunSim(const QStringList& args) {
                                    ? QString()
                                    : QStringLiteral(": ") + QString::fromStdString(r.reason));
     });
-    if (cmd.isSet(QStringLiteral("verbose")))
+    if (verbose)
         QObject::connect(&cell, &Cell::logMessage, qApp, [](LogLevel, const QString& text) {
             std::fprintf(stderr, "%s\n", qPrintable(text));
         });
@@ -181,12 +245,18 @@ int runRunSim(const QStringList& args) {
     wall.start();
     cell.begin();
     QCoreApplication::exec();
-    const double wallS = double(wall.nsecsElapsed()) / 1e9;
-    const SortStatistics stats = cell.statistics();
-    QJsonArray errors;
-    for (const double e : cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{}))
-        errors.append(std::round(e * 1000) / 1000);
+    o.wallS = double(wall.nsecsElapsed()) / 1e9;
+    o.stats = cell.statistics();
+    o.servoErrorsDeg = cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{});
+    return o;
+}
 
+QJsonObject reportJson(const Run& run, const Outcome& o) {
+    const GradeTable& table = run.config.detector.grading.table;
+    const SortStatistics& stats = o.stats;
+    QJsonArray errors;
+    for (const double e : o.servoErrorsDeg)
+        errors.append(std::round(e * 1000) / 1000);
     const ClassCounts t = stats.total();
     // What each bin (small, medium, large: per_class's rows) takes.
     QJsonObject bins;
@@ -226,21 +296,16 @@ int runRunSim(const QStringList& args) {
         {QStringLiteral("attempts"), stats.attempts},
         {QStringLiteral("skipped"), stats.skipped},
         {QStringLiteral("servo_error_deg"), errors},
-        {QStringLiteral("seed"), *seed},
-        {QStringLiteral("wall_time_s"), std::round(wallS * 100) / 100}};
-    if (!failure.isEmpty())
-        return cmd.failure(failure, out);
-    // Every fruit of the run counted once: as a test, or as left outside every grade.
-    if (const int counted = t.tests + stats.outOfGrade; counted != int(*fruits))
-        return cmd.failure(
-            counted < int(*fruits)
-                ? QStringLiteral("only %1 of %2 fruit were handled").arg(counted).arg(*fruits)
-                : QStringLiteral("%1 fruit were counted for %2 (a fruit counted "
-                                 "twice: please report it with --verbose)")
-                      .arg(counted)
-                      .arg(*fruits),
-            out);
-    QString text = cycleLines.join(QLatin1Char('\n')) + QLatin1Char('\n');
+        {QStringLiteral("seed"), qint64(run.seed)},
+        {QStringLiteral("wall_time_s"), std::round(o.wallS * 100) / 100}};
+    return out;
+}
+
+QString reportText(const Run& run, const Outcome& o) {
+    const GradeTable& table = run.config.detector.grading.table;
+    const SortStatistics& stats = o.stats;
+    const ClassCounts t = stats.total();
+    QString text = o.cycleLines.join(QLatin1Char('\n')) + QLatin1Char('\n');
     text += QStringLiteral("\n%1 %2 %3 %4 %5\n")
                 .arg(QStringLiteral("bin"), -8)
                 .arg(QStringLiteral("tests"), 6)
@@ -274,8 +339,8 @@ int runRunSim(const QStringList& args) {
                 .arg(stats.meanCycleS(), 0, 'f', 3)
                 .arg(stats.percentileCycleS(95), 0, 'f', 3)
                 .arg(stats.fruitPerMinute(), 0, 'f', 1)
-                .arg(wallS, 0, 'f', 1);
-    return cmd.success(out, text);
+                .arg(o.wallS, 0, 'f', 1);
+    return text;
 }
 
 } // namespace sorter::cli
