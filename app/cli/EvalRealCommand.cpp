@@ -22,6 +22,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -64,6 +65,315 @@ QString flagsText(std::uint32_t flags) {
     for (const std::string& f : flagNames(flags))
         names << QString::fromStdString(f);
     return names.join(QStringLiteral(", "));
+}
+
+// What the folder's photos gave, image by image.
+struct Tally {
+    struct ClassCount {
+        int tests = 0, found = 0, flagged = 0;
+    };
+    std::map<QString, ClassCount> perClass;
+    QJsonArray falseDetections, missed, skipped;
+    std::vector<double> ious, diaErrPx, diaErrRel, times;
+    int images = 0, objects = 0, found = 0, unflagged = 0, flaggedDetections = 0;
+    // Every detection's confidence features and whether it is a fruit (centroid in a label's
+    // box, equivalent radius within the tolerance, whatever its flags), for the fit and the
+    // calibration.
+    std::vector<std::array<double, ConfidenceModel::kFeatures>> features;
+    std::vector<double> isFruit, confidences;
+};
+
+// An image's labelled objects; none if one of them has no usable box.
+std::optional<std::vector<TruthObject>> readObjects(const QJsonObject& entry) {
+    std::vector<TruthObject> truth;
+    for (const QJsonValue& v : entry.value(QStringLiteral("objects")).toArray()) {
+        const QJsonObject o = v.toObject();
+        const QJsonArray b = o.value(QStringLiteral("bbox_px")).toArray();
+        if (b.size() != 4)
+            return std::nullopt;
+        TruthObject t;
+        t.cls = o.value(QStringLiteral("class")).toString(QStringLiteral("fruit"));
+        t.box = cv::Rect2d(cv::Point2d(b[0].toDouble(), b[1].toDouble()),
+                           cv::Point2d(b[2].toDouble(), b[3].toDouble()));
+        const QJsonValue eq = o.value(QStringLiteral("equivalent_diameter_px"));
+        t.diameterPx = eq.isDouble() ? eq.toDouble() : 0.5 * (t.box.width + t.box.height);
+        if (!(t.diameterPx > 0) || !(t.box.width > 0) || !(t.box.height > 0))
+            return std::nullopt;
+        for (const QJsonValue& p : o.value(QStringLiteral("polygon_px")).toArray()) {
+            const QJsonArray xy = p.toArray();
+            if (xy.size() == 2)
+                t.polygon.emplace_back(xy[0].toDouble(), xy[1].toDouble());
+        }
+        truth.push_back(t);
+    }
+    return truth;
+}
+
+// One image's detections against its labels: found or missed (and why), the outlines' IoU, the
+// diameters' errors, each detection's confidence features, and the false detections.
+void tallyImage(const QString& file, const std::vector<TruthObject>& truth,
+                const std::vector<Detection>& detections, Tally& tally) {
+    // One-to-one: each truth takes the tally.unflagged detection inside its box nearest its size.
+    std::vector<bool> taken(detections.size(), false);
+    for (const TruthObject& t : truth) {
+        ++tally.objects;
+        Tally::ClassCount& k = tally.perClass[t.cls];
+        ++k.tests;
+        int best = -1;
+        double bestErr = INFINITY;
+        int flaggedInBox = -1;
+        for (std::size_t i = 0; i < detections.size(); ++i) {
+            const Detection& d = detections[i];
+            if (taken[i] || !t.box.contains(cv::Point2d(d.centroidPx.x(), d.centroidPx.y())))
+                continue;
+            const double err = std::abs(d.diameterPx / t.diameterPx - 1.0);
+            if (d.flags != kFlagNone) {
+                if (flaggedInBox < 0 || d.pixels > detections[std::size_t(flaggedInBox)].pixels)
+                    flaggedInBox = int(i);
+                continue;
+            }
+            if (err < bestErr) {
+                bestErr = err;
+                best = int(i);
+            }
+        }
+        if (best >= 0 && bestErr <= kRadiusTolerance) {
+            taken[std::size_t(best)] = true;
+            ++tally.found;
+            ++k.found;
+            const Detection& d = detections[std::size_t(best)];
+            tally.diaErrPx.push_back(d.diameterPx - t.diameterPx);
+            tally.diaErrRel.push_back(d.diameterPx / t.diameterPx - 1.0);
+            if (t.polygon.size() >= 3 && d.outline.size() >= 3)
+                tally.ious.push_back(outlineIou(t.polygon, d.outline));
+            continue;
+        }
+        QString reason;
+        if (best >= 0)
+            reason = QStringLiteral("diameter %1 of the truth's")
+                         .arg(detections[std::size_t(best)].diameterPx / t.diameterPx, 0, 'f', 2);
+        else if (flaggedInBox >= 0) {
+            reason = QStringLiteral("flagged: ") +
+                     flagsText(detections[std::size_t(flaggedInBox)].flags);
+            ++k.flagged;
+        } else
+            reason = QStringLiteral("nothing detected in its box");
+        tally.missed.append(QJsonObject{{QStringLiteral("image"), file},
+                                        {QStringLiteral("class"), t.cls},
+                                        {QStringLiteral("reason"), reason}});
+    }
+    {
+        std::vector<bool> fruitTaken(truth.size(), false);
+        for (const Detection& d : detections) {
+            bool fruit = false;
+            for (std::size_t t = 0; t < truth.size() && !fruit; ++t)
+                if (!fruitTaken[t] &&
+                    truth[t].box.contains(cv::Point2d(d.centroidPx.x(), d.centroidPx.y())) &&
+                    std::abs(d.diameterPx / truth[t].diameterPx - 1.0) <= kRadiusTolerance) {
+                    fruitTaken[t] = true;
+                    fruit = true;
+                }
+            tally.features.push_back(ConfidenceModel::features(d));
+            tally.isFruit.push_back(fruit ? 1.0 : 0.0);
+            tally.confidences.push_back(d.confidence);
+        }
+    }
+    for (std::size_t i = 0; i < detections.size(); ++i) {
+        const Detection& d = detections[i];
+        if (d.flags != kFlagNone) {
+            ++tally.flaggedDetections;
+            continue;
+        }
+        ++tally.unflagged;
+        if (taken[i])
+            continue;
+        const cv::Rect box = cv::boundingRect(d.outline);
+        tally.falseDetections.append(
+            QJsonObject{{QStringLiteral("image"), file},
+                        {QStringLiteral("centroid_px"), toJson(d.centroidPx)},
+                        {QStringLiteral("diameter_px"), d.diameterPx},
+                        {QStringLiteral("bbox_px"),
+                         QJsonArray{box.x, box.y, box.x + box.width, box.y + box.height}},
+                        {QStringLiteral("confidence"), d.confidence}});
+    }
+}
+
+// Detections binned by confidence, each bin's mean confidence against the share of it that is
+// fruit; `ece`, the expected calibration error, weighs the gaps by the bins' counts.
+QJsonArray calibrationBins(const Tally& tally, double& ece) {
+    QJsonArray bins;
+    ece = 0;
+    for (int b = 0; b < 10; ++b) {
+        int n = 0;
+        double sumConf = 0, sumFruit = 0;
+        for (std::size_t i = 0; i < tally.confidences.size(); ++i)
+            if (std::min(9, int(tally.confidences[i] * 10)) == b) {
+                ++n;
+                sumConf += tally.confidences[i];
+                sumFruit += tally.isFruit[i];
+            }
+        if (n == 0)
+            continue;
+        ece += std::abs(sumConf - sumFruit) / double(tally.confidences.size());
+        bins.append(QJsonObject{{QStringLiteral("from"), b / 10.0},
+                                {QStringLiteral("to"), (b + 1) / 10.0},
+                                {QStringLiteral("count"), n},
+                                {QStringLiteral("mean_confidence"), sumConf / n},
+                                {QStringLiteral("fruit_share"), sumFruit / n}});
+    }
+    return bins;
+}
+
+// The confidence model's weights fitted to the labels.
+QJsonObject fitConfidence(const Tally& tally) {
+    QJsonObject fit;
+    {
+        // Logistic regression by Newton's method (IRLS), with a ridge that keeps the weights
+        // finite where the labels separate the detections cleanly.
+        constexpr int K = ConfidenceModel::kFeatures;
+        constexpr double kRidge = 1.0;
+        Eigen::Matrix<double, K, 1> w = Eigen::Matrix<double, K, 1>::Zero();
+        double logLoss = 0;
+        for (int it = 0; it < 50; ++it) {
+            Eigen::Matrix<double, K, K> H = kRidge * Eigen::Matrix<double, K, K>::Identity();
+            H(0, 0) = 1e-9; // the bias is not shrunk
+            Eigen::Matrix<double, K, 1> g = -kRidge * w;
+            g(0) = 0;
+            logLoss = 0;
+            for (std::size_t i = 0; i < tally.features.size(); ++i) {
+                const Eigen::Map<const Eigen::Matrix<double, K, 1>> x(tally.features[i].data());
+                const double p = 1.0 / (1.0 + std::exp(-w.dot(x)));
+                g += (tally.isFruit[i] - p) * x;
+                H += p * (1 - p) * x * x.transpose();
+                logLoss -= tally.isFruit[i] > 0.5 ? std::log(std::max(p, 1e-12))
+                                                  : std::log(std::max(1 - p, 1e-12));
+            }
+            const Eigen::Matrix<double, K, 1> step = H.ldlt().solve(g);
+            w += step;
+            if (step.norm() < 1e-10)
+                break;
+        }
+        QJsonArray weights;
+        for (int k = 0; k < K; ++k)
+            weights.append(w(k));
+        fit = QJsonObject{{QStringLiteral("weights"), weights},
+                          {QStringLiteral("log_loss_per_detection"),
+                           tally.features.empty() ? 0.0 : logLoss / double(tally.features.size())},
+                          {QStringLiteral("detections"), int(tally.features.size())}};
+    }
+
+    return fit;
+}
+
+// The folder's figures, as JSON and as text.
+std::pair<QJsonObject, QString> report(const Tally& tally, const QString& folder, bool fitWeights) {
+    const double recall = tally.objects ? double(tally.found) / tally.objects : 1.0;
+    const double precision = tally.unflagged ? double(tally.found) / tally.unflagged : 1.0;
+    const double falsePer50 = 50.0 * tally.falseDetections.size() / tally.images;
+    double rms = 0, mean = 0;
+    for (double e : tally.diaErrPx) {
+        rms += e * e;
+        mean += e;
+    }
+    if (!tally.diaErrPx.empty()) {
+        rms = std::sqrt(rms / double(tally.diaErrPx.size()));
+        mean /= double(tally.diaErrPx.size());
+    }
+    std::vector<double> absRel;
+    for (double e : tally.diaErrRel)
+        absRel.push_back(std::abs(e));
+    const double iouMedian = medianOf(tally.ious);
+    const double iouMin =
+        tally.ious.empty() ? 0 : *std::min_element(tally.ious.begin(), tally.ious.end());
+
+    double ece = 0;
+    const QJsonArray bins = calibrationBins(tally, ece);
+    const QJsonObject fit = fitWeights ? fitConfidence(tally) : QJsonObject{};
+    QJsonObject classes;
+    QString text;
+    QTextStream ts(&text);
+    ts << "eval-real: " << tally.images << " images of " << folder << ", " << tally.objects
+       << " fruit, " << tally.unflagged << " unflagged and " << tally.flaggedDetections
+       << " flagged detections";
+    if (!tally.skipped.isEmpty())
+        ts << ", " << tally.skipped.size() << " images skipped";
+    ts << "\n  class        tests  found  flagged\n";
+    for (const auto& [name, k] : tally.perClass) {
+        classes.insert(name, QJsonObject{{QStringLiteral("tests"), k.tests},
+                                         {QStringLiteral("found"), k.found},
+                                         {QStringLiteral("flagged"), k.flagged},
+                                         {QStringLiteral("recall"),
+                                          k.tests ? double(k.found) / k.tests : 1.0}});
+        ts << "  " << name.leftJustified(11) << QString::number(k.tests).rightJustified(6)
+           << QString::number(k.found).rightJustified(7)
+           << QString::number(k.flagged).rightJustified(9) << '\n';
+    }
+    ts << "  recall " << formatNumber(recall, 4) << ", precision " << formatNumber(precision, 4)
+       << ", false detections " << tally.falseDetections.size() << " ("
+       << formatNumber(falsePer50, 2) << " per 50 images)\n";
+    ts << "  outline IoU median " << formatNumber(iouMedian, 4) << ", min "
+       << formatNumber(iouMin, 4) << " over " << tally.ious.size() << " outlines\n";
+    ts << "  equivalent diameter error: median |rel| " << formatNumber(medianOf(absRel), 4)
+       << ", rms " << formatNumber(rms, 1) << " px, mean " << formatNumber(mean, 1) << " px\n";
+    for (const QJsonValue& m : tally.missed)
+        ts << "  missed: " << m[QStringLiteral("image")].toString() << " ("
+           << m[QStringLiteral("class")].toString()
+           << "): " << m[QStringLiteral("reason")].toString() << '\n';
+    for (const QJsonValue& f : tally.falseDetections) {
+        const QJsonArray c = f[QStringLiteral("centroid_px")].toArray();
+        ts << "  false: " << f[QStringLiteral("image")].toString() << " at ("
+           << formatNumber(c[0].toDouble(), 0) << ", " << formatNumber(c[1].toDouble(), 0)
+           << ") px, D " << formatNumber(f[QStringLiteral("diameter_px")].toDouble(), 0) << " px\n";
+    }
+    for (const QJsonValue& s : tally.skipped)
+        ts << "  skipped: " << s[QStringLiteral("image")].toString() << ": "
+           << s[QStringLiteral("reason")].toString() << '\n';
+    ts << "  confidence calibration (expected error " << formatNumber(ece, 4) << "):\n";
+    for (const QJsonValue& b : bins)
+        ts << "    " << formatNumber(b[QStringLiteral("from")].toDouble(), 1) << " - "
+           << formatNumber(b[QStringLiteral("to")].toDouble(), 1) << ": "
+           << b[QStringLiteral("count")].toInt() << " detections, mean confidence "
+           << formatNumber(b[QStringLiteral("mean_confidence")].toDouble(), 3) << ", fruit "
+           << formatNumber(b[QStringLiteral("fruit_share")].toDouble(), 3) << '\n';
+    if (!fit.isEmpty()) {
+        ts << "  fitted confidence weights:";
+        for (const QJsonValue& v : fit[QStringLiteral("weights")].toArray())
+            ts << ' ' << formatNumber(v.toDouble(), 6);
+        ts << " (log loss "
+           << formatNumber(fit[QStringLiteral("log_loss_per_detection")].toDouble(), 4)
+           << " per detection)\n";
+    }
+    ts << "  detection time median " << formatNumber(medianOf(tally.times), 1) << " ms\n";
+
+    QJsonObject o{
+        {QStringLiteral("folder"), folder},
+        {QStringLiteral("images"), tally.images},
+        {QStringLiteral("fruits"), tally.objects},
+        {QStringLiteral("found"), tally.found},
+        {QStringLiteral("recall"), recall},
+        {QStringLiteral("precision"), precision},
+        {QStringLiteral("unflagged_detections"), tally.unflagged},
+        {QStringLiteral("flagged_detections"), tally.flaggedDetections},
+        {QStringLiteral("false_detections"), tally.falseDetections},
+        {QStringLiteral("false_per_50_images"), falsePer50},
+        {QStringLiteral("per_class"), classes},
+        {QStringLiteral("missed"), tally.missed},
+        {QStringLiteral("outline_iou"),
+         QJsonObject{{QStringLiteral("median"), iouMedian},
+                     {QStringLiteral("min"), iouMin},
+                     {QStringLiteral("count"), int(tally.ious.size())}}},
+        {QStringLiteral("diameter_error_px"),
+         QJsonObject{{QStringLiteral("rms"), rms},
+                     {QStringLiteral("mean"), mean},
+                     {QStringLiteral("median_abs_relative"), medianOf(absRel)}}},
+        {QStringLiteral("skipped"), tally.skipped},
+        {QStringLiteral("confidence_calibration"),
+         QJsonObject{{QStringLiteral("bins"), bins}, {QStringLiteral("expected_error"), ece}}},
+        {QStringLiteral("detect_ms"),
+         QJsonObject{{QStringLiteral("median"), medianOf(tally.times)}}}};
+    if (!fit.isEmpty())
+        o.insert(QStringLiteral("confidence_fit"), fit);
+    return {o, text};
 }
 
 } // namespace
@@ -111,53 +421,17 @@ int runEvalReal(const QStringList& args) {
     if (files.size() > *maxImages)
         files = files.mid(0, int(*maxImages));
 
-    struct ClassCount {
-        int tests = 0, found = 0, flagged = 0;
-    };
-    std::map<QString, ClassCount> perClass;
-    QJsonArray falseDetections, missed, skipped;
-    std::vector<double> ious, diaErrPx, diaErrRel, times;
-    int images = 0, objects = 0, found = 0, unflagged = 0, flaggedDetections = 0;
+    Tally tally;
     std::vector<Detection> detections;
     std::unique_ptr<Detector> detector;
-    // Every detection's confidence features and whether it is a fruit (centroid in a label's box,
-    // equivalent radius within the tolerance, whatever its flags), for the fit and the
-    // calibration.
-    std::vector<std::array<double, ConfidenceModel::kFeatures>> features;
-    std::vector<double> isFruit, confidences;
     for (const QString& file : files) {
         const QJsonObject entry = truthJson.value(file).toObject();
         auto skip = [&](const QString& reason) {
-            skipped.append(
+            tally.skipped.append(
                 QJsonObject{{QStringLiteral("image"), file}, {QStringLiteral("reason"), reason}});
         };
-        std::vector<TruthObject> truth;
-        bool malformed = false;
-        for (const QJsonValue& v : entry.value(QStringLiteral("objects")).toArray()) {
-            const QJsonObject o = v.toObject();
-            const QJsonArray b = o.value(QStringLiteral("bbox_px")).toArray();
-            if (b.size() != 4) {
-                malformed = true;
-                break;
-            }
-            TruthObject t;
-            t.cls = o.value(QStringLiteral("class")).toString(QStringLiteral("fruit"));
-            t.box = cv::Rect2d(cv::Point2d(b[0].toDouble(), b[1].toDouble()),
-                               cv::Point2d(b[2].toDouble(), b[3].toDouble()));
-            const QJsonValue eq = o.value(QStringLiteral("equivalent_diameter_px"));
-            t.diameterPx = eq.isDouble() ? eq.toDouble() : 0.5 * (t.box.width + t.box.height);
-            if (!(t.diameterPx > 0) || !(t.box.width > 0) || !(t.box.height > 0)) {
-                malformed = true;
-                break;
-            }
-            for (const QJsonValue& p : o.value(QStringLiteral("polygon_px")).toArray()) {
-                const QJsonArray xy = p.toArray();
-                if (xy.size() == 2)
-                    t.polygon.emplace_back(xy[0].toDouble(), xy[1].toDouble());
-            }
-            truth.push_back(t);
-        }
-        if (malformed) {
+        const std::optional<std::vector<TruthObject>> truth = readObjects(entry);
+        if (!truth) {
             skip(QStringLiteral("an object without a bbox_px [x0, y0, x1, y1] of positive size"));
             continue;
         }
@@ -189,254 +463,15 @@ int runEvalReal(const QStringList& args) {
             skip(QString::fromStdString(err));
             continue;
         }
-        ++images;
-        times.push_back(detector->timings().totalMs);
-        // One-to-one: each truth takes the unflagged detection inside its box nearest its size.
-        std::vector<bool> taken(detections.size(), false);
-        for (const TruthObject& t : truth) {
-            ++objects;
-            ClassCount& k = perClass[t.cls];
-            ++k.tests;
-            int best = -1;
-            double bestErr = INFINITY;
-            int flaggedInBox = -1;
-            for (std::size_t i = 0; i < detections.size(); ++i) {
-                const Detection& d = detections[i];
-                if (taken[i] || !t.box.contains(cv::Point2d(d.centroidPx.x(), d.centroidPx.y())))
-                    continue;
-                const double err = std::abs(d.diameterPx / t.diameterPx - 1.0);
-                if (d.flags != kFlagNone) {
-                    if (flaggedInBox < 0 || d.pixels > detections[std::size_t(flaggedInBox)].pixels)
-                        flaggedInBox = int(i);
-                    continue;
-                }
-                if (err < bestErr) {
-                    bestErr = err;
-                    best = int(i);
-                }
-            }
-            if (best >= 0 && bestErr <= kRadiusTolerance) {
-                taken[std::size_t(best)] = true;
-                ++found;
-                ++k.found;
-                const Detection& d = detections[std::size_t(best)];
-                diaErrPx.push_back(d.diameterPx - t.diameterPx);
-                diaErrRel.push_back(d.diameterPx / t.diameterPx - 1.0);
-                if (t.polygon.size() >= 3 && d.outline.size() >= 3)
-                    ious.push_back(outlineIou(t.polygon, d.outline));
-                continue;
-            }
-            QString reason;
-            if (best >= 0)
-                reason =
-                    QStringLiteral("diameter %1 of the truth's")
-                        .arg(detections[std::size_t(best)].diameterPx / t.diameterPx, 0, 'f', 2);
-            else if (flaggedInBox >= 0) {
-                reason = QStringLiteral("flagged: ") +
-                         flagsText(detections[std::size_t(flaggedInBox)].flags);
-                ++k.flagged;
-            } else
-                reason = QStringLiteral("nothing detected in its box");
-            missed.append(QJsonObject{{QStringLiteral("image"), file},
-                                      {QStringLiteral("class"), t.cls},
-                                      {QStringLiteral("reason"), reason}});
-        }
-        {
-            std::vector<bool> fruitTaken(truth.size(), false);
-            for (const Detection& d : detections) {
-                bool fruit = false;
-                for (std::size_t t = 0; t < truth.size() && !fruit; ++t)
-                    if (!fruitTaken[t] &&
-                        truth[t].box.contains(cv::Point2d(d.centroidPx.x(), d.centroidPx.y())) &&
-                        std::abs(d.diameterPx / truth[t].diameterPx - 1.0) <= kRadiusTolerance) {
-                        fruitTaken[t] = true;
-                        fruit = true;
-                    }
-                features.push_back(ConfidenceModel::features(d));
-                isFruit.push_back(fruit ? 1.0 : 0.0);
-                confidences.push_back(d.confidence);
-            }
-        }
-        for (std::size_t i = 0; i < detections.size(); ++i) {
-            const Detection& d = detections[i];
-            if (d.flags != kFlagNone) {
-                ++flaggedDetections;
-                continue;
-            }
-            ++unflagged;
-            if (taken[i])
-                continue;
-            const cv::Rect box = cv::boundingRect(d.outline);
-            falseDetections.append(
-                QJsonObject{{QStringLiteral("image"), file},
-                            {QStringLiteral("centroid_px"), toJson(d.centroidPx)},
-                            {QStringLiteral("diameter_px"), d.diameterPx},
-                            {QStringLiteral("bbox_px"),
-                             QJsonArray{box.x, box.y, box.x + box.width, box.y + box.height}},
-                            {QStringLiteral("confidence"), d.confidence}});
-        }
+        ++tally.images;
+        tally.times.push_back(detector->timings().totalMs);
+        tallyImage(file, *truth, detections, tally);
     }
-    if (images == 0)
+    if (tally.images == 0)
         return cmd.failure(QStringLiteral("no image of %1 could be evaluated").arg(dir.path()),
-                           QJsonObject{{QStringLiteral("skipped"), skipped}});
+                           QJsonObject{{QStringLiteral("skipped"), tally.skipped}});
 
-    const double recall = objects ? double(found) / objects : 1.0;
-    const double precision = unflagged ? double(found) / unflagged : 1.0;
-    const double falsePer50 = 50.0 * falseDetections.size() / images;
-    double rms = 0, mean = 0;
-    for (double e : diaErrPx) {
-        rms += e * e;
-        mean += e;
-    }
-    if (!diaErrPx.empty()) {
-        rms = std::sqrt(rms / double(diaErrPx.size()));
-        mean /= double(diaErrPx.size());
-    }
-    std::vector<double> absRel;
-    for (double e : diaErrRel)
-        absRel.push_back(std::abs(e));
-    const double iouMedian = medianOf(ious);
-    const double iouMin = ious.empty() ? 0 : *std::min_element(ious.begin(), ious.end());
-
-    // Calibration: detections binned by confidence, each bin's mean confidence against the share
-    // of it that is fruit; the expected calibration error weighs the gaps by the bins' counts.
-    QJsonArray bins;
-    double ece = 0;
-    for (int b = 0; b < 10; ++b) {
-        int n = 0;
-        double sumConf = 0, sumFruit = 0;
-        for (std::size_t i = 0; i < confidences.size(); ++i)
-            if (std::min(9, int(confidences[i] * 10)) == b) {
-                ++n;
-                sumConf += confidences[i];
-                sumFruit += isFruit[i];
-            }
-        if (n == 0)
-            continue;
-        ece += std::abs(sumConf - sumFruit) / double(confidences.size());
-        bins.append(QJsonObject{{QStringLiteral("from"), b / 10.0},
-                                {QStringLiteral("to"), (b + 1) / 10.0},
-                                {QStringLiteral("count"), n},
-                                {QStringLiteral("mean_confidence"), sumConf / n},
-                                {QStringLiteral("fruit_share"), sumFruit / n}});
-    }
-    QJsonObject fit;
-    if (cmd.isSet(QStringLiteral("fit-confidence"))) {
-        // Logistic regression by Newton's method (IRLS), with a ridge that keeps the weights
-        // finite where the labels separate the detections cleanly.
-        constexpr int K = ConfidenceModel::kFeatures;
-        constexpr double kRidge = 1.0;
-        Eigen::Matrix<double, K, 1> w = Eigen::Matrix<double, K, 1>::Zero();
-        double logLoss = 0;
-        for (int it = 0; it < 50; ++it) {
-            Eigen::Matrix<double, K, K> H = kRidge * Eigen::Matrix<double, K, K>::Identity();
-            H(0, 0) = 1e-9; // the bias is not shrunk
-            Eigen::Matrix<double, K, 1> g = -kRidge * w;
-            g(0) = 0;
-            logLoss = 0;
-            for (std::size_t i = 0; i < features.size(); ++i) {
-                const Eigen::Map<const Eigen::Matrix<double, K, 1>> x(features[i].data());
-                const double p = 1.0 / (1.0 + std::exp(-w.dot(x)));
-                g += (isFruit[i] - p) * x;
-                H += p * (1 - p) * x * x.transpose();
-                logLoss -= isFruit[i] > 0.5 ? std::log(std::max(p, 1e-12))
-                                            : std::log(std::max(1 - p, 1e-12));
-            }
-            const Eigen::Matrix<double, K, 1> step = H.ldlt().solve(g);
-            w += step;
-            if (step.norm() < 1e-10)
-                break;
-        }
-        QJsonArray weights;
-        for (int k = 0; k < K; ++k)
-            weights.append(w(k));
-        fit = QJsonObject{{QStringLiteral("weights"), weights},
-                          {QStringLiteral("log_loss_per_detection"),
-                           features.empty() ? 0.0 : logLoss / double(features.size())},
-                          {QStringLiteral("detections"), int(features.size())}};
-    }
-
-    QJsonObject classes;
-    QString text;
-    QTextStream ts(&text);
-    ts << "eval-real: " << images << " images of " << dir.path() << ", " << objects << " fruit, "
-       << unflagged << " unflagged and " << flaggedDetections << " flagged detections";
-    if (!skipped.isEmpty())
-        ts << ", " << skipped.size() << " images skipped";
-    ts << "\n  class        tests  found  flagged\n";
-    for (const auto& [name, k] : perClass) {
-        classes.insert(name, QJsonObject{{QStringLiteral("tests"), k.tests},
-                                         {QStringLiteral("found"), k.found},
-                                         {QStringLiteral("flagged"), k.flagged},
-                                         {QStringLiteral("recall"),
-                                          k.tests ? double(k.found) / k.tests : 1.0}});
-        ts << "  " << name.leftJustified(11) << QString::number(k.tests).rightJustified(6)
-           << QString::number(k.found).rightJustified(7)
-           << QString::number(k.flagged).rightJustified(9) << '\n';
-    }
-    ts << "  recall " << formatNumber(recall, 4) << ", precision " << formatNumber(precision, 4)
-       << ", false detections " << falseDetections.size() << " (" << formatNumber(falsePer50, 2)
-       << " per 50 images)\n";
-    ts << "  outline IoU median " << formatNumber(iouMedian, 4) << ", min "
-       << formatNumber(iouMin, 4) << " over " << ious.size() << " outlines\n";
-    ts << "  equivalent diameter error: median |rel| " << formatNumber(medianOf(absRel), 4)
-       << ", rms " << formatNumber(rms, 1) << " px, mean " << formatNumber(mean, 1) << " px\n";
-    for (const QJsonValue& m : missed)
-        ts << "  missed: " << m[QStringLiteral("image")].toString() << " ("
-           << m[QStringLiteral("class")].toString()
-           << "): " << m[QStringLiteral("reason")].toString() << '\n';
-    for (const QJsonValue& f : falseDetections) {
-        const QJsonArray c = f[QStringLiteral("centroid_px")].toArray();
-        ts << "  false: " << f[QStringLiteral("image")].toString() << " at ("
-           << formatNumber(c[0].toDouble(), 0) << ", " << formatNumber(c[1].toDouble(), 0)
-           << ") px, D " << formatNumber(f[QStringLiteral("diameter_px")].toDouble(), 0) << " px\n";
-    }
-    for (const QJsonValue& s : skipped)
-        ts << "  skipped: " << s[QStringLiteral("image")].toString() << ": "
-           << s[QStringLiteral("reason")].toString() << '\n';
-    ts << "  confidence calibration (expected error " << formatNumber(ece, 4) << "):\n";
-    for (const QJsonValue& b : bins)
-        ts << "    " << formatNumber(b[QStringLiteral("from")].toDouble(), 1) << " - "
-           << formatNumber(b[QStringLiteral("to")].toDouble(), 1) << ": "
-           << b[QStringLiteral("count")].toInt() << " detections, mean confidence "
-           << formatNumber(b[QStringLiteral("mean_confidence")].toDouble(), 3) << ", fruit "
-           << formatNumber(b[QStringLiteral("fruit_share")].toDouble(), 3) << '\n';
-    if (!fit.isEmpty()) {
-        ts << "  fitted confidence weights:";
-        for (const QJsonValue& v : fit[QStringLiteral("weights")].toArray())
-            ts << ' ' << formatNumber(v.toDouble(), 6);
-        ts << " (log loss "
-           << formatNumber(fit[QStringLiteral("log_loss_per_detection")].toDouble(), 4)
-           << " per detection)\n";
-    }
-    ts << "  detection time median " << formatNumber(medianOf(times), 1) << " ms\n";
-
-    QJsonObject o{
-        {QStringLiteral("folder"), dir.path()},
-        {QStringLiteral("images"), images},
-        {QStringLiteral("fruits"), objects},
-        {QStringLiteral("found"), found},
-        {QStringLiteral("recall"), recall},
-        {QStringLiteral("precision"), precision},
-        {QStringLiteral("unflagged_detections"), unflagged},
-        {QStringLiteral("flagged_detections"), flaggedDetections},
-        {QStringLiteral("false_detections"), falseDetections},
-        {QStringLiteral("false_per_50_images"), falsePer50},
-        {QStringLiteral("per_class"), classes},
-        {QStringLiteral("missed"), missed},
-        {QStringLiteral("outline_iou"), QJsonObject{{QStringLiteral("median"), iouMedian},
-                                                    {QStringLiteral("min"), iouMin},
-                                                    {QStringLiteral("count"), int(ious.size())}}},
-        {QStringLiteral("diameter_error_px"),
-         QJsonObject{{QStringLiteral("rms"), rms},
-                     {QStringLiteral("mean"), mean},
-                     {QStringLiteral("median_abs_relative"), medianOf(absRel)}}},
-        {QStringLiteral("skipped"), skipped},
-        {QStringLiteral("confidence_calibration"),
-         QJsonObject{{QStringLiteral("bins"), bins}, {QStringLiteral("expected_error"), ece}}},
-        {QStringLiteral("detect_ms"), QJsonObject{{QStringLiteral("median"), medianOf(times)}}}};
-    if (!fit.isEmpty())
-        o.insert(QStringLiteral("confidence_fit"), fit);
+    const auto [o, text] = report(tally, dir.path(), cmd.isSet(QStringLiteral("fit-confidence")));
     return cmd.success(o, text);
 }
 
