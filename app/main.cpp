@@ -25,6 +25,145 @@
 
 #include <cstdio>
 
+namespace {
+
+// --wizard-screenshots: the calibration wizard through every page on the simulation's board
+// camera, a PNG of each page in `dir`, then quit. False, said, if the wizard does not open.
+bool startWizardScreenshots(sorter::ui::MainWindow& window, const QString& dir) {
+    QDir().mkpath(dir);
+    auto* wiz = window.openCalibrationWizard();
+    if (!wiz) {
+        std::fprintf(stderr, "sorter: the calibration wizard did not open (see the log)\n");
+        return false;
+    }
+    wiz->setFrameIntervalMs(20);
+    wiz->resize(window.size().boundedTo(QSize(1100, 760)));
+    auto* step = new QTimer(&window);
+    auto stage = std::make_shared<int>(0);
+    auto shot = [wiz, dir](const char* name) {
+        wiz->grab().save(dir + QLatin1Char('/') + QLatin1String(name), "PNG");
+    };
+    QObject::connect(step, &QTimer::timeout, &window, [=] {
+        using W = sorter::ui::CalibrationWizard;
+        switch (*stage) {
+        case 0:
+            shot("wizard-1-board.png");
+            wiz->next();
+            ++*stage;
+            break;
+        case 1:
+            if (wiz->capturedViews() >= 12) {
+                shot("wizard-2-capture.png");
+                wiz->next();
+                ++*stage;
+            }
+            break;
+        case 2:
+            wiz->findChild<QPushButton*>(QStringLiteral("calibrateButton"))->click();
+            ++*stage;
+            break;
+        case 3:
+            if (wiz->result() && !wiz->busy()) {
+                shot("wizard-3-calibrate.png");
+                wiz->next();
+                ++*stage;
+            }
+            break;
+        case 4:
+            shot("wizard-4-results.png");
+            wiz->next();
+            wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->click();
+            ++*stage;
+            break;
+        case 5: // the worker's answer is in (the button is enabled again), board found or not
+            if (wiz->tablePose() ||
+                wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->isEnabled()) {
+                shot("wizard-5-table.png");
+                wiz->next();
+                ++*stage;
+            }
+            break;
+        default:
+            shot("wizard-6-save.png");
+            std::printf("wizard pages saved in %s (page %d reached)\n", qPrintable(dir),
+                        wiz->currentId() == W::SavePage ? 6 : wiz->currentId() + 1);
+            QApplication::exit(0);
+        }
+    });
+    step->start(300);
+    return true;
+}
+
+// The session as it was left: the fruit profile, the grading over it, the calibration, the
+// sources (not the arm when the cell file of the last session cannot be used). What cannot be
+// restored is said at start.
+void restoreSession(sorter::ui::MainWindow& window, sorter::app::CellRuntime& runtime,
+                    QSettings& settings, bool cellProblem) {
+    // The fruit profile last used, then the thresholds as last set over it.
+    const QString profile = settings.value(QStringLiteral("profile/name")).toString();
+    if (!profile.isEmpty()) {
+        std::vector<std::string> folders;
+        for (const QString& f : runtime.handles().profileFolders)
+            folders.push_back(f.toStdString());
+        bool found = false;
+        for (const auto& [name, path] : sorter::findProfiles(folders))
+            if (QString::fromStdString(name) == profile) {
+                found = true;
+                // Read here, before the window shows; later reads go through the cell.
+                const sorter::Result<sorter::Profile> p = sorter::loadProfile(path);
+                if (p)
+                    window.applyProfile(p.value());
+                else
+                    window.warnAtStart(QStringLiteral("profile"),
+                                       QStringLiteral("the profile '%1' used last did not "
+                                                      "load (%2); the defaults are in use")
+                                           .arg(profile, QString::fromStdString(p.error())));
+            }
+        if (!found)
+            window.warnAtStart(QStringLiteral("profile"),
+                               QStringLiteral("the profile '%1' used last is not among the "
+                                              "profiles (removed, or left out above); the "
+                                              "defaults are in use")
+                                   .arg(profile));
+    }
+    QString damaged;
+    window.setGrading(
+        sorter::app::loadGrading(settings, runtime.cell()->config().detector, &damaged));
+    if (!damaged.isEmpty())
+        window.warnAtStart(
+            QStringLiteral("grading"),
+            QStringLiteral("the stored grading was damaged (%1); starting from the profile's. "
+                           "Set it again in the Grading tab.")
+                .arg(damaged));
+    const QString calibration = settings.value(QStringLiteral("calibration/path")).toString();
+    if (!calibration.isEmpty()) {
+        const sorter::Result<sorter::CalibrationRecord> rec =
+            sorter::loadCalibration(calibration.toStdString());
+        if (rec)
+            window.applyCalibration(calibration, rec.value());
+        else
+            window.warnAtStart(
+                QStringLiteral("calibration"),
+                QStringLiteral("the calibration used last (%1) is not applied (%2); the "
+                               "camera model is the built-in one. Calibrate again, or open a "
+                               "calibration that loads.")
+                    .arg(calibration, QString::fromStdString(rec.error())));
+    }
+    const sorter::ui::ConnectionSettings sources = sorter::app::loadConnection(settings);
+    window.connectionPanel()->setSettings(sources);
+    sorter::ui::ConnectionSettings restored = sources;
+    if (cellProblem)
+        restored.serialPort.clear(); // not the arm on a servo map it was not given
+    if (restored.camera != sorter::ui::ConnectionSettings::Camera::Synthetic ||
+        !restored.serialPort.isEmpty()) {
+        const QString e = runtime.apply(restored);
+        window.logPanel()->append(e.isEmpty() ? sorter::LogLevel::Info : sorter::LogLevel::Warning,
+                                  e.isEmpty() ? QStringLiteral("sources restored") : e);
+    }
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
     QApplication app(argc, argv);
     QApplication::setApplicationName(QStringLiteral("Sorter"));
@@ -152,70 +291,8 @@ int main(int argc, char** argv) {
     // from the defaults (--no-settings).
     const bool useSettings = !parser.isSet(noSettings);
     QSettings settings;
-    if (useSettings) {
-        // The fruit profile last used, then the thresholds as last set over it.
-        const QString profile = settings.value(QStringLiteral("profile/name")).toString();
-        if (!profile.isEmpty()) {
-            std::vector<std::string> folders;
-            for (const QString& f : runtime.handles().profileFolders)
-                folders.push_back(f.toStdString());
-            bool found = false;
-            for (const auto& [name, path] : sorter::findProfiles(folders))
-                if (QString::fromStdString(name) == profile) {
-                    found = true;
-                    // Read here, before the window shows; later reads go through the cell.
-                    const sorter::Result<sorter::Profile> p = sorter::loadProfile(path);
-                    if (p)
-                        window.applyProfile(p.value());
-                    else
-                        window.warnAtStart(QStringLiteral("profile"),
-                                           QStringLiteral("the profile '%1' used last did not "
-                                                          "load (%2); the defaults are in use")
-                                               .arg(profile, QString::fromStdString(p.error())));
-                }
-            if (!found)
-                window.warnAtStart(QStringLiteral("profile"),
-                                   QStringLiteral("the profile '%1' used last is not among the "
-                                                  "profiles (removed, or left out above); the "
-                                                  "defaults are in use")
-                                       .arg(profile));
-        }
-        QString damaged;
-        window.setGrading(
-            sorter::app::loadGrading(settings, runtime.cell()->config().detector, &damaged));
-        if (!damaged.isEmpty())
-            window.warnAtStart(
-                QStringLiteral("grading"),
-                QStringLiteral("the stored grading was damaged (%1); starting from the profile's. "
-                               "Set it again in the Grading tab.")
-                    .arg(damaged));
-        const QString calibration = settings.value(QStringLiteral("calibration/path")).toString();
-        if (!calibration.isEmpty()) {
-            const sorter::Result<sorter::CalibrationRecord> rec =
-                sorter::loadCalibration(calibration.toStdString());
-            if (rec)
-                window.applyCalibration(calibration, rec.value());
-            else
-                window.warnAtStart(
-                    QStringLiteral("calibration"),
-                    QStringLiteral("the calibration used last (%1) is not applied (%2); the "
-                                   "camera model is the built-in one. Calibrate again, or open a "
-                                   "calibration that loads.")
-                        .arg(calibration, QString::fromStdString(rec.error())));
-        }
-        const sorter::ui::ConnectionSettings sources = sorter::app::loadConnection(settings);
-        window.connectionPanel()->setSettings(sources);
-        sorter::ui::ConnectionSettings restored = sources;
-        if (!cellProblem.isEmpty())
-            restored.serialPort.clear(); // not the arm on a servo map it was not given
-        if (restored.camera != sorter::ui::ConnectionSettings::Camera::Synthetic ||
-            !restored.serialPort.isEmpty()) {
-            const QString e = runtime.apply(restored);
-            window.logPanel()->append(e.isEmpty() ? sorter::LogLevel::Info
-                                                  : sorter::LogLevel::Warning,
-                                      e.isEmpty() ? QStringLiteral("sources restored") : e);
-        }
-    }
+    if (useSettings)
+        restoreSession(window, runtime, settings, !cellProblem.isEmpty());
     if (parser.isSet(gradeTable)) {
         const sorter::Result<sorter::GradeTable> t =
             sorter::loadGradeTable(parser.value(gradeTable).toStdString());
@@ -273,70 +350,8 @@ int main(int argc, char** argv) {
             QApplication::exit(saved ? 0 : 1);
         });
     }
-    if (parser.isSet(wizardShots)) {
-        const QString dir = parser.value(wizardShots);
-        QDir().mkpath(dir);
-        auto* wiz = window.openCalibrationWizard();
-        if (!wiz) {
-            std::fprintf(stderr, "sorter: the calibration wizard did not open (see the log)\n");
-            return 1;
-        }
-        wiz->setFrameIntervalMs(20);
-        wiz->resize(window.size().boundedTo(QSize(1100, 760)));
-        auto* step = new QTimer(&window);
-        auto stage = std::make_shared<int>(0);
-        auto shot = [wiz, dir](const char* name) {
-            wiz->grab().save(dir + QLatin1Char('/') + QLatin1String(name), "PNG");
-        };
-        QObject::connect(step, &QTimer::timeout, &window, [=] {
-            using W = sorter::ui::CalibrationWizard;
-            switch (*stage) {
-            case 0:
-                shot("wizard-1-board.png");
-                wiz->next();
-                ++*stage;
-                break;
-            case 1:
-                if (wiz->capturedViews() >= 12) {
-                    shot("wizard-2-capture.png");
-                    wiz->next();
-                    ++*stage;
-                }
-                break;
-            case 2:
-                wiz->findChild<QPushButton*>(QStringLiteral("calibrateButton"))->click();
-                ++*stage;
-                break;
-            case 3:
-                if (wiz->result() && !wiz->busy()) {
-                    shot("wizard-3-calibrate.png");
-                    wiz->next();
-                    ++*stage;
-                }
-                break;
-            case 4:
-                shot("wizard-4-results.png");
-                wiz->next();
-                wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->click();
-                ++*stage;
-                break;
-            case 5: // the worker's answer is in (the button is enabled again), board found or not
-                if (wiz->tablePose() ||
-                    wiz->findChild<QPushButton*>(QStringLiteral("findTable"))->isEnabled()) {
-                    shot("wizard-5-table.png");
-                    wiz->next();
-                    ++*stage;
-                }
-                break;
-            default:
-                shot("wizard-6-save.png");
-                std::printf("wizard pages saved in %s (page %d reached)\n", qPrintable(dir),
-                            wiz->currentId() == W::SavePage ? 6 : wiz->currentId() + 1);
-                QApplication::exit(0);
-            }
-        });
-        step->start(300);
-    }
+    if (parser.isSet(wizardShots) && !startWizardScreenshots(window, parser.value(wizardShots)))
+        return 1;
     if (parser.isSet(quitAfter))
         QTimer::singleShot(parseMs(quitAfter, 0), &window, &QWidget::close);
     const int code = app.exec();
