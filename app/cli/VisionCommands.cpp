@@ -51,6 +51,65 @@ SceneSpec evalSpec(std::uint64_t seed, int index, double maxFlattening, bool var
     return s;
 }
 
+// Whether two of the scene's fruit touch (their footprints within half a millimetre).
+bool anyTouching(const Scene& scene) {
+    for (std::size_t a = 0; a < scene.fruits.size(); ++a)
+        for (std::size_t b = a + 1; b < scene.fruits.size(); ++b)
+            if ((scene.fruits[a].xyMm - scene.fruits[b].xyMm).norm() <
+                scene.fruits[a].radiusMm + scene.fruits[b].radiusMm + 0.5)
+                return true;
+    return false;
+}
+
+// One-to-one matching of the truth and the detections, nearest pairs first, within half the
+// fruit's image radius: for each truth its detection, for each detection its truth (-1: none).
+std::pair<std::vector<int>, std::vector<int>> matchOneToOne(const std::vector<FruitTruth>& truth,
+                                                            const std::vector<Detection>& found) {
+    struct Pair {
+        double dist;
+        int t, d;
+    };
+    std::vector<Pair> pairs;
+    for (std::size_t t = 0; t < truth.size(); ++t) {
+        const double radius = std::sqrt(truth[t].pixels / std::numbers::pi);
+        for (std::size_t d = 0; d < found.size(); ++d) {
+            const double dist = (found[d].centroidPx - truth[t].centroidPx).norm();
+            if (dist < 0.5 * radius)
+                pairs.push_back({dist, int(t), int(d)});
+        }
+    }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
+    std::vector<int> truthTo(truth.size(), -1), detTo(found.size(), -1);
+    for (const Pair& p : pairs)
+        if (truthTo[p.t] < 0 && detTo[p.d] < 0) {
+            truthTo[p.t] = p.d;
+            detTo[p.d] = p.t;
+        }
+    return {truthTo, detTo};
+}
+
+// A fruit located worse than --outliers: how to render its scene again, and the error.
+QJsonObject outlierEntry(int scene, const SceneSpec& spec, const CameraModel& camera,
+                         const FruitTruth& truth, double errorMm) {
+    return QJsonObject{{QStringLiteral("scene"), scene},
+                       {QStringLiteral("render"),
+                        QStringLiteral("render-scene --seed %1 --fruits %2 --touching %3 --fruit "
+                                       "%4 --flattening %5 --size %6x%7%8")
+                            .arg(spec.seed)
+                            .arg(spec.fruits)
+                            .arg(spec.touchingPairs)
+                            .arg(QString::fromLatin1(toString(spec.kind)))
+                            .arg(spec.maxFlattening)
+                            .arg(camera.imageWidth)
+                            .arg(camera.imageHeight)
+                            .arg(spec.varyLighting ? QStringLiteral(" --vary") : QString())},
+                       {QStringLiteral("fruit_id"), truth.id},
+                       {QStringLiteral("error_mm"), errorMm},
+                       {QStringLiteral("diameter_mm"), truth.diameterMm},
+                       {QStringLiteral("centroid_px"), toJson(truth.centroidPx)}};
+}
+
 } // namespace
 
 int runRenderScene(const QStringList& args) {
@@ -487,36 +546,8 @@ int runEvalVision(const QStringList& args) {
         if (const std::string err = detector.detect(image, detections); !err.empty())
             return cmd.failure(QString::fromStdString(err));
         times.push_back(detector.timings().totalMs);
-        bool touching = false;
-        for (std::size_t a = 0; a < scene.fruits.size(); ++a)
-            for (std::size_t b = a + 1; b < scene.fruits.size(); ++b)
-                if ((scene.fruits[a].xyMm - scene.fruits[b].xyMm).norm() <
-                    scene.fruits[a].radiusMm + scene.fruits[b].radiusMm + 0.5)
-                    touching = true;
-        touchingScenes += touching;
-
-        // One-to-one matching, nearest pairs first, within half the fruit's image radius.
-        struct Pair {
-            double dist;
-            int t, d;
-        };
-        std::vector<Pair> pairs;
-        for (std::size_t t = 0; t < truth.size(); ++t) {
-            const double radius = std::sqrt(truth[t].pixels / std::numbers::pi);
-            for (std::size_t d = 0; d < detections.size(); ++d) {
-                const double dist = (detections[d].centroidPx - truth[t].centroidPx).norm();
-                if (dist < 0.5 * radius)
-                    pairs.push_back({dist, int(t), int(d)});
-            }
-        }
-        std::sort(pairs.begin(), pairs.end(),
-                  [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
-        std::vector<int> truthTo(truth.size(), -1), detTo(detections.size(), -1);
-        for (const Pair& p : pairs)
-            if (truthTo[p.t] < 0 && detTo[p.d] < 0) {
-                truthTo[p.t] = p.d;
-                detTo[p.d] = p.t;
-            }
+        touchingScenes += anyTouching(scene);
+        const auto [truthTo, detTo] = matchOneToOne(truth, detections);
         totalTruth += int(truth.size());
         totalDetections += int(detections.size());
         {
@@ -572,23 +603,7 @@ int runEvalVision(const QStringList& args) {
             if (d.located) {
                 const double e = (d.tableMm - truth[t].centreTableMm).norm();
                 if (outlierMm && e > *outlierMm && outliers.size() < 100)
-                    outliers.append(QJsonObject{
-                        {QStringLiteral("scene"), i},
-                        {QStringLiteral("render"),
-                         QStringLiteral("render-scene --seed %1 --fruits %2 --touching %3 --fruit "
-                                        "%4 --flattening %5 --size %6x%7%8")
-                             .arg(spec.seed)
-                             .arg(spec.fruits)
-                             .arg(spec.touchingPairs)
-                             .arg(QString::fromLatin1(toString(spec.kind)))
-                             .arg(spec.maxFlattening)
-                             .arg(camera->imageWidth)
-                             .arg(camera->imageHeight)
-                             .arg(spec.varyLighting ? QStringLiteral(" --vary") : QString())},
-                        {QStringLiteral("fruit_id"), truth[t].id},
-                        {QStringLiteral("error_mm"), e},
-                        {QStringLiteral("diameter_mm"), truth[t].diameterMm},
-                        {QStringLiteral("centroid_px"), toJson(truth[t].centroidPx)}});
+                    outliers.append(outlierEntry(i, spec, *camera, truth[t], e));
                 posSq += e * e;
                 posMax = std::max(posMax, e);
                 const double de = std::abs(d.diameterMm - truth[t].diameterMm);
