@@ -31,7 +31,6 @@ struct FruitIdentity {
 
 // What the world saw of one pick and place.
 struct CycleOutcome {
-    bool known = false;   // the world can tell (simulation)
     bool grasped = false; // the claw took the fruit
     int releasedBin = -1; // where it landed; -1 no bin
 };

@@ -50,7 +50,7 @@ void CellSimulation::stepFinished(StepKind kind) {
 
 CycleOutcome CellSimulation::takeCycle() {
     const CycleOutcome c = cycle_;
-    cycle_ = CycleOutcome{true, false, -1};
+    cycle_ = CycleOutcome{};
     return c;
 }
 

@@ -53,7 +53,7 @@ class CellSimulation final : public CellEnvironment {
     CameraModel camera_;
     SimulatedServoController* servos_;
     CellWorld world_;
-    CycleOutcome cycle_{true, false, -1};
+    CycleOutcome cycle_;
     int introduced_ = 0;
     bool classesPlanned_ = false;
     std::deque<int> pendingClasses_; // the run's fruit still to come, by class
