@@ -15,6 +15,16 @@ Documents::~Documents() {
     pool_.waitForDone();
 }
 
+namespace {
+
+// A read's value (or a default one) and its error (empty on success), for one answer signal.
+template <class T> std::pair<T, QString> split(const Result<T>& r) {
+    return r ? std::pair<T, QString>{r.value(), QString()}
+             : std::pair<T, QString>{T{}, QString::fromStdString(r.error())};
+}
+
+} // namespace
+
 template <class Work> void Documents::later(Work work) {
     // The answer is queued to this object: dropped by Qt if it has gone meanwhile (it waits for
     // the task, so that cannot happen before the task ends).
@@ -26,10 +36,10 @@ template <class Work> void Documents::later(Work work) {
 
 void Documents::readProfile(const QString& path) {
     later([this, path] {
-        const Result<Profile> p = loadProfile(path.toStdString());
-        const Profile profile = p ? p.value() : Profile{};
-        const QString error = p ? QString() : QString::fromStdString(p.error());
-        return [this, path, profile, error] { emit profileRead(path, profile, error); };
+        auto answer = split(loadProfile(path.toStdString()));
+        return [this, path, profile = std::move(answer.first), error = answer.second] {
+            emit profileRead(path, profile, error);
+        };
     });
 }
 
@@ -62,19 +72,19 @@ void Documents::listProfiles(const QStringList& folders, int tag) {
 
 void Documents::readCalibration(const QString& path) {
     later([this, path] {
-        const Result<CalibrationRecord> r = loadCalibration(path.toStdString());
-        const CalibrationRecord record = r ? r.value() : CalibrationRecord{};
-        const QString error = r ? QString() : QString::fromStdString(r.error());
-        return [this, path, record, error] { emit calibrationRead(path, record, error); };
+        auto answer = split(loadCalibration(path.toStdString()));
+        return [this, path, record = std::move(answer.first), error = answer.second] {
+            emit calibrationRead(path, record, error);
+        };
     });
 }
 
 void Documents::readGradeTable(const QString& path) {
     later([this, path] {
-        const Result<GradeTable> t = loadGradeTable(path.toStdString());
-        const GradeTable table = t ? t.value() : GradeTable{};
-        const QString error = t ? QString() : QString::fromStdString(t.error());
-        return [this, path, table, error] { emit gradeTableRead(path, table, error); };
+        auto answer = split(loadGradeTable(path.toStdString()));
+        return [this, path, table = std::move(answer.first), error = answer.second] {
+            emit gradeTableRead(path, table, error);
+        };
     });
 }
 
