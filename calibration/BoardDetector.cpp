@@ -1,15 +1,24 @@
-// Board detection: findChessboardCornersSB, then the classic detector, on a copy at most 1280 px
-// wide; cornerSubPix at full resolution with a window sized from the corner spacing. The classic
-// detector runs without adaptive thresholding: with it, a board of another size than the one asked
-// for took 42 s to be refused (seen here), which no operator should wait for.
+// Board detection: findChessboardCornersSB three ways on a copy at most 1280 px wide, then the
+// classic detector with adaptive thresholding on a copy at most 640 px wide; cornerSubPix at full
+// resolution with a window sized from the corner spacing. The classic detector's search for a board
+// of another size than the one asked for is what takes long (42 s at 4000 x 3000, over 20 s at
+// 1280 x 960, 1.7 s at 640 x 480, seen here): it runs in a thread of its own and is waited for no
+// longer than the budget; one left running finishes on its own and is joined at exit.
 #include "BoardDetector.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <list>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 namespace sorter {
 
@@ -82,9 +91,288 @@ cv::Mat greyOf(const cv::Mat& image) {
     return grey.type() == CV_8UC1 ? grey : cv::Mat();
 }
 
+// The image scaled down to at most `maxWidth` px wide (the scale returned; 1 if already small).
+double reduced(const cv::Mat& grey, int maxWidth, cv::Mat& out) {
+    const double scale = std::min(1.0, double(maxWidth) / grey.cols);
+    if (scale < 1.0)
+        cv::resize(grey, out, cv::Size(), scale, scale, cv::INTER_AREA);
+    else
+        out = grey;
+    return scale;
+}
+
+// Runs the classic detector in threads of their own, so that a caller can stop waiting. A search
+// its caller gave up on runs to its end (bounded by the 640 px copy); while two such are still
+// running, the stage is skipped rather than a third started. All are joined at exit.
+class ClassicSearches {
+  public:
+    struct Run {
+        std::mutex m;
+        std::condition_variable changed;
+        bool done = false, found = false, abandoned = false;
+        std::vector<cv::Point2f> corners;
+    };
+
+    static ClassicSearches& instance() {
+        static ClassicSearches searches;
+        return searches;
+    }
+
+    ~ClassicSearches() {
+        const std::lock_guard lock(m_);
+        for (Entry& e : runs_)
+            e.thread.join();
+    }
+
+    // The search started, or null when too many abandoned ones are still running.
+    std::shared_ptr<Run> start(cv::Mat image, cv::Size size) {
+        const std::lock_guard lock(m_);
+        int stillAbandoned = 0;
+        for (auto it = runs_.begin(); it != runs_.end();) {
+            bool done, abandoned;
+            {
+                const std::lock_guard runLock(it->run->m);
+                done = it->run->done;
+                abandoned = it->run->abandoned;
+            }
+            if (done) {
+                it->thread.join();
+                it = runs_.erase(it);
+            } else {
+                stillAbandoned += abandoned;
+                ++it;
+            }
+        }
+        if (stillAbandoned >= 2)
+            return nullptr;
+        auto run = std::make_shared<Run>();
+        runs_.push_back({run, std::thread([run, image, size] {
+                             std::vector<cv::Point2f> corners;
+                             const bool found = cv::findChessboardCorners(
+                                 image, size, corners,
+                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+                             {
+                                 const std::lock_guard runLock(run->m);
+                                 run->found = found;
+                                 run->corners = std::move(corners);
+                                 run->done = true;
+                             }
+                             run->changed.notify_all();
+                         })});
+        return run;
+    }
+
+  private:
+    struct Entry {
+        std::shared_ptr<Run> run;
+        std::thread thread;
+    };
+    std::mutex m_;
+    std::list<Entry> runs_;
+};
+
+using Clock = std::chrono::steady_clock;
+
+// The mean grey level of a small patch about p (nullopt outside the image).
+std::optional<float> patchMean(const cv::Mat& grey, cv::Point2f p, int side) {
+    const float r = float(side) / 2 + 1;
+    if (p.x < r || p.y < r || p.x >= float(grey.cols) - r || p.y >= float(grey.rows) - r)
+        return std::nullopt;
+    cv::Mat patch;
+    cv::getRectSubPix(grey, cv::Size(side, side), p, patch, CV_32F);
+    return float(cv::mean(patch)[0]);
+}
+
+// Whether the point looks like an inner corner of a chessboard: across one diagonal the same grey,
+// across the other the same, and the two differ by a good part of the board's contrast. `u` and `v`
+// are the grid's steps there.
+bool looksLikeCorner(const cv::Mat& grey, cv::Point2f p, cv::Point2f u, cv::Point2f v,
+                     double contrast) {
+    const int side = std::max(1, int(0.15 * std::min(cv::norm(u), cv::norm(v))));
+    const auto a = patchMean(grey, p + 0.3f * (u + v), side);
+    const auto b = patchMean(grey, p + 0.3f * (u - v), side);
+    const auto c = patchMean(grey, p - 0.3f * (u + v), side);
+    const auto d = patchMean(grey, p - 0.3f * (u - v), side);
+    if (!a || !b || !c || !d)
+        return false;
+    return std::abs(*a - *c) < 0.25 * contrast && std::abs(*b - *d) < 0.25 * contrast &&
+           std::abs((*a + *c) - (*b + *d)) / 2 > 0.5 * contrast;
+}
+
+// What is wrong with the grid found, or empty. Every inner corner, with its neighbours' steps,
+// must look like one (a lattice taken along a diagonal of the squares does not), and the grid must
+// end at each edge: each edge row extended by one step outward must not look like corners too (a
+// larger board, found in part).
+std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts, int cols,
+                        int rows) {
+    const auto at = [&](int c, int r) { return pts[std::size_t(r * cols + c)]; };
+    // A grid seen in perspective bends little: each corner lies near the middle of its two
+    // neighbours along a row or a column.
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+            const cv::Point2f p = at(c, r);
+            const auto bent = [&p](cv::Point2f a, cv::Point2f b) {
+                return cv::norm(a + b - 2 * p) > 0.25 * std::min(cv::norm(a - p), cv::norm(b - p));
+            };
+            if ((c > 0 && c + 1 < cols && bent(at(c - 1, r), at(c + 1, r))) ||
+                (r > 0 && r + 1 < rows && bent(at(c, r - 1), at(c, r + 1))))
+                return "the corners found do not lie on a regular grid";
+        }
+    // The board's contrast: between the darker and the lighter tenth of the pixels within the
+    // corners' hull (its squares are half dark, half light).
+    std::vector<cv::Point> hull;
+    {
+        std::vector<cv::Point> ipts;
+        for (const cv::Point2f& p : pts)
+            ipts.emplace_back(int(std::lround(p.x)), int(std::lround(p.y)));
+        cv::convexHull(ipts, hull);
+    }
+    const cv::Rect box = cv::boundingRect(hull) & cv::Rect(0, 0, grey.cols, grey.rows);
+    if (box.area() < 16)
+        return {};
+    cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
+    for (cv::Point& p : hull)
+        p -= box.tl();
+    cv::fillConvexPoly(mask, hull, cv::Scalar(255));
+    cv::Mat hist;
+    const int channels[] = {0}, bins[] = {256};
+    const float range[] = {0, 256};
+    const float* ranges[] = {range};
+    const cv::Mat roi = grey(box);
+    cv::calcHist(&roi, 1, channels, mask, hist, 1, bins, ranges);
+    const double total = cv::sum(hist)[0];
+    const auto percentile = [&](double q) {
+        double seen = 0;
+        for (int i = 0; i < 256; ++i)
+            if ((seen += hist.at<float>(i)) >= q * total)
+                return double(i);
+        return 255.0;
+    };
+    const double contrast = percentile(0.9) - percentile(0.1);
+    int inner = 0, innerCorners = 0;
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) {
+            const cv::Point2f p = at(c, r);
+            const cv::Point2f u = c + 1 < cols ? at(c + 1, r) - p : p - at(c - 1, r);
+            const cv::Point2f v = r + 1 < rows ? at(c, r + 1) - p : p - at(c, r - 1);
+            ++inner;
+            innerCorners += looksLikeCorner(grey, p, u, v, contrast);
+        }
+    if (5 * innerCorners < 4 * inner)
+        return "the corners found do not form a chessboard's grid (" +
+               std::to_string(inner - innerCorners) + " of " + std::to_string(inner) +
+               " are not corners of its squares)";
+    // Halfway between neighbours lies the middle of a square's side, not a corner (a lattice that
+    // steps over every second square, along its rows or its columns, would have one there).
+    int cells = 0, alongRows = 0, alongColumns = 0;
+    for (int r = 0; r + 1 < rows; ++r)
+        for (int c = 0; c + 1 < cols; ++c) {
+            const cv::Point2f p = at(c, r), u = at(c + 1, r) - p, v = at(c, r + 1) - p;
+            ++cells;
+            alongRows += looksLikeCorner(grey, p + 0.5f * u, 0.5f * u, v, contrast);
+            alongColumns += looksLikeCorner(grey, p + 0.5f * v, u, 0.5f * v, contrast);
+        }
+    if (2 * alongRows > cells || 2 * alongColumns > cells)
+        return "the corners found step over every second square";
+    struct Side {
+        const char* name;
+        int count;
+        std::function<std::pair<cv::Point2f, cv::Point2f>(int)> edgeAndInner; // (edge, inward)
+    };
+    const Side sides[] = {
+        {"first row", cols,
+         [&](int i) {
+             return std::pair{at(i, 0), at(i, 1)};
+         }},
+        {"last row", cols,
+         [&](int i) {
+             return std::pair{at(i, rows - 1), at(i, rows - 2)};
+         }},
+        {"first column", rows,
+         [&](int i) {
+             return std::pair{at(0, i), at(1, i)};
+         }},
+        {"last column", rows,
+         [&](int i) {
+             return std::pair{at(cols - 1, i), at(cols - 2, i)};
+         }},
+    };
+    for (const Side& side : sides) {
+        int corners = 0;
+        for (int i = 0; i < side.count; ++i) {
+            const auto [edge, inward] = side.edgeAndInner(i);
+            const cv::Point2f out = edge - inward; // one step outward
+            const int j = i + 1 < side.count ? i + 1 : i - 1;
+            const cv::Point2f along = side.edgeAndInner(j).first - edge;
+            corners += looksLikeCorner(grey, edge + out, along, out, contrast);
+        }
+        if (2 * corners > side.count)
+            return std::string("the board has more inner corners than asked for (its squares go on "
+                               "past the ") +
+                   side.name + ")";
+    }
+    return {};
+}
+
+// The stages in order, until one finds the board: its corners (in the copy that `scale` gives) and
+// its name in `out`; else empty corners and what to add to "no board found" (empty if nothing).
+std::string searchStages(const cv::Mat& grey, const BoardSpec& board, const BoardSearch& search,
+                         const std::function<double()>& spentMs, BoardDetection& out,
+                         std::vector<cv::Point2f>& corners, double& scale) {
+    const std::string overBudget =
+        " within the budget of " + std::to_string(int(search.budgetMs)) + " ms";
+    cv::Mat small;
+    scale = reduced(grey, 1280, small);
+    const std::pair<const char*, int> sectorStages[] = {
+        {"sector-based", cv::CALIB_CB_NORMALIZE_IMAGE},
+        {"sector-based, plain", 0},
+        {"sector-based, exhaustive", cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_NORMALIZE_IMAGE}};
+    for (const auto& [name, flags] : sectorStages) {
+        if (spentMs() >= search.budgetMs)
+            return overBudget;
+        out.tried.push_back(name);
+        const double before = spentMs();
+        const bool found = cv::findChessboardCornersSB(small, board.innerCorners, corners, flags);
+        out.stageMs.push_back(spentMs() - before);
+        if (found) {
+            out.detector = name;
+            return {};
+        }
+    }
+    corners.clear();
+    const double left = search.budgetMs - spentMs();
+    if (left <= 0)
+        return overBudget;
+    cv::Mat classic;
+    scale = reduced(grey, 640, classic);
+    const auto run = ClassicSearches::instance().start(classic.clone(), board.innerCorners);
+    if (!run)
+        return " (the classic search was skipped: earlier ones are still running)";
+    out.tried.push_back("classic, adaptive");
+    const double before = spentMs();
+    std::unique_lock lock(run->m);
+    const bool done = run->changed.wait_for(lock, std::chrono::duration<double, std::milli>(left),
+                                            [&run] { return run->done; });
+    out.stageMs.push_back(spentMs() - before);
+    if (!done) {
+        run->abandoned = true;
+        return overBudget;
+    }
+    if (run->found) {
+        corners = run->corners;
+        out.detector = "classic, adaptive";
+    }
+    return {};
+}
+
 } // namespace
 
-BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, double maxBlurFraction) {
+BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board,
+                           const BoardSearch& search) {
+    const Clock::time_point start = Clock::now();
+    const auto spentMs = [&start] {
+        return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    };
     BoardDetection out;
     if (image.empty()) {
         out.reason = "the image is empty";
@@ -99,27 +387,19 @@ BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, double 
         out.reason = "the image must be an 8-bit grey or colour image";
         return out;
     }
-    const double scale = std::min(1.0, 1280.0 / grey.cols);
-    cv::Mat small;
-    if (scale < 1.0)
-        cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
-    else
-        small = grey;
-
-    std::vector<cv::Point2f> corners;
-    if (cv::findChessboardCornersSB(small, board.innerCorners, corners,
-                                    cv::CALIB_CB_NORMALIZE_IMAGE)) {
-        out.detector = "sector-based";
-    } else if (cv::findChessboardCorners(small, board.innerCorners, corners,
-                                         cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
-        out.detector = "classic";
-    } else {
-        out.reason =
-            "no " + std::to_string(board.innerCorners.width) + " x " +
-            std::to_string(board.innerCorners.height) +
-            " board found: is the whole board in view, sharp, and of this size (inner corners)?";
+    const std::string size = std::to_string(board.innerCorners.width) + " x " +
+                             std::to_string(board.innerCorners.height);
+    const auto notFound = [&](const std::string& why) {
+        out.reason = "no " + size + " board found" + why +
+                     ": is the whole board in view, sharp, and of this size (inner corners)?";
+        out.elapsedMs = spentMs();
         return out;
-    }
+    };
+    double scale = 1;
+    std::vector<cv::Point2f> corners;
+    if (const std::string why = searchStages(grey, board, search, spentMs, out, corners, scale);
+        !why.empty() || corners.empty())
+        return notFound(why);
     // Back to full resolution: pixel centres map as (p + 0.5) / scale - 0.5.
     for (cv::Point2f& p : corners)
         p = cv::Point2f(float((p.x + 0.5) / scale - 0.5), float((p.y + 0.5) / scale - 0.5));
@@ -131,14 +411,22 @@ BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, double 
     cv::cornerSubPix(grey, corners, cv::Size(half, half), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 60, 1e-4));
     out.blurPx = boardBlur(grey, corners, cols, spacing);
-    if (out.blurPx > 2.0 && out.blurPx > maxBlurFraction * spacing) {
+    out.elapsedMs = spentMs();
+    if (out.blurPx > 2.0 && out.blurPx > search.maxBlurFraction * spacing) {
         out.reason = "the board is blurred (its edges spread over " +
                      std::to_string(int(std::lround(out.blurPx))) +
                      " px): hold it still, focus, or add light";
         return out;
     }
+    if (const std::string problem = gridProblem(grey, corners, cols, board.innerCorners.height);
+        !problem.empty()) {
+        out.reason = "not a " + size + " board: " + problem +
+                     "; give the board's real size, counting inner corners";
+        return out;
+    }
     out.corners = std::move(corners);
     out.found = true;
+    out.elapsedMs = spentMs();
     return out;
 }
 

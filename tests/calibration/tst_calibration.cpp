@@ -20,8 +20,10 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QThread>
+#include <map>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include <QtTest>
@@ -66,6 +68,8 @@ class TestCalibration : public QObject {
     void noBoardIsReported();
     void blurredBoardIsRefused();
     void calibratesOpenCvSamplePhotos();
+    void findsEveryBoardOpenCvsDefaultsFind();
+    void refusesABoardOfTheWrongSizeWithinTheBudget();
     void calibrationFileRoundTripsAndRefusesBadFiles();
     void tablePoseFromABoardOnTheTable();
     void guidanceSaysWhatIsMissing();
@@ -334,6 +338,95 @@ void TestCalibration::calibratesOpenCvSamplePhotos() {
     qInfo("%zu photos: RMS %.4f px, fx %.2f fy %.2f cx %.2f cy %.2f", views.size(), r->rmsPx, r->fx,
           r->fy, r->cx, r->cy);
     QVERIFY(r->rmsPx < 0.3);
+}
+
+void TestCalibration::findsEveryBoardOpenCvsDefaultsFind() {
+    // What cv::findChessboardCorners finds with its default flags, the detector's sequence must
+    // find too: OpenCV's sample photos (all of left*, right*), and rendered boards of three sizes
+    // at 640 x 480 and 1280 x 960, sharp and blurred.
+    struct Case {
+        std::string name;
+        cv::Mat grey;
+        BoardSpec board;
+    };
+    std::vector<Case> cases;
+    const QDir dir(QStringLiteral("/usr/share/doc/opencv-doc/examples/data"));
+    const QStringList files = dir.entryList(
+        {QStringLiteral("left*.jpg"), QStringLiteral("right*.jpg")}, QDir::Files, QDir::Name);
+    QVERIFY2(files.size() >= 20, "opencv-doc's sample photos are missing: run tools/setup.sh deps");
+    for (const QString& f : files) {
+        const auto image = readImage8Bit(dir.filePath(f).toStdString());
+        QVERIFY2(image.ok(), image.error().c_str());
+        cv::Mat grey = image.value();
+        if (grey.channels() == 3)
+            cv::cvtColor(image.value(), grey, cv::COLOR_BGR2GRAY);
+        cases.push_back({f.toStdString(), grey, kBoard});
+    }
+    for (const cv::Size corners : {cv::Size(9, 6), cv::Size(7, 5), cv::Size(11, 8)})
+        for (const int width : {640, 1280}) {
+            const BoardSpec board{corners, 20.0};
+            const CameraModel cam = CameraModel::paper().scaledTo(width, width * 3 / 4);
+            std::uint64_t seed = 40;
+            for (BoardView v : randomBoardViews(cam, board, 3, seed++)) {
+                v.blurSigmaPx = cases.size() % 2 ? 0.7 : 1.6;
+                cases.push_back({"rendered " + std::to_string(corners.width) + "x" +
+                                     std::to_string(corners.height) + " at " +
+                                     std::to_string(width),
+                                 renderBoard(cam, board, v), board});
+            }
+        }
+    int openCvFound = 0, bothFound = 0;
+    std::map<std::string, int> byStage;
+    for (const Case& c : cases) {
+        std::vector<cv::Point2f> theirs;
+        const bool openCv = cv::findChessboardCorners(c.grey, c.board.innerCorners, theirs);
+        const BoardDetection ours = detectBoard(c.grey, c.board);
+        if (ours.found)
+            ++byStage[ours.detector];
+        if (!openCv)
+            continue;
+        ++openCvFound;
+        QVERIFY2(ours.found, (c.name + ": " + ours.reason).c_str());
+        ++bothFound;
+    }
+    for (const auto& [stage, n] : byStage)
+        qInfo("found by %s: %d", stage.c_str(), n);
+    qInfo("%zu images: OpenCV's defaults found %d boards, the sequence found all %d of them",
+          cases.size(), openCvFound, bothFound);
+    QVERIFY(openCvFound >= 40); // the sample photos and most renderings: the test has teeth
+}
+
+void TestCalibration::refusesABoardOfTheWrongSizeWithinTheBudget() {
+    // Asked for a size that is not the board's, the detector says so and stops when its budget is
+    // spent: no stage starts after it, and the classic search (seconds, or tens of seconds at
+    // full resolution, on a wrong size) is waited for no longer. So the whole search takes at most
+    // the budget plus the one stage that was running when it ran out, plus the refinement (150 ms
+    // allowed: cornerSubPix and the grid checks take a few ms here).
+    const BoardSearch search{0.08, 1500};
+    int refused = 0;
+    for (const cv::Size actual : {cv::Size(9, 6), cv::Size(12, 9)}) {
+        const BoardSpec board{actual, 20.0};
+        const CameraModel cam = CameraModel::paper().scaledTo(1280, 960);
+        const cv::Mat image = renderBoard(cam, board, randomBoardViews(cam, board, 1, 7).front());
+        for (const cv::Size asked :
+             {cv::Size(7, 5), cv::Size(8, 6), cv::Size(6, 5), cv::Size(10, 7), cv::Size(9, 5)}) {
+            if (asked == actual)
+                continue;
+            const BoardDetection d = detectBoard(image, BoardSpec{asked, 20.0}, search);
+            const std::string what =
+                std::to_string(asked.width) + "x" + std::to_string(asked.height) + " asked of " +
+                std::to_string(actual.width) + "x" + std::to_string(actual.height);
+            QVERIFY2(!d.found, (what + ": found by " + d.detector).c_str());
+            QVERIFY2(!d.reason.empty(), what.c_str());
+            QCOMPARE(d.tried.size(), d.stageMs.size());
+            const double longest = *std::max_element(d.stageMs.begin(), d.stageMs.end());
+            qInfo("%s: %.0f ms, %zu stages, longest %.0f ms: %s", what.c_str(), d.elapsedMs,
+                  d.tried.size(), longest, d.reason.c_str());
+            QVERIFY2(d.elapsedMs <= search.budgetMs + longest + 150, what.c_str());
+            ++refused;
+        }
+    }
+    QCOMPARE(refused, 10);
 }
 
 void TestCalibration::calibrationFileRoundTripsAndRefusesBadFiles() {
