@@ -430,4 +430,17 @@ BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board,
     return out;
 }
 
+std::vector<BoardDetection> detectBoards(int count, const std::function<cv::Mat(int)>& image,
+                                         const BoardSpec& board, const BoardSearch& search) {
+    std::vector<BoardDetection> out(std::size_t(std::max(0, count)));
+    cv::parallel_for_(
+        cv::Range(0, std::max(0, count)),
+        [&](const cv::Range& range) {
+            for (int i = range.start; i < range.end; ++i)
+                out[std::size_t(i)] = detectBoard(image(i), board, search);
+        },
+        count);
+    return out;
+}
+
 } // namespace sorter

@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,11 @@ struct BoardSearch {
 // bounded. A detection whose grid goes on past an edge (a larger board) is refused.
 BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board,
                            const BoardSearch& search = {});
+
+// detectBoard on each of `count` images, on all cores, the results in order. `image(i)` gives the
+// i-th (read from a file, say; called from any of the threads, once per image); each task holds
+// one image at a time, so that twenty 12 MP photos are never all in memory at once.
+std::vector<BoardDetection> detectBoards(int count, const std::function<cv::Mat(int)>& image,
+                                         const BoardSpec& board, const BoardSearch& search = {});
 
 } // namespace sorter
