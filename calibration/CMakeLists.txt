@@ -6,6 +6,7 @@ add_library(sorter_calibration STATIC
   CaptureGuide.h CaptureGuide.cpp
   Calibrator.h Calibrator.cpp
   TablePose.h TablePose.cpp
+  Uncertainty.h Uncertainty.cpp
   ArmCalibration.h ArmCalibration.cpp
   ArmPoses.h ArmPoses.cpp
   ArmCalibrationCell.h ArmCalibrationCell.cpp

@@ -90,6 +90,7 @@ void CalibrationWorker::calibrate(const CalibrationJob& job) {
     }
     out.ok = true;
     out.result = r.value();
+    out.uncertainty = projectionUncertainty(toRecord(out.result, job.board, ""));
     if (!lastGrey_.empty() && lastGrey_.size() == job.imageSize) {
         const CalibrationResult& c = out.result;
         const cv::Mat K = (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
@@ -123,9 +124,13 @@ void CalibrationWorker::findTable(const TableJob& job) {
         const Result<TablePose> pose =
             estimateTablePose(job.calibrated, job.board, out.frame.detection.corners,
                               Eigen::Vector3d(job.firstCornerMm.x(), job.firstCornerMm.y(), 0));
-        if (pose)
+        if (pose) {
             out.pose = pose.value();
-        else
+            CalibrationRecord withPose = job.record;
+            withPose.hasTablePose = true;
+            withPose.T_cam_table = pose->T_cam_table;
+            out.uncertainty = projectionUncertainty(withPose);
+        } else
             out.error = QString::fromStdString(pose.error());
     }
     emit tableFound(out);

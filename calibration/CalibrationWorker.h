@@ -9,6 +9,7 @@
 #include "BoardSpec.h"
 #include "Calibrator.h"
 #include "TablePose.h"
+#include "Uncertainty.h"
 #include "core/CameraModel.h"
 #include "io/FrameSource.h"
 
@@ -43,19 +44,22 @@ struct CalibrationOutcome {
     bool ok = false, cancelled = false;
     QString error;
     CalibrationResult result;
-    cv::Mat undistorted; // the last frame seen, undistorted by the result (grey)
+    cv::Mat undistorted;        // the last frame seen, undistorted by the result (grey)
+    UncertaintyMap uncertainty; // the projection uncertainty across the image (px)
 };
 
 struct TableJob {
     BoardSpec board;
-    CameraModel calibrated; // the result applied to the nominal camera
+    CameraModel calibrated;   // the result applied to the nominal camera
     Eigen::Vector2d firstCornerMm = Eigen::Vector2d::Zero(); // where it lies, table frame
+    CalibrationRecord record; // the result, for the uncertainty on the table (optional)
 };
 
 struct TableOutcome {
     BoardFrame frame;
     std::optional<TablePose> pose;
     QString error;
+    UncertaintyMap uncertainty; // with the pose: in mm on the table too
 };
 
 class CalibrationWorker : public QObject {

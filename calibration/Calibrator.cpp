@@ -2,6 +2,8 @@
 // errors), repeated without the worst view while one stands out.
 #include "Calibrator.h"
 
+#include "Uncertainty.h"
+
 #include <opencv2/calib3d.hpp>
 
 #include <algorithm>
@@ -54,6 +56,7 @@ int modelFlags(DistortionModel model) {
 // One run of cv::calibrateCamera over the views.
 struct Solution {
     cv::Mat K, D, stdIntrinsics;
+    std::vector<cv::Mat> rvecs, tvecs;
     std::vector<double> perViewRms;
     double rms = 0;
 };
@@ -68,10 +71,9 @@ Result<Solution> solve(const std::vector<CalibrationView>& used,
     s.K = cv::Mat::eye(3, 3, CV_64F);
     s.D = cv::Mat::zeros(1, 5, CV_64F);
     cv::Mat stdExtrinsics, perView;
-    std::vector<cv::Mat> rvecs, tvecs;
     try {
         s.rms = cv::calibrateCamera(
-            objectPoints, imagePoints, imageSize, s.K, s.D, rvecs, tvecs, s.stdIntrinsics,
+            objectPoints, imagePoints, imageSize, s.K, s.D, s.rvecs, s.tvecs, s.stdIntrinsics,
             stdExtrinsics, perView, flags,
             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
     } catch (const cv::Exception& e) {
@@ -175,6 +177,16 @@ Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& vie
                 "calibration did not converge to a usable camera: capture views "
                 "that tilt the board and cover the image");
         takeSolution(solution.value(), used.size(), object.size(), result);
+        std::array<bool, 9> free{};
+        for (int i = 0; i < 9; ++i)
+            free[std::size_t(i)] = result.stdDev[std::size_t(i)] > 0;
+        const std::vector<double> cov =
+            intrinsicsCovariance(used, board, solution->K, solution->D, solution->rvecs,
+                                 solution->tvecs, free, solution->rms);
+        if (cov.size() == 81) {
+            result.hasCovariance = true;
+            std::copy(cov.begin(), cov.end(), result.covariance.begin());
+        }
         for (const CalibrationView& v : used)
             result.usedViews.push_back(v.name);
         return Result<CalibrationResult>::success(result);
@@ -199,6 +211,8 @@ CalibrationRecord toRecord(const CalibrationResult& r, const BoardSpec& board,
     rec.squareMm = board.squareMm;
     rec.model = toString(r.model);
     rec.date = dateUtc;
+    rec.hasCovariance = r.hasCovariance;
+    rec.covariance = r.covariance;
     return rec;
 }
 

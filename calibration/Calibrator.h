@@ -36,6 +36,9 @@ struct CalibrationResult {
     std::array<double, 5> dist{}; // k1, k2, p1, p2, k3
     // One standard deviation of fx, fy, cx, cy, k1, k2, p1, p2, k3 (0 for a fixed parameter).
     std::array<double, 9> stdDev{};
+    // Their covariance, row-major (see Uncertainty.h), when the normal matrix could be inverted.
+    bool hasCovariance = false;
+    std::array<double, 81> covariance{};
     double rmsPx = 0;
     std::vector<std::string> usedViews;
     std::vector<double> perViewRmsPx; // for usedViews

@@ -48,6 +48,9 @@ std::string saveCalibration(const CalibrationRecord& r, const std::string& path)
            << (i < r.perViewRmsPx.size() ? r.perViewRmsPx[i] : 0.0) << "}";
     fs << "]";
     fs << "date" << r.date;
+    if (r.hasCovariance)
+        fs << "intrinsics_covariance"
+           << cv::Mat(9, 9, CV_64F, const_cast<double*>(r.covariance.data()));
     if (r.hasTablePose) {
         cv::Mat R(3, 3, CV_64F), t(3, 1, CV_64F);
         for (int i = 0; i < 3; ++i) {
@@ -122,6 +125,20 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
             r.views.push_back(v["name"].isString() ? v["name"].string() : std::string());
             r.perViewRmsPx.push_back(
                 v["rms_px"].isReal() || v["rms_px"].isInt() ? v["rms_px"].real() : 0.0);
+        }
+        cv::Mat cov;
+        if (!yaml::matrix(root, "intrinsics_covariance", 9, 9, 9, true, cov, path, err))
+            return Result<CalibrationRecord>::failure(err);
+        if (!cov.empty()) {
+            cov.convertTo(cov, CV_64F);
+            for (int i = 0; i < 9; ++i)
+                if (!std::isfinite(cov.at<double>(i, i)) || cov.at<double>(i, i) < 0)
+                    return Result<CalibrationRecord>::failure(
+                        path + ": 'intrinsics_covariance' must have finite, non-negative "
+                               "variances on its diagonal");
+            r.hasCovariance = true;
+            for (int i = 0; i < 81; ++i)
+                r.covariance[std::size_t(i)] = cov.at<double>(i / 9, i % 9);
         }
         cv::Mat R, t;
         if (!yaml::matrix(root, "R_cam_table", 3, 3, 3, true, R, path, err))

@@ -22,6 +22,11 @@ struct CalibrationRecord {
     double squareMm = 0;
     std::string model; // distortion model name
     std::string date;  // ISO 8601, UTC
+    // The covariance of (fx, fy, cx, cy, k1, k2, p1, p2, k3), row-major, in px and px^2 (zero rows
+    // for fixed parameters), when the calibration recorded it (`intrinsics_covariance`): what the
+    // projection uncertainty is computed from.
+    bool hasCovariance = false;
+    std::array<double, 81> covariance{};
     // The table's pose in the camera frame, when a table-pose image was taken (R_cam_table,
     // t_cam_table_mm in the file); otherwise the base model's pose stands.
     bool hasTablePose = false;

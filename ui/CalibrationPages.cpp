@@ -359,6 +359,7 @@ void CalibratePage::start() {
     cancelled_ = false;
     s_.result.reset();
     s_.undistorted = cv::Mat();
+    s_.uncertainty = UncertaintyMap();
     progress_->setRange(0, 0); // busy until the first round reports
     calibrateButton_->setEnabled(false);
     cancelButton_->setEnabled(true);
@@ -393,6 +394,7 @@ void CalibratePage::onCalibrated(const CalibrationOutcome& outcome) {
     progress_->setValue(1);
     s_.result = outcome.result;
     s_.undistorted = outcome.undistorted;
+    s_.uncertainty = outcome.uncertainty;
     QString rejected;
     for (const RejectedView& v : s_.result->rejected)
         rejected += tr("\n  dropped %1: %2")
@@ -424,9 +426,18 @@ ResultsPage::ResultsPage(CalibrationSession& session, QWidget* parent)
     chart->setTitle(tr("RMS reprojection error per view (px)"));
     perView_ = new QChartView(chart, this);
     perView_->setMinimumHeight(200);
+    uncertainty_ = new QLabel(this);
+    uncertainty_->setObjectName(QStringLiteral("uncertaintyMap"));
+    uncertainty_->setMinimumSize(320, 254);
+    uncertainty_->setAlignment(Qt::AlignCenter);
+    uncertainty_->setToolTip(
+        tr("Projection uncertainty across the image: one standard deviation, in the worst "
+           "direction, of where a pixel's ray is, from the intrinsics' covariance. High where "
+           "the views did not reach: capture the board there."));
     rg->addWidget(intrinsics_, 0, 0);
     rg->addWidget(preview_, 0, 1);
-    rg->addWidget(perView_, 1, 0, 1, 2);
+    rg->addWidget(perView_, 1, 0);
+    rg->addWidget(uncertainty_, 1, 1);
     rg->addWidget(verdict_, 2, 0, 1, 2);
 }
 
@@ -453,14 +464,41 @@ void ResultsPage::initializePage() {
                      .arg(r.dist[4], 0, 'f', 4))
             .arg(r.rmsPx, 0, 'f', 3));
     showChart(r);
-    const bool good = r.rmsPx < 0.5 && r.stdDev[0] * 3 < 0.01 * r.fx;
-    verdict_->setText(good ? tr("Verdict: good. Sub-pixel error and focal length known to better "
-                                "than 1%.")
-                           : tr("Verdict: usable with care: RMS %1 px; capture more varied "
-                                "views for a tighter result.")
-                                 .arg(r.rmsPx, 0, 'f', 2));
+    // Good: sub-pixel error, the focal length known to 1 %, and nowhere in the image a ray
+    // uncertain by more than a pixel (1 sigma).
+    const UncertaintyMap& u = s_.uncertainty;
+    const bool certain = u.px.empty() || u.maxPx <= 1.0;
+    const bool good = r.rmsPx < 0.5 && r.stdDev[0] * 3 < 0.01 * r.fx && certain;
+    const QString where = u.px.empty()
+                              ? QString()
+                              : tr(" Projection uncertainty: at worst %1 px at (%2, %3), %4 px RMS "
+                                   "over the image.")
+                                    .arg(u.maxPx, 0, 'f', 2)
+                                    .arg(u.worstPixel.x, 0, 'f', 0)
+                                    .arg(u.worstPixel.y, 0, 'f', 0)
+                                    .arg(u.rmsPx, 0, 'f', 2);
+    verdict_->setText(
+        good
+            ? tr("Verdict: good. Sub-pixel error and focal length known to better than 1%.") + where
+        : !certain
+            ? tr("Verdict: usable with care: part of the image is not pinned down.") + where +
+                  tr(" Capture views with the board there.")
+            : tr("Verdict: usable with care: RMS %1 px; capture more varied views for a tighter "
+                 "result.")
+                      .arg(r.rmsPx, 0, 'f', 2) +
+                  where);
     verdict_->setStyleSheet(good ? QStringLiteral("color: #006000; font-weight: bold")
                                  : QStringLiteral("color: #a06000; font-weight: bold"));
+    if (!u.px.empty()) {
+        const QSize box = uncertainty_->minimumSize();
+        const cv::Mat drawn = drawUncertainty(
+            u,
+            cv::Size(box.width(), int(box.width() * u.imageSize.height / u.imageSize.width) + 28),
+            false);
+        const QImage img(drawn.data, drawn.cols, drawn.rows, int(drawn.step),
+                         QImage::Format_BGR888);
+        uncertainty_->setPixmap(QPixmap::fromImage(img.copy()));
+    }
     if (!s_.undistorted.empty()) {
         preview_->setPixmap(fitted(toImage(s_.undistorted), preview_->minimumSize()));
         preview_->setToolTip(tr("The last frame, undistorted"));
@@ -551,7 +589,8 @@ void TablePage::find() {
         return;
     TableJob job;
     job.board = s_.board;
-    job.calibrated = toRecord(*s_.result, job.board, {}).applyTo(s_.nominal);
+    job.record = toRecord(*s_.result, job.board, {});
+    job.calibrated = job.record.applyTo(s_.nominal);
     job.firstCornerMm = {cornerX_->value(), cornerY_->value()};
     findButton_->setEnabled(false);
     status_->setText(s_.worker->simulated()
@@ -571,10 +610,16 @@ void TablePage::onTable(const TableOutcome& outcome) {
         return;
     }
     s_.tablePose = outcome.pose;
+    const UncertaintyMap& u = outcome.uncertainty;
     status_->setText(tr("Camera %1 mm above the table, tilted %2 deg; board RMS %3 px.")
                          .arg(s_.tablePose->cameraHeightMm, 0, 'f', 1)
                          .arg(s_.tablePose->tiltDeg, 0, 'f', 2)
-                         .arg(s_.tablePose->rmsPx, 0, 'f', 3));
+                         .arg(s_.tablePose->rmsPx, 0, 'f', 3) +
+                     (u.hasMm ? tr(" On the table, a point is placed to %1 mm at worst, %2 mm "
+                                   "RMS (1 sigma, from the intrinsics).")
+                                    .arg(u.maxMm, 0, 'f', 2)
+                                    .arg(u.rmsMm, 0, 'f', 2)
+                              : QString()));
 }
 
 // 6. Save.

@@ -36,7 +36,8 @@ struct CalibrationSession {
     std::vector<BoardDetection> viewQuality; // of each view, as captured
     std::optional<BoardFrame> last;          // the last frame shown
     std::optional<CalibrationResult> result;
-    cv::Mat undistorted; // the last frame, undistorted by the result
+    cv::Mat undistorted;        // the last frame, undistorted by the result
+    UncertaintyMap uncertainty; // the result's projection uncertainty (px)
     bool calibrating = false;
     std::optional<TablePose> tablePose;
     QString saved; // where it was saved
@@ -115,7 +116,8 @@ class ResultsPage : public QWizardPage {
     void showChart(const CalibrationResult& r);
 
     CalibrationSession& s_;
-    QLabel *intrinsics_ = nullptr, *verdict_ = nullptr, *preview_ = nullptr;
+    QLabel *intrinsics_ = nullptr, *verdict_ = nullptr, *preview_ = nullptr,
+           *uncertainty_ = nullptr;
     QChartView* perView_ = nullptr;
 };
 

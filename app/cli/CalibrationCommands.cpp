@@ -7,6 +7,7 @@
 #include "calibration/BoardRenderer.h"
 #include "calibration/Calibrator.h"
 #include "calibration/TablePose.h"
+#include "calibration/Uncertainty.h"
 #include "core/Angles.h"
 #include "io/CalibrationFile.h"
 #include "io/ImageFile.h"
@@ -21,6 +22,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace sorter::cli {
 
@@ -66,29 +68,48 @@ struct BoardViews {
 };
 
 QString findBoardViews(const QStringList& files, const BoardSpec& board, BoardViews& out) {
+    // Read and searched on all cores; the results then taken in the files' order.
+    struct Read {
+        std::string error;
+        cv::Size size;
+    };
+    std::vector<Read> reads(std::size_t(files.size()));
+    const std::vector<BoardDetection> found = detectBoards(
+        int(files.size()),
+        [&files, &reads](int i) {
+            Result<cv::Mat> image = readImage8Bit(files[i].toStdString());
+            if (!image) {
+                reads[std::size_t(i)].error = image.error();
+                return cv::Mat();
+            }
+            reads[std::size_t(i)].size = image->size();
+            return image.value();
+        },
+        board);
     QString sizeFrom;
-    for (const QString& file : files) {
-        const Result<cv::Mat> image = readImage8Bit(file.toStdString());
-        if (!image) {
+    for (qsizetype i = 0; i < files.size(); ++i) {
+        const QString& file = files[i];
+        const Read& read = reads[std::size_t(i)];
+        if (!read.error.empty()) {
             out.rejected.append(
                 QJsonObject{{QStringLiteral("file"), file},
-                            {QStringLiteral("reason"), QString::fromStdString(image.error())}});
+                            {QStringLiteral("reason"), QString::fromStdString(read.error)}});
             continue;
         }
         if (out.size.empty()) {
-            out.size = image->size();
+            out.size = read.size;
             sizeFrom = file;
-        } else if (image->size() != out.size) {
+        } else if (read.size != out.size) {
             return QStringLiteral(
                        "%1 is %2 x %3 but %4 is %5 x %6: calibrate one camera mode at a time")
                 .arg(file)
-                .arg(image->cols)
-                .arg(image->rows)
+                .arg(read.size.width)
+                .arg(read.size.height)
                 .arg(sizeFrom)
                 .arg(out.size.width)
                 .arg(out.size.height);
         }
-        const BoardDetection d = detectBoard(image.value(), board);
+        const BoardDetection& d = found[std::size_t(i)];
         if (!d.found) {
             out.rejected.append(
                 QJsonObject{{QStringLiteral("file"), file},
@@ -217,6 +238,112 @@ std::optional<std::vector<BoardView>> boardViewsFromOptions(Command& cmd, const 
     return std::vector<BoardView>{boardLyingOnTable(camera, Eigen::Vector2d(*x, *y))};
 }
 
+// --origin X,Y[,Z]: where the board's first corner lies on the table (0,0,0 when not given);
+// nullopt after a usage error has been reported.
+std::optional<Eigen::Vector3d> originFromOptions(Command& cmd) {
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    if (!cmd.isSet(QStringLiteral("origin")))
+        return origin;
+    const QStringList parts = cmd.value(QStringLiteral("origin")).split(QLatin1Char(','));
+    if (parts.size() != 2 && parts.size() != 3) {
+        cmd.usageError(
+            QStringLiteral("--origin takes X,Y or X,Y,Z in mm (Z: the board's thickness)"));
+        return std::nullopt;
+    }
+    for (int i = 0; i < int(parts.size()); ++i) {
+        const auto v = cmd.number(parts[i].trimmed(), QStringLiteral("--origin"));
+        if (!v)
+            return std::nullopt;
+        origin[i] = *v;
+    }
+    return origin;
+}
+
+void addOriginOption(Command& cmd) {
+    cmd.addOption(
+        {QStringLiteral("origin"),
+         QStringLiteral("Where the board's first corner (top left in the image) lies in the "
+                        "table frame, mm; Z is the board's thickness (default 0,0,0)."),
+         QStringLiteral("X,Y[,Z]")});
+}
+
+// The table's pose from the board lying on the table in `file`, taken into `calib`; its keys in
+// `o` and a line in `text`. An error message, or empty.
+QString findTablePose(const QString& file, const BoardSpec& board, const Eigen::Vector3d& origin,
+                      CalibrationRecord& calib, QJsonObject& o, QString& text) {
+    const Result<cv::Mat> image = readImage8Bit(file.toStdString());
+    if (!image)
+        return QString::fromStdString(image.error());
+    if (image->cols != calib.imageWidth || image->rows != calib.imageHeight)
+        return QStringLiteral("%1 is %2 x %3 but the calibration is for %4 x %5")
+            .arg(file)
+            .arg(image->cols)
+            .arg(image->rows)
+            .arg(calib.imageWidth)
+            .arg(calib.imageHeight);
+    const BoardDetection d = detectBoard(image.value(), board);
+    if (!d.found)
+        return file + QStringLiteral(": ") + QString::fromStdString(d.reason);
+    const CameraModel camera = calib.applyTo(CameraModel::paper());
+    const Result<TablePose> pose = estimateTablePose(camera, board, d.corners, origin);
+    if (!pose)
+        return file + QStringLiteral(": ") + QString::fromStdString(pose.error());
+    QJsonArray R;
+    for (int r = 0; r < 3; ++r)
+        R.append(QJsonArray{pose->T_cam_table.linear()(r, 0), pose->T_cam_table.linear()(r, 1),
+                            pose->T_cam_table.linear()(r, 2)});
+    o.insert(QStringLiteral("R_cam_table"), R);
+    o.insert(QStringLiteral("t_cam_table_mm"),
+             toJson(Eigen::Vector3d(pose->T_cam_table.translation())));
+    o.insert(QStringLiteral("camera_height_mm"), pose->cameraHeightMm);
+    o.insert(QStringLiteral("tilt_deg"), pose->tiltDeg);
+    o.insert(QStringLiteral("detector"), QString::fromStdString(d.detector));
+    calib.hasTablePose = true;
+    calib.T_cam_table = pose->T_cam_table;
+    text +=
+        QStringLiteral("camera %1 mm above the table, tilted %2 deg; corners fit to %3 px RMS\n")
+            .arg(formatNumber(pose->cameraHeightMm, 2), formatNumber(pose->tiltDeg, 3),
+                 formatNumber(pose->rmsPx, 3));
+    o.insert(QStringLiteral("table_rms_px"), pose->rmsPx);
+    return {};
+}
+
+// The projection uncertainty of a calibration with a covariance: `uncertainty_px` {max, rms,
+// worst_pixel}, and `uncertainty_mm` {max, rms} with a table pose; a line each in `text`; the map
+// drawn into `mapFile` if given (mm with a table pose). An error message (writing the map), or
+// empty.
+QString addUncertainty(const CalibrationRecord& calib, const QString& mapFile, QJsonObject& o,
+                       QString& text) {
+    const UncertaintyMap map = projectionUncertainty(calib);
+    if (map.px.empty())
+        return {};
+    o.insert(QStringLiteral("uncertainty_px"),
+             QJsonObject{
+                 {QStringLiteral("max"), map.maxPx},
+                 {QStringLiteral("rms"), map.rmsPx},
+                 {QStringLiteral("worst_pixel"), QJsonArray{map.worstPixel.x, map.worstPixel.y}}});
+    text += QStringLiteral("projection uncertainty (1 sigma, worst direction): max %1 px at "
+                           "(%2, %3), RMS %4 px over the image\n")
+                .arg(formatNumber(map.maxPx, 3))
+                .arg(map.worstPixel.x, 0, 'f', 0)
+                .arg(map.worstPixel.y, 0, 'f', 0)
+                .arg(formatNumber(map.rmsPx, 3));
+    if (map.hasMm) {
+        o.insert(QStringLiteral("uncertainty_mm"), QJsonObject{{QStringLiteral("max"), map.maxMm},
+                                                               {QStringLiteral("rms"), map.rmsMm}});
+        text += QStringLiteral("  on the table plane: max %1 mm, RMS %2 mm\n")
+                    .arg(formatNumber(map.maxMm, 3), formatNumber(map.rmsMm, 3));
+    }
+    if (mapFile.isEmpty())
+        return {};
+    const double aspect = double(calib.imageHeight) / calib.imageWidth;
+    const cv::Mat drawn = drawUncertainty(map, cv::Size(800, int(800 * aspect) + 28), map.hasMm);
+    if (const std::string err = writeImageAtomically(mapFile.toStdString(), drawn); !err.empty())
+        return QString::fromStdString(err);
+    o.insert(QStringLiteral("uncertainty_map"), mapFile);
+    return {};
+}
+
 } // namespace
 
 int runCalibrate(const QStringList& args) {
@@ -224,7 +351,8 @@ int runCalibrate(const QStringList& args) {
         QStringLiteral("calibrate"),
         QStringLiteral(
             "sorter-cli calibrate --board COLSxROWS --square MM [--model k1|k1k2|k1k2p|full] "
-            "[--out calib.yaml] [--json] IMAGES..."),
+            "[--table-image IMAGE [--origin X,Y[,Z]]] [--uncertainty-map PNG] [--out calib.yaml] "
+            "[--json] IMAGES..."),
         args);
     addBoardOptions(cmd);
     cmd.addOption(
@@ -233,12 +361,25 @@ int runCalibrate(const QStringList& args) {
          QStringLiteral("MODEL")});
     cmd.addOption({QStringLiteral("out"), QStringLiteral("Calibration file to write (YAML)."),
                    QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("table-image"),
+                   QStringLiteral("A photo of the board lying on the table: the table's pose, "
+                                  "recorded in --out, and the uncertainty in mm on the table."),
+                   QStringLiteral("IMAGE")});
+    addOriginOption(cmd);
+    cmd.addOption({QStringLiteral("uncertainty-map"),
+                   QStringLiteral("Draw the projection uncertainty across the image here (PNG)."),
+                   QStringLiteral("PNG")});
     if (!cmd.parse(1, -1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     const auto boardSpec = boardFromOptions(cmd);
     if (!boardSpec)
         return kExitUsage;
     const BoardSpec board = *boardSpec;
+    const auto origin = originFromOptions(cmd);
+    if (!origin)
+        return kExitUsage;
+    if (cmd.isSet(QStringLiteral("origin")) && !cmd.isSet(QStringLiteral("table-image")))
+        return cmd.usageError(QStringLiteral("--origin goes with --table-image"));
     CalibrationOptions options;
     if (cmd.isSet(QStringLiteral("model")) &&
         !distortionModelFromString(cmd.value(QStringLiteral("model")).toStdString(), options.model))
@@ -270,16 +411,29 @@ int runCalibrate(const QStringList& args) {
                                     {QStringLiteral("reason"), QString::fromStdString(v.reason)}});
 
     QJsonObject o = calibrationJson(r.value(), size, viewsFound, rejected, elapsed);
+    QString text = calibrationText(r.value(), size, viewsFound, rejected, elapsed);
+    CalibrationRecord rec = toRecord(
+        r.value(), board, QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString());
+    if (cmd.isSet(QStringLiteral("table-image"))) {
+        QJsonObject table;
+        if (const QString err = findTablePose(cmd.value(QStringLiteral("table-image")), board,
+                                              *origin, rec, table, text);
+            !err.isEmpty())
+            return cmd.failure(QStringLiteral("the table pose: ") + err);
+        o.insert(QStringLiteral("table_pose"), table);
+    }
+    if (const QString err =
+            addUncertainty(rec, cmd.value(QStringLiteral("uncertainty-map")), o, text);
+        !err.isEmpty())
+        return cmd.failure(err);
     if (cmd.isSet(QStringLiteral("out"))) {
-        const CalibrationRecord rec = toRecord(
-            r.value(), board, QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString());
         const QString out = cmd.value(QStringLiteral("out"));
         if (const std::string err = saveCalibration(rec, out.toStdString()); !err.empty())
             return cmd.failure(QString::fromStdString(err));
         o.insert(QStringLiteral("out"), out);
     }
 
-    return cmd.success(o, calibrationText(r.value(), size, viewsFound, rejected, elapsed));
+    return cmd.success(o, text);
 }
 
 int runTablePose(const QStringList& args) {
@@ -291,11 +445,7 @@ int runTablePose(const QStringList& args) {
     cmd.addOption({QStringLiteral("calib"), QStringLiteral("Calibration file of this camera."),
                    QStringLiteral("FILE")});
     addBoardOptions(cmd);
-    cmd.addOption(
-        {QStringLiteral("origin"),
-         QStringLiteral("Where the board's first corner (top left in the image) lies in the "
-                        "table frame, mm; Z is the board's thickness (default 0,0,0)."),
-         QStringLiteral("X,Y[,Z]")});
+    addOriginOption(cmd);
     cmd.addOption({QStringLiteral("out"),
                    QStringLiteral("Write the calibration with this table pose here."),
                    QStringLiteral("FILE")});
@@ -307,64 +457,29 @@ int runTablePose(const QStringList& args) {
     if (!boardSpec)
         return kExitUsage;
     const BoardSpec board = *boardSpec;
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    if (cmd.isSet(QStringLiteral("origin"))) {
-        const QStringList parts = cmd.value(QStringLiteral("origin")).split(QLatin1Char(','));
-        if (parts.size() != 2 && parts.size() != 3)
-            return cmd.usageError(
-                QStringLiteral("--origin takes X,Y or X,Y,Z in mm (Z: the board's thickness)"));
-        for (int i = 0; i < int(parts.size()); ++i) {
-            const auto v = cmd.number(parts[i].trimmed(), QStringLiteral("--origin"));
-            if (!v)
-                return kExitUsage;
-            origin[i] = *v;
-        }
-    }
+    const auto origin = originFromOptions(cmd);
+    if (!origin)
+        return kExitUsage;
     Result<CalibrationRecord> calib =
         loadCalibration(cmd.value(QStringLiteral("calib")).toStdString());
     if (!calib)
         return cmd.failure(QString::fromStdString(calib.error()));
-    const QString file = cmd.positional()[0];
-    const Result<cv::Mat> image = readImage8Bit(file.toStdString());
-    if (!image)
-        return cmd.failure(QString::fromStdString(image.error()));
-    if (image->cols != calib->imageWidth || image->rows != calib->imageHeight)
-        return cmd.failure(QStringLiteral("%1 is %2 x %3 but the calibration is for %4 x %5")
-                               .arg(file)
-                               .arg(image->cols)
-                               .arg(image->rows)
-                               .arg(calib->imageWidth)
-                               .arg(calib->imageHeight));
-    const BoardDetection d = detectBoard(image.value(), board);
-    if (!d.found)
-        return cmd.failure(file + QStringLiteral(": ") + QString::fromStdString(d.reason));
-    const CameraModel camera = calib->applyTo(CameraModel::paper());
-    const Result<TablePose> pose = estimateTablePose(camera, board, d.corners, origin);
-    if (!pose)
-        return cmd.failure(file + QStringLiteral(": ") + QString::fromStdString(pose.error()));
-    QJsonArray R;
-    for (int r = 0; r < 3; ++r)
-        R.append(QJsonArray{pose->T_cam_table.linear()(r, 0), pose->T_cam_table.linear()(r, 1),
-                            pose->T_cam_table.linear()(r, 2)});
-    QJsonObject o{{QStringLiteral("R_cam_table"), R},
-                  {QStringLiteral("t_cam_table_mm"),
-                   toJson(Eigen::Vector3d(pose->T_cam_table.translation()))},
-                  {QStringLiteral("camera_height_mm"), pose->cameraHeightMm},
-                  {QStringLiteral("tilt_deg"), pose->tiltDeg},
-                  {QStringLiteral("rms_px"), pose->rmsPx},
-                  {QStringLiteral("detector"), QString::fromStdString(d.detector)}};
+    QJsonObject o;
+    QString text;
+    if (const QString err =
+            findTablePose(cmd.positional()[0], board, *origin, calib.value(), o, text);
+        !err.isEmpty())
+        return cmd.failure(err);
+    o.insert(QStringLiteral("rms_px"), o.take(QStringLiteral("table_rms_px")));
+    if (const QString err = addUncertainty(calib.value(), {}, o, text); !err.isEmpty())
+        return cmd.failure(err);
     if (cmd.isSet(QStringLiteral("out"))) {
-        calib.value().hasTablePose = true;
-        calib.value().T_cam_table = pose->T_cam_table;
         const QString out = cmd.value(QStringLiteral("out"));
         if (const std::string err = saveCalibration(calib.value(), out.toStdString()); !err.empty())
             return cmd.failure(QString::fromStdString(err));
         o.insert(QStringLiteral("out"), out);
     }
-    return cmd.success(
-        o, QStringLiteral("camera %1 mm above the table, tilted %2 deg; corners fit to %3 px RMS\n")
-               .arg(formatNumber(pose->cameraHeightMm, 2), formatNumber(pose->tiltDeg, 3),
-                    formatNumber(pose->rmsPx, 3)));
+    return cmd.success(o, text);
 }
 
 int runRenderBoard(const QStringList& args) {

@@ -690,6 +690,44 @@ void TestCli::calibrateSamplePhotosAndWriteTheFile() {
     QCOMPARE(o.value("per_view_rms_px").toArray().size(), o.value("views_used").toInt());
     QVERIFY(o.value("std").toObject().contains("fx"));
     QVERIFY(QFile::exists(out));
+    // The projection uncertainty: finite, the worst above the RMS, the worst at the image's edge
+    // (these thirteen views leave the corners to extrapolation); no mm without a table pose.
+    const QJsonObject u = o.value("uncertainty_px").toObject();
+    QVERIFY(u.value("rms").toDouble() > 0);
+    QVERIFY(u.value("max").toDouble() > u.value("rms").toDouble());
+    const QJsonArray worst = u.value("worst_pixel").toArray();
+    QCOMPARE(worst.size(), 2);
+    QVERIFY(worst[0].toDouble() == 0 || worst[0].toDouble() == 639 || worst[1].toDouble() == 0 ||
+            worst[1].toDouble() == 479);
+    QVERIFY(!o.contains("uncertainty_mm"));
+    // With the board lying in left01.jpg as the table: the pose in the file, the map drawn, the
+    // uncertainty in mm; table-pose on the written file reports the same figures.
+    const QString withTable = dir.filePath("calib-table.yaml"), map = dir.filePath("u.png");
+    args[6] = withTable;
+    args << "--table-image" << data + "left01.jpg"
+         << "--uncertainty-map" << map;
+    const Run t = cli(args);
+    QCOMPARE(t.exitCode, 0);
+    const QJsonObject mm = t.json().value("uncertainty_mm").toObject();
+    QVERIFY(mm.value("rms").toDouble() > 0 &&
+            mm.value("max").toDouble() > mm.value("rms").toDouble());
+    QVERIFY(t.json().value("table_pose").toObject().contains("camera_height_mm"));
+    QFile png(map);
+    QVERIFY(png.open(QIODevice::ReadOnly));
+    QVERIFY(png.read(8) == QByteArray("\x89PNG\r\n\x1a\n", 8));
+    const Run p = cli({"table-pose", "--calib", withTable, "--board", "9x6", "--square", "25",
+                       data + "left01.jpg", "--json"});
+    QCOMPARE(p.exitCode, 0);
+    QCOMPARE(p.json().value("uncertainty_mm").toObject().value("rms").toDouble(),
+             mm.value("rms").toDouble());
+    QFile file(withTable);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    QVERIFY(file.readAll().contains("intrinsics_covariance"));
+    // --origin without --table-image is a usage error.
+    QCOMPARE(cli({"calibrate", "--board", "9x6", "--square", "25", "--origin", "1,2",
+                  data + "left01.jpg"})
+                 .exitCode,
+             2);
 }
 
 void TestCli::calibrateRefusesBadInputAndWritesNothing() {

@@ -7,6 +7,7 @@
 #include "calibration/CaptureGuide.h"
 #include "calibration/SimulatedBoardCamera.h"
 #include "calibration/TablePose.h"
+#include "calibration/Uncertainty.h"
 #include "core/Angles.h"
 #include "io/CalibrationFile.h"
 #include "io/ImageFile.h"
@@ -124,7 +125,10 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     QVERIFY2(std::abs(ok.result.fx - cam.fx) < 0.005 * cam.fx,
              qPrintable(QString::number(ok.result.fx)));
     QCOMPARE(ok.undistorted.size(), cv::Size(1000, 750)); // the last frame, undistorted
-    QVERIFY(rounds.count() >= 2);                         // round 0 ... and done
+    // The uncertainty map comes with the result, worked out in the worker's thread.
+    QCOMPARE(ok.uncertainty.imageSize, cv::Size(1000, 750));
+    QVERIFY(ok.uncertainty.maxPx > ok.uncertainty.rmsPx && ok.uncertainty.rmsPx > 0);
+    QVERIFY(rounds.count() >= 2); // round 0 ... and done
     QCOMPARE(rounds.last().at(0).toInt(), rounds.last().at(1).toInt());
 
     // Cancelled as the first round is announced: no result.
@@ -157,7 +161,7 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
 
     // The board laid on the table: the pose through the calibrated camera.
     QSignalSpy tables(worker, &CalibrationWorker::tableFound);
-    TableJob table{kBoard, cam, Eigen::Vector2d(-100, 62.5)};
+    TableJob table{kBoard, cam, Eigen::Vector2d(-100, 62.5), toRecord(ok.result, kBoard, "")};
     table.calibrated.fx = ok.result.fx;
     table.calibrated.fy = ok.result.fy;
     table.calibrated.cx = ok.result.cx;
@@ -166,6 +170,9 @@ void TestCalibration::workerCapturesCalibratesAndCancelsInItsThread() {
     QTRY_COMPARE_WITH_TIMEOUT(tables.count(), 1, scaledMs(30000));
     const auto found = tables.at(0).at(0).value<TableOutcome>();
     QVERIFY2(found.pose.has_value(), qPrintable(found.error));
+    QVERIFY(found.uncertainty.hasMm && found.uncertainty.rmsMm > 0);
+    qInfo("table: uncertainty %.3f mm RMS, %.3f mm at worst", found.uncertainty.rmsMm,
+          found.uncertainty.maxMm);
     qInfo("table: camera %.2f mm above it (true %.2f), fx %.2f px (true %.2f)",
           found.pose->cameraHeightMm, cam.heightAboveTableMm(), ok.result.fx, cam.fx);
     // Measured 0.03 mm off at 1000 x 750. The focal length's 0.5 % bound alone would allow 3.5 mm
@@ -239,6 +246,21 @@ void TestCalibration::standardDeviationsMatchTheScatter() {
     options.outlierFactor = 1e9; // keep every view: the statistics are the point here
     std::vector<double> fx;
     double reported = 0;
+    // Three rays (the centre, off-centre, near a corner) through the true camera, and a table
+    // 600 mm below, tilted 5 deg: where each trial's camera puts those rays in the image and on the
+    // table scatters as the covariance predicts.
+    const std::vector<cv::Point3d> rays{{0, 0, 1}, {0.25, -0.15, 1}, {0.55, 0.4, 1}};
+    CalibrationRecord tablePose;
+    tablePose.hasTablePose = true;
+    tablePose.T_cam_table = Eigen::Translation3d(30, -20, 600) *
+                            Eigen::AngleAxisd(degToRad(5.0), Eigen::Vector3d::UnitX());
+    std::vector<std::vector<Eigen::Vector2d>> seen(rays.size()), onTable(rays.size());
+    std::vector<Eigen::Matrix2d> predictedPx(rays.size(), Eigen::Matrix2d::Zero()),
+        predictedMm(rays.size(), Eigen::Matrix2d::Zero());
+    const auto truePixel = [&cam](const cv::Point3d& d) {
+        const Eigen::Vector2d px = cam.normalizedToPixel({d.x / d.z, d.y / d.z});
+        return cv::Point2d(px.x(), px.y());
+    };
     for (int trial = 0; trial < 100; ++trial) {
         std::vector<CalibrationView> vs;
         for (const auto& c : truth) {
@@ -251,6 +273,58 @@ void TestCalibration::standardDeviationsMatchTheScatter() {
         QVERIFY(r.ok());
         fx.push_back(r->fx);
         reported += r->stdDev[0];
+        // The covariance's diagonal is the reported deviations squared (1e-6 relative: the same
+        // Jacobian, built two ways).
+        QVERIFY(r->hasCovariance);
+        for (int i = 0; i < 9; ++i)
+            QVERIFY2(std::abs(std::sqrt(r->covariance[std::size_t(i * 10)]) -
+                              r->stdDev[std::size_t(i)]) <=
+                         1e-6 * r->stdDev[std::size_t(i)] + 1e-15,
+                     qPrintable(QStringLiteral("parameter %1").arg(i)));
+        CalibrationRecord rec = toRecord(r.value(), kBoard, "");
+        rec.hasTablePose = true;
+        rec.T_cam_table = tablePose.T_cam_table;
+        const cv::Mat K = (cv::Mat_<double>(3, 3) << r->fx, 0, r->cx, 0, r->fy, r->cy, 0, 0, 1);
+        const cv::Mat D(1, 5, CV_64F, const_cast<double*>(r->dist.data()));
+        for (std::size_t k = 0; k < rays.size(); ++k) {
+            std::vector<cv::Point2d> px;
+            cv::projectPoints(std::vector<cv::Point3d>{rays[k]}, cv::Mat::zeros(3, 1, CV_64F),
+                              cv::Mat::zeros(3, 1, CV_64F), K, D, px);
+            seen[k].emplace_back(px[0].x, px[0].y);
+            predictedPx[k] += pixelCovariance(rec, truePixel(rays[k])) / 100.0;
+            // The table point this camera sees at the true pixel.
+            std::vector<cv::Point2d> in{truePixel(rays[k])}, ray;
+            cv::undistortPoints(in, ray, K, D);
+            const Eigen::Vector3d d(ray[0].x, ray[0].y, 1);
+            const Eigen::Matrix3d R = rec.T_cam_table.linear();
+            const Eigen::Vector3d t = rec.T_cam_table.translation();
+            const Eigen::Vector3d X = d * (R.col(2).dot(t) / R.col(2).dot(d));
+            onTable[k].push_back((R.transpose() * (X - t)).head<2>());
+            const auto mm = tableCovariance(rec, truePixel(rays[k]));
+            QVERIFY(mm);
+            predictedMm[k] += *mm / 100.0;
+        }
+    }
+    // The worst-direction deviation of each scatter against the prediction: with 100 samples an
+    // eigenvalue's root is known to ~10 %, hence [0.75, 1.33].
+    const auto scatter = [](const std::vector<Eigen::Vector2d>& xs) {
+        Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+        for (const auto& x : xs)
+            mean += x / double(xs.size());
+        Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
+        for (const auto& x : xs)
+            c += (x - mean) * (x - mean).transpose() / double(xs.size() - 1);
+        return worstSigma(c);
+    };
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+        const double px = scatter(seen[k]) / worstSigma(predictedPx[k]);
+        const double mm = scatter(onTable[k]) / worstSigma(predictedMm[k]);
+        qInfo("ray %zu: projection %.4f px scatter / %.4f px predicted (%.3f); on the table "
+              "%.4f mm / %.4f mm (%.3f)",
+              k, scatter(seen[k]), worstSigma(predictedPx[k]), px, scatter(onTable[k]),
+              worstSigma(predictedMm[k]), mm);
+        QVERIFY(px > 0.75 && px < 1.33);
+        QVERIFY(mm > 0.75 && mm < 1.33);
     }
     double mean = 0, var = 0;
     for (double f : fx)
@@ -456,6 +530,21 @@ void TestCalibration::calibrationFileRoundTripsAndRefusesBadFiles() {
     QCOMPARE(back->distortion[4], rec.distortion[4]);
     QCOMPARE(back->views.size(), size_t(2));
     QCOMPARE(back->perViewRmsPx[1], 0.05);
+    QVERIFY(!back->hasCovariance);
+    // The intrinsics' covariance goes through the file whole; a negative variance is refused.
+    rec.hasCovariance = true;
+    for (int i = 0; i < 81; ++i)
+        rec.covariance[std::size_t(i)] = i % 10 == 0 ? 0.01 * (i + 1) : 1e-4 * (i % 7);
+    QCOMPARE(saveCalibration(rec, path), std::string());
+    const auto withCov = loadCalibration(path);
+    QVERIFY2(withCov.ok(), withCov.error().c_str());
+    QVERIFY(withCov->hasCovariance);
+    QVERIFY(withCov->covariance == rec.covariance);
+    rec.covariance[10] = -1;
+    QCOMPARE(saveCalibration(rec, path), std::string());
+    QVERIFY(!loadCalibration(path).ok());
+    rec.hasCovariance = false;
+    QCOMPARE(saveCalibration(rec, path), std::string());
     // The camera model takes the calibration; the 4000 x 3000 pixel pitch scales to 1000 x 750.
     const CameraModel cam = back->applyTo(CameraModel::paper());
     QCOMPARE(cam.imageWidth, 1000);

@@ -283,6 +283,11 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::ResultsPage));
     QVERIFY(rig.find<QLabel>(QStringLiteral("intrinsics"))->text().contains(QLatin1String("fc =")));
+    // The uncertainty map drawn, its worst value in the verdict.
+    QVERIFY(!rig.find<QLabel>(QStringLiteral("uncertaintyMap"))->pixmap().isNull());
+    QVERIFY(rig.find<QLabel>(QStringLiteral("verdict"))
+                ->text()
+                .contains(QLatin1String("Projection uncertainty: at worst")));
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::TablePage));
     rig.find<QPushButton>(QStringLiteral("findTable"))->click();
@@ -290,6 +295,9 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     QTRY_VERIFY2(wiz->tablePose().has_value(),
                  qPrintable(rig.find<QLabel>(QStringLiteral("tableStatus"))->text()));
     QVERIFY(std::abs(wiz->tablePose()->cameraHeightMm - truth.heightAboveTableMm()) < 10);
+    QVERIFY(rig.find<QLabel>(QStringLiteral("tableStatus"))
+                ->text()
+                .contains(QLatin1String(" mm at worst")));
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
     QTemporaryDir dir;
