@@ -2,6 +2,7 @@
 # value structs and signals.
 find_package(Qt6 REQUIRED COMPONENTS Charts SerialPort)
 add_library(sorter_ui STATIC
+  ArmCalibrationDialog.h ArmCalibrationDialog.cpp
   CalibrationPages.h CalibrationPages.cpp
   CalibrationWizard.h CalibrationWizard.cpp
   CellPanel.h CellPanel.cpp
@@ -14,6 +15,7 @@ add_library(sorter_ui STATIC
   LiveView.h LiveView.cpp
   LogPanel.h LogPanel.cpp
   MainWindow.h MainWindow.cpp
+  ModelPanel.h ModelPanel.cpp
   PaperThresholds.h PaperThresholds.cpp
   ProfileChooser.h ProfileChooser.cpp
   SizeHistogram.h SizeHistogram.cpp

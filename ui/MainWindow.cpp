@@ -1,6 +1,7 @@
 // Main window: layout and wiring. Everything that reaches a worker goes through a queued call.
 #include "MainWindow.h"
 
+#include "ArmCalibrationDialog.h"
 #include "CalibrationWizard.h"
 #include "CellPanel.h"
 #include "CellView.h"
@@ -8,6 +9,7 @@
 #include "JogPanel.h"
 #include "LiveView.h"
 #include "LogPanel.h"
+#include "ModelPanel.h"
 #include "StatisticsPanel.h"
 #include "core/Angles.h"
 
@@ -32,62 +34,6 @@
 
 namespace sorter::ui {
 namespace {
-
-QString num(double v, int precision) {
-    return QString::number(v, 'f', precision);
-}
-
-QWidget* modelPanel(const ArmModel& arm, const CameraModel& cam, QWidget* parent) {
-    auto* w = new QWidget(parent);
-    auto* layout = new QVBoxLayout(w);
-    auto* box =
-        new QGroupBox(QObject::tr("Arm (D-H, %1)").arg(QString::fromStdString(arm.name)), w);
-    auto* table = new QTableWidget(kArmJoints, 6, box);
-    table->setObjectName(QStringLiteral("dhTable"));
-    table->setHorizontalHeaderLabels({QObject::tr("a (mm)"), QObject::tr("d (mm)"),
-                                      QObject::tr("alpha"), QObject::tr("offset"),
-                                      QObject::tr("min"), QObject::tr("max")});
-    for (int i = 0; i < kArmJoints; ++i) {
-        const DhRow& r = arm.dh[i];
-        const double values[] = {r.aMm,
-                                 r.dMm,
-                                 radToDeg(r.alphaRad),
-                                 radToDeg(r.thetaOffsetRad),
-                                 radToDeg(arm.limits[i].minRad),
-                                 radToDeg(arm.limits[i].maxRad)};
-        for (int c = 0; c < 6; ++c) {
-            auto* item = new QTableWidgetItem(num(values[c], c < 2 ? 2 : 1));
-            item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
-            table->setItem(i, c, item);
-        }
-    }
-    table->setVerticalHeaderLabels({QObject::tr("J1 base"), QObject::tr("J2 shoulder"),
-                                    QObject::tr("J3 elbow"), QObject::tr("J4 wrist")});
-    table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    auto* bl = new QVBoxLayout(box);
-    bl->addWidget(table);
-    layout->addWidget(box);
-    auto* camBox = new QGroupBox(QObject::tr("Camera (angles in deg, lengths in mm)"), w);
-    auto* form = new QFormLayout(camBox);
-    form->addRow(QObject::tr("Image"),
-                 new QLabel(QStringLiteral("%1 x %2 px").arg(cam.imageWidth).arg(cam.imageHeight)));
-    form->addRow(QObject::tr("fc"),
-                 new QLabel(QStringLiteral("%1, %2 px").arg(num(cam.fx, 3), num(cam.fy, 3))));
-    form->addRow(QObject::tr("cc"),
-                 new QLabel(QStringLiteral("%1, %2 px").arg(num(cam.cx, 3), num(cam.cy, 3))));
-    form->addRow(QObject::tr("kc"),
-                 new QLabel(QStringLiteral("%1, %2, %3, %4, %5")
-                                .arg(num(cam.distortion[0], 4), num(cam.distortion[1], 4),
-                                     num(cam.distortion[2], 4), num(cam.distortion[3], 4),
-                                     num(cam.distortion[4], 4))));
-    form->addRow(
-        QObject::tr("Height"),
-        new QLabel(QStringLiteral("%1 mm above the table").arg(num(cam.heightAboveTableMm(), 1))));
-    layout->addWidget(camBox);
-    layout->addStretch(1);
-    return w;
-}
 
 // A panel taller than the side panel, in a frameless scroll area.
 QScrollArea* scrolled(QWidget* panel, QWidget* parent) {
@@ -140,7 +86,11 @@ void MainWindow::buildPanels() {
     connection_ = new ConnectionPanel(tabs_);
     connection_->setControllerChoices(Cell::controllerChoices());
     tabs_->addTab(connection_, tr("Connection"));
-    tabs_->addTab(modelPanel(cfg.arm, cell_.camera, tabs_), tr("Model"));
+    model_ = new ModelPanel(cfg.arm, tabs_);
+    model_->showCamera(cell_.camera, {}, std::nullopt);
+    model_->showArm(c_->cellFile());
+    connect(model_, &ModelPanel::locateArmRequested, this, &MainWindow::openArmCalibration);
+    tabs_->addTab(scrolled(model_, tabs_), tr("Model"));
     cellPanel_ = new CellPanel(cfg.arm, c_->cellFile(), cell_.cellPath, tabs_);
     tabs_->addTab(scrolled(cellPanel_, tabs_), tr("Cell"));
     connect(cellPanel_, &CellPanel::useRequested, this, &MainWindow::cellUseRequested);
@@ -341,6 +291,7 @@ void MainWindow::cellApplied(const CellFile& cell) {
     jog_->setCell(cfg.map, cfg.pick);
     cellView_->setCell(cfg.layout, cfg.pick);
     cellPanel_->cellApplied(cell);
+    model_->showArm(cell);
     log_->append(LogLevel::Info, tr("the arm runs on the edited cell now; enable it again"));
 }
 
@@ -356,6 +307,7 @@ void MainWindow::loadCalibrationFile(const QString& path) {
 void MainWindow::applyCalibration(const QString& path, const CalibrationRecord& record) {
     const CameraModel camera = record.applyTo(cell_.camera);
     c_->setCameraModel(camera);
+    model_->showCamera(camera, path, record);
     log_->append(LogLevel::Info,
                  tr("calibration %1 applied (RMS %2 px%3)")
                      .arg(path)
@@ -505,6 +457,18 @@ CalibrationWizard* MainWindow::openCalibrationWizard() {
     wizard_->show();
     wizard_->raise();
     return wizard_;
+}
+
+ArmCalibrationDialog* MainWindow::openArmCalibration() {
+    if (!armDialog_) {
+        armDialog_ = new ArmCalibrationDialog(c_, this);
+        armDialog_->setAttribute(Qt::WA_DeleteOnClose);
+        connect(armDialog_, &ArmCalibrationDialog::applied, this,
+                [this](const QString& summary) { log_->append(LogLevel::Info, summary); });
+    }
+    armDialog_->show();
+    armDialog_->raise();
+    return armDialog_;
 }
 
 bool MainWindow::showPanel(const QString& name) {

@@ -21,7 +21,9 @@ class QTabWidget;
 
 namespace sorter::ui {
 
+class ArmCalibrationDialog;
 class CalibrationWizard;
+class ModelPanel;
 class CellPanel;
 class CellView;
 class GradingPanel;
@@ -60,6 +62,8 @@ class MainWindow : public QMainWindow {
     // Brings a panel to the front by its tab's name (case-insensitive); false if there is none.
     bool showPanel(const QString& name);
     CalibrationWizard* openCalibrationWizard();
+    // "Locate the arm": the arm's camera-based calibration (one dialog at a time).
+    ArmCalibrationDialog* openArmCalibration();
     // Restored settings: the grading shown and sent to the loop.
     void setGrading(const DetectorConfig& config);
     // Files, read by the cell's documents off this thread; the answer comes later: applied
@@ -128,6 +132,8 @@ class MainWindow : public QMainWindow {
     LoopState loopState_ = LoopState::Idle;
     ServoState servoState_ = ServoState::Disconnected;
     QPointer<CalibrationWizard> wizard_;
+    QPointer<ArmCalibrationDialog> armDialog_;
+    ModelPanel* model_ = nullptr;
     QString profileName_;
     void refreshProfiles(bool atStart = false);
     void showProfiles(const sorter::ProfileList& profiles, const QStringList& skipped, int atStart);

@@ -9,6 +9,7 @@
 #include "io/CalibrationFile.h"
 #include "io/GradeTableFile.h"
 #include "servo/PtyServoSimulator.h"
+#include "ui/ArmCalibrationDialog.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/CellPanel.h"
 #include "ui/GradingPanel.h"
@@ -109,6 +110,7 @@ class TestMainWindow : public QObject {
     void startSortsTheTableAndTheStatisticsMatchTheBins();
     void wizardRunsStartToSaveAndTheFileLoads();
     void wizardCalibratesFromAFolderOfPhotographs();
+    void locateTheArmMeasuresAppliesAndTheModelTabShowsIt();
     void cellPanelSavesACellFileTheStartWouldTake();
     void cellPanelUseNowPutsTheArmOnTheEditedCell();
     void settingsRoundTripAndDamagedEntriesFallBack();
@@ -256,6 +258,52 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     const DetectorConfig damaged = app::loadGrading(s, DetectorConfig{});
     QCOMPARE(damaged.grading.paper.gMm2, DetectorConfig{}.grading.paper.gMm2);
     QCOMPARE(damaged.grading.mode, DetectorConfig{}.grading.mode);
+}
+
+void TestMainWindow::locateTheArmMeasuresAppliesAndTheModelTabShowsIt() {
+    // The simulated arm (its servos off by up to 3 deg) located with the camera from the Model
+    // tab's button: progress, a row per pose, the held-out error; Apply puts it into the cell,
+    // and the Model tab says so.
+    Rig rig(0);
+    QVERIFY(rig.armEnabled());
+    auto* armLabel = rig.find<QLabel>(QStringLiteral("armCalibration"));
+    QVERIFY(armLabel->text().contains(QLatin1String("not measured")));
+    QVERIFY(
+        rig.find<QLabel>(QStringLiteral("cameraSource"))->text().contains(QLatin1String("none")));
+    rig.window->showPanel(QStringLiteral("Model"));
+    rig.find<QPushButton>(QStringLiteral("locateArm"))->click();
+    ui::ArmCalibrationDialog* dialog = rig.window->findChild<ui::ArmCalibrationDialog*>();
+    QVERIFY(dialog && dialog->isVisible());
+    const auto child = [dialog](const char* name) {
+        QWidget* w = dialog->findChild<QWidget*>(QLatin1String(name));
+        if (!w)
+            qFatal("no widget %s", name);
+        return w;
+    };
+    auto* apply = static_cast<QPushButton*>(child("armApply"));
+    auto* status = static_cast<QLabel*>(child("armStatus"));
+    static_cast<QSpinBox*>(child("armPoses"))->setValue(16);
+    static_cast<QPushButton*>(child("armStart"))->click();
+    QVERIFY2(!static_cast<QPushButton*>(child("armStart"))->isEnabled(),
+             qPrintable(status->text()));
+    QVERIFY(rig.waitFor(
+        [&] { return apply->isEnabled() || status->text().contains(QLatin1String("ended")); },
+        120000));
+    QVERIFY2(apply->isEnabled(), qPrintable(status->text()));
+    QVERIFY(dialog->report() && dialog->report()->ok());
+    QCOMPARE(static_cast<QTableWidget*>(child("armPosesTable"))->rowCount(),
+             int(dialog->report()->poses.size()));
+    const QString summary = static_cast<QLabel*>(child("armSummary"))->text();
+    QVERIFY2(summary.contains(QLatin1String("held out")), qPrintable(summary));
+    // The simulation's servos are off by up to 3 deg: the fit finds zeros of that size and the
+    // held-out error stays at the marker finder's level (mm).
+    QVERIFY2(dialog->report()->heldOut.rmsMm < 1.0, qPrintable(summary));
+    if (const QByteArray dir = qgetenv("SORTER_SCREENSHOTS"); !dir.isEmpty())
+        dialog->grab().save(QString::fromLocal8Bit(dir) + QStringLiteral("/locate-arm.png"));
+    apply->click();
+    QTRY_VERIFY2(armLabel->text().contains(QLatin1String("by camera")),
+                 qPrintable(armLabel->text()));
+    QVERIFY(!apply->isEnabled());
 }
 
 void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
