@@ -197,4 +197,42 @@ std::vector<Eigen::Vector3d> workingAreaTargets(const CellFile& cell, int n, std
     return t;
 }
 
+std::vector<TouchMark> defaultTouchMarks(const CellFile& cell) {
+    std::vector<TouchMark> marks;
+    for (double r : {160.0, 200.0})
+        for (double az : {-60.0, -20.0, 20.0, 60.0}) {
+            Eigen::Vector3d p =
+                cell.T_table_base() *
+                Eigen::Vector3d(r * std::cos(degToRad(az)), r * std::sin(degToRad(az)), 0);
+            p.z() = 0;
+            marks.push_back({p, std::nullopt});
+        }
+    return marks;
+}
+
+std::optional<JointVector> jointsTouching(const ArmModel& arm, const CellFile& cell,
+                                          const Eigen::Isometry3d& trueTableBase,
+                                          const std::array<double, kServoCount>& errorsDeg,
+                                          const Eigen::Vector3d& pointMm,
+                                          double preferredPitchDeg) {
+    for (int step = 0; step <= 90; ++step) {
+        IkRequest req;
+        req.positionMm = trueTableBase.inverse() * pointMm;
+        req.pitchRad = degToRad(std::clamp(
+            preferredPitchDeg + (step % 2 ? 1.0 : -1.0) * ((step + 1) / 2), -90.0, -30.0));
+        req.searchPitch = false;
+        const IkResult ik = solveIk(arm, req, cell.pick.waitPose);
+        if (!ik.ok())
+            continue;
+        JointVector q = ik.chosenSolution()->q;
+        for (int i = 0; i < kArmJoints; ++i)
+            q[i] -= degToRad(errorsDeg[std::size_t(i)]);
+        const Result<ServoPulses> p = anglesToPulses(cell.map, ServoAngles{q, 0});
+        if (!p)
+            continue;
+        return pulsesToAngles(cell.map, p.value())->jointsRad;
+    }
+    return std::nullopt;
+}
+
 } // namespace sorter

@@ -36,6 +36,19 @@ struct TouchMark {
 // are turned into angles by `map`. Refused, with the point and the reason, when malformed.
 Result<std::vector<TouchMark>> loadTouchPoints(const std::string& path, const ServoMap& map);
 
+// Eight marks to touch: 160 and 200 mm from the base, at -60, -20, 20 and 60 deg from its x axis,
+// on the table, where `cell` believes the base stands.
+std::vector<TouchMark> defaultTouchMarks(const CellFile& cell);
+
+// For a simulation whose truth is known (a simulated operator): the joints, as whole-us pulses on
+// `cell`'s map read back, that put the real tip on `pointMm` (table frame) from the base really at
+// `trueTableBase` with each servo off by `errorsDeg`; the pitch nearest `preferredPitchDeg` (within
+// -90 to -30 deg) that the servos allow. Nullopt where none does.
+std::optional<JointVector> jointsTouching(const ArmModel& arm, const CellFile& cell,
+                                          const Eigen::Isometry3d& trueTableBase,
+                                          const std::array<double, kServoCount>& errorsDeg,
+                                          const Eigen::Vector3d& pointMm, double preferredPitchDeg);
+
 // Where a claw really lands, for a simulation whose truth is known: the cell `believed` plans
 // each target (the tool point at `target`, taken from above, as the loop grasps), its servo map
 // turns the angles into whole-us pulses, and the real arm turns them by `trueLaw` plus each

@@ -192,42 +192,13 @@ std::vector<TouchPoint> touchInSimulation(const Options& o, const std::vector<To
         do
             off = Eigen::Vector3d(u(rng), u(rng), u(rng)) * o.touchNoiseMm;
         while (off.norm() > o.touchNoiseMm);
-        // The operator's pitch for this mark, or the nearest that the servos allow.
-        const double preferred = pitches[k++ % 3];
-        for (int step = 0; step <= 90; ++step) {
-            IkRequest req;
-            req.positionMm = trueBase.inverse() * (m.tableMm + off);
-            req.pitchRad = degToRad(
-                std::clamp(preferred + (step % 2 ? 1.0 : -1.0) * ((step + 1) / 2), -90.0, -30.0));
-            req.searchPitch = false;
-            const IkResult ik = solveIk(o.arm, req, o.cell.pick.waitPose);
-            if (!ik.ok())
-                continue;
-            JointVector q = ik.chosenSolution()->q;
-            for (int i = 0; i < kArmJoints; ++i)
-                q[i] -= degToRad(errorsDeg[std::size_t(i)]);
-            const Result<ServoPulses> p = anglesToPulses(o.cell.map, ServoAngles{q, 0});
-            if (!p)
-                continue;
-            out.push_back({pulsesToAngles(o.cell.map, p.value())->jointsRad, m.tableMm});
-            break; // a mark no pitch reaches is left out (the solver counts what is left)
-        }
+        // The operator's pitch for this mark, or the nearest that the servos allow; a mark no
+        // pitch reaches is left out (the solver counts what is left).
+        if (const auto q = jointsTouching(o.arm, o.cell, trueBase, errorsDeg, m.tableMm + off,
+                                          pitches[k++ % 3]))
+            out.push_back({*q, m.tableMm});
     }
     return out;
-}
-
-// Eight marks: two reaches, four directions, in the cell file's base frame, on the table.
-std::vector<TouchMark> defaultMarks(const CellFile& cell) {
-    std::vector<TouchMark> marks;
-    for (double r : {160.0, 200.0})
-        for (double az : {-60.0, -20.0, 20.0, 60.0}) {
-            Eigen::Vector3d p =
-                cell.T_table_base() *
-                Eigen::Vector3d(r * std::cos(degToRad(az)), r * std::sin(degToRad(az)), 0);
-            p.z() = 0;
-            marks.push_back({p, std::nullopt});
-        }
-    return marks;
 }
 
 QJsonObject errorsJson(const ClawErrors& e) {
@@ -422,7 +393,7 @@ std::optional<ArmRunReport> calibrateOnCell(Command& cmd, const Options& o, Cell
         return std::nullopt;
     };
     if (o.method == ArmCalibrationMethod::Touch) {
-        std::vector<TouchMark> marks = defaultMarks(o.cell);
+        std::vector<TouchMark> marks = defaultTouchMarks(o.cell);
         if (!o.points.isEmpty()) {
             const auto loaded = loadTouchPoints(o.points.toStdString(), o.cell.map);
             if (!loaded)
