@@ -1,11 +1,15 @@
-// "Locate the arm": the camera-based calibration of the arm to the table, run by the cell in its
-// calibration thread. The operator chooses the number of poses and starts; each pose's progress
-// comes as it is reached; at the end, the residual and held-out error per pose, the parameters
-// with their deviations, the verdict, and Apply (the loop takes the result at once) or Cancel.
-// Touch-off is `sorter-cli arm-calibrate --method touch` for now (see the README).
+// "Locate the arm": the arm's calibration to the table, two ways.
+// - Camera: run by the cell in its calibration thread; the operator chooses the number of poses
+//   and starts; each pose's progress comes as it is reached.
+// - Touch-off: the operator jogs the claw's tip onto each of eight marks on the table (with the
+//   jog panel inside the dialog) and confirms it; Solve when four or more are touched.
+// Either way, at the end: the residual and held-out error per pose or point, the solved base and
+// zeros, the verdict, and Apply (the loop takes the result at once) or Close (nothing changed).
 #pragma once
 
+#include "calibration/ArmCalibrationCell.h"
 #include "calibration/ArmCalibrationRun.h"
+#include "cell/CellTypes.h"
 
 #include <QDialog>
 
@@ -16,6 +20,7 @@ class QLabel;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
+class QTabWidget;
 class QTableWidget;
 
 namespace sorter {
@@ -33,10 +38,18 @@ class ArmCalibrationDialog : public QDialog {
     ~ArmCalibrationDialog() override;
     const std::optional<ArmRunReport>& report() const { return report_; }
 
+    // Touch-off: the marks to touch (table mm) and the row now selected.
+    const std::vector<TouchMark>& marks() const { return marks_; }
+    void selectMark(int row);
+    // The arm's pose as the cell last reported it (what Touched records).
+    const ArmPose& lastPose() const { return pose_; }
+
   public slots:
     void start();
     void cancelRun();
     void apply();
+    void touched(); // the selected mark touched at the pose the arm now holds
+    void solveTouches();
 
   signals:
     void applied(const QString& summary);
@@ -46,6 +59,9 @@ class ArmCalibrationDialog : public QDialog {
     void failed(const QString& why);
     void showReport(const ArmRunReport& report);
     void running(bool on);
+    QWidget* cameraPage();
+    QWidget* touchPage();
+    void showMarks();
 
     Cell* cell_;
     QSpinBox* poses_ = nullptr;
@@ -53,6 +69,12 @@ class ArmCalibrationDialog : public QDialog {
     QProgressBar* progress_ = nullptr;
     QLabel *status_ = nullptr, *summary_ = nullptr;
     QTableWidget* table_ = nullptr;
+    QTabWidget* methods_ = nullptr;
+    QTableWidget* marksTable_ = nullptr;
+    QPushButton *touched_ = nullptr, *solve_ = nullptr;
+    QLabel* touchStatus_ = nullptr;
+    std::vector<TouchMark> marks_;
+    ArmPose pose_; // as the cell last reported it
     ArmCalibrationWorker* worker_ = nullptr;
     std::shared_ptr<ArmRunShared> shared_;
     std::optional<ArmRunReport> report_;

@@ -4,6 +4,7 @@
 // sort and needs re-arming, Start sorts the table and the statistics match the bins.
 #include "app/CellRuntime.h"
 #include "app/Settings.h"
+#include "calibration/ArmCalibrationCell.h"
 #include "calibration/BoardRenderer.h"
 #include "core/Angles.h"
 #include "io/CalibrationFile.h"
@@ -32,6 +33,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -111,6 +113,7 @@ class TestMainWindow : public QObject {
     void wizardRunsStartToSaveAndTheFileLoads();
     void wizardCalibratesFromAFolderOfPhotographs();
     void locateTheArmMeasuresAppliesAndTheModelTabShowsIt();
+    void touchOffInTheDialogLocatesTheArm();
     void cellPanelSavesACellFileTheStartWouldTake();
     void cellPanelUseNowPutsTheArmOnTheEditedCell();
     void settingsRoundTripAndDamagedEntriesFallBack();
@@ -304,6 +307,65 @@ void TestMainWindow::locateTheArmMeasuresAppliesAndTheModelTabShowsIt() {
     QTRY_VERIFY2(armLabel->text().contains(QLatin1String("by camera")),
                  qPrintable(armLabel->text()));
     QVERIFY(!apply->isEnabled());
+}
+
+void TestMainWindow::touchOffInTheDialogLocatesTheArm() {
+    // Touch-off as an operator does it, in the dialog: for each mark, the arm jogged until its
+    // real tip is on the mark (the simulation's truth plays the operator's eye: its base and its
+    // servos' errors), Touched, then Solve and Apply.
+    Rig rig(0);
+    QVERIFY(rig.armEnabled());
+    Cell* cell = rig.runtime->cell();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 10000));
+    ui::ArmCalibrationDialog* dialog = rig.window->openArmCalibration();
+    QVERIFY(dialog);
+    const auto child = [dialog](const char* name) {
+        QWidget* w = dialog->findChild<QWidget*>(QLatin1String(name));
+        if (!w)
+            qFatal("no widget %s", name);
+        return w;
+    };
+    static_cast<QTabWidget*>(child("armMethods"))->setCurrentIndex(1);
+    const auto errors = cell->servoErrorsDeg();
+    const auto base = cell->simulatedBase();
+    QVERIFY(errors && base);
+    auto* solve = static_cast<QPushButton*>(child("touchSolve"));
+    const double pitches[] = {-90, -70, -55};
+    int touched = 0;
+    for (int i = 0; i < int(dialog->marks().size()); ++i) {
+        const auto q =
+            jointsTouching(cell->config().arm, cell->cellFile(), base->T_table_base, *errors,
+                           dialog->marks()[std::size_t(i)].tableMm, pitches[i % 3]);
+        if (!q)
+            continue;
+        QMetaObject::invokeMethod(cell, [cell, q] { cell->jog(ServoAngles{*q, 0}); });
+        QVERIFY2(rig.waitFor(
+                     [&] {
+                         return dialog->lastPose().known &&
+                                (dialog->lastPose().angles.jointsRad - *q).norm() < 1e-9;
+                     },
+                     10000),
+                 qPrintable(QStringLiteral("mark %1 not reached").arg(i)));
+        dialog->selectMark(i);
+        static_cast<QPushButton*>(child("touchTouched"))->click();
+        ++touched;
+        QCOMPARE(solve->isEnabled(), touched >= 4);
+    }
+    QVERIFY(touched >= 8);
+    solve->click();
+    QVERIFY(dialog->report() && dialog->report()->ok());
+    QCOMPARE(dialog->report()->input.method, ArmCalibrationMethod::Touch);
+    // Tips placed exactly (to the pulses' 1 us): held out well under the 2 mm the issue asks of
+    // points placed to 0.5 mm.
+    QVERIFY2(dialog->report()->heldOut.rmsMm < 1.0,
+             qPrintable(static_cast<QLabel*>(child("armSummary"))->text()));
+    QVERIFY(static_cast<QLabel*>(child("armSummary"))->text().contains(QLatin1String("points")));
+    if (const QByteArray dir = qgetenv("SORTER_SCREENSHOTS"); !dir.isEmpty())
+        dialog->grab().save(QString::fromLocal8Bit(dir) + QStringLiteral("/touch-off.png"));
+    static_cast<QPushButton*>(child("armApply"))->click();
+    QTRY_VERIFY(rig.find<QLabel>(QStringLiteral("armCalibration"))
+                    ->text()
+                    .contains(QLatin1String("by touch")));
 }
 
 void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
