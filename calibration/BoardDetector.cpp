@@ -199,15 +199,18 @@ bool looksLikeCorner(const cv::Mat& grey, cv::Point2f p, cv::Point2f u, cv::Poin
            std::abs((*a + *c) - (*b + *d)) / 2 > 0.5 * contrast;
 }
 
-// What is wrong with the grid found, or empty. Every inner corner, with its neighbours' steps,
-// must look like one (a lattice taken along a diagonal of the squares does not), and the grid must
-// end at each edge: each edge row extended by one step outward must not look like corners too (a
-// larger board, found in part).
-std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts, int cols,
-                        int rows) {
-    const auto at = [&](int c, int r) { return pts[std::size_t(r * cols + c)]; };
-    // A grid seen in perspective bends little: each corner lies near the middle of its two
-    // neighbours along a row or a column.
+// The detected corners as a grid: `cols` x `rows`, row by row.
+struct Grid {
+    const std::vector<cv::Point2f>& pts;
+    int cols, rows;
+    cv::Point2f at(int c, int r) const { return pts[std::size_t(r * cols + c)]; }
+};
+
+// A grid seen in perspective bends little: each corner lies near the middle of its two
+// neighbours along a row or a column.
+bool bends(const Grid& g) {
+    const auto at = [&g](int c, int r) { return g.at(c, r); };
+    const int cols = g.cols, rows = g.rows;
     for (int r = 0; r < rows; ++r)
         for (int c = 0; c < cols; ++c) {
             const cv::Point2f p = at(c, r);
@@ -216,10 +219,14 @@ std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts
             };
             if ((c > 0 && c + 1 < cols && bent(at(c - 1, r), at(c + 1, r))) ||
                 (r > 0 && r + 1 < rows && bent(at(c, r - 1), at(c, r + 1))))
-                return "the corners found do not lie on a regular grid";
+                return true;
         }
-    // The board's contrast: between the darker and the lighter tenth of the pixels within the
-    // corners' hull (its squares are half dark, half light).
+    return false;
+}
+
+// The board's contrast: between the darker and the lighter tenth of the pixels within the
+// corners' hull (its squares are half dark, half light); 0 if the hull is too small to tell.
+double hullContrast(const cv::Mat& grey, const std::vector<cv::Point2f>& pts) {
     std::vector<cv::Point> hull;
     {
         std::vector<cv::Point> ipts;
@@ -229,7 +236,7 @@ std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts
     }
     const cv::Rect box = cv::boundingRect(hull) & cv::Rect(0, 0, grey.cols, grey.rows);
     if (box.area() < 16)
-        return {};
+        return 0;
     cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
     for (cv::Point& p : hull)
         p -= box.tl();
@@ -248,7 +255,15 @@ std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts
                 return double(i);
         return 255.0;
     };
-    const double contrast = percentile(0.9) - percentile(0.1);
+    return percentile(0.9) - percentile(0.1);
+}
+
+// Every inner corner, with its neighbours' steps, must look like one (a lattice taken along a
+// diagonal of the squares does not), and halfway between neighbours lies the middle of a square's
+// side, not a corner (a lattice that steps over every second square would have one there).
+std::string cornerProblem(const cv::Mat& grey, const Grid& g, double contrast) {
+    const auto at = [&g](int c, int r) { return g.at(c, r); };
+    const int cols = g.cols, rows = g.rows;
     int inner = 0, innerCorners = 0;
     for (int r = 0; r < rows; ++r)
         for (int c = 0; c < cols; ++c) {
@@ -262,8 +277,6 @@ std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts
         return "the corners found do not form a chessboard's grid (" +
                std::to_string(inner - innerCorners) + " of " + std::to_string(inner) +
                " are not corners of its squares)";
-    // Halfway between neighbours lies the middle of a square's side, not a corner (a lattice that
-    // steps over every second square, along its rows or its columns, would have one there).
     int cells = 0, alongRows = 0, alongColumns = 0;
     for (int r = 0; r + 1 < rows; ++r)
         for (int c = 0; c + 1 < cols; ++c) {
@@ -274,6 +287,14 @@ std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts
         }
     if (2 * alongRows > cells || 2 * alongColumns > cells)
         return "the corners found step over every second square";
+    return {};
+}
+
+// The grid must end at each edge: each edge row extended by one step outward must not look like
+// corners too (a larger board, found in part).
+std::string edgeProblem(const cv::Mat& grey, const Grid& g, double contrast) {
+    const auto at = [&g](int c, int r) { return g.at(c, r); };
+    const int cols = g.cols, rows = g.rows;
     struct Side {
         const char* name;
         int count;
@@ -312,6 +333,20 @@ std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts
                    side.name + ")";
     }
     return {};
+}
+
+// What is wrong with the grid found, or empty.
+std::string gridProblem(const cv::Mat& grey, const std::vector<cv::Point2f>& pts, int cols,
+                        int rows) {
+    const Grid g{pts, cols, rows};
+    if (bends(g))
+        return "the corners found do not lie on a regular grid";
+    const double contrast = hullContrast(grey, pts);
+    if (contrast <= 0)
+        return {};
+    if (std::string problem = cornerProblem(grey, g, contrast); !problem.empty())
+        return problem;
+    return edgeProblem(grey, g, contrast);
 }
 
 // The stages in order, until one finds the board: its corners (in the copy that `scale` gives) and

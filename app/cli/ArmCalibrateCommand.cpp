@@ -277,6 +277,80 @@ QJsonArray posesJson(const ArmRunReport& r) {
     return a;
 }
 
+// The cell the run uses: the simulation's (its servo errors and misplaced base seeded) or the
+// port's, on the options' cell file and camera.
+CellSetup cellSetupFor(const Options& o) {
+    CellSetup setup;
+    applyCellFile(o.cell, setup.config);
+    setup.config.arm = o.arm;
+    setup.config.liveFps = 0;
+    setup.cellFile = o.cell;
+    setup.camera = o.camera;
+    setup.seed = o.seed;
+    setup.worldSeed = o.seed ^ 0x5EEDull;
+    setup.servoErrorDeg = o.servoErrorDeg;
+    setup.baseErrorMm = o.baseErrorMm;
+    setup.baseErrorDeg = o.baseErrorDeg;
+    setup.timeScale = 100; // the simulated servos' clock: moves take a hundredth of their time
+    setup.autoEnable = true;
+    return setup;
+}
+
+// The result in words: the method and verdict, the base, the zeros, the notes.
+QString resultText(const ArmRunReport& report) {
+    QString text = QStringLiteral("%1 calibration: %2\n")
+                       .arg(QLatin1String(toString(report.calibration->method)),
+                            QString::fromStdString(report.verdict));
+    const ArmPlacement& p = report.calibration->placement;
+    text += QStringLiteral("base on the table: x %1 mm, y %2 mm, yaw %3 deg\n")
+                .arg(p.baseMm.x(), 0, 'f', 2)
+                .arg(p.baseMm.y(), 0, 'f', 2)
+                .arg(radToDeg(wrapAngle(p.yawRad)), 0, 'f', 3);
+    text += QStringLiteral("joint zeros: %1, %2, %3 deg (joints 2 - 4; joint 1's is in the yaw)\n")
+                .arg(radToDeg(p.zeroOffsetRad[1]), 0, 'f', 3)
+                .arg(radToDeg(p.zeroOffsetRad[2]), 0, 'f', 3)
+                .arg(radToDeg(p.zeroOffsetRad[3]), 0, 'f', 3);
+    for (const std::string& n : report.calibration->notes)
+        text += QString::fromStdString(n) + QLatin1Char('\n');
+    return text;
+}
+
+// On the simulation: the claw's error at held-out targets before and after (the truth's base and
+// servo errors), into `out` as `simulation`; the line that says so.
+QString simulationReport(const Options& o, Cell& cell, const CellFile& calibrated,
+                         QJsonObject& out) {
+    QString text;
+    const auto errors = cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{});
+    const Eigen::Isometry3d trueBase = cell.simulatedBase()->T_table_base;
+    const std::vector<Eigen::Vector3d> targets = workingAreaTargets(o.cell, o.targets, o.seed);
+    const std::vector<double> e0 =
+        clawErrorsAt(o.arm, o.cell, trueBase, o.cell.map, errors, targets);
+    const std::vector<double> e1 =
+        clawErrorsAt(o.arm, calibrated, trueBase, o.cell.map, errors, targets);
+    const ClawErrors before = summarize(e0, &e1), after = summarize(e1, &e0);
+    const ArmPlacement truth = ArmPlacement::fromTableBase(trueBase);
+    QJsonArray servoErrors;
+    for (double e : errors)
+        servoErrors.append(round3(e));
+    out[QStringLiteral("simulation")] =
+        QJsonObject{{QStringLiteral("claw_error_before_mm"), errorsJson(before)},
+                    {QStringLiteral("claw_error_after_mm"), errorsJson(after)},
+                    {QStringLiteral("true_base_on_table"),
+                     QJsonObject{{QStringLiteral("x_mm"), round3(truth.baseMm.x())},
+                                 {QStringLiteral("y_mm"), round3(truth.baseMm.y())},
+                                 {QStringLiteral("yaw_deg"),
+                                  round3(radToDeg(wrapAngle(truth.yawRad)) + errors[0])}}},
+                    {QStringLiteral("servo_errors_deg"), servoErrors}};
+    text += QStringLiteral("claw error at %1 held-out targets (the simulation's truth): "
+                           "%2 mm RMS, %3 mm max before; %4 mm RMS, %5 mm max after\n")
+                .arg(after.reached)
+                .arg(before.rmsMm, 0, 'f', 2)
+                .arg(before.maxMm, 0, 'f', 2)
+                .arg(after.rmsMm, 0, 'f', 2)
+                .arg(after.maxMm, 0, 'f', 2);
+    return text;
+}
+
 } // namespace
 
 // The steps: options, the cell (simulated, or on the port), the run, the report.
@@ -295,20 +369,7 @@ int runArmCalibrate(const QStringList& args) {
     const std::optional<Options> o = optionsFrom(cmd, code);
     if (!o)
         return code;
-    CellSetup setup;
-    applyCellFile(o->cell, setup.config);
-    setup.config.arm = o->arm;
-    setup.config.liveFps = 0;
-    setup.cellFile = o->cell;
-    setup.camera = o->camera;
-    setup.seed = o->seed;
-    setup.worldSeed = o->seed ^ 0x5EEDull;
-    setup.servoErrorDeg = o->servoErrorDeg;
-    setup.baseErrorMm = o->baseErrorMm;
-    setup.baseErrorDeg = o->baseErrorDeg;
-    setup.timeScale = 100; // the simulated servos' clock: moves take a hundredth of their time
-    setup.autoEnable = true;
-    Cell cell(setup);
+    Cell cell(cellSetupFor(*o));
     const std::optional<ArmRunReport> report = calibrateOnCell(cmd, *o, cell, code);
     if (!report)
         return code;
@@ -324,51 +385,9 @@ int runArmCalibrate(const QStringList& args) {
     const QJsonObject r = reportJson(*report, calibrated.value());
     for (auto it = r.begin(); it != r.end(); ++it)
         out[it.key()] = it.value();
-    QString text = QStringLiteral("%1 calibration: %2\n")
-                       .arg(QLatin1String(toString(report->calibration->method)),
-                            QString::fromStdString(report->verdict));
-    const ArmPlacement& p = report->calibration->placement;
-    text += QStringLiteral("base on the table: x %1 mm, y %2 mm, yaw %3 deg\n")
-                .arg(p.baseMm.x(), 0, 'f', 2)
-                .arg(p.baseMm.y(), 0, 'f', 2)
-                .arg(radToDeg(wrapAngle(p.yawRad)), 0, 'f', 3);
-    text += QStringLiteral("joint zeros: %1, %2, %3 deg (joints 2 - 4; joint 1's is in the yaw)\n")
-                .arg(radToDeg(p.zeroOffsetRad[1]), 0, 'f', 3)
-                .arg(radToDeg(p.zeroOffsetRad[2]), 0, 'f', 3)
-                .arg(radToDeg(p.zeroOffsetRad[3]), 0, 'f', 3);
-    for (const std::string& n : report->calibration->notes)
-        text += QString::fromStdString(n) + QLatin1Char('\n');
-    if (o->sim) {
-        const auto errors = cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{});
-        const Eigen::Isometry3d trueBase = cell.simulatedBase()->T_table_base;
-        const std::vector<Eigen::Vector3d> targets =
-            workingAreaTargets(o->cell, o->targets, o->seed);
-        const std::vector<double> e0 =
-            clawErrorsAt(o->arm, o->cell, trueBase, o->cell.map, errors, targets);
-        const std::vector<double> e1 =
-            clawErrorsAt(o->arm, calibrated.value(), trueBase, o->cell.map, errors, targets);
-        const ClawErrors before = summarize(e0, &e1), after = summarize(e1, &e0);
-        const ArmPlacement truth = ArmPlacement::fromTableBase(trueBase);
-        QJsonArray servoErrors;
-        for (double e : errors)
-            servoErrors.append(round3(e));
-        out[QStringLiteral("simulation")] =
-            QJsonObject{{QStringLiteral("claw_error_before_mm"), errorsJson(before)},
-                        {QStringLiteral("claw_error_after_mm"), errorsJson(after)},
-                        {QStringLiteral("true_base_on_table"),
-                         QJsonObject{{QStringLiteral("x_mm"), round3(truth.baseMm.x())},
-                                     {QStringLiteral("y_mm"), round3(truth.baseMm.y())},
-                                     {QStringLiteral("yaw_deg"),
-                                      round3(radToDeg(wrapAngle(truth.yawRad)) + errors[0])}}},
-                        {QStringLiteral("servo_errors_deg"), servoErrors}};
-        text += QStringLiteral("claw error at %1 held-out targets (the simulation's truth): "
-                               "%2 mm RMS, %3 mm max before; %4 mm RMS, %5 mm max after\n")
-                    .arg(after.reached)
-                    .arg(before.rmsMm, 0, 'f', 2)
-                    .arg(before.maxMm, 0, 'f', 2)
-                    .arg(after.rmsMm, 0, 'f', 2)
-                    .arg(after.maxMm, 0, 'f', 2);
-    }
+    QString text = resultText(*report);
+    if (o->sim)
+        text += simulationReport(*o, cell, calibrated.value(), out);
     out[QStringLiteral("out")] = QJsonValue(); // until written
     if (!o->out.isEmpty() && report->verdict.rfind("poor", 0) == 0 && !o->force)
         return cmd.failure(QStringLiteral("not written: %1 (--force writes it anyway)")

@@ -205,6 +205,61 @@ std::optional<Run> runFromOptions(Command& cmd, int& code) {
     return run;
 }
 
+// A cycle in words, for --verbose: the fruit, its true grade and size, what became of it.
+QString cycleLine(const CycleReport& r, const GradeTable& table) {
+    const auto gradeName = [&table](int g) {
+        return g >= 0 ? QString::fromStdString(table.grades[std::size_t(g)].name)
+                      : QStringLiteral("out of grade");
+    };
+    // A fruit in the wrong bin says what it was measured as.
+    const QString measured = r.grasped && !r.sorted ? QStringLiteral(" (measured %1 mm: %2)")
+                                                          .arg(r.diameterMm, 0, 'f', 1)
+                                                          .arg(gradeName(r.grade))
+                                                    : QString();
+    return QStringLiteral("fruit %1 (%2, %3 mm): %4%5%6 after %7 attempt(s), cycle %8 s%9")
+        .arg(r.fruitId)
+        .arg(gradeName(r.trueGrade))
+        .arg(r.trueDiameterMm, 0, 'f', 1)
+        .arg(r.sorted    ? QStringLiteral("sorted")
+             : r.grasped ? QStringLiteral("grasped, wrong bin")
+                         : QStringLiteral("not grasped"))
+        .arg(measured)
+        .arg(r.positioned ? QString() : QStringLiteral(" (poorly located)"))
+        .arg(r.attempt)
+        .arg(r.cycleTimeS, 0, 'f', 2)
+        .arg(r.reason.empty() ? QString()
+                              : QStringLiteral(": ") + QString::fromStdString(r.reason));
+}
+
+// --calibrate: the camera-based calibration (20 poses) on the enabled arm, its result applied
+// when it ends (the cell then takes a new controller); a failure ends the run with the reason.
+void startArmCalibration(Cell& cell, Outcome& o) {
+    QString why;
+    ArmCalibrationWorker* worker = cell.newArmCalibrationWorker(20, &why);
+    if (!worker) {
+        o.failure = why;
+        qApp->quit();
+        return;
+    }
+    QObject::connect(worker, &ArmCalibrationWorker::failed, qApp, [&o](const QString& w) {
+        o.failure = QStringLiteral("the arm's calibration failed: %1").arg(w);
+        qApp->quit();
+    });
+    QObject::connect(
+        worker, &ArmCalibrationWorker::finished, qApp, [&cell, &o, worker](const ArmRunReport& r) {
+            worker->deleteLater();
+            o.calibration = r;
+            const Result<CellFile> applied =
+                cell.applyArmCalibration(r, QDateTime::currentDateTimeUtc().toString(Qt::ISODate));
+            if (!applied) {
+                o.failure = QStringLiteral("the arm's calibration: %1")
+                                .arg(QString::fromStdString(applied.error()));
+                qApp->quit();
+            }
+        });
+    QMetaObject::invokeMethod(worker, &ArmCalibrationWorker::run, Qt::QueuedConnection);
+}
+
 Outcome sortInCell(const Run& run, bool verbose) {
     CellSetup setup;
     setup.config = run.config;
@@ -224,32 +279,8 @@ Outcome sortInCell(const Run& run, bool verbose) {
     Outcome o;
     QString& failure = o.failure;
     QStringList& cycleLines = o.cycleLines;
-    QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
-        auto gradeName = [&](int g) {
-            return g >= 0 ? QString::fromStdString(table.grades[std::size_t(g)].name)
-                          : QStringLiteral("out of grade");
-        };
-        // A fruit in the wrong bin says what it was measured as.
-        const QString measured = r.grasped && !r.sorted ? QStringLiteral(" (measured %1 mm: %2)")
-                                                              .arg(r.diameterMm, 0, 'f', 1)
-                                                              .arg(gradeName(r.grade))
-                                                        : QString();
-        cycleLines << QStringLiteral(
-                          "fruit %1 (%2, %3 mm): %4%5%6 after %7 attempt(s), cycle %8 s%9")
-                          .arg(r.fruitId)
-                          .arg(gradeName(r.trueGrade))
-                          .arg(r.trueDiameterMm, 0, 'f', 1)
-                          .arg(r.sorted    ? QStringLiteral("sorted")
-                               : r.grasped ? QStringLiteral("grasped, wrong bin")
-                                           : QStringLiteral("not grasped"))
-                          .arg(measured)
-                          .arg(r.positioned ? QString() : QStringLiteral(" (poorly located)"))
-                          .arg(r.attempt)
-                          .arg(r.cycleTimeS, 0, 'f', 2)
-                          .arg(r.reason.empty()
-                                   ? QString()
-                                   : QStringLiteral(": ") + QString::fromStdString(r.reason));
-    });
+    QObject::connect(&cell, &Cell::cycleFinished, qApp,
+                     [&](const CycleReport& r) { cycleLines << cycleLine(r, table); });
     if (verbose)
         QObject::connect(&cell, &Cell::logMessage, qApp, [](LogLevel, const QString& text) {
             std::fprintf(stderr, "%s\n", qPrintable(text));
@@ -276,52 +307,29 @@ Outcome sortInCell(const Run& run, bool verbose) {
         failure = why;
         qApp->quit();
     });
-    QObject::connect(
-        &cell, &Cell::servoStateChanged, qApp, [&](ServoState s, const QString& message) {
-            if (s == ServoState::Faulted) {
-                failure = message;
-                qApp->quit();
-                return;
-            }
-            if (phase == Phase::Apply && cellTaken && s == ServoState::Connected) {
-                cell.enableController();
-                return;
-            }
-            if (s != ServoState::Enabled || phase == Phase::Sort)
-                return;
-            if (phase == Phase::Apply) {
-                if (!cellTaken)
-                    return;
-                phase = Phase::Sort;
-                cell.start();
-                return;
-            }
-            QString why;
-            ArmCalibrationWorker* worker = cell.newArmCalibrationWorker(20, &why);
-            if (!worker) {
-                failure = why;
-                qApp->quit();
-                return;
-            }
-            phase = Phase::Apply;
-            QObject::connect(worker, &ArmCalibrationWorker::failed, qApp, [&](const QString& w) {
-                failure = QStringLiteral("the arm's calibration failed: %1").arg(w);
-                qApp->quit();
-            });
-            QObject::connect(worker, &ArmCalibrationWorker::finished, qApp,
-                             [&, worker](const ArmRunReport& r) {
-                                 worker->deleteLater();
-                                 o.calibration = r;
-                                 const Result<CellFile> applied = cell.applyArmCalibration(
-                                     r, QDateTime::currentDateTimeUtc().toString(Qt::ISODate));
-                                 if (!applied) {
-                                     failure = QStringLiteral("the arm's calibration: %1")
-                                                   .arg(QString::fromStdString(applied.error()));
-                                     qApp->quit();
-                                 }
-                             });
-            QMetaObject::invokeMethod(worker, &ArmCalibrationWorker::run, Qt::QueuedConnection);
-        });
+    QObject::connect(&cell, &Cell::servoStateChanged, qApp,
+                     [&](ServoState s, const QString& message) {
+                         if (s == ServoState::Faulted) {
+                             failure = message;
+                             qApp->quit();
+                             return;
+                         }
+                         if (phase == Phase::Apply && cellTaken && s == ServoState::Connected) {
+                             cell.enableController();
+                             return;
+                         }
+                         if (s != ServoState::Enabled || phase == Phase::Sort)
+                             return;
+                         if (phase == Phase::Apply) {
+                             if (!cellTaken)
+                                 return;
+                             phase = Phase::Sort;
+                             cell.start();
+                             return;
+                         }
+                         phase = Phase::Apply;
+                         startArmCalibration(cell, o);
+                     });
     QElapsedTimer wall;
     wall.start();
     cell.begin();
