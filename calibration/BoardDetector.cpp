@@ -103,7 +103,9 @@ double reduced(const cv::Mat& grey, int maxWidth, cv::Mat& out) {
 
 // Runs the classic detector in threads of their own, so that a caller can stop waiting. A search
 // its caller gave up on runs to its end (bounded by the 640 px copy); while two such are still
-// running, the stage is skipped rather than a third started. All are joined at exit.
+// running, the stage is skipped rather than a third started. All are joined at exit: the
+// constructor runs the detector once on a blank image first, so that whatever statics OpenCV
+// keeps for it are made before this object and so outlive the join.
 class ClassicSearches {
   public:
     struct Run {
@@ -118,10 +120,21 @@ class ClassicSearches {
         return searches;
     }
 
+    ClassicSearches() {
+        std::vector<cv::Point2f> none;
+        try {
+            cv::findChessboardCorners(cv::Mat(64, 64, CV_8U, cv::Scalar(128)), cv::Size(3, 4), none,
+                                      kFlags);
+        } catch (const cv::Exception&) {
+        }
+    }
+
     ~ClassicSearches() {
         const std::lock_guard lock(m_);
+        stopping_ = true;
         for (Entry& e : runs_)
-            e.thread.join();
+            if (e.thread.joinable())
+                e.thread.join();
     }
 
     // The search started, or null when too many abandoned ones are still running.
@@ -136,39 +149,48 @@ class ClassicSearches {
                 abandoned = it->run->abandoned;
             }
             if (done) {
-                it->thread.join();
+                if (it->thread.joinable())
+                    it->thread.join();
                 it = runs_.erase(it);
             } else {
                 stillAbandoned += abandoned;
                 ++it;
             }
         }
-        if (stillAbandoned >= 2)
+        if (stillAbandoned >= 2 || stopping_)
             return nullptr;
-        auto run = std::make_shared<Run>();
-        runs_.push_back({run, std::thread([run, image, size] {
-                             std::vector<cv::Point2f> corners;
-                             const bool found = cv::findChessboardCorners(
-                                 image, size, corners,
-                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-                             {
-                                 const std::lock_guard runLock(run->m);
-                                 run->found = found;
-                                 run->corners = std::move(corners);
-                                 run->done = true;
-                             }
-                             run->changed.notify_all();
-                         })});
+        // The entry first, then its thread: a thread is never left joinable without an owner.
+        Entry& entry = runs_.emplace_back();
+        entry.run = std::make_shared<Run>();
+        std::shared_ptr<Run> run = entry.run;
+        entry.thread = std::thread([run, image, size] {
+            std::vector<cv::Point2f> corners;
+            bool found = false;
+            try {
+                found = cv::findChessboardCorners(image, size, corners, kFlags);
+            } catch (...) { // OpenCV's or an allocation's: not found, and the waiter still told
+                found = false;
+            }
+            {
+                const std::lock_guard runLock(run->m);
+                run->found = found;
+                run->corners = std::move(corners);
+                run->done = true;
+            }
+            run->changed.notify_all();
+        });
         return run;
     }
 
   private:
+    static constexpr int kFlags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE;
     struct Entry {
         std::shared_ptr<Run> run;
         std::thread thread;
     };
     std::mutex m_;
     std::list<Entry> runs_;
+    bool stopping_ = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -402,8 +424,10 @@ std::string searchStages(const cv::Mat& grey, const BoardSpec& board, const Boar
 
 } // namespace
 
-BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board,
-                           const BoardSearch& search) {
+BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, const BoardSearch& asked) {
+    BoardSearch search = asked; // a budget within 0 - 10 min, whatever was asked
+    search.budgetMs =
+        std::isfinite(asked.budgetMs) ? std::clamp(asked.budgetMs, 0.0, 600000.0) : 600000.0;
     const Clock::time_point start = Clock::now();
     const auto spentMs = [&start] {
         return std::chrono::duration<double, std::milli>(Clock::now() - start).count();

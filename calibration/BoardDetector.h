@@ -33,6 +33,13 @@ struct BoardSearch {
     // The search gives up when this is spent: no stage starts after it, and the classic stage (the
     // one that can take seconds on a board of the wrong size) is waited for no longer than it.
     double budgetMs = 2500;
+
+    // For frames a person waits on (the wizard's live view): a second, most of it the three
+    // sector-based stages, so that a frame without a board does not hold the view up.
+    static BoardSearch live() { return {0.08, 1000}; }
+    // For photographs and files (a batch whose result must not depend on how busy the machine
+    // is): ten seconds an image, in which every board the stages can find is found here.
+    static BoardSearch batch() { return {0.08, 10000}; }
 };
 
 // The stages in order, each tried only if the ones before found nothing: sector-based with

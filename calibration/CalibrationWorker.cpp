@@ -51,7 +51,8 @@ BoardFrame CalibrationWorker::read(const BoardSpec& board) {
     else
         f.grey = frame_.bgr.clone();
     f.sequence = frame_.sequence;
-    f.detection = detectBoard(f.grey, board);
+    f.detection =
+        detectBoard(f.grey, board, photographs_ ? BoardSearch::batch() : BoardSearch::live());
     lastGrey_ = f.grey;
     if (f.detection.found) {
         double worst = photographs_ ? 0.0 : HUGE_VAL;
