@@ -177,9 +177,17 @@ Result<CalibrationResult> calibrateViews(const std::vector<CalibrationView>& vie
                 "calibration did not converge to a usable camera: capture views "
                 "that tilt the board and cover the image");
         takeSolution(solution.value(), used.size(), object.size(), result);
-        std::array<bool, 9> free{};
-        for (int i = 0; i < 9; ++i)
-            free[std::size_t(i)] = result.stdDev[std::size_t(i)] > 0;
+        // The model's free parameters: fx, fy, cx, cy and k1 always; k2, p1 and p2, k3 as the
+        // flags leave them.
+        const std::array<bool, 9> free{true,
+                                       true,
+                                       true,
+                                       true,
+                                       true,
+                                       (flags & cv::CALIB_FIX_K2) == 0,
+                                       (flags & cv::CALIB_ZERO_TANGENT_DIST) == 0,
+                                       (flags & cv::CALIB_ZERO_TANGENT_DIST) == 0,
+                                       (flags & cv::CALIB_FIX_K3) == 0};
         const std::vector<double> cov =
             intrinsicsCovariance(used, board, solution->K, solution->D, solution->rvecs,
                                  solution->tvecs, free, solution->rms);

@@ -96,18 +96,30 @@ std::vector<double> intrinsicsCovariance(const std::vector<CalibrationView>& vie
         Matrix Ji, Je;
         splitJacobian(jac, freeIdx, Ji, Je);
         const Eigen::Matrix<double, 6, 6> C = Je.transpose() * Je;
+        const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> poseLdlt(C);
+        if (poseLdlt.info() != Eigen::Success || !(poseLdlt.rcond() > 1e-15))
+            return {}; // a view whose pose the points do not fix
         const Matrix B = Ji.transpose() * Je;
-        S += Ji.transpose() * Ji - B * C.ldlt().solve(B.transpose());
+        S += Ji.transpose() * Ji - B * poseLdlt.solve(B.transpose());
         points += object.size();
     }
     const double P = double(points), k = double(n) + 6.0 * double(views.size());
     if (P * 2 <= k)
         return {};
     const double sigma2 = rmsPx * rmsPx * P / (2 * P - k); // OpenCV's RMS is over points
-    const Eigen::LDLT<Matrix> ldlt(S);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
+    // Scaled to a unit diagonal first (focal lengths in px and distortion coefficients differ by
+    // orders of magnitude), so that near-singular means a parameter the views do not fix: no
+    // covariance then, rather than a huge one.
+    const Eigen::VectorXd diag = S.diagonal();
+    if ((diag.array() <= 0).any())
         return {};
-    const Matrix cov = sigma2 * ldlt.solve(Matrix::Identity(n, n));
+    const Eigen::VectorXd d = diag.array().rsqrt();
+    const Matrix scaled = d.asDiagonal() * S * d.asDiagonal();
+    const Eigen::LDLT<Matrix> ldlt(scaled);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.rcond() < 1e-12)
+        return {};
+    const Matrix cov =
+        sigma2 * d.asDiagonal() * ldlt.solve(Matrix::Identity(n, n)) * d.asDiagonal();
     if (!cov.allFinite())
         return {};
     std::vector<double> out(81, 0.0);

@@ -136,6 +136,10 @@ Result<CalibrationRecord> loadCalibration(const std::string& path) {
                     return Result<CalibrationRecord>::failure(
                         path + ": 'intrinsics_covariance' must have finite, non-negative "
                                "variances on its diagonal");
+            const double scale = cv::norm(cov, cv::NORM_INF);
+            if (cv::norm(cov - cov.t(), cv::NORM_INF) > 1e-9 * std::max(scale, 1e-300))
+                return Result<CalibrationRecord>::failure(
+                    path + ": 'intrinsics_covariance' must be symmetric");
             r.hasCovariance = true;
             for (int i = 0; i < 81; ++i)
                 r.covariance[std::size_t(i)] = cov.at<double>(i / 9, i % 9);

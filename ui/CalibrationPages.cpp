@@ -498,6 +498,9 @@ void ResultsPage::initializePage() {
         const QImage img(drawn.data, drawn.cols, drawn.rows, int(drawn.step),
                          QImage::Format_BGR888);
         uncertainty_->setPixmap(QPixmap::fromImage(img.copy()));
+    } else {
+        uncertainty_->clear();
+        uncertainty_->setText(tr("No uncertainty map: the calibration has no covariance."));
     }
     if (!s_.undistorted.empty()) {
         preview_->setPixmap(fitted(toImage(s_.undistorted), preview_->minimumSize()));

@@ -85,7 +85,7 @@ QString findBoardViews(const QStringList& files, const BoardSpec& board, BoardVi
             reads[std::size_t(i)].size = image->size();
             return image.value();
         },
-        board);
+        board, BoardSearch::batch());
     QString sizeFrom;
     for (qsizetype i = 0; i < files.size(); ++i) {
         const QString& file = files[i];
@@ -281,7 +281,7 @@ QString findTablePose(const QString& file, const BoardSpec& board, const Eigen::
             .arg(image->rows)
             .arg(calib.imageWidth)
             .arg(calib.imageHeight);
-    const BoardDetection d = detectBoard(image.value(), board);
+    const BoardDetection d = detectBoard(image.value(), board, BoardSearch::batch());
     if (!d.found)
         return file + QStringLiteral(": ") + QString::fromStdString(d.reason);
     const CameraModel camera = calib.applyTo(CameraModel::paper());
@@ -309,14 +309,11 @@ QString findTablePose(const QString& file, const BoardSpec& board, const Eigen::
 }
 
 // The projection uncertainty of a calibration with a covariance: `uncertainty_px` {max, rms,
-// worst_pixel}, and `uncertainty_mm` {max, rms} with a table pose; a line each in `text`; the map
-// drawn into `mapFile` if given (mm with a table pose). An error message (writing the map), or
-// empty.
-QString addUncertainty(const CalibrationRecord& calib, const QString& mapFile, QJsonObject& o,
-                       QString& text) {
+// worst_pixel}, and `uncertainty_mm` {max, rms} with a table pose; a line each in `text`.
+void addUncertainty(const CalibrationRecord& calib, QJsonObject& o, QString& text) {
     const UncertaintyMap map = projectionUncertainty(calib);
     if (map.px.empty())
-        return {};
+        return;
     o.insert(QStringLiteral("uncertainty_px"),
              QJsonObject{
                  {QStringLiteral("max"), map.maxPx},
@@ -334,13 +331,19 @@ QString addUncertainty(const CalibrationRecord& calib, const QString& mapFile, Q
         text += QStringLiteral("  on the table plane: max %1 mm, RMS %2 mm\n")
                     .arg(formatNumber(map.maxMm, 3), formatNumber(map.rmsMm, 3));
     }
-    if (mapFile.isEmpty())
-        return {};
+}
+
+// The map drawn into `file` (in mm with a table pose), `uncertainty_map` in `o`: an error
+// message, or empty.
+QString writeUncertaintyMap(const CalibrationRecord& calib, const QString& file, QJsonObject& o) {
+    const UncertaintyMap map = projectionUncertainty(calib);
+    if (map.px.empty())
+        return QStringLiteral("no uncertainty map: the calibration has no covariance");
     const double aspect = double(calib.imageHeight) / calib.imageWidth;
     const cv::Mat drawn = drawUncertainty(map, cv::Size(800, int(800 * aspect) + 28), map.hasMm);
-    if (const std::string err = writeImageAtomically(mapFile.toStdString(), drawn); !err.empty())
+    if (const std::string err = writeImageAtomically(file.toStdString(), drawn); !err.empty())
         return QString::fromStdString(err);
-    o.insert(QStringLiteral("uncertainty_map"), mapFile);
+    o.insert(QStringLiteral("uncertainty_map"), file);
     return {};
 }
 
@@ -422,16 +425,21 @@ int runCalibrate(const QStringList& args) {
             return cmd.failure(QStringLiteral("the table pose: ") + err);
         o.insert(QStringLiteral("table_pose"), table);
     }
-    if (const QString err =
-            addUncertainty(rec, cmd.value(QStringLiteral("uncertainty-map")), o, text);
-        !err.isEmpty())
-        return cmd.failure(err);
+    addUncertainty(rec, o, text);
     if (cmd.isSet(QStringLiteral("out"))) {
         const QString out = cmd.value(QStringLiteral("out"));
         if (const std::string err = saveCalibration(rec, out.toStdString()); !err.empty())
             return cmd.failure(QString::fromStdString(err));
         o.insert(QStringLiteral("out"), out);
     }
+    // The map last: a failure to write it leaves the calibration written and says so.
+    if (cmd.isSet(QStringLiteral("uncertainty-map")))
+        if (const QString err =
+                writeUncertaintyMap(rec, cmd.value(QStringLiteral("uncertainty-map")), o);
+            !err.isEmpty())
+            return cmd.failure(err + (o.contains(QStringLiteral("out"))
+                                          ? QStringLiteral(" (the calibration was written)")
+                                          : QString()));
 
     return cmd.success(o, text);
 }
@@ -471,8 +479,7 @@ int runTablePose(const QStringList& args) {
         !err.isEmpty())
         return cmd.failure(err);
     o.insert(QStringLiteral("rms_px"), o.take(QStringLiteral("table_rms_px")));
-    if (const QString err = addUncertainty(calib.value(), {}, o, text); !err.isEmpty())
-        return cmd.failure(err);
+    addUncertainty(calib.value(), o, text);
     if (cmd.isSet(QStringLiteral("out"))) {
         const QString out = cmd.value(QStringLiteral("out"));
         if (const std::string err = saveCalibration(calib.value(), out.toStdString()); !err.empty())

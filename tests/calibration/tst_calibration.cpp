@@ -534,12 +534,17 @@ void TestCalibration::calibrationFileRoundTripsAndRefusesBadFiles() {
     // The intrinsics' covariance goes through the file whole; a negative variance is refused.
     rec.hasCovariance = true;
     for (int i = 0; i < 81; ++i)
-        rec.covariance[std::size_t(i)] = i % 10 == 0 ? 0.01 * (i + 1) : 1e-4 * (i % 7);
+        rec.covariance[std::size_t(i)] =
+            i % 10 == 0 ? 0.01 * (i + 1) : 1e-4 * ((i / 9 + i % 9) % 7); // symmetric
     QCOMPARE(saveCalibration(rec, path), std::string());
     const auto withCov = loadCalibration(path);
     QVERIFY2(withCov.ok(), withCov.error().c_str());
     QVERIFY(withCov->hasCovariance);
     QVERIFY(withCov->covariance == rec.covariance);
+    rec.covariance[1] += 1e-3; // no longer symmetric
+    QCOMPARE(saveCalibration(rec, path), std::string());
+    QVERIFY(!loadCalibration(path).ok());
+    rec.covariance[1] -= 1e-3;
     rec.covariance[10] = -1;
     QCOMPARE(saveCalibration(rec, path), std::string());
     QVERIFY(!loadCalibration(path).ok());
