@@ -29,6 +29,8 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     setup.camera = camera_;
     setup.seed = setup.worldSeed = options.seed;
     setup.servoErrorDeg = options.servoErrorDeg;
+    setup.baseErrorMm = options.baseErrorMm;
+    setup.baseErrorDeg = options.baseErrorDeg;
     setup.timeScale = options.timeScale;
     setup.initialFruit = options.initialFruit;
     setup.autoEnable = true;

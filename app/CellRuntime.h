@@ -18,6 +18,9 @@ struct RuntimeOptions {
     int initialFruit = 8;
     int width = 1000, height = 750; // synthetic camera
     double servoErrorDeg = 3.0;
+    // The simulated base set down off where the cell file puts it, by up to this much (seeded),
+    // for the arm's calibration to find (0: where the file says).
+    double baseErrorMm = 0, baseErrorDeg = 0;
     double timeScale = 1.0; // the simulated servos' clock
     int liveFps = 10;
     bool autoStart = true;        // in simulation: start sorting as soon as the arm is enabled

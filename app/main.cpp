@@ -186,6 +186,14 @@ struct AppOptions {
     const QCommandLineOption speed{
         QStringLiteral("speed"),
         QStringLiteral("Simulated arm's clock, times real time (default 1)."), QStringLiteral("X")};
+    const QCommandLineOption baseErrorMm{
+        QStringLiteral("base-error-mm"),
+        QStringLiteral("Set the simulated arm's base down off the cell file's place by up to MM "
+                       "(seeded; default 0): for Locate the arm to find."),
+        QStringLiteral("MM")};
+    const QCommandLineOption baseErrorDeg{
+        QStringLiteral("base-error-deg"),
+        QStringLiteral("The same for its yaw, up to DEG (default 0)."), QStringLiteral("DEG")};
     const QCommandLineOption noStart{
         QStringLiteral("no-autostart"),
         QStringLiteral("Do not start sorting by itself in simulation.")};
@@ -215,8 +223,9 @@ struct AppOptions {
             QStringLiteral("Machine-vision fruit-sorting cell: operator application."));
         parser.addHelpOption();
         parser.addVersionOption();
-        parser.addOptions({quitAfter, screenshot, afterMs, seed, fruits, speed, noStart, tab,
-                           wizardShots, noSettings, cellFile, gradeTable});
+        parser.addOptions({quitAfter, screenshot, afterMs, seed, fruits, speed, baseErrorMm,
+                           baseErrorDeg, noStart, tab, wizardShots, noSettings, cellFile,
+                           gradeTable});
         parser.process(app);
     }
 
@@ -233,6 +242,20 @@ struct AppOptions {
         if (!ok || v < 0) {
             std::fprintf(stderr, "sorter: --%s needs a non-negative number\n",
                          qPrintable(o.names().first()));
+            std::exit(2);
+        }
+        return v;
+    }
+
+    // A number within [0, top] given with `o`, or 0; a wrong one ends the program (exit 2).
+    double amount(const QCommandLineOption& o, double top) const {
+        if (!parser.isSet(o))
+            return 0;
+        bool ok = false;
+        const double v = parser.value(o).toDouble(&ok);
+        if (!ok || !(v >= 0 && v <= top)) {
+            std::fprintf(stderr, "sorter: --%s needs a number from 0 to %g\n",
+                         qPrintable(o.names().first()), top);
             std::exit(2);
         }
         return v;
@@ -329,6 +352,8 @@ int main(int argc, char** argv) {
     options.initialFruit = cli.count(cli.fruits, 8);
     options.timeScale = std::max(1, cli.count(cli.speed, 1));
     options.autoStart = !cli.isSet(cli.noStart);
+    options.baseErrorMm = cli.amount(cli.baseErrorMm, 100);
+    options.baseErrorDeg = cli.amount(cli.baseErrorDeg, 20);
     QString cellProblem;
     if (!chooseCell(cli, options, cellProblem))
         return 1;

@@ -50,7 +50,7 @@ struct CalibrationOutcome {
 
 struct TableJob {
     BoardSpec board;
-    CameraModel calibrated;   // the result applied to the nominal camera
+    CameraModel calibrated; // the result applied to the nominal camera
     Eigen::Vector2d firstCornerMm = Eigen::Vector2d::Zero(); // where it lies, table frame
     CalibrationRecord record; // the result, for the uncertainty on the table (optional)
 };

@@ -160,6 +160,9 @@ QWidget* ArmCalibrationDialog::touchPage() {
     connect(cell_, &Cell::jogAnswered, jog, &JogPanel::showCartesianAnswer);
     connect(cell_, &Cell::poseChanged, jog, &JogPanel::setPose);
     connect(cell_, &Cell::poseChanged, this, [this](const ArmPose& pose) { pose_ = pose; });
+    connect(cell_, &Cell::cellApplied, jog, [this, jog](const CellFile&) {
+        jog->setCell(cell_->config().map, cell_->config().pick);
+    });
     connect(touched_, &QPushButton::clicked, this, &ArmCalibrationDialog::touched);
     connect(solve_, &QPushButton::clicked, this, &ArmCalibrationDialog::solveTouches);
     showMarks();
@@ -247,7 +250,6 @@ void ArmCalibrationDialog::start() {
         status_->setText(tr("Not started: %1.").arg(why));
         return;
     }
-    worker_ = worker;
     shared_ = worker->shared();
     report_.reset();
     table_->setRowCount(0);
@@ -275,17 +277,30 @@ void ArmCalibrationDialog::cancelRun() {
     status_->setText(tr("Cancelling after the move under way..."));
 }
 
+void ArmCalibrationDialog::reject() {
+    if (shared_) {
+        closeWhenEnded_ = true;
+        cancelRun();
+        return;
+    }
+    QDialog::reject();
+}
+
 void ArmCalibrationDialog::failed(const QString& why) {
-    worker_ = nullptr;
     shared_.reset();
     running(false);
     status_->setText(tr("The run ended: %1. Nothing was changed.").arg(why));
+    if (closeWhenEnded_)
+        QDialog::reject();
 }
 
 void ArmCalibrationDialog::finished(const ArmRunReport& report) {
-    worker_ = nullptr;
     shared_.reset();
     running(false);
+    if (closeWhenEnded_) {
+        QDialog::reject();
+        return;
+    }
     report_ = report;
     progress_->setValue(progress_->maximum());
     showReport(report);

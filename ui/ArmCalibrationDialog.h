@@ -44,6 +44,10 @@ class ArmCalibrationDialog : public QDialog {
     // The arm's pose as the cell last reported it (what Touched records).
     const ArmPose& lastPose() const { return pose_; }
 
+    // While a run moves the arm, closing the dialog (Esc, the window's X) cancels the run first
+    // and closes when it has ended.
+    void reject() override;
+
   public slots:
     void start();
     void cancelRun();
@@ -74,9 +78,9 @@ class ArmCalibrationDialog : public QDialog {
     QPushButton *touched_ = nullptr, *solve_ = nullptr;
     QLabel* touchStatus_ = nullptr;
     std::vector<TouchMark> marks_;
-    ArmPose pose_; // as the cell last reported it
-    ArmCalibrationWorker* worker_ = nullptr;
-    std::shared_ptr<ArmRunShared> shared_;
+    ArmPose pose_;                         // as the cell last reported it
+    std::shared_ptr<ArmRunShared> shared_; // while a run is under way
+    bool closeWhenEnded_ = false;
     std::optional<ArmRunReport> report_;
 };
 

@@ -28,6 +28,7 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPointer>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -54,8 +55,11 @@ struct Rig {
     std::unique_ptr<app::CellRuntime> runtime;
     std::unique_ptr<ui::MainWindow> window;
 
-    explicit Rig(int fruits, bool autoStart = false, double timeScale = 20) {
+    explicit Rig(int fruits, bool autoStart = false, double timeScale = 20, double baseErrorMm = 0,
+                 double baseErrorDeg = 0) {
         app::RuntimeOptions o;
+        o.baseErrorMm = baseErrorMm;
+        o.baseErrorDeg = baseErrorDeg;
         o.seed = 21;
         o.initialFruit = fruits;
         o.autoStart = autoStart;
@@ -264,10 +268,10 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
 }
 
 void TestMainWindow::locateTheArmMeasuresAppliesAndTheModelTabShowsIt() {
-    // The simulated arm (its servos off by up to 3 deg) located with the camera from the Model
-    // tab's button: progress, a row per pose, the held-out error; Apply puts it into the cell,
-    // and the Model tab says so.
-    Rig rig(0);
+    // The simulated arm (its servos off by up to 3 deg, its base set down up to 10 mm and 3 deg
+    // off the cell file's place) located with the camera from the Model tab's button: progress, a
+    // row per pose, the held-out error; Apply puts it into the cell, and the Model tab says so.
+    Rig rig(0, false, 20, 10, 3);
     QVERIFY(rig.armEnabled());
     auto* armLabel = rig.find<QLabel>(QStringLiteral("armCalibration"));
     QVERIFY(armLabel->text().contains(QLatin1String("not measured")));
@@ -301,6 +305,17 @@ void TestMainWindow::locateTheArmMeasuresAppliesAndTheModelTabShowsIt() {
     // The simulation's servos are off by up to 3 deg: the fit finds zeros of that size and the
     // held-out error stays at the marker finder's level (mm).
     QVERIFY2(dialog->report()->heldOut.rmsMm < 1.0, qPrintable(summary));
+    // The base where the simulation really set it down: within 1 mm (the camera holds the
+    // base's height at the file's, so its x and y are what it measures).
+    const auto truth = rig.runtime->cell()->simulatedBase();
+    QVERIFY(truth);
+    const Eigen::Vector3d found = dialog->report()->calibration->placement.baseMm;
+    const Eigen::Vector3d real = truth->T_table_base.translation();
+    const Eigen::Vector3d believed = rig.runtime->cell()->cellFile().T_table_base().translation();
+    qInfo("base: believed %.2f mm off, found %.2f mm off the truth",
+          (believed - real).head<2>().norm(), (found - real).head<2>().norm());
+    QVERIFY((believed - real).head<2>().norm() > 1.0); // the run had something to find
+    QVERIFY2((found - real).head<2>().norm() < 1.0, qPrintable(summary));
     if (const QByteArray dir = qgetenv("SORTER_SCREENSHOTS"); !dir.isEmpty())
         dialog->grab().save(QString::fromLocal8Bit(dir) + QStringLiteral("/locate-arm.png"));
     apply->click();
