@@ -88,4 +88,11 @@ void Documents::readGradeTable(const QString& path) {
     });
 }
 
+void Documents::writeCellFile(const CellFile& cell, const QString& path) {
+    later([this, cell, path] {
+        const QString error = QString::fromStdString(saveCellFile(cell, path.toStdString()));
+        return [this, path, error] { emit cellFileWritten(path, error); };
+    });
+}
+
 } // namespace sorter

@@ -1,12 +1,13 @@
 // The files the operator opens and saves while the cell runs (fruit profiles, grade tables,
-// calibrations), read and written off the GUI thread: a read may wait on a slow or odd file up to
-// the input gate's limit, and the window must not. Requests return at once; each answer comes as
-// a signal in the thread that owns this object, in the order the requests were made (one thread
-// does them). The Cell owns it; the window asks it by requests only.
+// calibrations, the cell file), read and written off the GUI thread: a read may wait on a slow or
+// odd file up to the input gate's limit, and the window must not. Requests return at once; each
+// answer comes as a signal in the thread that owns this object, in the order the requests were made
+// (one thread does them). The Cell owns it; the window asks it by requests only.
 #pragma once
 
 #include "core/Grading.h"
 #include "io/CalibrationFile.h"
+#include "io/CellFile.h"
 #include "io/GradeTableFile.h"
 #include "io/ProfileFile.h"
 
@@ -35,6 +36,8 @@ class Documents : public QObject {
     void listProfiles(const QStringList& folders, int tag = 0);
     void readCalibration(const QString& path);
     void readGradeTable(const QString& path);
+    // A cell file, atomically (what the arm's calibration measured, say).
+    void writeCellFile(const CellFile& cell, const QString& path);
 
   signals:
     // `error` is empty on success, else what went wrong and what to do.
@@ -44,6 +47,7 @@ class Documents : public QObject {
     void calibrationRead(const QString& path, const sorter::CalibrationRecord& record,
                          const QString& error);
     void gradeTableRead(const QString& path, const sorter::GradeTable& table, const QString& error);
+    void cellFileWritten(const QString& path, const QString& error);
 
   private:
     template <class Work> void later(Work work);

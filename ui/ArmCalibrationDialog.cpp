@@ -5,6 +5,7 @@
 #include "JogPanel.h"
 #include "cell/ArmCalibrationWorker.h"
 #include "cell/Cell.h"
+#include "cell/Documents.h"
 #include "core/Angles.h"
 
 #include <QDateTime>
@@ -32,8 +33,8 @@ QString num(double v, int precision) {
 
 } // namespace
 
-ArmCalibrationDialog::ArmCalibrationDialog(Cell* cell, QWidget* parent)
-    : QDialog(parent), cell_(cell) {
+ArmCalibrationDialog::ArmCalibrationDialog(Cell* cell, const QString& cellPath, QWidget* parent)
+    : QDialog(parent), cell_(cell), cellPath_(cellPath) {
     setWindowTitle(tr("Locate the arm"));
     auto* layout = new QVBoxLayout(this);
     methods_ = new QTabWidget(this);
@@ -64,8 +65,13 @@ ArmCalibrationDialog::ArmCalibrationDialog(Cell* cell, QWidget* parent)
     apply_ = new QPushButton(tr("Apply"), this);
     apply_->setObjectName(QStringLiteral("armApply"));
     apply_->setEnabled(false);
-    apply_->setToolTip(tr("The base's place and the servos' zeros into the cell in use; the loop "
-                          "takes them at once. Save the cell file in the Cell tab to keep them."));
+    apply_->setToolTip(
+        cellPath_.isEmpty()
+            ? tr("The base's place and the servos' zeros into the cell in use; the loop takes "
+                 "them at once. Save the cell file in the Cell tab to keep them.")
+            : tr("The base's place and the servos' zeros into the cell in use (the loop takes "
+                 "them at once) and into %1.")
+                  .arg(cellPath_));
     close_ = new QPushButton(tr("Close"), this);
     buttons->addStretch(1);
     buttons->addWidget(apply_);
@@ -361,12 +367,38 @@ void ArmCalibrationDialog::apply() {
         return;
     }
     apply_->setEnabled(false);
-    const QString summary = tr("the arm's calibration applied (held out %1 mm RMS): save the "
-                               "cell file in the Cell tab to keep it")
-                                .arg(num(report_->heldOut.rmsMm, 2));
-    status_->setText(tr("Applied: the loop uses it now. Save the cell file in the Cell tab to "
-                        "keep it."));
-    emit applied(summary);
+    const QString heldOut = num(report_->heldOut.rmsMm, 2);
+    if (cellPath_.isEmpty()) {
+        status_->setText(tr("Applied: the loop uses it now. Save the cell file in the Cell tab to "
+                            "keep it."));
+        emit applied(tr("the arm's calibration applied (held out %1 mm RMS): save the cell file "
+                        "in the Cell tab to keep it")
+                         .arg(heldOut));
+        return;
+    }
+    status_->setText(tr("Applied: the loop uses it now; writing %1...").arg(cellPath_));
+    Documents* files = cell_->documents();
+    auto* once = new QObject(this); // the answer to this request only
+    connect(files, &Documents::cellFileWritten, once,
+            [this, once, heldOut](const QString& path, const QString& error) {
+                if (path != cellPath_)
+                    return;
+                once->deleteLater();
+                if (!error.isEmpty()) {
+                    status_->setText(tr("Applied, but %1 was not written: %2. Save the cell file "
+                                        "in the Cell tab.")
+                                         .arg(path, error));
+                    emit applied(
+                        tr("the arm's calibration applied, %1 not written: %2").arg(path, error));
+                    return;
+                }
+                status_->setText(tr("Applied and written to %1.").arg(path));
+                emit applied(tr("the arm's calibration applied (held out %1 mm RMS) and written "
+                                "to %2")
+                                 .arg(heldOut, path));
+            });
+    files->writeCellFile(next.value(), cellPath_);
+    return;
 }
 
 } // namespace sorter::ui

@@ -34,7 +34,9 @@ namespace sorter::ui {
 class ArmCalibrationDialog : public QDialog {
     Q_OBJECT
   public:
-    ArmCalibrationDialog(Cell* cell, QWidget* parent = nullptr);
+    // `cellPath`: the cell file in use, where Apply also writes the result (empty: the built-in
+    // cell, kept only until the Cell tab saves it).
+    ArmCalibrationDialog(Cell* cell, const QString& cellPath, QWidget* parent = nullptr);
     ~ArmCalibrationDialog() override;
     const std::optional<ArmRunReport>& report() const { return report_; }
 
@@ -68,6 +70,7 @@ class ArmCalibrationDialog : public QDialog {
     void showMarks();
 
     Cell* cell_;
+    QString cellPath_;
     QSpinBox* poses_ = nullptr;
     QPushButton *start_ = nullptr, *cancel_ = nullptr, *apply_ = nullptr, *close_ = nullptr;
     QProgressBar* progress_ = nullptr;

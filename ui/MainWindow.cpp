@@ -461,7 +461,7 @@ CalibrationWizard* MainWindow::openCalibrationWizard() {
 
 ArmCalibrationDialog* MainWindow::openArmCalibration() {
     if (!armDialog_) {
-        armDialog_ = new ArmCalibrationDialog(c_, this);
+        armDialog_ = new ArmCalibrationDialog(c_, cell_.cellPath, this);
         armDialog_->setAttribute(Qt::WA_DeleteOnClose);
         connect(armDialog_, &ArmCalibrationDialog::applied, this,
                 [this](const QString& summary) { log_->append(LogLevel::Info, summary); });

@@ -56,8 +56,15 @@ struct Rig {
     std::unique_ptr<ui::MainWindow> window;
 
     explicit Rig(int fruits, bool autoStart = false, double timeScale = 20, double baseErrorMm = 0,
-                 double baseErrorDeg = 0) {
+                 double baseErrorDeg = 0, const QString& cellPath = {}) {
         app::RuntimeOptions o;
+        if (!cellPath.isEmpty()) {
+            const Result<CellFile> cell = loadCellFile(cellPath.toStdString(), ArmModel::paper());
+            if (!cell)
+                qFatal("%s", cell.error().c_str());
+            o.cell = cell.value();
+            o.cellPath = cellPath;
+        }
         o.baseErrorMm = baseErrorMm;
         o.baseErrorDeg = baseErrorDeg;
         o.seed = 21;
@@ -327,8 +334,12 @@ void TestMainWindow::locateTheArmMeasuresAppliesAndTheModelTabShowsIt() {
 void TestMainWindow::touchOffInTheDialogLocatesTheArm() {
     // Touch-off as an operator does it, in the dialog: for each mark, the arm jogged until its
     // real tip is on the mark (the simulation's truth plays the operator's eye: its base and its
-    // servos' errors), Touched, then Solve and Apply.
-    Rig rig(0);
+    // servos' errors), Touched, then Solve and Apply, which also writes the cell file in use.
+    QTemporaryDir cellDir;
+    const QString cellPath = cellDir.filePath(QStringLiteral("cell.yaml"));
+    QCOMPARE(saveCellFile(CellFile::defaults(ArmModel::paper()), cellPath.toStdString()),
+             std::string());
+    Rig rig(0, false, 20, 0, 0, cellPath);
     QVERIFY(rig.armEnabled());
     Cell* cell = rig.runtime->cell();
     QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 10000));
@@ -381,6 +392,15 @@ void TestMainWindow::touchOffInTheDialogLocatesTheArm() {
     QTRY_VERIFY(rig.find<QLabel>(QStringLiteral("armCalibration"))
                     ->text()
                     .contains(QLatin1String("by touch")));
+    // Written, in the Cell's file thread: the file reads back with the record and the new base.
+    QTRY_VERIFY2(
+        static_cast<QLabel*>(child("armStatus"))->text().contains(QLatin1String("written to")),
+        qPrintable(static_cast<QLabel*>(child("armStatus"))->text()));
+    const Result<CellFile> back = loadCellFile(cellPath.toStdString(), ArmModel::paper());
+    QVERIFY2(back.ok(), back.error().c_str());
+    QVERIFY(back->armCalibration && back->armCalibration->method == "touch");
+    QVERIFY(std::abs(angleDiff(degToRad(back->baseYawDeg),
+                               dialog->report()->calibration->placement.yawRad)) < 1e-6);
 }
 
 void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
