@@ -47,6 +47,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(records)
 add_subdirectory(servo)
 add_subdirectory(cell)
 add_subdirectory(calibration)

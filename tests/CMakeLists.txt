@@ -54,6 +54,7 @@ sorter_add_test(tst_framesources io/tst_framesources.cpp unit sorter_io)
 sorter_add_test(tst_configfiles io/tst_configfiles.cpp unit sorter_io)
 target_compile_definitions(tst_configfiles PRIVATE SORTER_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
 
+sorter_add_test(tst_records records/tst_records.cpp unit sorter_records)
 sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_calibration sorter_io)
 sorter_add_test(tst_armcalibration calibration/tst_armcalibration.cpp unit sorter_calibration)
 sorter_add_test(tst_targetpicker cell/tst_targetpicker.cpp unit sorter_cell)
@@ -74,7 +75,7 @@ if(NOT SORTER_BUILD_GUI)
   return()
 endif()
 
-sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io)
+sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io sorter_records)
 # Real photographs with their labels live beside the checkout (shared/real), never inside it.
 set(SORTER_REAL_PHOTOS "${PROJECT_SOURCE_DIR}/../shared/real")
 target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"

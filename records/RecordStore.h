@@ -1,0 +1,61 @@
+// The cell's records in SQLite through Qt SQL: a file (WAL mode), a schema versioned with
+// migrations (PRAGMA user_version), one transaction per record, indexes for the reports. A
+// store belongs to the thread that opened it (a Qt SQL connection must not change threads).
+#pragma once
+
+#include "FruitRecord.h"
+#include "core/Result.h"
+
+#include <QString>
+
+#include <vector>
+
+namespace sorter {
+
+class RecordStore {
+  public:
+    static constexpr int kSchemaVersion = 1;
+
+    RecordStore();
+    ~RecordStore();
+    RecordStore(const RecordStore&) = delete;
+    RecordStore& operator=(const RecordStore&) = delete;
+
+    // Opens (or creates, with its folder) the database at `path` and brings its schema up to
+    // date. Refused, with what to do: not an SQLite file, a schema newer than this program
+    // knows, a folder or file that cannot be written. Nothing is changed in a file refused.
+    Result<bool> open(const QString& path);
+    bool isOpen() const;
+    QString path() const { return path_; }
+
+    // A lot opened now (the one open before is closed); its id.
+    Result<qint64> openLot(const QString& name, const QString& grower, const QString& variety,
+                           const QString& note);
+    Result<bool> closeLot();
+    // The open lot, or today's default lot (made when first needed).
+    Result<qint64> currentLot();
+
+    // One record, in its own transaction, in the current lot (its lotId is set). Its sequence is
+    // the cell's next when 0.
+    Result<FruitRecord> append(FruitRecord record);
+
+    Result<std::vector<LotInfo>> lots() const;
+    // A lot by id, or by name (the latest of that name).
+    Result<LotInfo> findLot(const QString& idOrName) const;
+    Result<std::vector<FruitRecord>> records(qint64 lotId) const;
+    Result<LotReport> report(qint64 lotId) const;
+
+  private:
+    Result<bool> migrate();
+    QString connection_;
+    QString path_;
+};
+
+// The records as CSV (RFC 4180: a header row, fields quoted where they hold a comma, a quote or
+// a line break; ISO 8601 times; mm). Written atomically.
+Result<int> exportCsv(const std::vector<FruitRecord>& records, const QString& path);
+// One record as a CSV row (no line end), and the header.
+QString csvHeader();
+QString csvRow(const FruitRecord& r);
+
+} // namespace sorter

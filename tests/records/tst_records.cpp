@@ -1,0 +1,237 @@
+// The records' SQLite store: the schema made and versioned, records in lots and read back whole,
+// the report's counts and quantiles, CSV as RFC 4180 asks, and bad files refused untouched.
+#include "records/RecordStore.h"
+
+#include <QFile>
+#include <QSqlDatabase>
+#include <QSqlQuery>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace sorter;
+
+namespace {
+
+FruitRecord fruit(const QString& outcome, double diameter, int grade, const QString& gradeName,
+                  int bin) {
+    FruitRecord r;
+    r.cell = QStringLiteral("cell-1");
+    r.xMm = -120.5;
+    r.yMm = 33.25;
+    r.diameterMm = diameter;
+    r.flattening = 0.12;
+    r.grade = grade;
+    r.gradeName = gradeName;
+    r.bin = bin;
+    r.outcome = outcome;
+    r.attempts = 1;
+    r.cycleS = 1.9;
+    r.simulated = true;
+    r.trueDiameterMm = diameter + 0.3;
+    r.trueBin = bin;
+    return r;
+}
+
+// The value of a one-value query on the file, through a connection of the test's own.
+QVariant scalar(const QString& path, const QString& sql) {
+    QVariant out;
+    {
+        QSqlDatabase db =
+            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("check"));
+        db.setDatabaseName(path);
+        if (db.open()) {
+            QSqlQuery q(db);
+            if (q.exec(sql) && q.next())
+                out = q.value(0);
+        }
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("check"));
+    return out;
+}
+
+} // namespace
+
+class TestRecords : public QObject {
+    Q_OBJECT
+  private slots:
+    void recordsGoIntoLotsAndReadBackWhole();
+    void reportCountsAndQuantiles();
+    void csvQuotesAsRfc4180Asks();
+    void badFilesAreRefusedAndLeftAlone();
+};
+
+void TestRecords::recordsGoIntoLotsAndReadBackWhole() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("sub/records.db")); // the folder is made
+    {
+        RecordStore store;
+        const auto opened = store.open(path);
+        QVERIFY2(opened.ok(), opened.error().c_str());
+        // No lot open: the day's default lot takes them; sequences count per cell from 1.
+        const auto a =
+            store.append(fruit(QStringLiteral("sorted"), 55.2, 1, QStringLiteral("medium"), 1));
+        QVERIFY2(a.ok(), a.error().c_str());
+        QCOMPARE(a->sequence, qint64(1));
+        const qint64 dayLot = a->lotId;
+        const auto lot = store.openLot(QStringLiteral("L-0042"), QStringLiteral("Finca Sol"),
+                                       QStringLiteral("Roma"), QStringLiteral("first pick, rain"));
+        QVERIFY2(lot.ok(), lot.error().c_str());
+        QVERIFY(lot.value() != dayLot);
+        FruitRecord missed = fruit(QStringLiteral("missed"), 61.0, 2, QStringLiteral("large"), 2);
+        missed.reason = QStringLiteral("not grasped after 3 attempts");
+        missed.attempts = 3;
+        missed.trueBin.reset();
+        const auto b = store.append(missed);
+        QVERIFY2(b.ok(), b.error().c_str());
+        QCOMPARE(b->lotId, lot.value());
+        QCOMPARE(b->sequence, qint64(2));
+        QVERIFY(store.closeLot().value());
+        const auto lots = store.lots();
+        QCOMPARE(int(lots->size()), 2);
+        QVERIFY(!lots->back().open());
+        QCOMPARE(store.findLot(QStringLiteral("L-0042"))->grower, QStringLiteral("Finca Sol"));
+        const auto inLot = store.records(lot.value());
+        QCOMPARE(int(inLot->size()), 1);
+        const FruitRecord& r = inLot->front();
+        QCOMPARE(r.outcome, QStringLiteral("missed"));
+        QCOMPARE(r.reason, missed.reason);
+        QCOMPARE(r.attempts, 3);
+        QCOMPARE(r.diameterMm, 61.0);
+        QCOMPARE(r.xMm, -120.5);
+        QVERIFY(r.trueDiameterMm && std::abs(*r.trueDiameterMm - 61.3) < 1e-12);
+        QVERIFY(!r.trueBin);
+        QVERIFY(std::abs(r.timeUtc.msecsTo(QDateTime::currentDateTimeUtc())) < 60000);
+        // The same cell and sequence twice is refused (the key a line's server relies on).
+        FruitRecord again = missed;
+        again.sequence = 2;
+        QVERIFY(!store.append(again).ok());
+    }
+    // WAL mode, the schema's version, and the file whole.
+    QCOMPARE(scalar(path, QStringLiteral("PRAGMA journal_mode")).toString(), QStringLiteral("wal"));
+    QCOMPARE(scalar(path, QStringLiteral("PRAGMA user_version")).toInt(),
+             RecordStore::kSchemaVersion);
+    QCOMPARE(scalar(path, QStringLiteral("PRAGMA integrity_check")).toString(),
+             QStringLiteral("ok"));
+    // Opened again: nothing migrated twice, the records still there.
+    RecordStore again;
+    QVERIFY(again.open(path).ok());
+    QCOMPARE(int(again.lots()->size()), 2);
+}
+
+void TestRecords::reportCountsAndQuantiles() {
+    QTemporaryDir dir;
+    RecordStore store;
+    QVERIFY(store.open(dir.filePath(QStringLiteral("r.db"))).ok());
+    const auto opened = store.openLot(QStringLiteral("L"), {}, {}, {}); // no grower, no note
+    QVERIFY2(opened.ok(), opened.error().c_str());
+    const qint64 lot = opened.value();
+    // 10 sorted fruit of 41 ... 59 mm (two grades), one missed, one out of grade.
+    for (int i = 0; i < 10; ++i) {
+        const double d = 41 + 2 * i;
+        QVERIFY(store
+                    .append(fruit(QStringLiteral("sorted"), d, d < 50 ? 0 : 1,
+                                  d < 50 ? QStringLiteral("small") : QStringLiteral("medium"),
+                                  d < 50 ? 0 : 1))
+                    .ok());
+    }
+    FruitRecord missed = fruit(QStringLiteral("missed"), 52, 1, QStringLiteral("medium"), 1);
+    missed.reason = QStringLiteral("not grasped");
+    QVERIFY(store.append(missed).ok());
+    QVERIFY(store
+                .append(fruit(QStringLiteral("out_of_grade"), 90, -1,
+                              QStringLiteral("out of grade"), -1))
+                .ok());
+    const auto rep = store.report(lot);
+    QVERIFY2(rep.ok(), rep.error().c_str());
+    QCOMPARE(rep->fruit, 12);
+    QCOMPARE(rep->perOutcome.at(QStringLiteral("sorted")), 10);
+    QCOMPARE(rep->perOutcome.at(QStringLiteral("missed")), 1);
+    QCOMPARE(rep->perGrade.at(QStringLiteral("small")), 5);
+    QCOMPARE(rep->perGrade.at(QStringLiteral("medium")), 6);
+    QCOMPARE(rep->perBin.at(0), 5); // only sorted fruit count in a bin
+    QCOMPARE(rep->perBin.at(1), 5);
+    QCOMPARE(rep->missReasons.at(QStringLiteral("not grasped")), 1);
+    // 12 diameters: 41, 43, ..., 59, 52, 90. Median of the sorted twelve: (51 + 52) / 2.
+    QCOMPARE(rep->diameterMin, 41.0);
+    QCOMPARE(rep->diameterMax, 90.0);
+    QCOMPARE(rep->diameterP50, 51.5);
+    int histogramTotal = 0;
+    for (int n : rep->histogram)
+        histogramTotal += n;
+    QCOMPARE(histogramTotal, 12);
+    QCOMPARE(rep->histogramFromMm, 40.0);
+}
+
+void TestRecords::csvQuotesAsRfc4180Asks() {
+    FruitRecord r = fruit(QStringLiteral("missed"), 50, 0, QStringLiteral("small, \"A\""), 0);
+    r.reason = QStringLiteral("line one\nline two");
+    const QString row = csvRow(r);
+    QVERIFY2(row.contains(QStringLiteral("\"small, \"\"A\"\"\"")), qPrintable(row));
+    QVERIFY(row.contains(QStringLiteral("\"line one\nline two\"")));
+    QCOMPARE(csvHeader().count(QLatin1Char(',')), 17);
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("lot.csv"));
+    QCOMPARE(
+        exportCsv({r, fruit(QStringLiteral("sorted"), 55, 1, QStringLiteral("medium"), 1)}, path)
+            .value(),
+        2);
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QByteArray all = f.readAll();
+    QVERIFY(all.startsWith(csvHeader().toUtf8() + "\r\n"));
+    QCOMPARE(all.count("\r\n"), 3); // header and two rows (the quoted line break is a bare \n)
+}
+
+void TestRecords::badFilesAreRefusedAndLeftAlone() {
+    QTemporaryDir dir;
+    // Not SQLite: refused, the file untouched.
+    const QString text = dir.filePath(QStringLiteral("notes.db"));
+    QFile f(text);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("these are my notes, not a database\n");
+    f.close();
+    RecordStore a;
+    const auto r = a.open(text);
+    QVERIFY(!r.ok());
+    QVERIFY2(QString::fromStdString(r.error()).contains(QLatin1String("not an SQLite")),
+             r.error().c_str());
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QCOMPARE(f.readAll(), QByteArray("these are my notes, not a database\n"));
+    f.close();
+    // A newer schema than this program knows: refused, its version left as it was.
+    const QString newer = dir.filePath(QStringLiteral("newer.db"));
+    {
+        RecordStore b;
+        QVERIFY(b.open(newer).ok());
+    }
+    {
+        QSqlDatabase db =
+            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("bump"));
+        db.setDatabaseName(newer);
+        QVERIFY(db.open());
+        QSqlQuery q(db);
+        QVERIFY(q.exec(
+            QStringLiteral("PRAGMA user_version = %1").arg(RecordStore::kSchemaVersion + 1)));
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("bump"));
+    RecordStore c;
+    const auto n = c.open(newer);
+    QVERIFY(!n.ok());
+    QVERIFY2(QString::fromStdString(n.error()).contains(QLatin1String("newer")), n.error().c_str());
+    QCOMPARE(scalar(newer, QStringLiteral("PRAGMA user_version")).toInt(),
+             RecordStore::kSchemaVersion + 1);
+    // A folder that cannot be made (a file stands where it would go).
+    RecordStore d;
+    const auto m = d.open(text + QStringLiteral("/inside/records.db"));
+    QVERIFY(!m.ok());
+    QVERIFY2(QString::fromStdString(m.error()).contains(QLatin1String("folder")),
+             m.error().c_str());
+    // No store open: appending says so.
+    RecordStore e;
+    QVERIFY(!e.append(fruit(QStringLiteral("sorted"), 50, 0, QStringLiteral("small"), 0)).ok());
+}
+
+QTEST_GUILESS_MAIN(TestRecords)
+#include "tst_records.moc"
