@@ -11,11 +11,12 @@ add_library(sorter_cell STATIC
   CellWorld.h CellWorld.cpp
   CycleVerdict.h CycleVerdict.cpp
   Documents.h Documents.cpp
+  FruitRecords.h FruitRecords.cpp
   JogSolver.h JogSolver.cpp
   SortStatistics.h SortStatistics.cpp
   TargetPicker.h TargetPicker.cpp
   SortingLoop.h SortingLoop.cpp
 )
 target_link_libraries(sorter_cell
-  PUBLIC sorter_core sorter_io sorter_servo sorter_calibration Qt6::Core
+  PUBLIC sorter_core sorter_io sorter_records sorter_servo sorter_calibration Qt6::Core
   PRIVATE sorter_warnings)

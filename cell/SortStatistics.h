@@ -20,6 +20,7 @@ struct CycleReport {
     double trueDiameterMm = 0;                // simulation
     int grade = -1;                           // as detected
     double diameterMm = 0, sensorAreaMm2 = 0; // as measured
+    double flattening = 1;                    // centre height over equatorial radius, as taken
     Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
     int attempt = 1;
     bool positioned = false, grasped = false, sorted = false;
@@ -30,6 +31,9 @@ struct CycleReport {
     // belongs nowhere) or where it was sent (hardware). -1: it belongs in no bin, and was rightly
     // left.
     int countedBin = -1;
+    int bin = -1;           // where it was put (-1: nowhere)
+    int trueBin = -1;       // simulation: where it belongs (-1: in none, or not known)
+    bool simulated = false; // whether the truth fields hold
     std::string reason;
     double cycleTimeS = 0;
 };

@@ -787,6 +787,7 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.grade = t.detection.grade;
     r.diameterMm = t.detection.diameterMm;
     r.sensorAreaMm2 = t.detection.sensorAreaMm2;
+    r.flattening = t.detection.flattening;
     r.tableMm = t.detection.tableMm;
     r.attempt = t.attempt;
     r.positioned = t.positionedWell;
@@ -795,6 +796,9 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     // nowhere) or where it was sent (hardware).
     const bool truth = env_->knowsTruth();
     r.countedBin = truth && t.trueBin >= 0 ? t.trueBin : t.bin;
+    r.bin = grasped ? bin : -1;
+    r.trueBin = truth ? t.trueBin : -1;
+    r.simulated = truth;
     r.sorted = grasped && (truth ? bin >= 0 && bin == t.trueBin : true);
     r.classified = truth ? t.detection.grade == t.trueGrade : true;
     r.reason = reason;

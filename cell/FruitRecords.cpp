@@ -1,0 +1,42 @@
+// CycleReport to FruitRecord.
+#include "FruitRecords.h"
+
+namespace sorter {
+
+QString outcomeOf(const CycleReport& r) {
+    if (r.grasped)
+        return QStringLiteral("sorted");
+    if (r.grade < 0)
+        return QStringLiteral("out_of_grade");
+    if (r.reason.rfind("cannot be reached", 0) == 0)
+        return QStringLiteral("unreachable");
+    return QStringLiteral("missed");
+}
+
+FruitRecord recordOf(const CycleReport& r, const GradeTable& table, const QString& cell) {
+    FruitRecord out;
+    out.timeUtc = QDateTime::currentDateTimeUtc();
+    out.cell = cell;
+    out.xMm = r.tableMm.x();
+    out.yMm = r.tableMm.y();
+    out.diameterMm = r.diameterMm;
+    out.flattening = r.flattening;
+    out.grade = r.grade;
+    out.gradeName = r.grade >= 0 && r.grade < int(table.grades.size())
+                        ? QString::fromStdString(table.grades[std::size_t(r.grade)].name)
+                        : QStringLiteral("out of grade");
+    out.bin = r.bin >= 0 ? r.bin + 1 : -1; // numbered as grade tables number them, from 1
+    out.outcome = outcomeOf(r);
+    out.reason = QString::fromStdString(r.reason);
+    out.attempts = r.attempt;
+    out.cycleS = r.cycleTimeS;
+    out.simulated = r.simulated;
+    if (r.simulated) {
+        out.trueDiameterMm = r.trueDiameterMm;
+        if (r.trueBin >= 0)
+            out.trueBin = r.trueBin + 1;
+    }
+    return out;
+}
+
+} // namespace sorter
