@@ -25,9 +25,10 @@ add_library(sorter_cli_commands STATIC
   cli/ServoCommands.cpp
   cli/RunSimCommand.cpp
   cli/ArmCalibrateCommand.cpp
+  cli/RecordsCommand.cpp
 )
 target_include_directories(sorter_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_cli_commands PUBLIC sorter_core sorter_io sorter_calibration sorter_servo sorter_cell Qt6::Core PRIVATE sorter_warnings)
+target_link_libraries(sorter_cli_commands PUBLIC sorter_core sorter_io sorter_records sorter_calibration sorter_servo sorter_cell Qt6::Core PRIVATE sorter_warnings)
 
 qt_add_executable(sorter-cli cli/CliMain.cpp)
 target_link_libraries(sorter-cli PRIVATE sorter_cli_commands sorter_warnings)

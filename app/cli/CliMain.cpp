@@ -43,6 +43,8 @@ const Subcommand kCommands[] = {
     {"arm-calibrate",
      "where the arm stands and where its servos' zeros are: camera marker or touch-off",
      sorter::cli::runArmCalibrate},
+    {"records", "the records file: its lots, a lot's records, its CSV and its report",
+     sorter::cli::runRecords},
     {"eval-vision", "detection against ground truth over many synthetic scenes",
      sorter::cli::runEvalVision},
     {"eval-real", "detection against people's labels over a folder of real photos (truth.json)",

@@ -22,5 +22,8 @@ int runMove(const QStringList& args);
 int runPick(const QStringList& args);
 int runRunSim(const QStringList& args);
 int runArmCalibrate(const QStringList& args);
+int runRecords(const QStringList& args);
+// Where the application keeps its records unless told otherwise.
+QString defaultRecordsPath();
 
 } // namespace sorter::cli

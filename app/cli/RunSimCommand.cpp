@@ -8,7 +8,9 @@
 #include "calibration/ArmCalibrationRun.h"
 #include "cell/ArmCalibrationWorker.h"
 #include "cell/Cell.h"
+#include "cell/FruitRecords.h"
 #include "core/Angles.h"
+#include "records/RecordStore.h"
 
 #include <QCoreApplication>
 #include <QDateTime>
@@ -43,6 +45,7 @@ struct Run {
     double baseErrorMm = 0, baseErrorDeg = 0;
     CellFile cell = CellFile::defaults(ArmModel::paper());
     bool calibrate = false; // the arm calibrated with the camera first
+    QString recordsPath;    // every finished test written here (a lot of its own), if given
 };
 
 // What the run gave.
@@ -53,6 +56,8 @@ struct Outcome {
     QStringList cycleLines;                  // one per finished test
     QString failure;                         // the fault or e-stop that ended it early
     double wallS = 0;
+    qint64 recordsLot = 0; // the lot the records went into
+    int recordsWritten = 0;
 };
 
 // The steps of run-sim: the options into a run (or the exit code, said), the run on a Cell till
@@ -63,11 +68,13 @@ static QJsonObject reportJson(const Run& run, const Outcome& o);
 static QString reportText(const Run& run, const Outcome& o);
 
 int runRunSim(const QStringList& args) {
-    Command cmd(QStringLiteral("run-sim"),
-                QStringLiteral("sorter-cli run-sim --fruits N --seed S [--size WxH] [--fruit "
-                               "tomato|orange] [--attempts K] [--servo-error DEG] [--batch B] "
-                               "[--camera-height MM] [--cell FILE] [--grade-table FILE] [--json]"),
-                args);
+    Command cmd(
+        QStringLiteral("run-sim"),
+        QStringLiteral(
+            "sorter-cli run-sim --fruits N --seed S [--size WxH] [--fruit "
+            "tomato|orange] [--attempts K] [--servo-error DEG] [--batch B] "
+            "[--camera-height MM] [--cell FILE] [--grade-table FILE] [--records FILE] [--json]"),
+        args);
     addCameraOptions(cmd);
     cmd.addOption({QStringLiteral("fruits"), QStringLiteral("Fruit to sort (default 180)."),
                    QStringLiteral("N")});
@@ -106,6 +113,10 @@ int runRunSim(const QStringList& args) {
     cmd.addOption({QStringLiteral("calibrate"),
                    QStringLiteral("Calibrate the arm first: 'camera' (20 poses, the marker seen by "
                                   "the camera), applied before sorting.")});
+    cmd.addOption({QStringLiteral("records"),
+                   QStringLiteral("Write a record of every fruit into this SQLite file, in a lot "
+                                  "of the run's own (see sorter-cli records)."),
+                   QStringLiteral("FILE")});
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
@@ -202,6 +213,7 @@ std::optional<Run> runFromOptions(Command& cmd, int& code) {
     run.baseErrorMm = *baseMm;
     run.baseErrorDeg = *baseDeg;
     run.calibrate = cmd.isSet(QStringLiteral("calibrate"));
+    run.recordsPath = cmd.value(QStringLiteral("records"));
     return run;
 }
 
@@ -279,8 +291,35 @@ Outcome sortInCell(const Run& run, bool verbose) {
     Outcome o;
     QString& failure = o.failure;
     QStringList& cycleLines = o.cycleLines;
-    QObject::connect(&cell, &Cell::cycleFinished, qApp,
-                     [&](const CycleReport& r) { cycleLines << cycleLine(r, table); });
+    // The records, if asked for: opened before anything moves (no sorting without them), a lot
+    // named after the run, a record per finished test in its own transaction.
+    RecordStore records;
+    if (!run.recordsPath.isEmpty()) {
+        const Result<bool> opened = records.open(run.recordsPath);
+        const Result<qint64> lot =
+            opened
+                ? records.openLot(QStringLiteral("run-sim seed %1").arg(run.seed), {}, {},
+                                  QStringLiteral("simulation: %1 fruit").arg(run.config.totalFruit))
+                : Result<qint64>::failure(opened.error());
+        if (!lot) {
+            o.failure = QString::fromStdString(lot.error());
+            return o;
+        }
+        o.recordsLot = lot.value();
+    }
+    QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
+        cycleLines << cycleLine(r, table);
+        if (!records.isOpen())
+            return;
+        const Result<FruitRecord> written =
+            records.append(recordOf(r, table, QStringLiteral("run-sim")));
+        if (!written) {
+            failure = QString::fromStdString(written.error());
+            qApp->quit();
+            return;
+        }
+        ++o.recordsWritten;
+    });
     if (verbose)
         QObject::connect(&cell, &Cell::logMessage, qApp, [](LogLevel, const QString& text) {
             std::fprintf(stderr, "%s\n", qPrintable(text));
@@ -336,6 +375,8 @@ Outcome sortInCell(const Run& run, bool verbose) {
     QCoreApplication::exec();
     o.wallS = double(wall.nsecsElapsed()) / 1e9;
     o.stats = cell.statistics();
+    if (records.isOpen())
+        records.closeLot();
     o.servoErrorsDeg = cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{});
     return o;
 }
@@ -393,6 +434,11 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
                QJsonObject{{QStringLiteral("used"), t.grasped - stats.firstAttemptGrasps},
                            {QStringLiteral("correction_mm"),
                             std::round(stats.graspHeightCorrectionMm * 100) / 100}});
+    if (!run.recordsPath.isEmpty())
+        out.insert(QStringLiteral("records"),
+                   QJsonObject{{QStringLiteral("file"), run.recordsPath},
+                               {QStringLiteral("lot"), o.recordsLot},
+                               {QStringLiteral("written"), o.recordsWritten}});
     if (const auto& r = o.calibration; r && r->calibration) {
         QJsonArray offsets;
         for (double z : r->calibration->placement.zeroOffsetRad)

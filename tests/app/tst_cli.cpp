@@ -9,10 +9,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include <QDir>
+#include <QElapsedTimer>
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QSqlDatabase>
+#include <QSqlQuery>
 
 #include <QTemporaryDir>
 #include <QtTest>
@@ -36,10 +40,10 @@ struct Run {
     }
 };
 
-Run cli(const QStringList& args) {
+Run cli(const QStringList& args, int timeoutMs = 30000) {
     QProcess p;
     p.start(QStringLiteral(SORTER_CLI), args);
-    if (!p.waitForFinished(scaledMs(30000)))
+    if (!p.waitForFinished(scaledMs(timeoutMs)))
         qFatal("sorter-cli did not finish");
     Run r;
     r.exitCode = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
@@ -86,6 +90,8 @@ class TestCli : public QObject {
     void boardsCalibrationTablePoseAndLocate();
     void armCalibrateInSimulationReachesHeldOutTargets();
     void armCalibrateRefusesBadUsageAndWritesAFile();
+    void runSimRecordsAgreeWithItsCounts();
+    void recordsSurviveASortKilledMidRun();
 };
 
 void TestCli::fkPrintsTheTransform() {
@@ -670,6 +676,166 @@ void TestCli::evalVisionReportsTheContract() {
                  o.value("per_class").toObject().value("medium").toObject().value("tests").toInt() +
                  o.value("per_class").toObject().value("large").toObject().value("tests").toInt(),
              o.value("fruits").toInt());
+}
+
+// The fields of one CSV line as RFC 4180 writes them (quotes doubled inside quoted fields).
+static QStringList csvFields(const QString& line) {
+    QStringList out;
+    QString field;
+    bool quoted = false;
+    for (qsizetype i = 0; i < line.size(); ++i) {
+        const QChar c = line[i];
+        if (quoted) {
+            if (c == QLatin1Char('"') && i + 1 < line.size() && line[i + 1] == QLatin1Char('"')) {
+                field += c;
+                ++i;
+            } else if (c == QLatin1Char('"')) {
+                quoted = false;
+            } else {
+                field += c;
+            }
+        } else if (c == QLatin1Char('"')) {
+            quoted = true;
+        } else if (c == QLatin1Char(',')) {
+            out << field;
+            field.clear();
+        } else {
+            field += c;
+        }
+    }
+    out << field;
+    return out;
+}
+
+void TestCli::runSimRecordsAgreeWithItsCounts() {
+    // The issue's run with records on: the report of its lot agrees with run-sim's own counts,
+    // and the CSV export has a row per fruit that adds up to the same.
+    QTemporaryDir dir;
+    const QString db = dir.filePath("r.db"), csv = dir.filePath("lot.csv");
+    const Run sim = cli(
+        {"run-sim", "--fruits", "180", "--seed", "20200203", "--records", db, "--json"}, 240000);
+    QVERIFY2(sim.exitCode == 0, sim.err.constData());
+    const QJsonObject o = sim.json();
+    int tests = 0, grasped = 0, rightBin = 0;
+    const QJsonObject perClass = o.value("per_class").toObject();
+    for (auto it = perClass.begin(); it != perClass.end(); ++it) {
+        tests += it.value()[QStringLiteral("tests")].toInt();
+        grasped += it.value()[QStringLiteral("grasped")].toInt();
+        rightBin += it.value()[QStringLiteral("sorted")].toInt();
+    }
+    QCOMPARE(o.value("records").toObject().value("written").toInt(), tests);
+    const QString lot = QString::number(o.value("records").toObject().value("lot").toInteger());
+    const Run rep = cli({"records", "report", lot, "--db", db, "--json"});
+    QVERIFY2(rep.exitCode == 0, rep.out.constData());
+    const QJsonObject r = rep.json();
+    QCOMPARE(r.value("fruit").toInt(), tests);
+    QCOMPARE(r.value("per_outcome").toObject().value("sorted").toInt(), grasped);
+    int inBins = 0;
+    const QJsonObject perBin = r.value("per_bin").toObject();
+    for (auto it = perBin.begin(); it != perBin.end(); ++it)
+        inBins += it.value().toInt();
+    QCOMPARE(inBins, grasped);
+    // Fruit a minute over the simulated cycle times. A record keeps its last attempt's cycle
+    // time and run-sim counts every attempt, so with R retries among N tests the records' figure
+    // is higher by up to R / N (one retry's worth each), and never lower (0.1 % for run-sim's
+    // rounding to two decimals).
+    const double fpm = o.value("fruit_per_minute").toDouble();
+    const double retries = o.value("attempts").toDouble() - tests;
+    const double recorded = r.value("fruit_per_minute").toDouble();
+    QVERIFY2(recorded >= fpm * (1 - 1e-3) && recorded <= fpm * (1 + retries / tests + 1e-3),
+             qPrintable(
+                 QStringLiteral("%1 against %2, %3 retries").arg(recorded).arg(fpm).arg(retries)));
+    // The CSV: a header and a row per fruit; sorted into the bin it belonged in as run-sim counts.
+    const Run exp = cli({"records", "export", lot, "--csv", csv, "--db", db, "--json"});
+    QVERIFY2(exp.exitCode == 0, exp.out.constData());
+    QCOMPARE(exp.json().value("rows").toInt(), tests);
+    QFile f(csv);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QStringList lines =
+        QString::fromUtf8(f.readAll()).split(QStringLiteral("\r\n"), Qt::SkipEmptyParts);
+    QCOMPARE(lines.size(), tests + 1);
+    const QStringList header = csvFields(lines[0]);
+    const int outcome = int(header.indexOf(QStringLiteral("outcome")));
+    const int bin = int(header.indexOf(QStringLiteral("bin")));
+    const int trueBin = int(header.indexOf(QStringLiteral("true_bin")));
+    QVERIFY(outcome >= 0 && bin >= 0 && trueBin >= 0);
+    int csvSorted = 0, csvRight = 0;
+    for (qsizetype i = 1; i < lines.size(); ++i) {
+        const QStringList fields = csvFields(lines[i]);
+        QCOMPARE(fields.size(), header.size());
+        if (fields[outcome] == QLatin1String("sorted")) {
+            ++csvSorted;
+            csvRight += fields[bin] == fields[trueBin];
+        }
+    }
+    QCOMPARE(csvSorted, grasped);
+    QCOMPARE(csvRight, rightBin);
+    qInfo("%d fruit: %d sorted, %d into the bin they belonged in; report and CSV agree", tests,
+          grasped, rightBin);
+    // The lots listed; bad usage and a missing file.
+    QVERIFY(cli({"records", "lots", "--db", db, "--json"}).json().value("lots").toArray().size() >=
+            1);
+    QCOMPARE(cli({"records", "report", "--db", db}).exitCode, 2);
+    QCOMPARE(cli({"records", "export", lot, "--db", db}).exitCode, 2);
+    QCOMPARE(cli({"records", "report", "999", "--db", db}).exitCode, 1);
+    QCOMPARE(cli({"records", "lots", "--db", dir.filePath("none.db")}).exitCode, 1);
+}
+
+// A count and a check of a records file, through a connection of the test's own (the writer may
+// still be running: WAL lets a reader in).
+static std::pair<int, QString> countAndCheck(const QString& path) {
+    int count = -1;
+    QString check;
+    {
+        QSqlDatabase db =
+            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("peek"));
+        db.setDatabaseName(path);
+        if (db.open()) {
+            QSqlQuery q(db);
+            if (q.exec(QStringLiteral("SELECT COUNT(*) FROM records")) && q.next())
+                count = q.value(0).toInt();
+            if (q.exec(QStringLiteral("PRAGMA integrity_check")) && q.next())
+                check = q.value(0).toString();
+        }
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("peek"));
+    return {count, check};
+}
+
+void TestCli::recordsSurviveASortKilledMidRun() {
+    // A sort killed with SIGKILL (as a power cut would stop it) after some fruit: the file is
+    // whole, and holds every record that a reader had seen committed before the kill (more may
+    // have been committed between the look and the kill; none is lost).
+    QTemporaryDir dir;
+    const QString db = dir.filePath("killed.db");
+    QProcess p;
+    p.start(QStringLiteral(SORTER_CLI),
+            {"run-sim", "--fruits", "400", "--seed", "5", "--records", db, "--json"});
+    QVERIFY(p.waitForStarted());
+    int seen = 0;
+    QElapsedTimer t;
+    t.start();
+    while (seen < 15 && t.elapsed() < scaledMs(120000) && p.state() == QProcess::Running) {
+        QTest::qWait(20);
+        if (QFileInfo::exists(db))
+            seen = std::max(seen, countAndCheck(db).first);
+    }
+    QVERIFY2(p.state() == QProcess::Running, "run-sim ended before it could be killed");
+    QVERIFY2(seen >= 15, qPrintable(QString::number(seen)));
+    const int before = countAndCheck(db).first;
+    p.kill(); // SIGKILL: no handler, no flush
+    QVERIFY(p.waitForFinished(scaledMs(10000)));
+    QCOMPARE(p.exitStatus(), QProcess::CrashExit);
+    const auto [after, check] = countAndCheck(db);
+    qInfo("killed after %d records seen; %d in the file, integrity: %s", before, after,
+          qPrintable(check));
+    QCOMPARE(check, QStringLiteral("ok"));
+    QVERIFY(after >= before);
+    // And the file still opens for the report, its lot unclosed.
+    const Run rep = cli({"records", "report", "run-sim seed 5", "--db", db, "--json"});
+    QVERIFY2(rep.exitCode == 0, rep.out.constData());
+    QCOMPARE(rep.json().value("fruit").toInt(), after);
 }
 
 void TestCli::calibrateSamplePhotosAndWriteTheFile() {

@@ -1,0 +1,202 @@
+// sorter-cli records: the lots in a records file, a lot's records, its CSV and its report.
+#include "Commands.h"
+
+#include "CliSupport.h"
+#include "records/RecordStore.h"
+
+#include <QDir>
+#include <QJsonArray>
+#include <QJsonObject>
+#include <QStandardPaths>
+#include <QTextStream>
+
+namespace sorter::cli {
+
+namespace {
+
+QJsonObject lotJson(const LotInfo& l) {
+    return QJsonObject{
+        {QStringLiteral("id"), l.id},
+        {QStringLiteral("name"), l.name},
+        {QStringLiteral("grower"), l.grower},
+        {QStringLiteral("variety"), l.variety},
+        {QStringLiteral("note"), l.note},
+        {QStringLiteral("start"), l.startUtc.toString(Qt::ISODateWithMs)},
+        {QStringLiteral("end"),
+         l.open() ? QJsonValue() : QJsonValue(l.endUtc.toString(Qt::ISODateWithMs))}};
+}
+
+QJsonObject recordJson(const FruitRecord& r) {
+    QJsonObject o{{QStringLiteral("time"), r.timeUtc.toString(Qt::ISODateWithMs)},
+                  {QStringLiteral("cell"), r.cell},
+                  {QStringLiteral("sequence"), r.sequence},
+                  {QStringLiteral("table_mm"), QJsonArray{r.xMm, r.yMm}},
+                  {QStringLiteral("diameter_mm"), r.diameterMm},
+                  {QStringLiteral("flattening"), r.flattening},
+                  {QStringLiteral("grade"), r.grade},
+                  {QStringLiteral("grade_name"), r.gradeName},
+                  {QStringLiteral("bin"), r.bin},
+                  {QStringLiteral("outcome"), r.outcome},
+                  {QStringLiteral("reason"), r.reason},
+                  {QStringLiteral("attempts"), r.attempts},
+                  {QStringLiteral("cycle_s"), r.cycleS},
+                  {QStringLiteral("simulated"), r.simulated}};
+    if (r.trueDiameterMm)
+        o.insert(QStringLiteral("true_diameter_mm"), *r.trueDiameterMm);
+    if (r.trueBin)
+        o.insert(QStringLiteral("true_bin"), *r.trueBin);
+    return o;
+}
+
+template <class Map> QJsonObject countsJson(const Map& m) {
+    QJsonObject o;
+    for (const auto& [key, n] : m) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(key)>, int>)
+            o.insert(QString::number(key), n);
+        else
+            o.insert(key, n);
+    }
+    return o;
+}
+
+QJsonObject reportJson(const LotReport& r) {
+    QJsonArray histogram;
+    for (int n : r.histogram)
+        histogram.append(n);
+    return QJsonObject{
+        {QStringLiteral("lot"), lotJson(r.lot)},
+        {QStringLiteral("fruit"), r.fruit},
+        {QStringLiteral("per_outcome"), countsJson(r.perOutcome)},
+        {QStringLiteral("per_grade"), countsJson(r.perGrade)},
+        {QStringLiteral("per_bin"), countsJson(r.perBin)},
+        {QStringLiteral("miss_reasons"), countsJson(r.missReasons)},
+        {QStringLiteral("diameter_mm"), QJsonObject{{QStringLiteral("min"), r.diameterMin},
+                                                    {QStringLiteral("p10"), r.diameterP10},
+                                                    {QStringLiteral("median"), r.diameterP50},
+                                                    {QStringLiteral("p90"), r.diameterP90},
+                                                    {QStringLiteral("max"), r.diameterMax}}},
+        {QStringLiteral("histogram"), QJsonObject{{QStringLiteral("from_mm"), r.histogramFromMm},
+                                                  {QStringLiteral("step_mm"), 5},
+                                                  {QStringLiteral("counts"), histogram}}},
+        {QStringLiteral("first"), r.firstUtc.toString(Qt::ISODateWithMs)},
+        {QStringLiteral("last"), r.lastUtc.toString(Qt::ISODateWithMs)},
+        {QStringLiteral("fruit_per_minute"), r.fruitPerMinute}};
+}
+
+QString reportText(const LotReport& r) {
+    QString text;
+    QTextStream ts(&text);
+    ts << "lot " << r.lot.id << " " << r.lot.name;
+    if (!r.lot.grower.isEmpty())
+        ts << " (" << r.lot.grower << (r.lot.variety.isEmpty() ? "" : ", ") << r.lot.variety << ")";
+    ts << ": " << r.fruit << " fruit, " << r.firstUtc.toString(Qt::ISODate) << " to "
+       << r.lastUtc.toString(Qt::ISODate) << ", " << formatNumber(r.fruitPerMinute, 1)
+       << " fruit/min\n";
+    for (const auto& [outcome, n] : r.perOutcome)
+        ts << "  " << outcome << ": " << n << " ("
+           << formatNumber(100.0 * n / std::max(1, r.fruit), 1) << " %)\n";
+    for (const auto& [grade, n] : r.perGrade)
+        ts << "  grade " << grade << ": " << n << '\n';
+    for (const auto& [bin, n] : r.perBin)
+        ts << "  bin " << bin << ": " << n << " sorted\n";
+    for (const auto& [why, n] : r.missReasons)
+        ts << "  not sorted, " << why << ": " << n << '\n';
+    ts << "  diameter: " << formatNumber(r.diameterMin, 1) << " - "
+       << formatNumber(r.diameterMax, 1) << " mm, median " << formatNumber(r.diameterP50, 1)
+       << " mm (10 - 90 %: " << formatNumber(r.diameterP10, 1) << " - "
+       << formatNumber(r.diameterP90, 1) << ")\n";
+    return text;
+}
+
+} // namespace
+
+QString defaultRecordsPath() {
+    return QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
+           QStringLiteral("/Sorter/Sorter/records.db");
+}
+
+int runRecords(const QStringList& args) {
+    Command cmd(QStringLiteral("records"),
+                QStringLiteral("sorter-cli records lots|show LOT|export LOT --csv FILE|report LOT "
+                               "[--db FILE] [--json]"),
+                args);
+    cmd.addOption({QStringLiteral("db"),
+                   QStringLiteral("The records file (default: the application's, %1).")
+                       .arg(defaultRecordsPath()),
+                   QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("csv"), QStringLiteral("With export: the CSV file to write."),
+                   QStringLiteral("FILE")});
+    if (!cmd.parse(1, 2))
+        return cmd.helpRequested() ? kExitOk : kExitUsage;
+    const QString what = cmd.positional()[0];
+    const bool needsLot = what != QLatin1String("lots");
+    if (what != QLatin1String("lots") && what != QLatin1String("show") &&
+        what != QLatin1String("export") && what != QLatin1String("report"))
+        return cmd.usageError(
+            QStringLiteral("records takes lots, show LOT, export LOT or report LOT"));
+    if (needsLot != (cmd.positional().size() == 2))
+        return cmd.usageError(needsLot ? QStringLiteral("%1 needs a lot (its id or name)").arg(what)
+                                       : QStringLiteral("lots takes no lot"));
+    if (what == QLatin1String("export") && !cmd.isSet(QStringLiteral("csv")))
+        return cmd.usageError(QStringLiteral("export needs --csv FILE"));
+    const QString path =
+        cmd.isSet(QStringLiteral("db")) ? cmd.value(QStringLiteral("db")) : defaultRecordsPath();
+    if (!QFileInfo::exists(path))
+        return cmd.failure(QStringLiteral("no records file at %1 (sort with records on, or give "
+                                          "--db FILE)")
+                               .arg(path));
+    RecordStore store;
+    if (const auto opened = store.open(path); !opened)
+        return cmd.failure(QString::fromStdString(opened.error()));
+    if (what == QLatin1String("lots")) {
+        const auto lots = store.lots();
+        if (!lots)
+            return cmd.failure(QString::fromStdString(lots.error()));
+        QJsonArray a;
+        QString text;
+        for (const LotInfo& l : lots.value()) {
+            a.append(lotJson(l));
+            text += QStringLiteral("%1  %2  %3 - %4  %5 %6\n")
+                        .arg(l.id)
+                        .arg(l.name, l.startUtc.toString(Qt::ISODate),
+                             l.open() ? QStringLiteral("open") : l.endUtc.toString(Qt::ISODate),
+                             l.grower, l.variety);
+        }
+        return cmd.success(QJsonObject{{QStringLiteral("lots"), a}}, text);
+    }
+    const auto lot = store.findLot(cmd.positional()[1]);
+    if (!lot)
+        return cmd.failure(QString::fromStdString(lot.error()));
+    if (what == QLatin1String("report")) {
+        const auto rep = store.report(lot->id);
+        if (!rep)
+            return cmd.failure(QString::fromStdString(rep.error()));
+        return cmd.success(reportJson(rep.value()), reportText(rep.value()));
+    }
+    const auto records = store.records(lot->id);
+    if (!records)
+        return cmd.failure(QString::fromStdString(records.error()));
+    if (what == QLatin1String("export")) {
+        const QString csv = cmd.value(QStringLiteral("csv"));
+        const auto written = exportCsv(records.value(), csv);
+        if (!written)
+            return cmd.failure(QString::fromStdString(written.error()));
+        return cmd.success(QJsonObject{{QStringLiteral("lot"), lotJson(lot.value())},
+                                       {QStringLiteral("rows"), written.value()},
+                                       {QStringLiteral("csv"), csv}},
+                           QStringLiteral("%1 records of lot %2 written to %3\n")
+                               .arg(written.value())
+                               .arg(lot->name, csv));
+    }
+    QJsonArray rows;
+    QString text = csvHeader() + QLatin1Char('\n');
+    for (const FruitRecord& r : records.value()) {
+        rows.append(recordJson(r));
+        text += csvRow(r) + QLatin1Char('\n');
+    }
+    return cmd.success(QJsonObject{{QStringLiteral("lot"), lotJson(lot.value())},
+                                   {QStringLiteral("records"), rows}},
+                       text);
+}
+
+} // namespace sorter::cli
