@@ -4,6 +4,11 @@
 #include "CaptureGuide.h"
 #include "SimulatedBoardCamera.h"
 
+#include "io/CalibrationFile.h"
+
+#include <QDir>
+#include <QFileInfo>
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -135,6 +140,20 @@ void CalibrationWorker::findTable(const TableJob& job) {
             out.error = QString::fromStdString(pose.error());
     }
     emit tableFound(out);
+}
+
+void CalibrationWorker::save(const CalibrationRecord& record, const QString& path) {
+    QDir().mkpath(QFileInfo(path).absolutePath()); // the app's data folder on a first save
+    if (const std::string e = saveCalibration(record, path.toStdString()); !e.empty()) {
+        emit saved(path, tr("Not saved: %1").arg(QString::fromStdString(e)));
+        return;
+    }
+    const Result<CalibrationRecord> back = loadCalibration(path.toStdString());
+    emit saved(
+        path,
+        back
+            ? QString()
+            : tr("Saved, but it does not read back: %1").arg(QString::fromStdString(back.error())));
 }
 
 } // namespace sorter

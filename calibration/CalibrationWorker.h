@@ -85,11 +85,19 @@ class CalibrationWorker : public QObject {
     void calibrate(const sorter::CalibrationJob& job);
     void findTable(const sorter::TableJob& job);
 
+  public:
+    // In the worker's thread: writes `record` to `path` atomically (its folder made on a first
+    // save) and reads it back; answered by saved().
+    void save(const CalibrationRecord& record, const QString& path);
+
   signals:
     void frameReady(const sorter::BoardFrame& frame);
     void progress(int round, int maxRounds);
     void calibrated(const sorter::CalibrationOutcome& outcome);
     void tableFound(const sorter::TableOutcome& outcome);
+    // The file was written and reads back (error empty), or why not (nothing written then, or
+    // the file as it was left, which does not read back).
+    void saved(const QString& path, const QString& error);
 
   private:
     BoardFrame read(const BoardSpec& board);

@@ -13,9 +13,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDateTime>
-#include <QDir>
 #include <QDoubleSpinBox>
-#include <QFileInfo>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -638,39 +636,54 @@ SavePage::SavePage(CalibrationSession& session, const QString& defaultPath, QWid
     status_->setWordWrap(true);
     sl->addRow(tr("File"), path_);
     sl->addRow(status_);
+    connect(s_.worker, &CalibrationWorker::saved, this, &SavePage::onSaved);
 }
 
 void SavePage::initializePage() {
+    written_.clear(); // back here: the result may have changed
     status_->setText(tr("Finish saves the calibration%1.")
                          .arg(s_.tablePose ? tr(" with the table pose") : QString()));
 }
 
 bool SavePage::validatePage() {
+    const QString path = path_->text().trimmed();
+    if (!written_.isEmpty() && written_ == path)
+        return true;
     if (!s_.result) {
         status_->setText(tr("Nothing to save: calibrate first."));
         return false;
     }
+    if (saving_)
+        return false;
     CalibrationRecord rec = toRecord(
         *s_.result, s_.board, QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString());
     if (s_.tablePose) {
         rec.hasTablePose = true;
         rec.T_cam_table = s_.tablePose->T_cam_table;
     }
-    const QString path = path_->text().trimmed();
-    QDir().mkpath(QFileInfo(path).absolutePath()); // the app's data folder on a first save
-    if (const std::string e = saveCalibration(rec, path.toStdString()); !e.empty()) {
-        status_->setText(tr("Not saved: %1").arg(QString::fromStdString(e)));
-        return false;
+    saving_ = true;
+    path_->setEnabled(false);
+    status_->setText(tr("Saving to %1...").arg(path));
+    QMetaObject::invokeMethod(
+        s_.worker, [w = s_.worker, rec, path] { w->save(rec, path); }, Qt::QueuedConnection);
+    return false;
+}
+
+void SavePage::onSaved(const QString& path, const QString& error) {
+    if (!saving_)
+        return;
+    saving_ = false;
+    path_->setEnabled(true);
+    if (!error.isEmpty()) {
+        status_->setText(error);
+        return;
     }
-    const Result<CalibrationRecord> back = loadCalibration(path.toStdString());
-    if (!back) {
-        status_->setText(
-            tr("Saved, but it does not read back: %1").arg(QString::fromStdString(back.error())));
-        return false;
-    }
+    written_ = path;
     s_.saved = path;
+    status_->setText(tr("Saved to %1.").arg(path));
     emit saved(path);
-    return true;
+    if (wizard())
+        wizard()->accept(); // validates this page again: now saved
 }
 
 } // namespace sorter::ui

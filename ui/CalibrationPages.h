@@ -142,16 +142,21 @@ class SavePage : public QWizardPage {
   public:
     SavePage(CalibrationSession& session, const QString& defaultPath, QWidget* parent = nullptr);
     void initializePage() override;
-    // Finish: writes the calibration atomically and reads it back; false, saying why, if not.
+    // Finish: the worker writes the calibration atomically and reads it back; the page stays
+    // (saying so) until it has, then finishes the wizard, or says why not.
     bool validatePage() override;
 
   signals:
     void saved(const QString& path);
 
   private:
+    void onSaved(const QString& path, const QString& error);
+
     CalibrationSession& s_;
     QLineEdit* path_ = nullptr;
     QLabel* status_ = nullptr;
+    bool saving_ = false;
+    QString written_; // the file saved and read back, with the result as it is now
 };
 
 } // namespace sorter::ui

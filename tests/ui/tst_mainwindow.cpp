@@ -106,6 +106,11 @@ Result<CalibrationRecord> finishWizard(const Rig& rig, ui::CalibrationWizard* wi
                                        const QString& path) {
     rig.find<QLineEdit>(QStringLiteral("savePath"))->setText(path);
     wiz->button(QWizard::FinishButton)->click();
+    // The worker writes and reads back in its thread; the page says when it has.
+    QPointer<QLabel> status = rig.find<QLabel>(QStringLiteral("saveStatus"));
+    (void)QTest::qWaitFor(
+        [&] { return !status || !status->text().startsWith(QStringLiteral("Saving")); },
+        scaledMs(5000));
     return loadCalibration(path.toStdString());
 }
 
@@ -447,8 +452,15 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("calib.yaml"));
+    // A folder where the file should be: refused with the reason, and the wizard stays.
+    QVERIFY(!finishWizard(rig, wiz, dir.path()).ok());
+    QVERIFY(wiz->isVisible());
+    QVERIFY(wiz->savedPath().isEmpty());
+    QVERIFY2(rig.find<QLabel>(QStringLiteral("saveStatus"))->text().startsWith("Not saved"),
+             qPrintable(rig.find<QLabel>(QStringLiteral("saveStatus"))->text()));
     const Result<CalibrationRecord> back = finishWizard(rig, wiz, path);
     QCOMPARE(wiz->savedPath(), path);
+    QVERIFY(!wiz->isVisible()); // saved and read back: Finish closed it
     QVERIFY2(back.ok(), back.error().c_str());
     QVERIFY(back->hasTablePose);
     QCOMPARE(back->imageWidth, truth.imageWidth);
