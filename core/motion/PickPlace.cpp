@@ -105,7 +105,7 @@ Result<ServoPulses> waitingPulses(const ServoMap& map, const PickPlaceConfig& pi
     return anglesToPulses(map, wait);
 }
 
-Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
+Result<PickPlan> planPickAndPlace(const ArmModel& armModel, const ServoMap& map,
                                   const PickPlaceConfig& c, const Eigen::Vector3d& fruitMm, int bin,
                                   const ServoAngles& current) {
     if (bin < 0 || bin >= int(c.binsMm.size()))
@@ -113,6 +113,9 @@ Result<PickPlan> planPickAndPlace(const ArmModel& arm, const ServoMap& map,
                                          std::to_string(bin));
     if (const std::string bad = map.validate(); !bad.empty())
         return Result<PickPlan>::failure(bad);
+    // Every pose is solved within what the servos take, so that a servo whose calibrated zero
+    // has moved its pulse limits inward makes the plan choose another pitch, not fail.
+    const ArmModel arm = withinServoLimits(armModel, map);
     PickPlan plan;
 
     // The grasp pitch: the steepest in the arm's range (from -90 deg, straight down) at which the

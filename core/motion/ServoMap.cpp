@@ -3,6 +3,7 @@
 
 #include "core/Angles.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -44,6 +45,21 @@ std::string ServoMap::validate() const {
             return e.str();
     }
     return {};
+}
+
+ArmModel withinServoLimits(const ArmModel& arm, const ServoMap& map) {
+    ArmModel out = arm;
+    for (int i = 0; i < kArmJoints; ++i) {
+        const ServoChannel& s = map.servos[std::size_t(i)];
+        if (s.usPerDeg == 0)
+            continue; // refused by the map's own validation
+        const double a = (s.minPulseUs - s.pulseAtZeroUs) / s.usPerDeg;
+        const double b = (s.maxPulseUs - s.pulseAtZeroUs) / s.usPerDeg;
+        JointLimit& l = out.limits[std::size_t(i)];
+        l.minRad = std::max({l.minRad, degToRad(s.minAngleDeg), degToRad(std::min(a, b))});
+        l.maxRad = std::min({l.maxRad, degToRad(s.maxAngleDeg), degToRad(std::max(a, b))});
+    }
+    return out;
 }
 
 Result<ServoPulses> anglesToPulses(const ServoMap& map, const ServoAngles& a) {

@@ -40,6 +40,12 @@ struct ServoMap {
     std::string validate() const; // empty when usable
 };
 
+// The arm with each joint's limits narrowed to what its servo takes: its angle limits and the
+// angles its pulse limits give (a calibrated zero moves these). Plans solved on it never ask a
+// servo for a pulse it refuses. A joint whose servo takes no angle within the arm's limits gets
+// an empty range (min above max), which the inverse kinematics reports as a joint limit.
+ArmModel withinServoLimits(const ArmModel& arm, const ServoMap& map);
+
 // Refused (with the servo and the reason) when an angle is outside its servo's angle or pulse
 // limits.
 Result<ServoPulses> anglesToPulses(const ServoMap& map, const ServoAngles& angles);

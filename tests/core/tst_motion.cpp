@@ -19,6 +19,7 @@ class TestMotion : public QObject {
     void straightLineStaysOnTheLine();
     void pickAndPlaceCycleStaysWithinLimits();
     void unreachableFruitIsRefusedWithTheStep();
+    void plansKeepToServoLimitsACalibratedZeroNarrowed();
 };
 
 void TestMotion::pulsesRoundTripExactly() {
@@ -155,6 +156,37 @@ void TestMotion::unreachableFruitIsRefusedWithTheStep() {
     plan = planPickAndPlace(arm, map, config, Eigen::Vector3d(140, 30, 28), 5, start);
     QVERIFY(!plan.ok());
     QVERIFY2(plan.error().find("bin") != std::string::npos, plan.error().c_str());
+}
+
+void TestMotion::plansKeepToServoLimitsACalibratedZeroNarrowed() {
+    // A wrist whose calibrated zero moved 3 deg (33 us): straight down (-90 deg) now needs 467 us,
+    // below the servo's 500 us. The plan must take a pitch the servo reaches, for the grasp and
+    // the bin alike, and never ask for a refused pulse.
+    const ArmModel arm = ArmModel::paper();
+    ServoMap map = ServoMap::defaults(arm);
+    ServoChannel& wrist = map.servos[3];
+    wrist.pulseAtZeroUs -= 3 * wrist.usPerDeg;
+    const double wristMinDeg = (wrist.minPulseUs - wrist.pulseAtZeroUs) / wrist.usPerDeg;
+    QVERIFY(std::abs(wristMinDeg - -87) < 1e-9);
+    const ArmModel within = withinServoLimits(arm, map);
+    QVERIFY(std::abs(radToDeg(within.limits[3].minRad) - wristMinDeg) < 1e-9);
+    QCOMPARE(within.limits[3].maxRad, arm.limits[3].maxRad); // 93 deg is beyond the arm's 90
+    for (int j : {0, 1, 2})
+        QCOMPARE(within.limits[std::size_t(j)].minRad, arm.limits[std::size_t(j)].minRad);
+    const PickPlaceConfig config;
+    const ServoAngles start{config.waitPose, config.gripperOpenDeg};
+    for (const Eigen::Vector3d& fruit :
+         {Eigen::Vector3d(140, 30, 28), Eigen::Vector3d(180, -60, 25)})
+        for (int bin = 0; bin < 3; ++bin) {
+            const auto plan = planPickAndPlace(arm, map, config, fruit, bin, start);
+            QVERIFY2(plan.ok(), plan.error().c_str());
+            for (const MotionStep& s : plan->steps)
+                for (const ServoAngles& a : s.waypoints)
+                    QVERIFY(a.jointsRad[3] >= degToRad(wristMinDeg) - 1e-9);
+            const Eigen::Vector3d drop =
+                forwardKinematics(arm, plan->steps[5].waypoints.back().jointsRad).translation();
+            QVERIFY((drop - config.binsMm[std::size_t(bin)]).norm() < 1e-6);
+        }
 }
 
 QTEST_GUILESS_MAIN(TestMotion)
