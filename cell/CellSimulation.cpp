@@ -172,6 +172,12 @@ bool CellSimulation::refill() {
     pendingClasses_.insert(pendingClasses_.begin(), batch.begin(), batch.end()); // no room yet
     if (placed > 0)
         log(LogLevel::Info, QStringLiteral("%1 fruit dropped on the table").arg(placed));
+    else if (scene_.fruits.empty())
+        log(LogLevel::Warning,
+            QStringLiteral("simulation: the run's next %1 fruit find no room on the table: "
+                           "nowhere on it can the arm grasp steeply and reach a bin (check the "
+                           "cell file's servo limits, bins and base)")
+                .arg(pendingClasses_.size()));
     return placed > 0;
 }
 
@@ -200,7 +206,7 @@ bool CellSimulation::clearLeftovers(TargetPicker& picker) {
 }
 
 bool CellSimulation::runOver() const {
-    return config_.totalFruit > 0;
+    return config_.totalFruit > 0 && classesPlanned_ && pendingClasses_.empty();
 }
 
 std::optional<CellSnapshot> CellSimulation::snapshot() const {
