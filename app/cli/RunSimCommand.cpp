@@ -272,7 +272,7 @@ void startArmCalibration(Cell& cell, Outcome& o) {
     QMetaObject::invokeMethod(worker, &ArmCalibrationWorker::run, Qt::QueuedConnection);
 }
 
-Outcome sortInCell(const Run& run, bool verbose) {
+CellSetup setupOf(const Run& run) {
     CellSetup setup;
     setup.config = run.config;
     setup.camera = run.camera;
@@ -285,36 +285,91 @@ Outcome sortInCell(const Run& run, bool verbose) {
     setup.timeScale = 1000; // simulated time: the board's clock runs 1000 x
     setup.autoEnable = true;
     setup.autoStart = !run.calibrate; // else: once the calibration is applied
-    Cell cell(setup);
-    const GradeTable& table = run.config.detector.grading.table;
+    return setup;
+}
 
-    Outcome o;
-    QString& failure = o.failure;
-    QStringList& cycleLines = o.cycleLines;
-    // The records, if asked for: opened before anything moves (no sorting without them), a lot
-    // named after the run, a record per finished test in its own transaction.
-    RecordStore records;
-    if (!run.recordsPath.isEmpty()) {
-        const Result<bool> opened = records.open(run.recordsPath);
-        const Result<qint64> lot =
-            opened
-                ? records.openLot(QStringLiteral("run-sim seed %1").arg(run.seed), {}, {},
-                                  QStringLiteral("simulation: %1 fruit").arg(run.config.totalFruit))
-                : Result<qint64>::failure(opened.error());
-        if (!lot) {
-            o.failure = QString::fromStdString(lot.error());
-            return o;
-        }
-        o.recordsLot = lot.value();
+// The records, if asked for: opened before anything moves (no sorting without them), in a lot
+// named after the run. False, with the failure in `o`, when they cannot be kept.
+bool openRecords(const Run& run, RecordStore& records, Outcome& o) {
+    if (run.recordsPath.isEmpty())
+        return true;
+    const Result<bool> opened = records.open(run.recordsPath);
+    const Result<qint64> lot =
+        opened ? records.openLot(QStringLiteral("run-sim seed %1").arg(run.seed), {}, {},
+                                 QStringLiteral("simulation: %1 fruit").arg(run.config.totalFruit))
+               : Result<qint64>::failure(opened.error());
+    if (!lot) {
+        o.failure = QString::fromStdString(lot.error());
+        return false;
     }
+    o.recordsLot = lot.value();
+    return true;
+}
+
+// With --calibrate: enabled -> the camera-based calibration -> applied (a new controller on the
+// new servo map) -> enabled again -> sorting. Without: the cell starts sorting by itself.
+class Phases {
+  public:
+    Phases(Cell& cell, const Run& run, Outcome& o)
+        : cell_(cell), o_(o), phase_(run.calibrate ? Phase::Calibrate : Phase::Sort) {
+        QObject::connect(&cell, &Cell::cellApplied, qApp, [this](const CellFile&) {
+            cellTaken_ = true; // the new controller connects, then is enabled
+        });
+        QObject::connect(&cell, &Cell::cellRefused, qApp, [this](const QString& why) {
+            o_.failure = why;
+            qApp->quit();
+        });
+        QObject::connect(&cell, &Cell::servoStateChanged, qApp,
+                         [this](ServoState s, const QString& message) { onServo(s, message); });
+    }
+
+  private:
+    enum class Phase { Calibrate, Apply, Sort };
+    void onServo(ServoState s, const QString& message) {
+        if (s == ServoState::Faulted) {
+            o_.failure = message;
+            qApp->quit();
+            return;
+        }
+        if (phase_ == Phase::Apply && cellTaken_ && s == ServoState::Connected) {
+            cell_.enableController();
+            return;
+        }
+        if (s != ServoState::Enabled || phase_ == Phase::Sort)
+            return;
+        if (phase_ == Phase::Apply) {
+            if (!cellTaken_)
+                return;
+            phase_ = Phase::Sort;
+            cell_.start();
+            return;
+        }
+        phase_ = Phase::Apply;
+        startArmCalibration(cell_, o_);
+    }
+
+    Cell& cell_;
+    Outcome& o_;
+    Phase phase_;
+    bool cellTaken_ = false;
+};
+
+Outcome sortInCell(const Run& run, bool verbose) {
+    Cell cell(setupOf(run));
+    const GradeTable& table = run.config.detector.grading.table;
+    Outcome o;
+    RecordStore records;
+    if (!openRecords(run, records, o))
+        return o;
+    // A record per finished test, each in its own transaction.
     QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
-        cycleLines << cycleLine(r, table);
+        o.cycleLines << cycleLine(r, table);
         if (!records.isOpen())
             return;
         const Result<FruitRecord> written =
             records.append(recordOf(r, table, QStringLiteral("run-sim")));
         if (!written) {
-            failure = QString::fromStdString(written.error());
+            o.failure = QString::fromStdString(written.error());
             qApp->quit();
             return;
         }
@@ -329,46 +384,11 @@ Outcome sortInCell(const Run& run, bool verbose) {
                          if (s == LoopState::Idle && !message.isEmpty())
                              qApp->quit();
                          if (s == LoopState::Faulted || s == LoopState::EStopped) {
-                             failure = message;
+                             o.failure = message;
                              qApp->quit();
                          }
                      });
-    // With --calibrate: enabled -> the camera-based calibration -> applied (a new controller on
-    // the new servo map) -> enabled again -> sorting.
-    enum class Phase {
-        Calibrate,
-        Apply,
-        Sort
-    } phase = run.calibrate ? Phase::Calibrate : Phase::Sort;
-    bool cellTaken = false; // the new controller connects, then is enabled
-    QObject::connect(&cell, &Cell::cellApplied, qApp, [&](const CellFile&) { cellTaken = true; });
-    QObject::connect(&cell, &Cell::cellRefused, qApp, [&](const QString& why) {
-        failure = why;
-        qApp->quit();
-    });
-    QObject::connect(&cell, &Cell::servoStateChanged, qApp,
-                     [&](ServoState s, const QString& message) {
-                         if (s == ServoState::Faulted) {
-                             failure = message;
-                             qApp->quit();
-                             return;
-                         }
-                         if (phase == Phase::Apply && cellTaken && s == ServoState::Connected) {
-                             cell.enableController();
-                             return;
-                         }
-                         if (s != ServoState::Enabled || phase == Phase::Sort)
-                             return;
-                         if (phase == Phase::Apply) {
-                             if (!cellTaken)
-                                 return;
-                             phase = Phase::Sort;
-                             cell.start();
-                             return;
-                         }
-                         phase = Phase::Apply;
-                         startArmCalibration(cell, o);
-                     });
+    const Phases phases(cell, run, o);
     QElapsedTimer wall;
     wall.start();
     cell.begin();
@@ -376,7 +396,9 @@ Outcome sortInCell(const Run& run, bool verbose) {
     o.wallS = double(wall.nsecsElapsed()) / 1e9;
     o.stats = cell.statistics();
     if (records.isOpen())
-        records.closeLot();
+        if (const Result<bool> closed = records.closeLot(); !closed && o.failure.isEmpty())
+            o.failure = QStringLiteral("the records are kept, but the lot stays open: %1")
+                            .arg(QString::fromStdString(closed.error()));
     o.servoErrorsDeg = cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{});
     return o;
 }
