@@ -281,6 +281,65 @@ int runMove(const QStringList& args) {
                                 .arg(pulsesText(r.readback)));
 }
 
+namespace {
+
+const QStringList& pickGrades() {
+    static const QStringList grades{QStringLiteral("small"), QStringLiteral("medium"),
+                                    QStringLiteral("large")};
+    return grades;
+}
+
+struct PickTarget {
+    Eigen::Vector3d fruitMm;
+    int bin = 0; // the class's bin, in the cell file's order
+};
+
+// --at X Y Z and --grade; none (after a usage message) when they are wrong.
+std::optional<PickTarget> pickTargetFromOptions(Command& cmd) {
+    if (!cmd.isSet(QStringLiteral("at"))) {
+        cmd.usageError(QStringLiteral("--at X Y Z is required"));
+        return std::nullopt;
+    }
+    if (!cmd.isSet(QStringLiteral("port"))) {
+        cmd.usageError(QStringLiteral("--port DEV is required"));
+        return std::nullopt;
+    }
+    PickTarget t;
+    for (int i = 0; i < 3; ++i) {
+        const auto v = cmd.number(cmd.positional()[i], QString(QLatin1Char("XYZ"[i])));
+        if (!v)
+            return std::nullopt;
+        t.fruitMm[i] = *v;
+    }
+    t.bin = int(pickGrades().indexOf(cmd.value(QStringLiteral("grade"))));
+    if (t.bin < 0) {
+        cmd.usageError(QStringLiteral("--grade must be small, medium or large"));
+        return std::nullopt;
+    }
+    return t;
+}
+
+QJsonObject stepJson(const MotionStep& step, const MoveResult& r) {
+    return QJsonObject{{QStringLiteral("name"), QString::fromStdString(step.name)},
+                       {QStringLiteral("waypoints"), int(step.pulses.size())},
+                       {QStringLiteral("duration_ms"), r.plannedMs},
+                       {QStringLiteral("elapsed_ms"), std::round(r.elapsedMs * 10) / 10},
+                       {QStringLiteral("pulses_us"), toJson(step.pulses.back())},
+                       {QStringLiteral("readback_us"), toJson(r.readback)},
+                       {QStringLiteral("ok"), r.ok}};
+}
+
+QString stepLine(const MotionStep& step, const MoveResult& r) {
+    return QStringLiteral("  %1 %2 ms (planned %3 ms, %4 waypoint%5)\n")
+        .arg(QString::fromStdString(step.name), -16)
+        .arg(r.elapsedMs, 7, 'f', 1)
+        .arg(r.plannedMs)
+        .arg(step.pulses.size())
+        .arg(step.pulses.size() == 1 ? QString() : QStringLiteral("s"));
+}
+
+} // namespace
+
 int runPick(const QStringList& args) {
     Command cmd(QStringLiteral("pick"),
                 QStringLiteral("sorter-cli pick --port DEV [--board ssc32|lsc] --at X Y Z --grade "
@@ -296,23 +355,12 @@ int runPick(const QStringList& args) {
                    QStringLiteral("GRADE")});
     if (!cmd.parse(3, 3))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
-    if (!cmd.isSet(QStringLiteral("at")))
-        return cmd.usageError(QStringLiteral("--at X Y Z is required"));
-    if (!cmd.isSet(QStringLiteral("port")))
-        return cmd.usageError(QStringLiteral("--port DEV is required"));
-    Eigen::Vector3d fruit;
-    for (int i = 0; i < 3; ++i) {
-        const auto v = cmd.number(cmd.positional()[i], QString(QLatin1Char("XYZ"[i])));
-        if (!v)
-            return kExitUsage;
-        fruit[i] = *v;
-    }
-    const QStringList grades{QStringLiteral("small"), QStringLiteral("medium"),
-                             QStringLiteral("large")};
-    // The three classes' bins, in the cell file's order.
-    const int bin = int(grades.indexOf(cmd.value(QStringLiteral("grade"))));
-    if (bin < 0)
-        return cmd.usageError(QStringLiteral("--grade must be small, medium or large"));
+    const std::optional<PickTarget> target = pickTargetFromOptions(cmd);
+    if (!target)
+        return kExitUsage;
+    const Eigen::Vector3d& fruit = target->fruitMm;
+    const int bin = target->bin;
+    const QStringList& grades = pickGrades();
     int code = kExitOk;
     const auto models = armAndCellFromOptions(cmd, code);
     if (!models)
@@ -343,19 +391,8 @@ int runPick(const QStringList& args) {
     for (const MotionStep& step : plan->steps) {
         const MoveResult r = session.move(segmentsOf(step));
         measured += r.elapsedMs;
-        steps.append(QJsonObject{{QStringLiteral("name"), QString::fromStdString(step.name)},
-                                 {QStringLiteral("waypoints"), int(step.pulses.size())},
-                                 {QStringLiteral("duration_ms"), r.plannedMs},
-                                 {QStringLiteral("elapsed_ms"), std::round(r.elapsedMs * 10) / 10},
-                                 {QStringLiteral("pulses_us"), toJson(step.pulses.back())},
-                                 {QStringLiteral("readback_us"), toJson(r.readback)},
-                                 {QStringLiteral("ok"), r.ok}});
-        text += QStringLiteral("  %1 %2 ms (planned %3 ms, %4 waypoint%5)\n")
-                    .arg(QString::fromStdString(step.name), -16)
-                    .arg(r.elapsedMs, 7, 'f', 1)
-                    .arg(r.plannedMs)
-                    .arg(step.pulses.size())
-                    .arg(step.pulses.size() == 1 ? QString() : QStringLiteral("s"));
+        steps.append(stepJson(step, r));
+        text += stepLine(step, r);
         if (!r.ok)
             return cmd.failure(
                 QStringLiteral("%1: %2").arg(QString::fromStdString(step.name), r.error),
