@@ -1,8 +1,11 @@
-# sorter_records: every fruit on file, in SQLite through Qt SQL (lots, reports, CSV).
-find_package(Qt6 REQUIRED COMPONENTS Sql)
+# sorter_records: every fruit on file, in SQLite through Qt SQL (lots, reports, CSV), the thread
+# that keeps them for the cell, and the lot's printable report (Qt Gui's paged painting for PDF).
+find_package(Qt6 REQUIRED COMPONENTS Sql Gui)
 add_library(sorter_records STATIC
   FruitRecord.h
   RecordStore.h RecordStore.cpp
+  RecordKeeper.h RecordKeeper.cpp
+  LotReportDocument.h LotReportDocument.cpp
 )
 target_include_directories(sorter_records PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_records PUBLIC sorter_core Qt6::Core Qt6::Sql PRIVATE sorter_warnings)
+target_link_libraries(sorter_records PUBLIC sorter_core Qt6::Core Qt6::Sql Qt6::Gui PRIVATE sorter_warnings)

@@ -9,6 +9,7 @@
 #include <QSqlDatabase>
 #include <QSqlError>
 #include <QSqlQuery>
+#include <QStandardPaths>
 #include <QUuid>
 #include <QVariant>
 
@@ -334,12 +335,13 @@ Result<LotInfo> RecordStore::findLot(const QString& idOrName) const {
     return Result<LotInfo>::success(lotFrom(q));
 }
 
-Result<std::vector<FruitRecord>> RecordStore::records(qint64 lotId) const {
+Result<std::vector<FruitRecord>> RecordStore::records(qint64 lotId, int newest) const {
     QSqlQuery q(QSqlDatabase::database(connection_, false));
     q.prepare(QStringLiteral(
-        "SELECT lot_id, time_utc, cell, sequence, x_mm, y_mm, diameter_mm, flattening, grade, "
-        "grade_name, bin, outcome, reason, attempts, cycle_s, simulated, true_diameter_mm, "
-        "true_bin FROM records WHERE lot_id = ? ORDER BY id"));
+                  "SELECT lot_id, time_utc, cell, sequence, x_mm, y_mm, diameter_mm, flattening, "
+                  "grade, grade_name, bin, outcome, reason, attempts, cycle_s, simulated, "
+                  "true_diameter_mm, true_bin FROM records WHERE lot_id = ? ORDER BY id%1")
+                  .arg(newest > 0 ? QStringLiteral(" DESC LIMIT %1").arg(newest) : QString()));
     q.addBindValue(lotId);
     if (!q.exec())
         return fail<std::vector<FruitRecord>>(QStringLiteral("records: %1").arg(sqlError(q)));
@@ -419,6 +421,11 @@ Result<LotReport> RecordStore::report(qint64 lotId) const {
                                : 0.0;
     rep.fruitPerMinute = minutes > 0 ? sorted / minutes : 0.0;
     return Result<LotReport>::success(rep);
+}
+
+QString defaultRecordsPath() {
+    return QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
+           QStringLiteral("/Sorter/Sorter/records.db");
 }
 
 QString csvHeader() {

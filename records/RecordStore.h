@@ -42,7 +42,9 @@ class RecordStore {
     Result<std::vector<LotInfo>> lots() const;
     // A lot by id, or by name (the latest of that name).
     Result<LotInfo> findLot(const QString& idOrName) const;
-    Result<std::vector<FruitRecord>> records(qint64 lotId) const;
+    // A lot's records in the order they were written; with `newest` > 0, only its last `newest`
+    // records, newest first.
+    Result<std::vector<FruitRecord>> records(qint64 lotId, int newest = 0) const;
     Result<LotReport> report(qint64 lotId) const;
 
   private:
@@ -50,6 +52,10 @@ class RecordStore {
     QString connection_;
     QString path_;
 };
+
+// Where the operator application keeps its records: records.db in the data folder Qt gives the
+// application "Sorter" of the organisation "Sorter", whichever program asks (sorter-cli too).
+QString defaultRecordsPath();
 
 // The records as CSV (RFC 4180: a header row, fields quoted where they hold a comma, a quote or
 // a line break; ISO 8601 times; mm). Written atomically.

@@ -23,7 +23,5 @@ int runPick(const QStringList& args);
 int runRunSim(const QStringList& args);
 int runArmCalibrate(const QStringList& args);
 int runRecords(const QStringList& args);
-// Where the application keeps its records unless told otherwise.
-QString defaultRecordsPath();
 
 } // namespace sorter::cli

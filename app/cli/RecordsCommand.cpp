@@ -2,12 +2,12 @@
 #include "Commands.h"
 
 #include "CliSupport.h"
+#include "records/LotReportDocument.h"
 #include "records/RecordStore.h"
 
 #include <QDir>
 #include <QJsonArray>
 #include <QJsonObject>
-#include <QStandardPaths>
 #include <QTextStream>
 
 namespace sorter::cli {
@@ -110,21 +110,19 @@ QString reportText(const LotReport& r) {
 
 } // namespace
 
-QString defaultRecordsPath() {
-    return QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation) +
-           QStringLiteral("/Sorter/Sorter/records.db");
-}
-
 int runRecords(const QStringList& args) {
     Command cmd(QStringLiteral("records"),
                 QStringLiteral("sorter-cli records lots|show LOT|export LOT --csv FILE|report LOT "
-                               "[--db FILE] [--json]"),
+                               "[--html FILE] [--db FILE] [--json]"),
                 args);
     cmd.addOption({QStringLiteral("db"),
                    QStringLiteral("The records file (default: the application's, %1).")
                        .arg(defaultRecordsPath()),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("csv"), QStringLiteral("With export: the CSV file to write."),
+                   QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("html"),
+                   QStringLiteral("With report: also write it as a page to print (HTML)."),
                    QStringLiteral("FILE")});
     if (!cmd.parse(1, 2))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
@@ -171,7 +169,20 @@ int runRecords(const QStringList& args) {
         const auto rep = store.report(lot->id);
         if (!rep)
             return cmd.failure(QString::fromStdString(rep.error()));
-        return cmd.success(reportJson(rep.value()), reportText(rep.value()));
+        QJsonObject out = reportJson(rep.value());
+        QString text = reportText(rep.value());
+        if (cmd.isSet(QStringLiteral("html"))) {
+            const QString page = cmd.value(QStringLiteral("html"));
+            if (!page.endsWith(QLatin1String(".html"), Qt::CaseInsensitive) &&
+                !page.endsWith(QLatin1String(".htm"), Qt::CaseInsensitive))
+                return cmd.usageError(QStringLiteral("--html needs a file named .html or .htm"));
+            const Result<qint64> saved = saveLotReport(rep.value(), page);
+            if (!saved)
+                return cmd.failure(QString::fromStdString(saved.error()));
+            out.insert(QStringLiteral("html"), page);
+            text += QStringLiteral("report page written to %1\n").arg(page);
+        }
+        return cmd.success(out, text);
     }
     const auto records = store.records(lot->id);
     if (!records)

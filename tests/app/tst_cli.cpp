@@ -708,12 +708,13 @@ static QStringList csvFields(const QString& line) {
 }
 
 void TestCli::runSimRecordsAgreeWithItsCounts() {
-    // The run with records on: the report of its lot agrees with run-sim's own counts,
-    // and the CSV export has a row per fruit that adds up to the same.
+    // A run with records on (60 fruit: the 180 of the run take 25 s of CI for the same
+    // checks): the report of its lot agrees with run-sim's own counts, the report page says the
+    // same, and the CSV export has a row per fruit that adds up to the same.
     QTemporaryDir dir;
     const QString db = dir.filePath("r.db"), csv = dir.filePath("lot.csv");
-    const Run sim = cli(
-        {"run-sim", "--fruits", "180", "--seed", "20200203", "--records", db, "--json"}, 240000);
+    const Run sim =
+        cli({"run-sim", "--fruits", "60", "--seed", "20200203", "--records", db, "--json"}, 120000);
     QVERIFY2(sim.exitCode == 0, sim.err.constData());
     const QJsonObject o = sim.json();
     int tests = 0, grasped = 0, rightBin = 0;
@@ -735,6 +736,19 @@ void TestCli::runSimRecordsAgreeWithItsCounts() {
     for (auto it = perBin.begin(); it != perBin.end(); ++it)
         inBins += it.value().toInt();
     QCOMPARE(inBins, grasped);
+    const QString page = dir.filePath("lot.html");
+    const Run html = cli({"records", "report", lot, "--db", db, "--html", page, "--json"});
+    QVERIFY2(html.exitCode == 0, html.out.constData());
+    QCOMPARE(html.json().value("html").toString(), page);
+    QFile pf(page);
+    QVERIFY(pf.open(QIODevice::ReadOnly));
+    const QString shown = QString::fromUtf8(pf.readAll());
+    QVERIFY2(shown.contains(QStringLiteral("<tr><td>Fruit</td><td>%1 (%2 sorted)</td></tr>")
+                                .arg(tests)
+                                .arg(grasped)),
+             qPrintable(shown.left(2000)));
+    QCOMPARE(
+        cli({"records", "report", lot, "--db", db, "--html", dir.filePath("lot.txt")}).exitCode, 2);
     // Fruit a minute over the simulated cycle times. A record keeps its last attempt's cycle
     // time and run-sim counts every attempt, so with R retries among N tests the records' figure
     // is higher by up to R / N (one retry's worth each), and never lower (0.1 % for run-sim's
