@@ -35,6 +35,8 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     setup.initialFruit = options.initialFruit;
     setup.autoEnable = true;
     setup.autoStart = options.autoStart;
+    setup.recordsPath = options.recordsPath;
+    setup.cellName = options.cellName;
     cell_ = std::make_unique<Cell>(setup);
     connect(cell_.get(), &Cell::sourcesApplied, this, &CellRuntime::sourcesApplied);
 }

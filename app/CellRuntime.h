@@ -26,6 +26,10 @@ struct RuntimeOptions {
     bool autoStart = true;        // in simulation: start sorting as soon as the arm is enabled
     std::optional<CellFile> cell; // the servo map, bins, waiting pose, base; else the defaults
     QString cellPath;             // the file it came from
+    // The records: a record per finished test in this SQLite file (empty: none kept), under this
+    // cell's name (empty: the computer's name).
+    QString recordsPath;
+    QString cellName;
 };
 
 class CellRuntime : public QObject {

@@ -5,6 +5,7 @@
 #include "io/CellFile.h"
 #include "io/GradeTableFile.h"
 #include "io/ProfileFile.h"
+#include "records/RecordStore.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/LogPanel.h"
 #include "ui/MainWindow.h"
@@ -199,7 +200,7 @@ struct AppOptions {
         QStringLiteral("Do not start sorting by itself in simulation.")};
     const QCommandLineOption tab{QStringLiteral("tab"),
                                  QStringLiteral("Panel to show first: run, grading, jog, "
-                                                "connection, model or cell."),
+                                                "connection, model, cell or records."),
                                  QStringLiteral("NAME")};
     const QCommandLineOption wizardShots{
         QStringLiteral("wizard-screenshots"),
@@ -213,6 +214,17 @@ struct AppOptions {
     const QCommandLineOption noSettings{QStringLiteral("no-settings"),
                                         QStringLiteral("Start from the defaults; change no "
                                                        "stored preference.")};
+    const QCommandLineOption records{
+        QStringLiteral("records"),
+        QStringLiteral("Keep a record of every fruit in this SQLite file (default: records.db in "
+                       "the application's data folder)."),
+        QStringLiteral("FILE")};
+    const QCommandLineOption noRecords{QStringLiteral("no-records"),
+                                       QStringLiteral("Keep no records.")};
+    const QCommandLineOption cellName{
+        QStringLiteral("cell-name"),
+        QStringLiteral("This cell's name in the records (default: the computer's name)."),
+        QStringLiteral("NAME")};
     const QCommandLineOption gradeTable{
         QStringLiteral("grade-table"),
         QStringLiteral("Grade by this grade table, by diameter (see resources/grades/)."),
@@ -225,7 +237,7 @@ struct AppOptions {
         parser.addVersionOption();
         parser.addOptions({quitAfter, screenshot, afterMs, seed, fruits, speed, baseErrorMm,
                            baseErrorDeg, noStart, tab, wizardShots, noSettings, cellFile,
-                           gradeTable});
+                           gradeTable, records, noRecords, cellName});
         parser.process(app);
     }
 
@@ -354,6 +366,10 @@ int main(int argc, char** argv) {
     options.autoStart = !cli.isSet(cli.noStart);
     options.baseErrorMm = cli.amount(cli.baseErrorMm, 100);
     options.baseErrorDeg = cli.amount(cli.baseErrorDeg, 20);
+    if (!cli.isSet(cli.noRecords))
+        options.recordsPath =
+            cli.isSet(cli.records) ? cli.value(cli.records) : sorter::defaultRecordsPath();
+    options.cellName = cli.value(cli.cellName);
     QString cellProblem;
     if (!chooseCell(cli, options, cellProblem))
         return 1;
@@ -390,8 +406,9 @@ int main(int argc, char** argv) {
     if (useSettings && settings.contains(QStringLiteral("window/geometry")))
         window.restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
     if (cli.isSet(cli.tab) && !window.showPanel(cli.value(cli.tab))) {
-        std::fprintf(stderr,
-                     "sorter: --tab must be run, grading, jog, connection, model or cell\n");
+        std::fprintf(
+            stderr,
+            "sorter: --tab must be run, grading, jog, connection, model, cell or records\n");
         return 2;
     }
     window.show();

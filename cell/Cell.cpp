@@ -7,6 +7,7 @@
 #include "cell/ArmCalibrationWorker.h"
 #include "cell/CellSimulation.h"
 #include "cell/Documents.h"
+#include "cell/FruitRecords.h"
 #include "cell/JogSolver.h"
 #include "cell/SortingLoop.h"
 #include "core/Kinematics.h"
@@ -16,6 +17,7 @@
 
 #include <QFileInfo>
 #include <QPointer>
+#include <QSysInfo>
 #include <QTimer>
 
 namespace sorter {
@@ -63,7 +65,10 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
         emit loopStateChanged(st, m);
     });
     connect(loop_, &SortingLoop::liveFrame, this, &Cell::liveFrame);
-    connect(loop_, &SortingLoop::cycleFinished, this, &Cell::cycleFinished);
+    connect(loop_, &SortingLoop::cycleFinished, this, [this](const CycleReport& r) {
+        emit cycleFinished(r);
+        recordCycle(r);
+    });
     connect(loop_, &SortingLoop::statisticsChanged, this, &Cell::statisticsChanged);
     connect(loop_, &SortingLoop::cellChanged, this, &Cell::cellChanged);
     connect(loop_, &SortingLoop::logMessage, this, &Cell::logMessage);
@@ -82,6 +87,7 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     });
     armTimer_->start(33);
 
+    startRecords();
     servoThread_.setObjectName(QStringLiteral("servo"));
     loopThread_.setObjectName(QStringLiteral("cell"));
     calibrationThread_ = std::make_unique<QThread>();
@@ -108,6 +114,11 @@ Cell::~Cell() {
     }
     loopThread_.quit();
     loopThread_.wait(5000);
+    if (records_) { // the last records written (or put in the log), then the file closed
+        QMetaObject::invokeMethod(records_, &RecordKeeper::finish, Qt::BlockingQueuedConnection);
+        recordsThread_.quit();
+        recordsThread_.wait(5000);
+    }
     // The controller in use and those replaced before (kept until now: another thread may still
     // have been stopping one of them), deleted in their thread.
     QMetaObject::invokeMethod(
@@ -144,7 +155,7 @@ void Cell::watch(ServoController* servos) {
                 QMetaObject::invokeMethod(servos, &ServoController::enable, Qt::QueuedConnection);
             if (s == ServoState::Enabled && simulated_ && setup_.autoStart && !autoStarted_) {
                 autoStarted_ = true;
-                toLoop([l = loop_] { l->start(); });
+                start(); // as the operator would: only once the records can be kept
             }
         });
     servoConnections_ << connect(servos, &ServoController::pulsesChanged, jogSolver_,
@@ -210,7 +221,100 @@ void Cell::start() {
         emit logMessage(LogLevel::Warning, tr("start refused: the arm's calibration is running"));
         return;
     }
+    if (records_ && (!recordsHeard_ || !recordsView_.ready)) {
+        // Sorting only while the records can be kept: the keeper tries the file (and what it
+        // kept back) again, and the loop starts when it says it can.
+        startWhenRecords_ = true;
+        if (recordsHeard_)
+            toRecords([k = records_] { k->retry(); });
+        return;
+    }
     toLoop([l = loop_] { l->start(); });
+}
+
+template <class F> void Cell::toRecords(F f) {
+    QMetaObject::invokeMethod(records_, f, Qt::QueuedConnection);
+}
+
+void Cell::startRecords() {
+    if (setup_.recordsPath.isEmpty())
+        return;
+    if (setup_.cellName.isEmpty())
+        setup_.cellName = QSysInfo::machineHostName();
+    records_ = new RecordKeeper;
+    records_->moveToThread(&recordsThread_);
+    connect(&recordsThread_, &QThread::finished, records_, &QObject::deleteLater);
+    connect(records_, &RecordKeeper::changed, this, &Cell::onRecords);
+    connect(records_, &RecordKeeper::saved, this, &Cell::recordsSaved);
+    connect(records_, &RecordKeeper::logLine, this, [this](const QString& text, bool error) {
+        emit logMessage(error ? LogLevel::Error : LogLevel::Info, text);
+    });
+    connect(records_, &RecordKeeper::readiness, this, [this](const QString& error) {
+        recordsHeard_ = true;
+        recordsView_.ready = error.isEmpty();
+        recordsView_.error = error;
+        if (!std::exchange(startWhenRecords_, false))
+            return;
+        if (error.isEmpty())
+            toLoop([l = loop_] { l->start(); });
+        else
+            emit logMessage(LogLevel::Error, tr("start refused: %1").arg(error));
+    });
+    // A record refused mid-run: the loop pauses after the fruit in hand, nothing is dropped.
+    connect(records_, &RecordKeeper::failed, this, [this](const QString& error) {
+        recordsView_.ready = false;
+        recordsView_.error = error;
+        const LoopState s = loop_->state();
+        if (s != LoopState::Idle && s != LoopState::Paused && s != LoopState::EStopped &&
+            s != LoopState::Faulted)
+            pause();
+    });
+    recordsThread_.setObjectName(QStringLiteral("records"));
+    recordsThread_.start();
+    toRecords([k = records_, path = setup_.recordsPath] { k->open(path); });
+}
+
+void Cell::onRecords(const RecordsView& view) {
+    recordsView_ = view;
+    emit recordsChanged(view);
+}
+
+void Cell::recordCycle(const CycleReport& report) {
+    if (!records_)
+        return;
+    const FruitRecord record = recordOf(report, config_.detector.grading.table, setup_.cellName);
+    toRecords([k = records_, record] { k->append(record); });
+}
+
+void Cell::openLot(const QString& name, const QString& grower, const QString& variety,
+                   const QString& note) {
+    if (!records_) {
+        emit logMessage(LogLevel::Warning, tr("no records are kept: start with a records file"));
+        return;
+    }
+    toRecords(
+        [k = records_, name, grower, variety, note] { k->openLot(name, grower, variety, note); });
+}
+
+void Cell::closeLot() {
+    if (records_)
+        toRecords([k = records_] { k->closeLot(); });
+}
+
+void Cell::exportRecords(qint64 lotId, const QString& csvPath) {
+    if (!records_) {
+        emit recordsSaved(csvPath, tr("no records are kept: start with a records file"));
+        return;
+    }
+    toRecords([k = records_, lotId, csvPath] { k->exportCsv(lotId, csvPath); });
+}
+
+void Cell::saveLotReport(qint64 lotId, const QString& path) {
+    if (!records_) {
+        emit recordsSaved(path, tr("no records are kept: start with a records file"));
+        return;
+    }
+    toRecords([k = records_, lotId, path] { k->saveReport(lotId, path); });
 }
 
 void Cell::pause() {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "cell/CellTypes.h"
+#include "records/RecordKeeper.h"
 #include "servo/ControllerFactory.h"
 #include "servo/ServoController.h"
 
@@ -47,6 +48,10 @@ struct CellSetup {
     // Simulated controller: enable it as soon as it has connected, and start sorting the first
     // time it is enabled.
     bool autoEnable = true, autoStart = false;
+    // The records: a record per finished test in this SQLite file, under this cell's name. Empty:
+    // none kept. When a file is given, sorting starts only while the records can be written.
+    QString recordsPath;
+    QString cellName;
 };
 
 class Cell : public QObject {
@@ -96,6 +101,9 @@ class Cell : public QObject {
     bool armCalibrating() const { return armCalibrating_.load(); }
     // The simulated base's place on the table (its truth); none on hardware.
     std::optional<CellLayout> simulatedBase() const;
+    // Whether records are kept (a records file was given), and the last the keeper said of them.
+    bool keepsRecords() const { return !setup_.recordsPath.isEmpty(); }
+    const RecordsView& records() const { return recordsView_; }
     // The profiles, grade tables and calibrations the operator opens and saves, read and written
     // off the caller's thread (in this object's thread; answers by its signals).
     Documents* documents() const { return documents_; }
@@ -124,6 +132,12 @@ class Cell : public QObject {
     void setCameraModel(const sorter::CameraModel& camera);
     void setFruitKind(sorter::FruitKind kind);
     void grabFrame(); // one frame for the view now
+    // Lots and the records' files (answered by recordsChanged() and recordsSaved()).
+    void openLot(const QString& name, const QString& grower, const QString& variety,
+                 const QString& note);
+    void closeLot();
+    void exportRecords(qint64 lotId, const QString& csvPath);
+    void saveLotReport(qint64 lotId, const QString& path); // .pdf, .html or .htm
 
   public:
     // Another camera or controller, only at rest. Empty, or why it was refused (nothing changed
@@ -156,6 +170,8 @@ class Cell : public QObject {
     void sourcesApplied(const sorter::SourceSettings& sources);
     void cellApplied(const sorter::CellFile& cell);
     void cellRefused(const QString& why);
+    void recordsChanged(const sorter::RecordsView& view);
+    void recordsSaved(const QString& path, const QString& error);
 
   private:
     ControllerSpec controllerSpec(const QString& kind, const QString& port, int baud,
@@ -165,13 +181,21 @@ class Cell : public QObject {
     void replaceController(const QString& kind, const QString& port, int baud, const ServoMap& map,
                            std::optional<CellFile> cell);
     void watch(ServoController* servos);
+    void startRecords();
+    void onRecords(const RecordsView& view);
+    void recordCycle(const CycleReport& report);
+    template <class F> void toRecords(F f);
     template <class F> void toLoop(F f);
 
     CellSetup setup_;
     LoopConfig config_;
     CellFile cellFile_;
     SourceSettings sources_; // as last applied
-    QThread servoThread_, loopThread_;
+    QThread servoThread_, loopThread_, recordsThread_;
+    RecordKeeper* records_ = nullptr; // in recordsThread_; null when no records are kept
+    RecordsView recordsView_;
+    bool recordsHeard_ = false; // the keeper has answered once (the file opened, or not)
+    bool startWhenRecords_ = false;
     std::unique_ptr<QThread> calibrationThread_;
     // In servoThread_; read from any thread (emergencyStop), written in this one.
     std::atomic<ServoController*> servos_{nullptr};

@@ -20,6 +20,9 @@
 
 #include <QScopeGuard>
 #include <QSignalSpy>
+#include <QSqlDatabase>
+#include <QSqlError>
+#include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
@@ -61,7 +64,8 @@ struct Rig {
     std::unique_ptr<sorter::Cell> cell;
     std::unique_ptr<QSignalSpy> cycles, states;
 
-    Rig(int fruits, std::uint64_t seed, double servoErrorDeg = 3.0, double timeScale = 40) {
+    Rig(int fruits, std::uint64_t seed, double servoErrorDeg = 3.0, double timeScale = 40,
+        const QString& recordsPath = {}) {
         CellSetup setup;
         setup.config.detector.grading.mode = GradingMode::Physical;
         setup.config.liveFps = 0;
@@ -72,6 +76,8 @@ struct Rig {
         setup.timeScale = timeScale;
         setup.initialFruit = fruits;
         setup.autoEnable = true;
+        setup.recordsPath = recordsPath;
+        setup.cellName = QStringLiteral("test cell");
         cell = std::make_unique<sorter::Cell>(setup);
         cycles = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::cycleFinished);
         states = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::loopStateChanged);
@@ -115,6 +121,8 @@ class TestCell : public QObject {
     void documentsAnswerLaterInOrderAndSayWhatFailed();
     void aSharedCameraStopsTheLoopUntilItIsBack();
     void aMissTheWorldCannotJudgeStopsInsteadOfRetrying();
+    void aLockedRecordsFilePausesTheSortAndLosesNothing();
+    void startIsRefusedWhileTheRecordsCannotBeKept();
 };
 
 void TestCell::aSharedCameraStopsTheLoopUntilItIsBack() {
@@ -699,4 +707,84 @@ void TestCell::aMissTheWorldCannotJudgeStopsInsteadOfRetrying() {
 }
 
 QTEST_GUILESS_MAIN(TestCell)
+void TestCell::aLockedRecordsFilePausesTheSortAndLosesNothing() {
+    // Another program holds the records file's write lock (a backup, a long report): the record
+    // of the next finished test cannot be written. The sort pauses, the records wait in order,
+    // and Start writes them before sorting on; at the end every test is on file, once, in order.
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("records.db"));
+    Rig rig(8, 11, 3.0, 5, path);
+    QVERIFY(rig.waitServo(ServoState::Enabled));
+    QTRY_VERIFY_WITH_TIMEOUT(rig.cell->records().ready, scaledMs(5000));
+    QSqlDatabase other = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), "other");
+    auto closeOther = qScopeGuard([&] {
+        other.close();
+        other = QSqlDatabase();
+        QSqlDatabase::removeDatabase(QStringLiteral("other"));
+    });
+    other.setDatabaseName(path);
+    QVERIFY(other.open());
+    QSqlQuery lock(other);
+    QVERIFY2(lock.exec(QStringLiteral("BEGIN EXCLUSIVE")), qPrintable(lock.lastError().text()));
+    QSignalSpy refused(rig.cell.get(), &Cell::recordsChanged);
+    rig.cell->start();
+    // The first record waits out the file's 2 s busy timeout, then the loop pauses after the
+    // fruit in hand.
+    QVERIFY(rig.waitLoop(LoopState::Paused, 15000));
+    QVERIFY(!rig.cell->records().ready);
+    QVERIFY2(rig.cell->records().error.contains(QLatin1String("could not be written")),
+             qPrintable(rig.cell->records().error));
+    const int doneWhilePaused = int(rig.cycles->count());
+    QVERIFY(doneWhilePaused >= 1 && doneWhilePaused < 8);
+    QVERIFY(lock.exec(QStringLiteral("ROLLBACK")));
+    rig.cell->start(); // writes the records kept back, then sorts on
+    QVERIFY(rig.waitLoop(LoopState::Picking, 10000));
+    QVERIFY(rig.waitLoop(LoopState::Idle, 60000));
+    QTRY_VERIFY_WITH_TIMEOUT(rig.cell->records().ready && rig.cell->records().pending == 0 &&
+                                 rig.cell->records().current.fruit == int(rig.cycles->count()),
+                             scaledMs(5000));
+    QSqlQuery q(other);
+    QVERIFY(
+        q.exec(QStringLiteral("SELECT COUNT(*), MIN(sequence), MAX(sequence), "
+                              "COUNT(DISTINCT sequence) FROM records WHERE cell = 'test cell'")));
+    QVERIFY(q.next());
+    const int n = int(rig.cycles->count());
+    // Every fruit's test (a retried fruit is one test), as the statistics count them.
+    QCOMPARE(rig.cell->statistics().total().tests, n);
+    QVERIFY2(n > doneWhilePaused, qPrintable(QStringLiteral("%1 tests").arg(n)));
+    QCOMPARE(q.value(0).toInt(), n);
+    QCOMPARE(q.value(1).toInt(), 1);
+    QCOMPARE(q.value(2).toInt(), n);
+    QCOMPARE(q.value(3).toInt(), n);
+    // The diameters in the order the tests ended.
+    QVERIFY(q.exec(QStringLiteral("SELECT diameter_mm FROM records ORDER BY sequence")));
+    for (int i = 0; i < n; ++i) {
+        QVERIFY(q.next());
+        const double d = rig.cycles->at(i).at(0).value<CycleReport>().diameterMm;
+        QVERIFY2(std::abs(q.value(0).toDouble() - d) < 1e-9, qPrintable(QString::number(i)));
+    }
+}
+
+void TestCell::startIsRefusedWhileTheRecordsCannotBeKept() {
+    // A records file where none can be made (not even by root): Start is refused, saying where,
+    // and nothing moves.
+    Rig rig(3, 11, 3.0, 40, QStringLiteral("/proc/sorter-no-such-folder/records.db"));
+    QVERIFY(rig.waitServo(ServoState::Enabled));
+    QSignalSpy log(rig.cell.get(), &Cell::logMessage);
+    rig.cell->start();
+    QTRY_VERIFY_WITH_TIMEOUT(
+        [&] {
+            for (const QList<QVariant>& l : log)
+                if (l.at(1).toString().startsWith(QLatin1String("start refused: records cannot "
+                                                                "be kept in /proc/")))
+                    return true;
+            return false;
+        }(),
+        scaledMs(5000));
+    QTest::qWait(300);
+    QCOMPARE(rig.cell->loopState(), LoopState::Idle);
+    QCOMPARE(int(rig.cycles->count()), 0);
+    QVERIFY(!rig.cell->records().ready);
+}
+
 #include "tst_cell.moc"
