@@ -18,9 +18,10 @@ add_library(sorter_ui STATIC
   ModelPanel.h ModelPanel.cpp
   PaperThresholds.h PaperThresholds.cpp
   ProfileChooser.h ProfileChooser.cpp
+  RecordsPanel.h RecordsPanel.cpp
   SizeHistogram.h SizeHistogram.cpp
   StatisticsPanel.h StatisticsPanel.cpp
 )
 target_include_directories(sorter_ui PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sorter_ui PUBLIC sorter_core sorter_cell sorter_calibration sorter_io Qt6::Widgets
+target_link_libraries(sorter_ui PUBLIC sorter_core sorter_cell sorter_calibration sorter_io sorter_records Qt6::Widgets
                       Qt6::Charts Qt6::SerialPort PRIVATE sorter_warnings)

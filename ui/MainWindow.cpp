@@ -10,6 +10,7 @@
 #include "LiveView.h"
 #include "LogPanel.h"
 #include "ModelPanel.h"
+#include "RecordsPanel.h"
 #include "StatisticsPanel.h"
 #include "core/Angles.h"
 
@@ -93,6 +94,10 @@ void MainWindow::buildPanels() {
     tabs_->addTab(scrolled(model_, tabs_), tr("Model"));
     cellPanel_ = new CellPanel(cfg.arm, c_->cellFile(), cell_.cellPath, tabs_);
     tabs_->addTab(scrolled(cellPanel_, tabs_), tr("Cell"));
+    records_ = new RecordsPanel(tabs_);
+    if (!c_->keepsRecords())
+        records_->showNoRecords();
+    tabs_->addTab(records_, tr("Records"));
     connect(cellPanel_, &CellPanel::useRequested, this, &MainWindow::cellUseRequested);
     connect(cellPanel_, &CellPanel::cellSaved, this, [this](const QString& path) {
         log_->append(LogLevel::Info,
@@ -147,6 +152,12 @@ void MainWindow::connectCell() {
     connect(c_, &Cell::cycleFinished, this,
             [this](const CycleReport& r) { grading_->addHandled(r.diameterMm, r.sensorAreaMm2); });
     connect(c_, &Cell::cellChanged, cellView_, &CellView::setSnapshot);
+    connect(c_, &Cell::recordsChanged, records_, &RecordsPanel::show);
+    connect(c_, &Cell::recordsSaved, records_, &RecordsPanel::showSaved);
+    connect(records_, &RecordsPanel::openLotRequested, c_, &Cell::openLot);
+    connect(records_, &RecordsPanel::closeLotRequested, c_, &Cell::closeLot);
+    connect(records_, &RecordsPanel::exportRequested, c_, &Cell::exportRecords);
+    connect(records_, &RecordsPanel::reportRequested, c_, &Cell::saveLotReport);
     connect(c_, &Cell::armMoved, cellView_, &CellView::setAngles);
     connect(c_, &Cell::logMessage, log_, &LogPanel::append);
     connect(c_, &Cell::cellApplied, this, &MainWindow::cellApplied);

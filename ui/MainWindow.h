@@ -24,6 +24,7 @@ namespace sorter::ui {
 class ArmCalibrationDialog;
 class CalibrationWizard;
 class ModelPanel;
+class RecordsPanel;
 class CellPanel;
 class CellView;
 class GradingPanel;
@@ -134,6 +135,7 @@ class MainWindow : public QMainWindow {
     QPointer<CalibrationWizard> wizard_;
     QPointer<ArmCalibrationDialog> armDialog_;
     ModelPanel* model_ = nullptr;
+    RecordsPanel* records_ = nullptr;
     QString profileName_;
     void refreshProfiles(bool atStart = false);
     void showProfiles(const sorter::ProfileList& profiles, const QStringList& skipped, int atStart);

@@ -24,8 +24,10 @@
 
 #include <QScopeGuard>
 
+#include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPointer>
@@ -37,6 +39,8 @@
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTextBrowser>
+#include <QTimer>
 #include <QtTest>
 
 #include <opencv2/imgcodecs.hpp>
@@ -56,8 +60,11 @@ struct Rig {
     std::unique_ptr<ui::MainWindow> window;
 
     explicit Rig(int fruits, bool autoStart = false, double timeScale = 20, double baseErrorMm = 0,
-                 double baseErrorDeg = 0, const QString& cellPath = {}) {
+                 double baseErrorDeg = 0, const QString& cellPath = {},
+                 const QString& recordsPath = {}) {
         app::RuntimeOptions o;
+        o.recordsPath = recordsPath;
+        o.cellName = QStringLiteral("window test");
         if (!cellPath.isEmpty()) {
             const Result<CellFile> cell = loadCellFile(cellPath.toStdString(), ArmModel::paper());
             if (!cell)
@@ -136,6 +143,7 @@ class TestMainWindow : public QObject {
     void aProfileSwitchesTheGrading();
     void connectionPanelSwitchesToASerialPortAndBack();
     void aTypedPtyPathConnectsEnablesAndSortsAFruit();
+    void recordsTabKeepsTheLotItStartedAndSavesItsReport();
 };
 
 void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
@@ -906,6 +914,83 @@ void TestMainWindow::startSortsTheTableAndTheStatisticsMatchTheBins() {
     }
     QCOMPARE(testsShown, 5);
     QCOMPARE(sortedShown + world->dropped, 5);
+}
+
+namespace {
+
+// Answers the file dialog the window is about to open with `path`.
+void answerFileDialog(const QString& path) {
+    QTimer::singleShot(scaledMs(300), [path] {
+        auto* d = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+        if (!d)
+            qFatal("no file dialog open");
+        auto* name = d->findChild<QLineEdit*>(QStringLiteral("fileNameEdit"));
+        if (!name)
+            qFatal("the file dialog has no file name box");
+        name->setText(path); // as typed
+        QMetaObject::invokeMethod(d, "accept"); // a protected slot
+    });
+}
+
+} // namespace
+
+void TestMainWindow::recordsTabKeepsTheLotItStartedAndSavesItsReport() {
+    // As an operator would: start a lot in the Records tab, sort, see the lot's report and last
+    // records, and save its report (PDF and HTML) and its CSV.
+    QTemporaryDir dir;
+    Rig rig(3, false, 30, 0, 0, {}, dir.filePath(QStringLiteral("records.db")));
+    QVERIFY(rig.armEnabled());
+    auto* state = rig.find<QLabel>(QStringLiteral("recordsState"));
+    QTRY_VERIFY_WITH_TIMEOUT(state->text().startsWith(QLatin1String("Records: ")), scaledMs(5000));
+    rig.find<QLineEdit>(QStringLiteral("lotName"))->setText(QStringLiteral("L-42"));
+    rig.find<QLineEdit>(QStringLiteral("lotGrower"))->setText(QStringLiteral("Greenhouse 7"));
+    rig.find<QPushButton>(QStringLiteral("startLot"))->click();
+    auto* current = rig.find<QLabel>(QStringLiteral("currentLot"));
+    QTRY_VERIFY_WITH_TIMEOUT(current->text().contains(QLatin1String("L-42 (Greenhouse 7)")),
+                             scaledMs(5000));
+    Cell* cell = rig.runtime->cell();
+    rig.find<QPushButton>(QStringLiteral("startButton"))->click();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 60000));
+    const int tests = cell->statistics().total().tests;
+    QVERIFY(tests >= 1);
+    auto* newest = rig.find<QTableWidget>(QStringLiteral("newestRecords"));
+    QTRY_COMPARE_WITH_TIMEOUT(newest->rowCount(), tests, scaledMs(5000));
+    QCOMPARE(newest->item(0, 0)->text(), QString::number(tests)); // newest first
+    QVERIFY(current->text().contains(QStringLiteral("%1 fruit").arg(tests)));
+    const QString report = rig.find<QTextBrowser>(QStringLiteral("lotReport"))->toPlainText();
+    QVERIFY2(report.contains(QLatin1String("L-42")) &&
+                 report.contains(QLatin1String("Greenhouse 7")),
+             qPrintable(report));
+    auto* saved = rig.find<QLabel>(QStringLiteral("recordsSaved"));
+    for (const QString& name : {QStringLiteral("lot.pdf"), QStringLiteral("lot.html")}) {
+        const QString path = dir.filePath(name);
+        answerFileDialog(path);
+        rig.find<QPushButton>(QStringLiteral("saveReport"))->click();
+        QTRY_COMPARE_WITH_TIMEOUT(saved->text(), QStringLiteral("Written: %1").arg(path),
+                                  scaledMs(10000));
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QByteArray bytes = f.readAll();
+        if (name.endsWith(QLatin1String(".pdf")))
+            QVERIFY(bytes.startsWith("%PDF-") && bytes.trimmed().endsWith("%%EOF"));
+        else
+            QVERIFY(bytes.contains("<h1>Lot 2: L-42</h1>") && bytes.contains("Greenhouse 7"));
+    }
+    const QString csv = dir.filePath(QStringLiteral("lot.csv"));
+    answerFileDialog(csv);
+    rig.find<QPushButton>(QStringLiteral("exportCsv"))->click();
+    QTRY_COMPARE_WITH_TIMEOUT(saved->text(), QStringLiteral("Written: %1").arg(csv),
+                              scaledMs(10000));
+    QFile f(csv);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QCOMPARE(f.readAll().count("\r\n"), tests + 1); // the header and a row per test
+    if (!qEnvironmentVariableIsEmpty("SORTER_SCREENSHOTS")) {
+        rig.window->showPanel(QStringLiteral("records"));
+        QTest::qWait(200);
+        rig.window->grab().save(qEnvironmentVariable("SORTER_SCREENSHOTS") +
+                                QStringLiteral("/records-tab.png"));
+    }
 }
 
 void TestMainWindow::aTypedPtyPathConnectsEnablesAndSortsAFruit() {
