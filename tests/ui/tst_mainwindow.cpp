@@ -108,9 +108,17 @@ struct Rig {
     }
 };
 
-// On the wizard's save page: Finish with `path`, and what that file reads back as.
-Result<CalibrationRecord> finishWizard(const Rig& rig, ui::CalibrationWizard* wiz,
-                                       const QString& path) {
+// What Finish on the wizard's save page came to: the file read back, the path the wizard said
+// it saved (empty: none), and whether it closed (it deletes itself on closing).
+struct Finished {
+    Result<CalibrationRecord> back;
+    QString savedPath;
+    bool closed = false;
+};
+
+Finished finishWizard(const Rig& rig, ui::CalibrationWizard* wiz, const QString& path) {
+    QPointer<ui::CalibrationWizard> alive = wiz;
+    QSignalSpy saved(wiz, &ui::CalibrationWizard::calibrationSaved);
     rig.find<QLineEdit>(QStringLiteral("savePath"))->setText(path);
     wiz->button(QWizard::FinishButton)->click();
     // The worker writes and reads back in its thread; the page says when it has.
@@ -118,7 +126,10 @@ Result<CalibrationRecord> finishWizard(const Rig& rig, ui::CalibrationWizard* wi
     (void)QTest::qWaitFor(
         [&] { return !status || !status->text().startsWith(QStringLiteral("Saving")); },
         scaledMs(5000));
-    return loadCalibration(path.toStdString());
+    QTest::qWait(50); // a close and its deletion, if they come
+    return {loadCalibration(path.toStdString()),
+            saved.isEmpty() ? QString() : saved.first().first().toString(),
+            !alive || !alive->isVisible()};
 }
 
 } // namespace
@@ -461,18 +472,21 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("calib.yaml"));
     // A folder where the file should be: refused with the reason, and the wizard stays.
-    QVERIFY(!finishWizard(rig, wiz, dir.path()).ok());
-    QVERIFY(wiz->isVisible());
-    QVERIFY(wiz->savedPath().isEmpty());
+    const Finished refused = finishWizard(rig, wiz, dir.path());
+    QVERIFY(!refused.back.ok());
+    QVERIFY(!refused.closed);
+    QVERIFY(refused.savedPath.isEmpty());
     QVERIFY2(rig.find<QLabel>(QStringLiteral("saveStatus"))->text().startsWith("Not saved"),
              qPrintable(rig.find<QLabel>(QStringLiteral("saveStatus"))->text()));
-    const Result<CalibrationRecord> back = finishWizard(rig, wiz, path);
-    QCOMPARE(wiz->savedPath(), path);
-    QVERIFY(!wiz->isVisible()); // saved and read back: Finish closed it
+    const double fx = wiz->result()->fx;
+    const Finished done = finishWizard(rig, wiz, path); // the wizard goes on closing
+    QCOMPARE(done.savedPath, path);
+    QVERIFY(done.closed); // saved and read back: Finish closed it
+    const Result<CalibrationRecord>& back = done.back;
     QVERIFY2(back.ok(), back.error().c_str());
     QVERIFY(back->hasTablePose);
     QCOMPARE(back->imageWidth, truth.imageWidth);
-    QVERIFY(std::abs(back->fx - wiz->result()->fx) < 1e-6);
+    QVERIFY(std::abs(back->fx - fx) < 1e-6);
     // The window applies it to detection at once (read back off the GUI thread).
     QVERIFY(rig.waitFor(
         [&] { return rig.window->logPanel()->text().contains(QLatin1String("applied")); }, 5000));
@@ -532,8 +546,9 @@ void TestMainWindow::wizardCalibratesFromAFolderOfPhotographs() {
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("calib.yaml"));
-    const Result<CalibrationRecord> back = finishWizard(rig, wiz, path);
-    QCOMPARE(wiz->savedPath(), path);
+    const Finished done = finishWizard(rig, wiz, path); // the wizard goes on closing
+    QCOMPARE(done.savedPath, path);
+    const Result<CalibrationRecord>& back = done.back;
     QVERIFY2(back.ok(), back.error().c_str());
     QVERIFY(!back->hasTablePose);
     QCOMPARE(back->imageWidth, 800);
@@ -927,7 +942,7 @@ void answerFileDialog(const QString& path) {
         auto* name = d->findChild<QLineEdit*>(QStringLiteral("fileNameEdit"));
         if (!name)
             qFatal("the file dialog has no file name box");
-        name->setText(path); // as typed
+        name->setText(path);                    // as typed
         QMetaObject::invokeMethod(d, "accept"); // a protected slot
     });
 }
