@@ -42,6 +42,20 @@ const char* const kSchemaV1[] = {
     "CREATE INDEX records_by_time ON records (time_utc)",
 };
 
+// Schema version 2: the outbox of the records a line server has not yet confirmed.
+const char* const kSchemaV2[] = {
+    "CREATE TABLE outbox (record_id INTEGER PRIMARY KEY REFERENCES records(id))",
+    "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
+    // The file's own id: the line server tells a file's records from another's of the same cell.
+    "INSERT INTO meta (key, value) VALUES ('file_id', lower(hex(randomblob(16))))",
+    // Counts the lots' changes (opened, closed, the day's made), and the count the line server
+    // has seen: the lots go to it again when the two differ.
+    "INSERT INTO meta (key, value) VALUES ('lots_version', '0'), ('lots_sent', '0')",
+};
+
+const char* const kLotsChanged = "UPDATE meta SET value = CAST(value AS INTEGER) + 1 WHERE key = "
+                                 "'lots_version'";
+
 // A null QString binds as NULL: text is stored as text, empty or not.
 QString text(const QString& s) {
     return s.isNull() ? QStringLiteral("") : s;
@@ -132,15 +146,79 @@ Result<bool> RecordStore::open(const QString& path) {
     // WAL: a reader never blocks the writer, and a power cut loses at most the transaction in
     // flight; synchronous NORMAL is durable in WAL mode up to the last checkpointed commit (FULL
     // makes each commit durable: the one per record that the issue asks for).
-    for (const char* pragma : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL",
-                               "PRAGMA foreign_keys=ON", "PRAGMA busy_timeout=2000"})
+    // The version is read before anything is written: a file this program refuses is left as
+    // it was (not even switched to WAL).
+    for (const char* pragma : {"PRAGMA busy_timeout=2000", "PRAGMA user_version"})
+        if (!q.exec(QLatin1String(pragma))) {
+            const QString why = sqlError(q);
+            db.close();
+            return fail<bool>(
+                QStringLiteral("records: %1: %2 (is it a database, and readable?)").arg(path, why));
+        }
+    if (q.next() && q.value(0).toInt() > kSchemaVersion) {
+        const int version = q.value(0).toInt();
+        q.finish();
+        db.close();
+        return fail<bool>(QStringLiteral("records: %1 has schema version %2, newer than this "
+                                         "program's %3: use a newer Sorter, or another file")
+                              .arg(path_)
+                              .arg(version)
+                              .arg(kSchemaVersion));
+    }
+    q.finish();
+    for (const char* pragma :
+         {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", "PRAGMA foreign_keys=ON"})
         if (!q.exec(QLatin1String(pragma))) {
             const QString why = sqlError(q);
             db.close();
             return fail<bool>(
                 QStringLiteral("records: %1: %2 (is it a database, and writable?)").arg(path, why));
         }
-    return migrate();
+    const Result<bool> migrated = migrate();
+    if (!migrated) // not left open half made: isOpen() is false, and open() may be tried again
+        QSqlDatabase::database(connection_, false).close();
+    else if (const Result<QString> id = fileId(); id)
+        fileId_ = id.value();
+    return migrated;
+}
+
+Result<std::pair<qint64, qint64>> RecordStore::lotsVersions() const {
+    QSqlQuery q(QSqlDatabase::database(connection_, false));
+    if (!q.exec(QStringLiteral("SELECT key, value FROM meta WHERE key IN ('lots_version', "
+                               "'lots_sent')")))
+        return fail<std::pair<qint64, qint64>>(QStringLiteral("records: %1").arg(sqlError(q)));
+    std::pair<qint64, qint64> v{0, 0};
+    while (q.next())
+        (q.value(0).toString() == QLatin1String("lots_version") ? v.first : v.second) =
+            q.value(1).toLongLong();
+    return Result<std::pair<qint64, qint64>>::success(v);
+}
+
+Result<bool> RecordStore::setLotsSent(qint64 version) {
+    QSqlQuery q(QSqlDatabase::database(connection_, false));
+    q.prepare(QStringLiteral("UPDATE meta SET value = ? WHERE key = 'lots_sent'"));
+    q.addBindValue(QString::number(version));
+    if (!q.exec())
+        return fail<bool>(QStringLiteral("records: %1").arg(sqlError(q)));
+    return Result<bool>::success(true);
+}
+
+Result<QStringList> RecordStore::cells() const {
+    QSqlQuery q(QSqlDatabase::database(connection_, false));
+    if (!q.exec(QStringLiteral("SELECT DISTINCT cell FROM records ORDER BY cell")))
+        return fail<QStringList>(QStringLiteral("records: %1").arg(sqlError(q)));
+    QStringList out;
+    while (q.next())
+        out << q.value(0).toString();
+    return Result<QStringList>::success(out);
+}
+
+Result<QString> RecordStore::fileId() const {
+    QSqlQuery q(QSqlDatabase::database(connection_, false));
+    if (!q.exec(QStringLiteral("SELECT value FROM meta WHERE key = 'file_id'")) || !q.next())
+        return fail<QString>(
+            QStringLiteral("records: %1 has no file id: %2").arg(path_, sqlError(q)));
+    return Result<QString>::success(q.value(0).toString());
 }
 
 Result<bool> RecordStore::migrate() {
@@ -163,13 +241,17 @@ Result<bool> RecordStore::migrate() {
     // Each step in one transaction, the version set inside it: a migration is whole or absent.
     if (!db.transaction())
         return fail<bool>(QStringLiteral("records: %1: %2").arg(path_, db.lastError().text()));
-    if (version < 1)
-        for (const char* statement : kSchemaV1)
-            if (!q.exec(QLatin1String(statement))) {
-                const QString why = sqlError(q);
-                db.rollback();
-                return fail<bool>(QStringLiteral("records: %1: schema: %2").arg(path_, why));
-            }
+    auto run = [&](const auto& statements) {
+        for (const char* statement : statements)
+            if (!q.exec(QLatin1String(statement)))
+                return false;
+        return true;
+    };
+    if ((version < 1 && !run(kSchemaV1)) || (version < 2 && !run(kSchemaV2))) {
+        const QString why = sqlError(q);
+        db.rollback();
+        return fail<bool>(QStringLiteral("records: %1: schema: %2").arg(path_, why));
+    }
     if (!q.exec(QStringLiteral("PRAGMA user_version = %1").arg(kSchemaVersion)) || !db.commit()) {
         const QString why = sqlError(q);
         db.rollback();
@@ -201,6 +283,7 @@ Result<qint64> RecordStore::openLot(const QString& name, const QString& grower,
     insert.addBindValue(iso(QDateTime::currentDateTimeUtc()));
     ok = ok && insert.exec();
     const qint64 id = ok ? insert.lastInsertId().toLongLong() : 0;
+    ok = ok && q.exec(QLatin1String(kLotsChanged));
     if (!ok || !db.commit()) {
         const QString why = ok ? db.lastError().text() : sqlError(insert) + sqlError(q);
         db.rollback();
@@ -217,7 +300,10 @@ Result<bool> RecordStore::closeLot() {
     q.addBindValue(iso(QDateTime::currentDateTimeUtc()));
     if (!q.exec())
         return fail<bool>(QStringLiteral("records: the lot was not closed: %1").arg(sqlError(q)));
-    return Result<bool>::success(q.numRowsAffected() > 0);
+    const bool closed = q.numRowsAffected() > 0;
+    if (closed && !q.exec(QLatin1String(kLotsChanged)))
+        return fail<bool>(QStringLiteral("records: %1").arg(sqlError(q)));
+    return Result<bool>::success(closed);
 }
 
 Result<qint64> RecordStore::currentLot() {
@@ -243,7 +329,9 @@ Result<qint64> RecordStore::currentLot() {
     if (!insert.exec())
         return fail<qint64>(
             QStringLiteral("records: the day's lot was not made: %1").arg(sqlError(insert)));
-    return Result<qint64>::success(insert.lastInsertId().toLongLong());
+    const qint64 id = insert.lastInsertId().toLongLong();
+    insert.exec(QLatin1String(kLotsChanged)); // at worst the server learns of it with its records
+    return Result<qint64>::success(id);
 }
 
 Result<FruitRecord> RecordStore::append(FruitRecord r) {
@@ -296,7 +384,14 @@ Result<FruitRecord> RecordStore::append(FruitRecord r) {
                                r.trueBin ? QVariant(*r.trueBin) : QVariant()};
     for (const QVariant& v : values)
         q.addBindValue(v);
-    if (!q.exec() || !db.commit()) {
+    bool ok = q.exec();
+    if (ok && outbox_) { // in the same transaction: on file means queued for the server
+        const QVariant id = q.lastInsertId();
+        q.prepare(QStringLiteral("INSERT INTO outbox (record_id) VALUES (?)"));
+        q.addBindValue(id);
+        ok = q.exec();
+    }
+    if (!ok || !db.commit()) {
         const QString why = sqlError(q).isEmpty() ? db.lastError().text() : sqlError(q);
         db.rollback();
         return fail<FruitRecord>(QStringLiteral("records: fruit %1 of %2 not written: %3 (is the "
@@ -346,31 +441,82 @@ Result<std::vector<FruitRecord>> RecordStore::records(qint64 lotId, int newest) 
     if (!q.exec())
         return fail<std::vector<FruitRecord>>(QStringLiteral("records: %1").arg(sqlError(q)));
     std::vector<FruitRecord> out;
-    while (q.next()) {
-        FruitRecord r;
-        r.lotId = q.value(0).toLongLong();
-        r.timeUtc = fromIso(q.value(1));
-        r.cell = q.value(2).toString();
-        r.sequence = q.value(3).toLongLong();
-        r.xMm = q.value(4).toDouble();
-        r.yMm = q.value(5).toDouble();
-        r.diameterMm = q.value(6).toDouble();
-        r.flattening = q.value(7).toDouble();
-        r.grade = q.value(8).toInt();
-        r.gradeName = q.value(9).toString();
-        r.bin = q.value(10).toInt();
-        r.outcome = q.value(11).toString();
-        r.reason = q.value(12).toString();
-        r.attempts = q.value(13).toInt();
-        r.cycleS = q.value(14).toDouble();
-        r.simulated = q.value(15).toInt() != 0;
-        if (!q.value(16).isNull())
-            r.trueDiameterMm = q.value(16).toDouble();
-        if (!q.value(17).isNull())
-            r.trueBin = q.value(17).toInt();
-        out.push_back(std::move(r));
-    }
+    while (q.next())
+        out.push_back(recordFrom(q));
     return Result<std::vector<FruitRecord>>::success(out);
+}
+
+Result<std::vector<FruitRecord>> RecordStore::outbox(int limit) const {
+    QSqlQuery q(QSqlDatabase::database(connection_, false));
+    q.prepare(QStringLiteral(
+        "SELECT r.lot_id, r.time_utc, r.cell, r.sequence, r.x_mm, r.y_mm, r.diameter_mm, "
+        "r.flattening, r.grade, r.grade_name, r.bin, r.outcome, r.reason, r.attempts, r.cycle_s, "
+        "r.simulated, r.true_diameter_mm, r.true_bin FROM outbox o JOIN records r ON r.id = "
+        "o.record_id ORDER BY o.record_id LIMIT ?"));
+    q.addBindValue(limit);
+    if (!q.exec())
+        return fail<std::vector<FruitRecord>>(
+            QStringLiteral("records: the outbox: %1").arg(sqlError(q)));
+    std::vector<FruitRecord> out;
+    while (q.next())
+        out.push_back(recordFrom(q));
+    return Result<std::vector<FruitRecord>>::success(out);
+}
+
+Result<int> RecordStore::outboxSize() const {
+    QSqlQuery q(QSqlDatabase::database(connection_, false));
+    if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM outbox")) || !q.next())
+        return fail<int>(QStringLiteral("records: the outbox: %1").arg(sqlError(q)));
+    return Result<int>::success(q.value(0).toInt());
+}
+
+Result<bool> RecordStore::confirmSent(const std::vector<FruitRecord>& sent) {
+    QSqlDatabase db = QSqlDatabase::database(connection_, false);
+    if (!db.transaction())
+        return fail<bool>(db.lastError().text());
+    QSqlQuery q(db);
+    q.prepare(QStringLiteral("DELETE FROM outbox WHERE record_id = (SELECT id FROM records WHERE "
+                             "cell = ? AND sequence = ?)"));
+    for (const FruitRecord& r : sent) {
+        q.addBindValue(text(r.cell));
+        q.addBindValue(r.sequence);
+        if (!q.exec()) {
+            const QString why = sqlError(q);
+            db.rollback();
+            return fail<bool>(QStringLiteral("records: the outbox: %1").arg(why));
+        }
+    }
+    if (!db.commit()) {
+        const QString why = db.lastError().text();
+        db.rollback();
+        return fail<bool>(QStringLiteral("records: the outbox: %1").arg(why));
+    }
+    return Result<bool>::success(true);
+}
+
+FruitRecord RecordStore::recordFrom(const QSqlQuery& q) {
+    FruitRecord r;
+    r.lotId = q.value(0).toLongLong();
+    r.timeUtc = fromIso(q.value(1));
+    r.cell = q.value(2).toString();
+    r.sequence = q.value(3).toLongLong();
+    r.xMm = q.value(4).toDouble();
+    r.yMm = q.value(5).toDouble();
+    r.diameterMm = q.value(6).toDouble();
+    r.flattening = q.value(7).toDouble();
+    r.grade = q.value(8).toInt();
+    r.gradeName = q.value(9).toString();
+    r.bin = q.value(10).toInt();
+    r.outcome = q.value(11).toString();
+    r.reason = q.value(12).toString();
+    r.attempts = q.value(13).toInt();
+    r.cycleS = q.value(14).toDouble();
+    r.simulated = q.value(15).toInt() != 0;
+    if (!q.value(16).isNull())
+        r.trueDiameterMm = q.value(16).toDouble();
+    if (!q.value(17).isNull())
+        r.trueBin = q.value(17).toInt();
+    return r;
 }
 
 Result<LotReport> RecordStore::report(qint64 lotId) const {

@@ -7,14 +7,18 @@
 #include "core/Result.h"
 
 #include <QString>
+#include <QStringList>
 
+class QSqlQuery;
+
+#include <utility>
 #include <vector>
 
 namespace sorter {
 
 class RecordStore {
   public:
-    static constexpr int kSchemaVersion = 1;
+    static constexpr int kSchemaVersion = 2;
 
     RecordStore();
     ~RecordStore();
@@ -27,6 +31,9 @@ class RecordStore {
     Result<bool> open(const QString& path);
     bool isOpen() const;
     QString path() const { return path_; }
+    // The open file's own id (random, made with the file's schema version 2), which the line
+    // server keeps beside each record.
+    const QString& fileIdentity() const { return fileId_; }
 
     // A lot opened now (the one open before is closed); its id.
     Result<qint64> openLot(const QString& name, const QString& grower, const QString& variety,
@@ -47,9 +54,26 @@ class RecordStore {
     Result<std::vector<FruitRecord>> records(qint64 lotId, int newest = 0) const;
     Result<LotReport> report(qint64 lotId) const;
 
+    // The outbox (for a line server): while on, each record appended is queued in the same
+    // transaction; outbox() gives the oldest `limit` queued, confirmSent() takes them off once the
+    // server has committed them.
+    void setOutbox(bool on) { outbox_ = on; }
+    bool outboxOn() const { return outbox_; }
+    Result<std::vector<FruitRecord>> outbox(int limit) const;
+    Result<int> outboxSize() const;
+    Result<bool> confirmSent(const std::vector<FruitRecord>& sent);
+    // The lots' change count and the count last sent to the line server.
+    Result<std::pair<qint64, qint64>> lotsVersions() const;
+    Result<bool> setLotsSent(qint64 version);
+    Result<QStringList> cells() const; // the cell names the file's records carry
+
   private:
     Result<bool> migrate();
+    static FruitRecord recordFrom(const QSqlQuery& q); // a row of the records' 18 columns
+    Result<QString> fileId() const;
+    QString fileId_;
     QString connection_;
+    bool outbox_ = false;
     QString path_;
 };
 

@@ -59,6 +59,8 @@ class TestRecords : public QObject {
     void reportCountsAndQuantiles();
     void csvQuotesAsRfc4180Asks();
     void badFilesAreRefusedAndLeftAlone();
+    void aVersionOneFileMigratesAndKeepsItsRecords();
+    void theOutboxQueuesOnlyWhileOnAndEmptiesWhenConfirmed();
 };
 
 void TestRecords::recordsGoIntoLotsAndReadBackWhole() {
@@ -234,4 +236,81 @@ void TestRecords::badFilesAreRefusedAndLeftAlone() {
 }
 
 QTEST_GUILESS_MAIN(TestRecords)
+void TestRecords::aVersionOneFileMigratesAndKeepsItsRecords() {
+    // A file as version 1 of the schema left it (lots and records, no outbox or meta): opened,
+    // it is brought to the present version in one step, its record kept, an id of its own made.
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("v1.db"));
+    {
+        QSqlDatabase db =
+            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("v1"));
+        db.setDatabaseName(path);
+        QVERIFY(db.open());
+        QSqlQuery q(db);
+        for (const char* sql :
+             {"CREATE TABLE lots (id INTEGER PRIMARY KEY, name TEXT NOT NULL, grower TEXT NOT NULL "
+              "DEFAULT '', variety TEXT NOT NULL DEFAULT '', note TEXT NOT NULL DEFAULT '', "
+              "start_utc TEXT NOT NULL, end_utc TEXT, is_default INTEGER NOT NULL DEFAULT 0)",
+              "CREATE TABLE records (id INTEGER PRIMARY KEY, lot_id INTEGER NOT NULL REFERENCES "
+              "lots(id), time_utc TEXT NOT NULL, cell TEXT NOT NULL, sequence INTEGER NOT NULL, "
+              "x_mm REAL, y_mm REAL, diameter_mm REAL, flattening REAL, grade INTEGER, grade_name "
+              "TEXT, bin INTEGER, outcome TEXT NOT NULL, reason TEXT, attempts INTEGER, cycle_s "
+              "REAL, simulated INTEGER NOT NULL, true_diameter_mm REAL, true_bin INTEGER, UNIQUE "
+              "(cell, sequence))",
+              "INSERT INTO lots (name, start_utc) VALUES ('old lot', '2026-01-02T03:04:05.000Z')",
+              "INSERT INTO records (lot_id, time_utc, cell, sequence, diameter_mm, outcome, "
+              "simulated) VALUES (1, '2026-01-02T03:05:00.000Z', 'cell-1', 1, 57.5, 'sorted', 0)",
+              "PRAGMA user_version = 1"})
+            QVERIFY2(q.exec(QLatin1String(sql)), sql);
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("v1"));
+    RecordStore store;
+    QVERIFY(store.open(path).ok());
+    QCOMPARE(scalar(path, QStringLiteral("PRAGMA user_version")).toInt(),
+             RecordStore::kSchemaVersion);
+    QCOMPARE(store.fileIdentity().size(), 32); // 16 random bytes in hex
+    const auto old = store.records(1);
+    QVERIFY(old.ok());
+    QCOMPARE(int(old->size()), 1);
+    QCOMPARE(old.value()[0].diameterMm, 57.5);
+    QCOMPARE(store.outboxSize().value(), 0); // made before there was an outbox: not queued
+    // A record appended now continues the cell's sequence.
+    store.setOutbox(true);
+    const auto next =
+        store.append(fruit(QStringLiteral("sorted"), 60, 1, QStringLiteral("medium"), 2));
+    QVERIFY(next.ok());
+    QCOMPARE(next->sequence, qint64(2));
+    QCOMPARE(store.outboxSize().value(), 1);
+}
+
+void TestRecords::theOutboxQueuesOnlyWhileOnAndEmptiesWhenConfirmed() {
+    QTemporaryDir dir;
+    RecordStore store;
+    QVERIFY(store.open(dir.filePath(QStringLiteral("o.db"))).ok());
+    QVERIFY(store.append(fruit(QStringLiteral("sorted"), 50, 0, QStringLiteral("small"), 1)).ok());
+    QCOMPARE(store.outboxSize().value(), 0);
+    store.setOutbox(true);
+    for (double d : {51.0, 52.0, 53.0})
+        QVERIFY(
+            store.append(fruit(QStringLiteral("sorted"), d, 0, QStringLiteral("small"), 1)).ok());
+    const auto queued = store.outbox(2); // the oldest two, in order
+    QVERIFY(queued.ok());
+    QCOMPARE(int(queued->size()), 2);
+    QCOMPARE(queued.value()[0].sequence, qint64(2));
+    QCOMPARE(queued.value()[1].diameterMm, 52.0);
+    QVERIFY(store.confirmSent(queued.value()).ok());
+    QCOMPARE(store.outboxSize().value(), 1);
+    QCOMPARE(store.outbox(10).value()[0].sequence, qint64(4));
+    // A lot opened or closed is a change of the lots for the server to learn.
+    const auto before = store.lotsVersions().value();
+    QVERIFY(store.openLot(QStringLiteral("L-7"), {}, {}, {}).ok());
+    QVERIFY(store.closeLot().ok());
+    const auto after = store.lotsVersions().value();
+    QCOMPARE(after.first, before.first + 2);
+    QCOMPARE(after.second, before.second);
+    QVERIFY(store.setLotsSent(after.first).ok());
+    QCOMPARE(store.lotsVersions().value().second, after.first);
+}
+
 #include "tst_records.moc"
