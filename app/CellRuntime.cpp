@@ -37,6 +37,7 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     setup.autoStart = options.autoStart;
     setup.recordsPath = options.recordsPath;
     setup.cellName = options.cellName;
+    setup.lineServer = options.lineServer;
     cell_ = std::make_unique<Cell>(setup);
     connect(cell_.get(), &Cell::sourcesApplied, this, &CellRuntime::sourcesApplied);
 }

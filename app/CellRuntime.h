@@ -30,6 +30,7 @@ struct RuntimeOptions {
     // cell's name (empty: the computer's name).
     QString recordsPath;
     QString cellName;
+    std::optional<LineServerSpec> lineServer; // the packing line's server, with records
 };
 
 class CellRuntime : public QObject {

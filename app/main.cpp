@@ -5,6 +5,7 @@
 #include "io/CellFile.h"
 #include "io/GradeTableFile.h"
 #include "io/ProfileFile.h"
+#include "records/LineServer.h"
 #include "records/RecordStore.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/LogPanel.h"
@@ -225,6 +226,11 @@ struct AppOptions {
         QStringLiteral("cell-name"),
         QStringLiteral("This cell's name in the records (default: the computer's name)."),
         QStringLiteral("NAME")};
+    const QCommandLineOption lineServer{
+        QStringLiteral("line-server"),
+        QStringLiteral("Also send every record to the packing line's PostgreSQL server "
+                       "(postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE)."),
+        QStringLiteral("URL")};
     const QCommandLineOption gradeTable{
         QStringLiteral("grade-table"),
         QStringLiteral("Grade by this grade table, by diameter (see resources/grades/)."),
@@ -237,7 +243,7 @@ struct AppOptions {
         parser.addVersionOption();
         parser.addOptions({quitAfter, screenshot, afterMs, seed, fruits, speed, baseErrorMm,
                            baseErrorDeg, noStart, tab, wizardShots, noSettings, cellFile,
-                           gradeTable, records, noRecords, cellName});
+                           gradeTable, records, noRecords, cellName, lineServer});
         parser.process(app);
     }
 
@@ -370,6 +376,17 @@ int main(int argc, char** argv) {
         options.recordsPath =
             cli.isSet(cli.records) ? cli.value(cli.records) : sorter::defaultRecordsPath();
     options.cellName = cli.value(cli.cellName);
+    if (cli.isSet(cli.lineServer)) {
+        const sorter::Result<sorter::LineServerSpec> spec =
+            sorter::LineServerSpec::parse(cli.value(cli.lineServer));
+        if (!spec || options.recordsPath.isEmpty()) {
+            std::fprintf(stderr, "sorter: %s\n",
+                         spec ? "--line-server needs the records (not --no-records)"
+                              : spec.error().c_str());
+            return 2;
+        }
+        options.lineServer = spec.value();
+    }
     QString cellProblem;
     if (!chooseCell(cli, options, cellProblem))
         return 1;

@@ -15,6 +15,7 @@
 #include "io/FrameSource.h"
 #include "servo/ssc32/SimulatedServoController.h"
 
+#include <QCoreApplication>
 #include <QFileInfo>
 #include <QPointer>
 #include <QSysInfo>
@@ -115,9 +116,18 @@ Cell::~Cell() {
     loopThread_.quit();
     loopThread_.wait(5000);
     if (records_) { // the last records written (or put in the log), then the file closed
+        // The loop's last reports still queued here become records first.
+        QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);
         QMetaObject::invokeMethod(records_, &RecordKeeper::finish, Qt::BlockingQueuedConnection);
         recordsThread_.quit();
         recordsThread_.wait(5000);
+    }
+    if (sender_) { // what it has not sent waits in the file's outbox for the next start
+        lineThread_->quit();
+        if (!lineThread_->wait(15000)) { // a send under way ends within its timeouts
+            qWarning("the line server's sender did not finish in 15 s; left to the exit");
+            (void)lineThread_.release(); // destroying a running QThread would abort
+        }
     }
     // The controller in use and those replaced before (kept until now: another thread may still
     // have been stopping one of them), deleted in their thread.
@@ -250,6 +260,8 @@ void Cell::startRecords() {
         emit logMessage(error ? LogLevel::Error : LogLevel::Info, text);
     });
     connect(records_, &RecordKeeper::readiness, this, [this](const QString& error) {
+        if (error.isEmpty())
+            startLineSender(); // once the file is made: the sender opens it too
         recordsHeard_ = true;
         recordsView_.ready = error.isEmpty();
         recordsView_.error = error;
@@ -271,12 +283,46 @@ void Cell::startRecords() {
     });
     recordsThread_.setObjectName(QStringLiteral("records"));
     recordsThread_.start();
+    if (setup_.lineServer)
+        toRecords([k = records_] { k->keepOutbox(); });
     toRecords([k = records_, path = setup_.recordsPath] { k->open(path); });
 }
 
+void Cell::startLineSender() {
+    if (!setup_.lineServer || sender_)
+        return;
+    sender_ = new LineSender(*setup_.lineServer, setup_.recordsPath);
+    lineThread_ = std::make_unique<QThread>();
+    sender_->moveToThread(lineThread_.get());
+    connect(lineThread_.get(), &QThread::finished, sender_, &QObject::deleteLater);
+    connect(sender_, &LineSender::logLine, this, [this](const QString& text, bool error) {
+        emit logMessage(error ? LogLevel::Warning : LogLevel::Info, text);
+    });
+    connect(sender_, &LineSender::state, this,
+            [this](const QString& server, const QString& error, int waiting) {
+                recordsView_.server = server;
+                recordsView_.serverError = error;
+                if (waiting >= 0)
+                    recordsView_.outbox = waiting;
+                emit recordsChanged(recordsView_);
+            });
+    // A record on file, or a lot changed: the sender looks at the outbox.
+    connect(records_, &RecordKeeper::written, sender_, &LineSender::nudge);
+    connect(records_, &RecordKeeper::changed, sender_, &LineSender::nudge);
+    lineThread_->setObjectName(QStringLiteral("line server"));
+    lineThread_->start();
+    QMetaObject::invokeMethod(sender_, &LineSender::start, Qt::QueuedConnection);
+}
+
 void Cell::onRecords(const RecordsView& view) {
+    // The keeper's view, with the line server as its sender last said.
+    const QString server = recordsView_.server, serverError = recordsView_.serverError;
     recordsView_ = view;
-    emit recordsChanged(view);
+    if (setup_.lineServer) {
+        recordsView_.server = server.isEmpty() ? setup_.lineServer->describe() : server;
+        recordsView_.serverError = serverError;
+    }
+    emit recordsChanged(recordsView_);
 }
 
 void Cell::recordCycle(const CycleReport& report) {

@@ -52,6 +52,9 @@ struct CellSetup {
     // none kept. When a file is given, sorting starts only while the records can be written.
     QString recordsPath;
     QString cellName;
+    // With a records file: every record also goes to the packing line's server, through the
+    // file's outbox (sent when the server is there; sorting never waits for it).
+    std::optional<LineServerSpec> lineServer;
 };
 
 class Cell : public QObject {
@@ -182,6 +185,7 @@ class Cell : public QObject {
                            std::optional<CellFile> cell);
     void watch(ServoController* servos);
     void startRecords();
+    void startLineSender();
     void onRecords(const RecordsView& view);
     void recordCycle(const CycleReport& report);
     template <class F> void toRecords(F f);
@@ -192,7 +196,9 @@ class Cell : public QObject {
     CellFile cellFile_;
     SourceSettings sources_; // as last applied
     QThread servoThread_, loopThread_, recordsThread_;
-    RecordKeeper* records_ = nullptr; // in recordsThread_; null when no records are kept
+    std::unique_ptr<QThread> lineThread_; // made with the sender
+    RecordKeeper* records_ = nullptr;     // in recordsThread_; null when no records are kept
+    LineSender* sender_ = nullptr;        // in lineThread_; null without a line server
     RecordsView recordsView_;
     bool recordsHeard_ = false; // the keeper has answered once (the file opened, or not)
     bool startWhenRecords_ = false;

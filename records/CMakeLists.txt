@@ -5,6 +5,7 @@ add_library(sorter_records STATIC
   FruitRecord.h
   RecordStore.h RecordStore.cpp
   RecordKeeper.h RecordKeeper.cpp
+  LineServer.h LineServer.cpp
   LotReportDocument.h LotReportDocument.cpp
 )
 target_include_directories(sorter_records PUBLIC ${PROJECT_SOURCE_DIR})

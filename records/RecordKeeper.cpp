@@ -123,14 +123,14 @@ void RecordKeeper::saveReport(qint64 lotId, const QString& path) {
 }
 
 void RecordKeeper::finish() {
+    if (!pending_.empty() && !(store_.isOpen() && drain())) {
+        qWarning("%s records could not be written to %s; as CSV (%s):",
+                 qPrintable(QString::number(pending_.size())), qPrintable(path_),
+                 qPrintable(csvHeader()));
+        for (const FruitRecord& r : pending_)
+            qWarning("%s", qPrintable(csvRow(r)));
+    }
     refresh_->stop();
-    if (pending_.empty() || (store_.isOpen() && drain()))
-        return;
-    qWarning("%s records could not be written to %s; as CSV (%s):",
-             qPrintable(QString::number(pending_.size())), qPrintable(store_.path()),
-             qPrintable(csvHeader()));
-    for (const FruitRecord& r : pending_)
-        qWarning("%s", qPrintable(csvRow(r)));
 }
 
 void RecordKeeper::refreshSoon() {
@@ -144,6 +144,9 @@ void RecordKeeper::refresh() {
     v.error = error_;
     v.ready = store_.isOpen() && error_.isEmpty();
     v.pending = int(pending_.size());
+    if (store_.outboxOn() && store_.isOpen())
+        if (const Result<int> n = store_.outboxSize())
+            v.outbox = n.value();
     if (store_.isOpen()) {
         if (const auto lots = store_.lots())
             v.lots = lots.value();
@@ -156,6 +159,63 @@ void RecordKeeper::refresh() {
         }
     }
     emit changed(v);
+}
+
+LineSender::LineSender(const LineServerSpec& spec, const QString& path, QObject* parent)
+    : QObject(parent), spec_(spec), path_(path) {
+    soon_ = new QTimer(this); // children: they move with the sender to its thread
+    soon_->setSingleShot(true);
+    soon_->setInterval(100); // records that come together go together
+    connect(soon_, &QTimer::timeout, this, &LineSender::send);
+    retry_ = new QTimer(this);
+    retry_->setSingleShot(true);
+    retry_->setInterval(5000);
+    connect(retry_, &QTimer::timeout, this, &LineSender::send);
+}
+
+LineSender::~LineSender() = default;
+
+void LineSender::start() {
+    server_ = std::make_unique<LineServer>(spec_);
+    send(); // what waited in the outbox since the last session
+}
+
+void LineSender::nudge() {
+    if (error_.isEmpty() && !soon_->isActive())
+        soon_->start(); // while the server is away, the retry timer sends
+}
+
+void LineSender::send() {
+    if (!server_)
+        return;
+    if (!store_.isOpen()) {
+        store_.setOutbox(true);
+        if (const Result<bool> opened = store_.open(path_); !opened) {
+            error_ = QString::fromStdString(opened.error());
+            emit state(spec_.describe(), error_, -1);
+            retry_->start();
+            return;
+        }
+    }
+    const Result<int> sent = flushOutbox(store_, *server_);
+    const Result<int> left = store_.outboxSize();
+    const int waiting = left ? left.value() : -1;
+    if (!sent) {
+        if (error_.isEmpty())
+            emit logLine(tr("%1; the records wait in this cell's file (%2 so far) and are sent "
+                            "when it is back")
+                             .arg(QString::fromStdString(sent.error()))
+                             .arg(waiting),
+                         true);
+        error_ = QString::fromStdString(sent.error());
+        retry_->start();
+    } else if (!error_.isEmpty()) {
+        error_.clear();
+        emit logLine(tr("the line server %1 takes records again: those that waited are sent")
+                         .arg(spec_.describe()),
+                     false);
+    }
+    emit state(spec_.describe(), error_, waiting);
 }
 
 } // namespace sorter

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "FruitRecord.h"
+#include "LineServer.h"
 #include "RecordStore.h"
 
 #include <QMetaType>
@@ -14,6 +15,7 @@
 #include <QTimer>
 
 #include <deque>
+#include <memory>
 #include <vector>
 
 namespace sorter {
@@ -21,9 +23,12 @@ namespace sorter {
 // What the window shows of the records.
 struct RecordsView {
     QString path;
-    bool ready = false; // the file is open and took the last record
-    QString error;      // why not, and what to do
-    int pending = 0;    // records finished but not yet written
+    bool ready = false;  // the file is open and took the last record
+    QString error;       // why not, and what to do
+    int pending = 0;     // records finished but not yet written
+    QString server;      // the line server (its URL without the password); empty: none
+    QString serverError; // why the line server does not take records now
+    int outbox = 0;      // records on file that the line server has not yet confirmed
     std::vector<LotInfo> lots;
     LotReport current;               // the open lot, or the day's default lot
     std::vector<FruitRecord> newest; // the current lot's last records, newest first
@@ -37,6 +42,9 @@ class RecordKeeper : public QObject {
     ~RecordKeeper() override;
 
     // All of these run in the keeper's thread (call them queued).
+    // Before open(): every record is also queued in the file's outbox for the line server (the
+    // LineSender, in a thread of its own, sends it).
+    void keepOutbox() { store_.setOutbox(true); }
     void open(const QString& path);
     void append(const sorter::FruitRecord& record);
     // The records kept back, written now if the file takes them.
@@ -73,6 +81,35 @@ class RecordKeeper : public QObject {
     std::deque<FruitRecord> pending_;
     QString error_;
     QTimer* refresh_ = nullptr;
+};
+
+// Sends a records file's outbox to the line server, from a thread of its own with its own
+// connection to the file, so that a slow or silent server never delays the records themselves.
+// Nudged when records or lots change; while the server is away it tries every 5 s.
+class LineSender : public QObject {
+    Q_OBJECT
+  public:
+    LineSender(const LineServerSpec& spec, const QString& path, QObject* parent = nullptr);
+    ~LineSender() override;
+
+    // In the sender's thread (queued).
+    void start();
+    void nudge();
+
+  signals:
+    // The server's state: `error` empty while it takes records; `waiting` in the outbox.
+    void state(const QString& server, const QString& error, int waiting);
+    void logLine(const QString& text, bool error);
+
+  private:
+    void send();
+
+    LineServerSpec spec_;
+    QString path_;
+    RecordStore store_;
+    std::unique_ptr<LineServer> server_;
+    QString error_;
+    QTimer *soon_ = nullptr, *retry_ = nullptr;
 };
 
 void registerRecordMetaTypes();

@@ -75,7 +75,8 @@ if(NOT SORTER_BUILD_GUI)
   return()
 endif()
 
-sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io sorter_records)
+find_package(Qt6 REQUIRED COMPONENTS Network)
+sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io sorter_records Qt6::Network)
 # Real photographs with their labels live beside the checkout (shared/real), never inside it.
 set(SORTER_REAL_PHOTOS "${PROJECT_SOURCE_DIR}/../shared/real")
 target_compile_definitions(tst_cli PRIVATE SORTER_CLI="$<TARGET_FILE:sorter-cli>"

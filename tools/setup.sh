@@ -33,6 +33,7 @@ sanbuild="${SORTER_SANITIZER_BUILD_DIR:-$root/build-sanitize}"
 packages=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev qt6-base-dev-tools qt6-serialport-dev qt6-charts-dev libqt6sql6-sqlite
+  libqt6sql6-psql postgresql
   libqt6opengl6-dev qt6-qpa-plugins
   libgl-dev libvulkan-dev libxkbcommon-dev
   libopencv-dev libeigen3-dev libbenchmark-dev libexif-dev

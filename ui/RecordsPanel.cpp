@@ -97,6 +97,7 @@ QWidget* RecordsPanel::buildLotBox() {
     auto* f = new QGridLayout(box);
     current_ = new QLabel(box);
     current_->setObjectName(QStringLiteral("currentLot"));
+    current_->setTextFormat(Qt::PlainText); // a lot's name is shown as typed
     current_->setWordWrap(true);
     f->addWidget(current_, 0, 0, 1, 4);
     name_ = new QLineEdit(box);
@@ -155,21 +156,26 @@ void RecordsPanel::showNoRecords() {
 void RecordsPanel::show(const RecordsView& view) {
     view_ = view;
     QString state =
-        view.ready ? tr("Records: %1").arg(view.path)
+        view.ready ? tr("Records: %1").arg(view.path.toHtmlEscaped())
                    : tr("<b>Records are not being written.</b> %1").arg(view.error.toHtmlEscaped());
     if (view.pending > 0)
         state += tr(" %1 record(s) wait to be written.").arg(view.pending);
+    if (!view.server.isEmpty())
+        state += view.serverError.isEmpty()
+                     ? tr("<br>Line server: %1 (%2 to send).")
+                           .arg(view.server.toHtmlEscaped(), QString::number(view.outbox))
+                     : tr("<br><b>Line server away:</b> %1 record(s) wait to be sent to %2.")
+                           .arg(QString::number(view.outbox), view.server.toHtmlEscaped());
     state_->setText(state);
     state_->setStyleSheet(view.ready ? QString() : QStringLiteral("color: #b00020"));
     const LotInfo& lot = view.current.lot;
+    // One arg() of all five: a lot named "%3" stays as it is.
     current_->setText(lot.id == 0
                           ? tr("no lot yet")
                           : tr("lot %1, %2%3: %4 fruit since %5")
-                                .arg(lot.id)
-                                .arg(lot.name)
-                                .arg(lot.grower.isEmpty() ? QString() : tr(" (%1)").arg(lot.grower))
-                                .arg(view.current.fruit)
-                                .arg(local(lot.startUtc)));
+                                .arg(QString::number(lot.id), lot.name,
+                                     lot.grower.isEmpty() ? QString() : tr(" (%1)").arg(lot.grower),
+                                     QString::number(view.current.fruit), local(lot.startUtc)));
     closeLot_->setEnabled(lot.id != 0);
     export_->setEnabled(lot.id != 0 || lots_->rowCount() > 0);
     report_->setEnabled(export_->isEnabled());

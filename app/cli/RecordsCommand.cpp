@@ -2,6 +2,7 @@
 #include "Commands.h"
 
 #include "CliSupport.h"
+#include "records/LineServer.h"
 #include "records/LotReportDocument.h"
 #include "records/RecordStore.h"
 
@@ -9,6 +10,8 @@
 #include <QJsonArray>
 #include <QJsonObject>
 #include <QTextStream>
+
+#include <memory>
 
 namespace sorter::cli {
 
@@ -108,12 +111,52 @@ QString reportText(const LotReport& r) {
     return text;
 }
 
+QJsonObject cellReportJson(const LineCellReport& c) {
+    QJsonObject grades;
+    for (const auto& [g, n] : c.perGrade)
+        grades.insert(g, n);
+    QJsonObject o{{QStringLiteral("fruit"), c.fruit},
+                  {QStringLiteral("sorted"), c.sorted},
+                  {QStringLiteral("per_grade"), grades},
+                  {QStringLiteral("first"), c.firstUtc.toString(Qt::ISODate)},
+                  {QStringLiteral("last"), c.lastUtc.toString(Qt::ISODate)}};
+    if (!c.cell.isEmpty())
+        o.insert(QStringLiteral("cell"), c.cell);
+    return o;
+}
+
+// records line-report: the line's server, across its cells.
+int lineReport(Command& cmd, LineServer& server) {
+    const Result<LineReport> rep = server.report(cmd.value(QStringLiteral("lot")));
+    if (!rep)
+        return cmd.failure(QString::fromStdString(rep.error()));
+    QJsonArray cells;
+    QString text;
+    for (const LineCellReport& c : rep->cells) {
+        cells.append(cellReportJson(c));
+        text += QStringLiteral("%1: %2 fruit, %3 sorted, %4 to %5\n")
+                    .arg(c.cell)
+                    .arg(c.fruit)
+                    .arg(c.sorted)
+                    .arg(c.firstUtc.toString(Qt::ISODate), c.lastUtc.toString(Qt::ISODate));
+    }
+    text += QStringLiteral("line: %1 fruit, %2 sorted, over %3 cell(s)\n")
+                .arg(rep->total.fruit)
+                .arg(rep->total.sorted)
+                .arg(rep->cells.size());
+    return cmd.success(QJsonObject{{QStringLiteral("server"), server.spec().describe()},
+                                   {QStringLiteral("cells"), cells},
+                                   {QStringLiteral("total"), cellReportJson(rep->total)}},
+                       text);
+}
+
 } // namespace
 
 int runRecords(const QStringList& args) {
     Command cmd(QStringLiteral("records"),
                 QStringLiteral("sorter-cli records lots|show LOT|export LOT --csv FILE|report LOT "
-                               "[--html FILE] [--db FILE] [--json]"),
+                               "[--html FILE]|sync --server URL|line-report --server URL [--lot "
+                               "NAME] [--db FILE] [--json]"),
                 args);
     cmd.addOption({QStringLiteral("db"),
                    QStringLiteral("The records file (default: the application's, %1).")
@@ -124,17 +167,40 @@ int runRecords(const QStringList& args) {
     cmd.addOption({QStringLiteral("html"),
                    QStringLiteral("With report: also write it as a page to print (HTML)."),
                    QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("server"),
+                   QStringLiteral("With sync and line-report: the line's server, "
+                                  "postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE."),
+                   QStringLiteral("URL")});
+    cmd.addOption({QStringLiteral("lot"),
+                   QStringLiteral("With line-report: only the lots of this name, across the "
+                                  "cells."),
+                   QStringLiteral("NAME")});
     if (!cmd.parse(1, 2))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     const QString what = cmd.positional()[0];
-    const bool needsLot = what != QLatin1String("lots");
+    const bool toServer = what == QLatin1String("sync") || what == QLatin1String("line-report");
+    const bool needsLot = what != QLatin1String("lots") && !toServer;
     if (what != QLatin1String("lots") && what != QLatin1String("show") &&
-        what != QLatin1String("export") && what != QLatin1String("report"))
-        return cmd.usageError(
-            QStringLiteral("records takes lots, show LOT, export LOT or report LOT"));
+        what != QLatin1String("export") && what != QLatin1String("report") && !toServer)
+        return cmd.usageError(QStringLiteral(
+            "records takes lots, show LOT, export LOT, report LOT, sync or line-report"));
+    std::unique_ptr<LineServer> server;
+    if (toServer) {
+        if (!cmd.isSet(QStringLiteral("server")))
+            return cmd.usageError(QStringLiteral("%1 needs --server URL").arg(what));
+        const Result<LineServerSpec> spec =
+            LineServerSpec::parse(cmd.value(QStringLiteral("server")));
+        if (!spec)
+            return cmd.usageError(QString::fromStdString(spec.error()));
+        server = std::make_unique<LineServer>(spec.value());
+        if (const Result<bool> up = server->connect(); !up)
+            return cmd.failure(QString::fromStdString(up.error()));
+        if (what == QLatin1String("line-report"))
+            return lineReport(cmd, *server);
+    }
     if (needsLot != (cmd.positional().size() == 2))
         return cmd.usageError(needsLot ? QStringLiteral("%1 needs a lot (its id or name)").arg(what)
-                                       : QStringLiteral("lots takes no lot"));
+                                       : QStringLiteral("%1 takes no lot").arg(what));
     if (what == QLatin1String("export") && !cmd.isSet(QStringLiteral("csv")))
         return cmd.usageError(QStringLiteral("export needs --csv FILE"));
     const QString path =
@@ -146,6 +212,19 @@ int runRecords(const QStringList& args) {
     RecordStore store;
     if (const auto opened = store.open(path); !opened)
         return cmd.failure(QString::fromStdString(opened.error()));
+    if (server) { // sync: what the file's outbox holds, to the server
+        const Result<int> sent = flushOutbox(store, *server);
+        const Result<int> left = store.outboxSize();
+        const QJsonObject out{{QStringLiteral("server"), server->spec().describe()},
+                              {QStringLiteral("sent"), sent ? sent.value() : 0},
+                              {QStringLiteral("waiting"), left ? left.value() : -1}};
+        if (!sent)
+            return cmd.failure(QString::fromStdString(sent.error()), out);
+        return cmd.success(out, QStringLiteral("%1 records sent to %2, %3 waiting\n")
+                                    .arg(sent.value())
+                                    .arg(server->spec().describe())
+                                    .arg(left ? left.value() : -1));
+    }
     if (what == QLatin1String("lots")) {
         const auto lots = store.lots();
         if (!lots)

@@ -10,6 +10,7 @@
 #include "cell/Cell.h"
 #include "cell/FruitRecords.h"
 #include "core/Angles.h"
+#include "records/LineServer.h"
 #include "records/RecordStore.h"
 
 #include <QCoreApplication>
@@ -46,6 +47,8 @@ struct Run {
     CellFile cell = CellFile::defaults(ArmModel::paper());
     bool calibrate = false; // the arm calibrated with the camera first
     QString recordsPath;    // every finished test written here (a lot of its own), if given
+    QString cellName = QStringLiteral("run-sim"); // the cell's name in the records
+    std::optional<LineServerSpec> server;         // the line's server, fed from the records
 };
 
 // What the run gave.
@@ -58,6 +61,29 @@ struct Outcome {
     double wallS = 0;
     qint64 recordsLot = 0; // the lot the records went into
     int recordsWritten = 0;
+    int serverSent = 0, serverWaiting = 0; // to the line server; still in the outbox at the end
+    QString serverError;                   // why the last send stopped, if it did
+};
+
+// The records' way to the line server: after each record, unless the server was away less than
+// a second ago (a refused connection costs little, a silent host up to its 3 s timeout).
+struct LineDelivery {
+    std::unique_ptr<LineServer> server;
+    QElapsedTimer sinceFailure;
+    bool away = false;
+
+    void offer(RecordStore& records, Outcome& o, bool force) {
+        if (!server || (away && !force && sinceFailure.elapsed() < 1000))
+            return;
+        const Result<int> sent = flushOutbox(records, *server);
+        away = !sent;
+        if (away) {
+            o.serverError = QString::fromStdString(sent.error());
+            sinceFailure.start();
+        } else {
+            o.serverSent += sent.value();
+        }
+    }
 };
 
 // The steps of run-sim: the options into a run (or the exit code, said), the run on a Cell till
@@ -117,6 +143,14 @@ int runRunSim(const QStringList& args) {
                    QStringLiteral("Write a record of every fruit into this SQLite file, in a lot "
                                   "of the run's own (see sorter-cli records)."),
                    QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("cell-name"),
+                   QStringLiteral("The cell's name in the records (default run-sim)."),
+                   QStringLiteral("NAME")});
+    cmd.addOption({QStringLiteral("server"),
+                   QStringLiteral("With --records: also send every record to this line server "
+                                  "(postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE), through "
+                                  "the file's outbox."),
+                   QStringLiteral("URL")});
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
@@ -214,6 +248,18 @@ std::optional<Run> runFromOptions(Command& cmd, int& code) {
     run.baseErrorDeg = *baseDeg;
     run.calibrate = cmd.isSet(QStringLiteral("calibrate"));
     run.recordsPath = cmd.value(QStringLiteral("records"));
+    if (cmd.isSet(QStringLiteral("cell-name")))
+        run.cellName = cmd.value(QStringLiteral("cell-name"));
+    if (cmd.isSet(QStringLiteral("server"))) {
+        const Result<LineServerSpec> spec =
+            LineServerSpec::parse(cmd.value(QStringLiteral("server")));
+        if (!spec || run.recordsPath.isEmpty()) {
+            code = cmd.usageError(spec ? QStringLiteral("--server needs --records FILE")
+                                       : QString::fromStdString(spec.error()));
+            return std::nullopt;
+        }
+        run.server = spec.value();
+    }
     return run;
 }
 
@@ -359,21 +405,27 @@ Outcome sortInCell(const Run& run, bool verbose) {
     const GradeTable& table = run.config.detector.grading.table;
     Outcome o;
     RecordStore records;
+    LineDelivery line;
+    if (run.server) {
+        line.server = std::make_unique<LineServer>(*run.server);
+        records.setOutbox(true);
+    }
     if (!openRecords(run, records, o))
         return o;
+    line.offer(records, o, true); // what waited in the file's outbox
     // A record per finished test, each in its own transaction.
     QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
         o.cycleLines << cycleLine(r, table);
         if (!records.isOpen())
             return;
-        const Result<FruitRecord> written =
-            records.append(recordOf(r, table, QStringLiteral("run-sim")));
+        const Result<FruitRecord> written = records.append(recordOf(r, table, run.cellName));
         if (!written) {
             o.failure = QString::fromStdString(written.error());
             qApp->quit();
             return;
         }
         ++o.recordsWritten;
+        line.offer(records, o, false);
     });
     if (verbose)
         QObject::connect(&cell, &Cell::logMessage, qApp, [](LogLevel, const QString& text) {
@@ -395,10 +447,15 @@ Outcome sortInCell(const Run& run, bool verbose) {
     QCoreApplication::exec();
     o.wallS = double(wall.nsecsElapsed()) / 1e9;
     o.stats = cell.statistics();
-    if (records.isOpen())
+    if (records.isOpen()) {
         if (const Result<bool> closed = records.closeLot(); !closed && o.failure.isEmpty())
             o.failure = QStringLiteral("the records are kept, but the lot stays open: %1")
                             .arg(QString::fromStdString(closed.error()));
+        line.offer(records, o, true); // the last ones, and the lot's end
+        if (line.server)
+            if (const Result<int> n = records.outboxSize())
+                o.serverWaiting = n.value();
+    }
     o.servoErrorsDeg = cell.servoErrorsDeg().value_or(std::array<double, kServoCount>{});
     return o;
 }
@@ -460,7 +517,14 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
         out.insert(QStringLiteral("records"),
                    QJsonObject{{QStringLiteral("file"), run.recordsPath},
                                {QStringLiteral("lot"), o.recordsLot},
-                               {QStringLiteral("written"), o.recordsWritten}});
+                               {QStringLiteral("written"), o.recordsWritten},
+                               {QStringLiteral("server"),
+                                run.server ? QJsonValue(QJsonObject{
+                                                 {QStringLiteral("url"), run.server->describe()},
+                                                 {QStringLiteral("sent"), o.serverSent},
+                                                 {QStringLiteral("waiting"), o.serverWaiting},
+                                                 {QStringLiteral("error"), o.serverError}})
+                                           : QJsonValue()}});
     if (const auto& r = o.calibration; r && r->calibration) {
         QJsonArray offsets;
         for (double z : r->calibration->placement.zeroOffsetRad)

@@ -3,6 +3,8 @@
 #include "core/Kinematics.h"
 #include "io/CellFile.h"
 
+#include "records/LineServer.h"
+#include "tests/support/PgServer.h"
 #include "tests/support/TestTime.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -92,6 +94,7 @@ class TestCli : public QObject {
     void armCalibrateRefusesBadUsageAndWritesAFile();
     void runSimRecordsAgreeWithItsCounts();
     void recordsSurviveASortKilledMidRun();
+    void twoCellsFeedALineServerThatGoesAwayMidRun();
 };
 
 void TestCli::fkPrintsTheTransform() {
@@ -850,6 +853,106 @@ void TestCli::recordsSurviveASortKilledMidRun() {
     const Run rep = cli({"records", "report", "run-sim seed 5", "--db", db, "--json"});
     QVERIFY2(rep.exitCode == 0, rep.out.constData());
     QCOMPARE(rep.json().value("fruit").toInt(), after);
+}
+
+// A count in a records file, read while another process writes it (WAL: readers do not block).
+static int countIn(const QString& path, const QString& table) {
+    int count = -1;
+    {
+        QSqlDatabase db =
+            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("peek"));
+        db.setDatabaseName(path);
+        if (db.open()) {
+            QSqlQuery q(db);
+            if (q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) && q.next())
+                count = q.value(0).toInt();
+        }
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("peek"));
+    return count;
+}
+
+void TestCli::twoCellsFeedALineServerThatGoesAwayMidRun() {
+    // A line of two cells on a real PostgreSQL server of the test's own. Cell A sorts; the server
+    // stops while it does and comes back: the records made meanwhile wait in A's outbox and are
+    // sent when it is back. Cell B sorts after. On the server each cell's records are there
+    // once each, in order, and the line report adds them up.
+    sorter::testing::PgServer pg;
+    QVERIFY2(pg.ok(), qPrintable(pg.why()));
+    QTemporaryDir dir;
+    const QString a = dir.filePath("a.db"), b = dir.filePath("b.db");
+    QProcess cellA;
+    cellA.start(QStringLiteral(SORTER_CLI),
+                {"run-sim", "--fruits", "60", "--seed", "3", "--records", a, "--server", pg.url(),
+                 "--cell-name", "cell A", "--json"});
+    QVERIFY(cellA.waitForStarted());
+    auto waitRecords = [&](int n) {
+        QElapsedTimer t;
+        t.start();
+        while (t.elapsed() < scaledMs(60000) && cellA.state() == QProcess::Running) {
+            if (QFileInfo::exists(a) && countIn(a, QStringLiteral("records")) >= n)
+                return true;
+            QTest::qWait(20);
+        }
+        return false;
+    };
+    QVERIFY2(waitRecords(6), "cell A ended before 6 records");
+    QVERIFY(pg.stop());
+    const int atStop = countIn(a, QStringLiteral("records"));
+    QVERIFY2(waitRecords(atStop + 6), "cell A ended before 6 records more");
+    const int waiting = countIn(a, QStringLiteral("outbox"));
+    QVERIFY2(waiting >= 5, qPrintable(QStringLiteral("%1 in the outbox").arg(waiting)));
+    QVERIFY(pg.start());
+    QVERIFY(cellA.waitForFinished(scaledMs(120000)));
+    QCOMPARE(cellA.exitCode(), 0);
+    const QJsonObject ja = QJsonDocument::fromJson(cellA.readAllStandardOutput()).object();
+    const int nA = ja.value("records").toObject().value("written").toInt();
+    QVERIFY(nA >= 55);
+    // Whatever had not gone at the end (the server back after A's last record) goes now.
+    const Run sync = cli({"records", "sync", "--db", a, "--server", pg.url(), "--json"});
+    QVERIFY2(sync.exitCode == 0, sync.out.constData());
+    QCOMPARE(sync.json().value("waiting").toInt(), 0);
+    QCOMPARE(countIn(a, QStringLiteral("outbox")), 0);
+    const Run cellB = cli({"run-sim", "--fruits", "15", "--seed", "4", "--records", b, "--server",
+                           pg.url(), "--cell-name", "cell B", "--json"},
+                          120000);
+    QVERIFY2(cellB.exitCode == 0, cellB.err.constData());
+    const QJsonObject rb = cellB.json().value("records").toObject();
+    const int nB = rb.value("written").toInt();
+    QCOMPARE(rb.value("server").toObject().value("waiting").toInt(), 0);
+    QCOMPARE(rb.value("server").toObject().value("sent").toInt(), nB);
+
+    // On the server: each cell's sequences 1..n, each once, in the order stored.
+    LineServer server(LineServerSpec::parse(pg.url()).value());
+    QVERIFY(server.connect().ok());
+    for (const auto& [cell, n] :
+         {std::pair{QStringLiteral("cell A"), nA}, std::pair{QStringLiteral("cell B"), nB}}) {
+        const auto seqs = server.sequences(cell);
+        QVERIFY(seqs.ok());
+        QCOMPARE(int(seqs->size()), n);
+        for (int i = 0; i < n; ++i)
+            QCOMPARE(seqs.value()[std::size_t(i)], qint64(i + 1));
+    }
+    const Run line = cli({"records", "line-report", "--server", pg.url(), "--json"});
+    QVERIFY2(line.exitCode == 0, line.out.constData());
+    const QJsonObject lr = line.json();
+    const QJsonArray cells = lr.value("cells").toArray();
+    QCOMPARE(cells.size(), 2);
+    QCOMPARE(cells[0].toObject().value("cell").toString(), QStringLiteral("cell A"));
+    QCOMPARE(cells[0].toObject().value("fruit").toInt(), nA);
+    QCOMPARE(cells[1].toObject().value("fruit").toInt(), nB);
+    QCOMPARE(lr.value("total").toObject().value("fruit").toInt(), nA + nB);
+    // One lot by name across the line: B's run.
+    const Run lot =
+        cli({"records", "line-report", "--server", pg.url(), "--lot", "run-sim seed 4", "--json"});
+    QCOMPARE(lot.json().value("total").toObject().value("fruit").toInt(), nB);
+    // A server that is not there: exit 1, naming it.
+    QVERIFY(pg.stop());
+    const Run away = cli({"records", "line-report", "--server", pg.url(), "--json"});
+    QCOMPARE(away.exitCode, 1);
+    QVERIFY(away.json().value("error").toString().contains(QLatin1String("cannot be reached")));
+    QVERIFY(pg.start()); // for the destructor's stop
 }
 
 void TestCli::calibrateSamplePhotosAndWriteTheFile() {
