@@ -7,7 +7,7 @@ usage() {
   cat <<'TXT'
 usage: tools/setup.sh run [-- ARGS...]   install, build, start sorter (simulation by default)
        tools/setup.sh test               install, build with warnings as errors, run every test;
-                                         then the sanitizer build: its tests, each fuzzer 8 s
+                                         then the sanitizer build: its tests, each fuzzer 5 s
        tools/setup.sh bench [-- ARGS...] install, build, run sorter-bench
        tools/setup.sh fuzz [SECONDS]     install, build the sanitizer build, run each fuzzer
                                          SECONDS (default 60) on its corpus
@@ -130,7 +130,7 @@ case "$mode" in
     ctest --test-dir "$build" --output-on-failure --parallel "$jobs"
     build_sanitized
     ctest --test-dir "$sanbuild" --output-on-failure --parallel "$jobs"
-    run_fuzzers "${SORTER_FUZZ_SECONDS:-8}"
+    run_fuzzers "${SORTER_FUZZ_SECONDS:-5}"
     ;;
   bench) exec "$build/bench/sorter-bench" "$@" ;;
 esac

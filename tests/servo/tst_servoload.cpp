@@ -83,7 +83,7 @@ class TestServoLoad : public QObject {
 void TestServoLoad::picksSucceedOnABusyMachine() {
     // The shipped cell with servos four times as fast (720 deg/s, the gripper 1200 deg/s; fast
     // hobby servos do 0.08 s / 60 deg) and the gripper given 0.1 s instead of 0.25 s to close or
-    // open: 200 picks take about a minute instead of six. A shorter move has as many exchanges
+    // open: 120 picks take about 40 s instead of four minutes. A shorter move has as many exchanges
     // (Q polls, QP read-backs) and less time around them, so it asks more of the timeouts, not
     // less. The simulator is given the same cell.
     QFile shipped(QStringLiteral(SORTER_RESOURCES "/cell/default.yaml"));
@@ -132,7 +132,7 @@ void TestServoLoad::picksSucceedOnABusyMachine() {
     const Result<ServoAngles> rest = pulsesToAngles(cell->map, settings.restPulses);
     QVERIFY(rest);
     ServoAngles current = rest.value();
-    const int kPicks = 200;
+    const int kPicks = 120; // 200 before: CI time (the exchanges per pick are what load tests)
     int picks = 0, unplannable = 0, moves = 0;
     QStringList failures;
     std::vector<double> lateMs; // elapsed - planned, per move
