@@ -18,6 +18,7 @@ CellRuntime::CellRuntime(const RuntimeOptions& options, QObject* parent)
     config.detector.grading.mode =
         GradingMode::Paper; // the paper's thresholds, as an operator knows them
     config.liveFps = options.liveFps;
+    config.thumbnails = options.thumbnails;
     config.batchSpec.seed = options.seed;
     config.batchSpec.varyLighting = false;
     // The simulated fruit's shape until a profile says otherwise.

@@ -31,6 +31,7 @@ struct RuntimeOptions {
     QString recordsPath;
     QString cellName;
     std::optional<LineServerSpec> lineServer; // the packing line's server, with records
+    bool thumbnails = false;                  // a picture of each fruit with its record
 };
 
 class CellRuntime : public QObject {

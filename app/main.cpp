@@ -226,6 +226,10 @@ struct AppOptions {
         QStringLiteral("cell-name"),
         QStringLiteral("This cell's name in the records (default: the computer's name)."),
         QStringLiteral("NAME")};
+    const QCommandLineOption thumbnails{
+        QStringLiteral("thumbnails"),
+        QStringLiteral("Keep a small picture of each fruit with its record (also a box in the "
+                       "Records tab).")};
     const QCommandLineOption lineServer{
         QStringLiteral("line-server"),
         QStringLiteral("Also send every record to the packing line's PostgreSQL server "
@@ -243,7 +247,7 @@ struct AppOptions {
         parser.addVersionOption();
         parser.addOptions({quitAfter, screenshot, afterMs, seed, fruits, speed, baseErrorMm,
                            baseErrorDeg, noStart, tab, wizardShots, noSettings, cellFile,
-                           gradeTable, records, noRecords, cellName, lineServer});
+                           gradeTable, records, noRecords, cellName, lineServer, thumbnails});
         parser.process(app);
     }
 
@@ -376,6 +380,7 @@ int main(int argc, char** argv) {
         options.recordsPath =
             cli.isSet(cli.records) ? cli.value(cli.records) : sorter::defaultRecordsPath();
     options.cellName = cli.value(cli.cellName);
+    options.thumbnails = cli.isSet(cli.thumbnails);
     if (cli.isSet(cli.lineServer)) {
         const sorter::Result<sorter::LineServerSpec> spec =
             sorter::LineServerSpec::parse(cli.value(cli.lineServer));

@@ -19,4 +19,5 @@ add_library(sorter_cell STATIC
 )
 target_link_libraries(sorter_cell
   PUBLIC sorter_core sorter_io sorter_records sorter_servo sorter_calibration Qt6::Core
+  opencv_imgcodecs
   PRIVATE sorter_warnings)

@@ -456,6 +456,11 @@ void Cell::setTargetOrder(TargetOrder order) {
     toLoop([l = loop_, order] { l->setTargetOrder(order); });
 }
 
+void Cell::setThumbnails(bool keep) {
+    config_.thumbnails = keep;
+    toLoop([l = loop_, keep] { l->setThumbnails(keep); });
+}
+
 void Cell::setCameraModel(const CameraModel& camera) {
     cameraModel_ = camera;
     toLoop([l = loop_, camera] { l->setCameraModel(camera); });

@@ -132,6 +132,8 @@ class Cell : public QObject {
     void jogCartesian(const sorter::CartesianJog& request);
     void setGrading(const sorter::DetectorConfig& config);
     void setTargetOrder(sorter::TargetOrder order);
+    // Keep a small picture of each fruit with its record (LoopConfig::thumbnails).
+    void setThumbnails(bool keep);
     void setCameraModel(const sorter::CameraModel& camera);
     void setFruitKind(sorter::FruitKind kind);
     void grabFrame(); // one frame for the view now

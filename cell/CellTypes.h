@@ -52,6 +52,10 @@ struct LoopConfig {
     bool learnEmptyTable = true;
     double matchRadiusMm = 20; // a detection this close to the last target is that fruit
     int liveFps = 10;          // frames for the view between and during cycles; 0: none
+    // Keep a small picture of each fruit with its record (a JPEG of at most kThumbnailPx square,
+    // cut from the frame it was chosen in). Off by default: about 3 kB a fruit.
+    bool thumbnails = false;
+    static constexpr int kThumbnailPx = 96;
     // Simulation: fruit arrive in batches of this many while fewer than `totalFruit` have come
     // (0: the table is not refilled).
     int batchSize = 6;

@@ -21,6 +21,11 @@ FruitRecord recordOf(const CycleReport& r, const GradeTable& table, const QStrin
     out.yMm = r.tableMm.y();
     out.diameterMm = r.diameterMm;
     out.flattening = r.flattening;
+    out.hueDeg = r.hueDeg;
+    out.chroma = r.chroma;
+    out.colourShare = r.fruitColourShare;
+    out.thumbnailJpeg = QByteArray(reinterpret_cast<const char*>(r.thumbnailJpeg.data()),
+                                   qsizetype(r.thumbnailJpeg.size()));
     out.grade = r.grade;
     out.gradeName = r.grade >= 0 && r.grade < int(table.grades.size())
                         ? QString::fromStdString(table.grades[std::size_t(r.grade)].name)

@@ -21,6 +21,10 @@ struct CycleReport {
     int grade = -1;                           // as detected
     double diameterMm = 0, sensorAreaMm2 = 0; // as measured
     double flattening = 1;                    // centre height over equatorial radius, as taken
+    // Its colour as the detector measured it: CIELAB hue (deg) and chroma of its mean colour, and
+    // the share of its pixels in the profile's fruit colours.
+    double hueDeg = 0, chroma = 0, fruitColourShare = 0;
+    std::vector<std::uint8_t> thumbnailJpeg; // the fruit as chosen, when thumbnails are kept
     Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
     int attempt = 1;
     bool positioned = false, grasped = false, sorted = false;

@@ -10,6 +10,7 @@
 #include <QMutexLocker>
 #include <QScopeGuard>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -18,6 +19,29 @@
 #include <numeric>
 
 namespace sorter {
+
+namespace {
+
+// The fruit cut from `bgr`: a square twice its diameter about its centre, scaled to at most
+// LoopConfig::kThumbnailPx, as JPEG (empty when there is nothing to cut).
+std::vector<std::uint8_t> thumbnailOf(const cv::Mat& bgr, const Detection& d) {
+    if (bgr.empty() || d.diameterPx <= 0)
+        return {};
+    const int side = std::max(8, int(std::lround(2 * d.diameterPx)));
+    const cv::Rect want(int(std::lround(d.centroidPx.x())) - side / 2,
+                        int(std::lround(d.centroidPx.y())) - side / 2, side, side);
+    const cv::Rect cut = want & cv::Rect(0, 0, bgr.cols, bgr.rows);
+    if (cut.area() <= 0)
+        return {};
+    cv::Mat small;
+    const double scale = std::min(1.0, double(LoopConfig::kThumbnailPx) / side);
+    cv::resize(bgr(cut), small, cv::Size(), scale, scale, cv::INTER_AREA);
+    std::vector<std::uint8_t> jpeg;
+    cv::imencode(".jpg", small, jpeg, {cv::IMWRITE_JPEG_QUALITY, 80});
+    return jpeg;
+}
+
+} // namespace
 
 const char* loopStateName(LoopState state) {
     switch (state) {
@@ -537,6 +561,8 @@ void SortingLoop::beginCycle() {
         return;
     }
     current_ = std::move(target);
+    if (config_.thumbnails)
+        current_->thumbnailJpeg = thumbnailOf(frame_.bgr, current_->detection);
     stepIndex_ = 0;
     cycleMotionS_ = 0;
     cycleProcessingS_ = double(processing.nsecsElapsed()) / 1e9;
@@ -788,6 +814,10 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.diameterMm = t.detection.diameterMm;
     r.sensorAreaMm2 = t.detection.sensorAreaMm2;
     r.flattening = t.detection.flattening;
+    r.hueDeg = t.detection.hueDeg;
+    r.chroma = t.detection.chroma;
+    r.fruitColourShare = t.detection.fruitColourShare;
+    r.thumbnailJpeg = t.thumbnailJpeg;
     r.tableMm = t.detection.tableMm;
     r.attempt = t.attempt;
     r.positioned = t.positionedWell;

@@ -58,6 +58,7 @@ class SortingLoop : public QObject {
     void resetStatistics();
     void setDetectorConfig(const sorter::DetectorConfig& config);
     void setTargetOrder(sorter::TargetOrder order);
+    void setThumbnails(bool keep) { config_.thumbnails = keep; }
     // A calibration: the camera model detection locates and measures with.
     void setCameraModel(const sorter::CameraModel& camera);
     // Simulation: the fruit of the batches to come (a profile change).
@@ -100,6 +101,7 @@ class SortingLoop : public QObject {
         double trueDiameterMm = 0;
         double heightOffsetMm = 0; // added to the grasp height
         bool positionedWell = false;
+        std::vector<std::uint8_t> thumbnailJpeg;
     };
     // The true grade and bin of a found fruit, by the grading in force (simulation).
     void judge(Target& t) const;

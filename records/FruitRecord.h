@@ -2,6 +2,7 @@
 // report. Plain values, copied across threads; times in UTC, lengths in mm.
 #pragma once
 
+#include <QByteArray>
 #include <QDateTime>
 #include <QString>
 
@@ -18,9 +19,14 @@ struct FruitRecord {
     qint64 sequence = 0;     // per cell, from 1, in the order the tests ended
     double xMm = 0, yMm = 0; // where it lay on the table
     double diameterMm = 0, flattening = 0;
-    int grade = -1;    // -1: outside every grade
-    QString gradeName; // as the grade table names it ("out of grade" for -1)
-    int bin = -1;      // the bin it went to (-1: none)
+    // Colour features, where the detector measured them (none in records written before schema
+    // version 3): CIELAB hue (deg) and chroma of the fruit's mean colour, and the share of its
+    // surface in the profile's fruit colours.
+    std::optional<double> hueDeg, chroma, colourShare;
+    QByteArray thumbnailJpeg; // the fruit as chosen (JPEG), when thumbnails are kept
+    int grade = -1;           // -1: outside every grade
+    QString gradeName;        // as the grade table names it ("out of grade" for -1)
+    int bin = -1;             // the bin it went to (-1: none)
     // "sorted", "missed", "out_of_grade", "flagged" or "unreachable"; why, where it did not sort.
     QString outcome;
     QString reason;

@@ -33,6 +33,10 @@ const char* const kLineSchema[] = {
     "PRECISION, true_bin INTEGER, source TEXT NOT NULL, received_utc TIMESTAMPTZ NOT NULL DEFAULT "
     "now(), UNIQUE (cell, sequence), FOREIGN KEY (cell, lot_id) REFERENCES lots (cell, lot_id))",
     "CREATE INDEX IF NOT EXISTS records_by_lot ON records (cell, lot_id)",
+    // Added since: the colour features.
+    "ALTER TABLE records ADD COLUMN IF NOT EXISTS hue_deg DOUBLE PRECISION",
+    "ALTER TABLE records ADD COLUMN IF NOT EXISTS chroma DOUBLE PRECISION",
+    "ALTER TABLE records ADD COLUMN IF NOT EXISTS colour_share DOUBLE PRECISION",
 };
 
 QString text(const QString& s) {
@@ -106,10 +110,16 @@ Result<bool> LineServer::connect() {
     db.setConnectOptions(QStringLiteral("connect_timeout=3;keepalives=1;keepalives_idle=5;"
                                         "keepalives_interval=2;keepalives_count=2;"
                                         "tcp_user_timeout=5000"));
-    if (!db.open())
+    if (!db.open()) {
+        const QString why = db.lastError().text().trimmed();
+        if (why.contains(QLatin1String("authentication"), Qt::CaseInsensitive))
+            return fail<bool>(QStringLiteral("the line server %1 refused this cell: %2 (check the "
+                                             "user name and password in the URL)")
+                                  .arg(spec_.describe(), why));
         return fail<bool>(QStringLiteral("the line server %1 cannot be reached: %2 (is it running, "
                                          "and does it let this cell in?)")
-                              .arg(spec_.describe(), db.lastError().text().trimmed()));
+                              .arg(spec_.describe(), why));
+    }
     QSqlQuery q(db);
     q.exec(QStringLiteral("SET client_min_messages = warning")); // no NOTICE for tables there
     for (const char* statement : kLineSchema)
@@ -151,12 +161,14 @@ Result<int> LineServer::send(const std::vector<FruitRecord>& records,
         if (const QString e = upsertLot(q, cell, *it); !e.isEmpty())
             return failed(QStringLiteral("lot %1").arg(lotId), e);
     }
-    q.prepare(QStringLiteral(
+    const bool prepared = q.prepare(QStringLiteral(
         "INSERT INTO records (cell, sequence, lot_id, time_utc, x_mm, y_mm, diameter_mm, "
         "flattening, grade, grade_name, bin, outcome, reason, attempts, cycle_s, simulated, "
-        "true_diameter_mm, true_bin, source) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-        "?, "
-        "?, ?, ?) ON CONFLICT (cell, sequence) DO NOTHING"));
+        "true_diameter_mm, true_bin, source, hue_deg, chroma, colour_share) VALUES (?, ?, ?, ?, ?, "
+        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (cell, sequence) DO "
+        "NOTHING"));
+    if (!prepared)
+        return failed(QStringLiteral("records"), q.lastError().text().trimmed());
     QSqlQuery owner(db);
     owner.prepare(QStringLiteral("SELECT source FROM records WHERE cell = ? AND sequence = ?"));
     int added = 0;
@@ -179,7 +191,10 @@ Result<int> LineServer::send(const std::vector<FruitRecord>& records,
                                    r.simulated,
                                    r.trueDiameterMm ? QVariant(*r.trueDiameterMm) : QVariant(),
                                    r.trueBin ? QVariant(*r.trueBin) : QVariant(),
-                                   text(source)};
+                                   text(source),
+                                   r.hueDeg ? QVariant(*r.hueDeg) : QVariant(),
+                                   r.chroma ? QVariant(*r.chroma) : QVariant(),
+                                   r.colourShare ? QVariant(*r.colourShare) : QVariant()};
         for (const QVariant& v : values)
             q.addBindValue(v);
         const QString what = QStringLiteral("fruit %1 of %2").arg(r.sequence).arg(r.cell);

@@ -154,8 +154,12 @@ void RecordKeeper::refresh() {
         if (const Result<qint64> lot = store_.currentLot()) {
             if (const auto report = store_.report(lot.value()))
                 v.current = report.value();
-            if (const auto newest = store_.records(lot.value(), RecordsView::kNewest))
+            if (const auto newest = store_.records(lot.value(), RecordsView::kNewest)) {
                 v.newest = newest.value();
+                for (FruitRecord& r : v.newest)
+                    if (const Result<QByteArray> t = store_.thumbnail(r.cell, r.sequence))
+                        r.thumbnailJpeg = t.value();
+            }
         }
     }
     emit changed(v);

@@ -53,6 +53,13 @@ const char* const kSchemaV2[] = {
     "INSERT INTO meta (key, value) VALUES ('lots_version', '0'), ('lots_sent', '0')",
 };
 
+// Schema version 3: the fruit's colour features.
+const char* const kSchemaV3[] = {
+    "ALTER TABLE records ADD COLUMN hue_deg REAL", "ALTER TABLE records ADD COLUMN chroma REAL",
+    "ALTER TABLE records ADD COLUMN colour_share REAL",
+    "ALTER TABLE records ADD COLUMN thumbnail BLOB", // a JPEG, when thumbnails are kept
+};
+
 const char* const kLotsChanged = "UPDATE meta SET value = CAST(value AS INTEGER) + 1 WHERE key = "
                                  "'lots_version'";
 
@@ -247,7 +254,8 @@ Result<bool> RecordStore::migrate() {
                 return false;
         return true;
     };
-    if ((version < 1 && !run(kSchemaV1)) || (version < 2 && !run(kSchemaV2))) {
+    if ((version < 1 && !run(kSchemaV1)) || (version < 2 && !run(kSchemaV2)) ||
+        (version < 3 && !run(kSchemaV3))) {
         const QString why = sqlError(q);
         db.rollback();
         return fail<bool>(QStringLiteral("records: %1: schema: %2").arg(path_, why));
@@ -362,8 +370,8 @@ Result<FruitRecord> RecordStore::append(FruitRecord r) {
     q.prepare(QStringLiteral(
         "INSERT INTO records (lot_id, time_utc, cell, sequence, x_mm, y_mm, diameter_mm, "
         "flattening, grade, grade_name, bin, outcome, reason, attempts, cycle_s, simulated, "
-        "true_diameter_mm, true_bin) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-        "?)"));
+        "true_diameter_mm, true_bin, hue_deg, chroma, colour_share, thumbnail) VALUES (?, ?, ?, "
+        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
     const QVariant values[] = {r.lotId,
                                iso(r.timeUtc),
                                text(r.cell),
@@ -381,7 +389,11 @@ Result<FruitRecord> RecordStore::append(FruitRecord r) {
                                r.cycleS,
                                int(r.simulated),
                                r.trueDiameterMm ? QVariant(*r.trueDiameterMm) : QVariant(),
-                               r.trueBin ? QVariant(*r.trueBin) : QVariant()};
+                               r.trueBin ? QVariant(*r.trueBin) : QVariant(),
+                               r.hueDeg ? QVariant(*r.hueDeg) : QVariant(),
+                               r.chroma ? QVariant(*r.chroma) : QVariant(),
+                               r.colourShare ? QVariant(*r.colourShare) : QVariant(),
+                               r.thumbnailJpeg.isEmpty() ? QVariant() : QVariant(r.thumbnailJpeg)};
     for (const QVariant& v : values)
         q.addBindValue(v);
     bool ok = q.exec();
@@ -435,7 +447,9 @@ Result<std::vector<FruitRecord>> RecordStore::records(qint64 lotId, int newest) 
     q.prepare(QStringLiteral(
                   "SELECT lot_id, time_utc, cell, sequence, x_mm, y_mm, diameter_mm, flattening, "
                   "grade, grade_name, bin, outcome, reason, attempts, cycle_s, simulated, "
-                  "true_diameter_mm, true_bin FROM records WHERE lot_id = ? ORDER BY id%1")
+                  "true_diameter_mm, true_bin, hue_deg, chroma, colour_share FROM records WHERE "
+                  "lot_id = ? "
+                  "ORDER BY id%1")
                   .arg(newest > 0 ? QStringLiteral(" DESC LIMIT %1").arg(newest) : QString()));
     q.addBindValue(lotId);
     if (!q.exec())
@@ -446,13 +460,23 @@ Result<std::vector<FruitRecord>> RecordStore::records(qint64 lotId, int newest) 
     return Result<std::vector<FruitRecord>>::success(out);
 }
 
+Result<QByteArray> RecordStore::thumbnail(const QString& cell, qint64 sequence) const {
+    QSqlQuery q(QSqlDatabase::database(connection_, false));
+    q.prepare(QStringLiteral("SELECT thumbnail FROM records WHERE cell = ? AND sequence = ?"));
+    q.addBindValue(text(cell));
+    q.addBindValue(sequence);
+    if (!q.exec())
+        return fail<QByteArray>(QStringLiteral("records: %1").arg(sqlError(q)));
+    return Result<QByteArray>::success(q.next() ? q.value(0).toByteArray() : QByteArray());
+}
+
 Result<std::vector<FruitRecord>> RecordStore::outbox(int limit) const {
     QSqlQuery q(QSqlDatabase::database(connection_, false));
     q.prepare(QStringLiteral(
         "SELECT r.lot_id, r.time_utc, r.cell, r.sequence, r.x_mm, r.y_mm, r.diameter_mm, "
         "r.flattening, r.grade, r.grade_name, r.bin, r.outcome, r.reason, r.attempts, r.cycle_s, "
-        "r.simulated, r.true_diameter_mm, r.true_bin FROM outbox o JOIN records r ON r.id = "
-        "o.record_id ORDER BY o.record_id LIMIT ?"));
+        "r.simulated, r.true_diameter_mm, r.true_bin, r.hue_deg, r.chroma, r.colour_share FROM "
+        "outbox o JOIN records r ON r.id = o.record_id ORDER BY o.record_id LIMIT ?"));
     q.addBindValue(limit);
     if (!q.exec())
         return fail<std::vector<FruitRecord>>(
@@ -516,6 +540,12 @@ FruitRecord RecordStore::recordFrom(const QSqlQuery& q) {
         r.trueDiameterMm = q.value(16).toDouble();
     if (!q.value(17).isNull())
         r.trueBin = q.value(17).toInt();
+    auto number = [&q](int i) {
+        return q.value(i).isNull() ? std::nullopt : std::optional<double>(q.value(i).toDouble());
+    };
+    r.hueDeg = number(18);
+    r.chroma = number(19);
+    r.colourShare = number(20);
     return r;
 }
 
@@ -577,7 +607,7 @@ QString defaultRecordsPath() {
 QString csvHeader() {
     return QStringLiteral("time_utc,lot,cell,sequence,x_mm,y_mm,diameter_mm,flattening,grade,"
                           "grade_name,bin,outcome,reason,attempts,cycle_s,simulated,"
-                          "true_diameter_mm,true_bin");
+                          "true_diameter_mm,true_bin,hue_deg,chroma,colour_share");
 }
 
 namespace {
@@ -616,7 +646,10 @@ QString csvRow(const FruitRecord& r) {
                              number(r.cycleS, 3),
                              r.simulated ? QStringLiteral("1") : QStringLiteral("0"),
                              r.trueDiameterMm ? number(*r.trueDiameterMm, 2) : QString(),
-                             r.trueBin ? QString::number(*r.trueBin) : QString()};
+                             r.trueBin ? QString::number(*r.trueBin) : QString(),
+                             r.hueDeg ? number(*r.hueDeg, 2) : QString(),
+                             r.chroma ? number(*r.chroma, 2) : QString(),
+                             r.colourShare ? number(*r.colourShare, 4) : QString()};
     return fields.join(QLatin1Char(','));
 }
 

@@ -18,7 +18,7 @@ namespace sorter {
 
 class RecordStore {
   public:
-    static constexpr int kSchemaVersion = 2;
+    static constexpr int kSchemaVersion = 3;
 
     RecordStore();
     ~RecordStore();
@@ -53,6 +53,8 @@ class RecordStore {
     // records, newest first.
     Result<std::vector<FruitRecord>> records(qint64 lotId, int newest = 0) const;
     Result<LotReport> report(qint64 lotId) const;
+    // A record's thumbnail (empty: none kept). records() leaves them out, for the reports' sake.
+    Result<QByteArray> thumbnail(const QString& cell, qint64 sequence) const;
 
     // The outbox (for a line server): while on, each record appended is queued in the same
     // transaction; outbox() gives the oldest `limit` queued, confirmSent() takes them off once the
@@ -69,7 +71,7 @@ class RecordStore {
 
   private:
     Result<bool> migrate();
-    static FruitRecord recordFrom(const QSqlQuery& q); // a row of the records' 18 columns
+    static FruitRecord recordFrom(const QSqlQuery& q); // a row of the records' 21 columns
     Result<QString> fileId() const;
     QString fileId_;
     QString connection_;

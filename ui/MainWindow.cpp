@@ -158,6 +158,8 @@ void MainWindow::connectCell() {
     connect(records_, &RecordsPanel::closeLotRequested, c_, &Cell::closeLot);
     connect(records_, &RecordsPanel::exportRequested, c_, &Cell::exportRecords);
     connect(records_, &RecordsPanel::reportRequested, c_, &Cell::saveLotReport);
+    connect(records_, &RecordsPanel::thumbnailsToggled, c_, &Cell::setThumbnails);
+    records_->setThumbnails(c_->config().thumbnails);
     connect(c_, &Cell::armMoved, cellView_, &CellView::setAngles);
     connect(c_, &Cell::logMessage, log_, &LogPanel::append);
     connect(c_, &Cell::cellApplied, this, &MainWindow::cellApplied);

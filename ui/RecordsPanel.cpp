@@ -3,15 +3,19 @@
 
 #include "records/LotReportDocument.h"
 
+#include <QCheckBox>
 #include <QFileDialog>
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QIcon>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPixmap>
 #include <QPushButton>
 #include <QScrollBar>
+#include <QSignalBlocker>
 #include <QStandardPaths>
 #include <QTabWidget>
 #include <QTableWidget>
@@ -73,6 +77,11 @@ RecordsPanel::RecordsPanel(QWidget* parent) : QWidget(parent) {
                  QStringLiteral("lots"), views_);
     views_->addTab(lots_, tr("Lots"));
     v->addWidget(views_, 1);
+    newest_->setIconSize(QSize(48, 48));
+    thumbnails_ = new QCheckBox(tr("Keep a picture of each fruit (about 3 kB each)"), this);
+    thumbnails_->setObjectName(QStringLiteral("keepThumbnails"));
+    v->addWidget(thumbnails_);
+    connect(thumbnails_, &QCheckBox::toggled, this, &RecordsPanel::thumbnailsToggled);
 
     auto* files = new QHBoxLayout;
     export_ = new QPushButton(tr("Export CSV..."), this);
@@ -149,7 +158,7 @@ void RecordsPanel::showNoRecords() {
                        "the application without it to keep a record of every fruit."));
     setEnabled(true);
     for (QWidget* w : std::initializer_list<QWidget*>{name_, grower_, variety_, note_, openLot_,
-                                                      closeLot_, export_, report_})
+                                                      closeLot_, export_, report_, thumbnails_})
         w->setEnabled(false);
 }
 
@@ -196,6 +205,9 @@ void RecordsPanel::fillNewest(const RecordsView& view) {
                 QString::number(r.diameterMm, 'f', 1), r.gradeName,
                 r.bin > 0 ? QString::number(r.bin) : QStringLiteral("-"), r.outcome,
                 QString::number(r.attempts), QString::number(r.cycleS, 'f', 2), r.reason});
+        QPixmap picture;
+        if (!r.thumbnailJpeg.isEmpty() && picture.loadFromData(r.thumbnailJpeg, "JPG"))
+            newest_->item(i, 0)->setIcon(QIcon(picture));
     }
 }
 
@@ -246,6 +258,11 @@ void RecordsPanel::askReport() {
         return;
     saved_->setText(tr("Writing the report of lot %1 to %2...").arg(lot).arg(path));
     emit reportRequested(lot, path);
+}
+
+void RecordsPanel::setThumbnails(bool keep) {
+    const QSignalBlocker quiet(thumbnails_);
+    thumbnails_->setChecked(keep);
 }
 
 void RecordsPanel::showSaved(const QString& path, const QString& error) {

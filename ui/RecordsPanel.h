@@ -8,6 +8,7 @@
 
 #include <QWidget>
 
+class QCheckBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -30,6 +31,8 @@ class RecordsPanel : public QWidget {
     // The lot chosen for export and the report: the one selected in the lots table, else the
     // current one (0: none yet).
     qint64 chosenLot() const;
+    // Whether a picture of each fruit is kept, as the cell has it (no signal).
+    void setThumbnails(bool keep);
 
   signals:
     void openLotRequested(const QString& name, const QString& grower, const QString& variety,
@@ -37,6 +40,7 @@ class RecordsPanel : public QWidget {
     void closeLotRequested();
     void exportRequested(qint64 lotId, const QString& csvPath);
     void reportRequested(qint64 lotId, const QString& path);
+    void thumbnailsToggled(bool keep);
 
   private:
     QWidget* buildLotBox();
@@ -55,6 +59,7 @@ class RecordsPanel : public QWidget {
     QTableWidget* newest_ = nullptr;
     QTableWidget* lots_ = nullptr;
     QLabel* saved_ = nullptr;
+    QCheckBox* thumbnails_ = nullptr;
     RecordsView view_;
 };
 

@@ -48,6 +48,12 @@ QJsonObject recordJson(const FruitRecord& r) {
         o.insert(QStringLiteral("true_diameter_mm"), *r.trueDiameterMm);
     if (r.trueBin)
         o.insert(QStringLiteral("true_bin"), *r.trueBin);
+    if (r.hueDeg)
+        o.insert(QStringLiteral("hue_deg"), *r.hueDeg);
+    if (r.chroma)
+        o.insert(QStringLiteral("chroma"), *r.chroma);
+    if (r.colourShare)
+        o.insert(QStringLiteral("colour_share"), *r.colourShare);
     return o;
 }
 

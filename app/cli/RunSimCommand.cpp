@@ -143,6 +143,8 @@ int runRunSim(const QStringList& args) {
                    QStringLiteral("Write a record of every fruit into this SQLite file, in a lot "
                                   "of the run's own (see sorter-cli records)."),
                    QStringLiteral("FILE")});
+    cmd.addOption({QStringLiteral("thumbnails"),
+                   QStringLiteral("With --records: keep a small picture of each fruit (JPEG).")});
     cmd.addOption({QStringLiteral("cell-name"),
                    QStringLiteral("The cell's name in the records (default run-sim)."),
                    QStringLiteral("NAME")});
@@ -248,6 +250,7 @@ std::optional<Run> runFromOptions(Command& cmd, int& code) {
     run.baseErrorDeg = *baseDeg;
     run.calibrate = cmd.isSet(QStringLiteral("calibrate"));
     run.recordsPath = cmd.value(QStringLiteral("records"));
+    run.config.thumbnails = cmd.isSet(QStringLiteral("thumbnails"));
     if (cmd.isSet(QStringLiteral("cell-name")))
         run.cellName = cmd.value(QStringLiteral("cell-name"));
     if (cmd.isSet(QStringLiteral("server"))) {

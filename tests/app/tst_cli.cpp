@@ -947,6 +947,13 @@ void TestCli::twoCellsFeedALineServerThatGoesAwayMidRun() {
     const Run lot =
         cli({"records", "line-report", "--server", pg.url(), "--lot", "run-sim seed 4", "--json"});
     QCOMPARE(lot.json().value("total").toObject().value("fruit").toInt(), nB);
+    // A wrong password: exit 1, saying the server refused the cell and what to check.
+    const Run wrong = cli({"records", "line-report", "--server", pg.url("not-it"), "--json"});
+    QCOMPARE(wrong.exitCode, 1);
+    const QString refusal = wrong.json().value("error").toString();
+    QVERIFY2(refusal.contains(QLatin1String("refused this cell")) &&
+                 refusal.contains(QLatin1String("password")) && !refusal.contains("not-it"),
+             qPrintable(refusal));
     // A server that is not there: exit 1, naming it.
     QVERIFY(pg.stop());
     const Run away = cli({"records", "line-report", "--server", pg.url(), "--json"});

@@ -29,6 +29,9 @@ FruitRecord fruit(const QString& outcome, double diameter, int grade, const QStr
     r.simulated = true;
     r.trueDiameterMm = diameter + 0.3;
     r.trueBin = bin;
+    r.hueDeg = 31.5;
+    r.chroma = 58.25;
+    r.colourShare = 0.875;
     return r;
 }
 
@@ -84,6 +87,7 @@ void TestRecords::recordsGoIntoLotsAndReadBackWhole() {
         missed.reason = QStringLiteral("not grasped after 3 attempts");
         missed.attempts = 3;
         missed.trueBin.reset();
+        missed.thumbnailJpeg = QByteArray("\xff\xd8 a picture");
         const auto b = store.append(missed);
         QVERIFY2(b.ok(), b.error().c_str());
         QCOMPARE(b->lotId, lot.value());
@@ -103,6 +107,13 @@ void TestRecords::recordsGoIntoLotsAndReadBackWhole() {
         QCOMPARE(r.xMm, -120.5);
         QVERIFY(r.trueDiameterMm && std::abs(*r.trueDiameterMm - 61.3) < 1e-12);
         QVERIFY(!r.trueBin);
+        QCOMPARE(r.hueDeg.value_or(-1), 31.5);
+        QCOMPARE(r.chroma.value_or(-1), 58.25);
+        QCOMPARE(r.colourShare.value_or(-1), 0.875);
+        QVERIFY(r.thumbnailJpeg.isEmpty()); // records() leaves the pictures out
+        QCOMPARE(store.thumbnail(r.cell, r.sequence).value(), missed.thumbnailJpeg);
+        QVERIFY(r.thumbnailJpeg.isEmpty()); // records() leaves the pictures out
+        QCOMPARE(store.thumbnail(r.cell, r.sequence).value(), QByteArray("\xff\xd8 a picture"));
         QVERIFY(std::abs(r.timeUtc.msecsTo(QDateTime::currentDateTimeUtc())) < 60000);
         // The same cell and sequence twice is refused (the key a line's server relies on).
         FruitRecord again = missed;
@@ -171,7 +182,8 @@ void TestRecords::csvQuotesAsRfc4180Asks() {
     const QString row = csvRow(r);
     QVERIFY2(row.contains(QStringLiteral("\"small, \"\"A\"\"\"")), qPrintable(row));
     QVERIFY(row.contains(QStringLiteral("\"line one\nline two\"")));
-    QCOMPARE(csvHeader().count(QLatin1Char(',')), 17);
+    QCOMPARE(csvHeader().count(QLatin1Char(',')), 20);
+    QVERIFY2(row.endsWith(QLatin1String(",31.50,58.25,0.8750")), qPrintable(row));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("lot.csv"));
     QCOMPARE(
@@ -274,6 +286,7 @@ void TestRecords::aVersionOneFileMigratesAndKeepsItsRecords() {
     QVERIFY(old.ok());
     QCOMPARE(int(old->size()), 1);
     QCOMPARE(old.value()[0].diameterMm, 57.5);
+    QVERIFY(!old.value()[0].hueDeg && !old.value()[0].colourShare); // not measured then
     QCOMPARE(store.outboxSize().value(), 0); // made before there was an outbox: not queued
     // A record appended now continues the cell's sequence.
     store.setOutbox(true);

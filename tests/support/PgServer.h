@@ -1,10 +1,11 @@
 // A PostgreSQL server of the test's own: Debian's `initdb` in a temporary folder, `pg_ctl` on a
-// free port of 127.0.0.1, trust for connections from there, fsync off. initdb refuses to run as
-// root, so when the tests run as root the server runs as the `postgres` user that Debian's
-// package makes (through runuser). Stopped and removed with the object.
+// free port of 127.0.0.1, a password (SCRAM) for connections from there, fsync off. initdb refuses
+// to run as root, so when the tests run as root the server runs as the `postgres` user that
+// Debian's package makes (through runuser). Stopped and removed with the object.
 #pragma once
 
 #include <QDir>
+#include <QFile>
 #include <QProcess>
 #include <QStringList>
 #include <QTcpServer>
@@ -38,9 +39,19 @@ class PgServer {
         probe.listen(QHostAddress::LocalHost, 0);
         port_ = probe.serverPort();
         probe.close();
+        // Connections over TCP give the password (SCRAM), as a line's server asks.
+        QFile pw(dir_.filePath(QStringLiteral("pw")));
+        if (!pw.open(QIODevice::WriteOnly) || pw.write(kPassword) < 0 || !pw.flush()) {
+            why_ = QStringLiteral("the password file cannot be written");
+            return;
+        }
+        pw.close();
+        if (root_)
+            run(QStringLiteral("chown"), {QStringLiteral("postgres:"), pw.fileName()}, false);
         if (!run(bin_ + QStringLiteral("initdb"),
                  {QStringLiteral("-D"), data(), QStringLiteral("-U"), QStringLiteral("sorter"),
-                  QStringLiteral("-A"), QStringLiteral("trust"), QStringLiteral("--no-sync"),
+                  QStringLiteral("--auth-local=trust"), QStringLiteral("--auth-host=scram-sha-256"),
+                  QStringLiteral("--pwfile=") + pw.fileName(), QStringLiteral("--no-sync"),
                   QStringLiteral("-E"), QStringLiteral("UTF8"), QStringLiteral("--locale=C")},
                  true)) {
             why_ = QStringLiteral("initdb failed: ") + output_;
@@ -59,8 +70,12 @@ class PgServer {
 
     bool ok() const { return ok_; }
     const QString& why() const { return why_; }
-    QString url() const {
-        return QStringLiteral("postgresql://sorter@127.0.0.1:%1/postgres").arg(port_);
+    static constexpr const char* kPassword = "sorter-test";
+    // The server as a cell names it; `password` other than the server's to see it refused.
+    QString url(const QString& password = QString::fromLatin1(kPassword)) const {
+        return QStringLiteral("postgresql://sorter:%1@127.0.0.1:%2/postgres")
+            .arg(password)
+            .arg(port_);
     }
 
     bool start() {
