@@ -5,6 +5,7 @@
 
 #include "records/LineServer.h"
 #include "tests/support/PgServer.h"
+#include "tests/support/SqlitePeek.h"
 #include "tests/support/TestTime.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -800,24 +801,13 @@ void TestCli::runSimRecordsAgreeWithItsCounts() {
 
 // A count and a check of a records file, through a connection of the test's own (the writer may
 // still be running: WAL lets a reader in).
+// The records in a file, and what SQLite's integrity check says of it.
 static std::pair<int, QString> countAndCheck(const QString& path) {
-    int count = -1;
-    QString check;
-    {
-        QSqlDatabase db =
-            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("peek"));
-        db.setDatabaseName(path);
-        if (db.open()) {
-            QSqlQuery q(db);
-            if (q.exec(QStringLiteral("SELECT COUNT(*) FROM records")) && q.next())
-                count = q.value(0).toInt();
-            if (q.exec(QStringLiteral("PRAGMA integrity_check")) && q.next())
-                check = q.value(0).toString();
-        }
-        db.close();
-    }
-    QSqlDatabase::removeDatabase(QStringLiteral("peek"));
-    return {count, check};
+    const QVariant n =
+        sorter::testing::sqliteScalar(path, QStringLiteral("SELECT COUNT(*) FROM records"));
+    return {
+        n.isValid() ? n.toInt() : -1,
+        sorter::testing::sqliteScalar(path, QStringLiteral("PRAGMA integrity_check")).toString()};
 }
 
 void TestCli::recordsSurviveASortKilledMidRun() {
@@ -857,20 +847,9 @@ void TestCli::recordsSurviveASortKilledMidRun() {
 
 // A count in a records file, read while another process writes it (WAL: readers do not block).
 static int countIn(const QString& path, const QString& table) {
-    int count = -1;
-    {
-        QSqlDatabase db =
-            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("peek"));
-        db.setDatabaseName(path);
-        if (db.open()) {
-            QSqlQuery q(db);
-            if (q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) && q.next())
-                count = q.value(0).toInt();
-        }
-        db.close();
-    }
-    QSqlDatabase::removeDatabase(QStringLiteral("peek"));
-    return count;
+    const QVariant n =
+        sorter::testing::sqliteScalar(path, QStringLiteral("SELECT COUNT(*) FROM %1").arg(table));
+    return n.isValid() ? n.toInt() : -1;
 }
 
 void TestCli::twoCellsFeedALineServerThatGoesAwayMidRun() {

@@ -1,6 +1,7 @@
 // The records' SQLite store: the schema made and versioned, records in lots and read back whole,
 // the report's counts and quantiles, CSV as RFC 4180 asks, and bad files refused untouched.
 #include "records/RecordStore.h"
+#include "tests/support/SqlitePeek.h"
 
 #include <QFile>
 #include <QSqlDatabase>
@@ -35,23 +36,7 @@ FruitRecord fruit(const QString& outcome, double diameter, int grade, const QStr
     return r;
 }
 
-// The value of a one-value query on the file, through a connection of the test's own.
-QVariant scalar(const QString& path, const QString& sql) {
-    QVariant out;
-    {
-        QSqlDatabase db =
-            QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("check"));
-        db.setDatabaseName(path);
-        if (db.open()) {
-            QSqlQuery q(db);
-            if (q.exec(sql) && q.next())
-                out = q.value(0);
-        }
-        db.close();
-    }
-    QSqlDatabase::removeDatabase(QStringLiteral("check"));
-    return out;
-}
+using sorter::testing::sqliteScalar;
 
 } // namespace
 
@@ -121,10 +106,11 @@ void TestRecords::recordsGoIntoLotsAndReadBackWhole() {
         QVERIFY(!store.append(again).ok());
     }
     // WAL mode, the schema's version, and the file whole.
-    QCOMPARE(scalar(path, QStringLiteral("PRAGMA journal_mode")).toString(), QStringLiteral("wal"));
-    QCOMPARE(scalar(path, QStringLiteral("PRAGMA user_version")).toInt(),
+    QCOMPARE(sqliteScalar(path, QStringLiteral("PRAGMA journal_mode")).toString(),
+             QStringLiteral("wal"));
+    QCOMPARE(sqliteScalar(path, QStringLiteral("PRAGMA user_version")).toInt(),
              RecordStore::kSchemaVersion);
-    QCOMPARE(scalar(path, QStringLiteral("PRAGMA integrity_check")).toString(),
+    QCOMPARE(sqliteScalar(path, QStringLiteral("PRAGMA integrity_check")).toString(),
              QStringLiteral("ok"));
     // Opened again: nothing migrated twice, the records still there.
     RecordStore again;
@@ -234,7 +220,7 @@ void TestRecords::badFilesAreRefusedAndLeftAlone() {
     const auto n = c.open(newer);
     QVERIFY(!n.ok());
     QVERIFY2(QString::fromStdString(n.error()).contains(QLatin1String("newer")), n.error().c_str());
-    QCOMPARE(scalar(newer, QStringLiteral("PRAGMA user_version")).toInt(),
+    QCOMPARE(sqliteScalar(newer, QStringLiteral("PRAGMA user_version")).toInt(),
              RecordStore::kSchemaVersion + 1);
     // A folder that cannot be made (a file stands where it would go).
     RecordStore d;
@@ -279,7 +265,7 @@ void TestRecords::aVersionOneFileMigratesAndKeepsItsRecords() {
     QSqlDatabase::removeDatabase(QStringLiteral("v1"));
     RecordStore store;
     QVERIFY(store.open(path).ok());
-    QCOMPARE(scalar(path, QStringLiteral("PRAGMA user_version")).toInt(),
+    QCOMPARE(sqliteScalar(path, QStringLiteral("PRAGMA user_version")).toInt(),
              RecordStore::kSchemaVersion);
     QCOMPARE(store.fileIdentity().size(), 32); // 16 random bytes in hex
     const auto old = store.records(1);
