@@ -24,6 +24,19 @@ add_library(sorter_warnings INTERFACE)
 target_compile_options(sorter_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${SORTER_WERROR}>:-Werror>)
 
+# Each library precompiles the third-party headers nearly all of its sources include (Eigen and
+# OpenCV alone take about 6 s of a test's 11 s to parse). Per library, not shared: GCC refuses a
+# header precompiled under other -D options, and the targets' Qt modules differ.
+option(SORTER_PCH "Precompile Eigen, OpenCV and Qt headers per library" ON)
+set(SORTER_PCH_QT <QObject> <QString> <QStringList> <QVector> <QHash> <QMap> <QDateTime> <QFile>
+    <QDir> <QJsonObject> <QJsonArray> <QJsonDocument> <QTimer> <QThread> <QMutex>)
+function(sorter_precompile target)
+  if(SORTER_PCH)
+    target_precompile_headers(${target} PRIVATE <vector> <string> <Eigen/Dense> <Eigen/Geometry>
+                              <opencv2/core.hpp> <opencv2/imgproc.hpp> ${ARGN})
+  endif()
+endfunction()
+
 # A sanitizer build instruments all of the project's code (Qt, OpenCV and Eigen's compiled parts
 # are Debian's and stay as they are). Any report ends the process with an error, so a test that
 # provokes one fails. The fuzz targets add libFuzzer's coverage instrumentation to their own copy

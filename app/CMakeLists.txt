@@ -29,6 +29,7 @@ add_library(sorter_cli_commands STATIC
 )
 target_include_directories(sorter_cli_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_cli_commands PUBLIC sorter_core sorter_io sorter_records sorter_calibration sorter_servo sorter_cell Qt6::Core PRIVATE sorter_warnings)
+sorter_precompile(sorter_cli_commands ${SORTER_PCH_QT})
 
 qt_add_executable(sorter-cli cli/CliMain.cpp)
 target_link_libraries(sorter-cli PRIVATE sorter_cli_commands sorter_warnings)

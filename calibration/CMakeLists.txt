@@ -18,3 +18,4 @@ target_include_directories(sorter_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 # Qt Core for the wizard's worker object (signals and slots; no widgets).
 target_link_libraries(sorter_calibration PUBLIC sorter_core sorter_io opencv_calib3d opencv_imgproc
                       Qt6::Core PRIVATE sorter_warnings)
+sorter_precompile(sorter_calibration ${SORTER_PCH_QT})

@@ -21,3 +21,4 @@ target_link_libraries(sorter_cell
   PUBLIC sorter_core sorter_io sorter_records sorter_servo sorter_calibration Qt6::Core
   opencv_imgcodecs
   PRIVATE sorter_warnings)
+sorter_precompile(sorter_cell ${SORTER_PCH_QT})

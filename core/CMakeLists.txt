@@ -28,3 +28,4 @@ target_link_libraries(sorter_core
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
   PRIVATE sorter_warnings)
 
+sorter_precompile(sorter_core)

@@ -19,3 +19,4 @@ pkg_check_modules(LIBEXIF REQUIRED IMPORTED_TARGET GLOBAL libexif)
 target_link_libraries(sorter_io
   PUBLIC sorter_core Qt6::Core opencv_imgcodecs opencv_videoio
   PRIVATE sorter_warnings PkgConfig::LIBEXIF)
+sorter_precompile(sorter_io ${SORTER_PCH_QT})

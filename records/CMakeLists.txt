@@ -10,3 +10,4 @@ add_library(sorter_records STATIC
 )
 target_include_directories(sorter_records PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_records PUBLIC sorter_core Qt6::Core Qt6::Sql Qt6::Gui PRIVATE sorter_warnings)
+sorter_precompile(sorter_records ${SORTER_PCH_QT})

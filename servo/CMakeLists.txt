@@ -24,3 +24,4 @@ add_library(sorter_servo STATIC
 target_link_libraries(sorter_servo
   PUBLIC sorter_core Qt6::Core Qt6::SerialPort
   PRIVATE sorter_warnings)
+sorter_precompile(sorter_servo ${SORTER_PCH_QT})

@@ -25,3 +25,4 @@ add_library(sorter_ui STATIC
 target_include_directories(sorter_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_ui PUBLIC sorter_core sorter_cell sorter_calibration sorter_io sorter_records Qt6::Widgets
                       Qt6::Charts Qt6::SerialPort PRIVATE sorter_warnings)
+sorter_precompile(sorter_ui ${SORTER_PCH_QT} <QtWidgets>)
