@@ -192,11 +192,13 @@ bool CellSimulation::clearLeftovers(TargetPicker& picker) {
     fruits.erase(std::remove_if(fruits.begin(), fruits.end(),
                                 [&](const SceneFruit& f) {
                                     return picker.givenUpAt(f.xyMm) ||
-                                           picker.leftOutOfGradeAt(f.xyMm);
+                                           picker.leftOutOfGradeAt(f.xyMm) ||
+                                           picker.leftFlaggedAt(f.xyMm);
                                 }),
                  fruits.end());
     picker.forgetGivenUp();
     picker.forgetOutOfGrade();
+    picker.forgetFlagged();
     const std::size_t removed = before - fruits.size();
     if (removed > 0)
         log(LogLevel::Info,

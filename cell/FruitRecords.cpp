@@ -6,6 +6,8 @@ namespace sorter {
 QString outcomeOf(const CycleReport& r) {
     if (r.grasped)
         return QStringLiteral("sorted");
+    if (r.flagged)
+        return QStringLiteral("flagged");
     if (r.grade < 0)
         return QStringLiteral("out_of_grade");
     if (r.reason.rfind("cannot be reached", 0) == 0)

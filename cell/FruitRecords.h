@@ -8,8 +8,9 @@
 
 namespace sorter {
 
-// "sorted" (put in a bin), "out_of_grade" (outside every grade, left), "unreachable" (out of the
-// arm's reach) or "missed" (not grasped after its attempts, or given up).
+// "sorted" (put in a bin), "flagged" (left: the detector flagged it), "out_of_grade" (outside every
+// grade, left), "unreachable" (out of the arm's reach) or "missed" (not grasped after its
+// attempts, or given up).
 QString outcomeOf(const CycleReport& report);
 
 FruitRecord recordOf(const CycleReport& report, const GradeTable& table, const QString& cell);

@@ -9,7 +9,10 @@ namespace sorter {
 
 void SortStatistics::addTest(const CycleReport& r) {
     if (r.countedBin < 0 || r.countedBin >= kBinCount) {
-        ++outOfGrade; // left, and rightly: it belongs in no bin
+        if (r.flagged)
+            ++flagged; // left, and its grade not known
+        else
+            ++outOfGrade; // left, and rightly: it belongs in no bin
         return;
     }
     ClassCounts& c = perClass[std::size_t(r.countedBin)];

@@ -38,6 +38,7 @@ struct CycleReport {
     int bin = -1;           // where it was put (-1: nowhere)
     int trueBin = -1;       // simulation: where it belongs (-1: in none, or not known)
     bool simulated = false; // whether the truth fields hold
+    bool flagged = false;   // left because the detector flagged it (merged, partial, ...)
     std::string reason;
     double cycleTimeS = 0;
 };
@@ -51,6 +52,9 @@ struct SortStatistics {
     std::vector<double> cycleTimesS; // every cycle, failed attempts included
     int attempts = 0, firstAttemptGrasps = 0, skipped = 0;
     int outOfGrade = 0; // fruit left on the table because they are outside every grade (and are)
+    // Fruit left flagged by the detector that are counted in no bin (on hardware; in simulation
+    // only those that belong in none): the others are tests their bin failed.
+    int flagged = 0;
     double graspHeightCorrectionMm = 0;
     bool simulated = false;
 

@@ -831,6 +831,7 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.simulated = truth;
     r.sorted = grasped && (truth ? bin >= 0 && bin == t.trueBin : true);
     r.classified = truth ? t.detection.grade == t.trueGrade : true;
+    r.flagged = !grasped && t.detection.flags != kFlagNone;
     r.reason = reason;
     r.cycleTimeS = cycleTimeS;
     SortStatistics copy;

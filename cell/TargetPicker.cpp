@@ -13,7 +13,7 @@ bool TargetPicker::near(const std::vector<Place>& places, const Eigen::Vector2d&
 
 void TargetPicker::freeEmptyPlaces(const std::vector<Detection>& found) {
     // The operator took the fruit away: the place is free after a few frames without it.
-    for (std::vector<Place>* places : {&givenUp_, &outOfGrade_}) {
+    for (std::vector<Place>* places : {&givenUp_, &outOfGrade_, &flagged_}) {
         for (Place& p : *places) {
             const bool seen = std::any_of(found.begin(), found.end(), [&](const Detection& d) {
                 return d.located && (d.tableMm.head<2>() - p.at).norm() < config_.matchRadiusMm;
@@ -150,7 +150,29 @@ PickChoice TargetPicker::choose(const std::vector<Detection>& found,
     // The failed grasp's fruit is not taken again in this frame: its test ends, with why.
     if (retryOpen)
         out.left.push_back(retryEnded(found, *retry));
+    if (!out.target)
+        leaveFlagged(found, out.left);
     return out;
+}
+
+void TargetPicker::leaveFlagged(const std::vector<Detection>& found, std::vector<LeftFruit>& left) {
+    for (const Detection& d : found) {
+        const Eigen::Vector2d at = d.tableMm.head<2>();
+        if (!d.located || d.flags == kFlagNone || (d.flags & kFlagNotFruit) || leftFlaggedAt(at) ||
+            leftOutOfGradeAt(at) || givenUpAt(at))
+            continue;
+        flagged_.push_back({at, 0});
+        std::string flags;
+        for (const std::string& f : flagNames(d.flags))
+            flags += (flags.empty() ? "" : ", ") + f;
+        LeftFruit l;
+        l.why = LeftFruit::Why::Flagged;
+        l.detection = d;
+        l.reason = "flagged (" + flags +
+                   "): its size or place cannot be trusted; separate it from its neighbours or "
+                   "take it away by hand";
+        left.push_back(l);
+    }
 }
 
 LeftFruit TargetPicker::retryEnded(const std::vector<Detection>& found, const PendingRetry& retry) {

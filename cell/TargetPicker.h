@@ -2,9 +2,9 @@
 // detections only, a fruit whose grasp just failed first, then the configured order (nearest the
 // base, largest, left to right); each candidate planned through the pick-and-place planner (at the
 // learned grasp height and, for a retry, higher or lower). It remembers the places it left fruit
-// (out of reach, not held after every attempt, outside every grade) and frees each once no fruit
-// has been seen there for a few frames. No threads, no clock, no logging: the loop acts on what it
-// answers.
+// (out of reach, not held after every attempt, outside every grade, flagged by the detector) and
+// frees each once no fruit has been seen there for a few frames. No threads, no clock, no logging:
+// the loop acts on what it answers.
 #pragma once
 
 #include "core/ArmModel.h"
@@ -62,7 +62,7 @@ struct PickTarget {
 
 // A fruit the picker leaves on the table in this frame, with the reason; each ends a test.
 struct LeftFruit {
-    enum class Why { OutOfGrade, Unreachable, RetryVanished };
+    enum class Why { OutOfGrade, Unreachable, RetryVanished, Flagged };
     Why why = Why::OutOfGrade;
     Detection detection; // RetryVanished: the fruit seen there, when one is
     int attempt = 1;
@@ -84,7 +84,10 @@ class TargetPicker {
     void setOrder(TargetOrder order) { config_.order = order; }
 
     // The next target in this frame (or none), and the fruit left in it: outside every grade
-    // (each place once), out of reach (remembered as given up), the retry's fruit gone from view.
+    // (each place once), out of reach (remembered as given up), the retry's fruit gone from view;
+    // and, in a frame with nothing to take, each fruit the detector flagged (once a place: a flag
+    // that clears once its neighbour is taken is no test ended). Detections flagged as not a
+    // fruit, and those not located, are never tests.
     PickChoice choose(const std::vector<Detection>& found, const std::optional<PendingRetry>& retry,
                       const PickContext& context);
 
@@ -92,13 +95,16 @@ class TargetPicker {
     void giveUp(const Eigen::Vector2d& atMm) { givenUp_.push_back({atMm, 0}); }
     bool givenUpAt(const Eigen::Vector2d& atMm) const { return near(givenUp_, atMm); }
     bool leftOutOfGradeAt(const Eigen::Vector2d& atMm) const { return near(outOfGrade_, atMm); }
+    bool leftFlaggedAt(const Eigen::Vector2d& atMm) const { return near(flagged_, atMm); }
     int outOfGradeCount() const { return int(outOfGrade_.size()); }
-    bool anyLeft() const { return !givenUp_.empty() || !outOfGrade_.empty(); }
+    bool anyLeft() const { return !givenUp_.empty() || !outOfGrade_.empty() || !flagged_.empty(); }
     // The grading changed (or the statistics restarted): fruit outside every grade are judged
     // again.
     void forgetOutOfGrade() { outOfGrade_.clear(); }
     // The arm changed: places given up for its reach are tried again.
     void forgetGivenUp() { givenUp_.clear(); }
+    // The operator took the flagged fruit away (or separated them): their places are free.
+    void forgetFlagged() { flagged_.clear(); }
 
     // Why the fruit of `found` that nobody will pick stay (not located, each flag, outside every
     // grade, given up), with how many: what the operator must take away by hand.
@@ -115,12 +121,13 @@ class TargetPicker {
     bool near(const std::vector<Place>& places, const Eigen::Vector2d& at) const;
     void freeEmptyPlaces(const std::vector<Detection>& found);
     LeftFruit retryEnded(const std::vector<Detection>& found, const PendingRetry& retry);
+    void leaveFlagged(const std::vector<Detection>& found, std::vector<LeftFruit>& left);
     std::vector<int> candidates(const std::vector<Detection>& found,
                                 const std::optional<PendingRetry>& retry,
                                 const PickContext& context) const;
 
     PickerConfig config_;
-    std::vector<Place> givenUp_, outOfGrade_;
+    std::vector<Place> givenUp_, outOfGrade_, flagged_;
 };
 
 } // namespace sorter

@@ -77,8 +77,8 @@ void StatisticsPanel::setStatistics(const SortStatistics& s) {
     put(3, 4, s.simulated ? rate(t.classified) : QStringLiteral("-"));
     const double last = s.cycleTimesS.empty() ? 0 : s.cycleTimesS.back();
     summary_->setText(tr("Cycle time: last %1 s, mean %2 s, p95 %3 s.  %4 fruit/min.  Attempts "
-                         "%5, skipped %6 (%8 outside every grade), grasp height correction %7 "
-                         "mm.")
+                         "%5, skipped %6 (%8 outside every grade, %9 flagged), grasp height "
+                         "correction %7 mm.")
                           .arg(last, 0, 'f', 2)
                           .arg(s.meanCycleS(), 0, 'f', 2)
                           .arg(s.percentileCycleS(95), 0, 'f', 2)
@@ -86,7 +86,8 @@ void StatisticsPanel::setStatistics(const SortStatistics& s) {
                           .arg(s.attempts)
                           .arg(s.skipped)
                           .arg(s.graspHeightCorrectionMm, 0, 'f', 0)
-                          .arg(s.outOfGrade));
+                          .arg(s.outOfGrade)
+                          .arg(s.flagged));
 }
 
 } // namespace sorter::ui

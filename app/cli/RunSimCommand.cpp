@@ -163,9 +163,10 @@ int runRunSim(const QStringList& args) {
     const QJsonObject out = reportJson(*run, o);
     if (!o.failure.isEmpty())
         return cmd.failure(o.failure, out);
-    // Every fruit of the run counted once: as a test, or as left outside every grade.
+    // Every fruit of the run counted once: as a test, or as left outside every grade or flagged.
     const ClassCounts t = o.stats.total();
-    if (const int counted = t.tests + o.stats.outOfGrade; counted != run->config.totalFruit)
+    if (const int counted = t.tests + o.stats.outOfGrade + o.stats.flagged;
+        counted != run->config.totalFruit)
         return cmd.failure(counted < run->config.totalFruit
                                ? QStringLiteral("only %1 of %2 fruit were handled")
                                      .arg(counted)
@@ -505,6 +506,7 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
         {QStringLiteral("grade_table"), QString::fromStdString(table.name)},
         {QStringLiteral("bins"), bins},
         {QStringLiteral("out_of_grade"), stats.outOfGrade},
+        {QStringLiteral("flagged"), stats.flagged},
         {QStringLiteral("attempts"), stats.attempts},
         {QStringLiteral("skipped"), stats.skipped},
         {QStringLiteral("servo_error_deg"), errors},
@@ -570,6 +572,9 @@ QString reportText(const Run& run, const Outcome& o) {
     if (stats.outOfGrade > 0)
         text += QStringLiteral("%1 fruit outside every grade left on the table\n")
                     .arg(stats.outOfGrade);
+    if (stats.flagged > 0)
+        text += QStringLiteral("%1 fruit flagged by the detector and in no bin left on the table\n")
+                    .arg(stats.flagged);
     text += QStringLiteral("rates: positioning %1, grasping %2 (first attempt %3), sorting %4, "
                            "classification %5\ncycle time mean %6 s, p95 %7 s; %8 fruit per "
                            "minute (%9 s of wall time)\n")

@@ -1,5 +1,6 @@
 // The statistics as a fold over finished tests and attempts, without threads: Table 5's counts per
 // bin, the tests outside every grade, the first-attempt rate, cycle times and their percentiles.
+#include "cell/FruitRecords.h"
 #include "cell/SortStatistics.h"
 
 #include <QtTest>
@@ -25,6 +26,8 @@ class TestSortStatistics : public QObject {
   private slots:
     void countsEachTestUnderItsBin();
     void outsideEveryGradeIsCountedApartAndJudgedAgain();
+    void flaggedFruitCountInTheirBinOrApart();
+    void eachEndOfATestHasItsOutcomeOnFile();
     void attemptsGiveTheFirstAttemptRateAndCycleTimes();
     void percentilesAreNearestRank();
     void emptyStatisticsAreZeroNotNan();
@@ -65,6 +68,48 @@ void TestSortStatistics::outsideEveryGradeIsCountedApartAndJudgedAgain() {
     s.judgeAgain(2); // a wider grade table: two of them are sorted now
     QCOMPARE(s.outOfGrade, 2);
     QCOMPARE(s.skipped, 1);
+}
+
+void TestSortStatistics::flaggedFruitCountInTheirBinOrApart() {
+    SortStatistics s;
+    CycleReport inBin = test(1, true, false, false, true); // simulation: it belonged in bin 2
+    inBin.flagged = true;
+    CycleReport nowhere = test(-1, false, false, false, false); // hardware: no bin known
+    nowhere.flagged = true;
+    s.addTest(inBin);
+    s.addTest(nowhere);
+    s.addTest(nowhere);
+    QCOMPARE(s.perClass[1].tests, 1); // a test its bin failed
+    QCOMPARE(s.perClass[1].sorted, 0);
+    QCOMPARE(s.flagged, 2);
+    QCOMPARE(s.outOfGrade, 0); // not mistaken for fruit rightly left outside every grade
+}
+
+void TestSortStatistics::eachEndOfATestHasItsOutcomeOnFile() {
+    CycleReport r = test(0, true, true, true, true);
+    r.grade = 0;
+    r.bin = 0;
+    QCOMPARE(outcomeOf(r), QStringLiteral("sorted"));
+    r.grasped = false;
+    r.bin = -1;
+    r.reason = "not held after 3 attempts";
+    QCOMPARE(outcomeOf(r), QStringLiteral("missed"));
+    r.reason = "cannot be reached: beyond the arm's reach";
+    QCOMPARE(outcomeOf(r), QStringLiteral("unreachable"));
+    r.flagged = true;
+    r.reason = "flagged (merged): ...";
+    QCOMPARE(outcomeOf(r), QStringLiteral("flagged"));
+    r.grade = -1; // flagged wins over the grade it was measured at
+    QCOMPARE(outcomeOf(r), QStringLiteral("flagged"));
+    r.flagged = false;
+    QCOMPARE(outcomeOf(r), QStringLiteral("out_of_grade"));
+    GradeTable table = GradeTable::threeClass();
+    r.flagged = true;
+    const FruitRecord f = recordOf(r, table, QStringLiteral("cell-2"));
+    QCOMPARE(f.outcome, QStringLiteral("flagged"));
+    QCOMPARE(f.bin, -1);
+    QCOMPARE(f.cell, QStringLiteral("cell-2"));
+    QCOMPARE(f.reason, QStringLiteral("flagged (merged): ..."));
 }
 
 void TestSortStatistics::attemptsGiveTheFirstAttemptRateAndCycleTimes() {

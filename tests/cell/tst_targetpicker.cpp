@@ -41,6 +41,7 @@ class TestTargetPicker : public QObject {
     void ordersNearestLargestLeftToRight_data();
     void ordersNearestLargestLeftToRight();
     void flaggedAndUnlocatedAreNeverChosen();
+    void flaggedFruitAreLeftOnceWhenNothingElseCanBeTaken();
     void outOfGradeIsLeftOnceWithTheReasonAndJudgedAgain();
     void aPlaceGivenUpIsSkippedUntilItHasBeenEmpty();
     void reachFailuresAreLeftWithTheReasonAndGivenUp();
@@ -91,11 +92,40 @@ void TestTargetPicker::flaggedAndUnlocatedAreNeverChosen() {
     const PickChoice c = picker.choose(found, std::nullopt, context());
     QVERIFY(c.target);
     QCOMPARE(c.target->index, 2);
-    QVERIFY(c.left.empty()); // they are not tests: the loop reports them when the table is done
+    QVERIFY(c.left.empty()); // not yet tests: a flag may clear once a neighbour is taken
+}
+
+void TestTargetPicker::flaggedFruitAreLeftOnceWhenNothingElseCanBeTaken() {
+    std::vector<Detection> found = {fruit(0, -90), fruit(40, -80), fruit(-50, -70),
+                                    fruit(60, -120)};
+    found[0].flags = kFlagMerged | kFlagNotRound;
+    found[1].located = false;
     found[2].flags = kFlagTooLarge;
-    const PickChoice none = picker.choose(found, std::nullopt, context());
-    QVERIFY(!none.target);
-    QVERIFY(none.left.empty());
+    found[3].flags = kFlagNotFruit | kFlagNotRound; // a bolt, a leaf: no fruit, no test
+    TargetPicker picker;
+    const PickChoice c = picker.choose(found, std::nullopt, context());
+    QVERIFY(!c.target);
+    QCOMPARE(c.left.size(), std::size_t(2)); // the flagged fruit that are located
+    QCOMPARE(c.left[0].why, LeftFruit::Why::Flagged);
+    QCOMPARE(c.left[0].detection.tableMm, found[0].tableMm);
+    QVERIFY2(c.left[0].reason.find("flagged (merged, not_round)") == 0, c.left[0].reason.c_str());
+    QVERIFY(c.left[0].reason.find("by hand") != std::string::npos);
+    QCOMPARE(c.left[1].detection.tableMm, found[2].tableMm);
+    QVERIFY(!c.left[0].retry && !c.left[1].retry);
+    QVERIFY(picker.leftFlaggedAt(Eigen::Vector2d(-50, -70)));
+    QVERIFY(picker.anyLeft());
+    // The next frames: the same fruit are not left again, a few millimetres off included.
+    found[0].tableMm.x() += 6;
+    QVERIFY(picker.choose(found, std::nullopt, context()).left.empty());
+    // The operator took the first away: its place is free after the frames it takes.
+    const std::vector<Detection> rest = {found[2]};
+    for (int i = 0; i < picker.config().freedAfterFrames; ++i)
+        QVERIFY(picker.choose(rest, std::nullopt, context()).left.empty());
+    QVERIFY(!picker.leftFlaggedAt(found[0].tableMm.head<2>()));
+    // Laid back, it is a new test; after forgetFlagged() both are.
+    QCOMPARE(picker.choose(found, std::nullopt, context()).left.size(), std::size_t(1));
+    picker.forgetFlagged();
+    QCOMPARE(picker.choose(found, std::nullopt, context()).left.size(), std::size_t(2));
 }
 
 void TestTargetPicker::outOfGradeIsLeftOnceWithTheReasonAndJudgedAgain() {
