@@ -4,10 +4,16 @@
 #include "tests/support/SqlitePeek.h"
 
 #include <QFile>
+#include <QFileInfo>
 #include <QSqlDatabase>
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QtTest>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <csignal>
 
 using namespace sorter;
 
@@ -49,6 +55,7 @@ class TestRecords : public QObject {
     void badFilesAreRefusedAndLeftAlone();
     void aVersionOneFileMigratesAndKeepsItsRecords();
     void theOutboxQueuesOnlyWhileOnAndEmptiesWhenConfirmed();
+    void aFullDiskRefusesARecordAndKeepsEveryOneWritten();
 };
 
 void TestRecords::recordsGoIntoLotsAndReadBackWhole() {
@@ -313,3 +320,56 @@ void TestRecords::theOutboxQueuesOnlyWhileOnAndEmptiesWhenConfirmed() {
 }
 
 #include "tst_records.moc"
+
+void TestRecords::aFullDiskRefusesARecordAndKeepsEveryOneWritten() {
+    // A full disk as the file system reports it to SQLite: no file of this process may grow past
+    // a size (RLIMIT_FSIZE, with SIGXFSZ ignored so that the write fails instead of ending the
+    // process), so the write-ahead log's next pages are refused as on a disk with no room.
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("records.db"));
+    int written = 0;
+    {
+        RecordStore store;
+        QVERIFY(store.open(path).ok());
+        for (; written < 5; ++written)
+            QVERIFY(
+                store.append(fruit(QStringLiteral("sorted"), 60, 1, QStringLiteral("medium"), 2)));
+        rlimit old{};
+        QCOMPARE(getrlimit(RLIMIT_FSIZE, &old), 0);
+        void (*oldHandler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+        const auto sizeOf = [&](const QString& suffix) { return QFileInfo(path + suffix).size(); };
+        rlimit full = old;
+        full.rlim_cur =
+            rlim_t(std::max(sizeOf(QString()), sizeOf(QStringLiteral("-wal"))) + 64 * 1024);
+        QCOMPARE(setrlimit(RLIMIT_FSIZE, &full), 0);
+        QString refusal;
+        FruitRecord refused;
+        for (int i = 0; i < 10000 && refusal.isEmpty(); ++i) {
+            FruitRecord r = fruit(QStringLiteral("sorted"), 60, 1, QStringLiteral("medium"), 2);
+            r.reason = QString(200, QLatin1Char('x')); // a few hundred bytes a record
+            const Result<FruitRecord> a = store.append(r);
+            if (a)
+                ++written;
+            else {
+                refusal = QString::fromStdString(a.error());
+                refused = r;
+            }
+        }
+        QCOMPARE(setrlimit(RLIMIT_FSIZE, &old), 0);
+        std::signal(SIGXFSZ, oldHandler);
+        QVERIFY2(!refusal.isEmpty(), "the file size limit never refused a write");
+        QVERIFY2(refusal.contains(QStringLiteral("not written")) &&
+                     refusal.contains(QStringLiteral("disk full")),
+                 qPrintable(refusal));
+        // Room again: the refused record goes in after the others, with the next number.
+        const Result<FruitRecord> again = store.append(refused);
+        QVERIFY2(again.ok(), again.error().c_str());
+        ++written;
+        QCOMPARE(again.value().sequence, qint64(written));
+    }
+    QCOMPARE(sqliteScalar(path, QStringLiteral("PRAGMA integrity_check")).toString(),
+             QStringLiteral("ok"));
+    QCOMPARE(sqliteScalar(path, QStringLiteral("SELECT COUNT(*) FROM records")).toInt(), written);
+    QCOMPARE(sqliteScalar(path, QStringLiteral("SELECT MAX(sequence) FROM records")).toInt(),
+             written);
+}
