@@ -3,7 +3,7 @@
 # Waits inside the tests are multiplied by SORTER_TEST_TIME_FACTOR (tests/support/TestTime.h), and
 # so are ctest's timeouts here: a sanitizer build runs the same tests several times slower.
 set(SORTER_TEST_TIME_FACTOR 1 CACHE STRING "Multiplier of the tests' waits and ctest timeouts")
-find_package(Qt6 REQUIRED COMPONENTS SerialPort)
+find_package(Qt6 REQUIRED COMPONENTS SerialPort Network)
 
 function(sorter_add_test name source label)
   qt_add_executable(${name} ${source})
@@ -59,7 +59,7 @@ sorter_add_test(tst_calibration calibration/tst_calibration.cpp unit sorter_cali
 sorter_add_test(tst_armcalibration calibration/tst_armcalibration.cpp unit sorter_calibration)
 sorter_add_test(tst_targetpicker cell/tst_targetpicker.cpp unit sorter_cell)
 sorter_add_test(tst_sortstatistics cell/tst_sortstatistics.cpp unit sorter_cell)
-sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell)
+sorter_add_test(tst_cell cell/tst_cell.cpp integration sorter_cell Qt6::Network)
 sorter_test_timeout(tst_cell 300)
 sorter_add_test(tst_servocontroller servo/tst_servocontroller.cpp integration sorter_servo)
 
@@ -75,7 +75,6 @@ if(NOT SORTER_BUILD_GUI)
   return()
 endif()
 
-find_package(Qt6 REQUIRED COMPONENTS Network)
 sorter_add_test(tst_cli app/tst_cli.cpp integration sorter_io sorter_records Qt6::Network)
 # Real photographs with their labels live beside the checkout (shared/real), never inside it.
 set(SORTER_REAL_PHOTOS "${PROJECT_SOURCE_DIR}/../shared/real")

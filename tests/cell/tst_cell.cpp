@@ -14,6 +14,8 @@
 #include "io/FrameSource.h"
 #include "servo/ssc32/SimulatedServoController.h"
 
+#include "tests/support/PgServer.h"
+#include "tests/support/SqlitePeek.h"
 #include "tests/support/TestTime.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -34,6 +36,7 @@
 using namespace sorter;
 
 using sorter::testing::scaledMs;
+using sorter::testing::sqliteScalar;
 
 namespace {
 
@@ -65,7 +68,7 @@ struct Rig {
     std::unique_ptr<QSignalSpy> cycles, states;
 
     Rig(int fruits, std::uint64_t seed, double servoErrorDeg = 3.0, double timeScale = 40,
-        const QString& recordsPath = {}) {
+        const QString& recordsPath = {}, const QString& lineServer = {}) {
         CellSetup setup;
         setup.config.detector.grading.mode = GradingMode::Physical;
         setup.config.liveFps = 0;
@@ -78,6 +81,8 @@ struct Rig {
         setup.autoEnable = true;
         setup.recordsPath = recordsPath;
         setup.cellName = QStringLiteral("test cell");
+        if (!lineServer.isEmpty())
+            setup.lineServer = LineServerSpec::parse(lineServer).value();
         cell = std::make_unique<sorter::Cell>(setup);
         cycles = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::cycleFinished);
         states = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::loopStateChanged);
@@ -123,6 +128,7 @@ class TestCell : public QObject {
     void aMissTheWorldCannotJudgeStopsInsteadOfRetrying();
     void aLockedRecordsFilePausesTheSortAndLosesNothing();
     void startIsRefusedWhileTheRecordsCannotBeKept();
+    void theCellSendsEachRecordToItsLineServerOnce();
 };
 
 void TestCell::aSharedCameraStopsTheLoopUntilItIsBack() {
@@ -784,6 +790,43 @@ void TestCell::startIsRefusedWhileTheRecordsCannotBeKept() {
     QCOMPARE(rig.cell->loopState(), LoopState::Idle);
     QCOMPARE(int(rig.cycles->count()), 0);
     QVERIFY(!rig.cell->records().ready);
+}
+
+void TestCell::theCellSendsEachRecordToItsLineServerOnce() {
+    // The window's way to a line: the cell given a server sends each record through its file's
+    // outbox from the sender's own thread, and the view says where they go (no password).
+    sorter::testing::PgServer pg;
+    QVERIFY2(pg.ok(), qPrintable(pg.why()));
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("records.db"));
+    Rig rig(5, 13, 3.0, 5, path, pg.url());
+    QVERIFY(rig.waitServo(ServoState::Enabled));
+    QTRY_VERIFY_WITH_TIMEOUT(rig.cell->records().ready, scaledMs(5000));
+    const RecordsView before = rig.cell->records();
+    QVERIFY2(before.server.contains(QLatin1String("127.0.0.1")), qPrintable(before.server));
+    QVERIFY2(!before.server.contains(QLatin1String(sorter::testing::PgServer::kPassword)),
+             qPrintable(before.server));
+    rig.cell->start();
+    QVERIFY(rig.waitLoop(LoopState::Picking, 10000));
+    QVERIFY(rig.waitLoop(LoopState::Idle, 60000));
+    const int tests = int(rig.cycles->count());
+    QVERIFY(tests >= 5);
+    // Each on file, then on the server within the sender's 5 s retry, nothing left waiting.
+    QTRY_COMPARE_WITH_TIMEOUT(
+        sqliteScalar(path, QStringLiteral("SELECT COUNT(*) FROM records")).toInt(), tests,
+        scaledMs(5000));
+    LineServer server(LineServerSpec::parse(pg.url()).value());
+    QVERIFY(server.connect().ok());
+    auto seqs = server.sequences(QStringLiteral("test cell"));
+    QTRY_VERIFY_WITH_TIMEOUT((seqs = server.sequences(QStringLiteral("test cell"))).ok() &&
+                                 int(seqs->size()) >= tests,
+                             scaledMs(15000));
+    QTRY_VERIFY_WITH_TIMEOUT(rig.cell->records().outbox == 0, scaledMs(5000));
+    QVERIFY2(rig.cell->records().serverError.isEmpty(),
+             qPrintable(rig.cell->records().serverError));
+    QCOMPARE(int(seqs->size()), tests);
+    for (int i = 0; i < tests; ++i)
+        QCOMPARE(seqs.value()[std::size_t(i)], qint64(i + 1));
 }
 
 #include "tst_cell.moc"
