@@ -20,9 +20,14 @@ add_library(sorter_ui STATIC
   ProfileChooser.h ProfileChooser.cpp
   RecordsPanel.h RecordsPanel.cpp
   SizeHistogram.h SizeHistogram.cpp
+  StateBanner.h StateBanner.cpp
   StatisticsPanel.h StatisticsPanel.cpp
+  WindowMenus.cpp
 )
 target_include_directories(sorter_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sorter_ui PUBLIC sorter_core sorter_cell sorter_calibration sorter_io sorter_records Qt6::Widgets
                       Qt6::Charts Qt6::SerialPort PRIVATE sorter_warnings)
+# The operator's guide (Help) is the README's operator sections, read from the program itself.
+qt_add_resources(sorter_ui help PREFIX /sorter/help BASE ${PROJECT_SOURCE_DIR}
+                 FILES ${PROJECT_SOURCE_DIR}/README.md)
 sorter_precompile(sorter_ui ${SORTER_PCH_QT} <QtWidgets>)

@@ -22,6 +22,7 @@ LiveView::LiveView(QWidget* parent) : QWidget(parent) {
 }
 
 void LiveView::setFrame(const LiveFrame& frame) {
+    stale_.clear();
     frame_ = frame;
     if (!frame.bgr.empty() && frame.bgr.type() == CV_8UC3) {
         // The frame is this thread's own copy: wrap it, then convert once for painting.
@@ -150,16 +151,25 @@ void LiveView::drawLabels(QPainter& p, const QTransform& T) const {
     }
 }
 
+void LiveView::setStale(const QString& notice) {
+    if (notice == stale_)
+        return;
+    stale_ = notice;
+    update();
+}
+
 void LiveView::drawHud(QPainter& p) const {
     const QFontMetrics fm(p.font());
-    const QString hud = tr("%1 fps   detect %2 ms   frame %3   %4 fruit   zoom %5x")
-                            .arg(frame_.fps, 0, 'f', 1)
-                            .arg(frame_.detectMs, 0, 'f', 1)
-                            .arg(frame_.sequence)
-                            .arg(frame_.detections.size())
-                            .arg(zoom_, 0, 'f', 1);
+    const QString hud = stale_.isEmpty()
+                            ? tr("%1 fps   detect %2 ms   frame %3   %4 fruit   zoom %5x")
+                                  .arg(frame_.fps, 0, 'f', 1)
+                                  .arg(frame_.detectMs, 0, 'f', 1)
+                                  .arg(frame_.sequence)
+                                  .arg(frame_.detections.size())
+                                  .arg(zoom_, 0, 'f', 1)
+                            : tr("%1   last frame %2").arg(stale_).arg(frame_.sequence);
     const QRectF hudBox(6, 6, fm.horizontalAdvance(hud) + 12, fm.height() + 6);
-    p.fillRect(hudBox, QColor(0, 0, 0, 160));
+    p.fillRect(hudBox, stale_.isEmpty() ? QColor(0, 0, 0, 160) : QColor(176, 0, 32, 220));
     p.setPen(Qt::white);
     p.drawText(hudBox, Qt::AlignCenter, hud);
 }

@@ -23,6 +23,10 @@ class LiveView : public QWidget {
     void setGradeNames(const QStringList& names) { gradeNames_ = names; }
     const LiveFrame& frame() const { return frame_; }
     int framesShown() const { return shown_; }
+    // The camera stopped delivering ("no frames for 12 s"): said instead of the frame rate,
+    // over the last frame, until the next one comes. Empty: frames are coming.
+    void setStale(const QString& notice);
+    const QString& staleNotice() const { return stale_; }
 
     QSize sizeHint() const override { return {640, 480}; }
 
@@ -49,6 +53,7 @@ class LiveView : public QWidget {
     QPointF pan_;
     QPoint lastMouse_;
     int shown_ = 0;
+    QString stale_;
 };
 
 } // namespace sorter::ui

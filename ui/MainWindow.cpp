@@ -11,9 +11,11 @@
 #include "LogPanel.h"
 #include "ModelPanel.h"
 #include "RecordsPanel.h"
+#include "StateBanner.h"
 #include "StatisticsPanel.h"
 #include "core/Angles.h"
 
+#include <QAction>
 #include <QDockWidget>
 #include <QFormLayout>
 #include <QGroupBox>
@@ -23,7 +25,6 @@
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QScrollArea>
-#include <QShortcut>
 #include <QSplitter>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -60,9 +61,12 @@ MainWindow::MainWindow(const CellHandles& cell, QWidget* parent)
     connectDocuments();
     refreshProfiles(true);
     addFruit_->setVisible(c_->simulatedController());
-    addShortcuts();
+    buildMenus();
     onLoopState(c_->loopState(), {});
     onServoState(c_->servoState(), c_->servoMessage());
+    auto* frameWatch = new QTimer(this);
+    connect(frameWatch, &QTimer::timeout, this, &MainWindow::watchFrames);
+    frameWatch->start(1000);
 }
 
 void MainWindow::buildPanels() {
@@ -113,7 +117,15 @@ void MainWindow::buildFrame() {
     split->setStretchFactor(0, 3);
     split->setStretchFactor(1, 2);
     split->setChildrenCollapsible(false);
-    setCentralWidget(split);
+    // The state, always in view above the panels.
+    auto* centre = new QWidget(this);
+    auto* column = new QVBoxLayout(centre);
+    column->setContentsMargins(0, 0, 0, 0);
+    column->setSpacing(0);
+    banner_ = new StateBanner(centre);
+    column->addWidget(banner_);
+    column->addWidget(split, 1);
+    setCentralWidget(centre);
 
     log_ = new LogPanel(this);
     auto* dock = new QDockWidget(tr("Log"), this);
@@ -140,6 +152,7 @@ void MainWindow::buildFrame() {
 void MainWindow::connectCell() {
     // The cell's signals: frames, states, statistics, the drawing, the log.
     connect(c_, &Cell::liveFrame, this, [this](const LiveFrame& f) {
+        lastFrame_.start();
         live_->setFrame(f);
         grading_->setCurrent(f.detections);
         connection_->setCameraState(tr("frame %1 at %2 fps").arg(f.sequence).arg(f.fps, 0, 'f', 1));
@@ -240,16 +253,6 @@ void MainWindow::connectDocuments() {
                     refuse(grading_->problem());
                 }
             });
-}
-
-void MainWindow::addShortcuts() {
-    // E-STOP anywhere in the window.
-    auto* key = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-    key->setContext(Qt::WindowShortcut);
-    connect(key, &QShortcut::activated, this, &MainWindow::emergencyStop);
-    auto* key2 = new QShortcut(QKeySequence(Qt::Key_Pause), this);
-    key2->setContext(Qt::WindowShortcut);
-    connect(key2, &QShortcut::activated, this, &MainWindow::emergencyStop);
 }
 
 MainWindow::~MainWindow() = default;
@@ -501,18 +504,25 @@ void MainWindow::emergencyStop() {
 }
 
 void MainWindow::onLoopState(LoopState state, const QString& message) {
+    if (!message.isEmpty())
+        loopReason_ = message;
+    else if (state != loopState_)
+        loopReason_.clear();
     loopState_ = state;
     loopLabel_->setText(tr("Loop: %1").arg(QLatin1String(loopStateName(state))));
     if (!message.isEmpty())
         statusBar()->showMessage(message, 8000);
     updateEnables();
+    showState();
 }
 
 void MainWindow::onServoState(ServoState state, const QString& message) {
     servoState_ = state;
+    servoReason_ = message;
     servoLabel_->setText(tr("Arm: %1").arg(QLatin1String(servoStateName(state))));
     connection_->setServoState(state, message); // the cell logs every change
     updateEnables();
+    showState();
 }
 
 void MainWindow::updateEnables() {
@@ -526,6 +536,11 @@ void MainWindow::updateEnables() {
     stop_->setEnabled(running || loopState_ == LoopState::Paused);
     rearm_->setEnabled(loopState_ == LoopState::EStopped || loopState_ == LoopState::Faulted ||
                        servoState_ == ServoState::EStopped || servoState_ == ServoState::Connected);
+    for (auto [button, act] :
+         {std::pair{start_, startAct_}, std::pair{pause_, pauseAct_}, std::pair{stop_, stopAct_},
+          std::pair{step_, stepAct_}, std::pair{rearm_, rearmAct_}})
+        if (act)
+            act->setEnabled(button->isEnabled());
     const bool jogOk = enabled && (idle || loopState_ == LoopState::Paused);
     jog_->setJogEnabled(jogOk, jogOk ? QString()
                                      : tr("Jogging needs the arm enabled and the loop idle or "

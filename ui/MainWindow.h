@@ -10,11 +10,14 @@
 #include "cell/Documents.h"
 #include "io/CellFile.h"
 
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QPointer>
 
 #include <functional>
 
+class QAction;
+class QCloseEvent;
 class QLabel;
 class QPushButton;
 class QTabWidget;
@@ -44,6 +47,12 @@ struct CellHandles {
     QString calibrationPath;    // where the wizard saves a calibration
     QString cellPath;           // the cell file's path; empty: the built-in cell
 };
+
+class StateBanner;
+
+// The README's operator sections (the application and its calibration wizard) as the help
+// page's Markdown, without its screenshots; empty when `readme` has no such section.
+QString operatorGuideMarkdown(const QString& readme);
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -83,6 +92,7 @@ class MainWindow : public QMainWindow {
     QString gradingProblem() const; // why the last grading change was not applied
     QString currentProfile() const { return profileName_; }
     LiveView* liveView() const { return live_; }
+    StateBanner* banner() const { return banner_; }
     ConnectionPanel* connectionPanel() const { return connection_; }
 
   public slots:
@@ -100,6 +110,10 @@ class MainWindow : public QMainWindow {
     // The Cell tab's Use now: the application answers with cellApplied() or cellRefused().
     void cellUseRequested(const sorter::CellFile& cell);
 
+  protected:
+    // While the arm sorts: asks, then stops the arm and closes once the loop is at rest. Logged.
+    void closeEvent(QCloseEvent* event) override;
+
   private:
     void showGrading();
     // The constructor's steps: the tabs, the window's frame (splitter, log dock, tool bar, status
@@ -109,8 +123,12 @@ class MainWindow : public QMainWindow {
     void connectCell();
     void connectPanels();
     void connectDocuments();
-    void addShortcuts();
+    void buildMenus(); // File, Cell (the keys), View, Help
     void buildToolBar();
+    void showGuide();
+    void showAbout();
+    void watchFrames(); // every second: "no frames for N s" when the camera stopped
+    void showState();   // the banner and the E-STOP button, from the states and reasons
     void onLoopState(LoopState state, const QString& message);
     void onServoState(ServoState state, const QString& message);
     void updateEnables();
@@ -132,6 +150,12 @@ class MainWindow : public QMainWindow {
     QStringList startupProblems_;
     LoopState loopState_ = LoopState::Idle;
     ServoState servoState_ = ServoState::Disconnected;
+    QString loopReason_, servoReason_; // the last message of each
+    StateBanner* banner_ = nullptr;
+    QAction *startAct_ = nullptr, *pauseAct_ = nullptr, *stopAct_ = nullptr, *stepAct_ = nullptr,
+            *rearmAct_ = nullptr, *exportAct_ = nullptr, *quitAct_ = nullptr;
+    QElapsedTimer lastFrame_, quitClock_;
+    bool quitting_ = false;
     QPointer<CalibrationWizard> wizard_;
     QPointer<ArmCalibrationDialog> armDialog_;
     ModelPanel* model_ = nullptr;

@@ -17,6 +17,8 @@
 #include "ui/JogPanel.h"
 #include "ui/LiveView.h"
 #include "ui/LogPanel.h"
+#include "ui/MainWindow.h"
+#include "ui/StateBanner.h"
 
 #include "tests/support/ServoSimProcess.h"
 #include "tests/support/TestTime.h"
@@ -30,6 +32,7 @@
 #include <QFileDialog>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QPointer>
 #include <QPushButton>
 #include <QSettings>
@@ -155,6 +158,10 @@ class TestMainWindow : public QObject {
     void connectionPanelSwitchesToASerialPortAndBack();
     void aTypedPtyPathConnectsEnablesAndSortsAFruit();
     void recordsTabKeepsTheLotItStartedAndSavesItsReport();
+    void theBannerSaysEachStateAndWhatToDoNext();
+    void quitWhileSortingAsksThenStopsTheArm();
+    void aCameraThatStopsSaysForHowLongInsteadOfARate();
+    void helpShowsTheOperatorsGuide();
 };
 
 void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
@@ -884,11 +891,18 @@ void TestMainWindow::eStopStopsARunningSortAndNeedsRearming() {
     QVERIFY(rig.armEnabled());
     auto* start = rig.find<QPushButton>(QStringLiteral("startButton"));
     QTRY_VERIFY(start->isEnabled());
-    start->click();
+    QVERIFY(QTest::qWaitForWindowActive(rig.window.get()));
+    ui::StateBanner* banner = rig.window->banner();
+    QTRY_COMPARE(banner->text().title, QStringLiteral("Idle"));
+    QTest::keyClick(rig.window.get(), Qt::Key_F5); // Start
     Cell* cell = rig.runtime->cell();
     QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
+    QTRY_COMPARE(banner->text().title, QStringLiteral("Running"));
+    QCOMPARE(banner->text().tone, ui::BannerText::Tone::Running);
+    auto* estop = rig.find<QPushButton>(QStringLiteral("estopButton"));
+    QVERIFY(!estop->property("stopped").toBool());
     QTest::qWait(50);
-    rig.find<QPushButton>(QStringLiteral("estopButton"))->pressed();
+    QTest::keyClick(rig.window.get(), Qt::Key_Escape); // E-STOP
     // The controller stops on its next 2 ms tick; the bound leaves room for scheduling.
     QVERIFY(rig.waitFor([&] { return rig.runtime->cell()->servoState() == ServoState::EStopped; },
                         100));
@@ -897,12 +911,24 @@ void TestMainWindow::eStopStopsARunningSortAndNeedsRearming() {
     QTest::qWait(200);
     QCOMPARE(cell->simulatedPulses(), held);
     QTRY_VERIFY(!start->isEnabled());
+    // Stopped, unmistakably: the banner says so and what to do, the button shows it.
+    QTRY_COMPARE(banner->text().title, QStringLiteral("E-STOPPED"));
+    QCOMPARE(banner->text().tone, ui::BannerText::Tone::Stopped);
+    QVERIFY2(banner->text().next.contains(QLatin1String("Re-arm (Ctrl+R)")),
+             qPrintable(banner->text().next));
+    QVERIFY(estop->property("stopped").toBool());
+    QVERIFY2(estop->text().contains(QLatin1String("STOPPED")), qPrintable(estop->text()));
+    if (const QByteArray dir = qgetenv("SORTER_SCREENSHOTS"); !dir.isEmpty())
+        rig.window->grab().save(QString::fromLocal8Bit(dir) + QStringLiteral("/estopped.png"));
     auto* rearm = rig.find<QPushButton>(QStringLiteral("rearmButton"));
     QTRY_VERIFY(rearm->isEnabled());
-    rearm->click();
+    QVERIFY2(rearm->toolTip().contains(QLatin1String("Ctrl+R")), qPrintable(rearm->toolTip()));
+    QTest::keyClick(rig.window.get(), Qt::Key_R, Qt::ControlModifier); // Re-arm
     QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 3000));
     QVERIFY(rig.armEnabled(1000));
     QTRY_VERIFY(start->isEnabled());
+    QTRY_COMPARE(banner->text().title, QStringLiteral("Idle"));
+    QVERIFY(!estop->property("stopped").toBool());
 }
 
 void TestMainWindow::startSortsTheTableAndTheStatisticsMatchTheBins() {
@@ -1057,6 +1083,155 @@ void TestMainWindow::aTypedPtyPathConnectsEnablesAndSortsAFruit() {
           QStringLiteral("servo controller connected: SSC32"),
           QStringLiteral("servo controller enabled: enabled on %1").arg(path)})
         QVERIFY2(log.contains(line), qPrintable(QStringLiteral("no '%1' in:\n%2").arg(line, log)));
+}
+
+void TestMainWindow::theBannerSaysEachStateAndWhatToDoNext() {
+    using ui::BannerText;
+    using ui::StateBanner;
+    struct Case {
+        LoopState loop;
+        ServoState arm;
+        const char* title;
+        BannerText::Tone tone;
+        const char* next; // a part of what to do
+    };
+    const Case cases[] = {
+        {LoopState::Idle, ServoState::Enabled, "Idle", BannerText::Tone::Idle, "Start (F5)"},
+        {LoopState::Idle, ServoState::Connected, "Idle: the arm is not enabled",
+         BannerText::Tone::Idle, "Re-arm (Ctrl+R)"},
+        {LoopState::Idle, ServoState::Disconnected, "Idle: the arm is not connected",
+         BannerText::Tone::Idle, "Connection tab"},
+        {LoopState::Picking, ServoState::Enabled, "Running", BannerText::Tone::Running,
+         "Esc stops at once"},
+        {LoopState::Detecting, ServoState::Enabled, "Running", BannerText::Tone::Running,
+         "Pause (F6)"},
+        {LoopState::Paused, ServoState::Enabled, "Paused", BannerText::Tone::Paused, "Start (F5)"},
+        {LoopState::EStopped, ServoState::EStopped, "E-STOPPED", BannerText::Tone::Stopped,
+         "Re-arm (Ctrl+R) when the arm is clear"},
+        // The arm stopped on its own (its board's stop) while the loop still says Picking.
+        {LoopState::Picking, ServoState::EStopped, "E-STOPPED", BannerText::Tone::Stopped,
+         "Re-arm"},
+        {LoopState::Faulted, ServoState::Enabled, "FAULTED", BannerText::Tone::Faulted,
+         "then press Re-arm (Ctrl+R)"},
+        {LoopState::Idle, ServoState::Faulted, "FAULTED", BannerText::Tone::Faulted, "Re-arm"},
+    };
+    for (const Case& c : cases) {
+        const BannerText t = StateBanner::textFor(c.loop, c.arm, QStringLiteral("the reason"));
+        const QString what = QStringLiteral("%1 / %2").arg(QLatin1String(loopStateName(c.loop)),
+                                                           QLatin1String(servoStateName(c.arm)));
+        QVERIFY2(t.title == QLatin1String(c.title), qPrintable(what + ": " + t.title));
+        QVERIFY2(t.tone == c.tone, qPrintable(what));
+        QVERIFY2(t.next.contains(QLatin1String(c.next)), qPrintable(what + ": " + t.next));
+    }
+    // Running says what it does, not the last message; a stop without a reason gets one.
+    QCOMPARE(
+        StateBanner::textFor(LoopState::Placing, ServoState::Enabled, QStringLiteral("old")).reason,
+        QStringLiteral("placing the fruit in its bin"));
+    QVERIFY(!StateBanner::textFor(LoopState::EStopped, ServoState::EStopped, {}).reason.isEmpty());
+    // A long reason is cut, what to do never is; the whole stays in the tooltip.
+    StateBanner banner;
+    banner.resize(1000, 30);
+    banner.show();
+    const QString longReason = QStringLiteral("nothing left to pick on the table; left on the "
+                                              "table for the operator to take away: ") +
+                               QString(40, QLatin1Char('x'));
+    banner.showState(LoopState::Idle, ServoState::Enabled, longReason);
+    auto* detail = banner.findChild<QLabel*>(QStringLiteral("bannerDetail"));
+    QVERIFY(detail);
+    QTRY_VERIFY(detail->text().endsWith(banner.text().next));
+    QVERIFY2(detail->text().contains(QChar(0x2026)), qPrintable(detail->text())); // elided
+    QVERIFY(detail->toolTip().contains(longReason));
+    QVERIFY(detail->fontMetrics().horizontalAdvance(detail->text()) <= detail->width());
+}
+
+void TestMainWindow::quitWhileSortingAsksThenStopsTheArm() {
+    Rig rig(6, false, 5);
+    QVERIFY(rig.armEnabled());
+    Cell* cell = rig.runtime->cell();
+    cell->start();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
+    auto answer = [](QMessageBox::StandardButton button, bool& asked) {
+        QTimer::singleShot(100, [button, &asked] {
+            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+            asked = box && box->text().contains(QLatin1String("sorting"));
+            if (box)
+                box->button(button)->click();
+        });
+    };
+    // No: the sort goes on.
+    bool asked = false;
+    answer(QMessageBox::No, asked);
+    rig.window->close();
+    QVERIFY(asked);
+    QVERIFY(rig.window->isVisible());
+    QVERIFY(!atRest(cell->loopState()));
+    QVERIFY(cell->servoState() == ServoState::Enabled);
+    // Yes (Ctrl+Q): the arm stops where it is, then the window closes.
+    asked = false;
+    answer(QMessageBox::Yes, asked);
+    rig.window->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(rig.window.get()));
+    QTest::keyClick(rig.window.get(), Qt::Key_Q, Qt::ControlModifier);
+    QVERIFY(asked);
+    QVERIFY(rig.waitFor([&] { return !rig.window->isVisible(); }, 3000));
+    QCOMPARE(cell->servoState(), ServoState::EStopped);
+    QVERIFY(atRest(cell->loopState()));
+    const ServoPulses held = cell->simulatedPulses();
+    QTest::qWait(200);
+    QCOMPARE(cell->simulatedPulses(), held);
+    const QString log = rig.window->logPanel()->text();
+    QVERIFY2(log.contains(QLatin1String("quit cancelled: the sort goes on")), qPrintable(log));
+    QVERIFY2(log.contains(QLatin1String("quit while sorting: the arm is stopped first")),
+             qPrintable(log));
+    QVERIFY2(log.contains(QLatin1String("window closed")), qPrintable(log));
+}
+
+void TestMainWindow::aCameraThatStopsSaysForHowLongInsteadOfARate() {
+    Rig rig(3, false, 20);
+    ui::LiveView* live = rig.window->liveView();
+    QVERIFY(rig.waitFor([&] { return live->framesShown() >= 2; }, 5000));
+    QVERIFY(live->staleNotice().isEmpty());
+    // Another client takes the camera: the live view gets no frames.
+    std::unique_ptr<FrameSource> other = rig.runtime->cell()->shareCamera();
+    QVERIFY(rig.waitFor(
+        [&] { return live->staleNotice().startsWith(QLatin1String("no frames for")); }, 5000));
+    const int shown = live->framesShown();
+    QVERIFY(rig.waitFor([&] { return live->staleNotice() == QLatin1String("no frames for 3 s"); },
+                        3000));
+    QCOMPARE(live->framesShown(), shown);
+    auto labels = rig.window->findChildren<QLabel*>();
+    const bool rateSaysIt = std::any_of(labels.begin(), labels.end(), [](const QLabel* l) {
+        return l->text().startsWith(QLatin1String("no frames for"));
+    });
+    QVERIFY(rateSaysIt);
+    QVERIFY(std::none_of(labels.begin(), labels.end(), [](const QLabel* l) {
+        return l->isVisible() && l->text().contains(QLatin1String(" fps,"));
+    }));
+    // Back: the next frame clears it.
+    other.reset();
+    rig.runtime->cell()->grabFrame();
+    QVERIFY(rig.waitFor([&] { return live->framesShown() > shown; }, 5000));
+    QVERIFY(live->staleNotice().isEmpty());
+}
+
+void TestMainWindow::helpShowsTheOperatorsGuide() {
+    QFile readme(QStringLiteral(":/sorter/help/README.md"));
+    QVERIFY(readme.open(QIODevice::ReadOnly));
+    const QString guide = ui::operatorGuideMarkdown(QString::fromUtf8(readme.readAll()));
+    QVERIFY(guide.startsWith(QLatin1String("## The operator application")));
+    QVERIFY(guide.contains(QLatin1String("## Calibration wizard")));
+    QVERIFY(!guide.contains(QLatin1String("## Packaging")));
+    QVERIFY(!guide.contains(QLatin1String("![")));
+    QVERIFY(ui::operatorGuideMarkdown(QStringLiteral("# Other\n## Else\n")).isEmpty());
+    Rig rig(0, false, 20);
+    QVERIFY(QTest::qWaitForWindowActive(rig.window.get()));
+    QTest::keyClick(rig.window.get(), Qt::Key_F1);
+    QDialog* dialog = nullptr;
+    QTRY_VERIFY((dialog = rig.window->findChild<QDialog*>(QStringLiteral("operatorGuide"))));
+    auto* text = dialog->findChild<QTextBrowser*>();
+    QVERIFY(text);
+    QVERIFY(text->toPlainText().contains(QLatin1String("E-STOP")));
+    dialog->close();
 }
 
 QTEST_MAIN(TestMainWindow)
