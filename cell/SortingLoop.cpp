@@ -247,6 +247,7 @@ void SortingLoop::rearm() {
         return;
     if (env_->returnHeld()) {
         log(LogLevel::Warning, QStringLiteral("the fruit in the claw was put back on the table"));
+        publishCell(); // the drawing shows it there, not in the claw
     }
     current_.reset();
     pending_.reset();

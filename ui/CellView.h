@@ -18,6 +18,7 @@ class CellView : public QWidget {
              const Eigen::AlignedBox2d& viewMm, QWidget* parent = nullptr);
 
     void setSnapshot(const CellSnapshot& snapshot);
+    const CellSnapshot& snapshot() const { return snapshot_; }
     void setAngles(const ServoAngles& actual);
     // The grading in force: a fruit is drawn in the colour of its true grade, a bin in that of
     // the first grade it takes.

@@ -127,7 +127,12 @@ void GradingPanel::showConfig() {
     updating_ = false;
     table_->setTable(config_.grading.table);
     clearProblem();
-    if (paper)
+    showModeNote();
+    drawThresholds();
+}
+
+void GradingPanel::showModeNote() {
+    if (config_.grading.mode == GradingMode::Paper)
         note_->setText(
             tr("The paper's eq. (19): S = N dx dy; S < G small (red), G \u2264 S \u2264 M "
                "medium (green), S > M large (blue)."));
@@ -135,7 +140,6 @@ void GradingPanel::showConfig() {
         note_->setText(tr("Equatorial diameter, whatever the camera's height. Fruit outside "
                           "every grade stay on the table. The slider moves the selected grade's "
                           "lower bound."));
-    drawThresholds();
 }
 
 void GradingPanel::tableEdited(const GradeTable& draft) {
@@ -179,18 +183,23 @@ void GradingPanel::applyEdit() {
         return;
     }
     config_ = next;
+    const bool wasRefused = !problem_.isEmpty();
     clearProblem();
+    if (wasRefused)
+        showModeNote(); // the refusal is over: its words go
     drawThresholds();
     emit configChanged(config_);
 }
 
 void GradingPanel::drawThresholds() {
-    // Each in the colour of the grade it opens (or closes).
+    // Each in the colour of the grade it opens (or closes); the grading in use, never an edit
+    // that was refused.
     std::vector<SizeHistogram::Threshold> lines;
     if (config_.grading.mode == GradingMode::Paper) {
-        lines = {{paper_->g(), QColor(200, 0, 0)}, {paper_->m(), QColor(0, 0, 200)}};
+        lines = {{config_.grading.paper.gMm2, QColor(200, 0, 0)},
+                 {config_.grading.paper.mMm2, QColor(0, 0, 200)}};
     } else {
-        const GradeTable& t = table_->draft();
+        const GradeTable& t = config_.grading.table;
         for (std::size_t i = 0; i < t.grades.size(); ++i) {
             const Grade& g = t.grades[i];
             const QColor c(g.color.r, g.color.g, g.color.b);

@@ -28,6 +28,7 @@ class GradingPanel : public QWidget {
     explicit GradingPanel(const DetectorConfig& initial, QWidget* parent = nullptr);
 
     const DetectorConfig& config() const { return config_; }
+    const SizeHistogram* histogram() const { return histogram_; }
     void setConfig(const DetectorConfig& config);
     // The histogram counts each fruit once: those the loop has handled (the last 300), and those
     // in the current frame.
@@ -63,7 +64,8 @@ class GradingPanel : public QWidget {
     void showConfig();
     void applyEdit(); // the mode and the paper thresholds shown, checked, in use
     void tableEdited(const GradeTable& draft);
-    void drawThresholds(); // the grading in use, or the table being edited
+    void drawThresholds(); // the grading in use (an edit refused is not drawn)
+    void showModeNote();   // what the mode grades by
     void clearProblem();
 
     DetectorConfig config_;

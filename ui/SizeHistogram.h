@@ -30,6 +30,7 @@ class SizeHistogram : public QChartView {
     void setCurrent(const std::vector<Detection>& detections);
     // The axis (area in paper mode, else diameter) and the lines; drawn at once.
     void setThresholds(bool paper, const std::vector<Threshold>& thresholds);
+    const std::vector<Threshold>& thresholds() const { return thresholds_; }
 
   private:
     void replot();

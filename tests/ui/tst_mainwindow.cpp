@@ -13,7 +13,9 @@
 #include "ui/ArmCalibrationDialog.h"
 #include "ui/CalibrationWizard.h"
 #include "ui/CellPanel.h"
+#include "ui/CellView.h"
 #include "ui/GradingPanel.h"
+#include "ui/SizeHistogram.h"
 #include "ui/JogPanel.h"
 #include "ui/LiveView.h"
 #include "ui/LogPanel.h"
@@ -162,6 +164,7 @@ class TestMainWindow : public QObject {
     void quitWhileSortingAsksThenStopsTheArm();
     void aCameraThatStopsSaysForHowLongInsteadOfARate();
     void helpShowsTheOperatorsGuide();
+    void reArmShowsTheFruitFromTheClawBackOnTheTable();
 };
 
 void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
@@ -726,6 +729,24 @@ void TestMainWindow::gradingSlidersRegradeTheLiveOverlay() {
         QCOMPARE(d.color, kSmallColor);
     // And G down below every fruit, M too: everything large (blue).
     QVERIFY(slideAndWait("lowSlider", 200, "highSlider", 210, 2));
+    // G above M is refused, said, and not drawn; the next valid G takes the words away.
+    auto* panel = rig.find<ui::GradingPanel>(QStringLiteral("gradingPanel"));
+    auto* note = rig.find<QLabel>(QStringLiteral("gradingNote"));
+    const auto inUse = panel->config().grading.paper;
+    auto drawn = [&] {
+        const auto& t = panel->histogram()->thresholds();
+        return t.size() == 2 ? std::pair{t[0].at, t[1].at} : std::pair{-1.0, -1.0};
+    };
+    QCOMPARE(drawn(), std::pair(inUse.gMm2, inUse.mMm2));
+    rig.find<QSlider>(QStringLiteral("lowSlider"))->setValue(800);
+    QVERIFY2(note->text().startsWith(QLatin1String("Not applied: G must stay below M")),
+             qPrintable(note->text()));
+    QCOMPARE(panel->config().grading.paper.gMm2, inUse.gMm2);
+    QCOMPARE(drawn(), std::pair(inUse.gMm2, inUse.mMm2));
+    rig.find<QSlider>(QStringLiteral("lowSlider"))->setValue(205); // below M (210): valid
+    QVERIFY2(!note->text().contains(QLatin1String("Not applied")), qPrintable(note->text()));
+    QVERIFY(panel->config().grading.paper.gMm2 > inUse.gMm2);
+    QCOMPARE(drawn(), std::pair(panel->config().grading.paper.gMm2, inUse.mMm2));
 }
 
 void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
@@ -1232,6 +1253,26 @@ void TestMainWindow::helpShowsTheOperatorsGuide() {
     QVERIFY(text);
     QVERIFY(text->toPlainText().contains(QLatin1String("E-STOP")));
     dialog->close();
+}
+
+void TestMainWindow::reArmShowsTheFruitFromTheClawBackOnTheTable() {
+    Rig rig(3, false, 5);
+    QVERIFY(rig.armEnabled());
+    Cell* cell = rig.runtime->cell();
+    auto* view = rig.window->findChild<ui::CellView*>();
+    QVERIFY(view);
+    cell->start();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Placing; }, 10000));
+    QTRY_VERIFY(view->snapshot().held.has_value()); // drawn in the claw
+    const int onTable = int(view->snapshot().onTable.size());
+    rig.window->emergencyStop();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::EStopped; }, 1000));
+    cell->rearm();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 3000));
+    // The fruit was put back on the table, and the drawing says so as the camera does.
+    QTRY_VERIFY(!view->snapshot().held.has_value());
+    QCOMPARE(int(view->snapshot().onTable.size()), onTable + 1);
+    QCOMPARE(int(cell->simulationSnapshot()->onTable.size()), onTable + 1);
 }
 
 QTEST_MAIN(TestMainWindow)
