@@ -252,8 +252,10 @@ bool BoardController::startSilentServo(int servo) {
 
 void BoardController::disable() {
     if (state() == ServoState::Enabled)
-        publishState(ServoState::Connected,
-                     QStringLiteral("disabled: motion refused until Enable"));
+        publishState(
+            ServoState::Connected,
+            QStringLiteral(
+                "disabled: motion refused until re-armed (Re-arm, or Enable in Connection)"));
 }
 
 void BoardController::emergencyStop() {
@@ -296,7 +298,7 @@ bool BoardController::serviceEStop() {
     publishPulses(*p);
     publishState(ServoState::EStopped,
                  QStringLiteral("E-STOP: motion cancelled, the servos hold where they are; "
-                                "motion is refused until Enable"));
+                                "motion is refused until re-armed"));
     return true;
 }
 

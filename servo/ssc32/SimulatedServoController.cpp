@@ -104,8 +104,10 @@ void SimulatedServoController::disable() {
         finishMove(false, QStringLiteral("the controller was disabled during the move"));
     }
     if (state() == ServoState::Enabled)
-        publishState(ServoState::Connected,
-                     QStringLiteral("disabled: motion refused until Enable"));
+        publishState(
+            ServoState::Connected,
+            QStringLiteral(
+                "disabled: motion refused until re-armed (Re-arm, or Enable in Connection)"));
 }
 
 void SimulatedServoController::hold() {
@@ -134,7 +136,7 @@ void SimulatedServoController::emergencyStop() {
             publishPulses(generatedPulses());
             publishState(ServoState::EStopped,
                          QStringLiteral("E-STOP: motion cancelled, the servos hold where they "
-                                        "are; motion is refused until Enable"));
+                                        "are; motion is refused until re-armed"));
             if (wasMoving) {
                 current_->stopped = true;
                 finishMove(false, QStringLiteral("stopped by the e-stop"));
