@@ -28,6 +28,7 @@
 #include <QSplitter>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTimer>
@@ -37,7 +38,8 @@
 namespace sorter::ui {
 namespace {
 
-// A panel taller than the side panel, in a frameless scroll area.
+// A panel in a frameless scroll area: taller than the side panel (a 1024 x 600 screen), it
+// scrolls down as a page does; it never makes the window taller.
 QScrollArea* scrolled(QWidget* panel, QWidget* parent) {
     auto* area = new QScrollArea(parent);
     area->setWidget(panel);
@@ -80,7 +82,7 @@ void MainWindow::buildPanels() {
     rl->addWidget(cellView_, 1);
     stats_ = new StatisticsPanel(run);
     rl->addWidget(stats_);
-    tabs_->addTab(run, tr("Run"));
+    tabs_->addTab(scrolled(run, tabs_), tr("Run"));
 
     grading_ = new GradingPanel(cfg.detector, tabs_);
     grading_->setGradeTableFolder(cell_.gradeTableFolder); // where "Open table..." starts
@@ -90,7 +92,7 @@ void MainWindow::buildPanels() {
     tabs_->addTab(scrolled(jog_, tabs_), tr("Jog"));
     connection_ = new ConnectionPanel(tabs_);
     connection_->setControllerChoices(Cell::controllerChoices());
-    tabs_->addTab(connection_, tr("Connection"));
+    tabs_->addTab(scrolled(connection_, tabs_), tr("Connection"));
     model_ = new ModelPanel(cfg.arm, tabs_);
     model_->showCamera(cell_.camera, {}, std::nullopt);
     model_->showArm(c_->cellFile());
@@ -101,7 +103,9 @@ void MainWindow::buildPanels() {
     records_ = new RecordsPanel(tabs_);
     if (!c_->keepsRecords())
         records_->showNoRecords();
-    tabs_->addTab(records_, tr("Records"));
+    tabs_->addTab(scrolled(records_, tabs_), tr("Records"));
+    // Every tab's name in view: the side panel is never narrower than its tab bar.
+    tabs_->setMinimumWidth(tabs_->tabBar()->sizeHint().width() + 8);
     connect(cellPanel_, &CellPanel::useRequested, this, &MainWindow::cellUseRequested);
     connect(cellPanel_, &CellPanel::cellSaved, this, [this](const QString& path) {
         log_->append(LogLevel::Info,

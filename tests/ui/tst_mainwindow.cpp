@@ -15,11 +15,11 @@
 #include "ui/CellPanel.h"
 #include "ui/CellView.h"
 #include "ui/GradingPanel.h"
-#include "ui/SizeHistogram.h"
 #include "ui/JogPanel.h"
 #include "ui/LiveView.h"
 #include "ui/LogPanel.h"
 #include "ui/MainWindow.h"
+#include "ui/SizeHistogram.h"
 #include "ui/StateBanner.h"
 
 #include "tests/support/ServoSimProcess.h"
@@ -28,6 +28,7 @@
 
 #include <QScopeGuard>
 
+#include <QAbstractItemView>
 #include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -35,8 +36,10 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
+#include <QPlainTextEdit>
 #include <QPointer>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSlider>
@@ -45,6 +48,7 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTextBrowser>
+#include <QTextEdit>
 #include <QTimer>
 #include <QtTest>
 
@@ -165,6 +169,7 @@ class TestMainWindow : public QObject {
     void aCameraThatStopsSaysForHowLongInsteadOfARate();
     void helpShowsTheOperatorsGuide();
     void reArmShowsTheFruitFromTheClawBackOnTheTable();
+    void everyTabFitsA1024By600Panel();
 };
 
 void TestMainWindow::connectionPanelSwitchesToASerialPortAndBack() {
@@ -1273,6 +1278,61 @@ void TestMainWindow::reArmShowsTheFruitFromTheClawBackOnTheTable() {
     QTRY_VERIFY(!view->snapshot().held.has_value());
     QCOMPARE(int(view->snapshot().onTable.size()), onTable + 1);
     QCOMPARE(int(cell->simulationSnapshot()->onTable.size()), onTable + 1);
+}
+
+void TestMainWindow::everyTabFitsA1024By600Panel() {
+    // A common panel PC: the window fits, and in every tab no widget is cut off by the window or
+    // needs a horizontal scroll bar (a panel taller than the tab scrolls down, as a page does).
+    Rig rig(4, false, 20);
+    rig.window->resize(1024, 600);
+    QVERIFY(QTest::qWaitForWindowExposed(rig.window.get()));
+    QTest::qWait(200);
+    QStringList problems;
+    if (rig.window->width() > 1024 || rig.window->height() > 600)
+        problems << QStringLiteral("the window is %1 x %2 (minimum %3 x %4)")
+                        .arg(rig.window->width())
+                        .arg(rig.window->height())
+                        .arg(rig.window->minimumSizeHint().width())
+                        .arg(rig.window->minimumSizeHint().height());
+    auto* tabs = rig.find<QTabWidget>(QStringLiteral("panels"));
+    const QRect window = rig.window->rect();
+    if (qEnvironmentVariableIsSet("SORTER_LAYOUT_DEBUG")) {
+        for (QWidget* w : rig.window->findChildren<QWidget*>())
+            if (w->minimumSizeHint().height() > 150 || w->minimumHeight() > 100)
+                qInfo("%s '%s' min %d x %d (set %d) parent %s", w->metaObject()->className(),
+                      qPrintable(w->objectName()), w->minimumSizeHint().width(),
+                      w->minimumSizeHint().height(), w->minimumHeight(),
+                      w->parentWidget() ? w->parentWidget()->metaObject()->className() : "-");
+    }
+    for (int t = 0; t < tabs->count(); ++t) {
+        tabs->setCurrentIndex(t);
+        QTest::qWait(100);
+        for (QWidget* w : rig.window->findChildren<QWidget*>()) {
+            if (!w->isVisible() || w->isWindow())
+                continue;
+            bool scrolled = false; // inside a scroll area, the area clips it
+            for (QWidget* p = w->parentWidget(); p && p != rig.window.get(); p = p->parentWidget())
+                scrolled = scrolled || qobject_cast<QAbstractScrollArea*>(p) != nullptr;
+            if (auto* area = qobject_cast<QAbstractScrollArea*>(w);
+                area && area->horizontalScrollBar()->isVisible() && !qobject_cast<QTextEdit*>(w) &&
+                !qobject_cast<QPlainTextEdit*>(w) && !qobject_cast<QAbstractItemView*>(w))
+                problems << QStringLiteral("%1: %2 scrolls sideways")
+                                .arg(tabs->tabText(t), QLatin1String(w->metaObject()->className()));
+            if (scrolled)
+                continue;
+            const QRect r(w->mapTo(rig.window.get(), QPoint(0, 0)), w->size());
+            if (!window.contains(r))
+                problems << QStringLiteral("%1: %2 '%3' at %4,%5 %6x%7 outside the window")
+                                .arg(tabs->tabText(t), QLatin1String(w->metaObject()->className()),
+                                     w->objectName())
+                                .arg(r.x())
+                                .arg(r.y())
+                                .arg(r.width())
+                                .arg(r.height());
+        }
+    }
+    problems.removeDuplicates();
+    QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
 }
 
 QTEST_MAIN(TestMainWindow)
