@@ -13,18 +13,21 @@ StatisticsPanel::StatisticsPanel(QWidget* parent) : QWidget(parent) {
     setObjectName(QStringLiteral("statisticsPanel"));
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
-    table_ = new QTableWidget(4, 5, this);
+    table_ = new QTableWidget(5, 5, this);
     table_->setObjectName(QStringLiteral("statisticsTable"));
     table_->setHorizontalHeaderLabels(
         {tr("tests"), tr("positioned"), tr("grasped"), tr("sorted"), tr("classified")});
-    table_->setVerticalHeaderLabels({tr("small"), tr("medium"), tr("large"), tr("rate")});
+    table_->setVerticalHeaderLabels(
+        {tr("small"), tr("medium"), tr("large"), tr("all"), tr("rate")});
     table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
     table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
     table_->setSelectionMode(QAbstractItemView::NoSelection);
     table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    table_->setFixedHeight(table_->horizontalHeader()->sizeHint().height() +
-                           4 * table_->fontMetrics().height() * 3 / 2 + 8);
+    table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    // As tall as its rows, no empty row below them.
+    table_->setSizeAdjustPolicy(QAbstractScrollArea::AdjustToContents);
+    table_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
     layout->addWidget(table_);
     legend_ = new QLabel(this);
     legend_->setObjectName(QStringLiteral("statisticsBins"));
@@ -48,7 +51,8 @@ int StatisticsPanel::tableValue(int row, int column) const {
 }
 
 void StatisticsPanel::setBins(const QStringList& labels, const QString& legend) {
-    table_->setVerticalHeaderLabels(QStringList(labels.mid(0, kBinCount)) << tr("rate"));
+    table_->setVerticalHeaderLabels(QStringList(labels.mid(0, kBinCount))
+                                    << tr("all") << tr("rate"));
     legend_->setText(legend);
     legend_->setVisible(!legend.isEmpty());
 }
@@ -70,11 +74,15 @@ void StatisticsPanel::setStatistics(const SortStatistics& s) {
         return t.tests > 0 ? QStringLiteral("%1%").arg(100.0 * n / t.tests, 0, 'f', 1)
                            : QStringLiteral("-");
     };
-    put(3, 0, QString::number(t.tests));
-    put(3, 1, rate(t.positioned));
-    put(3, 2, rate(t.grasped));
-    put(3, 3, rate(t.sorted));
-    put(3, 4, s.simulated ? rate(t.classified) : QStringLiteral("-"));
+    // All bins: the counts; then each as a share of the tests.
+    const int all[5] = {t.tests, t.positioned, t.grasped, t.sorted, t.classified};
+    for (int k = 0; k < 5; ++k)
+        put(kBinCount, k, k == 4 && !s.simulated ? QStringLiteral("-") : QString::number(all[k]));
+    put(kBinCount + 1, 0, QString());
+    put(kBinCount + 1, 1, rate(t.positioned));
+    put(kBinCount + 1, 2, rate(t.grasped));
+    put(kBinCount + 1, 3, rate(t.sorted));
+    put(kBinCount + 1, 4, s.simulated ? rate(t.classified) : QStringLiteral("-"));
     const double last = s.cycleTimesS.empty() ? 0 : s.cycleTimesS.back();
     summary_->setText(tr("Cycle time: last %1 s, mean %2 s, p95 %3 s.  %4 fruit/min.  Attempts "
                          "%5, skipped %6 (%8 outside every grade, %9 flagged), grasp height "

@@ -33,6 +33,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
@@ -896,6 +897,8 @@ void TestMainWindow::unreachableCartesianJogShowsTheReason() {
     // The IK runs in the solver's thread; the panel says so until the answer comes.
     QTRY_VERIFY2(jog->reason().contains(QLatin1String("Out of reach")), qPrintable(jog->reason()));
     QVERIFY2(jog->reason().contains(QLatin1String("reaches")), qPrintable(jog->reason()));
+    QVERIFY2(jog->reason().count(QLatin1String("out of reach"), Qt::CaseInsensitive) == 1,
+             qPrintable(jog->reason())); // said once
     QTest::qWait(200);
     QCOMPARE(rig.runtime->cell()->servoPulses(), before); // nothing moved
     // A reachable target clears it and moves the arm there.
@@ -981,6 +984,22 @@ void TestMainWindow::startSortsTheTableAndTheStatisticsMatchTheBins() {
     }
     QCOMPARE(testsShown, 5);
     QCOMPARE(sortedShown + world->dropped, 5);
+    // The "all" row counts, the "rate" row gives shares (no count under "tests").
+    QCOMPARE(panel->tableValue(3, 0), 5);
+    QCOMPARE(panel->tableValue(3, 3), sortedShown);
+    auto* table = rig.find<QTableWidget>(QStringLiteral("statisticsTable"));
+    QCOMPARE(table->verticalHeaderItem(3)->text(), QStringLiteral("all"));
+    QCOMPARE(table->verticalHeaderItem(4)->text(), QStringLiteral("rate"));
+    QVERIFY(table->item(4, 0)->text().isEmpty());
+    QVERIFY2(table->item(4, 3)->text().endsWith(QLatin1Char('%')),
+             qPrintable(table->item(4, 3)->text()));
+    // As tall as its rows: no empty row below the last.
+    const int rows = table->verticalHeader()->length() + table->horizontalHeader()->height();
+    QVERIFY2(std::abs(table->viewport()->height() + table->horizontalHeader()->height() - rows) <=
+                 2,
+             qPrintable(QStringLiteral("%1 px for %2 px of rows")
+                            .arg(table->viewport()->height() + table->horizontalHeader()->height())
+                            .arg(rows)));
 }
 
 namespace {
