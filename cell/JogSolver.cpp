@@ -34,7 +34,11 @@ CartesianJogAnswer JogSolver::answer(const CartesianJog& jog) const {
     req.searchPitch = true;
     const IkResult r = solveIk(arm_, req, jog.from.jointsRad);
     if (!r.ok()) {
-        a.message = tr("Out of reach: %1").arg(QString::fromStdString(describe(arm_, r)));
+        // The IK's own words ("out of reach: the wrist point would be ..."), said once.
+        QString why = QString::fromStdString(describe(arm_, r));
+        if (!why.isEmpty())
+            why[0] = why[0].toUpper();
+        a.message = why;
         return a;
     }
     a.target = jog.from;

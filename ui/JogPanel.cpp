@@ -165,6 +165,9 @@ void JogPanel::showCartesianAnswer(const CartesianJogAnswer& answer) {
     if (answer.id != cartesianId_)
         return; // an answer to a request the operator has since replaced
     reason_->setText(answer.message);
+    // Red only for a refusal; a target reached at another pitch is a note.
+    reason_->setStyleSheet(answer.ok ? QStringLiteral("color: #795548")
+                                     : QStringLiteral("color: #b00000"));
     if (answer.ok)
         emit jogRequested(answer.target);
 }
