@@ -141,7 +141,10 @@ int CellSimulation::addFruit(int count) {
     log(placed == count ? LogLevel::Info : LogLevel::Warning,
         QStringLiteral("%1 fruit dropped on the table%2")
             .arg(placed)
-            .arg(placed == count ? QString() : QStringLiteral(" (no room for more)")));
+            .arg(placed == count ? QString()
+                                 : QStringLiteral(" (no room for more where the arm can grasp "
+                                                  "steeply and reach a bin: sort or take some "
+                                                  "away)")));
     return placed;
 }
 

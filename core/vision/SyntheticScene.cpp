@@ -45,12 +45,13 @@ struct Placer {
     }
 
     bool fits(const SceneFruit& f, const std::vector<SceneFruit>& others, int exceptId) const {
-        if (!fullyVisible(f) || (spec.placeable && !spec.placeable(f)))
+        // The cheap tests first: `placeable` may plan a grasp.
+        if (!fullyVisible(f))
             return false;
         for (const SceneFruit& o : others)
             if (o.id != exceptId && overlaps(f, o, spec.marginMm))
                 return false;
-        return true;
+        return !spec.placeable || spec.placeable(f);
     }
 
     SceneFruit draw(int id, int sizeClass) {
