@@ -51,11 +51,13 @@ ui::CellHandles CellRuntime::handles() const {
     h.cellPath = cellPath_;
     h.camera = camera_;
     h.viewMm = visibleTableArea(camera_, 0.0);
-    // Shipped profiles: installed beside the binary's prefix, or in the source tree; then the
-    // operator's own.
-    const QString installed =
-        QCoreApplication::applicationDirPath() + QStringLiteral("/../share/sorter/profiles");
-    h.profileFolders << QStringLiteral(SORTER_SOURCE_RESOURCES "/profiles") << installed
+    // Shipped profiles: installed beside the binary's prefix (a package), else the source
+    // tree's (a build); then the operator's own.
+    const QString installed = QDir::cleanPath(QCoreApplication::applicationDirPath() +
+                                              QStringLiteral("/../share/sorter/profiles"));
+    h.profileFolders << (QFileInfo(installed).isDir()
+                             ? installed
+                             : QStringLiteral(SORTER_SOURCE_RESOURCES "/profiles"))
                      << QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation) +
                             QStringLiteral("/profiles");
     // "Open table..." starts in the shipped grade tables, beside the first shipped profiles

@@ -5,6 +5,9 @@ install(FILES ${PROJECT_SOURCE_DIR}/packaging/sorter.svg
         DESTINATION share/icons/hicolor/scalable/apps)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/ DESTINATION share/sorter)
 
+# `cpack` installs the two programs and the files only: it need not build the tests first.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 set(CPACK_GENERATOR "DEB")
 set(CPACK_PACKAGE_NAME "sorter")
 set(CPACK_PACKAGE_VENDOR "Sorter team")

@@ -116,6 +116,12 @@ add_test(NAME sorter_starts_offscreen COMMAND $<TARGET_FILE:sorter> --quit-after
 set_tests_properties(sorter_starts_offscreen PROPERTIES LABELS gui ENVIRONMENT QT_QPA_PLATFORM=offscreen
                      TIMEOUT 60)
 
+# The .deb made from this build, unpacked into a scratch root, runs from there (CPack needs
+# dpkg-dev and file, which tools/setup.sh installs).
+add_test(NAME deb_installs_and_runs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/deb_installs.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(deb_installs_and_runs PROPERTIES LABELS package TIMEOUT 300)
+
 # The window reaches the cell only through cell/Cell.h: no concrete controller, camera source or
 # loop header in ui/. The second test shows the check fails on a folder that does include one.
 add_test(NAME ui_includes COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/ui

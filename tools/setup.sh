@@ -9,6 +9,7 @@ usage: tools/setup.sh run [-- ARGS...]   install, build, start sorter (simulatio
        tools/setup.sh test               install, build with warnings as errors, run every test;
                                          then the sanitizer build: its tests, each fuzzer 5 s
        tools/setup.sh bench [-- ARGS...] install, build, run sorter-bench
+       tools/setup.sh package            install, build the two programs, make the .deb
        tools/setup.sh fuzz [SECONDS]     install, build the sanitizer build, run each fuzzer
                                          SECONDS (default 60) on its corpus
        tools/setup.sh deps               install the Debian packages only
@@ -19,7 +20,7 @@ mode=${1:-}
 [ $# -gt 0 ] && shift
 [ "${1:-}" = "--" ] && shift
 case "$mode" in
-  run | test | bench | fuzz | deps) ;;
+  run | test | bench | fuzz | deps | package) ;;
   *) usage >&2; exit 2 ;;
 esac
 
@@ -38,6 +39,7 @@ packages=(
   libgl-dev libvulkan-dev libxkbcommon-dev
   libopencv-dev libeigen3-dev libbenchmark-dev libexif-dev
   xvfb xauth fonts-dejavu-core clang-format
+  file dpkg-dev
   clang libclang-rt-14-dev llvm
   opencv-doc
 )
@@ -122,10 +124,18 @@ werror=OFF
 # than -g (16.8 s against 13.6 s for cell/Cell.cpp), which CI's 25 minutes need.
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSORTER_WERROR="$werror" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
-cmake --build "$build" --parallel "$jobs"
+# `run` and `package` need the two programs only, not the tests and benchmarks.
+case "$mode" in
+  run | package) cmake --build "$build" --parallel "$jobs" --target sorter sorter-cli ;;
+  *) cmake --build "$build" --parallel "$jobs" ;;
+esac
 
 case "$mode" in
   run) exec "$build/app/sorter" "$@" ;;
+  package)
+    (cd "$build" && cpack -G DEB)
+    ls -1 "$build"/*.deb
+    ;;
   test)
     ctest --test-dir "$build" --output-on-failure --parallel "$jobs"
     build_sanitized

@@ -17,6 +17,7 @@
 
 #include <QAction>
 #include <QDockWidget>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -360,6 +361,15 @@ void MainWindow::refreshProfiles(bool atStart) {
 void MainWindow::showProfiles(const ProfileList& profiles, const QStringList& skipped,
                               int atStart) {
     grading_->setProfiles(profiles, profileName_);
+    if (atStart) { // where they came from: the installed ones, or the source tree's
+        QStringList from;
+        for (const auto& p : profiles)
+            if (const QString dir = QFileInfo(QString::fromStdString(p.second)).absolutePath();
+                !from.contains(dir))
+                from << dir;
+        log_->append(LogLevel::Info, tr("%n profile(s) from %1", "", int(profiles.size()))
+                                         .arg(from.join(QStringLiteral(", "))));
+    }
     for (const QString& why : skipped) {
         const QString message = tr("profile left out: %1 (fix or remove the file; the other "
                                    "profiles and the defaults are in use)")
