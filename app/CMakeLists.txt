@@ -13,6 +13,7 @@ add_library(sorter_cli_commands STATIC
   cli/CliSupport.h cli/CliSupport.cpp
   cli/Commands.h
   cli/Models.h cli/Models.cpp
+  cli/Progress.h cli/Progress.cpp
   cli/KinematicsCommands.cpp
   cli/CameraCommands.cpp
   cli/CameraDeviceCommand.cpp

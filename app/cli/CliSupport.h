@@ -50,6 +50,11 @@ class Command {
     int success(const QJsonObject& json, const QString& text);
 
     bool helpRequested() const { return helpRequested_; }
+    // A long command: --quiet, no progress on stderr (see Progress.h). Before parse().
+    void addQuiet() {
+        addOption({QStringLiteral("quiet"), QStringLiteral("No progress on stderr.")});
+    }
+    bool quiet() const { return parser_.isSet(QStringLiteral("quiet")); }
 
   private:
     QString name_;

@@ -5,6 +5,7 @@
 
 #include "CliSupport.h"
 #include "Models.h"
+#include "Progress.h"
 #include "VisionOptions.h"
 #include "core/vision/Detector.h"
 #include "io/ImageFile.h"
@@ -399,6 +400,7 @@ int runEvalReal(const QStringList& args) {
     cmd.addOption({QStringLiteral("max-images"),
                    QStringLiteral("Evaluate only the first N images (name order)."),
                    QStringLiteral("N")});
+    cmd.addQuiet();
     if (!cmd.parse(1, 1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
@@ -431,7 +433,11 @@ int runEvalReal(const QStringList& args) {
     Tally tally;
     std::vector<Detection> detections;
     std::unique_ptr<Detector> detector;
+    Progress progress(QStringLiteral("eval-real"), QStringLiteral("images"), int(files.size()),
+                      cmd.quiet());
+    int done = 0;
     for (const QString& file : files) {
+        progress.update(done++);
         const QJsonObject entry = truthJson.value(file).toObject();
         auto skip = [&](const QString& reason) {
             tally.skipped.append(

@@ -4,6 +4,7 @@
 
 #include "CliSupport.h"
 #include "Models.h"
+#include "Progress.h"
 #include "VisionOptions.h"
 #include "core/vision/Detector.h"
 #include "core/vision/SceneRenderer.h"
@@ -442,6 +443,7 @@ int runEvalVision(const QStringList& args) {
                    QStringLiteral("List fruit whose centre is off by more than MM, with the "
                                   "render-scene line of their scene."),
                    QStringLiteral("MM")});
+    cmd.addQuiet();
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     const auto options = evalVisionOptions(cmd);
@@ -464,9 +466,15 @@ int runEvalVision(const QStringList& args) {
         config->shape.sigma = flatteningOf(drawn).sigma;
 
     VisionEvaluation evaluation(*camera, *config, *options);
-    for (int i = 0; i < options->scenes; ++i)
-        if (const std::string err = evaluation.run(i); !err.empty())
-            return cmd.failure(QString::fromStdString(err));
+    {
+        Progress progress(QStringLiteral("eval-vision"), QStringLiteral("scenes"), options->scenes,
+                          cmd.quiet());
+        for (int i = 0; i < options->scenes; ++i) {
+            if (const std::string err = evaluation.run(i); !err.empty())
+                return cmd.failure(QString::fromStdString(err));
+            progress.update(i + 1);
+        }
+    }
     const VisionSummary summary = summarize(evaluation.tally());
     return cmd.success(visionJson(evaluation.tally(), summary, *options, *camera, *config),
                        visionText(evaluation.tally(), summary, *options, *camera, *config));

@@ -5,6 +5,7 @@
 
 #include "CliSupport.h"
 #include "Models.h"
+#include "Progress.h"
 #include "calibration/ArmCalibrationRun.h"
 #include "cell/ArmCalibrationWorker.h"
 #include "cell/Cell.h"
@@ -49,6 +50,7 @@ struct Run {
     QString recordsPath;    // every finished test written here (a lot of its own), if given
     QString cellName = QStringLiteral("run-sim"); // the cell's name in the records
     std::optional<LineServerSpec> server;         // the line's server, fed from the records
+    bool quiet = false;                           // no progress on stderr
 };
 
 // What the run gave.
@@ -153,12 +155,14 @@ int runRunSim(const QStringList& args) {
                                   "(postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE), through "
                                   "the file's outbox."),
                    QStringLiteral("URL")});
+    cmd.addQuiet();
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
-    const std::optional<Run> run = runFromOptions(cmd, code);
+    std::optional<Run> run = runFromOptions(cmd, code);
     if (!run)
         return code;
+    run->quiet = cmd.quiet();
     const Outcome o = sortInCell(*run, cmd.isSet(QStringLiteral("verbose")));
     const QJsonObject out = reportJson(*run, o);
     if (!o.failure.isEmpty())
@@ -418,8 +422,11 @@ Outcome sortInCell(const Run& run, bool verbose) {
         return o;
     line.offer(records, o, true); // what waited in the file's outbox
     // A record per finished test, each in its own transaction.
+    Progress progress(QStringLiteral("run-sim"), QStringLiteral("fruit"), run.config.totalFruit,
+                      run.quiet);
     QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
         o.cycleLines << cycleLine(r, table);
+        progress.update(int(o.cycleLines.size()));
         if (!records.isOpen())
             return;
         const Result<FruitRecord> written = records.append(recordOf(r, table, run.cellName));

@@ -96,6 +96,7 @@ class TestCli : public QObject {
     void runSimRecordsAgreeWithItsCounts();
     void recordsSurviveASortKilledMidRun();
     void twoCellsFeedALineServerThatGoesAwayMidRun();
+    void longCommandsShowProgressOnATerminalOnly();
 };
 
 void TestCli::fkPrintsTheTransform() {
@@ -1188,6 +1189,38 @@ void TestCli::armCalibrateRefusesBadUsageAndWritesAFile() {
                 1e-3);
     const QJsonObject base = ok.json()[QStringLiteral("base_on_table")].toObject();
     QVERIFY(std::abs(cell->baseYawDeg - base[QStringLiteral("yaw_deg")].toDouble()) < 1e-3);
+}
+
+void TestCli::longCommandsShowProgressOnATerminalOnly() {
+    // On a terminal (util-linux `script` gives the command a pseudo-terminal) the long commands
+    // draw "what: done/total unit (p %)" on stderr; in a pipe, or with --quiet, nothing.
+    auto onTerminal = [](const QString& command) {
+        QProcess p;
+        p.start(QStringLiteral("script"),
+                {QStringLiteral("-qec"), command, QStringLiteral("/dev/null")});
+        if (!p.waitForFinished(scaledMs(120000)))
+            qFatal("script did not finish");
+        return std::pair{p.exitCode(), p.readAllStandardOutput()};
+    };
+    const QString cliPath = QStringLiteral(SORTER_CLI);
+    const auto [code, shown] =
+        onTerminal(cliPath + QStringLiteral(" eval-vision --scenes 3 --seed 1 --size 640x480"));
+    QCOMPARE(code, 0);
+    QVERIFY2(shown.contains("eval-vision: 3/3 scenes (100 %)"), shown.constData());
+    QVERIFY2(shown.contains("eval-vision: 3 scenes at 640 x 480"), shown.constData()); // the report
+    const auto [quietCode, quiet] = onTerminal(
+        cliPath + QStringLiteral(" eval-vision --scenes 3 --seed 1 --size 640x480 --quiet"));
+    QCOMPARE(quietCode, 0);
+    QVERIFY2(!quiet.contains("scenes ("), quiet.constData());
+    const auto [simCode, sim] =
+        onTerminal(cliPath + QStringLiteral(" run-sim --fruits 6 --seed 2 --json"));
+    QCOMPARE(simCode, 0);
+    QVERIFY2(sim.contains("run-sim: 6/6 fruit (100 %)"), sim.constData());
+    // In a pipe: stderr stays clean, the JSON is one object.
+    const Run piped = cli({"run-sim", "--fruits", "6", "--seed", "2", "--json"});
+    QCOMPARE(piped.exitCode, 0);
+    QVERIFY2(!piped.err.contains("fruit ("), piped.err.constData());
+    QCOMPARE(piped.json().value("fruits").toInt(), 6);
 }
 
 QTEST_GUILESS_MAIN(TestCli)
