@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 namespace sorter {
@@ -45,6 +46,14 @@ std::string PaperThresholds::validate() const {
 
 double sensorAreaMm2(double pixelCount, double dxMm, double dyMm) {
     return pixelCount * dxMm * dyMm; // eq. (19)
+}
+
+double sphereDiameterForSensorAreaMm(double areaMm2, double focalMm, double cameraHeightMm) {
+    if (!(areaMm2 > 0 && focalMm > 0 && cameraHeightMm > 0))
+        return std::numeric_limits<double>::quiet_NaN();
+    const double tanT = std::sqrt(areaMm2 / std::numbers::pi) / focalMm;
+    const double sinT = tanT / std::sqrt(1.0 + tanT * tanT);
+    return 2.0 * cameraHeightMm * sinT / (1.0 + sinT);
 }
 
 std::optional<SizeClass> gradeBySensorArea(double s, const PaperThresholds& t) {

@@ -35,6 +35,12 @@ struct PaperThresholds {
     std::string validate() const; // empty when usable
 };
 double sensorAreaMm2(double pixelCount, double dxMm, double dyMm);
+// The diameter of the sphere resting on the table on the optical axis whose silhouette covers
+// `areaMm2` of the sensor, seen from `cameraHeightMm` through a lens of `focalMm`: what a paper
+// threshold means in mm at that height. The silhouette's half-angle t has tan t = sqrt(S / pi) / f,
+// and a sphere of radius R centred R above the table is seen under sin t = R / (H - R), so
+// R = H sin t / (1 + sin t). NaN for a non-positive input.
+double sphereDiameterForSensorAreaMm(double areaMm2, double focalMm, double cameraHeightMm);
 // Empty for an area that is not a finite, non-negative number.
 std::optional<SizeClass> gradeBySensorArea(double sensorAreaMm2, const PaperThresholds& thresholds);
 

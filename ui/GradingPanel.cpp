@@ -12,6 +12,7 @@
 #include <QVBoxLayout>
 
 #include <cmath>
+#include <limits>
 
 namespace sorter::ui {
 
@@ -135,7 +136,8 @@ void GradingPanel::showModeNote() {
     if (config_.grading.mode == GradingMode::Paper)
         note_->setText(
             tr("The paper's eq. (19): S = N dx dy; S < G small (red), G \u2264 S \u2264 M "
-               "medium (green), S > M large (blue)."));
+               "medium (green), S > M large (blue). The histogram draws G and M as the diameters "
+               "they mean for a fruit on the optical axis at the camera's height."));
     else
         note_->setText(tr("Equatorial diameter, whatever the camera's height. Fruit outside "
                           "every grade stay on the table. The slider moves the selected grade's "
@@ -191,18 +193,36 @@ void GradingPanel::applyEdit() {
     emit configChanged(config_);
 }
 
+void GradingPanel::setCamera(const CameraModel& camera) {
+    camera_ = camera;
+    drawThresholds();
+}
+
 void GradingPanel::drawThresholds() {
     // Each in the colour of the grade it opens (or closes); the grading in use, never an edit
-    // that was refused.
+    // that was refused. In mm in both modes.
     std::vector<SizeHistogram::Threshold> lines;
+    std::vector<SizeHistogram::Band> bands;
+    QString title = tr("diameter (mm)");
     if (config_.grading.mode == GradingMode::Paper) {
-        lines = {{config_.grading.paper.gMm2, QColor(200, 0, 0)},
-                 {config_.grading.paper.mMm2, QColor(0, 0, 200)}};
+        // G and M as the diameters of a fruit on the optical axis at the camera's height.
+        const double f =
+            0.5 * (camera_.fx * camera_.pixelPitchXMm + camera_.fy * camera_.pixelPitchYMm);
+        const double h = camera_.heightAboveTableMm();
+        const double g = sphereDiameterForSensorAreaMm(config_.grading.paper.gMm2, f, h);
+        const double m = sphereDiameterForSensorAreaMm(config_.grading.paper.mMm2, f, h);
+        auto qc = [](const Rgb& c) { return QColor(c.r, c.g, c.b); };
+        const QColor small = qc(kSmallColor), medium = qc(kMediumColor), large = qc(kLargeColor);
+        lines = {{g, small}, {m, large}};
+        bands = {
+            {0, g, small}, {g, m, medium}, {m, std::numeric_limits<double>::infinity(), large}};
+        title = tr("diameter (mm); G and M at %1 mm").arg(h, 0, 'f', 0);
     } else {
         const GradeTable& t = config_.grading.table;
         for (std::size_t i = 0; i < t.grades.size(); ++i) {
             const Grade& g = t.grades[i];
             const QColor c(g.color.r, g.color.g, g.color.b);
+            bands.push_back({g.minMm, g.maxMm, c});
             if (g.minMm > 0)
                 lines.push_back({g.minMm, c});
             const bool sharedAbove = i + 1 < t.grades.size() && t.grades[i + 1].minMm == g.maxMm;
@@ -210,11 +230,11 @@ void GradingPanel::drawThresholds() {
                 lines.push_back({g.maxMm, c});
         }
     }
-    histogram_->setThresholds(config_.grading.mode == GradingMode::Paper, lines);
+    histogram_->setGrading(lines, bands, title);
 }
 
-void GradingPanel::addHandled(double diameterMm, double sensorAreaMm2) {
-    histogram_->addHandled(diameterMm, sensorAreaMm2);
+void GradingPanel::addHandled(double diameterMm) {
+    histogram_->addHandled(diameterMm);
 }
 
 void GradingPanel::setCurrent(const std::vector<Detection>& detections) {

@@ -32,7 +32,9 @@ class GradingPanel : public QWidget {
     void setConfig(const DetectorConfig& config);
     // The histogram counts each fruit once: those the loop has handled (the last 300), and those
     // in the current frame.
-    void addHandled(double diameterMm, double sensorAreaMm2);
+    void addHandled(double diameterMm);
+    // The camera whose height turns the paper's areas into the histogram's diameters.
+    void setCamera(const CameraModel& camera);
     void setCurrent(const std::vector<Detection>& detections);
     QStringList gradeNames() const;
     // A label for each of the cell's bins: its grade's name, or "bin 2" when grades share it;
@@ -69,6 +71,7 @@ class GradingPanel : public QWidget {
     void clearProblem();
 
     DetectorConfig config_;
+    CameraModel camera_ = CameraModel::paper();
     QComboBox* mode_ = nullptr;
     ProfileChooser* profiles_ = nullptr;
     PaperThresholds* paper_ = nullptr;

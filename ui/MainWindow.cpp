@@ -87,6 +87,7 @@ void MainWindow::buildPanels() {
 
     grading_ = new GradingPanel(cfg.detector, tabs_);
     grading_->setGradeTableFolder(cell_.gradeTableFolder); // where "Open table..." starts
+    grading_->setCamera(cell_.camera);
     showGrading();
     tabs_->addTab(scrolled(grading_, tabs_), tr("Grading"));
     jog_ = new JogPanel(cfg.map, cfg.pick, tabs_);
@@ -168,7 +169,7 @@ void MainWindow::connectCell() {
     connect(c_, &Cell::servoStateChanged, this, &MainWindow::onServoState);
     connect(c_, &Cell::statisticsChanged, stats_, &StatisticsPanel::setStatistics);
     connect(c_, &Cell::cycleFinished, this,
-            [this](const CycleReport& r) { grading_->addHandled(r.diameterMm, r.sensorAreaMm2); });
+            [this](const CycleReport& r) { grading_->addHandled(r.diameterMm); });
     connect(c_, &Cell::cellChanged, cellView_, &CellView::setSnapshot);
     connect(c_, &Cell::recordsChanged, records_, &RecordsPanel::show);
     connect(c_, &Cell::recordsSaved, records_, &RecordsPanel::showSaved);
@@ -328,6 +329,7 @@ void MainWindow::loadCalibrationFile(const QString& path) {
 void MainWindow::applyCalibration(const QString& path, const CalibrationRecord& record) {
     const CameraModel camera = record.applyTo(cell_.camera);
     c_->setCameraModel(camera);
+    grading_->setCamera(camera);
     model_->showCamera(camera, path, record);
     log_->append(LogLevel::Info,
                  tr("calibration %1 applied (RMS %2 px%3)")

@@ -1,6 +1,8 @@
-// The size histogram: 40 bars over the axis, the thresholds as vertical lines.
+// The size histogram: bars of a whole-millimetre width, coloured by grade; the thresholds as
+// vertical lines.
 #include "SizeHistogram.h"
 
+#include <QAreaSeries>
 #include <QChart>
 #include <QLineSeries>
 #include <QTimer>
@@ -8,40 +10,50 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace sorter::ui {
 
 namespace {
 constexpr double kMaxDiameterMm = 500;
+const QColor kNoGrade(150, 150, 150);
+
+// The first of `steps` that cuts `span` into at most `most` parts.
+double stepFor(double span, int most, std::initializer_list<double> steps) {
+    for (const double s : steps)
+        if (span / s <= most)
+            return s;
+    return *(steps.end() - 1);
 }
+} // namespace
 
 SizeHistogram::SizeHistogram(QWidget* parent) : QChartView(parent) {
     setObjectName(QStringLiteral("sizeHistogram"));
     auto* chart = new QChart;
     chart->legend()->hide();
     chart->setMargins(QMargins(2, 2, 2, 2));
-    bars_ = new QLineSeries;
-    bars_->setColor(QColor(90, 90, 90));
-    chart->addSeries(bars_);
     axisX_ = new QValueAxis;
     axisY_ = new QValueAxis;
     axisY_->setLabelFormat(QStringLiteral("%d"));
     axisY_->setTitleText(tr("fruit"));
+    // Ticks on multiples of the step from 0: each label is the value it stands at.
+    axisX_->setTickType(QValueAxis::TicksDynamic);
+    axisX_->setTickAnchor(0);
+    axisX_->setLabelFormat(QStringLiteral("%.0f"));
+    axisX_->setTitleText(tr("diameter (mm)"));
     chart->addAxis(axisX_, Qt::AlignBottom);
     chart->addAxis(axisY_, Qt::AlignLeft);
-    bars_->attachAxis(axisX_);
-    bars_->attachAxis(axisY_);
     setChart(chart);
     setRenderHint(QPainter::Antialiasing);
-    setMinimumHeight(170);
+    setMinimumHeight(150);
     replotTimer_ = new QTimer(this);
     replotTimer_->setSingleShot(true);
     replotTimer_->setInterval(200);
     connect(replotTimer_, &QTimer::timeout, this, &SizeHistogram::replot);
 }
 
-void SizeHistogram::addHandled(double diameterMm, double sensorAreaMm2) {
-    handled_.push_back({diameterMm, sensorAreaMm2});
+void SizeHistogram::addHandled(double diameterMm) {
+    handled_.push_back(diameterMm);
     while (handled_.size() > 300)
         handled_.pop_front();
     replotSoon();
@@ -51,14 +63,27 @@ void SizeHistogram::setCurrent(const std::vector<Detection>& detections) {
     current_.clear();
     for (const Detection& d : detections)
         if (d.usable())
-            current_.push_back({d.diameterMm, d.sensorAreaMm2});
+            current_.push_back(d.diameterMm);
     replotSoon();
 }
 
-void SizeHistogram::setThresholds(bool paper, const std::vector<Threshold>& thresholds) {
-    paper_ = paper;
+void SizeHistogram::setGrading(const std::vector<Threshold>& thresholds,
+                               const std::vector<Band>& bands, const QString& axisTitle) {
     thresholds_ = thresholds;
+    bands_ = bands;
+    axisX_->setTitleText(axisTitle);
     replot();
+}
+
+QString SizeHistogram::axisTitle() const {
+    return axisX_->titleText();
+}
+
+QColor SizeHistogram::barColorAt(double diameterMm) const {
+    for (const Band& b : bands_)
+        if (diameterMm >= b.fromMm && diameterMm < b.toMm)
+            return b.color;
+    return kNoGrade;
 }
 
 void SizeHistogram::replotSoon() {
@@ -75,40 +100,63 @@ void SizeHistogram::diameterRange(double& lo, double& hi) const {
     };
     for (const Threshold& t : thresholds_)
         widen(t.at);
-    for (const Size& s : handled_)
-        widen(s.diameterMm);
-    for (const Size& s : current_)
-        widen(s.diameterMm);
+    for (const double d : handled_)
+        widen(d);
+    for (const double d : current_)
+        widen(d);
     lo = std::max(lo, 0.0);
     hi = std::min(hi, kMaxDiameterMm);
 }
 
 void SizeHistogram::replot() {
-    double lo = paper_ ? 0.02 : 30, hi = paper_ ? 0.12 : 80;
-    if (!paper_)
-        diameterRange(lo, hi);
-    const int bins = 40;
-    std::vector<int> counts(bins, 0);
-    auto count = [&](const Size& s) {
-        const double v = paper_ ? s.areaMm2 : s.diameterMm;
-        const int b = int(std::floor((v - lo) / (hi - lo) * bins));
+    double lo = 30, hi = 80;
+    diameterRange(lo, hi);
+    // Bars of 1, 2, 5 or 10 mm: at most 60 of them.
+    const double w = stepFor(hi - lo, 60, {1.0, 2.0, 5.0, 10.0});
+    const int bins = std::max(1, int(std::lround((hi - lo) / w)));
+    std::vector<int> counts(std::size_t(bins), 0);
+    auto count = [&](double d) {
+        const int b = int(std::floor((d - lo) / w));
         if (b >= 0 && b < bins)
             ++counts[std::size_t(b)];
     };
-    for (const Size& s : handled_)
-        count(s);
-    for (const Size& s : current_)
-        count(s);
-    QList<QPointF> pts;
-    const double w = (hi - lo) / bins;
+    for (const double d : handled_)
+        count(d);
+    for (const double d : current_)
+        count(d);
+    // A step outline per colour: its bars up, zero elsewhere.
+    std::map<QRgb, QList<QPointF>> outlines;
     int top = 1;
     for (int b = 0; b < bins; ++b) {
+        const int n = counts[std::size_t(b)];
+        top = std::max(top, n);
+        if (n == 0)
+            continue;
         const double x0 = lo + b * w;
-        pts << QPointF(x0, 0) << QPointF(x0, counts[std::size_t(b)])
-            << QPointF(x0 + w, counts[std::size_t(b)]) << QPointF(x0 + w, 0);
-        top = std::max(top, counts[std::size_t(b)]);
+        QList<QPointF>& pts = outlines[barColorAt(x0 + 0.5 * w).rgb()];
+        pts << QPointF(x0, 0) << QPointF(x0, n) << QPointF(x0 + w, n) << QPointF(x0 + w, 0);
     }
-    bars_->replace(pts);
+    std::size_t used = 0;
+    for (const auto& [rgb, pts] : outlines) {
+        if (used == bars_.size()) {
+            auto* upper = new QLineSeries(this);
+            auto* area = new QAreaSeries(upper);
+            chart()->addSeries(area);
+            area->attachAxis(axisX_);
+            area->attachAxis(axisY_);
+            bars_.push_back(area);
+        }
+        QAreaSeries* area = bars_[used++];
+        const QColor c = QColor::fromRgb(rgb);
+        area->setPen(QPen(c.darker(130), 1));
+        area->setBrush(QColor(c.red(), c.green(), c.blue(), 170));
+        area->upperSeries()->replace(pts);
+        area->setVisible(true);
+    }
+    for (std::size_t i = used; i < bars_.size(); ++i) {
+        bars_[i]->upperSeries()->clear();
+        bars_[i]->setVisible(false);
+    }
     const int yTop = std::max(4, int(std::ceil(top * 1.15)));
     while (lines_.size() < thresholds_.size()) {
         auto* line = new QLineSeries;
@@ -126,9 +174,9 @@ void SizeHistogram::replot() {
             line->clear();
         }
     }
+    tickStep_ = stepFor(hi - lo, 8, {5.0, 10.0, 20.0, 50.0, 100.0});
     axisX_->setRange(lo, hi);
-    axisX_->setLabelFormat(paper_ ? QStringLiteral("%.3f") : QStringLiteral("%.0f"));
-    axisX_->setTitleText(paper_ ? tr("sensor area S (mm\u00b2)") : tr("diameter (mm)"));
+    axisX_->setTickInterval(tickStep_);
     axisY_->setRange(0, yTop);
     axisY_->applyNiceNumbers(); // whole fruit counts on the ticks
 }

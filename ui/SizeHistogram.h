@@ -1,6 +1,8 @@
-// The Grading tab's histogram of recent fruit sizes (diameter, or the paper's sensor area) with
-// every grading threshold drawn on it in the colour of the grade it opens or closes. It counts
-// each fruit once: the last 300 the loop has handled and those in the current frame.
+// The Grading tab's histogram of recent fruit diameters: each bar in the colour of the grade its
+// sizes fall in, every grading threshold drawn on it in the colour of the grade it opens or
+// closes, ticks on whole millimetres. In mm in both modes (paper mode draws G and M as the
+// diameters they mean at the camera's height; the axis says so). It counts each fruit once: the
+// last 300 the loop has handled and those in the current frame.
 #pragma once
 
 #include "core/vision/Detector.h"
@@ -11,6 +13,7 @@
 #include <deque>
 #include <vector>
 
+class QAreaSeries;
 class QLineSeries;
 class QTimer;
 class QValueAxis;
@@ -21,34 +24,43 @@ class SizeHistogram : public QChartView {
     Q_OBJECT
   public:
     struct Threshold {
-        double at; // mm, or mm^2 by the paper's area
+        double at; // mm of diameter
+        QColor color;
+    };
+    // A grade's sizes [fromMm, toMm): bars whose middle lies there take its colour (grey
+    // outside every band).
+    struct Band {
+        double fromMm, toMm;
         QColor color;
     };
     explicit SizeHistogram(QWidget* parent = nullptr);
 
-    void addHandled(double diameterMm, double sensorAreaMm2);
+    void addHandled(double diameterMm);
     void setCurrent(const std::vector<Detection>& detections);
-    // The axis (area in paper mode, else diameter) and the lines; drawn at once.
-    void setThresholds(bool paper, const std::vector<Threshold>& thresholds);
+    // The grading drawn: its thresholds, its grades' bands and the axis title; drawn at once.
+    void setGrading(const std::vector<Threshold>& thresholds, const std::vector<Band>& bands,
+                    const QString& axisTitle);
     const std::vector<Threshold>& thresholds() const { return thresholds_; }
+    // For tests: the colour of the bar over `diameterMm`, as drawn; the axis' tick step.
+    QColor barColorAt(double diameterMm) const;
+    double tickStepMm() const { return tickStep_; }
+    QString axisTitle() const;
 
   private:
     void replot();
     void replotSoon();
-    // The diameter axis: wide enough for every threshold and every fruit seen.
+    // The axis: wide enough for every threshold and every fruit seen, in whole 5 mm.
     void diameterRange(double& lo, double& hi) const;
 
-    struct Size {
-        double diameterMm, areaMm2;
-    };
-    std::deque<Size> handled_;
-    std::vector<Size> current_;
-    bool paper_ = false;
+    std::deque<double> handled_;
+    std::vector<double> current_;
     std::vector<Threshold> thresholds_;
-    QLineSeries* bars_ = nullptr;
+    std::vector<Band> bands_;
+    std::vector<QAreaSeries*> bars_; // one per colour drawn, reused
     std::vector<QLineSeries*> lines_;
     QValueAxis *axisX_ = nullptr, *axisY_ = nullptr;
     QTimer* replotTimer_ = nullptr;
+    double tickStep_ = 5;
 };
 
 } // namespace sorter::ui

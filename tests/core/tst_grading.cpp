@@ -216,6 +216,17 @@ void TestGrading::defaultPhysicalThresholdsMatchPaperOnAxis() {
     // The documented defaults (50, 59 mm) are the paper's G and M rounded to the millimetre.
     QVERIFY(std::abs(atG->diameterMm - t.grades[0].maxMm) < 0.5);
     QVERIFY(std::abs(atM->diameterMm - t.grades[1].maxMm) < 0.5);
+    // The histogram's closed form (a sphere's silhouette on the axis) says the same in mm.
+    const double f = cam.fx * cam.pixelPitchXMm;
+    const double dG = sphereDiameterForSensorAreaMm(0.05, f, cam.heightAboveTableMm());
+    const double dM = sphereDiameterForSensorAreaMm(0.07, f, cam.heightAboveTableMm());
+    qInfo("closed form: G = %.3f mm, M = %.3f mm", dG, dM);
+    QVERIFY2(std::abs(dG - atG->diameterMm) < 0.05, qPrintable(QString::number(dG)));
+    QVERIFY2(std::abs(dM - atM->diameterMm) < 0.05, qPrintable(QString::number(dM)));
+    // Higher, the same area is a larger fruit; no area, no fruit.
+    QVERIFY(sphereDiameterForSensorAreaMm(0.05, f, 900) > dG);
+    QVERIFY(std::isnan(sphereDiameterForSensorAreaMm(0, f, 712)));
+    QVERIFY(std::isnan(sphereDiameterForSensorAreaMm(0.05, -1, 712)));
 }
 
 void TestGrading::gradeTableBoundariesAreHalfOpen() {

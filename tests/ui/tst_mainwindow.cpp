@@ -743,16 +743,25 @@ void TestMainWindow::gradingSlidersRegradeTheLiveOverlay() {
         const auto& t = panel->histogram()->thresholds();
         return t.size() == 2 ? std::pair{t[0].at, t[1].at} : std::pair{-1.0, -1.0};
     };
-    QCOMPARE(drawn(), std::pair(inUse.gMm2, inUse.mMm2));
+    // In mm, as the diameters G and M mean on the axis at the camera's 712 mm.
+    const CameraModel cam = CameraModel::paper();
+    const double f = cam.fx * cam.pixelPitchXMm;
+    auto mm = [&](double areaMm2) { return sphereDiameterForSensorAreaMm(areaMm2, f, 712.0); };
+    const auto inUseDrawn = drawn();
+    QVERIFY(std::abs(inUseDrawn.first - mm(inUse.gMm2)) < 0.01);
+    QVERIFY(std::abs(inUseDrawn.second - mm(inUse.mMm2)) < 0.01);
+    QVERIFY2(panel->histogram()->axisTitle().contains(QLatin1String("at 712 mm")),
+             qPrintable(panel->histogram()->axisTitle()));
     rig.find<QSlider>(QStringLiteral("lowSlider"))->setValue(800);
     QVERIFY2(note->text().startsWith(QLatin1String("Not applied: G must stay below M")),
              qPrintable(note->text()));
     QCOMPARE(panel->config().grading.paper.gMm2, inUse.gMm2);
-    QCOMPARE(drawn(), std::pair(inUse.gMm2, inUse.mMm2));
+    QCOMPARE(drawn(), inUseDrawn);
     rig.find<QSlider>(QStringLiteral("lowSlider"))->setValue(205); // below M (210): valid
     QVERIFY2(!note->text().contains(QLatin1String("Not applied")), qPrintable(note->text()));
     QVERIFY(panel->config().grading.paper.gMm2 > inUse.gMm2);
-    QCOMPARE(drawn(), std::pair(panel->config().grading.paper.gMm2, inUse.mMm2));
+    QVERIFY(std::abs(drawn().first - mm(panel->config().grading.paper.gMm2)) < 0.01);
+    QCOMPARE(drawn().second, inUseDrawn.second);
 }
 
 void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
@@ -785,6 +794,19 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
     auto* table = rig.find<QTableWidget>(QStringLiteral("gradeTable"));
     QCOMPARE(table->rowCount(), 7);
     QVERIFY(gradedBy(codes.value()));
+    // The histogram: bars in their grade's colour, grey outside every grade, ticks on whole
+    // multiples of 5 mm (each label the value it stands at).
+    {
+        auto* grading = rig.find<ui::GradingPanel>(QStringLiteral("gradingPanel"));
+        const ui::SizeHistogram* h = grading->histogram();
+        for (const Grade& g : codes->grades) {
+            const double mid = std::isfinite(g.maxMm) ? 0.5 * (g.minMm + g.maxMm) : g.minMm + 1;
+            QCOMPARE(h->barColorAt(mid), QColor(g.color.r, g.color.g, g.color.b));
+        }
+        QCOMPARE(h->barColorAt(codes->grades.front().minMm - 1), QColor(150, 150, 150));
+        QCOMPARE(std::fmod(h->tickStepMm(), 5.0), 0.0);
+        QCOMPARE(h->axisTitle(), QStringLiteral("diameter (mm)"));
+    }
     // The fruit of this seed's table lie between 43 and 68 mm: some in code 4 (57 - 67 mm).
     auto count = [&](const GradeTable& t, const char* name) {
         int n = 0;
