@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace sorter {
@@ -79,53 +80,124 @@ cv::Mat renderBoard(const CameraModel& camera, const BoardSpec& board, const Boa
     return image;
 }
 
+namespace {
+
+// The board's distances at which it fills between a third and two thirds of the image width.
+struct BoardDepths {
+    double zNear, zFar;
+};
+
+BoardDepths depthsFor(const CameraModel& camera, const BoardSpec& board) {
+    const double bw = (board.innerCorners.width + 2) * board.squareMm;
+    return {camera.fx * bw / (0.66 * camera.imageWidth),
+            camera.fx * bw / (0.33 * camera.imageWidth)};
+}
+
+// The board tilted (rad) and spun about its centre, its centre on the line of sight of pixel
+// (px, py) at depth z; empty unless the whole board, margin included, is in view with 2 % to
+// spare.
+std::optional<BoardView> viewAt(const CameraModel& camera, const BoardSpec& board, double px,
+                                double py, double z, double tiltX, double tiltY, double spin) {
+    const double sq = board.squareMm;
+    const double bw = (board.innerCorners.width + 2) * sq,
+                 bh = (board.innerCorners.height + 2) * sq;
+    BoardView v;
+    v.T_cam_board.linear() = (Eigen::AngleAxisd(tiltX, Eigen::Vector3d::UnitX()) *
+                              Eigen::AngleAxisd(tiltY, Eigen::Vector3d::UnitY()) *
+                              Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ()))
+                                 .toRotationMatrix();
+    const Eigen::Vector3d centreCam(z * (px - camera.cx) / camera.fx,
+                                    z * (py - camera.cy) / camera.fy, z);
+    const Eigen::Vector3d centreBoard(0.5 * (board.innerCorners.width - 1) * sq,
+                                      0.5 * (board.innerCorners.height - 1) * sq, 0);
+    v.T_cam_board.translation() = centreCam - v.T_cam_board.linear() * centreBoard;
+    for (double bx : {-1.5 * sq, bw - 1.5 * sq})
+        for (double by : {-1.5 * sq, bh - 1.5 * sq}) {
+            const Eigen::Vector3d pc = v.T_cam_board * Eigen::Vector3d(bx, by, 0);
+            if (pc.z() <= 0)
+                return std::nullopt;
+            const Eigen::Vector2d p = camera.normalizedToPixel({pc.x() / pc.z(), pc.y() / pc.z()});
+            if (!(p.x() > 0.02 * camera.imageWidth && p.x() < 0.98 * camera.imageWidth &&
+                  p.y() > 0.02 * camera.imageHeight && p.y() < 0.98 * camera.imageHeight))
+                return std::nullopt;
+        }
+    return v;
+}
+
+} // namespace
+
 std::vector<BoardView> randomBoardViews(const CameraModel& camera, const BoardSpec& board,
                                         int count, std::uint64_t seed, double maxTiltDeg) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u01(0, 1);
-    const double sq = board.squareMm;
-    const double bw = (board.innerCorners.width + 2) * sq,
-                 bh = (board.innerCorners.height + 2) * sq;
-    // Distances at which the board fills between a third and two thirds of the image width.
-    const double zNear = camera.fx * bw / (0.66 * camera.imageWidth),
-                 zFar = camera.fx * bw / (0.33 * camera.imageWidth);
+    const BoardDepths d = depthsFor(camera, board);
     std::vector<BoardView> views;
     for (int attempt = 0; attempt < 100000 && int(views.size()) < count; ++attempt) {
         const double tiltX = degToRad(maxTiltDeg) * (2 * u01(rng) - 1);
         const double tiltY = degToRad(maxTiltDeg) * (2 * u01(rng) - 1);
         const double spin = degToRad(20.0) * (2 * u01(rng) - 1);
-        const double z = zNear + (zFar - zNear) * u01(rng);
+        const double z = d.zNear + (d.zFar - d.zNear) * u01(rng);
         const double px = (0.1 + 0.8 * u01(rng)) * camera.imageWidth,
                      py = (0.1 + 0.8 * u01(rng)) * camera.imageHeight;
-        BoardView v;
-        v.T_cam_board.linear() = (Eigen::AngleAxisd(tiltX, Eigen::Vector3d::UnitX()) *
-                                  Eigen::AngleAxisd(tiltY, Eigen::Vector3d::UnitY()) *
-                                  Eigen::AngleAxisd(spin, Eigen::Vector3d::UnitZ()))
-                                     .toRotationMatrix();
-        // Put the board's centre on the line of sight of (px, py) at depth z.
-        const Eigen::Vector3d centreCam(z * (px - camera.cx) / camera.fx,
-                                        z * (py - camera.cy) / camera.fy, z);
-        const Eigen::Vector3d centreBoard(0.5 * (board.innerCorners.width - 1) * sq,
-                                          0.5 * (board.innerCorners.height - 1) * sq, 0);
-        v.T_cam_board.translation() = centreCam - v.T_cam_board.linear() * centreBoard;
-        v.seed = seed * 1000 + std::uint64_t(views.size());
-        // The whole board, margin included, must be in view with 2 % to spare.
-        bool inside = true;
-        for (double bx : {-1.5 * sq, bw - 1.5 * sq})
-            for (double by : {-1.5 * sq, bh - 1.5 * sq}) {
-                const Eigen::Vector3d pc = v.T_cam_board * Eigen::Vector3d(bx, by, 0);
-                if (pc.z() <= 0) {
-                    inside = false;
-                    continue;
-                }
-                const Eigen::Vector2d p =
-                    camera.normalizedToPixel({pc.x() / pc.z(), pc.y() / pc.z()});
-                inside = inside && p.x() > 0.02 * camera.imageWidth &&
-                         p.x() < 0.98 * camera.imageWidth && p.y() > 0.02 * camera.imageHeight &&
-                         p.y() < 0.98 * camera.imageHeight;
+        if (std::optional<BoardView> v = viewAt(camera, board, px, py, z, tiltX, tiltY, spin)) {
+            v->seed = seed * 1000 + std::uint64_t(views.size());
+            views.push_back(*v);
+        }
+    }
+    return views;
+}
+
+std::vector<BoardView> touringBoardViews(const CameraModel& camera, const BoardSpec& board,
+                                         int count, std::uint64_t seed) {
+    struct Stop {
+        double u, v;         // where in the image (fractions of its size)
+        bool near;           // at the near distance, else the far one
+        double tiltX, tiltY; // deg
+    };
+    const std::vector<Stop> tour = {
+        // Far and nearly flat, corners first: the corners carry the distortion.
+        {0.1, 0.1, false, 8, -8},
+        {0.9, 0.1, false, 8, 8},
+        {0.1, 0.9, false, -8, -8},
+        {0.9, 0.9, false, -8, 8},
+        {0.5, 0.1, false, 10, 0},
+        {0.5, 0.9, false, -10, 0},
+        {0.1, 0.5, false, 0, -10},
+        {0.9, 0.5, false, 0, 10},
+        {0.5, 0.5, false, 0, 0},
+        // Near, tilted towards each edge.
+        {0.3, 0.5, true, 0, 30},
+        {0.7, 0.5, true, 0, -30},
+        {0.5, 0.3, true, 30, 0},
+        {0.5, 0.7, true, -30, 0},
+        {0.5, 0.5, true, 0, 0},
+    };
+    const BoardDepths d = depthsFor(camera, board);
+    std::vector<BoardView> views;
+    for (const Stop& s : tour) {
+        if (int(views.size()) >= count)
+            break;
+        const double z = s.near ? d.zNear * 1.1 : d.zFar;
+        // Pulled towards the centre in tenths until the whole board is in view.
+        for (int k = 0; k <= 8; ++k) {
+            const double t = 0.1 * k;
+            const double u = s.u + t * (0.5 - s.u), v = s.v + t * (0.5 - s.v);
+            if (std::optional<BoardView> view =
+                    viewAt(camera, board, u * camera.imageWidth, v * camera.imageHeight, z,
+                           degToRad(s.tiltX), degToRad(s.tiltY), 0.0)) {
+                view->seed = seed * 1000 + std::uint64_t(views.size());
+                views.push_back(*view);
+                break;
             }
-        if (inside)
+        }
+    }
+    if (int(views.size()) < count) {
+        const std::vector<BoardView> more =
+            randomBoardViews(camera, board, count - int(views.size()), seed);
+        for (BoardView v : more) {
+            v.seed = seed * 1000 + std::uint64_t(views.size());
             views.push_back(v);
+        }
     }
     return views;
 }

@@ -36,5 +36,11 @@ BoardView boardLyingOnTable(const CameraModel& camera, const Eigen::Vector2d& fi
 // the whole board in view.
 std::vector<BoardView> randomBoardViews(const CameraModel& camera, const BoardSpec& board,
                                         int count, std::uint64_t seed, double maxTiltDeg = 35.0);
+// The tour an operator following the wizard's guidance makes: the board far, in each of the
+// image's nine regions (its corners first), then near, tilted towards each of the four edges, in
+// the middle of each side; then random poses up to `count`. Each pose pulled towards the image's
+// centre until the whole board is in view.
+std::vector<BoardView> touringBoardViews(const CameraModel& camera, const BoardSpec& board,
+                                         int count, std::uint64_t seed);
 
 } // namespace sorter

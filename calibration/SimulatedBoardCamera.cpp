@@ -19,7 +19,7 @@ void SimulatedBoardCamera::setBoard(const BoardSpec& board) {
     if (same)
         return;
     board_ = board;
-    poses_ = randomBoardViews(camera_, board_, 24, seed_);
+    poses_ = touringBoardViews(camera_, board_, 24, seed_);
     pose_ = 0;
     framesAtPose_ = 0;
 }

@@ -74,6 +74,7 @@ class TestCalibration : public QObject {
     void calibrationFileRoundTripsAndRefusesBadFiles();
     void tablePoseFromABoardOnTheTable();
     void guidanceSaysWhatIsMissing();
+    void theWizardsSimulatedBoardCoversTheWholeImage();
     void undistortPreviewStraightensTheBoard();
     void workerCapturesCalibratesAndCancelsInItsThread();
 };
@@ -622,6 +623,35 @@ void TestCalibration::tablePoseFromABoardOnTheTable() {
         QVERIFY((again->T_cam_table.matrix() - pose->T_cam_table.matrix()).cwiseAbs().maxCoeff() <
                 1e-6);
     }
+}
+
+void TestCalibration::theWizardsSimulatedBoardCoversTheWholeImage() {
+    // The simulated camera's tour: each region of the image visited (random poses alone never
+    // reached the top right or the bottom left of the wizard's image, and its coverage stalled
+    // near 50 %), tilted each way, near and far.
+    const CameraModel cam = CameraModel::paper().scaledTo(1000, 750);
+    const std::vector<BoardView> poses = touringBoardViews(cam, kBoard, 24, 7);
+    QCOMPARE(int(poses.size()), 24);
+    std::vector<CalibrationView> views;
+    for (const BoardView& v : poses) {
+        CalibrationView c{"tour", {}};
+        for (int j = 0; j < kBoard.innerCorners.height; ++j)
+            for (int i = 0; i < kBoard.innerCorners.width; ++i) {
+                const Eigen::Vector3d p =
+                    v.T_cam_board * Eigen::Vector3d(i * kBoard.squareMm, j * kBoard.squareMm, 0);
+                const Eigen::Vector2d px = cam.normalizedToPixel({p.x() / p.z(), p.y() / p.z()});
+                c.corners.emplace_back(float(px.x()), float(px.y()));
+            }
+        views.push_back(c);
+    }
+    const CoverageReport r = assessCoverage(views, kBoard, {1000, 750});
+    QVERIFY2(r.goodEnough, r.missing.empty() ? "" : r.missing.front().c_str());
+    QVERIFY2(r.coveredFraction >= 0.85, qPrintable(QString::number(r.coveredFraction)));
+    // The first nine, far and nearly flat, already reach every corner of the image.
+    const CoverageReport nine = assessCoverage(
+        std::vector<CalibrationView>(views.begin(), views.begin() + 9), kBoard, {1000, 750});
+    for (const std::string& m : nine.missing)
+        QVERIFY2(m.find("corners of the image") == std::string::npos, m.c_str());
 }
 
 void TestCalibration::guidanceSaysWhatIsMissing() {
