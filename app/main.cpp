@@ -60,8 +60,7 @@ bool startWizardScreenshots(sorter::ui::MainWindow& window, const QString& dir) 
                 ++*stage;
             }
             break;
-        case 2:
-            wiz->findChild<QPushButton*>(QStringLiteral("calibrateButton"))->click();
+        case 2: // the page calibrates on arrival
             ++*stage;
             break;
         case 3:

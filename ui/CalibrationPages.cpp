@@ -14,6 +14,7 @@
 #include <QComboBox>
 #include <QDateTime>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -179,7 +180,8 @@ CapturePage::CapturePage(CalibrationSession& session, QWidget* parent)
 }
 
 bool CapturePage::isComplete() const {
-    return s_.views.size() >= 6;
+    // As many views as the guidance asks for, no fewer.
+    return int(s_.views.size()) >= CoverageTargets{}.minViews;
 }
 
 void CapturePage::initializePage() {
@@ -282,17 +284,19 @@ void CapturePage::refreshViews() {
     QStringList missing;
     for (const std::string& m : r.missing)
         missing << QString::fromStdString(m);
-    guidance_->setText(
-        tr("%1 views, %2% of the image covered, tilt %3..%4 / %5..%6 deg, scale "
-           "x%7. %8")
-            .arg(s_.views.size())
-            .arg(100 * r.coveredFraction, 0, 'f', 0)
-            .arg(r.tiltXMinDeg, 0, 'f', 0)
-            .arg(r.tiltXMaxDeg, 0, 'f', 0)
-            .arg(r.tiltYMinDeg, 0, 'f', 0)
-            .arg(r.tiltYMaxDeg, 0, 'f', 0)
-            .arg(r.scaleRatio, 0, 'f', 2)
-            .arg(r.goodEnough ? tr("Enough to calibrate.") : missing.join(QStringLiteral(" "))));
+    QString todo = missing.join(QStringLiteral("; "));
+    if (!todo.isEmpty())
+        todo = todo.front().toUpper() + todo.mid(1) + QLatin1Char('.');
+    guidance_->setText(tr("%1 views, %2% of the image covered, tilt %3..%4 / %5..%6 deg, scale "
+                          "x%7. %8")
+                           .arg(s_.views.size())
+                           .arg(100 * r.coveredFraction, 0, 'f', 0)
+                           .arg(r.tiltXMinDeg, 0, 'f', 0)
+                           .arg(r.tiltXMaxDeg, 0, 'f', 0)
+                           .arg(r.tiltYMinDeg, 0, 'f', 0)
+                           .arg(r.tiltYMaxDeg, 0, 'f', 0)
+                           .arg(r.scaleRatio, 0, 'f', 2)
+                           .arg(r.goodEnough ? tr("Enough to calibrate.") : todo));
 }
 
 // 3. Calibrate.
@@ -350,9 +354,15 @@ bool CalibratePage::isComplete() const {
     return s_.result.has_value() && !s_.calibrating;
 }
 
+void CalibratePage::initializePage() {
+    if (!s_.calibrating && (!s_.result || calibratedViews_ != s_.views.size()))
+        start();
+}
+
 void CalibratePage::start() {
     if (s_.calibrating)
         return;
+    calibratedViews_ = s_.views.size();
     s_.calibrating = true;
     cancelled_ = false;
     s_.result.reset();
@@ -541,6 +551,7 @@ TablePage::TablePage(CalibrationSession& session, QWidget* parent)
                    "placement it has."));
     auto* tl = new QVBoxLayout(this);
     image_ = new QLabel(this);
+    image_->setObjectName(QStringLiteral("tableImage"));
     image_->setMinimumSize(400, 300);
     image_->setAlignment(Qt::AlignCenter);
     auto* where = new QHBoxLayout;
@@ -583,6 +594,16 @@ void TablePage::initializePage() {
     const BoardSpec& b = s_.board;
     cornerX_->setValue(-b.squareMm * (b.innerCorners.width - 1) / 2);
     cornerY_->setValue(b.squareMm * (b.innerCorners.height - 1) / 2);
+    // Not blank: the camera's last view, and what to do.
+    if (s_.last && !s_.last->grey.empty()) {
+        QImage view = s_.drawFrame(*s_.last);
+        QPainter p(&view);
+        p.fillRect(view.rect(), QColor(0, 0, 0, 110));
+        image_->setPixmap(fitted(view, image_->minimumSize()));
+    }
+    status_->setText(tr("Lay the board flat on the table with its first corner (ringed) at the "
+                        "position below, then press Find. Or go Next: the table pose is "
+                        "optional."));
 }
 
 void TablePage::find() {
@@ -631,10 +652,22 @@ SavePage::SavePage(CalibrationSession& session, const QString& defaultPath, QWid
     auto* sl = new QFormLayout(this);
     path_ = new QLineEdit(defaultPath, this);
     path_->setObjectName(QStringLiteral("savePath"));
+    auto* browse = new QPushButton(tr("Browse..."), this);
+    browse->setObjectName(QStringLiteral("saveBrowse"));
+    connect(browse, &QPushButton::clicked, this, [this] {
+        const QString chosen =
+            QFileDialog::getSaveFileName(this, tr("Save the calibration"), path_->text(),
+                                         tr("Calibrations (*.yaml *.yml);;All files (*)"));
+        if (!chosen.isEmpty())
+            path_->setText(chosen);
+    });
     status_ = new QLabel(this);
     status_->setObjectName(QStringLiteral("saveStatus"));
     status_->setWordWrap(true);
-    sl->addRow(tr("File"), path_);
+    auto* file = new QHBoxLayout;
+    file->addWidget(path_, 1);
+    file->addWidget(browse);
+    sl->addRow(tr("File"), file);
     sl->addRow(status_);
     connect(s_.worker, &CalibrationWorker::saved, this, &SavePage::onSaved);
 }

@@ -92,6 +92,8 @@ class CalibratePage : public QWizardPage {
   public:
     CalibratePage(CalibrationSession& session, QWidget* parent = nullptr);
     bool isComplete() const override;
+    // Calibrates at once on arrival (again if the views changed since): no extra click.
+    void initializePage() override;
 
   private:
     void start();
@@ -104,6 +106,7 @@ class CalibratePage : public QWizardPage {
     QPushButton *calibrateButton_ = nullptr, *cancelButton_ = nullptr;
     bool cancelled_ = false;
     quint64 jobId_ = 0;
+    std::size_t calibratedViews_ = 0; // the views the result came from
 };
 
 class ResultsPage : public QWizardPage {

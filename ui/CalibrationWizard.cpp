@@ -11,8 +11,7 @@ CalibrationWizard::CalibrationWizard(CalibrationWorker* worker, const CameraMode
     setObjectName(QStringLiteral("calibrationWizard"));
     setWindowTitle(tr("Camera calibration"));
     setWizardStyle(QWizard::ClassicStyle);
-    setOption(QWizard::NoBackButtonOnLastPage);
-    setMinimumSize(900, 640);
+    setMinimumSize(820, 560); // within a 1024 x 600 panel
     setPage(BoardPage, new ui::BoardPage(session_, this));
     capture_ = new ui::CapturePage(session_, this);
     setPage(CapturePage, capture_);

@@ -451,14 +451,25 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::BoardPage));
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::CapturePage));
-    // Auto-capture fills up as the rendered board moves from pose to pose.
+    // Next waits for as many views as the guidance asks for, which says so in sentences.
+    auto* guidance = rig.find<QLabel>(QStringLiteral("captureGuidance"));
+    QVERIFY(rig.waitFor([&] { return wiz->capturedViews() >= 3; }, 60000));
+    if (wiz->capturedViews() < 10) {
+        QVERIFY(!wiz->button(QWizard::NextButton)->isEnabled());
+        QVERIFY2(guidance->text().contains(QLatin1String("Capture more views: ")) &&
+                     guidance->text().endsWith(QLatin1Char('.')),
+                 qPrintable(guidance->text()));
+    }
+    // Auto-capture fills up as the rendered board moves from pose to pose, over the whole image.
     QVERIFY(rig.waitFor([&] { return wiz->capturedViews() >= 12; }, 120000));
     QVERIFY(wiz->button(QWizard::NextButton)->isEnabled());
+    QVERIFY2(!guidance->text().contains(QLatin1String("corners of the image")),
+             qPrintable(guidance->text()));
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::CalibratePage));
+    // It calibrates on arrival, off the GUI thread: this thread goes on.
+    QVERIFY(wiz->busy());
     QVERIFY(!wiz->button(QWizard::NextButton)->isEnabled()); // not calibrated yet
-    rig.find<QPushButton>(QStringLiteral("calibrateButton"))->click();
-    QVERIFY(wiz->busy()); // off the GUI thread: this thread goes on
     QVERIFY(rig.waitFor([&] { return wiz->result().has_value() && !wiz->busy(); }, 120000));
     const CameraModel truth = rig.runtime->handles().camera;
     // The synthetic views are rendered through the true camera: the focal length comes back to
@@ -475,6 +486,12 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
                 .contains(QLatin1String("Projection uncertainty: at worst")));
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::TablePage));
+    // Not blank: the last view, and what to do.
+    QVERIFY(!rig.find<QLabel>(QStringLiteral("tableImage"))->pixmap().isNull());
+    QVERIFY2(rig.find<QLabel>(QStringLiteral("tableStatus"))
+                 ->text()
+                 .startsWith(QLatin1String("Lay the board flat")),
+             qPrintable(rig.find<QLabel>(QStringLiteral("tableStatus"))->text()));
     rig.find<QPushButton>(QStringLiteral("findTable"))->click();
     // The worker lays the simulated board on the table and finds it, in its thread.
     QTRY_VERIFY2(wiz->tablePose().has_value(),
@@ -485,6 +502,8 @@ void TestMainWindow::wizardRunsStartToSaveAndTheFileLoads() {
                 .contains(QLatin1String(" mm at worst")));
     wiz->next();
     QCOMPARE(wiz->currentId(), int(ui::CalibrationWizard::SavePage));
+    QVERIFY(rig.find<QPushButton>(QStringLiteral("saveBrowse"))->isVisible());
+    QVERIFY(wiz->button(QWizard::BackButton)->isVisible()); // a way back from the last page
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("calib.yaml"));
     // A folder where the file should be: refused with the reason, and the wizard stays.
@@ -549,8 +568,7 @@ void TestMainWindow::wizardCalibratesFromAFolderOfPhotographs() {
     QTest::qWait(1500); // several rounds of the folder
     QVERIFY2(wiz->capturedViews() <= int(poses.size()),
              qPrintable(QString::number(wiz->capturedViews())));
-    wiz->next();
-    rig.find<QPushButton>(QStringLiteral("calibrateButton"))->click();
+    wiz->next(); // calibrates on arrival
     QVERIFY(rig.waitFor([&] { return wiz->result().has_value() && !wiz->busy(); }, 60000));
     QCOMPARE(wiz->result()->imageSize, cv::Size(800, 600)); // the photographs' size
     QVERIFY2(std::abs(wiz->result()->fx - truth.fx) < 0.01 * truth.fx,
