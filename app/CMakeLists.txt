@@ -8,6 +8,12 @@ target_compile_definitions(sorter_runtime PRIVATE
 qt_add_executable(sorter WIN32 main.cpp)
 target_link_libraries(sorter PRIVATE sorter_runtime sorter_ui Qt6::Widgets sorter_warnings)
 target_compile_definitions(sorter PRIVATE SORTER_VERSION="${PROJECT_VERSION}")
+# The window in Simplified Chinese: i18n/sorter_zh_CN.ts (Qt Linguist), compiled by lrelease at
+# build time into the program's resources (:/i18n/sorter_zh_CN.qm). lupdate is run by hand when
+# strings change (see the README); the test translations_complete fails while one lacks a
+# translation.
+find_package(Qt6 REQUIRED COMPONENTS LinguistTools)
+qt_add_translations(sorter TS_FILES ${PROJECT_SOURCE_DIR}/i18n/sorter_zh_CN.ts)
 
 add_library(sorter_cli_commands STATIC
   cli/CliSupport.h cli/CliSupport.cpp

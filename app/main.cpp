@@ -13,10 +13,13 @@
 
 #include <QDir>
 #include <QFileInfo>
+#include <QLibraryInfo>
+#include <QLocale>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QScreen>
 #include <QSettings>
+#include <QTranslator>
 
 #include <QStandardPaths>
 #include <memory>
@@ -234,6 +237,11 @@ struct AppOptions {
         QStringLiteral("Also send every record to the packing line's PostgreSQL server "
                        "(postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE)."),
         QStringLiteral("URL")};
+    const QCommandLineOption lang{
+        QStringLiteral("lang"),
+        QStringLiteral("The window's language: en or zh_CN (Simplified Chinese); remembered. "
+                       "Default: the one chosen last, else the system's."),
+        QStringLiteral("LANG")};
     const QCommandLineOption gradeTable{
         QStringLiteral("grade-table"),
         QStringLiteral("Grade by this grade table, by diameter (see resources/grades/)."),
@@ -244,9 +252,10 @@ struct AppOptions {
             QStringLiteral("Machine-vision fruit-sorting cell: operator application."));
         parser.addHelpOption();
         parser.addVersionOption();
-        parser.addOptions({quitAfter, screenshot, afterMs, seed, fruits, speed, baseErrorMm,
-                           baseErrorDeg, noStart, tab, wizardShots, noSettings, cellFile,
-                           gradeTable, records, noRecords, cellName, lineServer, thumbnails});
+        parser.addOptions({quitAfter,   screenshot,  afterMs,      seed,       fruits,
+                           speed,       baseErrorMm, baseErrorDeg, noStart,    tab,
+                           wizardShots, noSettings,  cellFile,     gradeTable, records,
+                           noRecords,   cellName,    lineServer,   thumbnails, lang});
         parser.process(app);
     }
 
@@ -359,6 +368,42 @@ void scheduleScreenshot(sorter::ui::MainWindow& window, const QString& file, int
     });
 }
 
+// The window's language: --lang, else the one chosen last, else the system's (Chinese for any
+// zh locale). Empty, said on stderr, for a language there is no translation for.
+QString chooseLanguage(const AppOptions& cli, QSettings& settings) {
+    QString lang;
+    if (cli.isSet(cli.lang))
+        lang = cli.value(cli.lang);
+    else if (cli.useSettings() && settings.contains(QStringLiteral("ui/language")))
+        lang = settings.value(QStringLiteral("ui/language")).toString();
+    else
+        lang = QLocale::system().name().startsWith(QLatin1String("zh")) ? QStringLiteral("zh_CN")
+                                                                        : QStringLiteral("en");
+    if (lang != QLatin1String("en") && lang != QLatin1String("zh_CN")) {
+        std::fprintf(stderr, "sorter: --lang must be en or zh_CN, not %s\n", qPrintable(lang));
+        return {};
+    }
+    if (cli.isSet(cli.lang) && cli.useSettings())
+        settings.setValue(QStringLiteral("ui/language"), lang);
+    return lang;
+}
+
+// Sorter's own translation and Qt's (its dialogs' buttons), for the life of the program.
+void installTranslators(QApplication& app, const QString& lang) {
+    if (lang == QLatin1String("en"))
+        return;
+    auto* own = new QTranslator(&app);
+    if (own->load(QStringLiteral(":/i18n/sorter_%1.qm").arg(lang)))
+        QCoreApplication::installTranslator(own);
+    else
+        std::fprintf(stderr, "sorter: the %s translation is missing from this build\n",
+                     qPrintable(lang));
+    auto* qt = new QTranslator(&app);
+    if (qt->load(QStringLiteral("qtbase_%1").arg(lang),
+                 QLibraryInfo::path(QLibraryInfo::TranslationsPath)))
+        QCoreApplication::installTranslator(qt);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -367,6 +412,13 @@ int main(int argc, char** argv) {
     QApplication::setOrganizationName(QStringLiteral("Sorter"));
     QApplication::setApplicationVersion(QStringLiteral(SORTER_VERSION));
     const AppOptions cli(app);
+    {
+        QSettings languages;
+        const QString lang = chooseLanguage(cli, languages);
+        if (lang.isEmpty())
+            return 2;
+        installTranslators(app, lang);
+    }
 
     sorter::app::RuntimeOptions options;
     options.seed = std::uint64_t(cli.count(cli.seed, 1));

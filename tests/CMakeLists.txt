@@ -122,6 +122,13 @@ add_test(NAME deb_installs_and_runs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/deb_installs.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(deb_installs_and_runs PROPERTIES LABELS package TIMEOUT 300)
 
+# Every string of the window translated into Simplified Chinese.
+find_package(Qt6 REQUIRED COMPONENTS LinguistTools)
+add_test(NAME translations_complete
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/i18n_complete.sh $<TARGET_FILE:Qt6::lupdate>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(translations_complete PROPERTIES LABELS unit TIMEOUT 120)
+
 # The window reaches the cell only through cell/Cell.h: no concrete controller, camera source or
 # loop header in ui/. The second test shows the check fails on a folder that does include one.
 add_test(NAME ui_includes COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/ui

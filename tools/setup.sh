@@ -40,6 +40,7 @@ packages=(
   libopencv-dev libeigen3-dev libbenchmark-dev libexif-dev
   xvfb xauth fonts-dejavu-core clang-format
   file dpkg-dev
+  qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools qt6-translations-l10n fonts-noto-cjk
   clang libclang-rt-14-dev llvm
   opencv-doc
 )

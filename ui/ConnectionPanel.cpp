@@ -1,6 +1,8 @@
 // Connection panel.
 #include "ConnectionPanel.h"
 
+#include "StateBanner.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
@@ -249,7 +251,7 @@ void ConnectionPanel::setSettings(const ConnectionSettings& s) {
 }
 
 void ConnectionPanel::setServoState(ServoState state, const QString& message) {
-    servoState_->setText(QString::fromLatin1(servoStateName(state)));
+    servoState_->setText(StateBanner::armWord(state));
     const bool bad = state == ServoState::Faulted || state == ServoState::EStopped;
     servoState_->setStyleSheet(bad ? QStringLiteral("color: #b00000; font-weight: bold")
                                    : QString());

@@ -504,8 +504,14 @@ ArmCalibrationDialog* MainWindow::openArmCalibration() {
 }
 
 bool MainWindow::showPanel(const QString& name) {
+    // By its English name (as --tab takes it, in any language) or by its tab's text.
+    static const QStringList keys = {QStringLiteral("run"),    QStringLiteral("grading"),
+                                     QStringLiteral("jog"),    QStringLiteral("connection"),
+                                     QStringLiteral("model"),  QStringLiteral("cell"),
+                                     QStringLiteral("records")};
     for (int i = 0; i < tabs_->count(); ++i)
-        if (tabs_->tabText(i).compare(name, Qt::CaseInsensitive) == 0) {
+        if (tabs_->tabText(i).compare(name, Qt::CaseInsensitive) == 0 ||
+            keys.value(i).compare(name, Qt::CaseInsensitive) == 0) {
             tabs_->setCurrentIndex(i);
             return true;
         }
@@ -525,7 +531,7 @@ void MainWindow::onLoopState(LoopState state, const QString& message) {
     else if (state != loopState_)
         loopReason_.clear();
     loopState_ = state;
-    loopLabel_->setText(tr("Loop: %1").arg(QLatin1String(loopStateName(state))));
+    loopLabel_->setText(tr("Loop: %1").arg(StateBanner::loopWord(state)));
     if (!message.isEmpty())
         statusBar()->showMessage(message, 8000);
     updateEnables();
@@ -535,7 +541,7 @@ void MainWindow::onLoopState(LoopState state, const QString& message) {
 void MainWindow::onServoState(ServoState state, const QString& message) {
     servoState_ = state;
     servoReason_ = message;
-    servoLabel_->setText(tr("Arm: %1").arg(QLatin1String(servoStateName(state))));
+    servoLabel_->setText(tr("Arm: %1").arg(StateBanner::armWord(state)));
     connection_->setServoState(state, message); // the cell logs every change
     updateEnables();
     showState();
@@ -561,8 +567,8 @@ void MainWindow::updateEnables() {
     jog_->setJogEnabled(jogOk, jogOk ? QString()
                                      : tr("Jogging needs the arm enabled and the loop idle or "
                                           "paused (now: arm %1, loop %2).")
-                                           .arg(QLatin1String(servoStateName(servoState_)),
-                                                QLatin1String(loopStateName(loopState_))));
+                                           .arg(StateBanner::armWord(servoState_),
+                                                StateBanner::loopWord(loopState_)));
 }
 
 } // namespace sorter::ui

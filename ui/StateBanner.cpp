@@ -97,6 +97,44 @@ BannerText StateBanner::textFor(LoopState loop, ServoState arm, const QString& r
     return t;
 }
 
+QString StateBanner::loopWord(LoopState state) {
+    switch (state) {
+    case LoopState::Idle:
+        return tr("idle");
+    case LoopState::Detecting:
+        return tr("detecting");
+    case LoopState::Picking:
+        return tr("picking");
+    case LoopState::Placing:
+        return tr("placing");
+    case LoopState::Homing:
+        return tr("homing");
+    case LoopState::Paused:
+        return tr("paused");
+    case LoopState::Faulted:
+        return tr("faulted");
+    case LoopState::EStopped:
+        return tr("e-stopped");
+    }
+    return QString::fromLatin1(loopStateName(state));
+}
+
+QString StateBanner::armWord(ServoState state) {
+    switch (state) {
+    case ServoState::Disconnected:
+        return tr("disconnected");
+    case ServoState::Connected:
+        return tr("connected");
+    case ServoState::Enabled:
+        return tr("enabled");
+    case ServoState::EStopped:
+        return tr("e-stopped");
+    case ServoState::Faulted:
+        return tr("faulted");
+    }
+    return QString::fromLatin1(servoStateName(state));
+}
+
 void StateBanner::showState(LoopState loop, ServoState arm, const QString& reason) {
     text_ = textFor(loop, arm, reason);
     setStyleSheet(QStringLiteral("#stateBanner { %1 } QLabel { %1 font-size: 14px; }")
@@ -113,8 +151,7 @@ void StateBanner::resizeEvent(QResizeEvent* event) {
 void StateBanner::layoutText() {
     // What to do comes first: when the width runs short it is the reason that is cut.
     const QString next = text_.next;
-    const QString whole =
-        text_.reason.isEmpty() ? next : QStringLiteral("%1. %2").arg(text_.reason, next);
+    const QString whole = text_.reason.isEmpty() ? next : tr("%1. %2").arg(text_.reason, next);
     detail_->setToolTip(whole);
     const QFontMetrics fm(detail_->font());
     const int width = detail_->width();
@@ -122,7 +159,7 @@ void StateBanner::layoutText() {
         detail_->setText(whole);
         return;
     }
-    const int room = width - fm.horizontalAdvance(QStringLiteral(". ") + next);
+    const int room = width - fm.horizontalAdvance(tr("%1. %2").arg(QString(), next));
     if (!text_.reason.isEmpty() && room > fm.horizontalAdvance(QStringLiteral("MMMM...")))
         detail_->setText(
             QStringLiteral("%1. %2").arg(fm.elidedText(text_.reason, Qt::ElideRight, room), next));

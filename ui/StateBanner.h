@@ -28,6 +28,9 @@ class StateBanner : public QFrame {
 
     // The words for a state. `reason`: the last message of the loop or the arm.
     static BannerText textFor(LoopState loop, ServoState arm, const QString& reason);
+    // The states in the window's language ("picking", "enabled").
+    static QString loopWord(LoopState state);
+    static QString armWord(ServoState state);
 
     void showState(LoopState loop, ServoState arm, const QString& reason);
     const BannerText& text() const { return text_; }

@@ -92,8 +92,8 @@ void MainWindow::buildMenus() {
         if (!path.isEmpty())
             loadCalibrationFile(path);
     });
-    exportAct_ =
-        action(file, tr("Records of the lot..."), {}, [this] { showPanel(tr("Records")); });
+    exportAct_ = action(file, tr("Records of the lot..."), {},
+                        [this] { showPanel(QStringLiteral("records")); });
     exportAct_->setEnabled(c_->keepsRecords());
     file->addSeparator();
     quitAct_ = action(file, tr("&Quit"), {QKeySequence(Qt::CTRL | Qt::Key_Q)}, [this] { close(); });

@@ -1,0 +1,2003 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE TS>
+<TS version="2.1" language="zh_CN">
+<context>
+    <name>QObject</name>
+    <message>
+        <source>No board: %1</source>
+        <translation>无标定板：%1</translation>
+    </message>
+    <message>
+        <source>Overlay colour %1, %2, %3 (click to change)</source>
+        <translation>叠加颜色 %1, %2, %3（单击更改）</translation>
+    </message>
+    <message>
+        <source>a (mm)</source>
+        <translation>a (mm)</translation>
+    </message>
+    <message>
+        <source>d (mm)</source>
+        <translation>d (mm)</translation>
+    </message>
+    <message>
+        <source>alpha</source>
+        <translation>alpha</translation>
+    </message>
+    <message>
+        <source>offset</source>
+        <translation>偏置</translation>
+    </message>
+    <message>
+        <source>min</source>
+        <translation>最小</translation>
+    </message>
+    <message>
+        <source>max</source>
+        <translation>最大</translation>
+    </message>
+    <message>
+        <source>J1 base</source>
+        <translation>J1 底座</translation>
+    </message>
+    <message>
+        <source>J2 shoulder</source>
+        <translation>J2 肩</translation>
+    </message>
+    <message>
+        <source>J3 elbow</source>
+        <translation>J3 肘</translation>
+    </message>
+    <message>
+        <source>J4 wrist</source>
+        <translation>J4 腕</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::ArmCalibrationDialog</name>
+    <message>
+        <source>Locate the arm</source>
+        <translation>定位机械臂</translation>
+    </message>
+    <message>
+        <source>Camera</source>
+        <translation>相机</translation>
+    </message>
+    <message>
+        <source>Touch-off</source>
+        <translation>触碰定位</translation>
+    </message>
+    <message>
+        <source>Enable the arm, then Start (camera) or touch the marks (touch-off).</source>
+        <translation>使能机械臂，然后按“开始”（相机）或触碰标记点（触碰定位）。</translation>
+    </message>
+    <message>
+        <source>Joints (deg)</source>
+        <translation>关节 (deg)</translation>
+    </message>
+    <message>
+        <source>Marker (px)</source>
+        <translation>标记球 (px)</translation>
+    </message>
+    <message>
+        <source>Residual (px)</source>
+        <translation>残差 (px)</translation>
+    </message>
+    <message>
+        <source>Held out (mm)</source>
+        <translation>留一检验 (mm)</translation>
+    </message>
+    <message>
+        <source>Apply</source>
+        <translation>应用</translation>
+    </message>
+    <message>
+        <source>The base's place and the servos' zeros into the cell in use; the loop takes them at once. Save the cell file in the Cell tab to keep them.</source>
+        <translation>将底座位置和舵机零点写入当前单元；循环立即采用。要保留，请在“单元”选项卡中保存单元文件。</translation>
+    </message>
+    <message>
+        <source>The base's place and the servos' zeros into the cell in use (the loop takes them at once) and into %1.</source>
+        <translation>将底座位置和舵机零点写入当前单元（循环立即采用）及 %1。</translation>
+    </message>
+    <message>
+        <source>Close</source>
+        <translation>关闭</translation>
+    </message>
+    <message>
+        <source>The camera watches the blue ball on the gripper while the arm moves through poses spread over the working area, at several heights and wrist pitches. From where it sees the ball, the base's place on the table and the servos' zeros are solved, and each pose is checked against a fit of the others. Keep the table clear of people and things: the arm moves on its own.</source>
+        <translation>机械臂在工作区内以多种高度和腕俯仰角移动经过分布各处的位姿，同时相机观察夹爪上的蓝球。根据看到的蓝球位置，求解底座在台面上的位置和舵机零点，并用其余位姿的拟合检验每个位姿。请保持台面上无人无物：机械臂会自行移动。</translation>
+    </message>
+    <message>
+        <source> poses</source>
+        <translation> 个位姿</translation>
+    </message>
+    <message>
+        <source>Start</source>
+        <translation>开始</translation>
+    </message>
+    <message>
+        <source>Cancel run</source>
+        <translation>取消运行</translation>
+    </message>
+    <message>
+        <source>Poses</source>
+        <translation>位姿</translation>
+    </message>
+    <message>
+        <source>Mark these points on the table (x, y in the table's frame, mm). For each: select it, jog the claw's tip onto it (the jog panel), and press Touched. Four points give the base's place; eight also the servos' zeros.</source>
+        <translation>在台面上标出这些点（台面坐标系中的 x、y，mm）。对每个点：选中它，将夹爪尖端点动到该点上（点动面板），然后按“已触碰”。四个点可求出底座位置；八个点还可求出舵机零点。</translation>
+    </message>
+    <message>
+        <source>Mark (mm)</source>
+        <translation>标记点 (mm)</translation>
+    </message>
+    <message>
+        <source>Touched at (deg)</source>
+        <translation>触碰时关节角 (deg)</translation>
+    </message>
+    <message>
+        <source>Touched</source>
+        <translation>已触碰</translation>
+    </message>
+    <message>
+        <source>The selected mark is under the claw's tip now</source>
+        <translation>所选标记点现在位于夹爪尖端下方</translation>
+    </message>
+    <message>
+        <source>Solve</source>
+        <translation>求解</translation>
+    </message>
+    <message>
+        <source>to touch</source>
+        <translation>待触碰</translation>
+    </message>
+    <message>
+        <source>%1 of %2 touched%3</source>
+        <translation>已触碰 %1/%2%3</translation>
+    </message>
+    <message>
+        <source>: Solve, or touch more</source>
+        <translation>：求解，或继续触碰</translation>
+    </message>
+    <message>
+        <source>Select the mark that the tip is on.</source>
+        <translation>请选择夹爪尖端所在的标记点。</translation>
+    </message>
+    <message>
+        <source>The arm's pose is not known (%1): enable the arm and jog it.</source>
+        <translation>机械臂位姿未知（%1）：请使能机械臂并点动。</translation>
+    </message>
+    <message>
+        <source>Not started: %1.</source>
+        <translation>未开始：%1。</translation>
+    </message>
+    <message>
+        <source>Moving to the first pose...</source>
+        <translation>正在移动到第一个位姿…</translation>
+    </message>
+    <message>
+        <source>Pose %1 of %2: %3</source>
+        <translation>位姿 %1/%2：%3</translation>
+    </message>
+    <message>
+        <source>Cancelling after the move under way...</source>
+        <translation>当前移动完成后取消…</translation>
+    </message>
+    <message>
+        <source>The run ended: %1. Nothing was changed.</source>
+        <translation>运行结束：%1。未做任何更改。</translation>
+    </message>
+    <message>
+        <source>Point (mm)</source>
+        <translation>点 (mm)</translation>
+    </message>
+    <message>
+        <source>Residual (mm)</source>
+        <translation>残差 (mm)</translation>
+    </message>
+    <message>
+        <source>not seen: %1</source>
+        <translation>未看到：%1</translation>
+    </message>
+    <message>
+        <source>No calibration: %1</source>
+        <translation>无标定结果：%1</translation>
+    </message>
+    <message>
+        <source>Base at x %1, y %2 mm, yaw %3 deg (z %4 mm); zeros of joints 2 - 4: %5, %6, %7 deg. Fit %8 %13 RMS over %9 %14; held out: %10 mm RMS, %11 mm at worst. %12</source>
+        <translation>底座位于 x %1、y %2 mm，偏航 %3 deg（z %4 mm）；关节 2 - 4 的零点：%5、%6、%7 deg。拟合 RMS %8 %13（共 %9 %14）；留一检验：RMS %10 mm，最差 %11 mm。%12</translation>
+    </message>
+    <message>
+        <source>mm</source>
+        <translation>mm</translation>
+    </message>
+    <message>
+        <source>px</source>
+        <translation>px</translation>
+    </message>
+    <message>
+        <source>points</source>
+        <translation>个点</translation>
+    </message>
+    <message>
+        <source>poses</source>
+        <translation>个位姿</translation>
+    </message>
+    <message>
+        <source>Done. Apply puts it into the cell in use; Close leaves the cell as it was.</source>
+        <translation>完成。“应用”将其写入当前单元；“关闭”则保持单元不变。</translation>
+    </message>
+    <message>
+        <source>Not applied: %1.</source>
+        <translation>未应用：%1。</translation>
+    </message>
+    <message>
+        <source>Applied: the loop uses it now. Save the cell file in the Cell tab to keep it.</source>
+        <translation>已应用：循环现已使用。要保留，请在“单元”选项卡中保存单元文件。</translation>
+    </message>
+    <message>
+        <source>the arm's calibration applied (held out %1 mm RMS): save the cell file in the Cell tab to keep it</source>
+        <translation>机械臂标定已应用（留一检验 RMS %1 mm）：要保留，请在“单元”选项卡中保存单元文件</translation>
+    </message>
+    <message>
+        <source>Applied: the loop uses it now; writing %1...</source>
+        <translation>已应用：循环现已使用；正在写入 %1…</translation>
+    </message>
+    <message>
+        <source>Applied, but %1 was not written: %2. Save the cell file in the Cell tab.</source>
+        <translation>已应用，但未写入 %1：%2。请在“单元”选项卡中保存单元文件。</translation>
+    </message>
+    <message>
+        <source>the arm's calibration applied, %1 not written: %2</source>
+        <translation>机械臂标定已应用，%1 未写入：%2</translation>
+    </message>
+    <message>
+        <source>Applied and written to %1.</source>
+        <translation>已应用并写入 %1。</translation>
+    </message>
+    <message>
+        <source>the arm's calibration applied (held out %1 mm RMS) and written to %2</source>
+        <translation>机械臂标定已应用（留一检验 RMS %1 mm）并已写入 %2</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::BoardPage</name>
+    <message>
+        <source>The chessboard</source>
+        <translation>标定板</translation>
+    </message>
+    <message>
+        <source>Count the inner corners (where four squares meet) and measure one square.</source>
+        <translation>数出内角点（四个方格相交处）并测量一个方格。</translation>
+    </message>
+    <message>
+        <source>Inner corners across</source>
+        <translation>横向内角点</translation>
+    </message>
+    <message>
+        <source>Inner corners down</source>
+        <translation>纵向内角点</translation>
+    </message>
+    <message>
+        <source>Square side</source>
+        <translation>方格边长</translation>
+    </message>
+    <message>
+        <source>Camera: %1.</source>
+        <translation>相机：%1。</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::CalibratePage</name>
+    <message>
+        <source>Calibrate</source>
+        <translation>标定</translation>
+    </message>
+    <message>
+        <source>Zhang's method over the captured views; views that do not fit the others are dropped, with the reason.</source>
+        <translation>对采集的视图使用 Zhang 方法；与其他视图不一致的视图将被剔除，并注明原因。</translation>
+    </message>
+    <message>
+        <source>full: k1, k2, p1, p2, k3</source>
+        <translation>完整：k1, k2, p1, p2, k3</translation>
+    </message>
+    <message>
+        <source>k1, k2, p1, p2</source>
+        <translation>k1, k2, p1, p2</translation>
+    </message>
+    <message>
+        <source>k1, k2</source>
+        <translation>k1, k2</translation>
+    </message>
+    <message>
+        <source>k1 only (the paper's eq. (10))</source>
+        <translation>仅 k1（论文的 eq. (10)）</translation>
+    </message>
+    <message>
+        <source>Distortion model</source>
+        <translation>畸变模型</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>取消</translation>
+    </message>
+    <message>
+        <source>Cancelling: the solver stops after its current round...</source>
+        <translation>正在取消：求解器在当前轮次结束后停止…</translation>
+    </message>
+    <message>
+        <source>Calibrating %1 views...</source>
+        <translation>正在标定 %1 个视图…</translation>
+    </message>
+    <message>
+        <source>Cancelled. Capture more views or calibrate again.</source>
+        <translation>已取消。请采集更多视图或重新标定。</translation>
+    </message>
+    <message>
+        <source>The calibration failed: %1. Capture more varied views and try again.</source>
+        <translation>标定失败：%1。请采集更多样的视图后重试。</translation>
+    </message>
+    <message>
+        <source>
+  dropped %1: %2</source>
+        <translation>
+  已剔除 %1：%2</translation>
+    </message>
+    <message>
+        <source>Done: RMS %1 px over %2 views.%3</source>
+        <translation>完成：RMS %1 px，共 %2 个视图。%3</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::CalibrationWizard</name>
+    <message>
+        <source>Camera calibration</source>
+        <translation>相机标定</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::CapturePage</name>
+    <message>
+        <source>Capture views</source>
+        <translation>采集视图</translation>
+    </message>
+    <message>
+        <source>Show the board all over the image, near and far, tilted each way. Capture when the corners are drawn; auto-capture takes still views that add coverage.</source>
+        <translation>让标定板出现在图像各处，远近不同，各方向倾斜。显示角点时采集；自动采集会拍下能增加覆盖率的静止视图。</translation>
+    </message>
+    <message>
+        <source>Capture</source>
+        <translation>采集</translation>
+    </message>
+    <message>
+        <source>Remove view</source>
+        <translation>移除视图</translation>
+    </message>
+    <message>
+        <source>Auto-capture</source>
+        <translation>自动采集</translation>
+    </message>
+    <message>
+        <source> auto</source>
+        <translation> 自动</translation>
+    </message>
+    <message>
+        <source>%1: %2 px squares, blur %3 px</source>
+        <translation>%1：方格 %2 px，模糊 %3 px</translation>
+    </message>
+    <message>
+        <source>%1 views, %2% of the image covered, tilt %3..%4 / %5..%6 deg, scale x%7. %8</source>
+        <translation>%1 个视图，图像覆盖 %2%，倾斜 %3..%4 / %5..%6 deg，缩放 x%7。%8</translation>
+    </message>
+    <message>
+        <source>Enough to calibrate.</source>
+        <translation>已足够标定。</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::CellPanel</name>
+    <message>
+        <source>In use: %1. Edit, then Use now to try it on the arm, and Save as... to keep it (a saved cell is the one sorter starts on).</source>
+        <translation>使用中：%1。编辑后点“立即使用”在机械臂上试用，点“另存为…”保存（sorter 启动时使用已保存的单元）。</translation>
+    </message>
+    <message>
+        <source>the built-in cell</source>
+        <translation>内置单元</translation>
+    </message>
+    <message>
+        <source>Servo map (pulses in us, angles in deg)</source>
+        <translation>舵机映射（脉冲单位 us，角度单位 deg）</translation>
+    </message>
+    <message>
+        <source>Channel</source>
+        <translation>通道</translation>
+    </message>
+    <message>
+        <source>Pulse at 0</source>
+        <translation>0 处脉冲</translation>
+    </message>
+    <message>
+        <source>us / deg</source>
+        <translation>us / deg</translation>
+    </message>
+    <message>
+        <source>Pulse min</source>
+        <translation>脉冲最小值</translation>
+    </message>
+    <message>
+        <source>Pulse max</source>
+        <translation>脉冲最大值</translation>
+    </message>
+    <message>
+        <source>Angle min</source>
+        <translation>角度最小值</translation>
+    </message>
+    <message>
+        <source>Angle max</source>
+        <translation>角度最大值</translation>
+    </message>
+    <message>
+        <source>Speed / s</source>
+        <translation>速度 / s</translation>
+    </message>
+    <message>
+        <source>SSC-32 (channels 0 - 31)</source>
+        <translation>SSC-32（通道 0 - 31）</translation>
+    </message>
+    <message>
+        <source>LSC (servo ids 1 - 31)</source>
+        <translation>LSC（舵机 ID 1 - 31）</translation>
+    </message>
+    <message>
+        <source>Board</source>
+        <translation>控制板</translation>
+    </message>
+    <message>
+        <source>Base</source>
+        <translation>底座</translation>
+    </message>
+    <message>
+        <source>Shoulder</source>
+        <translation>肩</translation>
+    </message>
+    <message>
+        <source>Elbow</source>
+        <translation>肘</translation>
+    </message>
+    <message>
+        <source>Wrist</source>
+        <translation>腕</translation>
+    </message>
+    <message>
+        <source>Gripper</source>
+        <translation>夹爪</translation>
+    </message>
+    <message>
+        <source>Bins: drop points (base frame)</source>
+        <translation>料箱：投放点（底座坐标系）</translation>
+    </message>
+    <message>
+        <source>1 (small)</source>
+        <translation>1（小）</translation>
+    </message>
+    <message>
+        <source>2 (medium)</source>
+        <translation>2（中）</translation>
+    </message>
+    <message>
+        <source>3 (large)</source>
+        <translation>3（大）</translation>
+    </message>
+    <message>
+        <source>x (mm)</source>
+        <translation>x (mm)</translation>
+    </message>
+    <message>
+        <source>y (mm)</source>
+        <translation>y (mm)</translation>
+    </message>
+    <message>
+        <source>z (mm)</source>
+        <translation>z (mm)</translation>
+    </message>
+    <message>
+        <source>Bin radius</source>
+        <translation>料箱半径</translation>
+    </message>
+    <message>
+        <source>Arm</source>
+        <translation>机械臂</translation>
+    </message>
+    <message>
+        <source>Wait pose (deg)</source>
+        <translation>等待位姿（deg）</translation>
+    </message>
+    <message>
+        <source>closed</source>
+        <translation>闭合</translation>
+    </message>
+    <message>
+        <source>Gripper open</source>
+        <translation>夹爪张开</translation>
+    </message>
+    <message>
+        <source>Approach above</source>
+        <translation>接近高度</translation>
+    </message>
+    <message>
+        <source>Base on table</source>
+        <translation>底座台面位置</translation>
+    </message>
+    <message>
+        <source>Save as...</source>
+        <translation>另存为…</translation>
+    </message>
+    <message>
+        <source>Use now</source>
+        <translation>立即使用</translation>
+    </message>
+    <message>
+        <source>Run the arm on this cell from now (while the loop is idle). The arm must be enabled again.</source>
+        <translation>从现在起机械臂按此单元运行（须在循环空闲时）。机械臂需重新使能。</translation>
+    </message>
+    <message>
+        <source>Revert to the cell in use</source>
+        <translation>还原为使用中的单元</translation>
+    </message>
+    <message>
+        <source>Back to the cell in use.</source>
+        <translation>已恢复为使用中的单元。</translation>
+    </message>
+    <message>
+        <source>Not used: %1. Correct it and try again.</source>
+        <translation>未使用：%1。请更正后重试。</translation>
+    </message>
+    <message>
+        <source>Handing the cell to the arm...</source>
+        <translation>正在将单元交给机械臂…</translation>
+    </message>
+    <message>
+        <source>In use now: the cell as edited here. Enable the arm again (Connection tab). Save as... keeps it; until then sorter starts on the saved one.</source>
+        <translation>现在使用：此处编辑的单元。请重新使能机械臂（“连接”选项卡）。“另存为…”可保存它；在此之前 sorter 仍以已保存的单元启动。</translation>
+    </message>
+    <message>
+        <source>Not used: %1.</source>
+        <translation>未使用：%1。</translation>
+    </message>
+    <message>
+        <source>Not saved: %1. Correct it and save again.</source>
+        <translation>未保存：%1。请更正后再次保存。</translation>
+    </message>
+    <message>
+        <source>Saved to %1. The arm runs on it from the next start of sorter (the path is remembered); in use until then: %2.</source>
+        <translation>已保存到 %1。下次启动 sorter 时机械臂按其运行（路径会被记住）；在此之前使用：%2。</translation>
+    </message>
+    <message>
+        <source>Save the cell file</source>
+        <translation>保存单元文件</translation>
+    </message>
+    <message>
+        <source>Cell files (*.yaml *.yml)</source>
+        <translation>单元文件 (*.yaml *.yml)</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::CellView</name>
+    <message>
+        <source>Top view (table, mm)</source>
+        <translation>俯视图（台面，mm）</translation>
+    </message>
+    <message>
+        <source>Side view (arm's plane)</source>
+        <translation>侧视图（机械臂平面）</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::ConnectionPanel</name>
+    <message>
+        <source>simulated controller</source>
+        <translation>仿真控制器</translation>
+    </message>
+    <message>
+        <source>Camera</source>
+        <translation>相机</translation>
+    </message>
+    <message>
+        <source>Synthetic (simulation)</source>
+        <translation>合成（仿真）</translation>
+    </message>
+    <message>
+        <source>Camera device</source>
+        <translation>相机设备</translation>
+    </message>
+    <message>
+        <source>Video file</source>
+        <translation>视频文件</translation>
+    </message>
+    <message>
+        <source>Image folder</source>
+        <translation>图像文件夹</translation>
+    </message>
+    <message>
+        <source>0, /dev/video0, a file or a folder</source>
+        <translation>0、/dev/video0、文件或文件夹</translation>
+    </message>
+    <message>
+        <source>Source</source>
+        <translation>来源</translation>
+    </message>
+    <message>
+        <source>Device / path</source>
+        <translation>设备 / 路径</translation>
+    </message>
+    <message>
+        <source>State</source>
+        <translation>状态</translation>
+    </message>
+    <message>
+        <source>Lock exposure, gain and white balance</source>
+        <translation>锁定曝光、增益和白平衡</translation>
+    </message>
+    <message>
+        <source>Automatic exposure makes a fruit's outline grow and shrink with the light, and so its grade. Applies to camera devices (V4L2).</source>
+        <translation>自动曝光会使水果轮廓随光线变大变小，等级也随之变化。适用于相机设备（V4L2）。</translation>
+    </message>
+    <message>
+        <source>as found</source>
+        <translation>保持原值</translation>
+    </message>
+    <message>
+        <source> x 100 us</source>
+        <translation> x 100 us</translation>
+    </message>
+    <message>
+        <source> K</source>
+        <translation> K</translation>
+    </message>
+    <message>
+        <source>Exposure</source>
+        <translation>曝光</translation>
+    </message>
+    <message>
+        <source>Gain</source>
+        <translation>增益</translation>
+    </message>
+    <message>
+        <source>White balance</source>
+        <translation>白平衡</translation>
+    </message>
+    <message>
+        <source>Controls</source>
+        <translation>控制项</translation>
+    </message>
+    <message>
+        <source>Servo controller</source>
+        <translation>舵机控制器</translation>
+    </message>
+    <message>
+        <source>/dev/ttyUSB0, /dev/serial/by-id/..., or a pty</source>
+        <translation>/dev/ttyUSB0、/dev/serial/by-id/... 或 pty</translation>
+    </message>
+    <message>
+        <source>Pick a port found on this computer, or type any device path (a pseudo-terminal from sorter-cli servo-sim included); Connect checks it.</source>
+        <translation>选择本机上找到的串口，或输入任意设备路径（包括 sorter-cli servo-sim 创建的伪终端）；“连接”会检查它。</translation>
+    </message>
+    <message>
+        <source>Refresh</source>
+        <translation>刷新</translation>
+    </message>
+    <message>
+        <source>Controller</source>
+        <translation>控制器</translation>
+    </message>
+    <message>
+        <source>Port</source>
+        <translation>串口</translation>
+    </message>
+    <message>
+        <source>Baud rate</source>
+        <translation>波特率</translation>
+    </message>
+    <message>
+        <source>Last message</source>
+        <translation>最近消息</translation>
+    </message>
+    <message>
+        <source>Apply sources</source>
+        <translation>应用来源</translation>
+    </message>
+    <message>
+        <source>Connect</source>
+        <translation>连接</translation>
+    </message>
+    <message>
+        <source>Connect to the controller named above (a changed port or kind is applied first).</source>
+        <translation>连接到上面指定的控制器（会先应用已更改的串口或类型）。</translation>
+    </message>
+    <message>
+        <source>Disconnect</source>
+        <translation>断开</translation>
+    </message>
+    <message>
+        <source>Enable</source>
+        <translation>使能</translation>
+    </message>
+    <message>
+        <source>%1
+Warning: %2</source>
+        <translation>%1
+警告：%2</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::GradeTableEditor</name>
+    <message>
+        <source>Grade</source>
+        <translation>等级</translation>
+    </message>
+    <message>
+        <source>From (≥)</source>
+        <translation>起始 (≥)</translation>
+    </message>
+    <message>
+        <source>To (&lt;)</source>
+        <translation>截止 (&lt;)</translation>
+    </message>
+    <message>
+        <source>Bin</source>
+        <translation>料箱</translation>
+    </message>
+    <message>
+        <source>Colour</source>
+        <translation>颜色</translation>
+    </message>
+    <message>
+        <source>Add grade</source>
+        <translation>添加等级</translation>
+    </message>
+    <message>
+        <source>Remove grade</source>
+        <translation>删除等级</translation>
+    </message>
+    <message>
+        <source>Open table...</source>
+        <translation>打开等级表…</translation>
+    </message>
+    <message>
+        <source>Open a grade table</source>
+        <translation>打开等级表</translation>
+    </message>
+    <message>
+        <source>Grade tables (*.yaml *.yml);;All files (*)</source>
+        <translation>等级表 (*.yaml *.yml);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>no limit</source>
+        <translation>无限制</translation>
+    </message>
+    <message>
+        <source>Overlay colour of '%1'</source>
+        <translation>“%1”的叠加颜色</translation>
+    </message>
+    <message>
+        <source>Table '%1': %2 grades into %3 bins</source>
+        <translation>等级表“%1”：%2 个等级，分入 %3 个料箱</translation>
+    </message>
+    <message>
+        <source>'%1' from</source>
+        <translation>“%1”起始</translation>
+    </message>
+    <message>
+        <source>Select a grade</source>
+        <translation>请选择一个等级</translation>
+    </message>
+    <message>
+        <source>grade %1 has no name</source>
+        <translation>等级 %1 没有名称</translation>
+    </message>
+    <message>
+        <source>'%1': From must be below To</source>
+        <translation>“%1”：起始必须小于截止</translation>
+    </message>
+    <message>
+        <source>'%1' begins at %2 mm, before '%3' ends (%4 mm): grades must not overlap</source>
+        <translation>“%1”从 %2 mm 开始，早于“%3”的结束 (%4 mm)：等级不得重叠</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::GradingPanel</name>
+    <message>
+        <source>Paper: sensor area S (mm²)</source>
+        <translation>论文：传感器面积 S（mm²）</translation>
+    </message>
+    <message>
+        <source>Physical: diameter (mm)</source>
+        <translation>物理：直径（mm）</translation>
+    </message>
+    <message>
+        <source>Profile</source>
+        <translation>配置</translation>
+    </message>
+    <message>
+        <source>Mode</source>
+        <translation>模式</translation>
+    </message>
+    <message>
+        <source> (The grade table edit that was not applied has been dropped.)</source>
+        <translation>（未应用的等级表修改已丢弃。）</translation>
+    </message>
+    <message>
+        <source>small</source>
+        <translation>小</translation>
+    </message>
+    <message>
+        <source>medium</source>
+        <translation>中</translation>
+    </message>
+    <message>
+        <source>large</source>
+        <translation>大</translation>
+    </message>
+    <message>
+        <source>bin %1</source>
+        <translation>料箱 %1</translation>
+    </message>
+    <message>
+        <source>bin %1 takes %2</source>
+        <translation>料箱 %1 接收 %2</translation>
+    </message>
+    <message>
+        <source>no grade</source>
+        <translation>无等级</translation>
+    </message>
+    <message>
+        <source>The paper's eq. (19): S = N dx dy; S &lt; G small (red), G ≤ S ≤ M medium (green), S &gt; M large (blue). The histogram draws G and M as the diameters they mean for a fruit on the optical axis at the camera's height.</source>
+        <translation>论文 eq. (19)：S = N dx dy；S &lt; G 为小（红），G ≤ S ≤ M 为中（绿），S &gt; M 为大（蓝）。直方图将 G 和 M 绘制为相机高度下位于光轴上的水果所对应的直径。</translation>
+    </message>
+    <message>
+        <source>Equatorial diameter, whatever the camera's height. Fruit outside every grade stay on the table. The slider moves the selected grade's lower bound.</source>
+        <translation>赤道直径，与相机高度无关。超出所有等级的水果留在台面上。滑块调整所选等级的下限。</translation>
+    </message>
+    <message>
+        <source>Applied: %1 grades. A fruit outside every grade stays on the table.</source>
+        <translation>已应用：%1 个等级。超出所有等级的水果留在台面上。</translation>
+    </message>
+    <message>
+        <source>Not applied: %1. The grading in use stays as it was.</source>
+        <translation>未应用：%1。当前分级保持不变。</translation>
+    </message>
+    <message>
+        <source>G must stay below M: %1</source>
+        <translation>G 必须小于 M：%1</translation>
+    </message>
+    <message>
+        <source>diameter (mm)</source>
+        <translation>直径（mm）</translation>
+    </message>
+    <message>
+        <source>diameter (mm); G and M at %1 mm</source>
+        <translation>直径（mm）；G 和 M 按 %1 mm 高度</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::JogPanel</name>
+    <message>
+        <source>Joints (deg)</source>
+        <translation>关节（deg）</translation>
+    </message>
+    <message>
+        <source>Base</source>
+        <translation>底座</translation>
+    </message>
+    <message>
+        <source>Shoulder</source>
+        <translation>肩</translation>
+    </message>
+    <message>
+        <source>Elbow</source>
+        <translation>肘</translation>
+    </message>
+    <message>
+        <source>Wrist</source>
+        <translation>腕</translation>
+    </message>
+    <message>
+        <source>Gripper</source>
+        <translation>夹爪</translation>
+    </message>
+    <message>
+        <source>Cartesian (base frame)</source>
+        <translation>笛卡尔（底座坐标系）</translation>
+    </message>
+    <message>
+        <source>X (mm)</source>
+        <translation>X (mm)</translation>
+    </message>
+    <message>
+        <source>Y (mm)</source>
+        <translation>Y (mm)</translation>
+    </message>
+    <message>
+        <source>Z (mm)</source>
+        <translation>Z (mm)</translation>
+    </message>
+    <message>
+        <source>Pitch (deg)</source>
+        <translation>俯仰角（deg）</translation>
+    </message>
+    <message>
+        <source>Go (IK)</source>
+        <translation>移动（IK）</translation>
+    </message>
+    <message>
+        <source>Home</source>
+        <translation>回原位</translation>
+    </message>
+    <message>
+        <source>Solving...</source>
+        <translation>正在求解…</translation>
+    </message>
+    <message>
+        <source>Pose unknown: %1</source>
+        <translation>位姿未知：%1</translation>
+    </message>
+    <message>
+        <source>Pose: q = (%1, %2, %3, %4) deg, gripper %5 deg
+Tool at (%6, %7, %8) mm, pitch %9 deg</source>
+        <translation>位姿：q = (%1, %2, %3, %4) deg，夹爪 %5 deg
+工具位于 (%6, %7, %8) mm，俯仰角 %9 deg</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::LiveView</name>
+    <message>
+        <source>No frame yet: connect a camera</source>
+        <translation>尚无帧：请连接相机</translation>
+    </message>
+    <message>
+        <source>flagged</source>
+        <translation>已标记</translation>
+    </message>
+    <message>
+        <source>ungraded</source>
+        <translation>未分级</translation>
+    </message>
+    <message>
+        <source>%1 fps   detect %2 ms   frame %3   %4 fruit   zoom %5x</source>
+        <translation>%1 fps   检测 %2 ms   第 %3 帧   %4 个水果   缩放 %5x</translation>
+    </message>
+    <message>
+        <source>%1   last frame %2</source>
+        <translation>%1   最后一帧 %2</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::LogPanel</name>
+    <message>
+        <source>Log, from level</source>
+        <translation>日志，最低级别</translation>
+    </message>
+    <message>
+        <source>debug</source>
+        <translation>调试</translation>
+    </message>
+    <message>
+        <source>info</source>
+        <translation>信息</translation>
+    </message>
+    <message>
+        <source>warning</source>
+        <translation>警告</translation>
+    </message>
+    <message>
+        <source>error</source>
+        <translation>错误</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::MainWindow</name>
+    <message>
+        <source>Sorter - fruit sorting cell</source>
+        <translation>Sorter - 水果分拣单元</translation>
+    </message>
+    <message>
+        <source>Run</source>
+        <translation>运行</translation>
+    </message>
+    <message>
+        <source>Grading</source>
+        <translation>分级</translation>
+    </message>
+    <message>
+        <source>Jog</source>
+        <translation>点动</translation>
+    </message>
+    <message>
+        <source>Connection</source>
+        <translation>连接</translation>
+    </message>
+    <message>
+        <source>Model</source>
+        <translation>模型</translation>
+    </message>
+    <message>
+        <source>Cell</source>
+        <translation>单元</translation>
+    </message>
+    <message>
+        <source>Records</source>
+        <translation>记录</translation>
+    </message>
+    <message>
+        <source>cell file saved to %1; the arm runs on it from the next start</source>
+        <translation>单元文件已保存到 %1；机械臂从下次开始时使用它</translation>
+    </message>
+    <message>
+        <source>Log</source>
+        <translation>日志</translation>
+    </message>
+    <message>
+        <source>frame %1 at %2 fps</source>
+        <translation>第 %1 帧，%2 fps</translation>
+    </message>
+    <message>
+        <source>%1 fps, detection %2 ms</source>
+        <translation>%1 fps，检测 %2 ms</translation>
+    </message>
+    <message>
+        <source>%1 (nothing to lock)</source>
+        <translation>%1（无可锁定项）</translation>
+    </message>
+    <message>
+        <source>profile not loaded: %1</source>
+        <translation>配置未加载：%1</translation>
+    </message>
+    <message>
+        <source>calibration not applied: %1</source>
+        <translation>标定未应用：%1</translation>
+    </message>
+    <message>
+        <source>grade table not opened: %1</source>
+        <translation>等级表未打开：%1</translation>
+    </message>
+    <message>
+        <source>Start</source>
+        <translation>开始</translation>
+    </message>
+    <message>
+        <source>Sort until the table is clear</source>
+        <translation>分拣直到台面清空</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>暂停</translation>
+    </message>
+    <message>
+        <source>Hold after the current move</source>
+        <translation>当前动作结束后暂停</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>停止</translation>
+    </message>
+    <message>
+        <source>Stop after the current fruit</source>
+        <translation>当前水果完成后停止</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>单步</translation>
+    </message>
+    <message>
+        <source>Sort one fruit</source>
+        <translation>分拣一个水果</translation>
+    </message>
+    <message>
+        <source>Re-arm</source>
+        <translation>重新使能</translation>
+    </message>
+    <message>
+        <source>After an E-STOP or a fault: enable the arm again</source>
+        <translation>急停或故障后：重新使能机械臂</translation>
+    </message>
+    <message>
+        <source>Drop 6 fruit</source>
+        <translation>放入 6 个水果</translation>
+    </message>
+    <message>
+        <source>Simulation: a new batch on the table</source>
+        <translation>仿真：在台面上放一批新水果</translation>
+    </message>
+    <message>
+        <source>Calibrate camera...</source>
+        <translation>标定相机…</translation>
+    </message>
+    <message>
+        <source>The calibration wizard, on the camera chosen in Connection (in simulation, a rendered board)</source>
+        <translation>标定向导，使用“连接”中选择的相机（仿真时使用渲染的标定板）</translation>
+    </message>
+    <message>
+        <source>E-STOP  (Esc)</source>
+        <translation>急停  (Esc)</translation>
+    </message>
+    <message>
+        <source>the arm runs on the edited cell now; enable it again</source>
+        <translation>机械臂现已使用编辑后的单元；请重新使能</translation>
+    </message>
+    <message>
+        <source>cell not used: %1</source>
+        <translation>单元未使用：%1</translation>
+    </message>
+    <message>
+        <source>calibration %1 applied (RMS %2 px%3)</source>
+        <translation>标定 %1 已应用（RMS %2 px%3）</translation>
+    </message>
+    <message>
+        <source>, with the table pose</source>
+        <translation>，含台面位姿</translation>
+    </message>
+    <message>
+        <source>Started with problems: %1 (see the Log)</source>
+        <translation>启动时有问题：%1（见日志）</translation>
+    </message>
+    <message numerus="yes">
+        <source>%n profile(s) from %1</source>
+        <translation><numerusform>%n 个配置，来自 %1</numerusform></translation>
+    </message>
+    <message>
+        <source>profile left out: %1 (fix or remove the file; the other profiles and the defaults are in use)</source>
+        <translation>配置被忽略：%1（请修正或删除该文件；其他配置和默认值仍在使用）</translation>
+    </message>
+    <message>
+        <source>profile</source>
+        <translation>配置</translation>
+    </message>
+    <message>
+        <source>grade table '%1' (%2 grades) from %3</source>
+        <translation>等级表“%1”（%2 个等级），来自 %3</translation>
+    </message>
+    <message>
+        <source>profile '%1' (%2): %3 grading</source>
+        <translation>配置“%1”（%2）：%3 分级</translation>
+    </message>
+    <message>
+        <source>profile names are letters, digits, spaces, - and _</source>
+        <translation>配置名只能包含字母、数字、空格、- 和 _</translation>
+    </message>
+    <message>
+        <source>profile not saved: %1</source>
+        <translation>配置未保存：%1</translation>
+    </message>
+    <message>
+        <source>profile '%1' saved to %2</source>
+        <translation>配置“%1”已保存到 %2</translation>
+    </message>
+    <message>
+        <source>calibration wizard not opened: %1</source>
+        <translation>标定向导未打开：%1</translation>
+    </message>
+    <message>
+        <source>calibration saved to %1</source>
+        <translation>标定已保存到 %1</translation>
+    </message>
+    <message>
+        <source>E-STOP pressed</source>
+        <translation>已按下急停</translation>
+    </message>
+    <message>
+        <source>Loop: %1</source>
+        <translation>循环：%1</translation>
+    </message>
+    <message>
+        <source>Arm: %1</source>
+        <translation>机械臂：%1</translation>
+    </message>
+    <message>
+        <source>Jogging needs the arm enabled and the loop idle or paused (now: arm %1, loop %2).</source>
+        <translation>点动需要机械臂已使能且循环为空闲或已暂停（当前：机械臂 %1，循环 %2）。</translation>
+    </message>
+    <message>
+        <source>&amp;File</source>
+        <translation>文件(&amp;F)</translation>
+    </message>
+    <message>
+        <source>Open profile...</source>
+        <translation>打开配置…</translation>
+    </message>
+    <message>
+        <source>Open a fruit profile</source>
+        <translation>打开水果配置</translation>
+    </message>
+    <message>
+        <source>Profiles (*.yaml *.yml);;All files (*)</source>
+        <translation>配置 (*.yaml *.yml);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>Save profile as...</source>
+        <translation>配置另存为…</translation>
+    </message>
+    <message>
+        <source>Save the profile</source>
+        <translation>保存配置</translation>
+    </message>
+    <message>
+        <source>Name of the profile:</source>
+        <translation>配置名称：</translation>
+    </message>
+    <message>
+        <source>Open grade table...</source>
+        <translation>打开等级表…</translation>
+    </message>
+    <message>
+        <source>Open a grade table</source>
+        <translation>打开等级表</translation>
+    </message>
+    <message>
+        <source>Grade tables (*.yaml *.yml);;All files (*)</source>
+        <translation>等级表 (*.yaml *.yml);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>Open calibration...</source>
+        <translation>打开标定…</translation>
+    </message>
+    <message>
+        <source>Open a camera calibration</source>
+        <translation>打开相机标定</translation>
+    </message>
+    <message>
+        <source>Calibrations (*.yaml *.yml);;All files (*)</source>
+        <translation>标定 (*.yaml *.yml);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>Records of the lot...</source>
+        <translation>批次记录…</translation>
+    </message>
+    <message>
+        <source>&amp;Quit</source>
+        <translation>退出(&amp;Q)</translation>
+    </message>
+    <message>
+        <source>&amp;Cell</source>
+        <translation>单元(&amp;C)</translation>
+    </message>
+    <message>
+        <source>E-STOP</source>
+        <translation>急停</translation>
+    </message>
+    <message>
+        <source>Locate the arm...</source>
+        <translation>定位机械臂…</translation>
+    </message>
+    <message>
+        <source>&amp;View</source>
+        <translation>视图(&amp;V)</translation>
+    </message>
+    <message>
+        <source>&amp;Help</source>
+        <translation>帮助(&amp;H)</translation>
+    </message>
+    <message>
+        <source>Operator's guide</source>
+        <translation>操作员指南</translation>
+    </message>
+    <message>
+        <source>About Sorter</source>
+        <translation>关于 Sorter</translation>
+    </message>
+    <message>
+        <source>The guide is missing from this build; see README.md.</source>
+        <translation>此版本缺少指南；请参阅 README.md。</translation>
+    </message>
+    <message>
+        <source>&lt;h3&gt;Sorter %1&lt;/h3&gt;&lt;p&gt;The operator application of a machine-vision fruit-sorting cell.&lt;/p&gt;&lt;p&gt;Built with:&lt;/p&gt;&lt;ul&gt;&lt;li&gt;Qt %2 (LGPL 3)&lt;/li&gt;&lt;li&gt;OpenCV %3 (Apache 2.0)&lt;/li&gt;&lt;li&gt;Eigen %4.%5.%6 (MPL 2.0)&lt;/li&gt;&lt;li&gt;SQLite, through Qt SQL (public domain)&lt;/li&gt;&lt;/ul&gt;</source>
+        <translation>&lt;h3&gt;Sorter %1&lt;/h3&gt;&lt;p&gt;机器视觉水果分拣单元的操作员应用程序。&lt;/p&gt;&lt;p&gt;构建使用：&lt;/p&gt;&lt;ul&gt;&lt;li&gt;Qt %2 (LGPL 3)&lt;/li&gt;&lt;li&gt;OpenCV %3 (Apache 2.0)&lt;/li&gt;&lt;li&gt;Eigen %4.%5.%6 (MPL 2.0)&lt;/li&gt;&lt;li&gt;SQLite，通过 Qt SQL（公有领域）&lt;/li&gt;&lt;/ul&gt;</translation>
+    </message>
+    <message>
+        <source>Quit Sorter</source>
+        <translation>退出 Sorter</translation>
+    </message>
+    <message>
+        <source>The arm is sorting. Stop it where it is, and quit?</source>
+        <translation>机械臂正在分拣。就地停止并退出？</translation>
+    </message>
+    <message>
+        <source>quit cancelled: the sort goes on</source>
+        <translation>已取消退出：分拣继续</translation>
+    </message>
+    <message>
+        <source>quit while sorting: the arm is stopped first</source>
+        <translation>分拣中退出：先停止机械臂</translation>
+    </message>
+    <message>
+        <source>window closed (%1)</source>
+        <translation>窗口已关闭（%1）</translation>
+    </message>
+    <message>
+        <source>no frames for %1 s</source>
+        <translation>%1 s 内无帧</translation>
+    </message>
+    <message>
+        <source>STOPPED  (Re-arm: Ctrl+R)</source>
+        <translation>已停止  (重新使能：Ctrl+R)</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::ModelPanel</name>
+    <message>
+        <source>Arm (D-H, %1; angles in deg)</source>
+        <translation>机械臂（D-H，%1；角度为 deg）</translation>
+    </message>
+    <message>
+        <source>Camera (angles in deg, lengths in mm)</source>
+        <translation>相机（角度为 deg，长度为 mm）</translation>
+    </message>
+    <message>
+        <source>Calibration</source>
+        <translation>标定</translation>
+    </message>
+    <message>
+        <source>Fit</source>
+        <translation>拟合</translation>
+    </message>
+    <message>
+        <source>Intrinsics</source>
+        <translation>内参</translation>
+    </message>
+    <message>
+        <source>Placement</source>
+        <translation>安装位置</translation>
+    </message>
+    <message>
+        <source>The arm on the table</source>
+        <translation>台面上的机械臂</translation>
+    </message>
+    <message>
+        <source>Locate the arm...</source>
+        <translation>定位机械臂…</translation>
+    </message>
+    <message>
+        <source>Measure where the arm stands and its servos' zeros with the camera</source>
+        <translation>用相机测量机械臂的位置及其舵机零点</translation>
+    </message>
+    <message>
+        <source>Base</source>
+        <translation>底座</translation>
+    </message>
+    <message>
+        <source>%1, %2</source>
+        <translation>%1，%2</translation>
+    </message>
+    <message>
+        <source>undated</source>
+        <translation>无日期</translation>
+    </message>
+    <message>
+        <source>RMS %1 px over %2 views (%3 model)</source>
+        <translation>RMS %1 px，共 %2 个视图（%3模型）</translation>
+    </message>
+    <message>
+        <source>; projection uncertainty %1 px at worst, %2 px RMS</source>
+        <translation>；投影不确定度最大 %1 px，RMS %2 px</translation>
+    </message>
+    <message>
+        <source> (%1 mm on the table at worst)</source>
+        <translation>（台面上最大 %1 mm）</translation>
+    </message>
+    <message>
+        <source>none: the camera's nominal model (%1)</source>
+        <translation>无：相机的标称模型（%1）</translation>
+    </message>
+    <message>
+        <source>generic</source>
+        <translation>通用</translation>
+    </message>
+    <message>
+        <source>the paper's</source>
+        <translation>论文</translation>
+    </message>
+    <message>
+        <source>not calibrated: run the calibration wizard (Camera calibration)</source>
+        <translation>未标定：请运行标定向导（相机标定）</translation>
+    </message>
+    <message>
+        <source>%1 x %2 px; fc %3, %4 px; cc %5, %6 px; kc %7, %8, %9, %10, %11</source>
+        <translation>%1 x %2 px；fc %3, %4 px；cc %5, %6 px；kc %7, %8, %9, %10, %11</translation>
+    </message>
+    <message>
+        <source>%1 mm above the table%2</source>
+        <translation>台面上方 %1 mm%2</translation>
+    </message>
+    <message>
+        <source> (measured: table pose)</source>
+        <translation>（实测：台面位姿）</translation>
+    </message>
+    <message>
+        <source> (nominal)</source>
+        <translation>（标称）</translation>
+    </message>
+    <message>
+        <source>x %1 mm, y %2 mm, yaw %3 deg; height %4 mm, tilt %5, %6 deg</source>
+        <translation>x %1 mm，y %2 mm，偏航 %3 deg；高度 %4 mm，倾斜 %5, %6 deg</translation>
+    </message>
+    <message>
+        <source>%1, by %2 (%3 used, fit %4 %5); held out: %6 mm RMS, %7 mm at worst. %8</source>
+        <translation>%1，由 %2 完成（使用 %3 个，拟合 %4 %5）；留出验证：RMS %6 mm，最大 %7 mm。%8</translation>
+    </message>
+    <message>
+        <source>not measured: the base's place is as typed in the cell file, and the servos' zeros are taken on trust</source>
+        <translation>未测量：底座位置取自单元文件中的输入值，舵机零点未经验证</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::PaperThresholds</name>
+    <message>
+        <source>G (small below)</source>
+        <translation>G（低于为小）</translation>
+    </message>
+    <message>
+        <source>M (large above)</source>
+        <translation>M（高于为大）</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::ProfileChooser</name>
+    <message>
+        <source>(none: the grading as set here)</source>
+        <translation>（无：使用此处设置的分级）</translation>
+    </message>
+    <message>
+        <source>Save as...</source>
+        <translation>另存为…</translation>
+    </message>
+    <message>
+        <source>Save profile</source>
+        <translation>保存配置</translation>
+    </message>
+    <message>
+        <source>Profile name (e.g. tomato):</source>
+        <translation>配置名称（例如 tomato）：</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::RecordsPanel</name>
+    <message>
+        <source>Lot report</source>
+        <translation>批次报告</translation>
+    </message>
+    <message>
+        <source>#</source>
+        <translation>#</translation>
+    </message>
+    <message>
+        <source>time</source>
+        <translation>时间</translation>
+    </message>
+    <message>
+        <source>diameter mm</source>
+        <translation>直径 mm</translation>
+    </message>
+    <message>
+        <source>grade</source>
+        <translation>等级</translation>
+    </message>
+    <message>
+        <source>bin</source>
+        <translation>料箱</translation>
+    </message>
+    <message>
+        <source>outcome</source>
+        <translation>结果</translation>
+    </message>
+    <message>
+        <source>tries</source>
+        <translation>尝试次数</translation>
+    </message>
+    <message>
+        <source>cycle s</source>
+        <translation>周期 s</translation>
+    </message>
+    <message>
+        <source>reason</source>
+        <translation>原因</translation>
+    </message>
+    <message>
+        <source>Last records</source>
+        <translation>最近记录</translation>
+    </message>
+    <message>
+        <source>lot</source>
+        <translation>批次</translation>
+    </message>
+    <message>
+        <source>name</source>
+        <translation>名称</translation>
+    </message>
+    <message>
+        <source>grower</source>
+        <translation>种植者</translation>
+    </message>
+    <message>
+        <source>variety</source>
+        <translation>品种</translation>
+    </message>
+    <message>
+        <source>opened</source>
+        <translation>开启</translation>
+    </message>
+    <message>
+        <source>closed</source>
+        <translation>关闭</translation>
+    </message>
+    <message>
+        <source>Lots</source>
+        <translation>批次</translation>
+    </message>
+    <message>
+        <source>Keep a picture of each fruit (about 3 kB each)</source>
+        <translation>保存每个水果的图片（每张约 3 kB）</translation>
+    </message>
+    <message>
+        <source>Export CSV...</source>
+        <translation>导出 CSV…</translation>
+    </message>
+    <message>
+        <source>Save report...</source>
+        <translation>保存报告…</translation>
+    </message>
+    <message>
+        <source>The lot's report as a PDF to print, or an HTML page</source>
+        <translation>批次报告，可存为用于打印的 PDF 或 HTML 页面</translation>
+    </message>
+    <message>
+        <source>Lot</source>
+        <translation>批次</translation>
+    </message>
+    <message>
+        <source>e.g. the delivery note's number</source>
+        <translation>例如送货单号</translation>
+    </message>
+    <message>
+        <source>Name</source>
+        <translation>名称</translation>
+    </message>
+    <message>
+        <source>Grower</source>
+        <translation>种植者</translation>
+    </message>
+    <message>
+        <source>Variety</source>
+        <translation>品种</translation>
+    </message>
+    <message>
+        <source>Note</source>
+        <translation>备注</translation>
+    </message>
+    <message>
+        <source>Start lot</source>
+        <translation>开始批次</translation>
+    </message>
+    <message>
+        <source>Every fruit from now on is recorded in this lot</source>
+        <translation>此后每个水果都记入此批次</translation>
+    </message>
+    <message>
+        <source>Close lot</source>
+        <translation>关闭批次</translation>
+    </message>
+    <message>
+        <source>Fruit go to the day's lot until another lot is started</source>
+        <translation>开始另一批次前，水果记入当日批次</translation>
+    </message>
+    <message>
+        <source>No records are kept in this session (started with --no-records). Start the application without it to keep a record of every fruit.</source>
+        <translation>本次会话不保存记录（以 --no-records 启动）。不带该选项启动应用程序即可记录每个水果。</translation>
+    </message>
+    <message>
+        <source>Records: %1</source>
+        <translation>记录: %1</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;Records are not being written.&lt;/b&gt; %1</source>
+        <translation>&lt;b&gt;记录未在写入。&lt;/b&gt;%1</translation>
+    </message>
+    <message>
+        <source> %1 record(s) wait to be written.</source>
+        <translation> %1 条记录等待写入。</translation>
+    </message>
+    <message>
+        <source>&lt;br&gt;Line server: %1 (%2 to send).</source>
+        <translation>&lt;br&gt;产线服务器：%1（%2 条待发送）。</translation>
+    </message>
+    <message>
+        <source>&lt;br&gt;&lt;b&gt;Line server away:&lt;/b&gt; %1 record(s) wait to be sent to %2.</source>
+        <translation>&lt;br&gt;&lt;b&gt;产线服务器离线：&lt;/b&gt;%1 条记录等待发送到 %2。</translation>
+    </message>
+    <message>
+        <source>no lot yet</source>
+        <translation>尚无批次</translation>
+    </message>
+    <message>
+        <source>lot %1, %2%3: %4 fruit since %5</source>
+        <translation>批次 %1，%2%3：自 %5 起 %4 个水果</translation>
+    </message>
+    <message>
+        <source> (%1)</source>
+        <translation>（%1）</translation>
+    </message>
+    <message>
+        <source>open</source>
+        <translation>未关闭</translation>
+    </message>
+    <message>
+        <source>Export the lot's records</source>
+        <translation>导出批次记录</translation>
+    </message>
+    <message>
+        <source>CSV (*.csv)</source>
+        <translation>CSV (*.csv)</translation>
+    </message>
+    <message>
+        <source>Exporting lot %1 to %2...</source>
+        <translation>正在将批次 %1 导出到 %2…</translation>
+    </message>
+    <message>
+        <source>Save the lot's report</source>
+        <translation>保存批次报告</translation>
+    </message>
+    <message>
+        <source>PDF (*.pdf);;HTML page (*.html *.htm)</source>
+        <translation>PDF (*.pdf);;HTML 页面 (*.html *.htm)</translation>
+    </message>
+    <message>
+        <source>Writing the report of lot %1 to %2...</source>
+        <translation>正在将批次 %1 的报告写入 %2…</translation>
+    </message>
+    <message>
+        <source>Written: %1</source>
+        <translation>已写入: %1</translation>
+    </message>
+    <message>
+        <source>Not written: %1</source>
+        <translation>未写入：%1</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::ResultsPage</name>
+    <message>
+        <source>Results</source>
+        <translation>结果</translation>
+    </message>
+    <message>
+        <source>What the calibration found.</source>
+        <translation>标定得出的结果。</translation>
+    </message>
+    <message>
+        <source>RMS reprojection error per view (px)</source>
+        <translation>各视图的 RMS 重投影误差 (px)</translation>
+    </message>
+    <message>
+        <source>Projection uncertainty across the image: one standard deviation, in the worst direction, of where a pixel's ray is, from the intrinsics' covariance. High where the views did not reach: capture the board there.</source>
+        <translation>整幅图像上的投影不确定度：由内参协方差得出的像素射线位置在最差方向上的一个标准差。视图未覆盖处偏高：请在那里采集标定板。</translation>
+    </message>
+    <message>
+        <source>fc = [%1; %2] ± [%3; %4] px
+cc = [%5; %6] ± [%7; %8] px
+kc = [%9]
+RMS %10 px (3 σ shown)</source>
+        <translation>fc = [%1; %2] ± [%3; %4] px
+cc = [%5; %6] ± [%7; %8] px
+kc = [%9]
+RMS %10 px（显示 3 σ）</translation>
+    </message>
+    <message>
+        <source> Projection uncertainty: at worst %1 px at (%2, %3), %4 px RMS over the image.</source>
+        <translation> 投影不确定度：最差 %1 px，位于 (%2, %3)；全图 RMS %4 px。</translation>
+    </message>
+    <message>
+        <source>Verdict: good. Sub-pixel error and focal length known to better than 1%.</source>
+        <translation>结论：良好。亚像素误差，焦距精度优于 1%。</translation>
+    </message>
+    <message>
+        <source>Verdict: usable with care: part of the image is not pinned down.</source>
+        <translation>结论：可用但需谨慎：部分图像区域未被约束。</translation>
+    </message>
+    <message>
+        <source> Capture views with the board there.</source>
+        <translation> 请将标定板放在那里采集视图。</translation>
+    </message>
+    <message>
+        <source>Verdict: usable with care: RMS %1 px; capture more varied views for a tighter result.</source>
+        <translation>结论：可用但需谨慎：RMS %1 px；采集更多样的视图可获得更精确的结果。</translation>
+    </message>
+    <message>
+        <source>No uncertainty map: the calibration has no covariance.</source>
+        <translation>无不确定度图：标定结果没有协方差。</translation>
+    </message>
+    <message>
+        <source>The last frame, undistorted</source>
+        <translation>最后一帧（去畸变）</translation>
+    </message>
+    <message>
+        <source>RMS</source>
+        <translation>RMS</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::SavePage</name>
+    <message>
+        <source>Save</source>
+        <translation>保存</translation>
+    </message>
+    <message>
+        <source>Written atomically as OpenCV YAML.</source>
+        <translation>以 OpenCV YAML 格式原子写入。</translation>
+    </message>
+    <message>
+        <source>Browse...</source>
+        <translation>浏览…</translation>
+    </message>
+    <message>
+        <source>Save the calibration</source>
+        <translation>保存标定</translation>
+    </message>
+    <message>
+        <source>Calibrations (*.yaml *.yml);;All files (*)</source>
+        <translation>标定文件 (*.yaml *.yml);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>File</source>
+        <translation>文件</translation>
+    </message>
+    <message>
+        <source>Finish saves the calibration%1.</source>
+        <translation>“完成”将保存标定%1。</translation>
+    </message>
+    <message>
+        <source> with the table pose</source>
+        <translation>及台面位姿</translation>
+    </message>
+    <message>
+        <source>Nothing to save: calibrate first.</source>
+        <translation>无可保存内容：请先标定。</translation>
+    </message>
+    <message>
+        <source>Saving to %1...</source>
+        <translation>正在保存到 %1…</translation>
+    </message>
+    <message>
+        <source>Saved to %1.</source>
+        <translation>已保存到 %1。</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::SizeHistogram</name>
+    <message>
+        <source>fruit</source>
+        <translation>水果</translation>
+    </message>
+    <message>
+        <source>diameter (mm)</source>
+        <translation>直径（mm）</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::StateBanner</name>
+    <message>
+        <source>E-STOPPED</source>
+        <translation>已急停</translation>
+    </message>
+    <message>
+        <source>the emergency stop was pressed</source>
+        <translation>急停按钮已按下</translation>
+    </message>
+    <message>
+        <source>Press Re-arm (Ctrl+R) when the arm is clear</source>
+        <translation>机械臂周围清空后，按“重新使能”(Ctrl+R)</translation>
+    </message>
+    <message>
+        <source>FAULTED</source>
+        <translation>故障</translation>
+    </message>
+    <message>
+        <source>Check the arm, its power and its cable (the log says more), then press Re-arm (Ctrl+R)</source>
+        <translation>检查机械臂、其电源和线缆（详见日志），然后按“重新使能”(Ctrl+R)</translation>
+    </message>
+    <message>
+        <source>Running</source>
+        <translation>运行中</translation>
+    </message>
+    <message>
+        <source>looking for the next fruit</source>
+        <translation>正在寻找下一个水果</translation>
+    </message>
+    <message>
+        <source>picking a fruit</source>
+        <translation>正在抓取水果</translation>
+    </message>
+    <message>
+        <source>placing the fruit in its bin</source>
+        <translation>正在将水果放入其料箱</translation>
+    </message>
+    <message>
+        <source>going back to the waiting pose</source>
+        <translation>正在返回等待位姿</translation>
+    </message>
+    <message>
+        <source>Pause (F6) holds after this move, Stop (F7) ends after this fruit, Esc stops at once</source>
+        <translation>“暂停”(F6) 在本次移动后停住，“停止”(F7) 在本个水果后结束，Esc 立即停止</translation>
+    </message>
+    <message>
+        <source>Paused</source>
+        <translation>已暂停</translation>
+    </message>
+    <message>
+        <source>Start (F5) goes on, Stop (F7) ends the sort</source>
+        <translation>“开始”(F5) 继续，“停止”(F7) 结束分拣</translation>
+    </message>
+    <message>
+        <source>Idle: the arm is not connected</source>
+        <translation>空闲：机械臂未连接</translation>
+    </message>
+    <message>
+        <source>Connect it in the Connection tab</source>
+        <translation>请在“连接”选项卡中连接</translation>
+    </message>
+    <message>
+        <source>Idle: the arm is not enabled</source>
+        <translation>空闲：机械臂未使能</translation>
+    </message>
+    <message>
+        <source>Press Re-arm (Ctrl+R) to enable it</source>
+        <translation>按“重新使能”(Ctrl+R) 使能</translation>
+    </message>
+    <message>
+        <source>Idle</source>
+        <translation>空闲</translation>
+    </message>
+    <message>
+        <source>Press Start (F5) to sort the table, or Step (F8) for one fruit</source>
+        <translation>按“开始”(F5) 分拣整个台面，或按“单步”(F8) 分拣一个水果</translation>
+    </message>
+    <message>
+        <source>idle</source>
+        <translation>空闲</translation>
+    </message>
+    <message>
+        <source>detecting</source>
+        <translation>检测中</translation>
+    </message>
+    <message>
+        <source>picking</source>
+        <translation>抓取中</translation>
+    </message>
+    <message>
+        <source>placing</source>
+        <translation>放置中</translation>
+    </message>
+    <message>
+        <source>homing</source>
+        <translation>回位中</translation>
+    </message>
+    <message>
+        <source>paused</source>
+        <translation>已暂停</translation>
+    </message>
+    <message>
+        <source>faulted</source>
+        <translation>故障</translation>
+    </message>
+    <message>
+        <source>e-stopped</source>
+        <translation>已急停</translation>
+    </message>
+    <message>
+        <source>disconnected</source>
+        <translation>未连接</translation>
+    </message>
+    <message>
+        <source>connected</source>
+        <translation>已连接</translation>
+    </message>
+    <message>
+        <source>enabled</source>
+        <translation>已使能</translation>
+    </message>
+    <message>
+        <source>%1. %2</source>
+        <translation>%1。%2</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::StatisticsPanel</name>
+    <message>
+        <source>tests</source>
+        <translation>测试数</translation>
+    </message>
+    <message>
+        <source>positioned</source>
+        <translation>已定位</translation>
+    </message>
+    <message>
+        <source>grasped</source>
+        <translation>已抓取</translation>
+    </message>
+    <message>
+        <source>sorted</source>
+        <translation>已分拣</translation>
+    </message>
+    <message>
+        <source>classified</source>
+        <translation>已分类</translation>
+    </message>
+    <message>
+        <source>small</source>
+        <translation>小</translation>
+    </message>
+    <message>
+        <source>medium</source>
+        <translation>中</translation>
+    </message>
+    <message>
+        <source>large</source>
+        <translation>大</translation>
+    </message>
+    <message>
+        <source>all</source>
+        <translation>全部</translation>
+    </message>
+    <message>
+        <source>rate</source>
+        <translation>比率</translation>
+    </message>
+    <message>
+        <source>Reset statistics</source>
+        <translation>重置统计</translation>
+    </message>
+    <message>
+        <source>Cycle time: last %1 s, mean %2 s, p95 %3 s.  %4 fruit/min.  Attempts %5, skipped %6 (%8 outside every grade, %9 flagged), grasp height correction %7 mm.</source>
+        <translation>周期时间：最近 %1 s，平均 %2 s，p95 %3 s。  %4 个水果/min。  尝试次数 %5，跳过 %6（%8 个超出所有等级，%9 个已标记），抓取高度修正 %7 mm。</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::ui::TablePage</name>
+    <message>
+        <source>Table pose</source>
+        <translation>台面位姿</translation>
+    </message>
+    <message>
+        <source>Lay the board flat on the table where the fruit lie; the camera's height and tilt follow from one view. Optional: without it the cell keeps the camera's placement it has.</source>
+        <translation>将标定板平放在台面上水果所在的位置；由一个视图即可得出相机的高度和倾角。可选：若不做，单元保留现有的相机位置。</translation>
+    </message>
+    <message>
+        <source>First corner (ringed) on the table at</source>
+        <translation>第一个角点（带圈）在台面上的位置</translation>
+    </message>
+    <message>
+        <source>(table frame; x along the board's rows of corners)</source>
+        <translation>（台面坐标系；x 沿标定板角点的行方向）</translation>
+    </message>
+    <message>
+        <source>Find the board on the table</source>
+        <translation>在台面上查找标定板</translation>
+    </message>
+    <message>
+        <source>Lay the board flat on the table with its first corner (ringed) at the position below, then press Find. Or go Next: the table pose is optional.</source>
+        <translation>将标定板平放在台面上，使其第一个角点（带圈）位于下方位置，然后按“查找”。也可直接按“下一步”：台面位姿是可选的。</translation>
+    </message>
+    <message>
+        <source>Looking for the board (the simulation lays it on the table)...</source>
+        <translation>正在查找标定板（仿真将其放在台面上）…</translation>
+    </message>
+    <message>
+        <source>Looking for the board on the table...</source>
+        <translation>正在台面上查找标定板…</translation>
+    </message>
+    <message>
+        <source>Camera %1 mm above the table, tilted %2 deg; board RMS %3 px.</source>
+        <translation>相机位于台面上方 %1 mm，倾斜 %2 deg；标定板 RMS %3 px。</translation>
+    </message>
+    <message>
+        <source> On the table, a point is placed to %1 mm at worst, %2 mm RMS (1 sigma, from the intrinsics).</source>
+        <translation> 在台面上，点的定位误差最差 %1 mm，RMS %2 mm（1 sigma，由内参得出）。</translation>
+    </message>
+</context>
+</TS>
