@@ -273,7 +273,8 @@ void TestServoController::eStopStopsAMoveInFlightAndNeedsEnable() {
     QVERIFY(!r->ok);
     QVERIFY(r->stopped);
     QVERIFY(rig_->waitState(ServoState::EStopped, 500));
-    QVERIFY(rig_->ctl->lastMessage().contains(QLatin1String("Enable")));
+    QVERIFY2(rig_->ctl->lastMessage().contains(QLatin1String("refused until re-armed")),
+             qPrintable(rig_->ctl->lastMessage()));
     if (ssc32Wire()) // the hold after the <esc> has reached the simulator
         QVERIFY(pty_->waitLogged([](const std::string& c) {
             return isHold(c) && c.find("P2300") == std::string::npos;
