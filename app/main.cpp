@@ -492,7 +492,10 @@ int main(int argc, char** argv) {
     if (cli.isSet(cli.wizardShots) && !startWizardScreenshots(window, cli.value(cli.wizardShots)))
         return 1;
     if (cli.isSet(cli.quitAfter))
-        QTimer::singleShot(cli.count(cli.quitAfter, 0), &window, &QWidget::close);
+        QTimer::singleShot(cli.count(cli.quitAfter, 0), &window, [&window, &cli] {
+            window.stopTheArmAndClose(
+                QStringLiteral("--quit-after %1").arg(cli.count(cli.quitAfter, 0)));
+        });
     const int code = app.exec();
     if (useSettings)
         settings.setValue(QStringLiteral("window/geometry"), window.saveGeometry());

@@ -1304,10 +1304,6 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
         <translation>已取消退出：分拣继续</translation>
     </message>
     <message>
-        <source>quit while sorting: the arm is stopped first</source>
-        <translation>分拣中退出：先停止机械臂</translation>
-    </message>
-    <message>
         <source>window closed (%1)</source>
         <translation>窗口已关闭（%1）</translation>
     </message>
@@ -1318,6 +1314,14 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
     <message>
         <source>STOPPED  (Re-arm: Ctrl+R)</source>
         <translation>已停止  (重新使能：Ctrl+R)</translation>
+    </message>
+    <message>
+        <source>quit while sorting</source>
+        <translation>分拣中退出</translation>
+    </message>
+    <message>
+        <source>%1: the arm is stopped first</source>
+        <translation>%1：先停止机械臂</translation>
     </message>
 </context>
 <context>

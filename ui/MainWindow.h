@@ -95,6 +95,10 @@ class MainWindow : public QMainWindow {
     StateBanner* banner() const { return banner_; }
     ConnectionPanel* connectionPanel() const { return connection_; }
 
+    // Closes without asking: while the arm sorts it is stopped where it is first, and the window
+    // closes once the loop is at rest (`why` goes to the log). What --quit-after does.
+    void stopTheArmAndClose(const QString& why);
+
   public slots:
     void emergencyStop();
 

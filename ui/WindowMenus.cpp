@@ -182,24 +182,32 @@ void MainWindow::closeEvent(QCloseEvent* event) {
             log_->append(LogLevel::Info, tr("quit cancelled: the sort goes on"));
             return;
         }
-        log_->append(LogLevel::Warning, tr("quit while sorting: the arm is stopped first"));
-        quitting_ = true;
-        c_->emergencyStop();
-        // Closed once the loop says it is at rest (or after 3 s, whatever it says).
-        quitClock_.start();
-        auto* watch = new QTimer(this);
-        connect(watch, &QTimer::timeout, this, [this, watch] {
-            if (!atRest(loopState_) && quitClock_.elapsed() < 3000)
-                return;
-            watch->stop();
-            close();
-        });
-        watch->start(20);
+        stopTheArmAndClose(tr("quit while sorting"));
         return;
     }
     log_->append(LogLevel::Info,
                  tr("window closed (%1)").arg(QLatin1String(loopStateName(loopState_))));
     QMainWindow::closeEvent(event);
+}
+
+void MainWindow::stopTheArmAndClose(const QString& why) {
+    if (!sorting(loopState_) || quitting_) {
+        close();
+        return;
+    }
+    log_->append(LogLevel::Warning, tr("%1: the arm is stopped first").arg(why));
+    quitting_ = true;
+    c_->emergencyStop();
+    // Closed once the loop says it is at rest (or after 3 s, whatever it says).
+    quitClock_.start();
+    auto* watch = new QTimer(this);
+    connect(watch, &QTimer::timeout, this, [this, watch] {
+        if (!atRest(loopState_) && quitClock_.elapsed() < 3000)
+            return;
+        watch->stop();
+        close();
+    });
+    watch->start(20);
 }
 
 void MainWindow::watchFrames() {

@@ -65,6 +65,7 @@ class TestAppStart : public QObject {
     void startsOnDefaultsWhenRememberedFilesAreBroken();
     void refusesBrokenFilesGivenOnTheCommandLine_data();
     void refusesBrokenFilesGivenOnTheCommandLine();
+    void aQuitWhileSortingStopsTheArmAndExitsZero();
 };
 
 void TestAppStart::startsOnDefaultsWhenRememberedFilesAreBroken() {
@@ -147,6 +148,21 @@ void TestAppStart::refusesBrokenFilesGivenOnTheCommandLine() {
     QVERIFY2(!s.crashed, s.err.constData()); // an uncaught exception aborts: exit code 134
     QCOMPARE(s.exitCode, 1);
     QVERIFY2(s.err.contains(path.toUtf8()), s.err.constData());
+}
+
+void TestAppStart::aQuitWhileSortingStopsTheArmAndExitsZero() {
+    // The real program, sorting its simulation (it starts by itself), told to quit: the arm is
+    // stopped where it is, the window closes once the loop is at rest, the exit code is 0.
+    QTemporaryDir home;
+    QVERIFY(home.isValid());
+    const Start s = startSorter(home, {"--no-settings", "--no-records", "--quit-after", "2500"});
+    QVERIFY2(!s.crashed, s.err.constData());
+    QVERIFY2(s.exitCode == 0, s.err.constData());
+    const QString log = QString::fromUtf8(s.log);
+    QVERIFY2(log.contains(QLatin1String("target:")), qPrintable(log)); // it was sorting
+    QVERIFY2(log.contains(QLatin1String("--quit-after 2500: the arm is stopped first")),
+             qPrintable(log));
+    QVERIFY2(log.contains(QLatin1String("window closed (e-stopped)")), qPrintable(log));
 }
 
 QTEST_GUILESS_MAIN(TestAppStart)
