@@ -1248,10 +1248,6 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
         <translation>标定 (*.yaml *.yml);;所有文件 (*)</translation>
     </message>
     <message>
-        <source>Records of the lot...</source>
-        <translation>批次记录…</translation>
-    </message>
-    <message>
         <source>&amp;Quit</source>
         <translation>退出(&amp;Q)</translation>
     </message>
@@ -1322,6 +1318,18 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
     <message>
         <source>%1: the arm is stopped first</source>
         <translation>%1：先停止机械臂</translation>
+    </message>
+    <message>
+        <source>Save the cell file as...</source>
+        <translation>单元文件另存为…</translation>
+    </message>
+    <message>
+        <source>Export the lot as CSV...</source>
+        <translation>将批次导出为 CSV…</translation>
+    </message>
+    <message>
+        <source>Save the lot's report...</source>
+        <translation>保存批次报告…</translation>
     </message>
 </context>
 <context>

@@ -42,6 +42,8 @@ class CellPanel : public QWidget {
     void cellApplied(const CellFile& cell);
     void cellRefused(const QString& why);
     QString status() const;
+    // Save as...: asks where, then writes the edited cell there.
+    void saveAs();
 
   signals:
     void cellSaved(const QString& path);
@@ -52,7 +54,6 @@ class CellPanel : public QWidget {
     QGroupBox* binBox();
     QGroupBox* armBox();
     QHBoxLayout* buttonRow();
-    void saveAs();
     Result<CellFile> checked() const;
 
     ArmModel arm_;

@@ -157,7 +157,7 @@ class MainWindow : public QMainWindow {
     QString loopReason_, servoReason_; // the last message of each
     StateBanner* banner_ = nullptr;
     QAction *startAct_ = nullptr, *pauseAct_ = nullptr, *stopAct_ = nullptr, *stepAct_ = nullptr,
-            *rearmAct_ = nullptr, *exportAct_ = nullptr, *quitAct_ = nullptr;
+            *rearmAct_ = nullptr, *exportAct_ = nullptr, *reportAct_ = nullptr, *quitAct_ = nullptr;
     QElapsedTimer lastFrame_, quitClock_;
     bool quitting_ = false;
     QPointer<CalibrationWizard> wizard_;

@@ -233,6 +233,10 @@ qint64 RecordsPanel::chosenLot() const {
     return view_.current.lot.id;
 }
 
+bool RecordsPanel::canExport() const {
+    return export_->isEnabled();
+}
+
 void RecordsPanel::askExport() {
     const qint64 lot = chosenLot();
     if (lot == 0)

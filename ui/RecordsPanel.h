@@ -33,6 +33,11 @@ class RecordsPanel : public QWidget {
     qint64 chosenLot() const;
     // Whether a picture of each fruit is kept, as the cell has it (no signal).
     void setThumbnails(bool keep);
+    // Export CSV... and Save report... (the buttons, and the File menu): asks where, then
+    // exportRequested / reportRequested. Whether there is a lot to export.
+    void askExport();
+    void askReport();
+    bool canExport() const;
 
   signals:
     void openLotRequested(const QString& name, const QString& grower, const QString& variety,
@@ -46,8 +51,6 @@ class RecordsPanel : public QWidget {
     QWidget* buildLotBox();
     void fillLots(const RecordsView& view);
     void fillNewest(const RecordsView& view);
-    void askExport();
-    void askReport();
 
     QLabel* state_ = nullptr;
     QLineEdit *name_ = nullptr, *grower_ = nullptr, *variety_ = nullptr, *note_ = nullptr;

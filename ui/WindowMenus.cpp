@@ -2,8 +2,10 @@
 // File, Cell, View and Help; Quit asks first while the arm moves, stops it, and is logged.
 #include "MainWindow.h"
 
+#include "CellPanel.h"
 #include "LiveView.h"
 #include "LogPanel.h"
+#include "RecordsPanel.h"
 #include "StateBanner.h"
 
 #include <Eigen/Core>
@@ -92,9 +94,18 @@ void MainWindow::buildMenus() {
         if (!path.isEmpty())
             loadCalibrationFile(path);
     });
-    exportAct_ = action(file, tr("Records of the lot..."), {},
-                        [this] { showPanel(QStringLiteral("records")); });
-    exportAct_->setEnabled(c_->keepsRecords());
+    file->addSeparator();
+    action(file, tr("Save the cell file as..."), {}, [this] { cellPanel_->saveAs(); });
+    exportAct_ =
+        action(file, tr("Export the lot as CSV..."), {}, [this] { records_->askExport(); });
+    reportAct_ =
+        action(file, tr("Save the lot's report..."), {}, [this] { records_->askReport(); });
+    // Only when there are records to export.
+    connect(file, &QMenu::aboutToShow, this, [this] {
+        const bool can = c_->keepsRecords() && records_->canExport();
+        exportAct_->setEnabled(can);
+        reportAct_->setEnabled(can);
+    });
     file->addSeparator();
     quitAct_ = action(file, tr("&Quit"), {QKeySequence(Qt::CTRL | Qt::Key_Q)}, [this] { close(); });
 

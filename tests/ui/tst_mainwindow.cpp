@@ -29,6 +29,7 @@
 #include <QScopeGuard>
 
 #include <QAbstractItemView>
+#include <QAction>
 #include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -36,6 +37,8 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
+#include <QMenuBar>
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QPointer>
@@ -1111,6 +1114,21 @@ void TestMainWindow::recordsTabKeepsTheLotItStartedAndSavesItsReport() {
     QFile f(csv);
     QVERIFY(f.open(QIODevice::ReadOnly));
     QCOMPARE(f.readAll().count("\r\n"), tests + 1); // the header and a row per test
+    // The same from the File menu, enabled now that there are records.
+    QMenu* file = rig.window->menuBar()->actions().value(0)->menu(); // File
+    QVERIFY(file);
+    emit file->aboutToShow();
+    QAction* exportAction = nullptr;
+    for (QAction* a : file->actions())
+        if (a->text() == QLatin1String("Export the lot as CSV..."))
+            exportAction = a;
+    QVERIFY(exportAction && exportAction->isEnabled());
+    const QString again = dir.filePath(QStringLiteral("from-the-menu.csv"));
+    answerFileDialog(again);
+    exportAction->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(saved->text(), QStringLiteral("Written: %1").arg(again),
+                              scaledMs(10000));
+    QVERIFY(QFileInfo(again).size() == QFileInfo(csv).size());
     if (!qEnvironmentVariableIsEmpty("SORTER_SCREENSHOTS")) {
         rig.window->showPanel(QStringLiteral("records"));
         QTest::qWait(200);
