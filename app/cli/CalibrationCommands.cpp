@@ -3,6 +3,7 @@
 
 #include "CliSupport.h"
 #include "Models.h"
+#include "Progress.h"
 #include "calibration/BoardDetector.h"
 #include "calibration/BoardRenderer.h"
 #include "calibration/Calibrator.h"
@@ -20,6 +21,7 @@
 #include <QRegularExpression>
 #include <QTextStream>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -67,16 +69,21 @@ struct BoardViews {
     cv::Size size;
 };
 
-QString findBoardViews(const QStringList& files, const BoardSpec& board, BoardViews& out) {
+QString findBoardViews(const QStringList& files, const BoardSpec& board, BoardViews& out,
+                       bool quiet) {
     // Read and searched on all cores; the results then taken in the files' order.
     struct Read {
         std::string error;
         cv::Size size;
     };
     std::vector<Read> reads(std::size_t(files.size()));
+    Progress progress(QStringLiteral("calibrate"), QStringLiteral("images read"), int(files.size()),
+                      quiet);
+    std::atomic<int> started{0};
     const std::vector<BoardDetection> found = detectBoards(
         int(files.size()),
-        [&files, &reads](int i) {
+        [&files, &reads, &progress, &started](int i) {
+            progress.update(started.fetch_add(1) + 1);
             Result<cv::Mat> image = readImage8Bit(files[i].toStdString());
             if (!image) {
                 reads[std::size_t(i)].error = image.error();
@@ -372,6 +379,7 @@ int runCalibrate(const QStringList& args) {
     cmd.addOption({QStringLiteral("uncertainty-map"),
                    QStringLiteral("Draw the projection uncertainty across the image here (PNG)."),
                    QStringLiteral("PNG")});
+    cmd.addQuiet();
     if (!cmd.parse(1, -1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     const auto boardSpec = boardFromOptions(cmd);
@@ -390,7 +398,8 @@ int runCalibrate(const QStringList& args) {
 
     const auto start = std::chrono::steady_clock::now();
     BoardViews found;
-    if (const QString err = findBoardViews(cmd.positional(), board, found); !err.isEmpty())
+    if (const QString err = findBoardViews(cmd.positional(), board, found, cmd.quiet());
+        !err.isEmpty())
         return cmd.failure(err, QJsonObject{{QStringLiteral("rejected"), found.rejected}});
     const std::vector<CalibrationView>& views = found.views;
     QJsonArray& rejected = found.rejected;

@@ -42,6 +42,7 @@ QString Progress::line(const QString& what, const QString& unit, int done, int t
 void Progress::update(int done) {
     if (!enabled_)
         return;
+    const std::lock_guard<std::mutex> lock(mutex_);
     const qint64 ms = clock_.elapsed();
     if (ms - lastMs_ < 250 && done < total_)
         return;

@@ -7,6 +7,8 @@
 #include <QElapsedTimer>
 #include <QString>
 
+#include <mutex>
+
 namespace sorter::cli {
 
 class Progress {
@@ -17,6 +19,7 @@ class Progress {
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
 
+    // From any thread (calls are serialised).
     void update(int done);
     bool shown() const { return enabled_; }
     // The line for `done` after `seconds` (for tests: the words, without the terminal's codes).
@@ -31,6 +34,7 @@ class Progress {
     bool enabled_ = false, drawn_ = false;
     QElapsedTimer clock_;
     qint64 lastMs_ = -1000;
+    std::mutex mutex_;
 };
 
 } // namespace sorter::cli

@@ -1216,6 +1216,14 @@ void TestCli::longCommandsShowProgressOnATerminalOnly() {
         onTerminal(cliPath + QStringLiteral(" run-sim --fruits 6 --seed 2 --json"));
     QCOMPARE(simCode, 0);
     QVERIFY2(sim.contains("run-sim: 6/6 fruit (100 %)"), sim.constData());
+    // calibrate counts its images as its worker pool reads them.
+    QString calibrate = cliPath + QStringLiteral(" calibrate --board 9x6 --square 25");
+    for (int i : {1, 2, 3, 4, 5, 6})
+        calibrate += QStringLiteral(" /usr/share/doc/opencv-doc/examples/data/left%1.jpg")
+                         .arg(i, 2, 10, QLatin1Char('0'));
+    const auto [calCode, cal] = onTerminal(calibrate);
+    QCOMPARE(calCode, 0);
+    QVERIFY2(cal.contains("calibrate: 6/6 images read (100 %)"), cal.constData());
     // In a pipe: stderr stays clean, the JSON is one object.
     const Run piped = cli({"run-sim", "--fruits", "6", "--seed", "2", "--json"});
     QCOMPARE(piped.exitCode, 0);
