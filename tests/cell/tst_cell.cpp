@@ -748,12 +748,21 @@ void TestCell::aLockedRecordsFilePausesTheSortAndLosesNothing() {
     QVERIFY(rig.waitLoop(LoopState::Idle, 60000));
     QTRY_VERIFY_WITH_TIMEOUT(rig.cell->records().ready && rig.cell->records().pending == 0,
                              scaledMs(5000));
+    const int n = int(rig.cycles->count());
+    // The last test's record reaches the keeper's thread after the loop says Idle: wait for it
+    // on file rather than on the view, which may not have heard of it yet.
     QSqlQuery q(other);
+    auto onFile = [&] {
+        return q.exec(QStringLiteral("SELECT COUNT(*) FROM records WHERE cell = 'test cell'")) &&
+                       q.next()
+                   ? q.value(0).toInt()
+                   : -1;
+    };
+    QTRY_COMPARE_WITH_TIMEOUT(onFile(), n, scaledMs(5000));
     QVERIFY(
         q.exec(QStringLiteral("SELECT COUNT(*), MIN(sequence), MAX(sequence), "
                               "COUNT(DISTINCT sequence) FROM records WHERE cell = 'test cell'")));
     QVERIFY(q.next());
-    const int n = int(rig.cycles->count());
     // Every fruit's test (a retried fruit is one test), as the statistics count them.
     QCOMPARE(rig.cell->statistics().total().tests, n);
     QVERIFY2(n > doneWhilePaused, qPrintable(QStringLiteral("%1 tests").arg(n)));
