@@ -356,8 +356,11 @@ void BoardController::move(quint64 id, const QList<ServoSegment>& segments) {
             if (estop_)
                 return stopped();
             const qint64 elapsed = total.elapsed();
-            if (!last && elapsed >= scheduleMs)
+            if (!last && elapsed >= scheduleMs) {
+                if (seg.mark) // its time is over; the next segment goes out right after
+                    emit segmentReached(id, k);
                 break; // the next segment takes over from wherever this one is
+            }
             if (elapsed >= nextPollMs) {
                 bool underWay = true;
                 const qint64 askedAt = total.elapsed(); // what the answer describes

@@ -121,6 +121,16 @@ QList<ServoSegment> segmentsOf(const MotionStep& step) {
     return out;
 }
 
+QList<ServoSegment> segmentsOf(const PickPlan& plan, const StepRun& run) {
+    QList<ServoSegment> out;
+    for (std::size_t k = run.first; k <= run.last; ++k) {
+        out.append(segmentsOf(plan.steps[k]));
+        if (k < run.last && !out.isEmpty())
+            out.back().mark = true;
+    }
+    return out;
+}
+
 Result<ServoSegment> segmentTo(const ServoMap& map, const ServoPulses& now,
                                const ServoAngles& target) {
     const Result<ServoPulses> p = anglesToPulses(map, target);

@@ -29,6 +29,9 @@ QString servoStateWord(ServoState state);
 struct ServoSegment {
     ServoPulses pulses{};
     int durationMs = 1;
+    // Tell the caller when this segment's time is over and the next one has taken over
+    // (segmentReached); the last segment of a move is told by moveFinished instead.
+    bool mark = false;
 };
 
 struct MoveResult {
@@ -72,6 +75,9 @@ class ServoController : public QObject {
   signals:
     void stateChanged(sorter::ServoState state, const QString& message);
     void moveFinished(const sorter::MoveResult& result);
+    // A marked segment of move `id` is over (`index` into its segments): the arm is there, and
+    // on its way on into the next segment without a stop.
+    void segmentReached(quint64 id, int index);
     void pulsesChanged(const sorter::ServoPulses& pulses);
 
   protected:
@@ -94,6 +100,9 @@ class ServoController : public QObject {
 
 // A planned step as controller segments (whole milliseconds, at least 1).
 QList<ServoSegment> segmentsOf(const MotionStep& step);
+// The steps of one move of a plan, back to back; the last segment of every step but the move's
+// last is marked, so that the caller hears as the arm passes each step's end.
+QList<ServoSegment> segmentsOf(const PickPlan& plan, const StepRun& run);
 // One synchronised move from the pulses generated now to `target`, timed by the slowest servo at
 // its speed limit (a full sweep of the base when the present pose is unknown). Refused, with the
 // servo and why, when the target is outside the map.

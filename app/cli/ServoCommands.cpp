@@ -66,6 +66,15 @@ class Session {
             [this](const MoveResult& r) {
                 QMutexLocker lock(&mutex_);
                 result_ = r;
+                resultAtMs_ = double(clock_.nsecsElapsed()) / 1e6;
+            },
+            Qt::DirectConnection);
+        QObject::connect(
+            ctl_, &ServoController::segmentReached, ctl_,
+            [this](quint64 id, int index) {
+                QMutexLocker lock(&mutex_);
+                if (id == lastId_)
+                    reached_.push_back({index, double(clock_.nsecsElapsed()) / 1e6});
             },
             Qt::DirectConnection);
         ctl_->moveToThread(&thread_);
@@ -97,12 +106,33 @@ class Session {
     ServoPulses pulses() const { return ctl_->lastPulses(); }
     const QString& version() const { return version_; }
 
+    // When each marked segment of the last move was passed, and when the move was done: ms from
+    // the move's request, on this program's clock.
+    struct Timeline {
+        std::vector<std::pair<int, double>> reached;
+        double doneMs = 0;
+    };
+    Timeline timeline() {
+        QMutexLocker lock(&mutex_);
+        Timeline t;
+        t.reached = reached_;
+        t.doneMs = resultAtMs_ - sentAtMs_;
+        for (auto& r : t.reached)
+            r.second -= sentAtMs_;
+        return t;
+    }
+
     MoveResult move(const QList<ServoSegment>& segments) {
+        quint64 id = 0;
         {
             QMutexLocker lock(&mutex_);
             result_.reset();
+            reached_.clear();
+            if (!clock_.isValid())
+                clock_.start();
+            sentAtMs_ = double(clock_.nsecsElapsed()) / 1e6;
+            id = ++lastId_;
         }
-        const quint64 id = ++lastId_;
         QMetaObject::invokeMethod(
             ctl_, [c = ctl_, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
         int planned = 0;
@@ -151,6 +181,9 @@ class Session {
     QMutex mutex_;
     std::optional<MoveResult> result_;
     quint64 lastId_ = 0;
+    QElapsedTimer clock_;
+    double sentAtMs_ = 0, resultAtMs_ = 0;
+    std::vector<std::pair<int, double>> reached_;
 };
 
 void addPortOptions(Command& cmd) {
@@ -319,23 +352,29 @@ std::optional<PickTarget> pickTargetFromOptions(Command& cmd) {
     return t;
 }
 
-QJsonObject stepJson(const MotionStep& step, const MoveResult& r) {
+// A step as run: its planned time, the time from the end of the step before to its own end, and
+// for the step that ends a move the pulses read back (a step the arm ran on from was not asked:
+// "joined", and no read-back).
+QJsonObject stepJson(const MotionStep& step, int plannedMs, double elapsedMs, bool joined,
+                     const MoveResult& r) {
     return QJsonObject{{QStringLiteral("name"), QString::fromStdString(step.name)},
                        {QStringLiteral("waypoints"), int(step.pulses.size())},
-                       {QStringLiteral("duration_ms"), r.plannedMs},
-                       {QStringLiteral("elapsed_ms"), std::round(r.elapsedMs * 10) / 10},
+                       {QStringLiteral("duration_ms"), plannedMs},
+                       {QStringLiteral("elapsed_ms"), std::round(elapsedMs * 10) / 10},
                        {QStringLiteral("pulses_us"), toJson(step.pulses.back())},
-                       {QStringLiteral("readback_us"), toJson(r.readback)},
+                       {QStringLiteral("readback_us"), joined ? QJsonValue() : toJson(r.readback)},
+                       {QStringLiteral("joined"), joined},
                        {QStringLiteral("ok"), r.ok}};
 }
 
-QString stepLine(const MotionStep& step, const MoveResult& r) {
-    return QStringLiteral("  %1 %2 ms (planned %3 ms, %4 waypoint%5)\n")
+QString stepLine(const MotionStep& step, int plannedMs, double elapsedMs, bool joined) {
+    return QStringLiteral("  %1 %2 ms (planned %3 ms, %4 waypoint%5)%6\n")
         .arg(QString::fromStdString(step.name), -16)
-        .arg(r.elapsedMs, 7, 'f', 1)
-        .arg(r.plannedMs)
+        .arg(elapsedMs, 7, 'f', 1)
+        .arg(plannedMs)
         .arg(step.pulses.size())
-        .arg(step.pulses.size() == 1 ? QString() : QStringLiteral("s"));
+        .arg(step.pulses.size() == 1 ? QString() : QStringLiteral("s"))
+        .arg(joined ? QStringLiteral(", runs on into the next") : QString());
 }
 
 } // namespace
@@ -343,8 +382,8 @@ QString stepLine(const MotionStep& step, const MoveResult& r) {
 int runPick(const QStringList& args) {
     Command cmd(QStringLiteral("pick"),
                 QStringLiteral("sorter-cli pick --port DEV [--board ssc32|lsc] --at X Y Z --grade "
-                               "small|medium|large [--baud RATE] [--arm FILE] [--cell FILE] "
-                               "[--json]"),
+                               "small|medium|large [--no-blend] [--baud RATE] [--arm FILE] "
+                               "[--cell FILE] [--json]"),
                 args);
     addPortOptions(cmd);
     addArmOptions(cmd);
@@ -353,6 +392,10 @@ int runPick(const QStringList& args) {
                    QStringLiteral("The fruit's centre in the base frame, mm, follows (X Y Z).")});
     cmd.addOption({QStringLiteral("grade"), QStringLiteral("small, medium or large: the bin."),
                    QStringLiteral("GRADE")});
+    cmd.addOption(
+        {QStringLiteral("no-blend"),
+         QStringLiteral("Every step a move of its own, the arm stopping between them, "
+                        "and the gripper opening at the drop point (as before blending).")});
     if (!cmd.parse(3, 3))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     const std::optional<PickTarget> target = pickTargetFromOptions(cmd);
@@ -371,7 +414,8 @@ int runPick(const QStringList& args) {
     if (!board)
         return kExitUsage;
     const ServoMap& map = board->map;
-    const PickPlaceConfig& config = cell.pick;
+    PickPlaceConfig config = cell.pick;
+    config.blend = !cmd.isSet(QStringLiteral("no-blend"));
 
     Session session(board->board, cmd.value(QStringLiteral("port")), board->baud, map, config);
     if (const QString e = session.start(); !e.isEmpty())
@@ -381,26 +425,63 @@ int runPick(const QStringList& args) {
         return cmd.failure(QStringLiteral("the arm's present pose is unusable (%1): bring it "
                                           "into its limits with sorter-cli move first")
                                .arg(QString::fromStdString(current.error())));
-    const Result<PickPlan> plan = planPickAndPlace(arm, map, config, fruit, bin, current.value());
-    if (!plan)
-        return cmd.failure(QString::fromStdString(plan.error()));
+    const Result<PickPlan> planResult =
+        planPickAndPlace(arm, map, config, fruit, bin, current.value());
+    if (!planResult)
+        return cmd.failure(QString::fromStdString(planResult.error()));
+    PickPlan cycle = planResult.value();
+    const PickPlan* plan = &cycle;
+    // Back out of the camera's view at the end, as its own move.
+    const Result<MotionStep> home = returnToWait(map, config, cycle.steps.back().waypoints.back());
+    if (!home)
+        return cmd.failure(QString::fromStdString(home.error()));
+    cycle.steps.push_back(home.value());
+    cycle.cycleTimeS += home->durationS;
 
-    QJsonArray steps;
+    QJsonArray steps, moves;
     QString text;
     double measured = 0;
-    for (const MotionStep& step : plan->steps) {
-        const MoveResult r = session.move(segmentsOf(step));
-        measured += r.elapsedMs;
-        steps.append(stepJson(step, r));
-        text += stepLine(step, r);
+    for (const StepRun& run : plan->moves()) {
+        const QList<ServoSegment> segments = segmentsOf(*plan, run);
+        const MoveResult r = session.move(segments);
+        const Session::Timeline when = session.timeline();
+        measured += when.doneMs;
+        // Each step ends at its last segment: passed (a mark) or the move's end.
+        double from = 0;
+        int last = -1;
+        QJsonArray names;
+        for (std::size_t k = run.first; k <= run.last; ++k) {
+            const MotionStep& step = plan->steps[k];
+            last += int(step.pulses.size());
+            int planned = 0;
+            for (int s = last - int(step.pulses.size()) + 1; s <= last; ++s)
+                planned += segments[s].durationMs;
+            const bool joined = k < run.last;
+            double end = when.doneMs;
+            if (joined)
+                for (const auto& [index, atMs] : when.reached)
+                    if (index == last)
+                        end = atMs;
+            steps.append(stepJson(step, planned, end - from, joined, r));
+            text += stepLine(step, planned, end - from, joined);
+            names.append(QString::fromStdString(step.name));
+            from = end;
+        }
+        moves.append(QJsonObject{{QStringLiteral("steps"), names},
+                                 {QStringLiteral("duration_ms"), r.plannedMs},
+                                 {QStringLiteral("elapsed_ms"), std::round(when.doneMs * 10) / 10},
+                                 {QStringLiteral("ok"), r.ok}});
         if (!r.ok)
             return cmd.failure(
-                QStringLiteral("%1: %2").arg(QString::fromStdString(step.name), r.error),
-                QJsonObject{{QStringLiteral("steps"), steps}});
+                QStringLiteral("%1: %2").arg(QString::fromStdString(plan->steps[run.first].name),
+                                             r.error),
+                QJsonObject{{QStringLiteral("steps"), steps}, {QStringLiteral("moves"), moves}});
     }
     const QJsonObject out{
         {QStringLiteral("cycle_time_ms"), std::round(measured * 10) / 10},
         {QStringLiteral("planned_cycle_time_ms"), std::round(plan->cycleTimeS * 10000) / 10},
+        {QStringLiteral("blended"), config.blend},
+        {QStringLiteral("moves"), moves},
         {QStringLiteral("grasp_pitch_deg"), std::round(radToDeg(plan->pitchRad) * 1e6) / 1e6},
         {QStringLiteral("grade"), grades[bin]},
         {QStringLiteral("steps"), steps},

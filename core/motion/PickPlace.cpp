@@ -3,6 +3,7 @@
 
 #include "core/Angles.h"
 #include "core/InverseKinematics.h"
+#include "core/Kinematics.h"
 #include "core/Text.h"
 
 #include <algorithm>
@@ -72,8 +73,11 @@ const char* stepName(StepKind kind) {
 namespace {
 
 // A step from the last pose: its waypoints as angles and pulses, its time at the speed limits.
+// A step with a minimum time (the gripper closing) is slowed to take it: every segment evenly,
+// or only the last (`stretchLast`: the gripper finishing at a standstill).
 Result<MotionStep> makeStep(const ServoMap& map, StepKind kind, const ServoAngles& from,
-                            const std::vector<ServoAngles>& waypoints, double minDurationS) {
+                            const std::vector<ServoAngles>& waypoints, double minDurationS,
+                            bool stretchLast = false) {
     MotionStep s;
     s.kind = kind;
     s.name = stepName(kind);
@@ -89,19 +93,57 @@ Result<MotionStep> makeStep(const ServoMap& map, StepKind kind, const ServoAngle
         s.durationS += s.segmentS.back();
         prev = w;
     }
-    // A step with a minimum time (the gripper closing) is slowed down evenly to take it.
     if (s.durationS < minDurationS && !s.segmentS.empty()) {
-        if (s.durationS > 0)
+        if (stretchLast || !(s.durationS > 0))
+            s.segmentS.back() += minDurationS - s.durationS;
+        else
             for (double& t : s.segmentS)
                 t *= minDurationS / s.durationS;
-        else
-            s.segmentS.back() = minDurationS;
         s.durationS = minDurationS;
     }
     return Result<MotionStep>::success(s);
 }
 
+ServoAngles lerp(const ServoAngles& a, const ServoAngles& b, double f) {
+    return ServoAngles{a.jointsRad + f * (b.jointsRad - a.jointsRad),
+                       a.gripperDeg + f * (b.gripperDeg - a.gripperDeg)};
+}
+
 } // namespace
+
+std::vector<StepRun> PickPlan::moves() const {
+    std::vector<StepRun> out;
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+        if (out.empty() || !steps[out.back().last].joinsNext)
+            out.push_back({k, k});
+        else
+            out.back().last = k;
+    }
+    return out;
+}
+
+double cycleLowerBoundS(const ServoMap& map, const PickPlan& plan, const ServoAngles& from,
+                        const PickPlaceConfig& c) {
+    const ServoAngles aboveOpen{plan.above.jointsRad, c.gripperOpenDeg};
+    const ServoAngles graspOpen{plan.grasp.jointsRad, c.gripperOpenDeg};
+    const ServoAngles graspClosed{plan.grasp.jointsRad, c.gripperClosedDeg};
+    const ServoAngles aboveClosed{plan.above.jointsRad, c.gripperClosedDeg};
+    const ServoAngles binClosed{plan.overBin.jointsRad, c.gripperClosedDeg};
+    const ServoAngles binOpen{plan.overBin.jointsRad, c.gripperOpenDeg};
+    const ServoAngles start{from.jointsRad, c.gripperOpenDeg}; // it released there
+    return synchronizedDurationS(map, start, aboveOpen) +
+           synchronizedDurationS(map, aboveOpen, graspOpen) +
+           synchronizedDurationS(map, graspOpen, graspClosed) +
+           synchronizedDurationS(map, graspClosed, aboveClosed) +
+           synchronizedDurationS(map, aboveClosed, binClosed) +
+           synchronizedDurationS(map, binClosed, binOpen);
+}
+
+Result<MotionStep> returnToWait(const ServoMap& map, const PickPlaceConfig& c,
+                                const ServoAngles& from) {
+    return makeStep(map, StepKind::ReturnToWait, from, {ServoAngles{c.waitPose, c.gripperOpenDeg}},
+                    0);
+}
 
 Result<ServoPulses> waitingPulses(const ServoMap& map, const PickPlaceConfig& pick) {
     ServoAngles wait;
@@ -124,6 +166,7 @@ Result<PickPlan> planPickAndPlace(const ArmModel& armModel, const ServoMap& map,
     // has moved its pulse limits inward makes the plan choose another pitch, not fail.
     const ArmModel arm = withinServoLimits(armModel, map);
     PickPlan plan;
+    plan.start = current;
 
     // The grasp pitch: the steepest in the arm's range (from -90 deg, straight down) at which the
     // whole descent, from `approachAboveMm` back along the tool axis down to the fruit, is
@@ -158,8 +201,9 @@ Result<PickPlan> planPickAndPlace(const ArmModel& armModel, const ServoMap& map,
 
     auto angles = [](const JointVector& q, double gripper) { return ServoAngles{q, gripper}; };
     ServoAngles pose = current;
-    auto add = [&](StepKind kind, const std::vector<ServoAngles>& wps, double minS) -> std::string {
-        Result<MotionStep> s = makeStep(map, kind, pose, wps, minS);
+    auto add = [&](StepKind kind, const std::vector<ServoAngles>& wps, double minS,
+                   bool stretchLast = false) -> std::string {
+        Result<MotionStep> s = makeStep(map, kind, pose, wps, minS, stretchLast);
         if (!s)
             return s.error();
         pose = s->waypoints.back();
@@ -179,7 +223,9 @@ Result<PickPlan> planPickAndPlace(const ArmModel& armModel, const ServoMap& map,
 
     std::string err;
     std::vector<ServoAngles> wps;
-    if (!(err = add(StepKind::Approach, {angles(descent.front(), c.gripperOpenDeg)}, 0)).empty())
+    plan.above = angles(descent.front(), c.gripperOpenDeg);
+    plan.grasp = angles(descent.back(), c.gripperOpenDeg);
+    if (!(err = add(StepKind::Approach, {plan.above}, 0)).empty())
         return Result<PickPlan>::failure(err);
     for (std::size_t k = 1; k < descent.size(); ++k)
         wps.push_back(angles(descent[k], c.gripperOpenDeg));
@@ -201,14 +247,55 @@ Result<PickPlan> planPickAndPlace(const ArmModel& armModel, const ServoMap& map,
     if (!b.ok())
         return Result<PickPlan>::failure(said(
             kWords, QT_TRANSLATE_NOOP("PickPlace", "move to the bin: %1"), {describe(arm, b)}));
-    if (!(err = add(StepKind::MoveToBin, {angles(b.chosenSolution()->q, c.gripperClosedDeg)}, 0))
-             .empty())
+    const ServoAngles lifted = pose;
+    plan.overBin = angles(b.chosenSolution()->q, c.gripperClosedDeg);
+    // The move to the bin is one straight line in joint space (every servo at a steady pace);
+    // with blending the gripper starts opening on its last part, once the tool is over the bin.
+    const double binS = synchronizedDurationS(map, lifted, plan.overBin);
+    double openFrom = 1; // the fraction of the way where the gripper starts opening
+    if (c.blend && binS > 0) {
+        openFrom = std::clamp(1 - c.releaseLeadS / binS, 0.0, 1.0);
+        const Eigen::Vector2d dropXy = drop.positionMm.head<2>();
+        const int kSamples = 200;
+        for (int k = int(std::ceil(openFrom * kSamples)); k <= kSamples; ++k) {
+            const double f = double(k) / kSamples;
+            const Eigen::Vector3d tool =
+                forwardKinematics(arm, lerp(lifted, plan.overBin, f).jointsRad).translation();
+            if ((tool.head<2>() - dropXy).norm() <= c.releaseWithinMm) {
+                openFrom = std::max(openFrom, f);
+                break;
+            }
+            if (k == kSamples)
+                openFrom = 1;
+        }
+    }
+    wps.clear();
+    const int pieces =
+        std::max(1, int(std::ceil(openFrom * binS / std::max(c.binPieceS, 1e-3) - 1e-9)));
+    for (int k = 1; k <= pieces; ++k)
+        wps.push_back(lerp(lifted, plan.overBin, openFrom * k / pieces));
+    if (!(err = add(StepKind::MoveToBin, wps, 0)).empty())
         return Result<PickPlan>::failure(err);
-    if (!(err = add(StepKind::Release, {angles(pose.jointsRad, c.gripperOpenDeg)}, c.gripperTimeS))
-             .empty())
+    wps.clear();
+    if (openFrom < 1) {
+        // The rest of the way with the gripper opening at its own pace, then the rest of the
+        // opening at the drop point.
+        const double restS = (1 - openFrom) * binS;
+        const double gripperSpeed = map.servos[kGripperServo].maxSpeedDegPerS;
+        const double toward = c.gripperOpenDeg < c.gripperClosedDeg ? -1 : 1;
+        double mid = c.gripperClosedDeg + toward * gripperSpeed * restS;
+        if ((mid - c.gripperOpenDeg) * toward > 0)
+            mid = c.gripperOpenDeg;
+        wps.push_back(angles(plan.overBin.jointsRad, mid));
+    }
+    wps.push_back(angles(plan.overBin.jointsRad, c.gripperOpenDeg));
+    if (!(err = add(StepKind::Release, wps, c.gripperTimeS, true)).empty())
         return Result<PickPlan>::failure(err);
-    if (!(err = add(StepKind::ReturnToWait, {angles(c.waitPose, c.gripperOpenDeg)}, 0)).empty())
-        return Result<PickPlan>::failure(err);
+    if (c.blend) {
+        plan.steps[std::size_t(StepKind::Approach)].joinsNext = true;
+        for (StepKind k : {StepKind::CloseGripper, StepKind::Lift, StepKind::MoveToBin})
+            plan.steps[std::size_t(k)].joinsNext = true;
+    }
     return Result<PickPlan>::success(plan);
 }
 

@@ -18,6 +18,11 @@ ServoAngles SimulatedServoController::actualAngles() const {
     return servos_.actualAngles();
 }
 
+ServoAngles SimulatedServoController::actualAnglesFor(const ServoPulses& pulses) const {
+    QMutexLocker lock(&simMutex_);
+    return servos_.actualAnglesFor(pulses);
+}
+
 void SimulatedServoController::setArmLaw(const ServoMap& arm) {
     QMutexLocker lock(&simMutex_);
     servos_.setArmLaw(arm);
@@ -196,8 +201,11 @@ void SimulatedServoController::tick() {
     if (!current_)
         return;
     if (next_ < segments_.size()) {
-        if (simTimeS_ >= segmentEndS_)
+        if (simTimeS_ >= segmentEndS_) {
+            if (segments_[next_ - 1].mark)
+                emit segmentReached(current_->id, next_ - 1);
             startSegment();
+        }
         return;
     }
     if (!moving)

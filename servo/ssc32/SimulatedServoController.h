@@ -25,6 +25,7 @@ class SimulatedServoController : public ServoController {
 
     // Thread-safe views of the simulated arm.
     ServoAngles actualAngles() const;
+    ServoAngles actualAnglesFor(const ServoPulses& pulses) const; // see SimulatedServos
     ServoAngles commandedAngles() const;
     ServoPulses generatedPulses() const;
     double servoErrorDeg(int servo) const;

@@ -12,6 +12,9 @@
 
 namespace sorter {
 
+ServoAngles anglesWithErrors(const ServoMap& map, const ServoPulses& pulses,
+                             const std::array<double, kServoCount>& errorDeg);
+
 class SimulatedServos {
   public:
     SimulatedServos(const ServoMap& map, std::uint64_t seed, double maxErrorDeg = 3.0,
@@ -27,6 +30,10 @@ class SimulatedServos {
     // unless setArmLaw() gave another) plus that servo's error. Angles of pulses outside the
     // map's limits are still reported (the arm is wherever it is).
     ServoAngles actualAngles() const;
+    // Where the servos would really be while generating `pulses` (the same law and errors).
+    ServoAngles actualAnglesFor(const ServoPulses& pulses) const {
+        return anglesWithErrors(arm_ ? *arm_ : map_, pulses, errorDeg_);
+    }
     void setArmLaw(const ServoMap& arm) { arm_ = arm; }
     // The angle the pulses command, without the error.
     ServoAngles commandedAngles() const;

@@ -239,6 +239,30 @@ void TestServoSim::cliPickRunsTheWholeCycle() {
     const ServoPulses closed = pulsesOf(steps[2].toObject()[QLatin1String("pulses_us")]);
     const ServoPulses released = pulsesOf(steps[5].toObject()[QLatin1String("pulses_us")]);
     QVERIFY(closed[kGripperServo] > released[kGripperServo]);
+    // Blended: three moves on the board (approach and descend; close to release; back to the
+    // waiting pose). A step the arm runs on from has no read-back: the board was not asked.
+    QVERIFY(r.json[QLatin1String("blended")].toBool());
+    const QJsonArray moves = r.json[QLatin1String("moves")].toArray();
+    QCOMPARE(moves.size(), 3);
+    QCOMPARE(moves[0].toObject()[QLatin1String("steps")].toArray().size(), 2);
+    QCOMPARE(moves[1].toObject()[QLatin1String("steps")].toArray().size(), 4);
+    for (int k = 0; k < steps.size(); ++k) {
+        const QJsonObject st = steps[k].toObject();
+        const bool joined = k == 0 || (k >= 2 && k <= 4);
+        QCOMPARE(st[QLatin1String("joined")].toBool(), joined);
+        QCOMPARE(st[QLatin1String("readback_us")].isNull(), joined);
+    }
+    // Without blending: a move a step, each read back, and the gripper opening at the bin only:
+    // the same cycle takes longer on the plan (by the opening it overlapped, at most 80 ms).
+    const Run plain = cli({"pick", "--port", sim.device, "--at", "160", "40", "20", "--grade",
+                           "large", "--no-blend", "--json"});
+    QVERIFY2(plain.exitCode == 0, plain.err.constData());
+    QVERIFY(!plain.json[QLatin1String("blended")].toBool());
+    QCOMPARE(plain.json[QLatin1String("moves")].toArray().size(), names.size());
+    const double longer = plain.json[QLatin1String("planned_cycle_time_ms")].toDouble() -
+                          r.json[QLatin1String("planned_cycle_time_ms")].toDouble();
+    QVERIFY2(longer > 0 && longer <= PickPlaceConfig().releaseLeadS * 1000 + 1,
+             qPrintable(QString::number(longer)));
 }
 
 void TestServoSim::cliReportsBadTargetsAndPorts() {

@@ -20,6 +20,9 @@ class TestMotion : public QObject {
     void pickAndPlaceCycleStaysWithinLimits();
     void unreachableFruitIsRefusedWithTheStep();
     void plansKeepToServoLimitsACalibratedZeroNarrowed();
+    void blendedPlanRunsOnWhereItNeedNotStop();
+    void theGripperOpensOverTheBinOnTheWayIn();
+    void theLowerBoundIsTheUnavoidableLegsAtTheSpeedLimits();
 };
 
 void TestMotion::pulsesRoundTripExactly() {
@@ -128,7 +131,7 @@ void TestMotion::pickAndPlaceCycleStaysWithinLimits() {
                     QVERIFY(p[i] >= map.servos[i].minPulseUs && p[i] <= map.servos[i].maxPulseUs);
         }
         QCOMPARE(names, QStringList({"approach", "descend", "close gripper", "lift",
-                                     "move to the bin", "release", "return to wait"}));
+                                     "move to the bin", "release"}));
         QVERIFY(std::abs(plan->cycleTimeS - sum) < 1e-12);
         // The grasp (end of the descent) is the fruit's centre; the release happens over the bin.
         const Eigen::Vector3d grasp =
@@ -187,6 +190,157 @@ void TestMotion::plansKeepToServoLimitsACalibratedZeroNarrowed() {
                 forwardKinematics(arm, plan->steps[5].waypoints.back().jointsRad).translation();
             QVERIFY((drop - config.binsMm[std::size_t(bin)]).norm() < 1e-6);
         }
+}
+
+namespace {
+
+// Fruit over the working area in front of the arm, each with a bin.
+std::vector<std::pair<Eigen::Vector3d, int>> someFruit() {
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<double> reach(110, 220), bearing(-60, 60), height(20, 34);
+    std::vector<std::pair<Eigen::Vector3d, int>> out;
+    for (int k = 0; k < 40; ++k) {
+        const double r = reach(rng), b = degToRad(bearing(rng));
+        out.push_back({Eigen::Vector3d(r * std::cos(b), r * std::sin(b), height(rng)), k % 3});
+    }
+    return out;
+}
+
+// Every servo within its speed limit in every segment of the plan, from `start`.
+bool withinSpeedLimits(const ServoMap& map, const PickPlan& plan, QString& why) {
+    ServoAngles prev = plan.start;
+    for (const MotionStep& s : plan.steps)
+        for (std::size_t k = 0; k < s.waypoints.size(); ++k) {
+            const ServoAngles& w = s.waypoints[k];
+            for (int i = 0; i < kServoCount; ++i) {
+                const double travel = i < kArmJoints
+                                          ? std::abs(radToDeg(w.jointsRad[i] - prev.jointsRad[i]))
+                                          : std::abs(w.gripperDeg - prev.gripperDeg);
+                if (travel > map.servos[std::size_t(i)].maxSpeedDegPerS * s.segmentS[k] + 1e-9) {
+                    why = QStringLiteral("%1, segment %2: servo %3 turns %4 deg in %5 s")
+                              .arg(QString::fromStdString(s.name))
+                              .arg(k)
+                              .arg(i)
+                              .arg(travel)
+                              .arg(s.segmentS[k]);
+                    return false;
+                }
+            }
+            prev = w;
+        }
+    return true;
+}
+
+} // namespace
+
+void TestMotion::blendedPlanRunsOnWhereItNeedNotStop() {
+    // Two moves: the approach runs on into the descent; after the stop at the grasp, the gripper
+    // closes, the arm lifts, goes to the bin and releases in one more. Without blending, one
+    // move a step. Every segment within the servos' speed limits either way.
+    const ArmModel arm = ArmModel::paper();
+    const ServoMap map = ServoMap::defaults(arm);
+    PickPlaceConfig config;
+    const ServoAngles start{config.waitPose, config.gripperOpenDeg};
+    for (const auto& [fruit, bin] : someFruit()) {
+        config.blend = true;
+        const auto blended = planPickAndPlace(arm, map, config, fruit, bin, start);
+        if (!blended)
+            continue; // out of reach at this pitch: the planner's refusal is tested above
+        const std::vector<StepRun> moves = blended->moves();
+        QCOMPARE(moves.size(), std::size_t(2));
+        QCOMPARE(moves[0].first, std::size_t(0));
+        QCOMPARE(moves[0].last, std::size_t(StepKind::Descend));
+        QCOMPARE(moves[1].first, std::size_t(StepKind::CloseGripper));
+        QCOMPARE(moves[1].last, std::size_t(StepKind::Release));
+        QString why;
+        QVERIFY2(withinSpeedLimits(map, blended.value(), why), qPrintable(why));
+        // The move to the bin in pieces no longer than asked (a frame may be taken between two).
+        for (double t : blended->steps[std::size_t(StepKind::MoveToBin)].segmentS)
+            QVERIFY(t <= config.binPieceS + 1e-9);
+        config.blend = false;
+        const auto plain = planPickAndPlace(arm, map, config, fruit, bin, start);
+        QVERIFY(plain);
+        QCOMPARE(plain->moves().size(), plain->steps.size());
+        QVERIFY2(withinSpeedLimits(map, plain.value(), why), qPrintable(why));
+        // The same poses; blending saves the gripper's opening on the way in, no more.
+        QVERIFY((plain->overBin.jointsRad - blended->overBin.jointsRad).norm() < 1e-12);
+        const double saved = plain->cycleTimeS - blended->cycleTimeS;
+        QVERIFY2(saved > 0 && saved <= config.releaseLeadS + 1e-9,
+                 qPrintable(QString::number(saved)));
+    }
+}
+
+void TestMotion::theGripperOpensOverTheBinOnTheWayIn() {
+    const ArmModel arm = ArmModel::paper();
+    const ServoMap map = ServoMap::defaults(arm);
+    const PickPlaceConfig config;
+    const ServoAngles start{config.waitPose, config.gripperOpenDeg};
+    int checked = 0;
+    for (const auto& [fruit, bin] : someFruit()) {
+        const auto plan = planPickAndPlace(arm, map, config, fruit, bin, start);
+        if (!plan)
+            continue;
+        const MotionStep& toBin = plan->steps[std::size_t(StepKind::MoveToBin)];
+        const MotionStep& release = plan->steps[std::size_t(StepKind::Release)];
+        // Closed all the way to where it starts opening: over the bin, within the distance asked.
+        for (const ServoAngles& w : toBin.waypoints)
+            QCOMPARE(w.gripperDeg, config.gripperClosedDeg);
+        const Eigen::Vector3d opensAt =
+            forwardKinematics(arm, toBin.waypoints.back().jointsRad).translation();
+        const Eigen::Vector3d drop = config.binsMm[std::size_t(bin)];
+        QVERIFY((opensAt.head<2>() - drop.head<2>()).norm() <= config.releaseWithinMm + 1e-6);
+        // It opens on the last part of the way in (at most the lead before arriving), then at
+        // the drop point until open; the opening takes at least the gripper's time.
+        QVERIFY(release.waypoints.size() >= 1 && release.waypoints.size() <= 2);
+        if (release.waypoints.size() == 2) {
+            QVERIFY(release.segmentS[0] <= config.releaseLeadS + 1e-9);
+            QVERIFY(release.waypoints[0].gripperDeg < config.gripperClosedDeg);
+        }
+        QVERIFY((release.waypoints.back().jointsRad - plan->overBin.jointsRad).norm() < 1e-12);
+        QCOMPARE(release.waypoints.back().gripperDeg, config.gripperOpenDeg);
+        QVERIFY(release.durationS >= config.gripperTimeS - 1e-12);
+        ++checked;
+    }
+    QVERIFY(checked >= 20);
+}
+
+void TestMotion::theLowerBoundIsTheUnavoidableLegsAtTheSpeedLimits() {
+    const ArmModel arm = ArmModel::paper();
+    const ServoMap map = ServoMap::defaults(arm);
+    PickPlaceConfig config;
+    const ServoAngles start{config.waitPose, config.gripperOpenDeg};
+    const double gripperS = std::abs(config.gripperClosedDeg - config.gripperOpenDeg) /
+                            map.servos[kGripperServo].maxSpeedDegPerS;
+    int checked = 0;
+    for (const auto& [fruit, bin] : someFruit()) {
+        config.blend = false;
+        const auto plan = planPickAndPlace(arm, map, config, fruit, bin, start);
+        if (!plan)
+            continue;
+        const double bound = cycleLowerBoundS(map, plan.value(), start, config);
+        // By hand: the slowest joint of each leg.
+        auto leg = [&](const JointVector& a, const JointVector& b) {
+            double t = 0;
+            for (int i = 0; i < kArmJoints; ++i)
+                t = std::max(t, std::abs(radToDeg(b[i] - a[i])) /
+                                    map.servos[std::size_t(i)].maxSpeedDegPerS);
+            return t;
+        };
+        const double byHand = leg(start.jointsRad, plan->above.jointsRad) +
+                              2 * leg(plan->above.jointsRad, plan->grasp.jointsRad) +
+                              leg(plan->above.jointsRad, plan->overBin.jointsRad) + 2 * gripperS;
+        QVERIFY2(std::abs(bound - byHand) < 1e-12, qPrintable(QString::number(bound - byHand)));
+        // No plan beats it: a sampled line costs at least its chord, and the gripper at least
+        // its travel. A blended one beats it by no more than the opening it overlaps.
+        QVERIFY2(plan->cycleTimeS >= bound - 1e-9,
+                 qPrintable(QStringLiteral("%1 < %2").arg(plan->cycleTimeS).arg(bound)));
+        config.blend = true;
+        const auto blended = planPickAndPlace(arm, map, config, fruit, bin, start);
+        QVERIFY(blended);
+        QVERIFY(blended->cycleTimeS >= bound - config.releaseLeadS - 1e-9);
+        ++checked;
+    }
+    QVERIFY(checked >= 20);
 }
 
 QTEST_GUILESS_MAIN(TestMotion)

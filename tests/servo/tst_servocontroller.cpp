@@ -52,6 +52,8 @@ class TestServoController : public QObject {
     void init();
     void cleanup();
     void moveArrivesWithTheRightBytesAndTiming_data();
+    void blendedPickRunsItsSegmentsBackToBackOnTime_data();
+    void blendedPickRunsItsSegmentsBackToBackOnTime();
     void moveArrivesWithTheRightBytesAndTiming();
     void eStopStopsAMoveInFlightAndNeedsEnable_data();
     void eStopStopsAMoveInFlightAndNeedsEnable();
@@ -252,6 +254,97 @@ void TestServoController::moveArrivesWithTheRightBytesAndTiming() {
     QVERIFY(r2 && r2->ok);
     QCOMPARE(r2->commanded, second);
     QVERIFY(r2->elapsedMs >= 115);
+}
+
+void TestServoController::blendedPickRunsItsSegmentsBackToBackOnTime_data() {
+    QTest::addColumn<QString>("kind");
+    QTest::newRow("ssc32 over a pty") << QStringLiteral("ssc32");
+    QTest::newRow("lsc over a pty") << QStringLiteral("lsc");
+    QTest::newRow("in-process simulation") << QStringLiteral("simulated");
+}
+
+void TestServoController::blendedPickRunsItsSegmentsBackToBackOnTime() {
+    // A pick as the loop sends it: two moves, each of several steps run back to back (the
+    // gripper opening on the way into the bin). Every segment starts on the plan's clock, each
+    // step's end is told as the arm passes it, and the move ends on time.
+    QFETCH(QString, kind);
+    QVERIFY(makeRig(kind));
+    const ArmModel arm = ArmModel::paper();
+    const ServoMap map = kind.startsWith(QLatin1String("lsc")) ? lscMap() : ServoMap::defaults(arm);
+    const PickPlaceConfig pick;
+    ServoAngles start{pick.waitPose, pick.gripperOpenDeg};
+    const auto plan = planPickAndPlace(arm, map, pick, Eigen::Vector3d(160, 40, 28), 2, start);
+    QVERIFY2(plan, plan ? "" : plan.error().c_str());
+    quint64 id = 100;
+    std::vector<double> lateMs; // a segment's command after its place on the plan's clock
+    for (const StepRun& run : plan->moves()) {
+        const QList<ServoSegment> segments = segmentsOf(plan.value(), run);
+        QVERIFY(segments.size() >= 2);
+        std::vector<int> marked;
+        std::vector<double> dueMs{0}; // when each segment starts, from the first
+        for (int k = 0; k < segments.size(); ++k) {
+            if (segments[k].mark)
+                marked.push_back(k);
+            dueMs.push_back(dueMs.back() + segments[k].durationMs);
+        }
+        QCOMPARE(marked.size(), run.last - run.first); // every step's end but the move's last
+        if (pty_)
+            pty_->sim.clearReceived();
+        rig_->move(++id, segments);
+        const auto r = rig_->waitMove(int(dueMs.back()) + 3000);
+        QVERIFY(r);
+        QVERIFY2(r->ok, qPrintable(r->error));
+        QCOMPARE(r->plannedMs, int(dueMs.back()));
+        // On time, and not waiting for anything else (a loaded CI machine delays a thread by
+        // tens of ms: the bound only catches a stop between segments).
+        QVERIFY2(
+            r->elapsedMs >= dueMs.back() - 5 && r->elapsedMs < dueMs.back() + 500,
+            qPrintable(QStringLiteral("%1 ms for %2 planned").arg(r->elapsedMs).arg(dueMs.back())));
+        // The marks, in order, each once, as their segment's time runs out.
+        std::vector<Rig::Reached> got;
+        {
+            QMutexLocker lock(&rig_->mutex);
+            for (const Rig::Reached& m : rig_->reached)
+                if (m.id == id)
+                    got.push_back(m);
+        }
+        QCOMPARE(got.size(), marked.size());
+        for (std::size_t m = 0; m < got.size(); ++m) {
+            QCOMPARE(got[m].index, marked[m]);
+            const double due = dueMs[std::size_t(marked[m]) + 1];
+            QVERIFY2(got[m].atMs >= due - 5 && got[m].atMs < due + 500,
+                     qPrintable(QStringLiteral("segment %1 told at %2 ms, due %3 ms")
+                                    .arg(marked[m])
+                                    .arg(got[m].atMs)
+                                    .arg(due)));
+        }
+        if (!ssc32Wire())
+            continue;
+        // On the wire: one timed group move per segment, each sent when the one before is due.
+        std::vector<PtyServoSimulator::Clock::time_point> sent;
+        for (const auto& c : pty_->sim.received())
+            if (!c.command.empty() && c.command[0] == '#' &&
+                c.command.find('T') != std::string::npos)
+                sent.push_back(c.at);
+        QCOMPARE(int(sent.size()), segments.size());
+        for (std::size_t k = 1; k < sent.size(); ++k) {
+            const double at =
+                std::chrono::duration<double, std::milli>(sent[k] - sent.front()).count();
+            QVERIFY2(at >= dueMs[k] - 2, qPrintable(QStringLiteral("segment %1 sent at %2 ms, "
+                                                                   "due %3 ms")
+                                                        .arg(k)
+                                                        .arg(at)
+                                                        .arg(dueMs[k])));
+            lateMs.push_back(at - dueMs[k]);
+        }
+    }
+    if (!lateMs.empty()) {
+        std::sort(lateMs.begin(), lateMs.end());
+        const double median = lateMs[lateMs.size() / 2];
+        qInfo("%zu segments sent back to back: late by median %.2f ms, at most %.2f ms",
+              lateMs.size(), median, lateMs.back());
+        QVERIFY2(median <= 5, qPrintable(QString::number(median)));
+    }
 }
 
 void TestServoController::eStopStopsAMoveInFlightAndNeedsEnable_data() {

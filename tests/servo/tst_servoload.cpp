@@ -152,14 +152,19 @@ void TestServoLoad::picksSucceedOnABusyMachine() {
             continue;
         }
         ++picks;
-        for (const MotionStep& step : plan->steps) {
-            rig.move(++id, segmentsOf(step));
+        // As the loop sends a pick: its blended moves, steps back to back within each.
+        for (const StepRun& run : plan->moves()) {
+            const QList<ServoSegment> segments = segmentsOf(plan.value(), run);
+            int plannedMs = 0;
+            for (const ServoSegment& seg : segments)
+                plannedMs += seg.durationMs;
+            rig.move(++id, segments);
             ++moves;
-            const auto result = rig.waitMove(int(step.durationS * 1000) + 5000);
+            const auto result = rig.waitMove(plannedMs + 5000);
             if (!result || !result->ok) {
                 failures << QStringLiteral("pick %1, %2: %3")
                                 .arg(picks)
-                                .arg(QString::fromStdString(step.name),
+                                .arg(QString::fromStdString(plan->steps[run.first].name),
                                      result ? result->error : QStringLiteral("no result"));
                 // Start afresh, as the operator would with Reconnect.
                 rig.connectController();

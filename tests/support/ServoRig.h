@@ -78,14 +78,30 @@ struct Rig {
     QMutex mutex;
     std::map<quint64, MoveResult> results;
     quint64 lastId = 0;
+    // Marked segments passed: (move, segment, ms since that move was asked for).
+    struct Reached {
+        quint64 id = 0;
+        int index = 0;
+        double atMs = 0;
+    };
+    std::vector<Reached> reached;
+    QElapsedTimer sinceMove;
 
     explicit Rig(ServoController* c) : ctl(c) {
         registerServoMetaTypes();
+        sinceMove.start();
         QObject::connect(
             c, &ServoController::moveFinished, c,
             [this](const MoveResult& r) {
                 QMutexLocker lock(&mutex);
                 results[r.id] = r;
+            },
+            Qt::DirectConnection);
+        QObject::connect(
+            c, &ServoController::segmentReached, c,
+            [this](quint64 id, int index) {
+                QMutexLocker lock(&mutex);
+                reached.push_back({id, index, double(sinceMove.nsecsElapsed()) / 1e6});
             },
             Qt::DirectConnection);
         c->moveToThread(&thread);
@@ -113,6 +129,10 @@ struct Rig {
     }
     void move(quint64 id, const QList<ServoSegment>& segments) {
         lastId = id;
+        {
+            QMutexLocker lock(&mutex);
+            sinceMove.restart();
+        }
         QMetaObject::invokeMethod(
             ctl, [c = ctl, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
     }
