@@ -2,6 +2,9 @@
 // Detect (the pipeline), NaiveChain (the paper's chain at full resolution: equalise, median 5,
 // Otsu, findContours, moments) and GreyFloor (one BGR-to-grey conversion: the least any detector
 // costs).
+#include "core/Angles.h"
+#include "core/motion/PickPlace.h"
+#include "core/vision/ArmOutline.h"
 #include "core/vision/Detector.h"
 #include "core/vision/SceneRenderer.h"
 
@@ -89,6 +92,70 @@ void BM_GreyFloor(benchmark::State& state) {
     }
 }
 
+// The loop's look for the frame's mark on a pick's way to the bin: the arm's outline swept over
+// every candidate window (0.15 s of motion from each segment end after the lift) against eight
+// fruit discs, as placeFrameMark does before a cycle starts.
+void BM_ArmOutlineOfThePick(benchmark::State& state) {
+    const ArmModel arm = ArmModel::paper();
+    const ServoMap map = ServoMap::defaults(arm);
+    const PickPlaceConfig pick;
+    const CameraModel camera = CameraModel::paper().scaledTo(1000, 750);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+    T.translation() = Eigen::Vector3d(0, -250, 0);
+    const auto plan = planPickAndPlace(arm, map, pick, Eigen::Vector3d(180, 60, 28), 0,
+                                       ServoAngles{pick.waitPose, pick.gripperOpenDeg});
+    std::vector<ServoAngles> way; // the waypoints from the end of the lift to the drop point
+    for (std::size_t k = std::size_t(StepKind::Lift); k < plan->steps.size(); ++k)
+        for (const ServoAngles& w : plan->steps[k].waypoints)
+            way.push_back(w);
+    std::vector<Eigen::Vector3d> fruit;
+    for (int k = 0; k < 8; ++k)
+        fruit.push_back(Eigen::Vector3d(150 + 90 * k, 200 + 40 * k, 25));
+    const ArmBody body;
+    std::size_t strokes = 0;
+    for (auto _ : state) {
+        int clearAt = -1;
+        for (std::size_t j = 0; j + 2 < way.size() && clearAt < 0; ++j) {
+            ArmOutline outline(camera, 25);
+            for (const ServoAngles& a : sweptPoses(way[j], way[j + 2]))
+                outline.add(armCapsules(arm, body, a, 20, T, 60));
+            strokes = outline.strokes().size();
+            bool clear = true;
+            for (const Eigen::Vector3d& f : fruit)
+                clear = clear && !outline.covers(f.head<2>(), f.z());
+            if (clear)
+                clearAt = int(j);
+        }
+        benchmark::DoNotOptimize(clearAt);
+    }
+    state.counters["waypoints"] = double(way.size());
+    state.counters["strokes_per_window"] = double(strokes);
+}
+
+// The synthetic camera's frame with the arm over the table, against the same without it.
+void BM_RenderWithArm(benchmark::State& state) {
+    const CameraModel camera = CameraModel::paper().scaledTo(1000, 750);
+    SceneRenderer renderer(camera);
+    Scene scene;
+    SceneSpec spec;
+    spec.fruits = 8;
+    addRandomFruit(scene, spec, camera, 8);
+    if (state.range(0)) {
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.linear() << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+        T.translation() = Eigen::Vector3d(0, -250, 0);
+        const ServoAngles at{JointVector(0.3, degToRad(50), degToRad(-70), degToRad(-70)), 70};
+        for (const Capsule& c : armCapsules(ArmModel::paper(), ArmBody{}, at, 20, T, 60))
+            scene.arm.push_back(SceneCapsule{c.a, c.b, c.radiusMm, Rgb{96, 98, 104}});
+    }
+    cv::Mat bgr;
+    for (auto _ : state) {
+        renderer.render(scene, bgr);
+        benchmark::DoNotOptimize(bgr.data);
+    }
+}
+
 } // namespace
 
 // Names carry the frame size as WIDTHxHEIGHT.
@@ -135,5 +202,16 @@ BENCHMARK(BM_GreyFloor)
 BENCHMARK(BM_GreyFloor)
     ->Name("BM_GreyFloor_4000x3000")
     ->Args({4000, 3000})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_ArmOutlineOfThePick)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RenderWithArm)
+    ->Name("BM_Render_1000x750_noArm")
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RenderWithArm)
+    ->Name("BM_Render_1000x750_withArm")
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

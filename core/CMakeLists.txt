@@ -20,6 +20,7 @@ add_library(sorter_core STATIC
   vision/MarkerFinder.h vision/MarkerFinder.cpp
   vision/Regions.h vision/Regions.cpp
   vision/TableColourModel.h vision/TableColourModel.cpp
+  vision/ArmOutline.h vision/ArmOutline.cpp
   vision/WorkerPool.h vision/WorkerPool.cpp
   vision/SceneRenderer.h vision/SceneRenderer.cpp
   vision/SyntheticScene.h vision/SyntheticScene.cpp

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "ServoMap.h"
+#include "core/Angles.h"
 #include "core/ArmModel.h"
 #include "core/Result.h"
 
@@ -32,8 +33,9 @@ struct PickPlaceConfig {
     std::array<Eigen::Vector3d, 3> binsMm = {Eigen::Vector3d(30, -150, 90),
                                              Eigen::Vector3d(100, -115, 90),
                                              Eigen::Vector3d(150, -40, 90)};
-    JointVector waitPose =
-        JointVector(0, 1.4, -1.2, -1.2); // rad: arm folded up, out of the camera's view
+    // rad: the arm raised, its forearm and hand up over the base, out of the camera's way (the
+    // base stands at the near edge of the view: from the table only its column shows).
+    JointVector waitPose = JointVector(0, degToRad(80), degToRad(-10), 0);
     double gripperOpenDeg = 0, gripperClosedDeg = 70;
     double gripperTimeS = 0.25; // at least, to close on the fruit or open
     double stepMm = 5;          // Cartesian sampling

@@ -174,6 +174,8 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
         renderFruit(scene, k, bgr, labels);
     for (const SceneBall& ball : scene.balls)
         renderBall(scene, ball, bgr);
+    for (const SceneCapsule& part : scene.arm)
+        renderCapsule(scene, part, bgr, labels);
     blurAndNoise(scene, bgr);
     if (truth)
         measureTruth(scene, labels, *truth);
@@ -371,6 +373,75 @@ void SceneRenderer::renderBall(const Scene& scene, const SceneBall& ball, cv::Ma
                 const Eigen::Vector3f P = origin_ + t * d;
                 const float lit = level * (1.0f + grad.x() * P.x() + grad.y() * P.y());
                 const float shade = (0.35f + 0.65f * std::max(0.0f, N.dot(L))) * lit;
+                out[u] = clampBgr(albedo.x() * shade, albedo.y() * shade, albedo.z() * shade);
+            }
+        }
+    });
+}
+
+void SceneRenderer::renderCapsule(const Scene& scene, const SceneCapsule& part, cv::Mat& bgr,
+                                  cv::Mat& labels) {
+    const Eigen::Vector3d lo = part.a.cwiseMin(part.b), hi = part.a.cwiseMax(part.b);
+    const Eigen::Vector3d half = (hi - lo) / 2 + Eigen::Vector3d::Constant(part.radiusMm);
+    const cv::Rect box = pixelBox((lo + hi) / 2, std::max(half.x(), half.y()), half.z());
+    if (box.empty())
+        return;
+    const Eigen::Vector3f L = scene.lighting.lightDirection.normalized().cast<float>();
+    const float level = float(scene.lighting.level);
+    const Eigen::Vector2f grad = scene.lighting.gradientPerMm.cast<float>();
+    const float r = float(part.radiusMm);
+    const Eigen::Vector3f A = part.a.cast<float>(), B = part.b.cast<float>();
+    const Eigen::Vector3f ab = B - A;
+    const float abab = ab.squaredNorm();
+    const Eigen::Vector3f albedo(part.color.b, part.color.g, part.color.r);
+    // Where the ray o + s e (e a unit vector) first meets the sphere of radius r about c.
+    auto sphere = [r](const Eigen::Vector3f& o, const Eigen::Vector3f& e,
+                      const Eigen::Vector3f& c) {
+        const Eigen::Vector3f oc = o - c;
+        const float b = oc.dot(e), disc = b * b - (oc.squaredNorm() - r * r);
+        return disc >= 0 ? -b - std::sqrt(disc) : -1.0f;
+    };
+    cv::parallel_for_(cv::Range(box.y, box.y + box.height), [&](const cv::Range& rows) {
+        for (int v = rows.start; v < rows.end; ++v) {
+            const auto* nrow = normalized_.ptr<cv::Vec2f>(v);
+            auto* out = bgr.ptr<cv::Vec3b>(v);
+            auto* dep = depth_.ptr<float>(v);
+            auto* lab = labels.ptr<std::uint16_t>(v);
+            for (int u = box.x; u < box.x + box.width; ++u) {
+                const Eigen::Vector3f d =
+                    R_table_cam_ * Eigen::Vector3f(nrow[u][0], nrow[u][1], 1.0f);
+                const float dn = d.norm();
+                const Eigen::Vector3f e = d / dn;
+                // The cylinder between the ends: |(P - A) x ab| = r |ab| with P = o + s e.
+                float s = -1;
+                const Eigen::Vector3f oa = origin_ - A;
+                const float eab = e.dot(ab), oaab = oa.dot(ab);
+                const float qa = abab - eab * eab;
+                const float qb = abab * e.dot(oa) - oaab * eab;
+                const float qc = abab * oa.squaredNorm() - oaab * oaab - r * r * abab;
+                const float disc = qb * qb - qa * qc;
+                if (qa > 1e-6f && disc >= 0) {
+                    const float t = (-qb - std::sqrt(disc)) / qa;
+                    const float along = oaab + t * eab; // (P - A) . ab
+                    if (along >= 0 && along <= abab)
+                        s = t;
+                }
+                if (!(s > 0)) { // the rounded ends
+                    const float sa = sphere(origin_, e, A), sb = sphere(origin_, e, B);
+                    s = sa > 0 && (!(sb > 0) || sa < sb) ? sa : sb;
+                }
+                if (!(s > 0))
+                    continue;
+                const float t = s / dn; // in the z-buffer's units (multiples of d)
+                if (!(t < dep[u]))
+                    continue;
+                dep[u] = t;
+                lab[u] = 0; // no fruit is seen here
+                const Eigen::Vector3f P = origin_ + s * e;
+                const float k = abab > 0 ? std::clamp((P - A).dot(ab) / abab, 0.0f, 1.0f) : 0.0f;
+                const Eigen::Vector3f N = (P - (A + k * ab)).normalized();
+                const float lit = level * (1.0f + grad.x() * P.x() + grad.y() * P.y());
+                const float shade = (0.3f + 0.7f * std::max(0.0f, N.dot(L))) * lit;
                 out[u] = clampBgr(albedo.x() * shade, albedo.y() * shade, albedo.z() * shade);
             }
         }

@@ -39,6 +39,8 @@ class SceneRenderer {
     void renderTable(const Scene& scene, cv::Mat& bgr) const;
     void renderFruit(const Scene& scene, std::size_t k, cv::Mat& bgr, cv::Mat& labels);
     void renderBall(const Scene& scene, const SceneBall& ball, cv::Mat& bgr);
+    // A part of the arm: nearer than what it covers, it takes those pixels from any fruit.
+    void renderCapsule(const Scene& scene, const SceneCapsule& part, cv::Mat& bgr, cv::Mat& labels);
     // The pixels a fruit or a box around `centre` (half-sides `a`, `a`, `c`) can cover (empty
     // when it is out of view).
     cv::Rect pixelBox(const SceneFruit& f) const;

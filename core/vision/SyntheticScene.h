@@ -63,6 +63,14 @@ struct SceneBall {
     Rgb color{20, 70, 210}; // a blue no fruit and no table has
 };
 
+// A part of the arm over the table (a segment with a radius: a link, a jaw, the fruit it holds),
+// drawn matte in its colour over whatever lies below it.
+struct SceneCapsule {
+    Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+    double radiusMm = 10;
+    Rgb color{96, 98, 104}; // anodised grey: no fruit's colour and not the table's
+};
+
 struct SceneLighting {
     double level = 1.0;                                      // overall brightness factor
     Eigen::Vector2d gradientPerMm = Eigen::Vector2d::Zero(); // relative change of brightness per mm
@@ -83,6 +91,7 @@ struct Scene {
     // Reflections of the lamp on a glossy table: (x, y, radius) in mm.
     std::vector<Eigen::Vector3d> lampReflections;
     std::vector<SceneBall> balls;
+    std::vector<SceneCapsule> arm; // the arm where it really is (empty: out of the picture)
 
     const SceneFruit* find(int id) const;
     bool remove(int id);

@@ -21,8 +21,8 @@ bins_mm:
    - [ 100., -115., 90. ]
    - [ 150., -40., 90. ]
 bin_radius_mm: 60.
-# Joint angles of the waiting pose, out of the camera's view.
-wait_pose_deg: [ 0., 80.2140913183152, -68.75493541569878, -68.75493541569878 ]
+# Joint angles of the waiting pose: raised up over the base, out of the camera's way.
+wait_pose_deg: [ 0., 80., -10., 0. ]
 gripper_open_deg: 0.
 gripper_closed_deg: 70.
 approach_above_mm: 40.
