@@ -33,21 +33,25 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     registerJogMetaTypes();
     registerArmCalibrationMetaTypes();
     qRegisterMetaType<SourceSettings>();
-    Result<std::unique_ptr<ServoController>> made =
-        makeController(controllerSpec(QStringLiteral("simulated"), {}, 115200, config_.map));
+    ControllerSpec first = controllerSpec(QStringLiteral("simulated"), {}, 115200, config_.map);
+    // The simulated arm is parked at its waiting pose, folded up out of the camera's way, as an
+    // operator leaves a real one.
+    if (const Result<ServoPulses> parked = waitingPulses(config_.map, config_.pick))
+        first.startPulses = parked.value();
+    Result<std::unique_ptr<ServoController>> made = makeController(first);
     if (!made) // the servo map was checked when the cell file was read
         qFatal("the simulated controller cannot be built: %s", made.error().c_str());
-    ServoController* first = made.value().release();
-    servos_ = first;
-    simulated_ = qobject_cast<SimulatedServoController*>(first);
-    first->moveToThread(&servoThread_);
+    ServoController* servo = made.value().release();
+    servos_ = servo;
+    simulated_ = qobject_cast<SimulatedServoController*>(servo);
+    servo->moveToThread(&servoThread_);
 
     Scene scene;
     scene.seed = setup.seed;
     auto source = std::make_unique<SyntheticCameraSource>(setup.camera, scene);
     Scene& rendered = source->scene(); // the simulation changes what the camera renders
     camera_ = CameraService::create(std::move(source));
-    loop_ = new SortingLoop(config_, camera_, first);
+    loop_ = new SortingLoop(config_, camera_, servo);
     cameraModel_ = setup.camera;
     armStands_ = config_.layout.misplaced(setup.baseErrorMm, setup.baseErrorDeg, setup.seed);
     loop_->setEnvironment(std::make_unique<CellSimulation>(loop_->config(), rendered, setup.camera,
@@ -76,7 +80,7 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     connect(loop_, &SortingLoop::cameraOpened, this, &Cell::cameraOpened);
     connect(jogSolver_, &JogSolver::solved, this, &Cell::jogAnswered);
     connect(jogSolver_, &JogSolver::poseChanged, this, &Cell::poseChanged);
-    watch(first);
+    watch(servo);
 
     // The simulated arm moves smoothly in the drawing: its real angles, 30 times a second. Read
     // here, where the controller is replaced, so that it is never read after it has gone.

@@ -53,10 +53,23 @@ class CellEnvironment {
     // Another cell file: the arm's base and the bins are elsewhere.
     virtual void setCell(const CellLayout& /*layout*/, const PickPlaceConfig& /*pick*/) {}
 
-    // A step of a move has finished, the servos where they stopped.
-    virtual void stepFinished(StepKind /*kind*/) {}
+    // The arm has gone through a step of a plan (from the pulses `from`: where the step began):
+    // it may be on its way into the next without a stop.
+    virtual void stepFinished(const MotionStep& /*step*/, const ServoPulses& /*from*/) {}
     // The seconds the move took, for the cycle time: on the wall clock by default.
     virtual double moveSeconds(const MoveResult& r) const { return r.elapsedMs / 1000.0; }
+    // The seconds the loop's processing of a frame counts for (its wall time `wallS`, or the CPU
+    // time `cpuS` its threads spent): on the wall clock by default, as the arm waits on a real
+    // cell.
+    virtual double processingSeconds(double wallS, double /*cpuS*/) const { return wallS; }
+    // A frame is about to be taken: the world as the camera sees it now (the simulated arm drawn
+    // where it really is; `armAt`: the pulses it generates at the frame's moment, when the loop
+    // knows them better than the controller's clock does).
+    virtual void beforeFrame(const std::optional<ServoPulses>& /*armAt*/) {}
+    // Where the arm really was in the last frame, when the world knows it (simulation).
+    virtual std::optional<ServoAngles> armInLastFrame() const { return std::nullopt; }
+    // What the world has seen of the cycle under way so far (the grasp, before the release).
+    virtual CycleOutcome cycleSoFar() const { return {}; }
     // What the world saw of the cycle that just ended (and forget it).
     virtual CycleOutcome takeCycle() { return {}; }
     // After a cycle: whether the fruit is still on the table, when the world knows; otherwise the

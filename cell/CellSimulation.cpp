@@ -15,7 +15,10 @@ CellSimulation::CellSimulation(const LoopConfig& config, Scene& scene, const Cam
                                std::uint64_t seed, const CellLayout& armStands)
     : config_(config), scene_(scene), camera_(camera), servos_(servos),
       world_(scene, config.arm, armStands, config.pick, claw, seed),
-      introduced_(int(scene.fruits.size())) {}
+      introduced_(int(scene.fruits.size())) {
+    body_.jawOpenMm = claw.openingMm;
+    body_.jawClosedGapMm = claw.closedGapMm;
+}
 
 CellSimulation::~CellSimulation() = default;
 
@@ -51,21 +54,70 @@ void CellSimulation::setCell(const CellLayout& layout, const PickPlaceConfig& pi
     world_.setCell(layout, pick);
 }
 
-void CellSimulation::stepFinished(StepKind kind) {
-    if (kind != StepKind::CloseGripper && kind != StepKind::Release)
+ServoAngles CellSimulation::actualFor(const ServoPulses& pulses) const {
+    if (servos_)
+        return servos_->actualAnglesFor(pulses);
+    if (const Result<ServoAngles> a = pulsesToAngles(config_.map, pulses))
+        return a.value();
+    return armAngles();
+}
+
+void CellSimulation::stepFinished(const MotionStep& step, const ServoPulses& from) {
+    if (step.pulses.empty())
         return;
-    const JointVector actual = armAngles().jointsRad;
-    if (kind == StepKind::CloseGripper) {
-        const GraspOutcome g = world_.closeClaw(actual);
+    if (step.kind == StepKind::CloseGripper) {
+        const GraspOutcome g = world_.closeClaw(actualFor(step.pulses.back()).jointsRad);
         cycle_.grasped = g.grasped;
         if (!g.grasped)
             log(LogLevel::Debug, tr("simulation: %1").arg(QString::fromStdString(g.reason)));
         return;
     }
-    const ReleaseOutcome o = world_.openClaw(actual);
+    if (step.kind != StepKind::Release)
+        return;
+    // The opening as the board runs it: each segment's pulses interpolated over its time,
+    // sampled every 2 ms, the servos' real angles at each sample.
+    const double dt = 0.002;
+    std::vector<ServoAngles> along;
+    ServoPulses a = from;
+    for (std::size_t k = 0; k < step.pulses.size(); ++k) {
+        const ServoPulses& b = step.pulses[k];
+        const int n = std::max(1, int(std::ceil(step.segmentS[k] / dt)));
+        for (int i = k == 0 ? 0 : 1; i <= n; ++i) {
+            ServoPulses p{};
+            for (std::size_t c = 0; c < p.size(); ++c)
+                p[c] = int(std::lround(a[c] + (b[c] - a[c]) * double(i) / n));
+            along.push_back(actualFor(p));
+        }
+        a = b;
+    }
+    const ReleaseOutcome o = world_.releaseAlong(along, dt);
     cycle_.releasedBin = o.bin;
     if (o.bin < 0 && !o.reason.empty() && cycle_.grasped)
         log(LogLevel::Warning, tr("simulation: %1").arg(QString::fromStdString(o.reason)));
+}
+
+void CellSimulation::beforeFrame(const std::optional<ServoPulses>& armAt) {
+    // The arm where it really is, holding what it holds, in the camera's picture.
+    const ServoAngles at = armAt ? actualFor(*armAt) : armAngles();
+    frameArm_ = at;
+    const std::optional<SceneFruit> held = world_.held();
+    const PickPlaceConfig& pick = config_.pick;
+    const std::vector<Capsule> parts =
+        armCapsules(config_.arm, body_, at,
+                    body_.openingAt(at.gripperDeg, pick.gripperOpenDeg, pick.gripperClosedDeg),
+                    world_.layout().T_table_base, held ? held->diameterMm() : 0);
+    scene_.arm.clear();
+    for (const Capsule& c : parts) {
+        SceneCapsule s;
+        s.a = c.a;
+        s.b = c.b;
+        s.radiusMm = c.radiusMm;
+        if (c.part == Capsule::Part::Jaw)
+            s.color = Rgb{52, 54, 58}; // black plastic
+        else if (c.part == Capsule::Part::Fruit && held)
+            s.color = held->color;
+        scene_.arm.push_back(s);
+    }
 }
 
 CycleOutcome CellSimulation::takeCycle() {
@@ -109,7 +161,18 @@ bool CellSimulation::returnHeld() {
 
 SceneSpec CellSimulation::placementSpec() const {
     SceneSpec spec = config_.batchSpec;
-    spec.placeable = [this](const SceneFruit& f) {
+    // Where the parked arm (its base column) hides the table from the camera, by the loop's
+    // outline: no fruit is fed there, as no feeder drops them onto the arm's foot.
+    auto parked = std::make_shared<ArmOutline>(camera_, config_.outlineMarginMm);
+    parked->add(armCapsules(config_.arm, config_.body,
+                            ServoAngles{config_.pick.waitPose, config_.pick.gripperOpenDeg},
+                            config_.body.jawOpenMm, world_.layout().T_table_base));
+    spec.placeable = [this, parked](const SceneFruit& f) {
+        if (const auto px = camera_.tableToPixel(f.centreTableMm())) {
+            const double pxPerMm = camera_.pxPerMmOnAxis();
+            if (parked->covers(*px, f.radiusMm * pxPerMm * 1.2))
+                return false;
+        }
         const Eigen::Vector3d base = config_.layout.T_base_table() * f.centreTableMm();
         for (int b = 0; b < 3; ++b)
             if ((world_.binTableMm(b).head<2>() - f.xyMm).norm() <

@@ -7,6 +7,7 @@
 #include "cell/CellEnvironment.h"
 #include "cell/CellWorld.h"
 #include "core/CameraModel.h"
+#include "core/vision/ArmOutline.h"
 #include "core/vision/SyntheticScene.h"
 
 #include <QCoreApplication>
@@ -35,7 +36,15 @@ class CellSimulation final : public CellEnvironment {
     bool followController(ServoController* servos) override;
     void setCell(const CellLayout& layout, const PickPlaceConfig& pick) override;
 
-    void stepFinished(StepKind kind) override;
+    void stepFinished(const MotionStep& step, const ServoPulses& from) override;
+    // The simulated arm's time is its own: the loop's processing counts by its CPU time, which
+    // does not grow with what else the machine runs.
+    double processingSeconds(double /*wallS*/, double cpuS) const override { return cpuS; }
+    // The arm's clock runs faster than the loop's in a run: at a mark, the arm is drawn where it
+    // was as the mark passed (the frame's moment in the arm's time).
+    void beforeFrame(const std::optional<ServoPulses>& armAt) override;
+    std::optional<ServoAngles> armInLastFrame() const override { return frameArm_; }
+    CycleOutcome cycleSoFar() const override { return cycle_; }
     // The simulated arm runs on a scaled clock: its moves count at their planned length; an
     // external board's on the wall clock.
     double moveSeconds(const MoveResult& r) const override {
@@ -63,6 +72,11 @@ class CellSimulation final : public CellEnvironment {
     CameraModel camera_;
     // Where the claw is: the simulated arm's real angles, or an external board's reported pulses.
     ServoAngles armAngles() const;
+    // Where the servos really are while generating `pulses` (the simulated arm's errors in; an
+    // external board's arm by the map alone).
+    ServoAngles actualFor(const ServoPulses& pulses) const;
+    ArmBody body_;                        // the arm as the camera sees it
+    std::optional<ServoAngles> frameArm_; // where it was in the last frame
 
     SimulatedServoController* servos_;
     ServoController* external_ = nullptr; // a board on a port: followed by what it reports

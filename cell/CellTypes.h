@@ -10,6 +10,7 @@
 #include "core/CameraModel.h"
 #include "core/motion/PickPlace.h"
 #include "core/motion/ServoMap.h"
+#include "core/vision/ArmOutline.h"
 #include "core/vision/Detector.h"
 #include "core/vision/SyntheticScene.h"
 #include "io/CameraControls.h"
@@ -47,7 +48,7 @@ struct LoopConfig {
     PickPlaceConfig pick;
     CellLayout layout;
     DetectorConfig detector;
-    TargetOrder order = TargetOrder::NearestFirst;
+    TargetOrder order = TargetOrder::SoonestFirst;
     int maxAttempts = 3; // a fruit still on the table after this many is left, with the reason
     // A retry grasps higher, then lower, by this step; the height at which a retry succeeds is
     // kept for the fruit after (the servos' static error shifts the claw's height systematically).
@@ -57,7 +58,14 @@ struct LoopConfig {
     // it while the table stays clear, and measure fruit against it.
     bool learnEmptyTable = true;
     double matchRadiusMm = 20; // a detection this close to the last target is that fruit
-    int liveFps = 10;          // frames for the view between and during cycles; 0: none
+    // The arm as the camera sees it, and the margin of its modelled outline: what the servos'
+    // static error (3 deg at 280 mm of reach is 15 mm) and the camera's error may move it by.
+    ArmBody body;
+    double outlineMarginMm = 25;
+    // A frame asked for as the arm passes a point shows it at most this much later on its way
+    // (the camera's next frame and its delivery).
+    double frameLatencyS = 0.15;
+    int liveFps = 10; // frames for the view between and during cycles; 0: none
     // Keep a small picture of each fruit with its record (a JPEG of at most kThumbnailPx square,
     // cut from the frame it was chosen in). Off by default: about 3 kB a fruit.
     bool thumbnails = false;
@@ -87,6 +95,10 @@ struct LiveFrame {
     std::int64_t sequence = -1;
     double detectMs = 0;
     double fps = 0;
+    // Detections under the arm's modelled outline (not trusted until a clear frame shows them).
+    std::vector<int> underArm;
+    // Where the arm really was in the frame, when the cell knows it (simulation).
+    std::optional<ServoAngles> armSeen;
 };
 
 // What the drawing of the simulated cell shows.

@@ -141,22 +141,66 @@ void CellWorld::returnHeldToTable() {
     held_.reset();
 }
 
+double CellWorld::jawGapMm(double gripperDeg) const {
+    const double open = pick_.gripperOpenDeg, closed = pick_.gripperClosedDeg;
+    if (closed == open)
+        return claw_.openingMm;
+    const double f = std::clamp((gripperDeg - open) / (closed - open), 0.0, 1.0);
+    return claw_.openingMm + f * (claw_.closedGapMm - claw_.openingMm);
+}
+
 ReleaseOutcome CellWorld::openClaw(const JointVector& actual) {
+    ServoAngles at;
+    at.jointsRad = actual;
+    at.gripperDeg = pick_.gripperOpenDeg;
+    return releaseAlong({at}, 0.0);
+}
+
+ReleaseOutcome CellWorld::releaseAlong(const std::vector<ServoAngles>& actual, double dtS) {
     ReleaseOutcome out;
     if (!held_) {
         out.reason = said(kWords, QT_TRANSLATE_NOOP("CellWorld", "the claw held nothing"));
         return out;
     }
-    const Eigen::Vector3d claw =
-        layout_.T_table_base * forwardKinematics(arm_, actual).translation();
+    if (actual.empty())
+        return out;
+    const double need = held_->diameterMm() + claw_.letGoMarginMm;
+    std::size_t k = 0;
+    while (k + 1 < actual.size() && jawGapMm(actual[k].gripperDeg) < need)
+        ++k; // still held (at the last pose the claw lets go whatever it holds)
+    auto toolAt = [&](std::size_t i) {
+        return Eigen::Vector3d(layout_.T_table_base *
+                               forwardKinematics(arm_, actual[i].jointsRad).translation());
+    };
+    const Eigen::Vector3d claw = toolAt(k);
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero(); // mm/s, over the sample about k
+    if (dtS > 0 && actual.size() > 1) {
+        const std::size_t a = k > 0 ? k - 1 : 0, b = k > 0 ? k : 1;
+        velocity = (toolAt(b) - toolAt(a)) / (double(b - a) * dtS);
+    }
+    out.speedMmS = velocity.norm();
+    // Free fall from where it hangs (its bottom at the claw's height less its radius) to the
+    // table: the horizontal speed it left with carries it on meanwhile.
+    const double dropMm = std::max(0.0, claw.z() - held_->radiusMm);
+    const double g = 9810.0; // mm/s^2
+    const double vz = velocity.z();
+    const double fallS = (vz + std::sqrt(vz * vz + 2 * g * dropMm)) / g;
+    out.landedMm = claw.head<2>() + velocity.head<2>() * fallS;
     for (int b = 0; b < 3; ++b)
-        if ((binTableMm(b).head<2>() - claw.head<2>()).norm() <= layout_.binRadiusMm) {
+        if ((binTableMm(b).head<2>() - out.landedMm).norm() <= layout_.binRadiusMm) {
             out.bin = b;
             bins_[std::size_t(b)].push_back(*held_);
             held_.reset();
             return out;
         }
-    out.reason = said(kWords, QT_TRANSLATE_NOOP("CellWorld", "the fruit fell outside every bin"));
+    out.reason =
+        out.speedMmS > 1
+            ? said(kWords,
+                   QT_TRANSLATE_NOOP("CellWorld",
+                                     "the fruit fell outside every bin (let go at %1 mm/s, "
+                                     "it landed at (%2, %3) mm)"),
+                   {fixed(out.speedMmS, 0), fixed(out.landedMm.x(), 1), fixed(out.landedMm.y(), 1)})
+            : said(kWords, QT_TRANSLATE_NOOP("CellWorld", "the fruit fell outside every bin"));
     ++dropped_;
     held_.reset();
     return out;

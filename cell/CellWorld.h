@@ -18,7 +18,6 @@
 
 namespace sorter {
 
-// The claw: two jaws closing across the arm's vertical plane.
 // The claw: two jaws closing across the arm's vertical plane. Each jaw's pad is a strip
 // `padLengthMm` long along the tool axis, centred on the tool point, and `padWidthMm` wide in the
 // arm's plane.
@@ -31,6 +30,11 @@ struct ClawModel {
     double gripMarginMm = 4;
     double radialToleranceRatio = 0.35;
     double knockMm = 12; // how far a jaw landing on a fruit pushes it, at most
+    // The gap between the jaws goes linearly from `openingMm` at the open angle to
+    // `closedGapMm` at the closed one (with nothing between them); a held fruit lets go once the
+    // gap is `letGoMarginMm` wider than it.
+    double closedGapMm = 20;
+    double letGoMarginMm = 2;
 };
 
 struct GraspOutcome {
@@ -43,6 +47,8 @@ struct GraspOutcome {
 struct ReleaseOutcome {
     int bin = -1; // 0 small, 1 medium, 2 large; -1 missed every bin
     std::string reason;
+    Eigen::Vector2d landedMm = Eigen::Vector2d::Zero(); // where it came down (table frame)
+    double speedMmS = 0;                                // the claw's speed as it let go
 };
 
 class CellWorld {
@@ -64,6 +70,13 @@ class CellWorld {
     GraspOutcome closeClaw(const JointVector& actual);
     // The claw opens with the servos at `actual`: the held fruit drops into the bin below, if any.
     ReleaseOutcome openClaw(const JointVector& actual);
+    // The claw opens along a motion: `actual` the servos' real angles every `dtS` seconds from
+    // the moment the gripper starts opening. The fruit lets go when the jaws have opened past
+    // it, leaves with the claw's velocity at that moment and lands where it falls (dropped from
+    // its height onto the table's plane); the bin it lands in takes it.
+    ReleaseOutcome releaseAlong(const std::vector<ServoAngles>& actual, double dtS);
+    // The gap between the jaws at a gripper angle.
+    double jawGapMm(double gripperDeg) const;
 
     std::optional<SceneFruit> held() const { return held_; }
     // After an e-stop: the operator takes the fruit out of the claw and puts it back where it lay.

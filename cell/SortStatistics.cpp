@@ -7,6 +7,17 @@
 
 namespace sorter {
 
+namespace {
+double nearestRank(std::vector<double> v, double p) {
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t k =
+        std::size_t(std::clamp(std::ceil(p / 100.0 * double(v.size())), 1.0, double(v.size())));
+    return v[k - 1];
+}
+} // namespace
+
 void SortStatistics::addTest(const CycleReport& r) {
     if (r.countedBin < 0 || r.countedBin >= kBinCount) {
         if (r.flagged)
@@ -23,8 +34,9 @@ void SortStatistics::addTest(const CycleReport& r) {
     c.classified += r.classified;
 }
 
-void SortStatistics::addAttempt(double cycleTimeS, int attempt, bool fruitLeftTable) {
-    cycleTimesS.push_back(cycleTimeS);
+void SortStatistics::addAttempt(const CycleTiming& timing, int attempt, bool fruitLeftTable) {
+    cycleTimesS.push_back(timing.cycleS());
+    timings.push_back(timing);
     ++attempts;
     if (fruitLeftTable && attempt == 1)
         ++firstAttemptGrasps;
@@ -55,14 +67,24 @@ double SortStatistics::meanCycleS() const {
 }
 
 double SortStatistics::percentileCycleS(double p) const {
-    if (cycleTimesS.empty())
+    return nearestRank(cycleTimesS, p);
+}
+
+double SortStatistics::mean(double CycleTiming::*part) const {
+    if (timings.empty())
         return 0;
-    std::vector<double> v = cycleTimesS;
-    std::sort(v.begin(), v.end());
-    // Nearest rank.
-    const std::size_t k =
-        std::size_t(std::clamp(std::ceil(p / 100.0 * double(v.size())), 1.0, double(v.size())));
-    return v[k - 1];
+    double sum = 0;
+    for (const CycleTiming& t : timings)
+        sum += t.*part;
+    return sum / double(timings.size());
+}
+
+double SortStatistics::percentile(double CycleTiming::*part, double p) const {
+    std::vector<double> v;
+    v.reserve(timings.size());
+    for (const CycleTiming& t : timings)
+        v.push_back(t.*part);
+    return nearestRank(std::move(v), p);
 }
 
 double SortStatistics::fruitPerMinute() const {

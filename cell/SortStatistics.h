@@ -12,6 +12,18 @@
 
 namespace sorter {
 
+// A cycle's time: the arm's motion, and the processing the arm stood waiting for (a frame taken
+// on the arm's way to the bin is processed while it moves: only what outlasts the rest of the
+// motion counts). cycle = motion + processing. Also all of that processing, and the cycle's lower
+// bound (cycleLowerBoundS: the unavoidable legs at the servos' speed limits).
+struct CycleTiming {
+    double motionS = 0;
+    double processingS = 0;    // waited for
+    double processingAllS = 0; // all of it, overlapped or not
+    double lowerBoundS = 0;
+    double cycleS() const { return motionS + processingS; }
+};
+
 // One finished test: a fruit sorted, missed after its attempts, or left (out of reach, outside
 // every grade).
 struct CycleReport {
@@ -35,13 +47,14 @@ struct CycleReport {
     // belongs nowhere) or where it was sent (hardware). -1: it belongs in no bin, and was rightly
     // left.
     int countedBin = -1;
-    int bin = -1;           // where it was put (-1: nowhere)
-    int trueBin = -1;       // simulation: where it belongs (-1: in none, or not known)
-    bool simulated = false; // whether the truth fields hold
-    bool flagged = false;   // left because the detector flagged it (merged, partial, ...)
+    int bin = -1;             // where it was put (-1: nowhere)
+    int trueBin = -1;         // simulation: where it belongs (-1: in none, or not known)
+    bool simulated = false;   // whether the truth fields hold
+    bool flagged = false;     // left because the detector flagged it (merged, partial, ...)
     bool unreachable = false; // left because no plan reaches it (the reason says why)
     std::string reason;
-    double cycleTimeS = 0;
+    double cycleTimeS = 0; // timing.cycleS()
+    CycleTiming timing;
 };
 
 struct ClassCounts {
@@ -50,7 +63,8 @@ struct ClassCounts {
 
 struct SortStatistics {
     std::array<ClassCounts, kBinCount> perClass{};
-    std::vector<double> cycleTimesS; // every cycle, failed attempts included
+    std::vector<double> cycleTimesS;  // every cycle, failed attempts included
+    std::vector<CycleTiming> timings; // the same cycles, in parts
     int attempts = 0, firstAttemptGrasps = 0, skipped = 0;
     int outOfGrade = 0; // fruit left on the table because they are outside every grade (and are)
     // Fruit left flagged by the detector that are counted in no bin (on hardware; in simulation
@@ -63,7 +77,7 @@ struct SortStatistics {
     void addTest(const CycleReport& report);
     // A grasp was made and its outcome seen: its cycle's time, and whether the fruit left the
     // table.
-    void addAttempt(double cycleTimeS, int attempt, bool fruitLeftTable);
+    void addAttempt(const CycleTiming& timing, int attempt, bool fruitLeftTable);
     // A fruit left without an attempt (out of reach, outside every grade).
     void addSkipped() { ++skipped; }
     // `count` fruit left as outside every grade are judged again (the grading changed): they no
@@ -73,7 +87,10 @@ struct SortStatistics {
     ClassCounts total() const;
     double meanCycleS() const;
     double percentileCycleS(double p) const; // nearest rank; 0 without cycles
-    double fruitPerMinute() const;           // sorted fruit over the time of all cycles
+    // The same of one part of the cycles' timings.
+    double mean(double CycleTiming::*part) const;
+    double percentile(double CycleTiming::*part, double p) const;
+    double fruitPerMinute() const; // sorted fruit over the time of all cycles
 };
 
 } // namespace sorter

@@ -99,7 +99,9 @@ std::string LoopConfig::validate() const {
 
 void applyCellFile(const CellFile& c, LoopConfig& config) {
     config.map = c.map;
+    const bool blend = config.pick.blend; // the loop's way of moving, not the cell's
     config.pick = c.pick;
+    config.pick.blend = blend;
     config.layout.binRadiusMm = c.binRadiusMm;
     config.layout.T_table_base = c.T_table_base();
 }
@@ -127,6 +129,7 @@ SortingLoop::SortingLoop(const LoopConfig& config, std::shared_ptr<CameraService
         detector_.setCamera(*known);
     connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
     connect(servos_, &ServoController::stateChanged, this, &SortingLoop::onServoState);
+    connect(servos_, &ServoController::segmentReached, this, &SortingLoop::onSegmentReached);
     fpsClock_.start();
 }
 
@@ -172,9 +175,9 @@ void SortingLoop::start() {
     if (s == LoopState::Paused) {
         setState(LoopState::Picking, tr("resumed"));
         if (current_)
-            runStep();
+            sendRun(); // the rest of the cycle it paused in
         else
-            beginCycle();
+            beginCycle(); // from the waiting pose it paused at
         return;
     }
     if (s != LoopState::Idle) {
@@ -228,7 +231,7 @@ void SortingLoop::pause() {
 void SortingLoop::stop() {
     const LoopState s = state();
     if (s == LoopState::Paused) {
-        current_.reset();
+        resetCycle();
         setState(LoopState::Idle, tr("stopped while paused; the arm holds where it is"));
     } else if (!atRest(s)) {
         stopRequested_ = true;
@@ -247,8 +250,7 @@ void SortingLoop::step() {
 
 void SortingLoop::eStop() {
     servos_->emergencyStop(); // thread-safe, and first
-    current_.reset();
-    pending_.reset();
+    resetCycle();
     pauseRequested_ = stopRequested_ = singleStep_ = false;
     if (state() != LoopState::EStopped)
         setState(LoopState::EStopped, tr("E-STOP: sorting stopped; clear the cell, then Re-arm"));
@@ -262,9 +264,7 @@ void SortingLoop::rearm() {
         log(LogLevel::Warning, tr("the fruit in the claw was put back on the table"));
         publishCell(); // the drawing shows it there, not in the claw
     }
-    current_.reset();
-    pending_.reset();
-    moveInFlight_ = false;
+    resetCycle();
     const ServoState ss = servos_->state();
     if (ss == ServoState::Enabled) {
         setState(LoopState::Idle, tr("re-armed"));
@@ -346,11 +346,10 @@ bool SortingLoop::setServos(ServoController* servos) {
     servos_ = servos;
     connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
     connect(servos_, &ServoController::stateChanged, this, &SortingLoop::onServoState);
+    connect(servos_, &ServoController::segmentReached, this, &SortingLoop::onSegmentReached);
     if (!env_->followController(servos))
         setEnvironment(nullptr); // the physics of the simulated cell cannot follow a real arm
-    current_.reset();
-    pending_.reset();
-    moveInFlight_ = false;
+    resetCycle();
     if (s != LoopState::Idle)
         setState(LoopState::Idle, tr("controller changed"));
     return true;
@@ -361,10 +360,9 @@ bool SortingLoop::setCell(const CellFile& cell) {
         return false;
     applyCellFile(cell, config_);
     env_->setCell(config_.layout, config_.pick);
-    current_.reset();
-    pending_.reset();
+    resetCycle();
     if (retry_) { // a failed grasp's fruit is a test that ends here
-        finishTest(*retry_, false, -1, "the cell changed before it was tried again", 0);
+        finishTest(*retry_, false, -1, "the cell changed before it was tried again");
         retry_.reset();
     }
     picker_.forgetGivenUp(); // judged for the old arm's reach: tried again
@@ -412,8 +410,15 @@ bool SortingLoop::openCamera() {
     return true;
 }
 
-bool SortingLoop::grab(double& detectMs) {
-    if (!camera_->read(frame_)) {
+bool SortingLoop::grab(double& detectMs, const std::optional<ServoPulses>& armAt) {
+    QElapsedTimer reading;
+    reading.start();
+    const double cpu0 = processingClock();
+    env_->beforeFrame(armAt);
+    const bool read = camera_->read(frame_);
+    cameraClocks_.wallS += double(reading.nsecsElapsed()) / 1e9;
+    cameraClocks_.cpuS += processingClock() - cpu0;
+    if (!read) {
         setState(LoopState::Faulted, tr("the camera stopped: %1 (%2); reconnect it")
                                          .arg(QString::fromStdString(camera_->message()),
                                               QLatin1String(toString(camera_->state()))));
@@ -439,12 +444,25 @@ void SortingLoop::learnEmptyTable() {
     // the table was learned leaves a ghost of the table's own colour (flagged, never picked);
     // then the table's colours alone decide, so that a ghost cannot keep the table from being
     // learned again.
-    bool clear = lastDetections_.empty();
+    // Only with the arm parked at the waiting pose (what it shows of itself there, its column,
+    // is part of the table's picture), and what lies under its outline is the arm.
+    if (moveInFlight_)
+        return;
+    const ServoAngles now = armNow();
+    if ((now.jointsRad - config_.pick.waitPose).norm() > degToRad(0.5))
+        return;
+    const ArmOutline arm = outlineOf({now}, 0);
+    auto notArm = [&arm](const std::vector<Detection>& found) {
+        return std::count_if(found.begin(), found.end(), [&arm](const Detection& d) {
+            return !arm.covers(d.centroidPx, d.diameterPx / 2);
+        });
+    };
+    bool clear = notArm(lastDetections_) == 0;
     if (!clear && detector_.usedBackground() &&
         std::none_of(lastDetections_.begin(), lastDetections_.end(),
                      [](const Detection& d) { return d.flags == kFlagNone; })) {
         detector_.setUseBackground(false);
-        clear = detector_.detect(frame_.bgr, tableCheck_).empty() && tableCheck_.empty();
+        clear = detector_.detect(frame_.bgr, tableCheck_).empty() && notArm(tableCheck_) == 0;
         detector_.setUseBackground(true);
     }
     if (!emptyTableClock_.isValid())
@@ -486,6 +504,8 @@ void SortingLoop::publishFrame(const std::vector<Detection>& detections, int tar
     f.sequence = frame_.sequence;
     f.detectMs = detectMs;
     f.fps = fps_;
+    f.underArm = hidden_;
+    f.armSeen = env_->armInLastFrame();
     emit liveFrame(f);
 }
 
@@ -502,8 +522,17 @@ void SortingLoop::grabLiveFrame() {
     if (camera_->state() != SourceState::Open && !openCamera())
         return;
     double ms = 0;
-    if (grab(ms))
+    if (grab(ms)) {
+        // What the arm hides where it stands (while it moves, a view claims nothing of it).
+        hidden_.clear();
+        if (!moveInFlight_) {
+            const ArmOutline arm = outlineOf({armNow()}, 0);
+            for (std::size_t k = 0; k < lastDetections_.size(); ++k)
+                if (arm.covers(lastDetections_[k].centroidPx, lastDetections_[k].diameterPx / 2))
+                    hidden_.push_back(int(k));
+        }
         publishFrame(lastDetections_, -1, ms);
+    }
 }
 
 void SortingLoop::liveTick() {
@@ -538,63 +567,410 @@ QString SortingLoop::leftOnTable(const std::vector<Detection>& found) const {
            parts.join(QStringLiteral(", "));
 }
 
+ServoAngles SortingLoop::armNow() const {
+    if (const auto a = pulsesToAngles(config_.map, servos_->lastPulses()))
+        return a.value();
+    return ServoAngles{config_.pick.waitPose, config_.pick.gripperOpenDeg};
+}
+
+double SortingLoop::processingClock() const {
+    return threadCpuSeconds() + detector_.workerCpuSeconds();
+}
+
+ArmOutline SortingLoop::outlineOf(const std::vector<ServoAngles>& armPath, double heldMm) const {
+    ArmOutline outline(detector_.camera(), config_.outlineMarginMm);
+    const PickPlaceConfig& pick = config_.pick;
+    for (const ServoAngles& a : armPath)
+        outline.add(armCapsules(
+            config_.arm, config_.body, a,
+            config_.body.openingAt(a.gripperDeg, pick.gripperOpenDeg, pick.gripperClosedDeg),
+            config_.layout.T_table_base, heldMm));
+    return outline;
+}
+
+bool SortingLoop::takeFrame(const std::vector<ServoAngles>& armPath, double heldMm,
+                            std::vector<Detection>& trusted, double& detectMs,
+                            const std::optional<ServoPulses>& armAt) {
+    if (!grab(detectMs, armAt))
+        return false;
+    // What the arm may hide: its outline anywhere along the path it is on while the frame is
+    // taken (a frame on the way to the bin: from the mark to the drop point).
+    const ArmOutline outline = outlineOf(armPath, heldMm);
+    trusted.clear();
+    hidden_.clear();
+    for (std::size_t k = 0; k < lastDetections_.size(); ++k) {
+        const Detection& d = lastDetections_[k];
+        if (outline.covers(d.centroidPx, d.diameterPx / 2))
+            hidden_.push_back(int(k));
+        else
+            trusted.push_back(d);
+    }
+    return true;
+}
+
 void SortingLoop::beginCycle() {
-    QElapsedTimer processing;
-    processing.start();
+    // The arm stands still (at the waiting pose, or over the bin of the last cycle): the whole
+    // processing of this frame is waited for.
+    QElapsedTimer wall;
+    wall.start();
+    const double cpu0 = processingClock();
     setState(LoopState::Detecting, {});
+    const ServoAngles now = armNow();
+    std::vector<Detection> trusted;
     double ms = 0;
-    if (!grab(ms))
+    const Clocks read0 = cameraClocks_;
+    if (!takeFrame({now}, 0, trusted, ms))
         return;
-    verify(lastDetections_);
+    const bool atWait = (now.jointsRad - config_.pick.waitPose).norm() < degToRad(0.5);
+    // Whether a look from the waiting pose is possible at all (it may be outside the map).
+    const bool canLook = !atWait && returnToWait(config_.map, config_.pick, now).ok();
+    if (pending_ && canLook) {
+        // The last cycle's place must be seen to judge it (on hardware, the frame is the only
+        // witness): if the arm hides it from here, from the waiting pose.
+        const Detection& d = pending_->target.detection;
+        if (outlineOf({now}, 0).covers(d.centroidPx, d.diameterPx / 2)) {
+            goHome(Then::Cycle);
+            return;
+        }
+    }
+    verify(trusted);
     if (!haltReason_.isEmpty()) {
         publishFrame(lastDetections_, -1, ms);
         singleStep_ = stopRequested_ = false;
-        setState(LoopState::Idle, tr("stopped: %1").arg(std::exchange(haltReason_, {})));
+        goHome(Then::Idle, tr("stopped: %1").arg(std::exchange(haltReason_, {})));
         return;
     }
     int chosen = -1;
-    std::optional<Target> target = chooseTarget(lastDetections_, chosen);
+    std::optional<Target> target = chooseTarget(trusted, now, chosen);
     publishFrame(lastDetections_, chosen, ms);
     if (!target) {
-        if (refill() || (env_->clearLeftovers(picker_) && refill())) {
+        if (refill()) { // fruit came (simulation): a frame of them from here
+            QMetaObject::invokeMethod(this, &SortingLoop::beginCycle, Qt::QueuedConnection);
+            return;
+        }
+        if (!hidden_.empty() && canLook) {
+            // The arm's outline covers something from where it stands (fruit, or the arm
+            // itself): a clear frame from the waiting pose before anything is called left.
+            goHome(Then::Cycle);
+            return;
+        }
+        if (env_->clearLeftovers(picker_) && refill()) {
             QMetaObject::invokeMethod(this, &SortingLoop::beginCycle, Qt::QueuedConnection);
             return;
         }
         singleStep_ = stopRequested_ = false;
         if (env_->runOver()) {
-            setState(LoopState::Idle, tr("done: every fruit of the run has been handled"));
+            goHome(Then::Idle, tr("done: every fruit of the run has been handled"));
             return;
         }
-        setState(LoopState::Idle,
-                 tr("nothing left to pick on the table") + leftOnTable(lastDetections_));
+        goHome(Then::Idle, tr("nothing left to pick on the table") + leftOnTable(trusted));
         return;
     }
-    current_ = std::move(target);
-    if (config_.thumbnails)
-        current_->thumbnailJpeg = thumbnailOf(frame_.bgr, current_->detection);
-    stepIndex_ = 0;
-    cycleMotionS_ = 0;
-    cycleProcessingS_ = double(processing.nsecsElapsed()) / 1e9;
+    // The camera's delivery of the frame is not the loop's processing (a real camera delivers
+    // it meanwhile; the synthetic one renders it).
+    const double p = env_->processingSeconds(
+        double(wall.nsecsElapsed()) / 1e9 - (cameraClocks_.wallS - read0.wallS),
+        processingClock() - cpu0 - (cameraClocks_.cpuS - read0.cpuS));
+    target->timing.processingS = p;
+    target->timing.processingAllS = p;
+    startCycle(std::move(*target));
+}
+
+void SortingLoop::startCycle(Target t) {
+    t.timing.lowerBoundS =
+        cycleLowerBoundS(config_.map, t.plan, releasedAt_.value_or(t.plan.start), config_.pick);
+    current_ = std::move(t);
+    runs_ = current_->plan.moves();
+    runIndex_ = 0;
+    stepNext_ = 0;
+    judged_.reset();
+    after_ = After::Unknown;
+    next_.reset();
+    placeFrameMark();
     log(LogLevel::Info,
         tr("target: %1 fruit at (%2, %3) mm%4")
             .arg(gradeWord(detector_.gradeName(current_->detection)))
             .arg(current_->detection.tableMm.x(), 0, 'f', 1)
             .arg(current_->detection.tableMm.y(), 0, 'f', 1)
             .arg(current_->attempt > 1 ? tr(", attempt %1").arg(current_->attempt) : QString()));
-    runStep();
+    sendRun();
+}
+
+void SortingLoop::placeFrameMark() {
+    // The earliest segment end of the last move (from the end of the lift on) at which the arm,
+    // for as long as a frame may take to come (frameLatencyS of its planned motion from there),
+    // leaves clear every fruit the frame that chose the target showed, and the target's own
+    // place (which the frame must show empty or not). None: the next frame is taken when the
+    // cycle is over.
+    frameMark_ = -1;
+    afterMarkS_ = 0;
+    afterMarkPath_.clear();
+    markPulses_.reset();
+    const PickPlan& plan = current_->plan;
+    const StepRun& last = runs_.back();
+    std::vector<ServoAngles> poses; // the move's waypoints, from where it starts
+    std::vector<double> segS;       // each segment's time, as the controller gets it
+    std::vector<ServoPulses> pulses;
+    std::vector<bool> markable;
+    poses.push_back(last.first > 0 ? plan.steps[last.first - 1].waypoints.back() : plan.start);
+    for (std::size_t k = last.first; k <= last.last; ++k) {
+        const MotionStep& st = plan.steps[k];
+        const QList<ServoSegment> segs = segmentsOf(st);
+        for (std::size_t w = 0; w < st.waypoints.size(); ++w) {
+            poses.push_back(st.waypoints[w]);
+            pulses.push_back(st.pulses[w]);
+            segS.push_back(segs[qsizetype(w)].durationMs / 1000.0);
+            markable.push_back(st.kind >= StepKind::MoveToBin ||
+                               (st.kind == StepKind::Lift && w + 1 == st.waypoints.size()));
+        }
+    }
+    const int n = int(segS.size());
+    const double heldMm = current_->detection.diameterMm;
+    for (int j = 0; j + 1 < n; ++j) {
+        if (!markable[std::size_t(j)])
+            continue;
+        // The poses the arm sweeps from the end of segment j for the frame's latency.
+        std::vector<ServoAngles> window{poses[std::size_t(j + 1)]};
+        double left = config_.frameLatencyS;
+        for (int i = j + 1; i < n && left > 0; ++i) {
+            const double f =
+                segS[std::size_t(i)] > 0 ? std::min(1.0, left / segS[std::size_t(i)]) : 1.0;
+            const ServoAngles& from = poses[std::size_t(i)];
+            const ServoAngles& to = poses[std::size_t(i + 1)];
+            const ServoAngles until{from.jointsRad + f * (to.jointsRad - from.jointsRad),
+                                    from.gripperDeg + f * (to.gripperDeg - from.gripperDeg)};
+            const std::vector<ServoAngles> sweep = sweptPoses(from, until);
+            window.insert(window.end(), sweep.begin() + 1, sweep.end());
+            left -= segS[std::size_t(i)];
+        }
+        const ArmOutline outline = outlineOf(window, heldMm);
+        const bool clear = std::none_of(
+            current_->knownPx.begin(), current_->knownPx.end(),
+            [&](const Eigen::Vector3d& f) { return outline.covers(f.head<2>(), f.z()); });
+        if (!clear)
+            continue;
+        frameMark_ = j;
+        afterMarkPath_ = std::move(window);
+        markPulses_ = pulses[std::size_t(j)];
+        for (int i = j + 1; i < n; ++i)
+            afterMarkS_ += segS[std::size_t(i)];
+        return;
+    }
+}
+
+void SortingLoop::stateForStep(StepKind kind) {
+    const LoopState s = kind <= StepKind::Lift      ? LoopState::Picking
+                        : kind <= StepKind::Release ? LoopState::Placing
+                                                    : LoopState::Homing;
+    if (state() != s)
+        setState(s, {});
+}
+
+void SortingLoop::sendRun() {
+    if (!current_)
+        return;
+    const PickPlan& plan = current_->plan;
+    const StepRun& run = runs_[runIndex_];
+    stateForStep(plan.steps[run.first].kind);
+    QList<ServoSegment> segments = segmentsOf(plan, run);
+    // Where each step of this move ends, and the frame's mark on the last move (its index there
+    // counts from the move's first segment).
+    stepEnds_.clear();
+    int seg = -1;
+    for (std::size_t k = run.first; k <= run.last; ++k) {
+        seg += int(plan.steps[k].pulses.size());
+        stepEnds_.push_back({seg, k});
+    }
+    if (runIndex_ + 1 == runs_.size() && frameMark_ >= 0 && frameMark_ < segments.size())
+        segments[frameMark_].mark = true;
+    moveInFlight_ = true;
+    const quint64 id = ++moveId_;
+    QMetaObject::invokeMethod(
+        servos_, [c = servos_, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
+}
+
+void SortingLoop::stepDone(std::size_t step) {
+    if (!current_ || step < stepNext_)
+        return;
+    const PickPlan& plan = current_->plan;
+    for (; stepNext_ <= step; ++stepNext_) {
+        ServoPulses from = servos_->lastPulses();
+        if (stepNext_ > 0)
+            from = plan.steps[stepNext_ - 1].pulses.back();
+        else if (const Result<ServoPulses> p = anglesToPulses(config_.map, plan.start))
+            from = p.value();
+        env_->stepFinished(plan.steps[stepNext_], from);
+    }
+    publishCell();
+    if (stepNext_ < plan.steps.size())
+        stateForStep(plan.steps[stepNext_].kind);
+}
+
+void SortingLoop::onSegmentReached(quint64 id, int index) {
+    if (!moveInFlight_ || id != moveId_ || !current_ || homing_)
+        return;
+    for (const auto& [segment, step] : stepEnds_)
+        if (segment == index)
+            stepDone(step);
+    if (runIndex_ + 1 == runs_.size() && index == frameMark_)
+        prepareNext();
+}
+
+void SortingLoop::prepareNext() {
+    // The arm is on its way to the bin, clear of every fruit it knew of: the frame for the next
+    // target now, processed while it moves on.
+    QElapsedTimer wall;
+    wall.start();
+    const double cpu0 = processingClock();
+    std::vector<Detection> trusted;
+    double ms = 0;
+    const double heldMm = current_->detection.diameterMm;
+    const Clocks read0 = cameraClocks_;
+    if (!takeFrame(afterMarkPath_, heldMm, trusted, ms, markPulses_))
+        return;
+    const Judged j = judgeFrom(*current_, env_->cycleSoFar(), trusted);
+    settle(*current_, j, trusted);
+    judged_ = j;
+    int chosen = -1;
+    std::optional<Target> next;
+    double feedWallS = 0, feedCpuS = 0;
+    bool fedNow = false;
+    if (haltReason_.isEmpty() && !stopRequested_ && !singleStep_) {
+        const ServoAngles from{current_->plan.overBin.jointsRad, config_.pick.gripperOpenDeg};
+        next = chooseTarget(trusted, from, chosen);
+        // No target in view: the table is fed while the arm is away (simulation). The fruit
+        // that came are seen from over the bin once the cycle is over: from here the arm's
+        // outline would hide those near its base. (The feeding is the world's, not the loop's
+        // processing: its time is left out.)
+        if (!next) {
+            QElapsedTimer w;
+            w.start();
+            const double c0 = processingClock();
+            fedNow = refill();
+            feedWallS += double(w.nsecsElapsed()) / 1e9;
+            feedCpuS += processingClock() - c0;
+        }
+    }
+    publishFrame(lastDetections_, chosen, ms);
+    const double p = env_->processingSeconds(
+        double(wall.nsecsElapsed()) / 1e9 - feedWallS - (cameraClocks_.wallS - read0.wallS),
+        processingClock() - cpu0 - feedCpuS - (cameraClocks_.cpuS - read0.cpuS));
+    log(LogLevel::Debug, tr("frame for the next target taken %1 s before the cycle's end: %2 "
+                            "detections, %3 under the arm's outline")
+                             .arg(afterMarkS_, 0, 'f', 3)
+                             .arg(lastDetections_.size())
+                             .arg(hidden_.size()));
+    if (next) {
+        next->timing.processingAllS = p;
+        next->timing.processingS = std::max(0.0, p - afterMarkS_); // what outlasts the motion
+        next_ = std::move(next);
+        after_ = After::Next;
+    } else if (fedNow) {
+        after_ = After::Unknown; // a frame from over the bin
+    } else {
+        after_ = After::Empty;
+    }
+}
+
+void SortingLoop::finishCycle() {
+    Target done = std::move(*current_);
+    current_.reset();
+    releasedAt_ = ServoAngles{done.plan.overBin.jointsRad, config_.pick.gripperOpenDeg};
+    const CycleOutcome world = env_->takeCycle();
+    log(LogLevel::Debug, tr("cycle over: %1 s of motion, %2 s waited for processing (%3 s in "
+                            "all), lower bound %4 s")
+                             .arg(done.timing.motionS, 0, 'f', 3)
+                             .arg(done.timing.processingS, 0, 'f', 3)
+                             .arg(done.timing.processingAllS, 0, 'f', 3)
+                             .arg(done.timing.lowerBoundS, 0, 'f', 3));
+    if (judged_) {
+        record(done, *judged_, world);
+        judged_.reset();
+    } else {
+        pending_ = Pending{std::move(done), world};
+    }
+    if (stopRequested_ || singleStep_ || !haltReason_.isEmpty()) {
+        const bool wasStep = singleStep_;
+        stopRequested_ = singleStep_ = false;
+        dropNext();
+        const QString halt = std::exchange(haltReason_, {});
+        goHome(Then::Idle, !halt.isEmpty() ? tr("stopped: %1").arg(halt)
+                           : wasStep       ? tr("one fruit done")
+                                           : tr("stopped"));
+        return;
+    }
+    if (pauseRequested_) { // at the waiting pose; Start looks again from there
+        pauseRequested_ = false;
+        dropNext();
+        goHome(Then::Pause,
+               tr("paused after '%1'; Start resumes")
+                   .arg(QString::fromStdString(said("Step", stepName(StepKind::Release)))));
+        return;
+    }
+    switch (after_) {
+    case After::Next: {
+        Target t = std::move(*next_);
+        next_.reset();
+        startCycle(std::move(t));
+        return;
+    }
+    case After::Empty:
+        goHome(Then::Cycle); // a clear frame from the waiting pose
+        return;
+    case After::Unknown:
+        beginCycle(); // the view never cleared on the way: a frame from over the bin
+        return;
+    }
+}
+
+void SortingLoop::goHome(Then then, const QString& message) {
+    afterHome_ = then;
+    afterHomeMessage_ = message;
+    const ServoAngles now = armNow();
+    const Result<MotionStep> home = returnToWait(config_.map, config_.pick, now);
+    const bool there = (now.jointsRad - config_.pick.waitPose).norm() < degToRad(0.5) &&
+                       std::abs(now.gripperDeg - config_.pick.gripperOpenDeg) < 0.5;
+    if (there || !home) {
+        if (!home)
+            log(LogLevel::Warning, tr("the arm stays where it is: %1").arg(home.error().c_str()));
+        if (then == Then::Cycle) {
+            beginCycle();
+        } else if (then == Then::Pause) {
+            setState(LoopState::Paused, message);
+        } else {
+            if (pending_) { // the last cycle's outcome, from a frame at rest
+                double ms = 0;
+                std::vector<Detection> trusted;
+                if (!takeFrame({now}, 0, trusted, ms))
+                    return;
+                verify(trusted);
+                publishFrame(lastDetections_, -1, ms);
+            }
+            setState(LoopState::Idle, message);
+        }
+        return;
+    }
+    log(LogLevel::Debug, then == Then::Cycle
+                             ? tr("to the waiting pose for a clear view of the table")
+                             : tr("to the waiting pose: %1").arg(message));
+    setState(LoopState::Homing, {});
+    homing_ = true;
+    moveInFlight_ = true;
+    const quint64 id = ++moveId_;
+    const QList<ServoSegment> segments = segmentsOf(home.value());
+    QMetaObject::invokeMethod(
+        servos_, [c = servos_, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
 }
 
 std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<Detection>& found,
-                                                             int& chosen) {
+                                                             const ServoAngles& from, int& chosen) {
     chosen = -1;
     PickContext context;
     context.arm = config_.arm;
     context.map = config_.map;
     context.pick = config_.pick;
     context.T_base_table = config_.layout.T_base_table();
-    context.now.jointsRad = config_.pick.waitPose;
-    if (const auto a = pulsesToAngles(config_.map, servos_->lastPulses()))
-        context.now = a.value();
+    context.now = from;
     context.binOf = [this](int grade) { return config_.detector.grading.binOf(grade); };
     context.graspHeightCorrectionMm = graspHeightCorrectionMm_;
     std::optional<PendingRetry> retry;
@@ -625,7 +1001,8 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
             t.positionedWell = false;
             t.unreachable = true;
         }
-        finishTest(t, false, -1, left.reason, 0);
+        t.timing = CycleTiming{};
+        finishTest(t, false, -1, left.reason);
     }
     if (!choice.target)
         return std::nullopt;
@@ -646,7 +1023,16 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
         identify(t);
     }
     retry_.reset();
+    // The index among the frame's detections (the picker saw only those clear of the arm).
     chosen = p.index;
+    for (int h : hidden_)
+        if (h <= chosen)
+            ++chosen;
+    // The fruit this frame showed clearly (what lay under the arm may be the arm itself).
+    for (const Detection& d : found)
+        t.knownPx.push_back(Eigen::Vector3d(d.centroidPx.x(), d.centroidPx.y(), d.diameterPx / 2));
+    if (config_.thumbnails)
+        t.thumbnailJpeg = thumbnailOf(frame_.bgr, t.detection);
     return t;
 }
 
@@ -681,30 +1067,17 @@ void SortingLoop::judge(Target& t) const {
     t.trueBin = c.grading.binOf(t.trueGrade);
 }
 
-void SortingLoop::runStep() {
-    if (!current_)
-        return;
-    const MotionStep& step = current_->plan.steps[stepIndex_];
-    const LoopState s = step.kind <= StepKind::Lift      ? LoopState::Picking
-                        : step.kind <= StepKind::Release ? LoopState::Placing
-                                                         : LoopState::Homing;
-    if (state() != s)
-        setState(s, {});
-    moveInFlight_ = true;
-    const quint64 id = ++moveId_;
-    const QList<ServoSegment> segments = segmentsOf(step);
-    QMetaObject::invokeMethod(
-        servos_, [c = servos_, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
-}
-
 void SortingLoop::onMoveFinished(const MoveResult& r) {
     if (!moveInFlight_ || r.id != moveId_)
         return;
     moveInFlight_ = false;
-    if (!current_)
-        return; // e-stopped meanwhile
     if (!r.ok) {
+        const bool wasHoming = homing_;
+        homing_ = false;
+        if (!current_ && !wasHoming)
+            return; // e-stopped meanwhile
         current_.reset();
+        next_.reset();
         if (r.stopped) {
             if (state() != LoopState::EStopped)
                 setState(LoopState::EStopped,
@@ -715,62 +1088,51 @@ void SortingLoop::onMoveFinished(const MoveResult& r) {
         }
         return;
     }
-    cycleMotionS_ += env_->moveSeconds(r);
-    const StepKind kind = current_->plan.steps[stepIndex_].kind;
-    env_->stepFinished(kind);
-    publishCell();
-    ++stepIndex_;
-    if (stepIndex_ >= current_->plan.steps.size()) {
-        Pending p;
-        p.target = *current_;
-        p.cycleTimeS = cycleProcessingS_ + cycleMotionS_;
-        p.world = env_->takeCycle();
-        pending_ = p;
-        current_.reset();
-        if (stopRequested_ || singleStep_) {
-            double ms = 0;
-            if (!grab(ms))
-                return;
-            verify(lastDetections_);
-            publishFrame(lastDetections_, -1, ms);
-            const bool wasStep = singleStep_;
-            stopRequested_ = singleStep_ = false;
-            const QString halt = std::exchange(haltReason_, {});
-            setState(LoopState::Idle, !halt.isEmpty() ? tr("stopped: %1").arg(halt)
-                                      : wasStep       ? tr("one fruit done")
-                                                      : tr("stopped"));
+    if (homing_) {
+        homing_ = false;
+        goHome(afterHome_, afterHomeMessage_); // there now: what was to follow
+        return;
+    }
+    if (!current_)
+        return;
+    current_->timing.motionS += env_->moveSeconds(r);
+    stepDone(runs_[runIndex_].last);
+    if (++runIndex_ < runs_.size()) {
+        if (pauseRequested_) {
+            pauseRequested_ = false;
+            const StepKind kind = current_->plan.steps[runs_[runIndex_ - 1].last].kind;
+            setState(LoopState::Paused,
+                     tr("paused after '%1'; Start resumes")
+                         .arg(QString::fromStdString(said("Step", stepName(kind)))));
             return;
         }
-        beginCycle();
+        sendRun();
         return;
     }
-    if (pauseRequested_) {
-        pauseRequested_ = false;
-        setState(LoopState::Paused, tr("paused after '%1'; Start resumes")
-                                        .arg(QString::fromStdString(said("Step", stepName(kind)))));
-        return;
-    }
-    runStep();
+    finishCycle();
 }
 
-void SortingLoop::verify(const std::vector<Detection>& detections) {
-    if (!pending_)
-        return;
-    const Pending p = *pending_;
-    pending_.reset();
-    const Eigen::Vector2d at = p.target.detection.tableMm.head<2>();
+SortingLoop::Judged SortingLoop::judgeFrom(const Target& t, const CycleOutcome& world,
+                                           const std::vector<Detection>& detections) const {
     CycleRules rules;
     rules.maxAttempts = config_.maxAttempts;
     rules.learnGraspHeight = config_.learnGraspHeight;
     rules.matchRadiusMm = config_.matchRadiusMm;
     // The environment's truth where it has one; otherwise the frame.
-    const CycleVerdict v =
-        judgeCycle(at, p.target.attempt, p.target.heightOffsetMm, graspHeightCorrectionMm_,
-                   env_->stillOnTable(p.target.fruitId, p.world), detections, rules);
-    {
-        QMutexLocker lock(&statsMutex_);
-        stats_.addAttempt(p.cycleTimeS, p.target.attempt, v.kind == CycleVerdict::Kind::Held);
-    }
+    Judged j;
+    j.verdict = judgeCycle(t.detection.tableMm.head<2>(), t.attempt, t.heightOffsetMm,
+                           graspHeightCorrectionMm_, env_->stillOnTable(t.fruitId, world),
+                           detections, rules);
+    if (j.verdict.kind == CycleVerdict::Kind::TryAgain)
+        j.notRetried = env_->missedGraspNote();
+    return j;
+}
+
+void SortingLoop::settle(const Target& t, const Judged& j,
+                         const std::vector<Detection>& detections) {
+    // What the verdict changes before the next target is chosen.
+    const Eigen::Vector2d at = t.detection.tableMm.head<2>();
+    const CycleVerdict& v = j.verdict;
     switch (v.kind) {
     case CycleVerdict::Kind::Held:
         if (v.learnedCorrectionMm) {
@@ -783,38 +1145,67 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
                                    "at that height held the fruit)")
                                     .arg(graspHeightCorrectionMm_, 0, 'f', 1));
         }
-        finishTest(p.target, true, p.world.releasedBin, {}, p.cycleTimeS);
         return;
     case CycleVerdict::Kind::TryAgain: {
-        if (const QString note = env_->missedGraspNote(); !note.isEmpty()) {
+        if (!j.notRetried.isEmpty()) {
             log(LogLevel::Error, tr("the grasp missed the fruit at (%1, %2) mm; %3")
                                      .arg(at.x(), 0, 'f', 1)
                                      .arg(at.y(), 0, 'f', 1)
-                                     .arg(note));
-            finishTest(p.target, false, -1, "not retried: " + note.toStdString(), p.cycleTimeS);
-            haltReason_ = note;
+                                     .arg(j.notRetried));
+            haltReason_ = j.notRetried;
             return;
         }
-        Target again = p.target;
+        Target again = t;
         if (v.seenAt >= 0) // where the fruit is now (a jaw may have pushed it)
             again.detection = detections[std::size_t(v.seenAt)];
+        again.timing = CycleTiming{};
         retry_ = again;
         log(LogLevel::Warning, tr("the grasp missed the fruit at (%1, %2) mm; trying "
                                   "again")
                                    .arg(at.x(), 0, 'f', 1)
                                    .arg(at.y(), 0, 'f', 1));
-        emit statisticsChanged(statistics());
         return;
     }
     case CycleVerdict::Kind::GiveUp:
         picker_.giveUp(at);
-        finishTest(p.target, false, -1, v.reason, p.cycleTimeS);
         return;
     }
 }
 
-void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::string& reason,
-                             double cycleTimeS) {
+void SortingLoop::record(const Target& t, const Judged& j, const CycleOutcome& world) {
+    // The cycle is over: its time counts, and a test that ended with it is reported.
+    const CycleVerdict& v = j.verdict;
+    {
+        QMutexLocker lock(&statsMutex_);
+        stats_.addAttempt(t.timing, t.attempt, v.kind == CycleVerdict::Kind::Held);
+    }
+    switch (v.kind) {
+    case CycleVerdict::Kind::Held:
+        finishTest(t, true, world.releasedBin, {});
+        return;
+    case CycleVerdict::Kind::TryAgain:
+        if (!j.notRetried.isEmpty())
+            finishTest(t, false, -1, "not retried: " + j.notRetried.toStdString());
+        else
+            emit statisticsChanged(statistics());
+        return;
+    case CycleVerdict::Kind::GiveUp:
+        finishTest(t, false, -1, v.reason);
+        return;
+    }
+}
+
+void SortingLoop::verify(const std::vector<Detection>& detections) {
+    if (!pending_)
+        return;
+    const Pending p = std::move(*pending_);
+    pending_.reset();
+    const Judged j = judgeFrom(p.target, p.world, detections);
+    settle(p.target, j, detections);
+    record(p.target, j, p.world);
+}
+
+void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::string& reason) {
     CycleReport r;
     r.fruitId = t.fruitId;
     r.trueGrade = t.trueGrade;
@@ -843,7 +1234,8 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
     r.flagged = !grasped && t.detection.flags != kFlagNone;
     r.unreachable = !grasped && t.unreachable;
     r.reason = reason;
-    r.cycleTimeS = cycleTimeS;
+    r.timing = t.timing;
+    r.cycleTimeS = t.timing.cycleS();
     SortStatistics copy;
     {
         QMutexLocker lock(&statsMutex_);
@@ -857,6 +1249,24 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
                                    .arg(QString::fromStdString(reason)));
     emit cycleFinished(r);
     emit statisticsChanged(copy);
+}
+
+void SortingLoop::dropNext() {
+    // A target chosen for a cycle that will not follow: a fruit to be tried again stays one.
+    if (next_ && next_->attempt > 1 && !retry_)
+        retry_ = std::move(*next_);
+    next_.reset();
+    after_ = After::Unknown;
+}
+
+void SortingLoop::resetCycle() {
+    current_.reset();
+    pending_.reset();
+    next_.reset();
+    judged_.reset();
+    after_ = After::Unknown;
+    homing_ = false;
+    moveInFlight_ = false;
 }
 
 void SortingLoop::onServoState(ServoState s, const QString& message) {
@@ -875,13 +1285,11 @@ void SortingLoop::onServoState(ServoState s, const QString& message) {
                          ls == LoopState::Placing || ls == LoopState::Homing ||
                          ls == LoopState::Paused;
     if (s == ServoState::EStopped && ls != LoopState::EStopped) {
-        current_.reset();
-        pending_.reset();
+        resetCycle();
         pauseRequested_ = stopRequested_ = singleStep_ = false;
         setState(LoopState::EStopped, tr("E-STOP: sorting stopped; clear the cell, then Re-arm"));
     } else if (s == ServoState::Faulted && running) {
-        current_.reset();
-        pending_.reset();
+        resetCycle();
         setState(LoopState::Faulted, tr("the arm faulted: %1").arg(message));
     }
 }

@@ -1,14 +1,20 @@
 // The sorting loop: a worker object (moved to its own thread by the application) that takes a
-// fresh frame once the arm is out of the view, detects, picks the next target, plans the pick and
-// place, runs it on the servo controller and verifies it from the next frame. A state machine:
-// Idle, Detecting, Picking, Placing, Homing, Paused, Faulted, EStopped. It reports its move events
-// to its CellEnvironment, which in simulation answers them with the cell's physics; the loop
-// itself does not know whether it runs on a simulated cell.
+// frame, detects, picks the next target, plans the pick and place, runs it on the servo
+// controller and verifies it from the next frame. The next frame is taken on the arm's way to the
+// bin, as soon as the arm's modelled outline (from the commanded poses, with a margin) leaves
+// clear every fruit it knows of; fruit under the outline are not trusted until a clear frame
+// shows them. From the bin the arm goes straight on to the next target; it returns to the
+// waiting pose only when the table is empty, the loop stops or the view never clears. A state
+// machine: Idle, Detecting, Picking, Placing, Homing, Paused, Faulted, EStopped. It reports its
+// move events to its CellEnvironment, which in simulation answers them with the cell's physics;
+// the loop itself does not know whether it runs on a simulated cell.
 #pragma once
 
 #include "cell/CellEnvironment.h"
 #include "cell/CellTypes.h"
+#include "cell/CycleVerdict.h"
 #include "cell/TargetPicker.h"
+#include "core/vision/ArmOutline.h"
 #include "core/vision/EmptyTableLearner.h"
 #include "io/CameraService.h"
 #include "servo/ServoController.h"
@@ -103,33 +109,78 @@ class SortingLoop : public QObject {
         bool positionedWell = false;
         bool unreachable = false; // left: no plan reaches it
         std::vector<std::uint8_t> thumbnailJpeg;
+        CycleTiming timing; // its cycle's: the processing before it, the bound
+        // The fruit of the frame it was chosen in (image discs): the frame for the next target
+        // waits until the arm's outline is clear of them all.
+        std::vector<Eigen::Vector3d> knownPx; // (u, v, radius)
     };
     // The true grade and bin of a found fruit, by the grading in force (simulation).
     void judge(Target& t) const;
+    // What a frame says of a cycle: its verdict, and why a miss is not retried (when it is not).
+    struct Judged {
+        CycleVerdict verdict;
+        QString notRetried;
+    };
     struct Pending { // a cycle whose outcome the next frame tells
         Target target;
-        double cycleTimeS = 0;
         CycleOutcome world; // what the environment saw of it
     };
+    // Where the next cycle comes from, as the frame on the way to the bin said: not known (a
+    // frame from over the bin when the cycle is over), the target chosen, or no fruit left (a
+    // frame from the waiting pose).
+    enum class After { Unknown, Next, Empty };
+    // What the loop does once the arm is back at the waiting pose.
+    enum class Then { Cycle, Idle, Pause };
 
     void setState(LoopState s, const QString& message);
     void log(LogLevel level, const QString& text);
     void beginCycle();
-    bool openCamera();           // opens it, and logs what it set and what it could not
-    bool grab(double& detectMs); // the frame into frame_, its detections into lastDetections_
+    void startCycle(Target t);
+    bool openCamera(); // opens it, and logs what it set and what it could not
+    // The frame into frame_, its detections into lastDetections_; `armAt`: the pulses the arm
+    // generates as it is taken, when the loop knows them (a mark on the way to the bin).
+    bool grab(double& detectMs, const std::optional<ServoPulses>& armAt = std::nullopt);
+    // A frame for choosing: grabbed with the arm somewhere along `armPath` (commanded poses,
+    // holding a fruit of `heldMm` when > 0); the detections clear of its outline go into
+    // `trusted`, the indices of the others into hidden_.
+    bool takeFrame(const std::vector<ServoAngles>& armPath, double heldMm,
+                   std::vector<Detection>& trusted, double& detectMs,
+                   const std::optional<ServoPulses>& armAt = std::nullopt);
+    ArmOutline outlineOf(const std::vector<ServoAngles>& armPath, double heldMm) const;
     void publishFrame(const std::vector<Detection>& detections, int target, double detectMs);
-    void verify(const std::vector<Detection>& detections);
-    void finishTest(const Target& t, bool grasped, int bin, const std::string& reason,
-                    double cycleTimeS);
-    std::optional<Target> chooseTarget(const std::vector<Detection>& detections, int& chosen);
+    Judged judgeFrom(const Target& t, const CycleOutcome& world,
+                     const std::vector<Detection>& detections) const;
+    void settle(const Target& t, const Judged& j, const std::vector<Detection>& detections);
+    void record(const Target& t, const Judged& j, const CycleOutcome& world);
+    void verify(const std::vector<Detection>& detections); // pending_, from this frame
+    void finishTest(const Target& t, bool grasped, int bin, const std::string& reason);
+    std::optional<Target> chooseTarget(const std::vector<Detection>& detections,
+                                       const ServoAngles& from, int& chosen);
     void identify(Target& t) const; // the environment's fruit behind a detection
-    void runStep();
+    // The cycle's moves: the next one out, one step's end reached, the frame for the next target
+    // on the way to the bin, the cycle over.
+    void sendRun();
+    void placeFrameMark();
+    void stepDone(std::size_t step);
+    void prepareNext();
+    void finishCycle();
+    void goHome(Then then, const QString& message = {});
+    void stateForStep(StepKind kind);
     void onMoveFinished(const sorter::MoveResult& result);
+    void onSegmentReached(quint64 id, int index);
     void onServoState(sorter::ServoState state, const QString& message);
+    void resetCycle(); // no cycle, no next target, no move awaited
+    void dropNext();   // the next target will not be taken now (a retry stays one)
     void publishCell();
     void liveTick();
     void startLive();
-    bool refill(); // the environment's next batch, shown
+    bool refill();                  // the environment's next batch, shown
+    ServoAngles armNow() const;     // the commanded pose the controller last reported
+    double processingClock() const; // CPU seconds of this thread and the detector's workers
+    struct Clocks {
+        double wallS = 0, cpuS = 0;
+    };
+    Clocks cameraClocks_; // spent reading the camera so far (and drawing the simulated arm)
 
     LoopConfig config_;
     std::shared_ptr<CameraService> camera_;
@@ -152,10 +203,25 @@ class SortingLoop : public QObject {
     std::optional<Pending> pending_;
     std::optional<Target> retry_; // a missed fruit to take again first
     bool rearming_ = false;
-    std::size_t stepIndex_ = 0;
+    // The cycle under way: its moves (runs of steps), the one out now, the first step of it not
+    // yet passed, and where each step of it ends (the move's segment index).
+    std::vector<StepRun> runs_;
+    std::size_t runIndex_ = 0, stepNext_ = 0;
+    std::vector<std::pair<int, std::size_t>> stepEnds_; // (segment, step) of the move out
+    int frameMark_ = -1;    // segment of the last move after which the next frame is taken
+    double afterMarkS_ = 0; // the planned motion from that mark to the cycle's end
+    std::vector<ServoAngles> afterMarkPath_; // the poses the frame may show the arm at
+    std::optional<ServoPulses> markPulses_;  // where the arm is at the mark
+    std::optional<Judged> judged_; // the cycle under way, judged from the frame on the way
+    After after_ = After::Unknown;
+    std::optional<Target> next_;
+    bool homing_ = false;
+    Then afterHome_ = Then::Cycle;
+    QString afterHomeMessage_;
+    std::optional<ServoAngles> releasedAt_; // where the last cycle let go (the bound's start)
     quint64 moveId_ = 0;
     bool moveInFlight_ = false;
-    double cycleMotionS_ = 0, cycleProcessingS_ = 0;
+    std::vector<int> hidden_; // detections of the last frame under the arm's outline
     // Which fruit next; it remembers the places of fruit left on the table.
     TargetPicker picker_;
     PickerConfig pickerConfig() const;

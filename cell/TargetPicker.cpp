@@ -63,6 +63,21 @@ std::vector<int> TargetPicker::candidates(const std::vector<Detection>& found,
     auto reach = [&](int i) {
         return (context.T_base_table * found[std::size_t(i)].tableMm).head<2>().norm();
     };
+    // The base's turn from where the arm is to the fruit, and from the fruit to its bin (rad).
+    std::vector<double> turn(found.size(), 0.0);
+    if (config_.order == TargetOrder::SoonestFirst)
+        for (const int i : order) {
+            const Detection& d = found[std::size_t(i)];
+            const Eigen::Vector3d at = context.T_base_table * d.tableMm;
+            const double toFruit = std::atan2(at.y(), at.x());
+            double t = std::abs(toFruit - context.now.jointsRad[0]);
+            const int bin = context.binOf ? context.binOf(d.grade) : -1;
+            if (bin >= 0 && bin < int(context.pick.binsMm.size())) {
+                const Eigen::Vector3d& b = context.pick.binsMm[std::size_t(bin)];
+                t += std::abs(std::atan2(b.y(), b.x()) - toFruit);
+            }
+            turn[std::size_t(i)] = t;
+        }
     // A fruit whose grasp just failed goes first; then the configured order.
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
         const Detection& da = found[std::size_t(a)];
@@ -80,6 +95,8 @@ std::vector<int> TargetPicker::candidates(const std::vector<Detection>& found,
             return da.diameterMm > db.diameterMm;
         case TargetOrder::LeftToRight:
             return da.tableMm.x() < db.tableMm.x();
+        case TargetOrder::SoonestFirst:
+            return turn[std::size_t(a)] < turn[std::size_t(b)];
         }
         return false;
     });

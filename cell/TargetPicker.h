@@ -22,10 +22,13 @@
 
 namespace sorter {
 
-enum class TargetOrder { NearestFirst, LargestFirst, LeftToRight };
+// The order fruit are taken in. SoonestFirst: the fruit whose cycle from where the arm is takes
+// least time, by the base's turn (the slowest part of the arm's travel on a table in front of
+// it) from the arm to the fruit and on to the fruit's bin; nearest first: nearest the base.
+enum class TargetOrder { NearestFirst, LargestFirst, LeftToRight, SoonestFirst };
 
 struct PickerConfig {
-    TargetOrder order = TargetOrder::NearestFirst;
+    TargetOrder order = TargetOrder::SoonestFirst;
     double matchRadiusMm = 20; // a detection this close to a place is the fruit there
     // A retry grasps higher, then lower, by this step (attempt 2: +1 step, 3: -1, 4: +2, ...).
     double retryHeightStepMm = 10;

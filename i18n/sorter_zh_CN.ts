@@ -539,6 +539,10 @@
         <source>the fruit fell outside every bin</source>
         <translation>水果落在所有料箱之外</translation>
     </message>
+    <message>
+        <source>the fruit fell outside every bin (let go at %1 mm/s, it landed at (%2, %3) mm)</source>
+        <translation>水果落在所有料箱之外（以 %1 mm/s 松开，落在 (%2, %3) mm）</translation>
+    </message>
 </context>
 <context>
     <name>ControllerFactory</name>
@@ -1834,6 +1838,26 @@
     <message>
         <source>the arm faulted: %1</source>
         <translation>机械臂故障：%1</translation>
+    </message>
+    <message>
+        <source>cycle over: %1 s of motion, %2 s waited for processing (%3 s in all), lower bound %4 s</source>
+        <translation>周期结束：运动 %1 s，等待处理 %2 s（处理共 %3 s），下限 %4 s</translation>
+    </message>
+    <message>
+        <source>the arm stays where it is: %1</source>
+        <translation>机械臂保持在当前位置：%1</translation>
+    </message>
+    <message>
+        <source>to the waiting pose for a clear view of the table</source>
+        <translation>回到等待姿态，以便看清台面</translation>
+    </message>
+    <message>
+        <source>to the waiting pose: %1</source>
+        <translation>回到等待姿态：%1</translation>
+    </message>
+    <message>
+        <source>frame for the next target taken %1 s before the cycle&apos;s end: %2 detections, %3 under the arm&apos;s outline</source>
+        <translation>在周期结束前 %1 s 拍摄下一目标的帧：%2 个检测结果，%3 个在机械臂轮廓下</translation>
     </message>
 </context>
 <context>

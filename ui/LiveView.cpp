@@ -80,6 +80,12 @@ void LiveView::drawOutlines(QPainter& p, const QTransform& T) const {
         QPolygonF outline;
         for (const cv::Point& q : d.outline)
             outline << QPointF(q.x + 0.5, q.y + 0.5);
+        if (underArm(i)) { // not trusted until a clear frame shows it: no grade, no size
+            p.setPen(QPen(QColor(200, 200, 200), 1.5 * px, Qt::DotLine));
+            p.setBrush(Qt::NoBrush);
+            p.drawPolygon(outline);
+            continue;
+        }
         p.setPen(QPen(c, 2.5 * px));
         p.setBrush(Qt::NoBrush);
         p.drawPolygon(outline);
@@ -92,6 +98,11 @@ void LiveView::drawOutlines(QPainter& p, const QTransform& T) const {
             p.drawEllipse(m, r * 0.6, r * 0.6);
         }
     }
+}
+
+bool LiveView::underArm(int index) const {
+    return std::find(frame_.underArm.begin(), frame_.underArm.end(), index) !=
+           frame_.underArm.end();
 }
 
 QString LiveView::labelText(const Detection& d) const {
@@ -116,6 +127,8 @@ void LiveView::drawLabels(QPainter& p, const QTransform& T) const {
     std::vector<QSizeF> sizes;
     QStringList texts;
     for (int i = 0; i < int(frame_.detections.size()); ++i) {
+        if (underArm(i))
+            continue;
         const Detection& d = frame_.detections[std::size_t(i)];
         QRectF box(QPointF(d.centroidPx.x(), d.centroidPx.y()) - QPointF(0.5, 0.5), QSizeF(1, 1));
         for (const cv::Point& q : d.outline)
@@ -165,7 +178,7 @@ void LiveView::drawHud(QPainter& p) const {
                                   .arg(frame_.fps, 0, 'f', 1)
                                   .arg(frame_.detectMs, 0, 'f', 1)
                                   .arg(frame_.sequence)
-                                  .arg(frame_.detections.size())
+                                  .arg(frame_.detections.size() - frame_.underArm.size())
                                   .arg(zoom_, 0, 'f', 1)
                             : tr("%1   last frame %2").arg(stale_).arg(frame_.sequence);
     const QRectF hudBox(6, 6, fm.horizontalAdvance(hud) + 12, fm.height() + 6);

@@ -44,6 +44,8 @@ class LiveView : public QWidget {
     void drawLabels(QPainter& p, const QTransform& T) const;
     void drawHud(QPainter& p) const;
     QString labelText(const sorter::Detection& d) const;
+    // Under the arm's outline in this frame: drawn faintly, not labelled (not trusted).
+    bool underArm(int index) const;
     QTransform imageToWidget() const;
 
     LiveFrame frame_;

@@ -101,7 +101,8 @@ int runRunSim(const QStringList& args) {
         QStringLiteral(
             "sorter-cli run-sim --fruits N --seed S [--size WxH] [--fruit "
             "tomato|orange] [--attempts K] [--servo-error DEG] [--batch B] "
-            "[--camera-height MM] [--cell FILE] [--grade-table FILE] [--records FILE] [--json]"),
+            "[--camera-height MM] [--cell FILE] [--grade-table FILE] [--records FILE] [--no-blend] "
+            "[--order soonest|nearest|largest|left-to-right] [--json]"),
         args);
     addCameraOptions(cmd);
     cmd.addOption({QStringLiteral("fruits"), QStringLiteral("Fruit to sort (default 180)."),
@@ -155,6 +156,14 @@ int runRunSim(const QStringList& args) {
                                   "(postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE), through "
                                   "the file's outbox."),
                    QStringLiteral("URL")});
+    cmd.addOption({QStringLiteral("no-blend"),
+                   QStringLiteral("Every step a move of its own and the gripper opening at the "
+                                  "drop point (as before blending).")});
+    cmd.addOption({QStringLiteral("order"),
+                   QStringLiteral("Which fruit next: soonest (default: the least turn of the base "
+                                  "to the fruit and on to its bin), nearest (to the base), largest "
+                                  "or left-to-right."),
+                   QStringLiteral("ORDER")});
     cmd.addQuiet();
     if (!cmd.parse(0, 0))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
@@ -238,6 +247,21 @@ std::optional<Run> runFromOptions(Command& cmd, int& code) {
     if (!gradeTableFromOption(cmd, config.detector.grading.table, code))
         return std::nullopt;
     config.batchSize = int(*batch);
+    config.pick.blend = !cmd.isSet(QStringLiteral("no-blend"));
+    if (cmd.isSet(QStringLiteral("order"))) {
+        const QString o = cmd.value(QStringLiteral("order"));
+        if (o == QLatin1String("soonest"))
+            config.order = TargetOrder::SoonestFirst;
+        else if (o == QLatin1String("nearest"))
+            config.order = TargetOrder::NearestFirst;
+        else if (o == QLatin1String("largest"))
+            config.order = TargetOrder::LargestFirst;
+        else if (o == QLatin1String("left-to-right"))
+            config.order = TargetOrder::LeftToRight;
+        else
+            return usage(QStringLiteral("--order must be soonest, nearest, largest or "
+                                        "left-to-right"));
+    }
     config.totalFruit = int(*fruits);
     config.batchSpec.seed = std::uint64_t(*seed);
     config.batchSpec.kind = kind;
@@ -478,6 +502,11 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
     for (const double e : o.servoErrorsDeg)
         errors.append(std::round(e * 1000) / 1000);
     const ClassCounts t = stats.total();
+    // A part of the cycles' time: its mean and 95th percentile.
+    auto part = [&stats](double CycleTiming::*p) {
+        return QJsonObject{{QStringLiteral("mean"), round4(stats.mean(p))},
+                           {QStringLiteral("p95"), round4(stats.percentile(p, 95))}};
+    };
     // What each bin (small, medium, large: per_class's rows) takes.
     QJsonObject bins;
     for (int b = 0; b < kBinCount; ++b) {
@@ -508,6 +537,14 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
         {QStringLiteral("cycle_time_s"),
          QJsonObject{{QStringLiteral("mean"), round4(stats.meanCycleS())},
                      {QStringLiteral("p95"), round4(stats.percentileCycleS(95))}}},
+        {QStringLiteral("motion_time_s"), part(&CycleTiming::motionS)},
+        {QStringLiteral("processing_time_s"), part(&CycleTiming::processingS)},
+        {QStringLiteral("processing_cpu_s"), part(&CycleTiming::processingAllS)},
+        {QStringLiteral("cycle_lower_bound_s"), part(&CycleTiming::lowerBoundS)},
+        {QStringLiteral("cycle_to_bound"),
+         stats.mean(&CycleTiming::lowerBoundS) > 0
+             ? round4(stats.meanCycleS() / stats.mean(&CycleTiming::lowerBoundS))
+             : 0.0},
         {QStringLiteral("fruit_per_minute"), std::round(stats.fruitPerMinute() * 100) / 100},
         {QStringLiteral("fruits"), t.tests},
         {QStringLiteral("grade_table"), QString::fromStdString(table.name)},
@@ -582,6 +619,17 @@ QString reportText(const Run& run, const Outcome& o) {
     if (stats.flagged > 0)
         text += QStringLiteral("%1 fruit flagged by the detector and in no bin left on the table\n")
                     .arg(stats.flagged);
+    text += QStringLiteral("cycle: motion mean %1 s, processing waited for mean %2 s (%3 s in "
+                           "all, CPU); lower bound mean %4 s, p95 %5 s; cycle / bound %6\n")
+                .arg(stats.mean(&CycleTiming::motionS), 0, 'f', 3)
+                .arg(stats.mean(&CycleTiming::processingS), 0, 'f', 3)
+                .arg(stats.mean(&CycleTiming::processingAllS), 0, 'f', 3)
+                .arg(stats.mean(&CycleTiming::lowerBoundS), 0, 'f', 3)
+                .arg(stats.percentile(&CycleTiming::lowerBoundS, 95), 0, 'f', 3)
+                .arg(stats.mean(&CycleTiming::lowerBoundS) > 0
+                         ? stats.meanCycleS() / stats.mean(&CycleTiming::lowerBoundS)
+                         : 0.0,
+                     0, 'f', 3);
     text += QStringLiteral("rates: positioning %1, grasping %2 (first attempt %3), sorting %4, "
                            "classification %5\ncycle time mean %6 s, p95 %7 s; %8 fruit per "
                            "minute (%9 s of wall time)\n")

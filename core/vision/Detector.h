@@ -180,6 +180,9 @@ class Detector {
     void setUseBackground(bool use) { useBackground_ = use; }
     // Whether the last frame was measured against the learned empty table.
     bool usedBackground() const { return usedBackground_; }
+    // The CPU time the detector's worker threads have spent so far (the calling thread's own
+    // share is its thread's CPU time: threadCpuSeconds()).
+    double workerCpuSeconds() const { return pool_ ? pool_->workersCpuSeconds() : 0.0; }
 
     // Re-applies the current grading to detections (no image work).
     void grade(Detection& d) const;

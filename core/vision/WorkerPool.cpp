@@ -1,8 +1,21 @@
 #include "WorkerPool.h"
 
+#include <ctime>
 #include <utility>
 
 namespace sorter {
+
+namespace {
+std::int64_t threadCpuNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+} // namespace
+
+double threadCpuSeconds() {
+    return double(threadCpuNs()) / 1e9;
+}
 
 WorkerPool::WorkerPool(int threads) {
     if (threads <= 0)
@@ -88,7 +101,9 @@ void WorkerPool::work(int thread) {
                 continue;
             ++busy_;
         }
+        const std::int64_t before = threadCpuNs();
         drain(thread);
+        workerCpuNs_ += threadCpuNs() - before;
         {
             std::lock_guard lock(mutex_);
             if (--busy_ == 0)

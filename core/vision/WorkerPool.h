@@ -15,6 +15,10 @@
 
 namespace sorter {
 
+// The CPU time the calling thread has used, in seconds (what it computed, however long it waited
+// for a core).
+double threadCpuSeconds();
+
 class WorkerPool {
   public:
     // `threads` in all, the caller included (0: one per hardware thread).
@@ -24,6 +28,8 @@ class WorkerPool {
     WorkerPool& operator=(const WorkerPool&) = delete;
 
     int threads() const { return int(workers_.size()) + 1; }
+    // The CPU time the workers (not the caller) have spent in jobs so far, in seconds.
+    double workersCpuSeconds() const { return double(workerCpuNs_.load()) / 1e9; }
 
     // Calls body(i) for every i in [0, count), spread over the workers and the caller. If a body
     // throws, the remaining indices are skipped and the first exception is rethrown here once
@@ -61,6 +67,7 @@ class WorkerPool {
     int count_ = 0;
     std::atomic<int> next_{0};
     std::exception_ptr failure_; // the first exception a body threw, rethrown by run()
+    std::atomic<std::int64_t> workerCpuNs_{0};
 };
 
 } // namespace sorter

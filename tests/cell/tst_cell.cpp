@@ -68,8 +68,9 @@ struct Rig {
     std::unique_ptr<QSignalSpy> cycles, states;
 
     Rig(int fruits, std::uint64_t seed, double servoErrorDeg = 3.0, double timeScale = 40,
-        const QString& recordsPath = {}, const QString& lineServer = {}) {
+        const QString& recordsPath = {}, const QString& lineServer = {}, int runOf = 0) {
         CellSetup setup;
+        setup.config.totalFruit = runOf; // fed in batches of 6 until this many came (0: none)
         setup.config.detector.grading.mode = GradingMode::Physical;
         setup.config.liveFps = 0;
         setup.config.batchSpec.seed = seed;
@@ -114,6 +115,8 @@ class TestCell : public QObject {
     void jawLandingOnTheFruitPushesItAside();
     void clawRefusesWhatItCannotHold();
     void releasedFruitLandsInTheBinBelow();
+    void aFruitLetGoOnTheMoveFliesOnAndMayMissTheBin();
+    void framesThatChooseShowTheChosenFruitClearOfTheArm();
     void startSortsTheWholeTableAndTheStatisticsMatchTheBins();
     void theEmptyTableIsLearnedAndFruitAreSortedAgainstIt();
     void anUncalibratedCameraShowsPixelsAndDoesNotSort();
@@ -397,6 +400,117 @@ void TestCell::releasedFruitLandsInTheBinBelow() {
     const ReleaseOutcome o = world.openClaw(clawAt(layout, {-40, -120, 27}));
     QCOMPARE(o.bin, -1);
     QCOMPARE(world.dropped(), 1);
+}
+
+void TestCell::aFruitLetGoOnTheMoveFliesOnAndMayMissTheBin() {
+    // The claw opens along a motion: the fruit lets go when the jaws are wider than it, with the
+    // claw's velocity then, and falls: at rest over the bin it lands in it; let go at speed far
+    // enough before the bin it flies past the bin's far edge.
+    const CellLayout layout;
+    const PickPlaceConfig pick;
+    const ArmModel arm = ArmModel::paper();
+    const ClawModel claw;
+    IkRequest req;
+    req.positionMm = pick.binsMm[1];
+    const IkResult ik = solveIk(arm, req, pick.waitPose);
+    QVERIFY(ik.ok());
+    const JointVector over = ik.chosenSolution()->q;
+    auto run = [&](double sweepDeg, double seconds) {
+        // The base sweeping across the bin, `sweepDeg` in all in `seconds` (centred on it),
+        // while the gripper opens from closed to open at a steady pace: samples every 2 ms.
+        Scene scene;
+        scene.fruits = {fruitAt(7, -40, -120, 54)};
+        CellWorld world(scene, arm, layout, pick, claw, 4);
+        if (!world.closeClaw(clawAt(layout, scene.fruits[0].centreTableMm())).grasped)
+            qFatal("not grasped");
+        std::vector<ServoAngles> along;
+        const int n = int(seconds / 0.002);
+        for (int k = 0; k <= n; ++k) {
+            const double f = double(k) / n;
+            ServoAngles a{over, pick.gripperClosedDeg * (1 - f)};
+            a.jointsRad[0] += degToRad(sweepDeg * (f - 0.5));
+            along.push_back(a);
+        }
+        return world.releaseAlong(along, 0.002);
+    };
+    const Eigen::Vector2d binAt = (layout.T_table_base * pick.binsMm[1]).head<2>();
+    // At rest over the bin: in it, where it was let go.
+    const ReleaseOutcome still = run(0, 0.25);
+    QCOMPARE(still.bin, 1);
+    QVERIFY(still.speedMmS < 1e-9);
+    QVERIFY((still.landedMm - binAt).norm() < 1);
+    // Sweeping 80 deg across the bin in 0.25 s (about 850 mm/s at the drop point), let go near
+    // its middle: it flies on past the far edge (60 mm), by the speed times the fall (about
+    // 0.11 s from 90 mm less its radius), into the next bin.
+    const ReleaseOutcome moving = run(80, 0.25);
+    QVERIFY2(moving.speedMmS > 800, qPrintable(QString::number(moving.speedMmS)));
+    const double flew = (moving.landedMm - binAt).norm();
+    QVERIFY2(flew > layout.binRadiusMm && moving.bin != 1,
+             qPrintable(QStringLiteral("landed %1 mm from the bin's centre, in bin %2")
+                            .arg(flew)
+                            .arg(moving.bin)));
+    const double fallS = std::sqrt(2 * (pick.binsMm[1].z() - 27) / 9810.0);
+    QVERIFY2(std::abs(flew - moving.speedMmS * fallS) < 0.15 * flew,
+             qPrintable(QStringLiteral("%1 mm, %2 mm/s").arg(flew).arg(moving.speedMmS)));
+    // Slower, 20 deg in 0.25 s: it still lands inside.
+    QCOMPARE(run(20, 0.25).bin, 1);
+}
+
+void TestCell::framesThatChooseShowTheChosenFruitClearOfTheArm() {
+    // The loop takes the frame for the next target on the arm's way to the bin. In every frame a
+    // target was chosen from, the arm as the camera saw it (where the simulated arm really was,
+    // its servos' errors in, holding a fruit as large as any) must leave the chosen fruit clear.
+    // And most of those frames show the arm over the table, on its way: else this proves nothing.
+    // A run of 30 fruit fed in batches of 6, as run-sim feeds them: a batch comes while the arm
+    // is on its way to a bin, and is first seen with the arm in the picture.
+    Rig cell(0, 31, 3.0, 200, {}, {}, 30);
+    QSignalSpy frames(cell.cell.get(), &sorter::Cell::liveFrame);
+    QSignalSpy reports(cell.cell.get(), &sorter::Cell::cycleFinished);
+    QVERIFY(cell.waitServo(ServoState::Enabled));
+    cell.cell->start();
+    QVERIFY(cell.waitLoop(LoopState::Picking, 5000));
+    QVERIFY(cell.waitLoop(LoopState::Idle, 120000));
+    QCOMPARE(int(reports.count()), 30);
+    QVERIFY2(cell.cell->statistics().total().sorted >= 29,
+             qPrintable(QString::number(cell.cell->statistics().total().sorted)));
+    const LoopConfig& config = cell.cell->config();
+    const CameraModel camera = CameraModel::paper().scaledTo(1000, 750);
+    const CellLayout stands = *cell.cell->simulatedLayout();
+    const double pxPerMm = camera.pxPerMmOnAxis();
+    int choosing = 0, armOver = 0, hiddenSome = 0;
+    for (const QList<QVariant>& args : frames) {
+        const LiveFrame f = args.at(0).value<LiveFrame>();
+        if (f.targetIndex < 0)
+            continue;
+        ++choosing;
+        QVERIFY(f.armSeen);
+        const ServoAngles& at = *f.armSeen;
+        const bool closed = at.gripperDeg > config.pick.gripperClosedDeg / 2;
+        const std::vector<Capsule> parts =
+            armCapsules(config.arm, config.body, at,
+                        config.body.openingAt(at.gripperDeg, config.pick.gripperOpenDeg,
+                                              config.pick.gripperClosedDeg),
+                        stands.T_table_base, closed ? 68 : 0);
+        ArmOutline seen(camera, 3); // the fruit's silhouette and the blur: 3 mm
+        seen.add(parts);
+        const Detection& d = f.detections[std::size_t(f.targetIndex)];
+        const auto centre = camera.tableToPixel(d.tableMm);
+        QVERIFY(centre);
+        QVERIFY2(!seen.covers(*centre, d.diameterMm / 2 * pxPerMm),
+                 qPrintable(QStringLiteral("frame %1: the arm covers the chosen fruit at (%2, %3)")
+                                .arg(f.sequence)
+                                .arg(d.tableMm.x())
+                                .arg(d.tableMm.y())));
+        armOver += (at.jointsRad - config.pick.waitPose).norm() > 0.1; // away from the waiting pose
+        hiddenSome += !f.underArm.empty();
+        for (int h : f.underArm)
+            QVERIFY(h != f.targetIndex);
+    }
+    qInfo("%d frames chose a target: %d with the arm on its way, %d with detections under it",
+          choosing, armOver, hiddenSome);
+    QVERIFY(choosing >= 30);
+    QVERIFY2(armOver * 2 >= choosing, "most frames should be taken on the arm's way to the bin");
+    QVERIFY(hiddenSome >= 1);
 }
 
 void TestCell::startSortsTheWholeTableAndTheStatisticsMatchTheBins() {

@@ -117,14 +117,25 @@ void TestSortStatistics::eachEndOfATestHasItsOutcomeOnFile() {
 
 void TestSortStatistics::attemptsGiveTheFirstAttemptRateAndCycleTimes() {
     SortStatistics s;
-    s.addAttempt(2.0, 1, true);  // taken at once
-    s.addAttempt(1.5, 1, false); // missed ...
-    s.addAttempt(2.5, 2, true);  // ... taken at the second attempt
-    s.addAttempt(1.0, 1, false);
+    // Motion and the processing the arm waited for (of all the processing, the bound).
+    auto timing = [](double motion, double waited, double all, double bound) {
+        return CycleTiming{motion, waited, all, bound};
+    };
+    s.addAttempt(timing(1.75, 0.25, 0.25, 1.5), 1, true); // taken at once
+    s.addAttempt(timing(1.5, 0, 0.125, 1.25), 1, false);  // missed ...
+    s.addAttempt(timing(2.5, 0, 0.0625, 2.0), 2, true);   // ... taken at the second attempt
+    s.addAttempt(timing(0.75, 0.25, 0.5, 0.5), 1, false);
     QCOMPARE(s.attempts, 4);
     QCOMPARE(s.firstAttemptGrasps, 1);
     QCOMPARE(s.cycleTimesS.size(), std::size_t(4));
+    // The cycle is the motion and the processing waited for; what overlapped the motion is not
+    // in it.
     QCOMPARE(s.meanCycleS(), 7.0 / 4);
+    QCOMPARE(s.mean(&CycleTiming::motionS), 6.5 / 4);
+    QCOMPARE(s.mean(&CycleTiming::processingS), 0.5 / 4);
+    QCOMPARE(s.mean(&CycleTiming::processingAllS), 0.9375 / 4);
+    QCOMPARE(s.mean(&CycleTiming::lowerBoundS), 5.25 / 4);
+    QCOMPARE(s.percentile(&CycleTiming::lowerBoundS, 50), 1.25);
     // Two sorted fruit over 7 s of cycles: 60 * 2 / 7 a minute.
     s.addTest(test(0, true, true, true, true));
     s.addTest(test(1, true, true, true, true));
@@ -134,7 +145,7 @@ void TestSortStatistics::attemptsGiveTheFirstAttemptRateAndCycleTimes() {
 void TestSortStatistics::percentilesAreNearestRank() {
     SortStatistics s;
     for (int k = 20; k >= 1; --k) // out of order on purpose
-        s.addAttempt(double(k), 1, true);
+        s.addAttempt(CycleTiming{double(k), 0, 0, 0}, 1, true);
     QCOMPARE(s.percentileCycleS(95), 19.0); // rank ceil(0.95 * 20) = 19
     QCOMPARE(s.percentileCycleS(50), 10.0);
     QCOMPARE(s.percentileCycleS(100), 20.0);
