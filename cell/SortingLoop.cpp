@@ -523,10 +523,12 @@ void SortingLoop::grabLiveFrame() {
         return;
     double ms = 0;
     if (grab(ms)) {
-        // What the arm hides where it stands (while it moves, a view claims nothing of it).
+        // What the arm hides where it stands, or anywhere on the move it is making: those are
+        // not measured whole, and the view says so.
         hidden_.clear();
-        if (!moveInFlight_) {
-            const ArmOutline arm = outlineOf({armNow()}, 0);
+        {
+            const ArmOutline arm = moveInFlight_ ? outlineOf(inFlightPath_, inFlightHeldMm_)
+                                                 : outlineOf({armNow()}, 0);
             for (std::size_t k = 0; k < lastDetections_.size(); ++k)
                 if (arm.covers(lastDetections_[k].centroidPx, lastDetections_[k].diameterPx / 2))
                     hidden_.push_back(int(k));
@@ -783,6 +785,17 @@ void SortingLoop::sendRun() {
     }
     if (runIndex_ + 1 == runs_.size() && frameMark_ >= 0 && frameMark_ < segments.size())
         segments[frameMark_].mark = true;
+    // The poses this move sweeps, for the live view (the claw holds the fruit from the close on).
+    ServoAngles from = run.first > 0 ? plan.steps[run.first - 1].waypoints.back() : plan.start;
+    inFlightPath_.clear();
+    for (std::size_t k = run.first; k <= run.last; ++k)
+        for (const ServoAngles& w : plan.steps[k].waypoints) {
+            const std::vector<ServoAngles> sweep = sweptPoses(from, w);
+            inFlightPath_.insert(inFlightPath_.end(), sweep.begin(), sweep.end());
+            from = w;
+        }
+    inFlightHeldMm_ =
+        plan.steps[run.last].kind >= StepKind::CloseGripper ? current_->detection.diameterMm : 0.0;
     moveInFlight_ = true;
     const quint64 id = ++moveId_;
     QMetaObject::invokeMethod(
@@ -955,6 +968,8 @@ void SortingLoop::goHome(Then then, const QString& message) {
                              : tr("to the waiting pose: %1").arg(message));
     setState(LoopState::Homing, {});
     homing_ = true;
+    inFlightPath_ = sweptPoses(now, home->waypoints.back());
+    inFlightHeldMm_ = 0;
     moveInFlight_ = true;
     const quint64 id = ++moveId_;
     const QList<ServoSegment> segments = segmentsOf(home.value());

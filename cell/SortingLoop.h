@@ -221,7 +221,9 @@ class SortingLoop : public QObject {
     std::optional<ServoAngles> releasedAt_; // where the last cycle let go (the bound's start)
     quint64 moveId_ = 0;
     bool moveInFlight_ = false;
-    std::vector<int> hidden_; // detections of the last frame under the arm's outline
+    std::vector<int> hidden_;               // detections of the last frame under the arm's outline
+    std::vector<ServoAngles> inFlightPath_; // the poses the move out now sweeps
+    double inFlightHeldMm_ = 0;
     // Which fruit next; it remembers the places of fruit left on the table.
     TargetPicker picker_;
     PickerConfig pickerConfig() const;
