@@ -115,8 +115,8 @@ void BM_ArmOutlineOfThePick(benchmark::State& state) {
     const ArmBody body;
     std::size_t strokes = 0;
     for (auto _ : state) {
-        int clearAt = -1;
-        for (std::size_t j = 0; j + 2 < way.size() && clearAt < 0; ++j) {
+        int clearAt = -1; // every window looked at: the worst case, none clear before the end
+        for (std::size_t j = 0; j + 2 < way.size(); ++j) {
             ArmOutline outline(camera, 25);
             for (const ServoAngles& a : sweptPoses(way[j], way[j + 2]))
                 outline.add(armCapsules(arm, body, a, 20, T, 60));
@@ -124,7 +124,7 @@ void BM_ArmOutlineOfThePick(benchmark::State& state) {
             bool clear = true;
             for (const Eigen::Vector3d& f : fruit)
                 clear = clear && !outline.covers(f.head<2>(), f.z());
-            if (clear)
+            if (clear && clearAt < 0)
                 clearAt = int(j);
         }
         benchmark::DoNotOptimize(clearAt);
