@@ -78,18 +78,27 @@ void CellSimulation::stepFinished(const MotionStep& step, const ServoPulses& fro
     // sampled every 2 ms, the servos' real angles at each sample.
     const double dt = 0.002;
     std::vector<ServoAngles> along;
-    ServoPulses a = from;
-    for (std::size_t k = 0; k < step.pulses.size(); ++k) {
-        const ServoPulses& b = step.pulses[k];
-        const int n = std::max(1, int(std::ceil(step.segmentS[k] / dt)));
-        for (int i = k == 0 ? 0 : 1; i <= n; ++i) {
-            ServoPulses p{};
-            for (std::size_t c = 0; c < p.size(); ++c)
-                p[c] = int(std::lround(a[c] + (b[c] - a[c]) * double(i) / n));
-            along.push_back(actualFor(p));
+    double total = 0;
+    for (const double s : step.segmentS)
+        total += s;
+    std::size_t k = 0;
+    double segStart = 0;
+    for (int i = 0; i * dt <= total + 1e-12; ++i) { // every dt, exactly
+        const double t = i * dt;
+        while (k + 1 < step.pulses.size() && t > segStart + step.segmentS[k]) {
+            segStart += step.segmentS[k];
+            ++k;
         }
-        a = b;
+        const ServoPulses& a = k == 0 ? from : step.pulses[k - 1];
+        const ServoPulses& b = step.pulses[k];
+        const double f =
+            step.segmentS[k] > 0 ? std::clamp((t - segStart) / step.segmentS[k], 0.0, 1.0) : 1.0;
+        ServoPulses p{};
+        for (std::size_t c = 0; c < p.size(); ++c)
+            p[c] = int(std::lround(a[c] + (b[c] - a[c]) * f));
+        along.push_back(actualFor(p));
     }
+    along.push_back(actualFor(step.pulses.back())); // and where it ends
     const ReleaseOutcome o = world_.releaseAlong(along, dt);
     cycle_.releasedBin = o.bin;
     if (o.bin < 0 && !o.reason.empty() && cycle_.grasped)

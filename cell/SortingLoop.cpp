@@ -231,7 +231,9 @@ void SortingLoop::pause() {
 void SortingLoop::stop() {
     const LoopState s = state();
     if (s == LoopState::Paused) {
-        resetCycle();
+        current_.reset(); // the cycle it paused in; a finished one's outcome stays to be seen
+        dropNext();
+        pauseRequested_ = stopRequested_ = singleStep_ = false;
         setState(LoopState::Idle, tr("stopped while paused; the arm holds where it is"));
     } else if (!atRest(s)) {
         stopRequested_ = true;
@@ -260,6 +262,11 @@ void SortingLoop::rearm() {
     const LoopState s = state();
     if (s != LoopState::EStopped && s != LoopState::Faulted)
         return;
+    if (moveInFlight_) {
+        log(LogLevel::Warning, tr("re-arm refused: the arm is still finishing its move; wait for "
+                                  "it to stop (or press E-STOP), then Re-arm"));
+        return;
+    }
     if (env_->returnHeld()) {
         log(LogLevel::Warning, tr("the fruit in the claw was put back on the table"));
         publishCell(); // the drawing shows it there, not in the claw
@@ -331,6 +338,7 @@ void SortingLoop::setCamera(FrameSource* camera) {
                "be sorted until it is (Calibrate camera..., or load a calibration)"));
     }
     lastDetections_.clear();
+    hidden_.clear();
     if (!openCamera())
         log(LogLevel::Error, tr("camera: %1; check the device or path")
                                  .arg(QString::fromStdString(camera_->message())));
@@ -449,7 +457,7 @@ void SortingLoop::learnEmptyTable() {
     if (moveInFlight_)
         return;
     const ServoAngles now = armNow();
-    if ((now.jointsRad - config_.pick.waitPose).norm() > degToRad(0.5))
+    if (!atWaitingPose())
         return;
     const ArmOutline arm = outlineOf({now}, 0);
     auto notArm = [&arm](const std::vector<Detection>& found) {
@@ -623,7 +631,7 @@ void SortingLoop::beginCycle() {
     const Clocks read0 = cameraClocks_;
     if (!takeFrame({now}, 0, trusted, ms))
         return;
-    const bool atWait = (now.jointsRad - config_.pick.waitPose).norm() < degToRad(0.5);
+    const bool atWait = atWaitingPose();
     // Whether a look from the waiting pose is possible at all (it may be outside the map).
     const bool canLook = !atWait && returnToWait(config_.map, config_.pick, now).ok();
     if (pending_ && canLook) {
@@ -645,8 +653,14 @@ void SortingLoop::beginCycle() {
     int chosen = -1;
     std::optional<Target> target = chooseTarget(trusted, now, chosen);
     publishFrame(lastDetections_, chosen, ms);
+    // The camera's delivery of the frame is not the loop's processing (a real camera delivers
+    // it meanwhile; the synthetic one renders it).
+    const double p = env_->processingSeconds(
+        double(wall.nsecsElapsed()) / 1e9 - (cameraClocks_.wallS - read0.wallS),
+        processingClock() - cpu0 - (cameraClocks_.cpuS - read0.cpuS));
     if (!target) {
-        if (refill()) { // fruit came (simulation): a frame of them from here
+        lostProcessingS_ += p; // the arm waited for it all the same
+        if (refill()) {        // fruit came (simulation): a frame of them from here
             QMetaObject::invokeMethod(this, &SortingLoop::beginCycle, Qt::QueuedConnection);
             return;
         }
@@ -668,17 +682,26 @@ void SortingLoop::beginCycle() {
         goHome(Then::Idle, tr("nothing left to pick on the table") + leftOnTable(trusted));
         return;
     }
-    // The camera's delivery of the frame is not the loop's processing (a real camera delivers
-    // it meanwhile; the synthetic one renders it).
-    const double p = env_->processingSeconds(
-        double(wall.nsecsElapsed()) / 1e9 - (cameraClocks_.wallS - read0.wallS),
-        processingClock() - cpu0 - (cameraClocks_.cpuS - read0.cpuS));
+    if (stopRequested_ || pauseRequested_) { // asked for while the arm went to look
+        const bool pausing = pauseRequested_ && !stopRequested_;
+        stopRequested_ = pauseRequested_ = false;
+        if (target->attempt > 1 && !retry_) { // the retry waits for the next start
+            retry_ = *target;
+            retry_->attempt -= 1;
+        }
+        lostProcessingS_ += p;
+        goHome(pausing ? Then::Pause : Then::Idle,
+               pausing ? tr("paused; Start resumes") : tr("stopped"));
+        return;
+    }
     target->timing.processingS = p;
     target->timing.processingAllS = p;
     startCycle(std::move(*target));
 }
 
 void SortingLoop::startCycle(Target t) {
+    t.timing.motionS += std::exchange(homeMotionS_, 0.0);
+    t.timing.processingS += std::exchange(lostProcessingS_, 0.0);
     t.timing.lowerBoundS =
         cycleLowerBoundS(config_.map, t.plan, releasedAt_.value_or(t.plan.start), config_.pick);
     current_ = std::move(t);
@@ -761,6 +784,8 @@ void SortingLoop::placeFrameMark() {
 }
 
 void SortingLoop::stateForStep(StepKind kind) {
+    if (state() == LoopState::Faulted)
+        return; // the camera failed on the way: the cycle ends, nothing says it runs on
     const LoopState s = kind <= StepKind::Lift      ? LoopState::Picking
                         : kind <= StepKind::Release ? LoopState::Placing
                                                     : LoopState::Homing;
@@ -902,6 +927,13 @@ void SortingLoop::finishCycle() {
     } else {
         pending_ = Pending{std::move(done), world};
     }
+    if (state() == LoopState::Faulted) {
+        // The frame on the way failed (the camera stopped): the cycle was run to its end, the
+        // fruit placed; nothing more until the operator deals with the fault.
+        next_.reset();
+        after_ = After::Unknown;
+        return;
+    }
     if (stopRequested_ || singleStep_ || !haltReason_.isEmpty()) {
         const bool wasStep = singleStep_;
         stopRequested_ = singleStep_ = false;
@@ -936,13 +968,25 @@ void SortingLoop::finishCycle() {
     }
 }
 
-void SortingLoop::goHome(Then then, const QString& message) {
+bool SortingLoop::atWaitingPose() const {
+    // By the pulses, within what a board's read-back may be off (the SSC-32's QP reports the
+    // pulse / 10): the waiting pose the controller last reported.
+    const Result<ServoPulses> wait = waitingPulses(config_.map, config_.pick);
+    if (!wait)
+        return false;
+    const ServoPulses now = servos_->lastPulses();
+    for (std::size_t i = 0; i < now.size(); ++i)
+        if (std::abs(now[i] - wait.value()[i]) > 12)
+            return false;
+    return true;
+}
+
+void SortingLoop::goHome(Then then, const QString& message, bool arrived) {
     afterHome_ = then;
     afterHomeMessage_ = message;
     const ServoAngles now = armNow();
     const Result<MotionStep> home = returnToWait(config_.map, config_.pick, now);
-    const bool there = (now.jointsRad - config_.pick.waitPose).norm() < degToRad(0.5) &&
-                       std::abs(now.gripperDeg - config_.pick.gripperOpenDeg) < 0.5;
+    const bool there = arrived || atWaitingPose();
     if (there || !home) {
         if (!home)
             log(LogLevel::Warning, tr("the arm stays where it is: %1").arg(home.error().c_str()));
@@ -951,6 +995,7 @@ void SortingLoop::goHome(Then then, const QString& message) {
         } else if (then == Then::Pause) {
             setState(LoopState::Paused, message);
         } else {
+            QString said = message;
             if (pending_) { // the last cycle's outcome, from a frame at rest
                 double ms = 0;
                 std::vector<Detection> trusted;
@@ -958,8 +1003,11 @@ void SortingLoop::goHome(Then then, const QString& message) {
                     return;
                 verify(trusted);
                 publishFrame(lastDetections_, -1, ms);
+                if (!haltReason_.isEmpty()) // that verdict stops the loop
+                    said = tr("stopped: %1").arg(std::exchange(haltReason_, {}));
             }
-            setState(LoopState::Idle, message);
+            singleStep_ = stopRequested_ = false;
+            setState(LoopState::Idle, said);
         }
         return;
     }
@@ -989,7 +1037,14 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     context.binOf = [this](int grade) { return config_.detector.grading.binOf(grade); };
     context.graspHeightCorrectionMm = graspHeightCorrectionMm_;
     std::optional<PendingRetry> retry;
-    if (retry_)
+    // A fruit to try again that lies under the arm in this frame is not gone: it waits for a
+    // frame that shows it (the picker would end its test as vanished).
+    const bool retryHidden = retry_ && std::any_of(hidden_.begin(), hidden_.end(), [&](int h) {
+                                 return (lastDetections_[std::size_t(h)].tableMm.head<2>() -
+                                         retry_->detection.tableMm.head<2>())
+                                            .norm() < config_.matchRadiusMm;
+                             });
+    if (retry_ && !retryHidden)
         retry = PendingRetry{retry_->detection.tableMm.head<2>(), retry_->attempt};
     const PickChoice choice = picker_.choose(found, retry, context);
 
@@ -1037,7 +1092,8 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     } else {
         identify(t);
     }
-    retry_.reset();
+    if (!retryHidden)
+        retry_.reset();
     // The index among the frame's detections (the picker saw only those clear of the arm).
     chosen = p.index;
     for (int h : hidden_)
@@ -1092,7 +1148,7 @@ void SortingLoop::onMoveFinished(const MoveResult& r) {
         if (!current_ && !wasHoming)
             return; // e-stopped meanwhile
         current_.reset();
-        next_.reset();
+        dropNext();
         if (r.stopped) {
             if (state() != LoopState::EStopped)
                 setState(LoopState::EStopped,
@@ -1105,7 +1161,8 @@ void SortingLoop::onMoveFinished(const MoveResult& r) {
     }
     if (homing_) {
         homing_ = false;
-        goHome(afterHome_, afterHomeMessage_); // there now: what was to follow
+        homeMotionS_ += env_->moveSeconds(r);        // counted in the next cycle
+        goHome(afterHome_, afterHomeMessage_, true); // there now: what was to follow
         return;
     }
     if (!current_)
@@ -1268,16 +1325,19 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
 
 void SortingLoop::dropNext() {
     // A target chosen for a cycle that will not follow: a fruit to be tried again stays one.
-    if (next_ && next_->attempt > 1 && !retry_)
+    if (next_ && next_->attempt > 1 && !retry_) {
         retry_ = std::move(*next_);
+        retry_->attempt -= 1; // the attempt that failed: the one to come is counted again
+    }
     next_.reset();
     after_ = After::Unknown;
 }
 
 void SortingLoop::resetCycle() {
+    dropNext();
     current_.reset();
     pending_.reset();
-    next_.reset();
+    haltReason_.clear();
     judged_.reset();
     after_ = After::Unknown;
     homing_ = false;

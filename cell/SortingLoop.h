@@ -164,7 +164,9 @@ class SortingLoop : public QObject {
     void stepDone(std::size_t step);
     void prepareNext();
     void finishCycle();
-    void goHome(Then then, const QString& message = {});
+    // `arrived`: the arm has just finished its way there (whatever a coarse read-back says).
+    void goHome(Then then, const QString& message = {}, bool arrived = false);
+    bool atWaitingPose() const;
     void stateForStep(StepKind kind);
     void onMoveFinished(const sorter::MoveResult& result);
     void onSegmentReached(quint64 id, int index);
@@ -223,6 +225,9 @@ class SortingLoop : public QObject {
     bool moveInFlight_ = false;
     std::vector<int> hidden_;               // detections of the last frame under the arm's outline
     std::vector<ServoAngles> inFlightPath_; // the poses the move out now sweeps
+    // Time spent between cycles (ways to the waiting pose, frames that chose nothing): the next
+    // cycle's.
+    double homeMotionS_ = 0, lostProcessingS_ = 0;
     double inFlightHeldMm_ = 0;
     // Which fruit next; it remembers the places of fruit left on the table.
     TargetPicker picker_;

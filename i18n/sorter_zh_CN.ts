@@ -1859,6 +1859,14 @@
         <source>frame for the next target taken %1 s before the cycle&apos;s end: %2 detections, %3 under the arm&apos;s outline</source>
         <translation>在周期结束前 %1 s 拍摄下一目标的帧：%2 个检测结果，%3 个在机械臂轮廓下</translation>
     </message>
+    <message>
+        <source>re-arm refused: the arm is still finishing its move; wait for it to stop (or press E-STOP), then Re-arm</source>
+        <translation>拒绝重新使能：机械臂仍在完成其运动；请等待其停止（或按急停），然后按“重新使能”</translation>
+    </message>
+    <message>
+        <source>paused; Start resumes</source>
+        <translation>已暂停；按“开始”继续</translation>
+    </message>
 </context>
 <context>
     <name>sorter::Ssc32Controller</name>

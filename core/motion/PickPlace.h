@@ -46,7 +46,7 @@ struct PickPlaceConfig {
     // comes in pieces of at most `binPieceS` (the loop may take a frame between two). Off: every
     // step is a move of its own and the gripper opens at the drop point.
     bool blend = true;
-    double releaseLeadS = 0.08;
+    double releaseLeadS = 0.06;
     double releaseWithinMm = 40;
     double binPieceS = 0.05;
 };

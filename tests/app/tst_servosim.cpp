@@ -253,7 +253,7 @@ void TestServoSim::cliPickRunsTheWholeCycle() {
         QCOMPARE(st[QLatin1String("readback_us")].isNull(), joined);
     }
     // Without blending: a move a step, each read back, and the gripper opening at the bin only:
-    // the same cycle takes longer on the plan (by the opening it overlapped, at most 80 ms).
+    // the same cycle takes longer on the plan (by the opening it overlapped: the 60 ms lead).
     const Run plain = cli({"pick", "--port", sim.device, "--at", "160", "40", "20", "--grade",
                            "large", "--no-blend", "--json"});
     QVERIFY2(plain.exitCode == 0, plain.err.constData());
