@@ -16,6 +16,7 @@ CellSimulation::CellSimulation(const LoopConfig& config, Scene& scene, const Cam
     : config_(config), scene_(scene), camera_(camera), servos_(servos),
       world_(scene, config.arm, armStands, config.pick, claw, seed),
       introduced_(int(scene.fruits.size())) {
+    body_ = config.body; // the arm as the loop models it, its jaws as the claw has them
     body_.jawOpenMm = claw.openingMm;
     body_.jawClosedGapMm = claw.closedGapMm;
 }

@@ -127,13 +127,24 @@ SortingLoop::SortingLoop(const LoopConfig& config, std::shared_ptr<CameraService
     registerLoopMetaTypes();
     if (const std::optional<CameraModel> known = camera_->knownModel())
         detector_.setCamera(*known);
-    connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
-    connect(servos_, &ServoController::stateChanged, this, &SortingLoop::onServoState);
-    connect(servos_, &ServoController::segmentReached, this, &SortingLoop::onSegmentReached);
+    watchServos();
     fpsClock_.start();
 }
 
 SortingLoop::~SortingLoop() = default;
+
+void SortingLoop::watchServos() {
+    connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
+    connect(servos_, &ServoController::stateChanged, this, &SortingLoop::onServoState);
+    connect(servos_, &ServoController::segmentReached, this, &SortingLoop::onSegmentReached);
+}
+
+void SortingLoop::sendMove(const QList<ServoSegment>& segments) {
+    moveInFlight_ = true;
+    const quint64 id = ++moveId_;
+    QMetaObject::invokeMethod(
+        servos_, [c = servos_, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
+}
 
 void SortingLoop::setEnvironment(std::unique_ptr<CellEnvironment> environment) {
     env_ = environment ? std::move(environment) : std::make_unique<CellEnvironment>();
@@ -352,9 +363,7 @@ bool SortingLoop::setServos(ServoController* servos) {
         return false;
     disconnect(servos_, nullptr, this, nullptr);
     servos_ = servos;
-    connect(servos_, &ServoController::moveFinished, this, &SortingLoop::onMoveFinished);
-    connect(servos_, &ServoController::stateChanged, this, &SortingLoop::onServoState);
-    connect(servos_, &ServoController::segmentReached, this, &SortingLoop::onSegmentReached);
+    watchServos();
     if (!env_->followController(servos))
         setEnvironment(nullptr); // the physics of the simulated cell cannot follow a real arm
     resetCycle();
@@ -821,10 +830,7 @@ void SortingLoop::sendRun() {
         }
     inFlightHeldMm_ =
         plan.steps[run.last].kind >= StepKind::CloseGripper ? current_->detection.diameterMm : 0.0;
-    moveInFlight_ = true;
-    const quint64 id = ++moveId_;
-    QMetaObject::invokeMethod(
-        servos_, [c = servos_, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
+    sendMove(segments);
 }
 
 void SortingLoop::stepDone(std::size_t step) {
@@ -1018,11 +1024,7 @@ void SortingLoop::goHome(Then then, const QString& message, bool arrived) {
     homing_ = true;
     inFlightPath_ = sweptPoses(now, home->waypoints.back());
     inFlightHeldMm_ = 0;
-    moveInFlight_ = true;
-    const quint64 id = ++moveId_;
-    const QList<ServoSegment> segments = segmentsOf(home.value());
-    QMetaObject::invokeMethod(
-        servos_, [c = servos_, id, segments] { c->move(id, segments); }, Qt::QueuedConnection);
+    sendMove(segmentsOf(home.value()));
 }
 
 std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<Detection>& found,

@@ -171,8 +171,10 @@ class SortingLoop : public QObject {
     void onMoveFinished(const sorter::MoveResult& result);
     void onSegmentReached(quint64 id, int index);
     void onServoState(sorter::ServoState state, const QString& message);
-    void resetCycle(); // no cycle, no next target, no move awaited
-    void dropNext();   // the next target will not be taken now (a retry stays one)
+    void resetCycle();  // no cycle, no next target, no move awaited
+    void watchServos(); // the controller's moves, marks and states reach this loop
+    void sendMove(const QList<ServoSegment>& segments); // the next move id, in flight
+    void dropNext(); // the next target will not be taken now (a retry stays one)
     void publishCell();
     void liveTick();
     void startLive();

@@ -178,7 +178,8 @@ void LiveView::drawHud(QPainter& p) const {
                                   .arg(frame_.fps, 0, 'f', 1)
                                   .arg(frame_.detectMs, 0, 'f', 1)
                                   .arg(frame_.sequence)
-                                  .arg(frame_.detections.size() - frame_.underArm.size())
+                                  .arg(frame_.detections.size() -
+                                       std::min(frame_.underArm.size(), frame_.detections.size()))
                                   .arg(zoom_, 0, 'f', 1)
                             : tr("%1   last frame %2").arg(stale_).arg(frame_.sequence);
     const QRectF hudBox(6, 6, fm.horizontalAdvance(hud) + 12, fm.height() + 6);

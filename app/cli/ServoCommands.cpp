@@ -130,7 +130,7 @@ class Session {
             reached_.clear();
             if (!clock_.isValid())
                 clock_.start();
-            sentAtMs_ = double(clock_.nsecsElapsed()) / 1e6;
+            sentAtMs_ = resultAtMs_ = double(clock_.nsecsElapsed()) / 1e6;
             id = ++lastId_;
         }
         QMetaObject::invokeMethod(
