@@ -33,6 +33,22 @@ std::string DiameterTableGrader::gradeName(int grade, bool located) const {
                                                        : "out_of_grade";
 }
 
+GradeResult ColourGrader::grade(const Measurement& m) const {
+    if (!m.located)
+        return {};
+    const int g = t_.classify(m.diameterMm, m.colourMeasured, m.stage, m.cci);
+    if (g < 0)
+        return {};
+    return {g, t_.grades[std::size_t(g)].color};
+}
+
+std::string ColourGrader::gradeName(int grade, bool located) const {
+    if (!located)
+        return "ungraded";
+    return grade >= 0 && grade < int(t_.grades.size()) ? t_.grades[std::size_t(grade)].name
+                                                       : "out_of_grade";
+}
+
 std::string GradingConfig::validate() const {
     if (const std::string p = paper.validate(); !p.empty())
         return p;
@@ -44,6 +60,8 @@ std::string GradingConfig::validate() const {
 std::unique_ptr<Grader> GradingConfig::grader() const {
     if (mode == GradingMode::Paper)
         return std::make_unique<PaperAreaGrader>(paper);
+    if (table.byColour())
+        return std::make_unique<ColourGrader>(table);
     return std::make_unique<DiameterTableGrader>(table);
 }
 

@@ -19,6 +19,11 @@ struct Measurement {
     double sensorAreaMm2 = 0;      // the paper's S = N dx dy
     double flattening = 1;         // centre height over equatorial radius
     double hueDeg = 0, chroma = 0; // CIELAB of the mean colour
+    // Its skin's colour after white balance: measured or not, the USDA stage (0 green ... 5 red)
+    // and the citrus colour index.
+    bool colourMeasured = false;
+    int stage = 0;
+    double cci = 0;
 };
 
 struct GradeResult {
@@ -57,6 +62,21 @@ class PaperAreaGrader final : public Grader {
 class DiameterTableGrader final : public Grader {
   public:
     explicit DiameterTableGrader(const GradeTable& t) : t_(t) {}
+    GradeResult grade(const Measurement& m) const override;
+    int binOf(int grade) const override { return t_.binOf(grade); }
+    std::string gradeName(int grade, bool located) const override;
+    int gradeCount() const override { return int(t_.grades.size()); }
+
+  private:
+    GradeTable t_;
+};
+
+// By colour, and by size where a grade gives one: the grade table's colour ranges (USDA tomato
+// stages, or orange CCI ranges) with its diameter ranges. A fruit whose colour could not be
+// measured is of no grade that asks for one.
+class ColourGrader final : public Grader {
+  public:
+    explicit ColourGrader(const GradeTable& t) : t_(t) {}
     GradeResult grade(const Measurement& m) const override;
     int binOf(int grade) const override { return t_.binOf(grade); }
     std::string gradeName(int grade, bool located) const override;

@@ -99,6 +99,32 @@ std::string GradeTable::validate() const {
                         QT_TRANSLATE_NOOP("Grading",
                                           "grade '%1': its bin must be 1 to %2 (the cell's bins)"),
                         {g.name, std::to_string(kBinCount)});
+        if (g.colour.kind == ColourRange::Kind::Stages &&
+            !(0 <= g.colour.stageFrom && g.colour.stageFrom <= g.colour.stageTo &&
+              g.colour.stageTo <= 5))
+            return said(kWords,
+                        QT_TRANSLATE_NOOP("Grading", "grade '%1': its stages must run from green "
+                                                     "to red (green, breakers, turning, pink, "
+                                                     "light_red, red)"),
+                        {g.name});
+        if (g.colour.kind == ColourRange::Kind::Cci &&
+            (std::isnan(g.colour.cciMin) || std::isnan(g.colour.cciMax) ||
+             !(g.colour.cciMax > g.colour.cciMin)))
+            return said(kWords, QT_TRANSLATE_NOOP("Grading", "grade '%1': need cci_min < cci_max"),
+                        {g.name});
+        if (byColour()) {
+            for (std::size_t j = 0; j < i; ++j) {
+                const Grade& o = grades[j];
+                if (g.minMm < o.maxMm && o.minMm < g.maxMm && g.colour.overlaps(o.colour))
+                    return said(kWords,
+                                QT_TRANSLATE_NOOP("Grading",
+                                                  "grade '%1' overlaps grade '%2' (a fruit "
+                                                  "may be of one grade only: part them by size "
+                                                  "or by colour)"),
+                                {g.name, o.name});
+            }
+            continue;
+        }
         if (i > 0 && g.minMm < grades[i - 1].maxMm)
             return said(kWords,
                         QT_TRANSLATE_NOOP(
@@ -119,6 +145,43 @@ std::vector<std::string> GradeTable::gradesInBin(int bin) const {
         if (g.bin == bin)
             names.push_back(g.name);
     return names;
+}
+
+bool ColourRange::holds(bool measured, int stage, double cci) const {
+    switch (kind) {
+    case Kind::Any:
+        return true;
+    case Kind::Stages:
+        return measured && stage >= stageFrom && stage <= stageTo;
+    case Kind::Cci:
+        return measured && std::isfinite(cci) && cci >= cciMin && cci < cciMax;
+    }
+    return false;
+}
+
+bool ColourRange::overlaps(const ColourRange& o) const {
+    if (kind == Kind::Any || o.kind == Kind::Any || kind != o.kind)
+        return true; // some fruit is of both (a stage and a CCI go together)
+    if (kind == Kind::Stages)
+        return stageFrom <= o.stageTo && o.stageFrom <= stageTo;
+    return cciMin < o.cciMax && o.cciMin < cciMax;
+}
+
+bool GradeTable::byColour() const {
+    for (const Grade& g : grades)
+        if (!g.colour.any())
+            return true;
+    return false;
+}
+
+int GradeTable::classify(double d, bool colourMeasured, int stage, double cci) const {
+    if (!std::isfinite(d))
+        return -1;
+    for (std::size_t i = 0; i < grades.size(); ++i)
+        if (d >= grades[i].minMm && d < grades[i].maxMm &&
+            grades[i].colour.holds(colourMeasured, stage, cci))
+            return static_cast<int>(i);
+    return -1;
 }
 
 int GradeTable::classify(double d) const {

@@ -4,8 +4,10 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sorter {
@@ -50,17 +52,44 @@ std::optional<SizeClass> gradeBySensorArea(double sensorAreaMm2, const PaperThre
 // takes it, so a table of more grades than bins says which grades share a bin.
 inline constexpr int kBinCount = 3;
 
+// The colour a grade takes: any, a run of the USDA tomato stages (0 green ... 5 red, see
+// TomatoStage), or a range of the citrus colour index CCI = 1000 a* / (L* b*), min <= CCI < max.
+struct ColourRange {
+    enum class Kind { Any, Stages, Cci };
+    Kind kind = Kind::Any;
+    int stageFrom = 0, stageTo = 5;
+    double cciMin = -std::numeric_limits<double>::infinity();
+    double cciMax = std::numeric_limits<double>::infinity();
+
+    bool any() const { return kind == Kind::Any; }
+    // Whether a fruit of this stage and CCI is in the range (a fruit whose colour was not
+    // measured is in no range but Any).
+    bool holds(bool measured, int stage, double cci) const;
+    // Whether some fruit would be in both.
+    bool overlaps(const ColourRange& other) const;
+    bool operator==(const ColourRange&) const = default;
+};
+
 struct Grade {
+    Grade() = default;
+    Grade(std::string name_, double minMm_, double maxMm_, Rgb color_ = {}, int bin_ = 0,
+          ColourRange colour_ = {})
+        : name(std::move(name_)), minMm(minMm_), maxMm(maxMm_), color(color_), bin(bin_),
+          colour(colour_) {}
+
     std::string name;
     double minMm = 0;
     double maxMm = 0;
     Rgb color;
-    int bin = 0; // 0-based here; files and screens count bins from 1
+    int bin = 0;        // 0-based here; files and screens count bins from 1
+    ColourRange colour; // by default any colour: a grade by size alone
 };
 
 struct GradeTable {
     std::string name;
-    std::vector<Grade> grades; // sorted by minMm, non-overlapping
+    // By size alone: sorted by minMm, non-overlapping. With colour: no two grades hold the same
+    // fruit (their sizes or their colours apart).
+    std::vector<Grade> grades;
 
     // small / medium / large with the paper's colours and diameter thresholds that match the
     // paper's G and M on the optical axis at the default camera height (see
@@ -70,6 +99,10 @@ struct GradeTable {
     std::string validate() const; // empty when usable (also: every bin is one of the cell's)
     // Index of the grade that holds `diameterMm`, or -1 when it is outside every grade.
     int classify(double diameterMm) const;
+    // The same for a fruit's size and colour (its USDA stage and CCI, when measured).
+    int classify(double diameterMm, bool colourMeasured, int stage, double cci) const;
+    // Whether a grade asks for a colour.
+    bool byColour() const;
     // The bin (0-based) of grade `grade`; -1 for no such grade.
     int binOf(int grade) const;
     // The names of the grades that go to `bin`, smallest first.

@@ -14,6 +14,48 @@ namespace sorter {
 
 namespace {
 
+const char* const kStageNames[] = {"green", "breakers", "turning", "pink", "light_red", "red"};
+
+int stageIndex(const std::string& name) {
+    for (int s = 0; s < 6; ++s)
+        if (name == kStageNames[s])
+            return s;
+    return -1;
+}
+
+// A grade's colour: `stage: red`, `stage: [light_red, red]` (a run of stages), or `cci_min` and
+// `cci_max` (either may be left out for an open end). Returns an empty string or the reason.
+std::string readColourRange(const cv::FileNode& g, const std::string& where, ColourRange& out) {
+    const cv::FileNode stage = g["stage"];
+    const bool cci = !g["cci_min"].empty() || !g["cci_max"].empty();
+    if (!stage.empty() && cci)
+        return where + ": give a stage or a CCI range, not both";
+    if (!stage.empty()) {
+        std::vector<std::string> names;
+        if (stage.isString())
+            names = {stage.string(), stage.string()};
+        else if (stage.isSeq() && stage.size() == 2 && stage[0].isString() && stage[1].isString())
+            names = {stage[0].string(), stage[1].string()};
+        else
+            return where + ": stage must be a stage or a list of the first and last stage";
+        const int from = stageIndex(names[0]), to = stageIndex(names[1]);
+        if (from < 0 || to < 0)
+            return where + ": stage must be green, breakers, turning, pink, light_red or red";
+        out.kind = ColourRange::Kind::Stages;
+        out.stageFrom = from;
+        out.stageTo = to;
+    }
+    if (cci) {
+        out.kind = ColourRange::Kind::Cci;
+        std::string err;
+        if (!g["cci_min"].empty() && !yaml::number(g, "cci_min", out.cciMin, where, err))
+            return err;
+        if (!g["cci_max"].empty() && !yaml::number(g, "cci_max", out.cciMax, where, err))
+            return err;
+    }
+    return {};
+}
+
 Result<GradeTable> readGradeTable(cv::FileStorage& fs, const std::string& path) {
     std::string err;
     try {
@@ -31,9 +73,15 @@ Result<GradeTable> readGradeTable(cv::FileStorage& fs, const std::string& path) 
                 return Result<GradeTable>::failure(where + ": must be a mapping");
             Grade grade;
             std::vector<double> rgb;
+            if (const std::string bad = readColourRange(g, where, grade.colour); !bad.empty())
+                return Result<GradeTable>::failure(bad);
+            // A grade by colour may leave its size out: any size.
+            const bool anySize = !grade.colour.any() && g["min_mm"].empty() && g["max_mm"].empty();
+            if (anySize)
+                grade.maxMm = -1;
             if (!yaml::text(g, "name", grade.name, where, err) ||
-                !yaml::number(g, "min_mm", grade.minMm, where, err) ||
-                !yaml::number(g, "max_mm", grade.maxMm, where, err) ||
+                (!anySize && (!yaml::number(g, "min_mm", grade.minMm, where, err) ||
+                              !yaml::number(g, "max_mm", grade.maxMm, where, err))) ||
                 !yaml::numbers(g["color"], 3, rgb, where + ": color", err))
                 return Result<GradeTable>::failure(err);
             if (grade.maxMm == -1)
@@ -97,12 +145,23 @@ std::string gradeTableToYaml(const GradeTable& table) {
     fs << "name" << table.name;
     fs << "grades"
        << "[";
-    for (const Grade& g : table.grades)
+    for (const Grade& g : table.grades) {
         fs << "{:"
            << "name" << g.name << "min_mm" << g.minMm << "max_mm"
            << (std::isinf(g.maxMm) ? -1.0 : g.maxMm) << "color"
            << "[:" << int(g.color.r) << int(g.color.g) << int(g.color.b) << "]"
-           << "bin" << g.bin + 1 << "}";
+           << "bin" << g.bin + 1;
+        if (g.colour.kind == ColourRange::Kind::Stages)
+            fs << "stage"
+               << "[:" << kStageNames[g.colour.stageFrom] << kStageNames[g.colour.stageTo] << "]";
+        if (g.colour.kind == ColourRange::Kind::Cci) {
+            if (std::isfinite(g.colour.cciMin))
+                fs << "cci_min" << g.colour.cciMin;
+            if (std::isfinite(g.colour.cciMax))
+                fs << "cci_max" << g.colour.cciMax;
+        }
+        fs << "}";
+    }
     fs << "]";
     return fs.releaseAndGetString();
 }

@@ -67,6 +67,7 @@ class TestGrading : public QObject {
     void defaultPhysicalThresholdsMatchPaperOnAxis();
     void gradeTableBoundariesAreHalfOpen();
     void gradeTableValidation();
+    void colourGraderTakesStagesAndCciWithSizes();
     void binOfFollowsTheModeAndTheTable();
     void impossibleBlobsHaveNoMeasurement();
     void spheroidOutlineOfASphereIsTheSpheresImage();
@@ -460,6 +461,68 @@ void TestGrading::spheroidFitRefusesBadOutlines() {
     start.diameterMm = 60;
     const auto m = fitSpheroidOutline(cam, line, start, prior, cam.fx);
     QVERIFY(!m || (m->centreTableMm.allFinite() && m->diameterMm > 0));
+}
+
+void TestGrading::colourGraderTakesStagesAndCciWithSizes() {
+    // Light red or red by size, the rest (green to pink) apart.
+    const double inf = std::numeric_limits<double>::infinity();
+    GradeTable t;
+    t.grades = {{"ripe small", 0, 59, kSmallColor, 0},
+                {"ripe large", 59, inf, kLargeColor, 1},
+                {"not ripe", 0, inf, kMediumColor, 2}};
+    t.grades[0].colour = {ColourRange::Kind::Stages, 4, 5};
+    t.grades[1].colour = {ColourRange::Kind::Stages, 4, 5};
+    t.grades[2].colour = {ColourRange::Kind::Stages, 0, 3};
+    QVERIFY2(t.validate().empty(), t.validate().c_str());
+    QVERIFY(t.byColour());
+    GradingConfig c;
+    c.mode = GradingMode::Physical;
+    c.table = t;
+    const auto g = c.grader();
+    QVERIFY(dynamic_cast<ColourGrader*>(g.get()));
+    Measurement m;
+    m.located = true;
+    m.colourMeasured = true;
+    m.diameterMm = 58.9;
+    m.stage = 5;
+    QCOMPARE(g->grade(m).grade, 0);
+    m.diameterMm = 59; // half-open, as by size alone
+    QCOMPARE(g->grade(m).grade, 1);
+    m.stage = 4;
+    QCOMPARE(g->grade(m).grade, 1);
+    m.stage = 3; // pink: not ripe, whatever its size
+    QCOMPARE(g->grade(m).grade, 2);
+    QCOMPARE(c.binOf(2), 2);
+    m.colourMeasured = false; // a colour asked for and none measured: no grade
+    QCOMPARE(g->grade(m).grade, -1);
+    QCOMPARE(g->gradeName(-1, true), std::string("out_of_grade"));
+    // Two grades that would both hold a fruit are refused, naming them.
+    GradeTable overlap = t;
+    overlap.grades[2].colour.stageTo = 4;
+    QVERIFY(QString::fromStdString(overlap.validate()).contains(QLatin1String("not ripe")));
+    // (Grades 0 and 1 are of the same colour, apart by size.) A stage run rises from green to red.
+    GradeTable apart = t;
+    apart.grades[2].colour = {ColourRange::Kind::Stages, 3, 2};
+    QVERIFY(!apart.validate().empty());
+    // Oranges by CCI, min <= CCI < max; no CCI measured, no grade.
+    GradeTable cci;
+    cci.grades = {{"green", 0, inf, kMediumColor, 0},
+                  {"yellow", 0, inf, kSmallColor, 1},
+                  {"orange", 0, inf, kLargeColor, 2}};
+    cci.grades[0].colour = {ColourRange::Kind::Cci, 0, 5, -inf, -5};
+    cci.grades[1].colour = {ColourRange::Kind::Cci, 0, 5, -5, 5};
+    cci.grades[2].colour = {ColourRange::Kind::Cci, 0, 5, 5, inf};
+    QVERIFY2(cci.validate().empty(), cci.validate().c_str());
+    QCOMPARE(cci.classify(70, true, 0, -5.0), 1);
+    QCOMPARE(cci.classify(70, true, 0, std::nextafter(-5.0, -10.0)), 0);
+    QCOMPARE(cci.classify(70, true, 0, 5.0), 2);
+    QCOMPARE(cci.classify(70, true, 0, std::nan("")), -1);
+    QCOMPARE(cci.classify(70, false, 0, 1.0), -1);
+    cci.grades[1].colour.cciMax = 6; // now overlapping the orange grade
+    QVERIFY(!cci.validate().empty());
+    // A table by size alone keeps its old rule and its grader.
+    QVERIFY(!GradeTable::threeClass().byColour());
+    QCOMPARE(GradeTable::threeClass().classify(55, false, 0, 0), 1);
 }
 
 void TestGrading::gradersMapAMeasurementToAGradeAndABin() {

@@ -81,6 +81,7 @@ class TestConfigFiles : public QObject {
     void shippedGradeTablesLoad();
     void gradeTableSaveLoadRoundTrip();
     void gradeTableBins();
+    void gradeTablesByColourRoundTripAndRefuseNonsense();
     void malformedGradeTablesAreRefused();
     void failedSaveLeavesNothingBehind();
     void everyReaderRefusesWhatIsNotARegularFile();
@@ -193,6 +194,56 @@ void TestConfigFiles::shippedGradeTablesLoad() {
     for (const Grade& g : codes->grades)
         bins.push_back(g.bin);
     QCOMPARE(bins, (std::vector<int>{0, 0, 1, 1, 2, 2, 2}));
+    // By colour: the six USDA stages into three bins, ripe fruit by size, oranges by CCI.
+    const Result<GradeTable> stages = loadGradeTable(kResources + "/grades/tomato-stages.yaml");
+    QVERIFY2(stages.ok(), stages.error().c_str());
+    QCOMPARE(stages->grades.size(), size_t(6));
+    for (int s = 0; s < 6; ++s)
+        QCOMPARE(stages->classify(45, true, s, 0), s);
+    QCOMPARE(stages->binOf(stages->classify(45, true, 4, 0)), 2);
+    const Result<GradeTable> ripe = loadGradeTable(kResources + "/grades/tomato-ripe-by-size.yaml");
+    QVERIFY2(ripe.ok(), ripe.error().c_str());
+    QCOMPARE(ripe->grades[ripe->classify(50, true, 5, 0)].name, std::string("ripe small"));
+    QCOMPARE(ripe->grades[ripe->classify(62, true, 4, 0)].name, std::string("ripe large"));
+    QCOMPARE(ripe->grades[ripe->classify(62, true, 3, 0)].name, std::string("not ripe"));
+    const Result<GradeTable> oranges = loadGradeTable(kResources + "/grades/orange-cci.yaml");
+    QVERIFY2(oranges.ok(), oranges.error().c_str());
+    QCOMPARE(oranges->grades[oranges->classify(70, true, 0, -9)].name, std::string("green"));
+    QCOMPARE(oranges->grades[oranges->classify(70, true, 0, 7)].name, std::string("orange"));
+}
+
+void TestConfigFiles::gradeTablesByColourRoundTripAndRefuseNonsense() {
+    QTemporaryDir dir;
+    GradeTable t;
+    t.name = "by colour";
+    const double inf = std::numeric_limits<double>::infinity();
+    t.grades = {{"ripe", 0, 60, {1, 2, 3}, 0},
+                {"green", 0, 60, {4, 5, 6}, 1},
+                {"deep", 60, inf, {7, 8, 9}, 2}};
+    t.grades[0].colour = {ColourRange::Kind::Stages, 4, 5};
+    t.grades[1].colour = {ColourRange::Kind::Stages, 0, 0};
+    t.grades[2].colour = {ColourRange::Kind::Cci, 0, 5, 2.5, inf};
+    QVERIFY2(t.validate().empty(), t.validate().c_str());
+    const std::string path = dir.filePath(QStringLiteral("c.yaml")).toStdString();
+    QCOMPARE(saveGradeTable(t, path), std::string());
+    const Result<GradeTable> back = loadGradeTable(path);
+    QVERIFY2(back.ok(), back.error().c_str());
+    for (std::size_t i = 0; i < t.grades.size(); ++i)
+        QVERIFY(back->grades[i].colour == t.grades[i].colour);
+    QCOMPARE(back->grades[2].maxMm, inf);
+    const QByteArray head = "%YAML:1.0\n---\nname: t\ngrades:\n";
+    for (const char* bad : {"   - { name: a, stage: ripe, color: [ 1, 2, 3 ] }\n",
+                            "   - { name: a, stage: [ red, green ], color: [ 1, 2, 3 ] }\n",
+                            "   - { name: a, stage: red, cci_min: 1, color: [ 1, 2, 3 ] }\n",
+                            "   - { name: a, cci_min: 5, cci_max: 1, color: [ 1, 2, 3 ] }\n",
+                            "   - { name: a, stage: [ red ], color: [ 1, 2, 3 ] }\n",
+                            "   - { name: a, color: [ 1, 2, 3 ] }\n"}) {
+        const Result<GradeTable> r = loadGradeTable(writeTemp(dir, "bad.yaml", head + bad));
+        QVERIFY2(!r.ok(), bad);
+        const QString e = QString::fromStdString(r.error());
+        QVERIFY2(e.contains(QLatin1String("grade 1")) || e.contains(QLatin1String("grade 'a'")),
+                 r.error().c_str());
+    }
 }
 
 void TestConfigFiles::gradeTableBins() {
