@@ -20,9 +20,11 @@ add_library(sorter_core STATIC
   vision/MarkerFinder.h vision/MarkerFinder.cpp
   vision/Regions.h vision/Regions.cpp
   vision/TableColourModel.h vision/TableColourModel.cpp
+  vision/Colour.h vision/Colour.cpp
   vision/ArmOutline.h vision/ArmOutline.cpp
   vision/WorkerPool.h vision/WorkerPool.cpp
   vision/SceneRenderer.h vision/SceneRenderer.cpp
+  vision/SkinModel.h vision/SkinModel.cpp
   vision/SyntheticScene.h vision/SyntheticScene.cpp
 )
 target_include_directories(sorter_core PUBLIC ${PROJECT_SOURCE_DIR})

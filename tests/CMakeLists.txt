@@ -52,6 +52,7 @@ target_sources(tst_firmwarelogic PRIVATE ${PROJECT_SOURCE_DIR}/firmware/src/Moti
 sorter_add_test(tst_motion core/tst_motion.cpp unit sorter_core)
 sorter_add_test(tst_vision core/tst_vision.cpp unit sorter_core)
 sorter_add_test(tst_armoutline core/tst_armoutline.cpp unit sorter_core)
+sorter_add_test(tst_colour core/tst_colour.cpp unit sorter_core)
 sorter_add_test(tst_regions core/tst_regions.cpp unit sorter_core)
 target_sources(tst_regions PRIVATE support/AllocationCounter.cpp support/AllocationCounter.h)
 sorter_add_test(tst_detectoralloc core/tst_detectoralloc.cpp unit sorter_core)

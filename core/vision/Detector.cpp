@@ -229,6 +229,8 @@ double msSince(std::chrono::steady_clock::time_point& t) {
 } // namespace
 
 std::string DetectorConfig::validate() const {
+    if (std::string c = colour.validate(); !c.empty())
+        return c;
     if (medianAperture != 0 &&
         (medianAperture < 3 || medianAperture % 2 == 0 || medianAperture > 15))
         return said(kWords, QT_TRANSLATE_NOOP(
@@ -423,6 +425,10 @@ void Detector::prepareBlobWork(BlobWork& w, cv::Size roi, int factor) {
     regions::viewOf(w.insideBuf, view, gate, CV_8U);
     const std::size_t side = std::size_t(std::max(roi.width, roi.height));
     const std::size_t perimeter = 4 * (std::size_t(roi.width) + std::size_t(roi.height));
+    // The skin's colour samples: at most four times the target (the stride rounds down).
+    regions::reserveFor(w.colour.lab, 4 * std::size_t(kSkinSamples) + 64);
+    regions::reserveFor(w.colour.lightness, 4 * std::size_t(kSkinSamples) + 64);
+    regions::reserveFor(w.colour.chroma, 4 * std::size_t(kSkinSamples) + 64);
     regions::reserveFor(w.distScratch.f, side + 1);
     regions::reserveFor(w.distScratch.d, side + 1);
     regions::reserveFor(w.distScratch.z, side + 2);
@@ -500,12 +506,12 @@ std::string Detector::checkFrame(const cv::Mat& bgr) const {
     return {};
 }
 
-std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out,
+std::string Detector::detectInto(const cv::Mat& input, std::vector<Detection>& out,
                                  std::size_t& used) {
     timings_ = {};
-    if (const std::string bad = checkFrame(bgr); !bad.empty())
+    if (const std::string bad = checkFrame(input); !bad.empty())
         return bad;
-    if (const std::string bad = prepareCamera(bgr.size()); !bad.empty())
+    if (const std::string bad = prepareCamera(input.size()); !bad.empty())
         return bad;
 
     if (!pool_) {
@@ -516,18 +522,21 @@ std::string Detector::detectInto(const cv::Mat& bgr, std::vector<Detection>& out
     }
     const auto start = std::chrono::steady_clock::now();
     auto t = start;
-    factor_ = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
+    factor_ = std::max(1, int(std::lround(double(input.cols) / config_.workingWidth)));
     const int factor = factor_;
+    // The table's colours from a ring along the picture's border, where the table shows; the
+    // frame white-balanced against the table's calibrated colour when the light has changed.
+    valid_ = pictureArea(input, factor);
+    fitTableColours(input, factor);
+    whiteBalance_ = whiteBalanceFor(tableMeanLinear(), config_.colour);
+    const cv::Mat& bgr = balanceFrame(input, factor);
     // The colour feature of every factor-th pixel of every factor-th row, in one pass:
     // segmentation only has to find the blobs (the median filter takes the sampling noise);
     // measuring happens at full resolution. Averaging would read every pixel.
     timings_.reduceMs = 0;
-    // The table's colours from a ring along the picture's border, where the table shows.
-    valid_ = pictureArea(bgr, factor);
     validFull_ = cv::Rect(valid_.x * factor, valid_.y * factor, valid_.width * factor,
                           valid_.height * factor) &
                  cv::Rect(0, 0, bgr.cols, bgr.rows);
-    fitTableColours(bgr, factor);
     usedBackground_ = useBackground_ && background_.size() == bgr.size();
     if (usedBackground_)
         backgroundFeature(*pool_, bgr, background_, factor, valid_, feature_);
@@ -574,6 +583,91 @@ void Detector::fitTableColours(const cv::Mat& bgr, int factor) {
         }
         table_.fit(tableSamples_.data(), tableSamples_.size() / 3);
     }
+}
+
+const cv::Mat& Detector::balanceFrame(const cv::Mat& input, int factor) {
+    frameGains_ = Eigen::Vector3d::Ones();
+    if (!whiteBalance_.fromReference || !whiteBalance_.valid)
+        return input;
+    // The colour of the light only: its level stays (the detector's thresholds are relative to
+    // the table), the colour measurement takes it.
+    const Eigen::Vector3d table = labToLinearRgb(whiteBalance_.table);
+    const Eigen::Vector3d luma(0.2126729, 0.7151522, 0.0721750);
+    const Eigen::Vector3d& g = whiteBalance_.gains;
+    const Eigen::Vector3d chroma = g * (luma.dot(table) / luma.dot(table.cwiseProduct(g)));
+    if ((chroma - Eigen::Vector3d::Ones()).cwiseAbs().maxCoeff() <= kBalanceTolerance)
+        return input;
+    frameGains_ = chroma;
+    std::array<std::array<uchar, 256>, 3> lut{}; // b, g, r
+    for (int c = 0; c < 3; ++c)
+        for (int v = 0; v < 256; ++v) {
+            const double lin = std::min(1.0, srgbToLinear(v) * chroma[2 - c]);
+            lut[std::size_t(c)][std::size_t(v)] =
+                uchar(std::clamp(std::lround(255.0 * linearToSrgb(lin)), 0L, 255L));
+        }
+    balanced_.create(input.size(), CV_8UC3);
+    forRowChunks(*pool_, input.rows, [&](int, int begin, int end) {
+        for (int y = begin; y < end; ++y) {
+            const cv::Vec3b* in = input.ptr<cv::Vec3b>(y);
+            cv::Vec3b* o = balanced_.ptr<cv::Vec3b>(y);
+            for (int x = 0; x < input.cols; ++x)
+                o[x] = {lut[0][in[x][0]], lut[1][in[x][1]], lut[2][in[x][2]]};
+        }
+    });
+    fitTableColours(balanced_, factor);
+    return balanced_;
+}
+
+Eigen::Vector3d Detector::tableMeanLinear() const {
+    // The samples of the main colour (a fruit, soil or a reflection at the border left out),
+    // averaged in linear light.
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::size_t n = 0;
+    if (table_.colourCount() == 0)
+        return sum;
+    const Lab& main = table_.colours()[0];
+    for (std::size_t i = 0; i + 2 < tableSamples_.size(); i += 3) {
+        const std::uint8_t* p = &tableSamples_[i];
+        if (TableColourModel::distanceBetween(bgrToLabQuantised(p[0], p[1], p[2]), main) > 8.0)
+            continue;
+        sum += Eigen::Vector3d(srgbToLinear(p[2]), srgbToLinear(p[1]), srgbToLinear(p[0]));
+        ++n;
+    }
+    return n ? Eigen::Vector3d(sum / double(n)) : sum;
+}
+
+std::optional<Eigen::Vector3d> Detector::measureTableWhite(const cv::Mat& bgr) {
+    if (bgr.empty() || bgr.type() != CV_8UC3)
+        return std::nullopt;
+    const int factor = std::max(1, int(std::lround(double(bgr.cols) / config_.workingWidth)));
+    valid_ = pictureArea(bgr, factor);
+    fitTableColours(bgr, factor);
+    const Eigen::Vector3d w = tableMeanLinear();
+    if (!(w.minCoeff() > 0))
+        return std::nullopt;
+    return w;
+}
+
+void Detector::measureSkin(BlobWork& w, Detection& d, const cv::Mat& bgr, const cv::Mat& partMask,
+                           const cv::Rect& roi) const {
+    SkinRegion region;
+    region.centrePx = d.centroidPx;
+    region.radiusPx = std::sqrt(d.pixels / std::numbers::pi);
+    // The calyx or stem end lies at the fruit's top: where the camera sees it when the fruit is
+    // located; at the middle of its outline when it is not.
+    region.stemPx = d.centroidPx;
+    if (d.located) {
+        const Eigen::Vector3d top = d.tableMm + Eigen::Vector3d(0, 0, d.tableMm.z());
+        if (const auto p = camera_.tableToPixel(top))
+            region.stemPx = *p;
+    }
+    region.stemRadiusPx = SkinRegion::kStemFraction * region.radiusPx;
+    region.stemCoreRadiusPx = SkinRegion::kStemCoreFraction * region.radiusPx;
+    // What is left of the balance after the frame's own (its level, or all of it).
+    WhiteBalance rest = whiteBalance_;
+    rest.gains = whiteBalance_.gains.cwiseQuotient(frameGains_);
+    d.colour =
+        measureSkinColour(bgr, partMask, roi, region, rest, config_.colour, w.colour, kSkinSamples);
 }
 
 const cv::Mat& Detector::filterFeature() {
@@ -1252,6 +1346,7 @@ void Detector::measurePart(BlobWork& w, const cv::Mat& bgr, const cv::Mat& partM
     if (!fruit)
         fruit = momentOutline(m, d);
     applySize(d, fruit);
+    measureSkin(w, d, bgr, partMask, roi);
     d.confidence = config_.confidence(d);
     if (d.flags == kFlagNone && d.confidence < config_.minConfidence)
         d.flags |= kFlagLowConfidence;
@@ -1481,6 +1576,9 @@ void Detector::grade(Detection& d) const {
     m.flattening = d.flattening;
     m.hueDeg = d.hueDeg;
     m.chroma = d.chroma;
+    m.colourMeasured = d.colour.measured;
+    m.stage = int(d.colour.stage);
+    m.cci = d.colour.cci;
     const GradeResult r = grader_->grade(m);
     d.grade = r.grade;
     d.color = r.colour;

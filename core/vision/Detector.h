@@ -7,6 +7,7 @@
 #include "core/FruitGeometry.h"
 #include "core/Grader.h"
 #include "core/Grading.h"
+#include "core/vision/Colour.h"
 #include "core/vision/Regions.h"
 #include "core/vision/TableColourModel.h"
 #include "core/vision/WorkerPool.h"
@@ -93,6 +94,10 @@ struct DetectorConfig {
     double minDiameterFraction = 0.03, maxDiameterFraction = 0.95;
     int borderMarginPx = 1; // a blob this close to the frame's edge is cut by it (partial)
 
+    // A fruit's colour in calibrated units: its classes, the table's calibrated colour for the
+    // white balance.
+    ColourConfig colour;
+
     // How a measured fruit is graded: its own value, applied by a Grader after measurement.
     GradingConfig grading;
     // The fruit's shape: centre height over equatorial radius (the flattening of an oblate
@@ -136,6 +141,9 @@ struct Detection {
     // Its colour: CIELAB hue (deg, 0 = red, 90 = yellow, 180 = green) and chroma of its pixels'
     // mean colour, and the share of its pixels whose colour a fruit of the profile can have.
     double hueDeg = 0, chroma = 0, fruitColourShare = 1;
+    // Its skin's colour after white balance from the table: L*a*b*, hue, chroma, CCI, the share of
+    // each colour class and the tomato's USDA stage.
+    ColourMeasurement colour;
     double confidence = 0;          // probability that it is a whole fruit (ConfidenceModel)
     bool located = false;           // false when the blob does not invert to a fruit on the table
     std::vector<cv::Point> outline; // full-resolution contour, for overlays
@@ -168,6 +176,13 @@ class Detector {
     const DetectionTimings& timings() const { return timings_; }
     // The table's colours found in the last frame.
     const TableColourModel& tableColours() const { return table_; }
+    // The last frame's white balance from the table: its gains, the table's colour and how far it
+    // has drifted from its calibrated colour.
+    const WhiteBalance& whiteBalance() const { return whiteBalance_; }
+    // The table's mean colour in a frame (linear sRGB), as the white balance reads it: what to
+    // keep as the calibrated colour (ColourConfig::tableWhite). Empty for a frame that is not
+    // 8-bit colour.
+    std::optional<Eigen::Vector3d> measureTableWhite(const cv::Mat& bgr);
     // The empty table, learned from a frame with no fruit (a fixed camera): each pixel is then
     // measured against the same pixel of it, so the table's texture, soil and a lamp's steady
     // reflection are table. An empty image forgets it. Refused (with the reason, nothing
@@ -205,6 +220,7 @@ class Detector {
         std::vector<Eigen::Vector2d> edgesNormalized;
         double edgeSpacingPx = 1; // along the outline, between consecutive edge points
         std::vector<float> residual, sorted;
+        ColourScratch colour;
         std::vector<uchar> medianScratch;
         // This frame's detections, `used` of them, each with the blob it came from.
         std::vector<Detection> found;
@@ -272,6 +288,17 @@ class Detector {
     std::optional<FruitMeasurement> momentOutline(const cv::Moments& m, const Detection& d) const;
     // Where the fruit lies and its size, and the size flags.
     void applySize(Detection& d, std::optional<FruitMeasurement> fruit) const;
+    // The skin's colour, on the fruit's disc less its rim and its top (the calyx or stem end).
+    void measureSkin(BlobWork& w, Detection& d, const cv::Mat& bgr, const cv::Mat& partMask,
+                     const cv::Rect& roi) const;
+    // The frame white-balanced for the light's colour against the table's calibrated colour
+    // (only with one, and when it is off by more than kBalanceTolerance): the frame itself, or
+    // balanced_.
+    const cv::Mat& balanceFrame(const cv::Mat& input, int factor);
+    static constexpr double kBalanceTolerance = 0.015;
+    static constexpr int kSkinSamples = 3000; // of a fruit's skin, for its colour
+    // The table's mean linear colour from the border samples near its main colour.
+    Eigen::Vector3d tableMeanLinear() const;
     // The flag of a suspicious blob left whole: not round when its outline is no fruit's, else
     // merged (fruit that could not be told apart).
     // `onePeak`: its distance transform has a single peak, so no split was possible.
@@ -301,6 +328,9 @@ class Detector {
     std::vector<FruitColour> fruitColourCellsFor_;
     bool usedBackground_ = false;
     std::vector<std::uint8_t> tableSamples_; // b, g, r of the frame's border ring
+    WhiteBalance whiteBalance_;
+    Eigen::Vector3d frameGains_ = Eigen::Vector3d::Ones(); // applied to balanced_
+    cv::Mat balanced_;
     // The part of the frame that holds the picture (letterbox bars and flat margins cut off), in
     // working pixels and at full resolution: its edge is the frame's edge for the partial flag.
     cv::Rect valid_, validFull_;

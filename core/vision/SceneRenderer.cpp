@@ -2,6 +2,9 @@
 // once per camera) meets the table or the nearest fruit, shaded with a Lambert + Blinn-Phong model.
 #include "SceneRenderer.h"
 
+#include "Colour.h"
+#include "SkinModel.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -10,37 +13,6 @@
 
 namespace sorter {
 namespace {
-
-std::uint32_t hash3(std::int32_t x, std::int32_t y, std::int32_t z, std::uint32_t seed) {
-    std::uint32_t h = seed ^ 0x811C9DC5u;
-    for (std::int32_t v : {x, y, z}) {
-        h ^= static_cast<std::uint32_t>(v);
-        h *= 0x01000193u;
-        h ^= h >> 15;
-        h *= 0x2C1B3C6Du;
-        h ^= h >> 12;
-    }
-    return h;
-}
-
-// Trilinear value noise in [-1, 1].
-float valueNoise(float x, float y, float z, std::uint32_t seed) {
-    const float fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
-    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy), iz = static_cast<int>(fz);
-    const float tx = x - fx, ty = y - fy, tz = z - fz;
-    const float sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty),
-                sz = tz * tz * (3 - 2 * tz);
-    auto at = [&](int dx, int dy, int dz) {
-        return static_cast<float>(hash3(ix + dx, iy + dy, iz + dz, seed) & 0xFFFF) / 32767.5f -
-               1.0f;
-    };
-    const float x00 = at(0, 0, 0) + (at(1, 0, 0) - at(0, 0, 0)) * sx;
-    const float x10 = at(0, 1, 0) + (at(1, 1, 0) - at(0, 1, 0)) * sx;
-    const float x01 = at(0, 0, 1) + (at(1, 0, 1) - at(0, 0, 1)) * sx;
-    const float x11 = at(0, 1, 1) + (at(1, 1, 1) - at(0, 1, 1)) * sx;
-    const float y0 = x00 + (x10 - x00) * sy, y1 = x01 + (x11 - x01) * sy;
-    return y0 + (y1 - y0) * sz;
-}
 
 // The nearer root t of A t^2 + B t + C = 0 (a line of sight meeting a quadric) when it lies in
 // front of the camera and before `depth` (what the z-buffer holds); otherwise -1.
@@ -93,24 +65,6 @@ float shadowFactor(const Scene& scene, const Eigen::Vector3f& L, float x, float 
         }
     }
     return f;
-}
-
-// A fruit's surface colour (BGR) at the point s of its unit sphere, phi around the stem: the
-// tomato's five-pointed calyx or the orange's stem end, else the skin with its texture.
-inline Eigen::Vector3f fruitAlbedo(bool tomato, const Eigen::Vector3f& base,
-                                   const Eigen::Vector3f& s, float phi, std::uint32_t seed) {
-    if (tomato) {
-        const float star = 0.935f + 0.035f * std::cos(5.0f * phi);
-        if (s.z() > 0.993f)
-            return {30, 70, 60};
-        if (s.z() > star)
-            return {40, 120, 70};
-        return base * (1.0f + 0.05f * valueNoise(2 * s.x(), 2 * s.y(), 2 * s.z(), seed));
-    }
-    if (s.z() > 0.996f)
-        return {40, 95, 90};
-    return base * (1.0f + 0.07f * valueNoise(45 * s.x(), 45 * s.y(), 45 * s.z(), seed) +
-                   0.03f * valueNoise(4 * s.x(), 4 * s.y(), 4 * s.z(), seed + 1)); // dimpled peel
 }
 
 } // namespace
@@ -168,6 +122,15 @@ void SceneRenderer::render(const Scene& scene, cv::Mat& bgr, cv::Mat* labelsOut,
     labels.setTo(0);
     depth_.create(H, W, CV_32F);
     depth_.setTo(std::numeric_limits<float>::infinity());
+    coloured_ = scene.lighting.kelvin > 0;
+    if (coloured_) {
+        // The camera balanced for daylight: what it records of a coloured light.
+        const Eigen::Vector3d g = blackbodyGainsLinear(scene.lighting.kelvin);
+        for (int k = 0; k < 3; ++k)
+            for (int v = 0; v < 256; ++v)
+                lightLut_[std::size_t(k)][std::size_t(v)] = static_cast<uchar>(std::clamp(
+                    std::lround(255.0 * linearToSrgb(srgbToLinear(v) * g[2 - k])), 0L, 255L));
+    }
     renderTable(scene, bgr);
     // Fruit, nearest first along each line of sight.
     for (std::size_t k = 0; k < scene.fruits.size(); ++k)
@@ -246,7 +209,7 @@ void SceneRenderer::renderTable(const Scene& scene, cv::Mat& bgr) const {
                         c[2] += 0.97f * glow;
                     }
                 }
-                out[u] = clampBgr(c[0], c[1], c[2]);
+                out[u] = recorded(c[0], c[1], c[2]);
             }
         }
     });
@@ -299,8 +262,6 @@ void SceneRenderer::renderFruit(const Scene& scene, std::size_t k, cv::Mat& bgr,
 
         const bool tomato = f.kind == FruitKind::Tomato;
         const float ks = tomato ? 0.55f : 0.22f, shininess = tomato ? 90.0f : 22.0f;
-        const std::uint32_t seed = static_cast<std::uint32_t>(f.textureSeed);
-        const Eigen::Vector3f base(f.color.b, f.color.g, f.color.r);
         const float stemAngle = float(f.stemAngleRad);
         const Eigen::Vector3f o = origin_ - C;
         const Eigen::Vector3f os(o.x() / a, o.y() / a, o.z() / c);
@@ -334,11 +295,11 @@ void SceneRenderer::renderFruit(const Scene& scene, std::size_t k, cv::Mat& bgr,
                     const float lit = level * (1.0f + grad.x() * P.x() + grad.y() * P.y());
 
                     const Eigen::Vector3f albedo =
-                        fruitAlbedo(tomato, base, s, std::atan2(s.y(), s.x()) - stemAngle, seed);
+                        skinAlbedo(f, s, std::atan2(s.y(), s.x()) - stemAngle);
                     const float shade = (0.28f + 0.72f * diffuse) * lit;
                     const float highlight = spec * 255.0f * lit;
                     out[u] =
-                        clampBgr(albedo.x() * shade + highlight, albedo.y() * shade + highlight,
+                        recorded(albedo.x() * shade + highlight, albedo.y() * shade + highlight,
                                  albedo.z() * shade + highlight);
                 }
             }
@@ -373,7 +334,7 @@ void SceneRenderer::renderBall(const Scene& scene, const SceneBall& ball, cv::Ma
                 const Eigen::Vector3f P = origin_ + t * d;
                 const float lit = level * (1.0f + grad.x() * P.x() + grad.y() * P.y());
                 const float shade = (0.35f + 0.65f * std::max(0.0f, N.dot(L))) * lit;
-                out[u] = clampBgr(albedo.x() * shade, albedo.y() * shade, albedo.z() * shade);
+                out[u] = recorded(albedo.x() * shade, albedo.y() * shade, albedo.z() * shade);
             }
         }
     });
@@ -442,7 +403,7 @@ void SceneRenderer::renderCapsule(const Scene& scene, const SceneCapsule& part, 
                 const Eigen::Vector3f N = (P - (A + k * ab)).normalized();
                 const float lit = level * (1.0f + grad.x() * P.x() + grad.y() * P.y());
                 const float shade = (0.3f + 0.7f * std::max(0.0f, N.dot(L))) * lit;
-                out[u] = clampBgr(albedo.x() * shade, albedo.y() * shade, albedo.z() * shade);
+                out[u] = recorded(albedo.x() * shade, albedo.y() * shade, albedo.z() * shade);
             }
         }
     });
@@ -493,6 +454,8 @@ void SceneRenderer::measureTruth(const Scene& scene, const cv::Mat& labels,
             t.centreTableMm = f.centreTableMm();
             t.diameterMm = f.diameterMm();
             t.heightMm = 2 * f.centreHeightMm();
+            if (f.skin.kind != SkinPattern::Kind::Plain)
+                t.skin = skinTruthOf(f, (origin_ - f.centreTableMm().cast<float>()).normalized());
             if (t.pixels > 0) {
                 t.centroidPx = {su[k] / t.pixels, sv[k] / t.pixels};
                 t.boundingBox =

@@ -6,6 +6,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 #include <vector>
 
 namespace sorter {
@@ -19,6 +23,7 @@ struct FruitTruth {
     int pixels = 0; // pixel centres whose line of sight meets this fruit first
     Eigen::Vector2d centroidPx = Eigen::Vector2d::Zero();
     cv::Rect boundingBox;
+    SkinTruth skin; // the colour of the skin the camera sees
 };
 
 class SceneRenderer {
@@ -46,6 +51,14 @@ class SceneRenderer {
     cv::Rect pixelBox(const SceneFruit& f) const;
     cv::Rect pixelBox(const Eigen::Vector3d& centre, double a, double c) const;
     void blurAndNoise(const Scene& scene, cv::Mat& bgr) const;
+    // A surface's light as the camera records it, clamped to 8 bits: under a coloured light, each
+    // channel's level through the light's gain in linear light.
+    cv::Vec3b recorded(float b, float g, float r) const {
+        auto c = [](float v) { return static_cast<uchar>(std::clamp(std::lround(v), 0L, 255L)); };
+        if (!coloured_)
+            return {c(b), c(g), c(r)};
+        return {lightLut_[0][c(b)], lightLut_[1][c(g)], lightLut_[2][c(r)]};
+    }
     void measureTruth(const Scene& scene, const cv::Mat& labels,
                       std::vector<FruitTruth>& truth) const;
 
@@ -56,8 +69,10 @@ class SceneRenderer {
     cv::Mat tableTexture_;   // CV_8UC3 texels covering the visible table
     double texelMm_ = 0.5;
     Eigen::Vector2d textureOriginMm_;
-    cv::Mat depth_;  // scratch z-buffer (CV_32F)
-    cv::Mat labels_; // scratch labels when the caller wants none
+    bool coloured_ = false;                            // the light is not the camera's daylight
+    std::array<std::array<uchar, 256>, 3> lightLut_{}; // b, g, r: a level under the light
+    cv::Mat depth_;                                    // scratch z-buffer (CV_32F)
+    cv::Mat labels_;                                   // scratch labels when the caller wants none
 };
 
 } // namespace sorter

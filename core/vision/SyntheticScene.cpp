@@ -1,6 +1,8 @@
 // Random scenes: fruit of three size classes placed inside the view, some pairs touching.
 #include "SyntheticScene.h"
 
+#include "SkinModel.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -80,6 +82,11 @@ struct Placer {
         }
         f.stemAngleRad = 2.0 * std::numbers::pi * u01(rng);
         f.textureSeed = rng();
+        if (spec.varyRipeness) {
+            // From a generator of its own: the fruit lie where they would without it.
+            std::mt19937_64 ripe(f.textureSeed ^ 0xC2B2AE3D27D4EB4Full);
+            drawRipeness(f, ripe);
+        }
         return f;
     }
 
@@ -164,6 +171,11 @@ Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
         scene.lighting.lightDirection =
             Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
                             std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+    }
+    scene.lighting.kelvin = spec.lightKelvin;
+    if (spec.varyLightColour) {
+        std::mt19937_64 light(spec.seed ^ 0x94D049BB133111EBull);
+        scene.lighting.kelvin = 3000.0 + 3500.0 * std::uniform_real_distribution<double>()(light);
     }
     if (spec.varyNoise) {
         scene.noiseSigma = 6.0 * u01(rng);
@@ -378,7 +390,8 @@ Eigen::AlignedBox2d visibleTableArea(const CameraModel& camera, double upToHeigh
 }
 
 int trueGrade(const SceneFruit& fruit, const GradeTable& table) {
-    return table.classify(fruit.diameterMm());
+    return table.classify(fruit.diameterMm(), fruit.skinTruth.known, fruit.skinTruth.stage,
+                          fruit.skinTruth.cci);
 }
 
 } // namespace sorter

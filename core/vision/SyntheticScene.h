@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -20,6 +21,31 @@ enum class FruitKind { Tomato, Orange };
 const char* toString(FruitKind kind); // "tomato" / "orange"
 std::optional<FruitKind> fruitKindFromString(const std::string& text);
 
+// How a fruit's skin is coloured. Plain: one colour with a faint texture. Patches: the mottled
+// skin of a ripening tomato, a smooth random field over the skin deciding where each riper colour
+// shows (above `levels[k]` the colour k + 1 or a riper one), as breakers and turning fruit show
+// patches of yellow and pink on green. Gradient: the even change of an orange's peel, the
+// colour at `ripeness` along the path through `colours` (0 the first, 3 the last), mottled a
+// little.
+struct SkinPattern {
+    enum class Kind { Plain, Patches, Gradient };
+    Kind kind = Kind::Plain;
+    std::array<Rgb, 4> colours{}; // in the order of ripening: green, yellow, pink, red
+    std::array<float, 3> levels{};
+    float ripeness = 0;
+};
+
+// The colour of a fruit's visible skin as a camera straight above (or along `view`) sees it:
+// the share of each colour class (ColourConfig's, redest first), its mean CIELAB, CCI and the
+// tomato's USDA stage. The calyx or stem end is not skin.
+struct SkinTruth {
+    bool known = false;            // of a patterned or graded skin (a plain one has no truth)
+    std::array<double, 4> share{}; // red, pink (orange), yellow, green
+    double lab[3] = {0, 0, 0};
+    double cci = 0;
+    int stage = 0; // TomatoStage
+};
+
 struct SceneFruit {
     int id = 0;
     FruitKind kind = FruitKind::Tomato;
@@ -29,6 +55,8 @@ struct SceneFruit {
     Rgb color{200, 30, 25};
     double stemAngleRad = 0; // rotation of the calyx about the vertical
     std::uint64_t textureSeed = 0;
+    SkinPattern skin;
+    SkinTruth skinTruth; // seen from straight above
 
     double centreHeightMm() const { return radiusMm * flattening; }
     double diameterMm() const { return 2.0 * radiusMm; }
@@ -72,7 +100,8 @@ struct SceneCapsule {
 };
 
 struct SceneLighting {
-    double level = 1.0;                                      // overall brightness factor
+    double level = 1.0; // overall brightness factor
+    double kelvin = 0; // the light's colour temperature; 0: the daylight the camera is balanced for
     Eigen::Vector2d gradientPerMm = Eigen::Vector2d::Zero(); // relative change of brightness per mm
     Eigen::Vector3d lightDirection =
         Eigen::Vector3d(0.25, 0.35, 1.0).normalized(); // towards the light
@@ -122,6 +151,13 @@ struct SceneSpec {
     bool shadows = false;
     int lampReflections = 0;
     bool anyRipeness = false;
+    // Tomatoes of the six USDA stages in turn, with the mottled skin of each (shares of colour
+    // drawn over the stage's range), and oranges from green to deep orange.
+    bool varyRipeness = false;
+    // The light's colour: a black body of this temperature (0: the daylight the camera is
+    // balanced for), and whether each scene draws its own from 3000 - 6500 K.
+    double lightKelvin = 0;
+    bool varyLightColour = false;
     // Where fruit may lie besides in view (the cell simulation: within the arm's reach, clear of
     // the bins). Empty: anywhere in view.
     std::function<bool(const SceneFruit&)> placeable;

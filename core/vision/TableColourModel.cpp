@@ -10,45 +10,16 @@ namespace {
 
 constexpr int kCells = 1 << (3 * TableColourModel::kBits);
 
-// sRGB transfer function undone, for every 8-bit level.
-const std::array<float, 256>& linearTable() {
-    static const std::array<float, 256> t = [] {
-        std::array<float, 256> out{};
-        for (int v = 0; v < 256; ++v) {
-            const double c = v / 255.0;
-            out[std::size_t(v)] =
-                float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-        }
-        return out;
-    }();
-    return t;
-}
-
-double labF(double t) {
-    constexpr double kDelta = 6.0 / 29.0;
-    return t > kDelta * kDelta * kDelta ? std::cbrt(t) : t / (3 * kDelta * kDelta) + 4.0 / 29.0;
-}
-
-Lab linearToLab(double r, double g, double b) {
-    // sRGB (D65) to XYZ, normalised by the white point.
-    const double x = (0.4124564 * r + 0.3575761 * g + 0.1804375 * b) / 0.95047;
-    const double y = 0.2126729 * r + 0.7151522 * g + 0.0721750 * b;
-    const double z = (0.0193339 * r + 0.1191920 * g + 0.9503041 * b) / 1.08883;
-    const double fx = labF(x), fy = labF(y), fz = labF(z);
-    return {float(116 * fy - 16), float(500 * (fx - fy)), float(200 * (fy - fz))};
-}
-
 // CIELAB of the centre of every cell of the cube, indexed as the feature lookup.
 const std::vector<Lab>& cubeLab() {
     static const std::vector<Lab> cube = [] {
         std::vector<Lab> out(kCells);
         auto level = [](int q) {
             // The cell's mean 8-bit level, through the transfer function.
-            const auto& lin = linearTable();
             double sum = 0;
             constexpr int kLevels = 1 << TableColourModel::kShift;
             for (int k = 0; k < kLevels; ++k)
-                sum += lin[std::size_t(kLevels * q + k)];
+                sum += srgbToLinear(kLevels * q + k);
             return sum / kLevels;
         };
         constexpr int kSide = 1 << TableColourModel::kBits, kBits = TableColourModel::kBits;
@@ -58,8 +29,8 @@ const std::vector<Lab>& cubeLab() {
         for (int b = 0; b < kSide; ++b)
             for (int g = 0; g < kSide; ++g)
                 for (int r = 0; r < kSide; ++r)
-                    out[std::size_t(b << (2 * kBits) | g << kBits | r)] =
-                        linearToLab(lin[std::size_t(r)], lin[std::size_t(g)], lin[std::size_t(b)]);
+                    out[std::size_t(b << (2 * kBits) | g << kBits | r)] = linearRgbToLab(
+                        lin[std::size_t(r)], lin[std::size_t(g)], lin[std::size_t(b)]);
         return out;
     }();
     return cube;
@@ -88,8 +59,7 @@ float medianOf(std::vector<float>& v, std::size_t n) {
 } // namespace
 
 Lab bgrToLab(int b, int g, int r) {
-    const auto& lin = linearTable();
-    return linearToLab(lin[std::size_t(r)], lin[std::size_t(g)], lin[std::size_t(b)]);
+    return linearRgbToLab(srgbToLinear(r), srgbToLinear(g), srgbToLinear(b));
 }
 
 const Lab& bgrToLabQuantised(int b, int g, int r) {

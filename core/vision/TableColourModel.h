@@ -8,6 +8,8 @@
 // move: nothing is allocated per frame.
 #pragma once
 
+#include "core/vision/Colour.h"
+
 #include <opencv2/core.hpp>
 
 #include <array>
@@ -15,10 +17,6 @@
 #include <vector>
 
 namespace sorter {
-
-struct Lab {
-    float L = 0, a = 0, b = 0; // CIELAB, D65: L in [0, 100]
-};
 
 // CIELAB of an 8-bit sRGB colour (exact, not quantised), and of its cell of the 6-bit colour cube
 // (a lookup, within about 1 Delta E).
