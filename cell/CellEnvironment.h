@@ -24,8 +24,12 @@ class TargetPicker;
 
 // Who the world says a detected fruit is.
 struct FruitIdentity {
-    int fruitId = -1;       // -1: unknown (hardware), or no fruit there (simulation)
-    double diameterMm = 0;  // its true diameter, when known
+    int fruitId = -1;      // -1: unknown (hardware), or no fruit there (simulation)
+    double diameterMm = 0; // its true diameter, when known
+    // Its skin's true colour, when known: the USDA stage (0 green ... 5 red) and CCI.
+    bool colourKnown = false;
+    int stage = 0;
+    double cci = 0;
     bool positioned = true; // located within the positioning tolerance (unknown: assumed)
 };
 

@@ -157,6 +157,9 @@ FruitIdentity CellSimulation::identify(const Eigen::Vector3d& tableMm, double ra
     if (nearest && best < radiusMm) {
         id.fruitId = nearest->id;
         id.diameterMm = nearest->diameterMm();
+        id.colourKnown = nearest->skinTruth.known;
+        id.stage = nearest->skinTruth.stage;
+        id.cci = nearest->skinTruth.cci;
         id.positioned = (nearest->centreTableMm() - tableMm).norm() < 5.0;
     }
     return id;

@@ -1089,6 +1089,9 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     if (p.isRetry && retry_) {
         t.fruitId = retry_->fruitId;
         t.trueDiameterMm = retry_->trueDiameterMm;
+        t.trueColourKnown = retry_->trueColourKnown;
+        t.trueStage = retry_->trueStage;
+        t.trueCci = retry_->trueCci;
         judge(t); // by the grading in force now, as the plan's bin is
         t.positionedWell = retry_->positionedWell;
     } else {
@@ -1117,6 +1120,9 @@ void SortingLoop::identify(Target& t) const {
     if (id.fruitId >= 0) {
         t.fruitId = id.fruitId;
         t.trueDiameterMm = id.diameterMm;
+        t.trueColourKnown = id.colourKnown;
+        t.trueStage = id.stage;
+        t.trueCci = id.cci;
         judge(t);
     }
 }
@@ -1136,7 +1142,7 @@ void SortingLoop::judge(Target& t) const {
     static const GradeTable threeClasses = GradeTable::threeClass();
     const DetectorConfig& c = config_.detector;
     t.trueGrade = (c.grading.mode == GradingMode::Physical ? c.grading.table : threeClasses)
-                      .classify(t.trueDiameterMm);
+                      .classify(t.trueDiameterMm, t.trueColourKnown, t.trueStage, t.trueCci);
     t.trueBin = c.grading.binOf(t.trueGrade);
 }
 

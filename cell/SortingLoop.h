@@ -105,6 +105,9 @@ class SortingLoop : public QObject {
         int fruitId = -1, trueGrade = -1, attempt = 1;
         int bin = -1, trueBin = -1; // where it was sent, and where it belongs (simulation)
         double trueDiameterMm = 0;
+        bool trueColourKnown = false; // and the true colour (simulation)
+        int trueStage = 0;
+        double trueCci = 0;
         double heightOffsetMm = 0; // added to the grasp height
         bool positionedWell = false;
         bool unreachable = false; // left: no plan reaches it

@@ -36,6 +36,10 @@ constexpr double kRadiusTolerance = 0.15;
 
 struct TruthObject {
     QString cls;
+    // Its colour where the labels list one: a USDA stage ("stage") or a colour class
+    // ("colour"); else what the class says of it ("unripe": green to turning; "ripe", "red":
+    // light red or red), or nothing.
+    QString stage, colour;
     cv::Rect2d box;
     double diameterPx = 0; // equivalent: from the outline, else the mean of the box's sides
     std::vector<cv::Point2d> polygon;
@@ -82,7 +86,38 @@ struct Tally {
     // calibration.
     std::vector<std::array<double, ConfidenceModel::kFeatures>> features;
     std::vector<double> isFruit, confidences;
+    // Colour: the measured stages of the found fruit per labelled class, and the agreement with
+    // the colours the labels list (or their class implies).
+    std::map<QString, std::array<int, kTomatoStages>> stagesPerClass;
+    int colourTests = 0, colourAgree = 0;
+    QJsonArray colourDisagree;
 };
+
+// Whether a measured colour agrees with what the labels say of the fruit; nullopt when they say
+// nothing of its colour.
+std::optional<bool> colourAgrees(const TruthObject& t, const Detection& d,
+                                 const ColourConfig& config) {
+    if (!d.colour.measured)
+        return std::nullopt;
+    const int stage = int(d.colour.stage);
+    if (!t.stage.isEmpty()) {
+        const auto listed = tomatoStageFromString(t.stage.toStdString());
+        return listed ? std::optional<bool>(int(*listed) == stage) : std::nullopt;
+    }
+    if (!t.colour.isEmpty()) {
+        int best = 0;
+        for (int k = 1; k < kColourClasses; ++k)
+            if (d.colour.share[std::size_t(k)] > d.colour.share[std::size_t(best)])
+                best = k;
+        return t.colour.toStdString() == config.classNames[std::size_t(best)];
+    }
+    const QString c = t.cls.toLower();
+    if (c == QLatin1String("unripe") || c == QLatin1String("green"))
+        return stage <= int(TomatoStage::Turning);
+    if (c == QLatin1String("ripe") || c == QLatin1String("red"))
+        return stage >= int(TomatoStage::LightRed);
+    return std::nullopt;
+}
 
 // An image's labelled objects; none if one of them has no usable box.
 std::optional<std::vector<TruthObject>> readObjects(const QJsonObject& entry) {
@@ -94,6 +129,9 @@ std::optional<std::vector<TruthObject>> readObjects(const QJsonObject& entry) {
             return std::nullopt;
         TruthObject t;
         t.cls = o.value(QStringLiteral("class")).toString(QStringLiteral("fruit"));
+        t.stage = o.value(QStringLiteral("stage")).toString();
+        t.colour =
+            o.value(QStringLiteral("colour")).toString(o.value(QStringLiteral("color")).toString());
         t.box = cv::Rect2d(cv::Point2d(b[0].toDouble(), b[1].toDouble()),
                            cv::Point2d(b[2].toDouble(), b[3].toDouble()));
         const QJsonValue eq = o.value(QStringLiteral("equivalent_diameter_px"));
@@ -113,7 +151,8 @@ std::optional<std::vector<TruthObject>> readObjects(const QJsonObject& entry) {
 // One image's detections against its labels: found or missed (and why), the outlines' IoU, the
 // diameters' errors, each detection's confidence features, and the false detections.
 void tallyImage(const QString& file, const std::vector<TruthObject>& truth,
-                const std::vector<Detection>& detections, Tally& tally) {
+                const std::vector<Detection>& detections, const ColourConfig& colour,
+                Tally& tally) {
     // One-to-one: each truth takes the tally.unflagged detection inside its box nearest its size.
     std::vector<bool> taken(detections.size(), false);
     for (const TruthObject& t : truth) {
@@ -147,6 +186,20 @@ void tallyImage(const QString& file, const std::vector<TruthObject>& truth,
             tally.diaErrRel.push_back(d.diameterPx / t.diameterPx - 1.0);
             if (t.polygon.size() >= 3 && d.outline.size() >= 3)
                 tally.ious.push_back(outlineIou(t.polygon, d.outline));
+            if (d.colour.measured)
+                ++tally.stagesPerClass[t.cls][std::size_t(d.colour.stage)];
+            if (const auto agrees = colourAgrees(t, d, colour)) {
+                ++tally.colourTests;
+                tally.colourAgree += *agrees;
+                if (!*agrees)
+                    tally.colourDisagree.append(
+                        QJsonObject{{QStringLiteral("image"), file},
+                                    {QStringLiteral("class"), t.cls},
+                                    {QStringLiteral("listed"), !t.stage.isEmpty()    ? t.stage
+                                                               : !t.colour.isEmpty() ? t.colour
+                                                                                     : t.cls},
+                                    {QStringLiteral("colour"), colourJson(d.colour, colour)}});
+            }
             continue;
         }
         QString reason;
@@ -351,6 +404,24 @@ std::pair<QJsonObject, QString> report(const Tally& tally, const QString& folder
     ts << "  equivalent diameter error: median |rel| " << formatNumber(medianOf(absRel), 4)
        << ", rms " << formatNumber(rms, 1) << " px, mean " << formatNumber(mean, 1) << " px\n";
     listCases(ts, tally, bins, ece, fit);
+    QJsonObject stages;
+    if (!tally.stagesPerClass.empty()) {
+        ts << "  measured stage of the found fruit, per class:\n";
+        for (const auto& [name, counts] : tally.stagesPerClass) {
+            QJsonObject per;
+            ts << "    " << name.leftJustified(11);
+            for (int k = 0; k < kTomatoStages; ++k) {
+                per.insert(QString::fromLatin1(toString(TomatoStage(k))), counts[std::size_t(k)]);
+                ts << ' ' << toString(TomatoStage(k)) << ' ' << counts[std::size_t(k)];
+            }
+            ts << '\n';
+            stages.insert(name, per);
+        }
+    }
+    if (tally.colourTests)
+        ts << "  colour agreement with the labels "
+           << formatNumber(double(tally.colourAgree) / tally.colourTests, 4) << " ("
+           << tally.colourAgree << " of " << tally.colourTests << ")\n";
     ts << "  detection time median " << formatNumber(medianOf(tally.times), 1) << " ms\n";
 
     QJsonObject o{
@@ -365,6 +436,12 @@ std::pair<QJsonObject, QString> report(const Tally& tally, const QString& folder
         {QStringLiteral("false_detections"), tally.falseDetections},
         {QStringLiteral("false_per_50_images"), falsePer50},
         {QStringLiteral("per_class"), classes},
+        {QStringLiteral("stages_per_class"), stages},
+        {QStringLiteral("colour_agreement"),
+         tally.colourTests ? QJsonValue(double(tally.colourAgree) / tally.colourTests)
+                           : QJsonValue()},
+        {QStringLiteral("colour_tests"), tally.colourTests},
+        {QStringLiteral("colour_disagreements"), tally.colourDisagree},
         {QStringLiteral("missed"), tally.missed},
         {QStringLiteral("outline_iou"),
          QJsonObject{{QStringLiteral("median"), iouMedian},
@@ -478,7 +555,7 @@ int runEvalReal(const QStringList& args) {
         }
         ++tally.images;
         tally.times.push_back(detector->timings().totalMs);
-        tallyImage(file, *truth, detections, tally);
+        tallyImage(file, *truth, detections, config->colour, tally);
     }
     if (tally.images == 0)
         return cmd.failure(QStringLiteral("no image of %1 could be evaluated").arg(dir.path()),

@@ -25,15 +25,29 @@
 namespace sorter::cli {
 namespace {
 
+// What eval-vision was asked: how many scenes from which seed, and how they vary.
+struct EvalVisionOptions {
+    int scenes = 0;
+    std::uint64_t seed = 0;
+    double flattening = 0.06;
+    bool vary = true;
+    bool realistic = false;
+    std::optional<double> outlierMm;
+    std::optional<FruitKind> fruit; // one kind only (default: tomatoes and oranges in turn)
+    bool varyRipeness = false;
+    double lightKelvin = 0; // 0: the daylight the camera is balanced for
+};
+
 // The scene variety of eval-vision: lighting and noise drawn per scene, 4 to 10 fruit, every third
 // scene with touching pairs, tomatoes and oranges alternating.
 // With `realistic`, what the real photos show as well: the table's surface in turn (plain,
 // concrete, granite with two lamp reflections), shadows every other triple, two distractors of
 // kinds in turn, and tomatoes of every ripeness.
-SceneSpec evalSpec(std::uint64_t seed, int index, double maxFlattening, bool vary,
-                   bool realistic = false) {
+// With --vary-ripeness, tomatoes of every USDA stage and oranges of every colour; with
+// --light-kelvin, the light of that colour.
+SceneSpec evalSpec(const EvalVisionOptions& o, int index) {
     SceneSpec s;
-    if (realistic) {
+    if (o.realistic) {
         s.surface = TableSurface(index % 3);
         s.lampReflections = s.surface == TableSurface::Granite ? 2 : 0;
         s.shadows = (index / 3) % 2 == 1;
@@ -41,13 +55,15 @@ SceneSpec evalSpec(std::uint64_t seed, int index, double maxFlattening, bool var
         s.firstDistractor = 2 * index;
         s.anyRipeness = true;
     }
-    s.maxFlattening = maxFlattening;
-    s.seed = seed * 1000003ull + std::uint64_t(index);
+    s.maxFlattening = o.flattening;
+    s.seed = o.seed * 1000003ull + std::uint64_t(index);
     s.fruits = 4 + index % 7;
     s.touchingPairs = index % 3 == 0 ? 1 + (index / 3) % 2 : 0;
-    s.kind = index % 2 ? FruitKind::Orange : FruitKind::Tomato;
-    s.varyLighting = vary;
-    s.varyNoise = vary;
+    s.kind = o.fruit ? *o.fruit : index % 2 ? FruitKind::Orange : FruitKind::Tomato;
+    s.varyLighting = o.vary;
+    s.varyNoise = o.vary;
+    s.varyRipeness = o.varyRipeness;
+    s.lightKelvin = o.lightKelvin;
     return s;
 }
 
@@ -109,16 +125,6 @@ QJsonObject outlierEntry(int scene, const SceneSpec& spec, const CameraModel& ca
                        {QStringLiteral("diameter_mm"), truth.diameterMm},
                        {QStringLiteral("centroid_px"), toJson(truth.centroidPx)}};
 }
-// What eval-vision was asked: how many scenes from which seed, and how they vary.
-struct EvalVisionOptions {
-    int scenes = 0;
-    std::uint64_t seed = 0;
-    double flattening = 0.06;
-    bool vary = true;
-    bool realistic = false;
-    std::optional<double> outlierMm;
-};
-
 // What eval-vision counts over its scenes.
 struct VisionTally {
     struct ClassCount {
@@ -139,7 +145,20 @@ struct VisionTally {
     std::map<QString, CaseCount> perCase;
     std::map<QString, std::array<int, 2>> perDistractor; // placed, usable (taken for fruit)
     int usableMatched = 0, falseFruit = 0;
+    // Colour: tomatoes' stages against the truth (those within kStageMargin of a bound left out),
+    // per true stage; the shares' and oranges' CCI errors.
+    struct StageCount {
+        int tests = 0, correct = 0;
+    };
+    std::array<StageCount, kTomatoStages> perStage{};
+    int stageNearBound = 0;
+    double shareSq = 0, cciSq = 0, cciSum = 0;
+    int shareN = 0, cciN = 0;
 };
+
+// Stages whose truth lies within this share of a bound are left out of the accuracy: there the
+// stage is a matter of the last pixel.
+constexpr double kStageMargin = 0.03;
 
 // Renders the scenes one by one, detects in them and counts against the truth.
 class VisionEvaluation {
@@ -153,9 +172,10 @@ class VisionEvaluation {
 
     // The scene `index`: rendered, detected and counted; an error of the detector, if any.
     std::string run(int index) {
-        const SceneSpec spec =
-            evalSpec(options_.seed, index, options_.flattening, options_.vary, options_.realistic);
+        const SceneSpec spec = evalSpec(options_, index);
         const Scene scene = generateScene(spec, camera_);
+        if (std::string err = calibrateWhite(scene.surface); !err.empty())
+            return err;
         renderer_.render(scene, image_, &labels_, &truth_);
         if (std::string err = detector_.detect(image_, detections_); !err.empty())
             return err;
@@ -173,6 +193,26 @@ class VisionEvaluation {
     const VisionTally& tally() const { return tally_; }
 
   private:
+    // As an engineer does when setting up the cell: the table's colour under the light the
+    // camera is balanced for (an empty table of the scene's surface, at the default level), kept
+    // for the white balance of every frame on that table.
+    std::string calibrateWhite(TableSurface surface) {
+        auto it = tableWhite_.find(int(surface));
+        if (it == tableWhite_.end()) {
+            Scene empty;
+            empty.surface = surface;
+            renderer_.render(empty, image_);
+            const auto white = detector_.measureTableWhite(image_);
+            if (!white)
+                return "the empty table's colour could not be measured";
+            it = tableWhite_.emplace(int(surface), *white).first;
+        }
+        DetectorConfig c = detector_.config();
+        c.colour.tableWhite = it->second;
+        detector_.setConfig(c);
+        return {};
+    }
+
     static DetectorConfig paperConfig(DetectorConfig config) {
         config.grading.mode = GradingMode::Paper;
         return config;
@@ -208,16 +248,42 @@ class VisionEvaluation {
         }
     }
 
+    // A found fruit's colour against its skin's truth.
+    void countColour(const FruitTruth& truth, const Detection& d) {
+        if (!truth.skin.known || !d.colour.measured)
+            return;
+        if (truth.kind == FruitKind::Orange) {
+            const double e = d.colour.cci - truth.skin.cci;
+            tally_.cciSq += e * e;
+            tally_.cciSum += e;
+            ++tally_.cciN;
+            return;
+        }
+        const StageShares t = stageShares(truth.skin.share), m = stageShares(d.colour.share);
+        for (const double e : {m.changed - t.changed, m.pinkRed - t.pinkRed, m.red - t.red})
+            tally_.shareSq += e * e;
+        tally_.shareN += 3;
+        if (stageMargin(t, config_.colour.breakShare) < kStageMargin) {
+            ++tally_.stageNearBound;
+            return;
+        }
+        VisionTally::StageCount& c = tally_.perStage[std::size_t(truth.skin.stage)];
+        ++c.tests;
+        c.correct += int(d.colour.stage) == truth.skin.stage;
+    }
+
     // One fruit of the truth: its class, whether found and graded right (in the configured mode
     // and in the paper's), and how far off its centre and diameter are.
     void countFruit(int index, const SceneSpec& spec, const FruitTruth& truth, int found) {
-        const int cls = config_.grading.table.classify(truth.diameterMm);
+        const int cls = config_.grading.table.classify(truth.diameterMm, truth.skin.known,
+                                                       truth.skin.stage, truth.skin.cci);
         if (cls >= 0)
             ++tally_.perClass[cls].tests;
         if (found < 0)
             return;
         ++tally_.matched;
         const Detection& d = detections_[std::size_t(found)];
+        countColour(truth, d);
         if (cls >= 0)
             ++tally_.perClass[cls].detected;
         if (d.grade == cls) {
@@ -255,6 +321,7 @@ class VisionEvaluation {
     Detector detector_;
     Detector paperGrader_;
     VisionTally tally_;
+    std::map<int, Eigen::Vector3d> tableWhite_; // per table surface
     cv::Mat image_, labels_;
     std::vector<FruitTruth> truth_;
     std::vector<Detection> detections_;
@@ -266,6 +333,8 @@ struct VisionSummary {
     double posRms, diaRms, diaMean, xyRms;
     Eigen::Vector3d posMean;
     double timeMedian, timeMax;
+    int stageTests = 0, stageCorrect = 0;
+    std::optional<double> stageAcc, shareRms, cciRms, cciMean;
 };
 
 VisionSummary summarize(const VisionTally& t) {
@@ -283,6 +352,18 @@ VisionSummary summarize(const VisionTally& t) {
     s.posMean = n ? Eigen::Vector3d(t.posSum / n) : Eigen::Vector3d::Zero();
     s.timeMedian = medianOf(t.times);
     s.timeMax = t.times.empty() ? 0 : *std::max_element(t.times.begin(), t.times.end());
+    for (const VisionTally::StageCount& c : t.perStage) {
+        s.stageTests += c.tests;
+        s.stageCorrect += c.correct;
+    }
+    if (s.stageTests)
+        s.stageAcc = double(s.stageCorrect) / s.stageTests;
+    if (t.shareN)
+        s.shareRms = std::sqrt(t.shareSq / t.shareN);
+    if (t.cciN) {
+        s.cciRms = std::sqrt(t.cciSq / t.cciN);
+        s.cciMean = t.cciSum / t.cciN;
+    }
     return s;
 }
 
@@ -326,6 +407,22 @@ QString visionText(const VisionTally& t, const VisionSummary& s, const EvalVisio
     for (const auto& [name, c] : t.perDistractor)
         ts << "  distractor " << name.leftJustified(8) << ": " << c[0] << " placed, " << c[1]
            << " taken for fruit\n";
+    if (s.stageAcc || t.stageNearBound) {
+        ts << "  colour stage accuracy "
+           << (s.stageAcc ? formatNumber(*s.stageAcc, 4) : QStringLiteral("-")) << " ("
+           << s.stageCorrect << " of " << s.stageTests << " tomatoes; " << t.stageNearBound
+           << " within " << formatNumber(kStageMargin, 2) << " of a stage bound left out)";
+        if (s.shareRms)
+            ts << ", share error rms " << formatNumber(*s.shareRms, 4);
+        ts << '\n';
+        for (int k = 0; k < kTomatoStages; ++k)
+            ts << "    " << QString::fromLatin1(toString(TomatoStage(k))).leftJustified(10)
+               << t.perStage[std::size_t(k)].correct << " of " << t.perStage[std::size_t(k)].tests
+               << '\n';
+    }
+    if (s.cciRms)
+        ts << "  orange CCI error rms " << formatNumber(*s.cciRms, 3) << ", mean "
+           << formatNumber(*s.cciMean, 3) << " (" << t.cciN << " oranges)\n";
     ts << "  detection time median " << formatNumber(s.timeMedian, 2) << " ms, max "
        << formatNumber(s.timeMax, 2) << " ms\n";
     return text;
@@ -349,7 +446,27 @@ QJsonObject visionJson(const VisionTally& t, const VisionSummary& s,
     for (const auto& [name, c] : t.perDistractor)
         distractors.insert(name, QJsonObject{{QStringLiteral("placed"), c[0]},
                                              {QStringLiteral("taken_for_fruit"), c[1]}});
+    QJsonObject stages;
+    for (int k = 0; k < kTomatoStages; ++k)
+        stages.insert(QString::fromLatin1(toString(TomatoStage(k))),
+                      QJsonObject{{QStringLiteral("tests"), t.perStage[std::size_t(k)].tests},
+                                  {QStringLiteral("correct"), t.perStage[std::size_t(k)].correct}});
+    auto orNull = [](const std::optional<double>& v) { return v ? QJsonValue(*v) : QJsonValue(); };
+    const QJsonObject colour{
+        {QStringLiteral("light_kelvin"),
+         options.lightKelvin > 0 ? QJsonValue(options.lightKelvin) : QJsonValue()},
+        {QStringLiteral("stage_tests"), s.stageTests},
+        {QStringLiteral("stage_correct"), s.stageCorrect},
+        {QStringLiteral("near_bound"), t.stageNearBound},
+        {QStringLiteral("bound_margin"), kStageMargin},
+        {QStringLiteral("per_stage"), stages},
+        {QStringLiteral("share_error_rms"), orNull(s.shareRms)},
+        {QStringLiteral("cci_error"), QJsonObject{{QStringLiteral("rms"), orNull(s.cciRms)},
+                                                  {QStringLiteral("mean"), orNull(s.cciMean)},
+                                                  {QStringLiteral("oranges"), t.cciN}}}};
     return QJsonObject{
+        {QStringLiteral("colour_stage_accuracy"), orNull(s.stageAcc)},
+        {QStringLiteral("colour"), colour},
         {QStringLiteral("usable_recall"), s.usableRecall},
         {QStringLiteral("false_fruit"), t.falseFruit},
         {QStringLiteral("cases"), cases},
@@ -408,6 +525,25 @@ std::optional<EvalVisionOptions> evalVisionOptions(Command& cmd) {
     o.flattening = *flattening;
     o.vary = !cmd.isSet(QStringLiteral("steady"));
     o.realistic = cmd.isSet(QStringLiteral("realistic"));
+    o.varyRipeness = cmd.isSet(QStringLiteral("vary-ripeness"));
+    if (cmd.isSet(QStringLiteral("fruit"))) {
+        o.fruit = fruitKindFromString(cmd.value(QStringLiteral("fruit")).toStdString());
+        if (!o.fruit) {
+            cmd.usageError(QStringLiteral("--fruit must be tomato or orange"));
+            return std::nullopt;
+        }
+    }
+    if (cmd.isSet(QStringLiteral("light-kelvin"))) {
+        const auto k =
+            cmd.number(cmd.value(QStringLiteral("light-kelvin")), QStringLiteral("--light-kelvin"));
+        if (!k)
+            return std::nullopt;
+        if (*k < 2000 || *k > 10000) {
+            cmd.usageError(QStringLiteral("--light-kelvin must be between 2000 and 10000"));
+            return std::nullopt;
+        }
+        o.lightKelvin = *k;
+    }
     if (cmd.isSet(QStringLiteral("outliers"))) {
         o.outlierMm =
             cmd.number(cmd.value(QStringLiteral("outliers")), QStringLiteral("--outliers"));
@@ -439,6 +575,17 @@ int runEvalVision(const QStringList& args) {
                    QStringLiteral("What real photos show too: concrete and granite tables, lamp "
                                   "reflections, shadows, distractors, tomatoes of every "
                                   "ripeness; reported case by case.")});
+    cmd.addOption({QStringLiteral("fruit"),
+                   QStringLiteral("Only this fruit: tomato or orange (default: both in turn)."),
+                   QStringLiteral("KIND")});
+    cmd.addOption({QStringLiteral("vary-ripeness"),
+                   QStringLiteral("Tomatoes of every USDA colour stage, mottled as they ripen, and "
+                                  "oranges green to deep orange; colour stage accuracy and CCI "
+                                  "error reported.")});
+    cmd.addOption({QStringLiteral("light-kelvin"),
+                   QStringLiteral("The light's colour temperature, 2000 - 10000 K (default: the "
+                                  "daylight the camera is balanced for)."),
+                   QStringLiteral("K")});
     cmd.addOption({QStringLiteral("outliers"),
                    QStringLiteral("List fruit whose centre is off by more than MM, with the "
                                   "render-scene line of their scene."),

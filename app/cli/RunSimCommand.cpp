@@ -11,6 +11,8 @@
 #include "cell/Cell.h"
 #include "cell/FruitRecords.h"
 #include "core/Angles.h"
+#include "core/vision/Detector.h"
+#include "core/vision/SceneRenderer.h"
 #include "records/LineServer.h"
 #include "records/RecordStore.h"
 
@@ -156,6 +158,9 @@ int runRunSim(const QStringList& args) {
                                   "(postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE), through "
                                   "the file's outbox."),
                    QStringLiteral("URL")});
+    cmd.addOption({QStringLiteral("vary-ripeness"),
+                   QStringLiteral("Tomatoes of every USDA colour stage and oranges green to deep "
+                                  "orange (on by default with a grade table by colour).")});
     cmd.addOption({QStringLiteral("no-blend"),
                    QStringLiteral("Every step a move of its own and the gripper opening at the "
                                   "drop point (as before blending).")});
@@ -267,6 +272,19 @@ std::optional<Run> runFromOptions(Command& cmd, int& code) {
     config.batchSpec.kind = kind;
     config.batchSpec.varyLighting = true;
     config.batchSpec.varyNoise = true;
+    config.batchSpec.varyRipeness = cmd.isSet(QStringLiteral("vary-ripeness")) ||
+                                    (config.detector.grading.mode == GradingMode::Physical &&
+                                     config.detector.grading.table.byColour());
+    {
+        // The table's colour as the cell's set-up reads it off the empty table, for the white
+        // balance of every frame.
+        SceneRenderer renderer(*camera);
+        cv::Mat empty;
+        renderer.render(Scene{}, empty);
+        Detector probe(*camera, config.detector);
+        if (const auto white = probe.measureTableWhite(empty))
+            config.detector.colour.tableWhite = *white;
+    }
     if (const std::string e = config.validate(); !e.empty()) {
         code = cmd.failure(QString::fromStdString(e));
         return std::nullopt;

@@ -66,6 +66,13 @@ void addRenderSceneOptions(Command& cmd) {
                    QStringLiteral("N")});
     cmd.addOption({QStringLiteral("ripeness"),
                    QStringLiteral("Tomatoes of every ripeness (green to red), not red only.")});
+    cmd.addOption({QStringLiteral("vary-ripeness"),
+                   QStringLiteral("Tomatoes of the six USDA colour stages with mottled skins, "
+                                  "oranges green to deep orange; their colour in the truth.")});
+    cmd.addOption({QStringLiteral("light-kelvin"),
+                   QStringLiteral("The light's colour temperature, 2000 - 10000 K (default: the "
+                                  "daylight the camera is balanced for)."),
+                   QStringLiteral("K")});
     cmd.addOption({QStringLiteral("out"), QStringLiteral("Image file to write (PNG)."),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("truth"), QStringLiteral("Ground truth JSON to write."),
@@ -112,6 +119,18 @@ std::optional<SceneSpec> sceneSpecFromOptions(Command& cmd) {
     spec.lampReflections = int(*lamps);
     spec.shadows = cmd.isSet(QStringLiteral("shadows"));
     spec.anyRipeness = cmd.isSet(QStringLiteral("ripeness"));
+    spec.varyRipeness = cmd.isSet(QStringLiteral("vary-ripeness"));
+    if (cmd.isSet(QStringLiteral("light-kelvin"))) {
+        const auto k =
+            cmd.number(cmd.value(QStringLiteral("light-kelvin")), QStringLiteral("--light-kelvin"));
+        if (!k)
+            return std::nullopt;
+        if (*k < 2000 || *k > 10000) {
+            cmd.usageError(QStringLiteral("--light-kelvin must be between 2000 and 10000"));
+            return std::nullopt;
+        }
+        spec.lightKelvin = *k;
+    }
     if (cmd.isSet(QStringLiteral("surface"))) {
         const QString surface = cmd.value(QStringLiteral("surface"));
         if (surface == QLatin1String("plain"))
@@ -167,6 +186,23 @@ bool applyLookOptions(Command& cmd, Scene& scene) {
 }
 
 // The truth of a rendered scene, as render-scene prints and writes it (the keys are a contract).
+// The truth of a fruit's colour as the camera sees its skin (null for a plain skin).
+QJsonValue skinTruthJson(const SkinTruth& t, FruitKind kind) {
+    if (!t.known)
+        return QJsonValue();
+    const ColourConfig names =
+        kind == FruitKind::Tomato ? ColourConfig{} : ColourConfig::forOranges();
+    QJsonObject share;
+    for (int k = 0; k < kColourClasses; ++k)
+        share.insert(QString::fromStdString(names.classNames[std::size_t(k)]),
+                     t.share[std::size_t(k)]);
+    return QJsonObject{
+        {QStringLiteral("lab"), QJsonArray{t.lab[0], t.lab[1], t.lab[2]}},
+        {QStringLiteral("share"), share},
+        {QStringLiteral("stage"), QString::fromLatin1(toString(TomatoStage(t.stage)))},
+        {QStringLiteral("cci"), t.cci}};
+}
+
 QJsonObject sceneTruthJson(const Scene& scene, const std::vector<FruitTruth>& truth,
                            const SceneSpec& spec, const CameraModel& camera, const QString& out) {
     const GradeTable table = GradeTable::threeClass();
@@ -184,7 +220,8 @@ QJsonObject sceneTruthJson(const Scene& scene, const std::vector<FruitTruth>& tr
             {QStringLiteral("pixels"), t.pixels},
             {QStringLiteral("centroid_px"), toJson(t.centroidPx)},
             {QStringLiteral("bbox_px"), QJsonArray{t.boundingBox.x, t.boundingBox.y,
-                                                   t.boundingBox.width, t.boundingBox.height}}});
+                                                   t.boundingBox.width, t.boundingBox.height}},
+            {QStringLiteral("colour"), skinTruthJson(t.skin, t.kind)}});
     }
     QJsonArray distractorsJson;
     for (const SceneDistractor& d : scene.distractors) {
@@ -262,10 +299,26 @@ QString detectText(const DetectedImage& r, const Detector& detector) {
             ts << ", D " << formatNumber(d.diameterMm, 1) << " mm, centre ("
                << formatNumber(d.tableMm.x(), 1) << ", " << formatNumber(d.tableMm.y(), 1) << ", "
                << formatNumber(d.tableMm.z(), 1) << ") mm";
+        if (d.colour.measured) {
+            const ColourConfig& cc = detector.config().colour;
+            ts << ", " << toString(d.colour.stage) << " (";
+            for (int k = 0; k < kColourClasses; ++k)
+                ts << (k ? " " : "") << QString::fromStdString(cc.classNames[std::size_t(k)]) << ' '
+                   << formatNumber(d.colour.share[std::size_t(k)], 2);
+            ts << "), L*a*b* " << formatNumber(d.colour.lab.L, 1) << ' '
+               << formatNumber(d.colour.lab.a, 1) << ' ' << formatNumber(d.colour.lab.b, 1)
+               << ", CCI " << formatNumber(d.colour.cci, 1);
+        }
         for (const std::string& f : flagNames(d.flags))
             ts << " [" << QString::fromStdString(f) << "]";
         ts << '\n';
     }
+    if (detector.whiteBalance().fromReference &&
+        detector.whiteBalance().driftDeltaE > detector.config().colour.driftWarnDeltaE)
+        ts << "warning: the table's colour is "
+           << formatNumber(detector.whiteBalance().driftDeltaE, 1)
+           << " Delta E from its calibrated colour: the light has changed (colours are balanced "
+              "from the table; calibrate the table's colour again if the new light stays)\n";
     ts << "detection: " << formatNumber(r.elapsedMs, 2) << " ms" << (r.runs > 1 ? " (median)" : "")
        << '\n';
     return text;
@@ -287,6 +340,7 @@ QJsonObject detectJson(const DetectedImage& r, const Detector& detector,
          detector.usedBackground() ? QStringLiteral("learned") : QStringLiteral("table_colours")},
         {QStringLiteral("camera_model"), photoCameraJson(r.camera)},
         {QStringLiteral("mode"), QString::fromLatin1(toString(config.grading.mode))},
+        {QStringLiteral("white_balance"), whiteBalanceJson(detector.whiteBalance())},
         {QStringLiteral("detections"), list},
         {QStringLiteral("elapsed_ms"), r.elapsedMs},
         {QStringLiteral("runs"), r.runs},
@@ -370,6 +424,11 @@ int runDetect(const QStringList& args) {
                    QStringLiteral("A photo of the empty table from the same camera: each pixel is "
                                   "compared with it instead of with the table's colours."),
                    QStringLiteral("EMPTY")});
+    cmd.addOption({QStringLiteral("white-from"),
+                   QStringLiteral("A photo of the table under the light the colours are to be "
+                                  "read in (at calibration): the frame is white-balanced back to "
+                                  "the table's colour in it."),
+                   QStringLiteral("PHOTO")});
     if (!cmd.parse(1, 1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
@@ -397,6 +456,19 @@ int runDetect(const QStringList& args) {
                                                 path, image->size());
             !err.isEmpty())
             return cmd.failure(err);
+    if (cmd.isSet(QStringLiteral("white-from"))) {
+        const QString whitePath = cmd.value(QStringLiteral("white-from"));
+        const Result<cv::Mat> table = readColorImage(whitePath.toStdString());
+        if (!table)
+            return cmd.failure(QString::fromStdString(table.error()));
+        const auto white = detector.measureTableWhite(table.value());
+        if (!white)
+            return cmd.failure(whitePath + QStringLiteral(": the table's colour cannot be read "
+                                                          "from it (give a photo of the table)"));
+        DetectorConfig balanced = detector.config();
+        balanced.colour.tableWhite = *white;
+        detector.setConfig(balanced);
+    }
     std::vector<Detection> detections;
     std::vector<double> times;
     for (int i = 0; i < int(*repeat); ++i) {

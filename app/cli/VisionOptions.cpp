@@ -4,6 +4,7 @@
 #include "Models.h"
 
 #include <QJsonArray>
+#include <cmath>
 
 namespace sorter::cli {
 
@@ -130,6 +131,35 @@ QJsonObject photoCameraJson(const PhotoCamera& c) {
     return o;
 }
 
+QJsonValue colourJson(const ColourMeasurement& c, const ColourConfig& config) {
+    if (!c.measured)
+        return QJsonValue();
+    QJsonObject share;
+    for (int k = 0; k < kColourClasses; ++k)
+        share.insert(QString::fromStdString(config.classNames[std::size_t(k)]),
+                     c.share[std::size_t(k)]);
+    return QJsonObject{
+        {QStringLiteral("lab"), QJsonArray{c.lab.L, c.lab.a, c.lab.b}},
+        {QStringLiteral("hue_deg"), c.hueDeg},
+        {QStringLiteral("chroma"), c.chroma},
+        {QStringLiteral("share"), share},
+        {QStringLiteral("stage"), QString::fromLatin1(toString(c.stage))},
+        {QStringLiteral("cci"), std::isfinite(c.cci) ? QJsonValue(c.cci) : QJsonValue()},
+        {QStringLiteral("samples"), c.samples}};
+}
+
+QJsonObject whiteBalanceJson(const WhiteBalance& wb) {
+    if (!wb.valid)
+        return QJsonObject{{QStringLiteral("valid"), false}};
+    return QJsonObject{
+        {QStringLiteral("valid"), true},
+        {QStringLiteral("gains"), QJsonArray{wb.gains.x(), wb.gains.y(), wb.gains.z()}},
+        {QStringLiteral("table_lab"), QJsonArray{wb.table.L, wb.table.a, wb.table.b}},
+        {QStringLiteral("from_reference"), wb.fromReference},
+        {QStringLiteral("drift_delta_e"),
+         wb.fromReference ? QJsonValue(wb.driftDeltaE) : QJsonValue()}};
+}
+
 QJsonObject detectionJson(const Detection& d, const Detector& detector) {
     QJsonArray flags;
     for (const std::string& f : flagNames(d.flags))
@@ -160,6 +190,7 @@ QJsonObject detectionJson(const Detection& d, const Detector& detector) {
     o.insert(QStringLiteral("flattening"), d.located ? QJsonValue(d.flattening) : QJsonValue());
     o.insert(QStringLiteral("flattening_sigma"),
              d.located ? QJsonValue(d.flatteningSigma) : QJsonValue());
+    o.insert(QStringLiteral("colour"), colourJson(d.colour, detector.config().colour));
     return o;
 }
 

@@ -34,5 +34,10 @@ std::optional<PhotoCamera> photoCameraFromOptions(Command& cmd, const cv::Size& 
 QJsonObject photoCameraJson(const PhotoCamera& camera);
 
 QJsonObject detectionJson(const Detection& d, const Detector& detector);
+// A fruit's colour: lab, hue_deg, chroma, share per class, stage, cci, samples (null when its
+// skin could not be measured).
+QJsonValue colourJson(const ColourMeasurement& c, const ColourConfig& config);
+// The frame's white balance from the table: gains, table_lab, from_reference, drift_delta_e.
+QJsonObject whiteBalanceJson(const WhiteBalance& wb);
 
 } // namespace sorter::cli
