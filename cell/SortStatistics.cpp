@@ -20,7 +20,9 @@ double nearestRank(std::vector<double> v, double p) {
 
 void SortStatistics::addTest(const CycleReport& r) {
     if (r.countedBin < 0 || r.countedBin >= kBinCount) {
-        if (r.flagged)
+        if (r.flagged && r.simulated && r.fruitId < 0)
+            ++flaggedNoFruit;
+        else if (r.flagged)
             ++flagged; // left, and its grade not known
         else
             ++outOfGrade; // left, and rightly: it belongs in no bin
@@ -32,6 +34,22 @@ void SortStatistics::addTest(const CycleReport& r) {
     c.grasped += r.grasped;
     c.sorted += r.sorted;
     c.classified += r.classified;
+}
+
+void SortStatistics::withdraw(const CycleReport& r) {
+    --skipped;
+    if (r.countedBin < 0 || r.countedBin >= kBinCount) {
+        --(r.flagged && r.simulated && r.fruitId < 0 ? flaggedNoFruit
+           : r.flagged                               ? flagged
+                                                     : outOfGrade);
+        return;
+    }
+    ClassCounts& c = perClass[std::size_t(r.countedBin)];
+    --c.tests;
+    c.positioned -= r.positioned;
+    c.grasped -= r.grasped;
+    c.sorted -= r.sorted;
+    c.classified -= r.classified;
 }
 
 void SortStatistics::addAttempt(const CycleTiming& timing, int attempt, bool fruitLeftTable) {

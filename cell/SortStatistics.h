@@ -70,6 +70,9 @@ struct SortStatistics {
     // Fruit left flagged by the detector that are counted in no bin (on hardware; in simulation
     // only those that belong in none): the others are tests their bin failed.
     int flagged = 0;
+    // In simulation: flagged detections left where no fruit lay (a piece of a split, the table):
+    // no fruit, so in no count of fruit.
+    int flaggedNoFruit = 0;
     double graspHeightCorrectionMm = 0;
     bool simulated = false;
 
@@ -80,6 +83,9 @@ struct SortStatistics {
     void addAttempt(const CycleTiming& timing, int attempt, bool fruitLeftTable);
     // A fruit left without an attempt (out of reach, outside every grade).
     void addSkipped() { ++skipped; }
+    // A fruit reported left (flagged) was clear in a later frame and taken as a target: that
+    // report is taken back (its test is the target's).
+    void withdraw(const CycleReport& r);
     // `count` fruit left as outside every grade are judged again (the grading changed): they no
     // longer count as left.
     void judgeAgain(int count);

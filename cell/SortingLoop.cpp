@@ -303,6 +303,7 @@ void SortingLoop::resetStatistics() {
         stats_ = SortStatistics{};
         stats_.simulated = sim;
     }
+    leftFlagged_.clear();
     // Fruit left outside every grade are counted again in the new statistics (and are never
     // taken off counts they were not in).
     picker_.forgetOutOfGrade();
@@ -1074,7 +1075,9 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
             t.unreachable = true;
         }
         t.timing = CycleTiming{};
-        finishTest(t, false, -1, left.reason);
+        const CycleReport report = finishTest(t, false, -1, left.reason);
+        if (left.why == LeftFruit::Why::Flagged)
+            leftFlagged_.push_back(report);
     }
     if (!choice.target)
         return std::nullopt;
@@ -1086,6 +1089,17 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     t.attempt = p.attempt;
     t.bin = p.bin;
     t.heightOffsetMm = p.heightOffsetMm;
+    // A fruit reported left flagged, clear now: the same fruit, its report withdrawn.
+    for (auto it = leftFlagged_.begin(); it != leftFlagged_.end(); ++it)
+        if ((it->tableMm.head<2>() - p.detection.tableMm.head<2>()).norm() <
+            config_.matchRadiusMm) {
+            {
+                QMutexLocker lock(&statsMutex_);
+                stats_.withdraw(*it);
+            }
+            leftFlagged_.erase(it);
+            break;
+        }
     if (p.isRetry && retry_) {
         t.fruitId = retry_->fruitId;
         t.trueDiameterMm = retry_->trueDiameterMm;
@@ -1285,7 +1299,8 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
     record(p.target, j, p.world);
 }
 
-void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::string& reason) {
+CycleReport SortingLoop::finishTest(const Target& t, bool grasped, int bin,
+                                    const std::string& reason) {
     CycleReport r;
     r.fruitId = t.fruitId;
     r.trueGrade = t.trueGrade;
@@ -1329,6 +1344,7 @@ void SortingLoop::finishTest(const Target& t, bool grasped, int bin, const std::
                                    .arg(QString::fromStdString(reason)));
     emit cycleFinished(r);
     emit statisticsChanged(copy);
+    return r;
 }
 
 void SortingLoop::dropNext() {

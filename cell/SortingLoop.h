@@ -156,7 +156,7 @@ class SortingLoop : public QObject {
     void settle(const Target& t, const Judged& j, const std::vector<Detection>& detections);
     void record(const Target& t, const Judged& j, const CycleOutcome& world);
     void verify(const std::vector<Detection>& detections); // pending_, from this frame
-    void finishTest(const Target& t, bool grasped, int bin, const std::string& reason);
+    CycleReport finishTest(const Target& t, bool grasped, int bin, const std::string& reason);
     std::optional<Target> chooseTarget(const std::vector<Detection>& detections,
                                        const ServoAngles& from, int& chosen);
     void identify(Target& t) const; // the environment's fruit behind a detection
@@ -246,6 +246,9 @@ class SortingLoop : public QObject {
 
     mutable QMutex statsMutex_;
     SortStatistics stats_;
+    // Where fruit were reported left flagged (merged, cut by the arm's outline...): one taken
+    // there later is the same fruit, its report withdrawn.
+    std::vector<CycleReport> leftFlagged_;
 };
 
 } // namespace sorter

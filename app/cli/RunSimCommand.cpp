@@ -569,6 +569,7 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
         {QStringLiteral("bins"), bins},
         {QStringLiteral("out_of_grade"), stats.outOfGrade},
         {QStringLiteral("flagged"), stats.flagged},
+        {QStringLiteral("flagged_no_fruit"), stats.flaggedNoFruit},
         {QStringLiteral("attempts"), stats.attempts},
         {QStringLiteral("skipped"), stats.skipped},
         {QStringLiteral("servo_error_deg"), errors},

@@ -27,6 +27,7 @@ class TestSortStatistics : public QObject {
     void countsEachTestUnderItsBin();
     void outsideEveryGradeIsCountedApartAndJudgedAgain();
     void flaggedFruitCountInTheirBinOrApart();
+    void aFlaggedReportTakenBackLeavesNoTrace();
     void eachEndOfATestHasItsOutcomeOnFile();
     void attemptsGiveTheFirstAttemptRateAndCycleTimes();
     void percentilesAreNearestRank();
@@ -83,6 +84,38 @@ void TestSortStatistics::flaggedFruitCountInTheirBinOrApart() {
     QCOMPARE(s.perClass[1].sorted, 0);
     QCOMPARE(s.flagged, 2);
     QCOMPARE(s.outOfGrade, 0); // not mistaken for fruit rightly left outside every grade
+}
+
+void TestSortStatistics::aFlaggedReportTakenBackLeavesNoTrace() {
+    // A fruit left flagged (merged with its neighbour), clear a few frames later and taken: the
+    // report is taken back, whichever count it went to, and the target's test stands alone.
+    SortStatistics s;
+    s.addTest(test(0, true, true, true, true));
+    const SortStatistics before = s;
+    CycleReport inBin = test(1, true, false, false, true);
+    inBin.flagged = true;
+    CycleReport nowhere = test(-1, false, false, false, false);
+    nowhere.flagged = true;
+    CycleReport noFruit = nowhere; // simulation: nothing lay there (a piece of a split)
+    noFruit.simulated = true;
+    noFruit.fruitId = -1;
+    for (const CycleReport& r : {inBin, nowhere, noFruit}) {
+        s.addSkipped();
+        s.addTest(r);
+    }
+    QCOMPARE(s.flagged, 1);
+    QCOMPARE(s.flaggedNoFruit, 1);
+    QCOMPARE(s.perClass[1].tests, 1);
+    for (const CycleReport& r : {inBin, nowhere, noFruit})
+        s.withdraw(r);
+    QCOMPARE(s.flagged, before.flagged);
+    QCOMPARE(s.flaggedNoFruit, 0);
+    QCOMPARE(s.skipped, before.skipped);
+    for (int b = 0; b < kBinCount; ++b) {
+        QCOMPARE(s.perClass[std::size_t(b)].tests, before.perClass[std::size_t(b)].tests);
+        QCOMPARE(s.perClass[std::size_t(b)].positioned, before.perClass[std::size_t(b)].positioned);
+        QCOMPARE(s.perClass[std::size_t(b)].classified, before.perClass[std::size_t(b)].classified);
+    }
 }
 
 void TestSortStatistics::eachEndOfATestHasItsOutcomeOnFile() {
