@@ -545,6 +545,37 @@
     </message>
 </context>
 <context>
+    <name>Colour</name>
+    <message>
+        <source>colour class bounds must be numbers</source>
+        <translation>颜色类别的边界必须是数字</translation>
+    </message>
+    <message>
+        <source>colour class bounds must rise from red to green, between 0 and 200 deg</source>
+        <translation>颜色类别的边界必须从红到绿递增，且在 0 到 200 deg 之间</translation>
+    </message>
+    <message>
+        <source>the least chroma of a counted colour must be between 0 and 100</source>
+        <translation>计入颜色的最小彩度必须在 0 到 100 之间</translation>
+    </message>
+    <message>
+        <source>a definite break must be a share between 0 and 0.10</source>
+        <translation>明显转色的占比必须在 0 到 0.10 之间</translation>
+    </message>
+    <message>
+        <source>the table&apos;s calibrated colour must be linear sRGB in (0, 1]</source>
+        <translation>台面的标定颜色必须是 (0, 1] 内的线性 sRGB</translation>
+    </message>
+    <message>
+        <source>the table colour drift warning must be above 0 Delta E</source>
+        <translation>台面颜色漂移警告阈值必须大于 0 Delta E</translation>
+    </message>
+    <message>
+        <source>every colour class needs a name</source>
+        <translation>每个颜色类别都需要名称</translation>
+    </message>
+</context>
+<context>
     <name>ControllerFactory</name>
     <message>
         <source>simulated SSC-32 in this process (the servos&apos; static error included)</source>
@@ -776,6 +807,18 @@
     <message>
         <source>grade &apos;%1&apos; overlaps grade &apos;%2&apos; (grades must be sorted by size and must not overlap)</source>
         <translation>等级“%1”与等级“%2”重叠（等级必须按尺寸排序且不得重叠）</translation>
+    </message>
+    <message>
+        <source>grade &apos;%1&apos;: its stages must run from green to red (green, breakers, turning, pink, light_red, red)</source>
+        <translation>等级“%1”：其成熟阶段必须从绿到红排列（green、breakers、turning、pink、light_red、red）</translation>
+    </message>
+    <message>
+        <source>grade &apos;%1&apos;: need cci_min &lt; cci_max</source>
+        <translation>等级“%1”：需要 cci_min &lt; cci_max</translation>
+    </message>
+    <message>
+        <source>grade &apos;%1&apos; overlaps grade &apos;%2&apos; (a fruit may be of one grade only: part them by size or by colour)</source>
+        <translation>等级“%1”与等级“%2”重叠（一个水果只能属于一个等级：请按尺寸或颜色将它们分开）</translation>
     </message>
 </context>
 <context>
@@ -2779,6 +2822,30 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
     <message>
         <source>%1   last frame %2</source>
         <translation>%1   最后一帧 %2</translation>
+    </message>
+    <message>
+        <source>green</source>
+        <translation>绿熟</translation>
+    </message>
+    <message>
+        <source>breakers</source>
+        <translation>破色</translation>
+    </message>
+    <message>
+        <source>turning</source>
+        <translation>转色</translation>
+    </message>
+    <message>
+        <source>pink</source>
+        <translation>粉红</translation>
+    </message>
+    <message>
+        <source>light red</source>
+        <translation>浅红</translation>
+    </message>
+    <message>
+        <source>red</source>
+        <translation>红熟</translation>
     </message>
 </context>
 <context>

@@ -109,13 +109,39 @@ QString LiveView::labelText(const Detection& d) const {
     const QString grade = d.grade >= 0 && d.grade < gradeNames_.size()
                               ? gradeNames_[d.grade]
                               : (d.flags ? tr("flagged") : tr("ungraded"));
+    // Its colour: a tomato's stage, an orange's colour index.
+    QString colour;
+    if (d.colour.measured)
+        colour = kind_ == FruitKind::Tomato
+                     ? QStringLiteral(", ") + stageWord(d.colour.stage)
+                     : QStringLiteral(", CCI %1").arg(d.colour.cci, 0, 'f', 1);
     // Without a scale (an uncalibrated camera) the size is in pixels and there is no place.
-    return d.located ? QStringLiteral("%1 %2 mm (%3, %4) mm")
-                           .arg(grade)
-                           .arg(d.diameterMm, 0, 'f', 1)
-                           .arg(d.tableMm.x(), 0, 'f', 0)
-                           .arg(d.tableMm.y(), 0, 'f', 0)
-                     : QStringLiteral("%1 %2 px").arg(grade).arg(d.diameterPx, 0, 'f', 0);
+    return d.located
+               ? QStringLiteral("%1 %2 mm (%3, %4) mm%5")
+                     .arg(grade)
+                     .arg(d.diameterMm, 0, 'f', 1)
+                     .arg(d.tableMm.x(), 0, 'f', 0)
+                     .arg(d.tableMm.y(), 0, 'f', 0)
+                     .arg(colour)
+               : QStringLiteral("%1 %2 px%3").arg(grade).arg(d.diameterPx, 0, 'f', 0).arg(colour);
+}
+
+QString LiveView::stageWord(TomatoStage stage) {
+    switch (stage) {
+    case TomatoStage::Green:
+        return tr("green");
+    case TomatoStage::Breakers:
+        return tr("breakers");
+    case TomatoStage::Turning:
+        return tr("turning");
+    case TomatoStage::Pink:
+        return tr("pink");
+    case TomatoStage::LightRed:
+        return tr("light red");
+    case TomatoStage::Red:
+        return tr("red");
+    }
+    return {};
 }
 
 void LiveView::drawLabels(QPainter& p, const QTransform& T) const {

@@ -21,6 +21,13 @@ class LiveView : public QWidget {
     void setFrame(const LiveFrame& frame);
     // Names of the grades for the labels (index = Detection::grade).
     void setGradeNames(const QStringList& names) { gradeNames_ = names; }
+    // The profile's fruit: tomatoes are labelled with their USDA colour stage, oranges with
+    // their colour index CCI.
+    void setFruitKind(FruitKind kind) { kind_ = kind; }
+    // A detection's label: grade, size, place, colour.
+    QString labelText(const Detection& d) const;
+    // A USDA stage in the operator's words.
+    static QString stageWord(TomatoStage stage);
     const LiveFrame& frame() const { return frame_; }
     int framesShown() const { return shown_; }
     // The camera stopped delivering ("no frames for 12 s"): said instead of the frame rate,
@@ -43,7 +50,6 @@ class LiveView : public QWidget {
     void drawOutlines(QPainter& p, const QTransform& T) const;
     void drawLabels(QPainter& p, const QTransform& T) const;
     void drawHud(QPainter& p) const;
-    QString labelText(const sorter::Detection& d) const;
     // Under the arm's outline in this frame: drawn faintly, not labelled (not trusted).
     bool underArm(int index) const;
     QTransform imageToWidget() const;
@@ -51,6 +57,7 @@ class LiveView : public QWidget {
     LiveFrame frame_;
     QImage image_;
     QStringList gradeNames_;
+    FruitKind kind_ = FruitKind::Tomato;
     double zoom_ = 1.0;
     QPointF pan_;
     QPoint lastMouse_;

@@ -418,7 +418,12 @@ void MainWindow::applyProfile(const Profile& p) {
     c.colours = p.colours;
     c.maxAspect = p.maxAspect;
     c.minConfidence = p.minConfidence;
+    // The colour classes named for the fruit; the table's calibrated colour stays.
+    const auto tableWhite = c.colour.tableWhite;
+    c.colour = p.fruit == FruitKind::Orange ? ColourConfig::forOranges() : ColourConfig{};
+    c.colour.tableWhite = tableWhite;
     setGrading(c);
+    live_->setFruitKind(p.fruit);
     profileName_ = QString::fromStdString(p.name);
     c_->setFruitKind(p.fruit);
     refreshProfiles();
