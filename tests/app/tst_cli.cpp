@@ -88,6 +88,7 @@ class TestCli : public QObject {
     void evalRealFindsTheTomatoesOfRealPhotos();
     void evalRealRefusesAFolderWithoutTruth();
     void evalVisionReportsTheContract();
+    void colourIsMeasuredUnderAnyLightAsTheContractSays();
     void calibrateSamplePhotosAndWriteTheFile();
     void calibrateRefusesBadInputAndWritesNothing();
     void boardsCalibrationTablePoseAndLocate();
@@ -681,6 +682,62 @@ void TestCli::evalVisionReportsTheContract() {
                  o.value("per_class").toObject().value("medium").toObject().value("tests").toInt() +
                  o.value("per_class").toObject().value("large").toObject().value("tests").toInt(),
              o.value("fruits").toInt());
+}
+
+void TestCli::colourIsMeasuredUnderAnyLightAsTheContractSays() {
+    // eval-vision over tomatoes of every stage: the accuracy and its parts, 8 scenes (about 40
+    // fruit clear of a bound; 300 scenes give 0.98, so 0.85 leaves room for so few).
+    Run r = cli({"eval-vision", "--scenes", "8", "--seed", "2", "--fruit", "tomato",
+                 "--vary-ripeness", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    QJsonObject o = r.json();
+    QVERIFY2(o.value("colour_stage_accuracy").toDouble() >= 0.85, r.out.constData());
+    const QJsonObject colour = o.value("colour").toObject();
+    QVERIFY(colour.value("stage_tests").toInt() >= 25);
+    QCOMPARE(colour.value("per_stage").toObject().keys(),
+             (QStringList{"breakers", "green", "light_red", "pink", "red", "turning"}));
+    QVERIFY(colour.value("share_error_rms").toDouble() < 0.06);
+    // Without patterned skins there is no stage to be right about.
+    r = cli({"eval-vision", "--scenes", "2", "--seed", "2", "--json"});
+    QVERIFY(r.json().value("colour_stage_accuracy").isNull());
+    QCOMPARE(cli({"eval-vision", "--scenes", "2", "--seed", "2", "--fruit", "plum"}).exitCode, 2);
+    QCOMPARE(cli({"eval-vision", "--scenes", "2", "--seed", "2", "--light-kelvin", "900"}).exitCode,
+             2);
+
+    // A table photographed in daylight, then fruit under a 3000 K lamp: detect balances the frame
+    // back to the table's colour, warns of the change, and tells each fruit's stage as the truth.
+    QTemporaryDir dir;
+    const QString table = dir.filePath("table.png"), lamp = dir.filePath("lamp.png");
+    QCOMPARE(cli({"render-scene", "--seed", "5", "--fruits", "0", "--out", table}).exitCode, 0);
+    r = cli({"render-scene", "--seed", "5", "--fruits", "6", "--vary-ripeness", "--light-kelvin",
+             "3000", "--out", lamp, "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonArray truth = r.json().value("fruits").toArray();
+    QCOMPARE(truth.size(), 6);
+    r = cli({"detect", lamp, "--camera", "paper", "--white-from", table, "--json"});
+    QCOMPARE(r.exitCode, 0);
+    o = r.json();
+    const QJsonObject wb = o.value("white_balance").toObject();
+    QVERIFY(wb.value("from_reference").toBool());
+    QVERIFY(wb.value("drift_delta_e").toDouble() > 5);
+    int same = 0;
+    for (const QJsonValue& t : truth) {
+        const QJsonArray tc = t.toObject().value("centroid_px").toArray();
+        for (const QJsonValue& d : o.value("detections").toArray()) {
+            const QJsonArray dc = d.toObject().value("centroid_px").toArray();
+            if (std::hypot(dc[0].toDouble() - tc[0].toDouble(),
+                           dc[1].toDouble() - tc[1].toDouble()) > 5)
+                continue;
+            const QJsonObject c = d.toObject().value("colour").toObject();
+            for (const char* key : {"lab", "hue_deg", "chroma", "share", "stage", "cci", "samples"})
+                QVERIFY2(c.contains(key), key);
+            same += c.value("stage") == t.toObject().value("colour").toObject().value("stage");
+        }
+    }
+    QVERIFY2(same >= 5, qPrintable(QString::number(same))); // all 6 when measured
+    r = cli({"detect", lamp, "--camera", "paper", "--white-from", table});
+    QVERIFY2(r.out.contains("the light has changed"), r.out.constData());
+    QCOMPARE(cli({"detect", lamp, "--white-from", dir.filePath("none.png")}).exitCode, 1);
 }
 
 // The fields of one CSV line as RFC 4180 writes them (quotes doubled inside quoted fields).
