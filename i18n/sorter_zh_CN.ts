@@ -779,6 +779,37 @@
     </message>
 </context>
 <context>
+    <name>GradeTableEditor</name>
+    <message>
+        <source>green</source>
+        <translation>绿熟</translation>
+    </message>
+    <message>
+        <source>breakers</source>
+        <translation>破色</translation>
+    </message>
+    <message>
+        <source>turning</source>
+        <translation>转色</translation>
+    </message>
+    <message>
+        <source>pink</source>
+        <translation>粉红</translation>
+    </message>
+    <message>
+        <source>light red</source>
+        <translation>浅红</translation>
+    </message>
+    <message>
+        <source>red</source>
+        <translation>红熟</translation>
+    </message>
+    <message>
+        <source>any</source>
+        <translation>任意</translation>
+    </message>
+</context>
+<context>
     <name>Grading</name>
     <message>
         <source>thresholds G and M must be positive numbers (mm^2)</source>
@@ -2667,6 +2698,14 @@ Warning: %2</source>
     <message>
         <source>&apos;%1&apos; begins at %2 mm, before &apos;%3&apos; ends (%4 mm): grades must not overlap</source>
         <translation>“%1”从 %2 mm 开始，早于“%3”的结束 (%4 mm)：等级不得重叠</translation>
+    </message>
+    <message>
+        <source>Ripeness</source>
+        <translation>成熟度</translation>
+    </message>
+    <message>
+        <source>The colour this grade takes: set in the grade table&apos;s file (stage, or cci_min and cci_max)</source>
+        <translation>此等级接受的颜色：在等级表文件中设置（stage，或 cci_min 与 cci_max）</translation>
     </message>
 </context>
 <context>

@@ -2,6 +2,7 @@
 #include "GradeTableEditor.h"
 
 #include <QColorDialog>
+#include <QCoreApplication>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QHBoxLayout>
@@ -13,6 +14,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -21,7 +23,35 @@ namespace {
 
 constexpr double kDiameterStep = 0.5;
 constexpr double kMaxDiameterMm = 500;
-enum Column { kName, kFrom, kTo, kBin, kColour, kColumns };
+enum Column { kName, kFrom, kTo, kRipeness, kBin, kColour, kColumns };
+
+// A grade's colour range in the operator's words.
+QString ripenessText(const ColourRange& c) {
+    static const char* const kStages[] = {QT_TRANSLATE_NOOP("GradeTableEditor", "green"),
+                                          QT_TRANSLATE_NOOP("GradeTableEditor", "breakers"),
+                                          QT_TRANSLATE_NOOP("GradeTableEditor", "turning"),
+                                          QT_TRANSLATE_NOOP("GradeTableEditor", "pink"),
+                                          QT_TRANSLATE_NOOP("GradeTableEditor", "light red"),
+                                          QT_TRANSLATE_NOOP("GradeTableEditor", "red")};
+    auto stage = [](int s) {
+        return QCoreApplication::translate("GradeTableEditor", kStages[std::clamp(s, 0, 5)]);
+    };
+    switch (c.kind) {
+    case ColourRange::Kind::Any:
+        return QCoreApplication::translate("GradeTableEditor", "any");
+    case ColourRange::Kind::Stages:
+        return c.stageFrom == c.stageTo
+                   ? stage(c.stageFrom)
+                   : QStringLiteral("%1 \u2013 %2").arg(stage(c.stageFrom), stage(c.stageTo));
+    case ColourRange::Kind::Cci:
+        if (!std::isfinite(c.cciMin))
+            return QStringLiteral("CCI < %1").arg(c.cciMax);
+        if (!std::isfinite(c.cciMax))
+            return QStringLiteral("CCI \u2265 %1").arg(c.cciMin);
+        return QStringLiteral("CCI %1 \u2013 %2").arg(c.cciMin).arg(c.cciMax);
+    }
+    return {};
+}
 
 QColor toQColor(const Rgb& c) {
     return QColor(c.r, c.g, c.b);
@@ -56,7 +86,7 @@ GradeTableEditor::GradeTableEditor(QWidget* parent) : QWidget(parent) {
     grades_ = new QTableWidget(0, kColumns, this);
     grades_->setObjectName(QStringLiteral("gradeTable"));
     grades_->setHorizontalHeaderLabels(
-        {tr("Grade"), tr("From (\u2265)"), tr("To (<)"), tr("Bin"), tr("Colour")});
+        {tr("Grade"), tr("From (\u2265)"), tr("To (<)"), tr("Ripeness"), tr("Bin"), tr("Colour")});
     grades_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     grades_->horizontalHeader()->setSectionResizeMode(kName, QHeaderView::Stretch);
     grades_->verticalHeader()->hide();
@@ -187,7 +217,9 @@ void GradeTableEditor::addRow(int r, int n) {
     from->setObjectName(QStringLiteral("gradeFrom%1").arg(r));
     QDoubleSpinBox* to = diameterBox(grades_);
     to->setObjectName(QStringLiteral("gradeTo%1").arg(r));
-    if (r + 1 == n) // the last grade may be open above: 0 stands for no upper bound
+    // The last grade may be open above (0 stands for no upper bound); in a table by colour,
+    // every grade.
+    if (r + 1 == n || draft_.byColour())
         to->setSpecialValueText(tr("no limit"));
     else
         to->setMinimum(0.01);
@@ -251,6 +283,10 @@ void GradeTableEditor::showValues() {
         static_cast<QDoubleSpinBox*>(grades_->cellWidget(r, kTo))
             ->setValue(std::isinf(g.maxMm) ? 0.0 : g.maxMm);
         static_cast<QSpinBox*>(grades_->cellWidget(r, kBin))->setValue(g.bin + 1);
+        grades_->item(r, kRipeness)->setText(ripenessText(g.colour));
+        grades_->item(r, kRipeness)
+            ->setToolTip(tr("The colour this grade takes: set in the grade table's file (stage, "
+                            "or cci_min and cci_max)"));
         paintSwatch(static_cast<QPushButton*>(grades_->cellWidget(r, kColour)), g.color);
     }
     showSelected();
@@ -281,6 +317,9 @@ bool GradeTableEditor::sharedBound(int lower) const {
     // Whether grade `lower` ends where the next begins, in the table in use (an invalid draft in
     // between does not break the link) or, when grades were added or removed, in the draft.
     const GradeTable& t = inUse_.grades.size() == draft_.grades.size() ? inUse_ : draft_;
+    // By colour, grades of the same size are apart by their colours: no bound is shared.
+    if (t.byColour())
+        return false;
     return lower >= 0 && std::size_t(lower) + 1 < t.grades.size() &&
            t.grades[std::size_t(lower)].maxMm == t.grades[std::size_t(lower) + 1].minMm;
 }
@@ -316,7 +355,7 @@ QString GradeTableEditor::problemOf(const GradeTable& t) {
             return tr("grade %1 has no name").arg(i + 1);
         if (!(g.maxMm > g.minMm))
             return tr("'%1': From must be below To").arg(name);
-        if (i > 0 && g.minMm < t.grades[i - 1].maxMm)
+        if (i > 0 && !t.byColour() && g.minMm < t.grades[i - 1].maxMm)
             return tr("'%1' begins at %2 mm, before '%3' ends (%4 mm): grades must not overlap")
                 .arg(name)
                 .arg(g.minMm)
