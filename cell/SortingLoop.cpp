@@ -315,6 +315,9 @@ void SortingLoop::setDetectorConfig(const DetectorConfig& config) {
         return;
     config_.detector = config;
     detector_.setConfig(config);
+    // Graded by colour, the simulation's next batches are of every ripeness (as run-sim's).
+    if (config.grading.mode == GradingMode::Physical && config.grading.table.byColour())
+        config_.batchSpec.varyRipeness = true;
     // Fruit left as outside every grade are judged again by the new grading (a wider table
     // sorts them); until then they are not counted as left.
     if (const int left = picker_.outOfGradeCount(); left > 0) {
