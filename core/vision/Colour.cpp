@@ -311,18 +311,33 @@ ColourMeasurement measureSkinColour(const cv::Mat& bgr, const cv::Mat& mask, con
         return out;
     // A highlight: far lighter than the skin and far paler (the lamp's white mixed in).
     const float medL = median(scratch.lightness), medC = median(scratch.chroma);
+    // (A yellow or pink patch on a red fruit is lighter and paler than the red too, but keeps
+    // more than half its chroma.)
+    auto highlight = [&](const Lab& c) { return c.L > medL + 15.0 && chromaOf(c) < 0.5 * medC; };
+    // The skin's own lightness: that of its side facing the light (the 90th percentile of the
+    // skin's samples). Shading scales L* + 16, a* and b* alike (Y, and so the cube roots, by one
+    // factor), so each sample's a* and b* are brought to that lightness before they are averaged:
+    // the mean colour, and CCI, are the lit skin's whatever the shading.
+    scratch.lightness.clear();
+    for (const Lab& c : scratch.lab)
+        if (!highlight(c))
+            scratch.lightness.push_back(c.L);
+    if (scratch.lightness.empty())
+        return out;
+    const std::size_t q =
+        std::min(scratch.lightness.size() - 1, std::size_t(0.9 * double(scratch.lightness.size())));
+    std::nth_element(scratch.lightness.begin(), scratch.lightness.begin() + std::ptrdiff_t(q),
+                     scratch.lightness.end());
+    const double litL = scratch.lightness[q];
     std::array<int, kColourClasses> count{};
-    double sumL = 0, sumA = 0, sumB = 0;
+    double sumA = 0, sumB = 0;
     int counted = 0, coloured = 0;
     for (const Lab& c : scratch.lab) {
-        const double chroma = chromaOf(c);
-        // (A yellow or pink patch on a red fruit is lighter and paler than the red too, but keeps
-        // more than half its chroma.)
-        if (c.L > medL + 15.0 && chroma < 0.5 * medC)
+        if (highlight(c))
             continue;
-        sumL += c.L;
-        sumA += c.a;
-        sumB += c.b;
+        const double toLit = (litL + 16.0) / std::max(1.0, c.L + 16.0);
+        sumA += c.a * toLit;
+        sumB += c.b * toLit;
         ++counted;
         const int k = config.classOf(c);
         if (k >= 0) {
@@ -334,7 +349,7 @@ ColourMeasurement measureSkinColour(const cv::Mat& bgr, const cv::Mat& mask, con
         return out;
     out.measured = true;
     out.samples = counted;
-    out.lab = {float(sumL / counted), float(sumA / counted), float(sumB / counted)};
+    out.lab = {float(litL), float(sumA / counted), float(sumB / counted)};
     out.hueDeg = hueDegOf(out.lab);
     out.chroma = chromaOf(out.lab);
     out.cci = citrusColourIndex(out.lab);

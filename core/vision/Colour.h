@@ -103,7 +103,9 @@ WhiteBalance whiteBalanceFor(const Eigen::Vector3d& tableLinear, const ColourCon
 // A fruit's colour, measured on its visible skin.
 struct ColourMeasurement {
     bool measured = false;
-    Lab lab; // mean L*, a*, b* after white balance
+    // The lit skin's colour after white balance: L* of the side facing the light, a* and b*
+    // the mean of the samples brought to that lightness.
+    Lab lab;
     double hueDeg = 0, chroma = 0;
     double cci = 0;                             // of the mean colour
     std::array<double, kColourClasses> share{}; // of the counted skin, per class
