@@ -1,6 +1,10 @@
 // CycleReport to FruitRecord.
 #include "FruitRecords.h"
 
+#include "core/vision/Colour.h"
+
+#include <cmath>
+
 namespace sorter {
 
 QString outcomeOf(const CycleReport& r) {
@@ -26,6 +30,11 @@ FruitRecord recordOf(const CycleReport& r, const GradeTable& table, const QStrin
     out.hueDeg = r.hueDeg;
     out.chroma = r.chroma;
     out.colourShare = r.fruitColourShare;
+    if (r.colourMeasured) {
+        out.stage = QString::fromLatin1(toString(TomatoStage(r.stage)));
+        if (std::isfinite(r.cci))
+            out.cci = r.cci;
+    }
     out.thumbnailJpeg = QByteArray(reinterpret_cast<const char*>(r.thumbnailJpeg.data()),
                                    qsizetype(r.thumbnailJpeg.size()));
     out.grade = r.grade;

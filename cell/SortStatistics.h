@@ -36,6 +36,11 @@ struct CycleReport {
     // Its colour as the detector measured it: CIELAB hue (deg) and chroma of its mean colour, and
     // the share of its pixels in the profile's fruit colours.
     double hueDeg = 0, chroma = 0, fruitColourShare = 0;
+    // Its skin's colour after white balance, where measured: the USDA stage (0 green ... 5 red)
+    // and CCI.
+    bool colourMeasured = false;
+    int stage = 0;
+    double cci = 0;
     std::vector<std::uint8_t> thumbnailJpeg; // the fruit as chosen, when thumbnails are kept
     Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
     int attempt = 1;

@@ -1315,6 +1315,9 @@ CycleReport SortingLoop::finishTest(const Target& t, bool grasped, int bin,
     r.hueDeg = t.detection.hueDeg;
     r.chroma = t.detection.chroma;
     r.fruitColourShare = t.detection.fruitColourShare;
+    r.colourMeasured = t.detection.colour.measured;
+    r.stage = int(t.detection.colour.stage);
+    r.cci = t.detection.colour.cci;
     r.thumbnailJpeg = t.thumbnailJpeg;
     r.tableMm = t.detection.tableMm;
     r.attempt = t.attempt;

@@ -23,6 +23,10 @@ struct FruitRecord {
     // version 3): CIELAB hue (deg) and chroma of the fruit's mean colour, and the share of its
     // surface in the profile's fruit colours.
     std::optional<double> hueDeg, chroma, colourShare;
+    // The skin's colour after white balance (schema version 4): the tomato's USDA stage
+    // ("green" ... "red"; null where not measured) and the colour index CCI.
+    QString stage;
+    std::optional<double> cci;
     QByteArray thumbnailJpeg; // the fruit as chosen (JPEG), when thumbnails are kept
     int grade = -1;           // -1: outside every grade
     QString gradeName;        // as the grade table names it ("out of grade" for -1)

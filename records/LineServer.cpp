@@ -37,6 +37,8 @@ const char* const kLineSchema[] = {
     "ALTER TABLE records ADD COLUMN IF NOT EXISTS hue_deg DOUBLE PRECISION",
     "ALTER TABLE records ADD COLUMN IF NOT EXISTS chroma DOUBLE PRECISION",
     "ALTER TABLE records ADD COLUMN IF NOT EXISTS colour_share DOUBLE PRECISION",
+    "ALTER TABLE records ADD COLUMN IF NOT EXISTS stage TEXT",
+    "ALTER TABLE records ADD COLUMN IF NOT EXISTS cci DOUBLE PRECISION",
 };
 
 QString text(const QString& s) {
@@ -164,9 +166,9 @@ Result<int> LineServer::send(const std::vector<FruitRecord>& records,
     const bool prepared = q.prepare(QStringLiteral(
         "INSERT INTO records (cell, sequence, lot_id, time_utc, x_mm, y_mm, diameter_mm, "
         "flattening, grade, grade_name, bin, outcome, reason, attempts, cycle_s, simulated, "
-        "true_diameter_mm, true_bin, source, hue_deg, chroma, colour_share) VALUES (?, ?, ?, ?, ?, "
-        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (cell, sequence) DO "
-        "NOTHING"));
+        "true_diameter_mm, true_bin, source, hue_deg, chroma, colour_share, stage, cci) VALUES (?, "
+        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (cell, "
+        "sequence) DO NOTHING"));
     if (!prepared)
         return failed(QStringLiteral("records"), q.lastError().text().trimmed());
     QSqlQuery owner(db);
@@ -194,7 +196,9 @@ Result<int> LineServer::send(const std::vector<FruitRecord>& records,
                                    text(source),
                                    r.hueDeg ? QVariant(*r.hueDeg) : QVariant(),
                                    r.chroma ? QVariant(*r.chroma) : QVariant(),
-                                   r.colourShare ? QVariant(*r.colourShare) : QVariant()};
+                                   r.colourShare ? QVariant(*r.colourShare) : QVariant(),
+                                   r.stage.isEmpty() ? QVariant() : QVariant(r.stage),
+                                   r.cci ? QVariant(*r.cci) : QVariant()};
         for (const QVariant& v : values)
             q.addBindValue(v);
         const QString what = QStringLiteral("fruit %1 of %2").arg(r.sequence).arg(r.cell);

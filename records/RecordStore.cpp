@@ -60,6 +60,12 @@ const char* const kSchemaV3[] = {
     "ALTER TABLE records ADD COLUMN thumbnail BLOB", // a JPEG, when thumbnails are kept
 };
 
+// Schema version 4: the skin's colour in calibrated units.
+const char* const kSchemaV4[] = {
+    "ALTER TABLE records ADD COLUMN stage TEXT",
+    "ALTER TABLE records ADD COLUMN cci REAL",
+};
+
 const char* const kLotsChanged = "UPDATE meta SET value = CAST(value AS INTEGER) + 1 WHERE key = "
                                  "'lots_version'";
 
@@ -255,7 +261,7 @@ Result<bool> RecordStore::migrate() {
         return true;
     };
     if ((version < 1 && !run(kSchemaV1)) || (version < 2 && !run(kSchemaV2)) ||
-        (version < 3 && !run(kSchemaV3))) {
+        (version < 3 && !run(kSchemaV3)) || (version < 4 && !run(kSchemaV4))) {
         const QString why = sqlError(q);
         db.rollback();
         return fail<bool>(QStringLiteral("records: %1: schema: %2").arg(path_, why));
@@ -370,8 +376,8 @@ Result<FruitRecord> RecordStore::append(FruitRecord r) {
     q.prepare(QStringLiteral(
         "INSERT INTO records (lot_id, time_utc, cell, sequence, x_mm, y_mm, diameter_mm, "
         "flattening, grade, grade_name, bin, outcome, reason, attempts, cycle_s, simulated, "
-        "true_diameter_mm, true_bin, hue_deg, chroma, colour_share, thumbnail) VALUES (?, ?, ?, "
-        "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
+        "true_diameter_mm, true_bin, hue_deg, chroma, colour_share, thumbnail, stage, cci) VALUES "
+        "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
     const QVariant values[] = {r.lotId,
                                iso(r.timeUtc),
                                text(r.cell),
@@ -393,7 +399,9 @@ Result<FruitRecord> RecordStore::append(FruitRecord r) {
                                r.hueDeg ? QVariant(*r.hueDeg) : QVariant(),
                                r.chroma ? QVariant(*r.chroma) : QVariant(),
                                r.colourShare ? QVariant(*r.colourShare) : QVariant(),
-                               r.thumbnailJpeg.isEmpty() ? QVariant() : QVariant(r.thumbnailJpeg)};
+                               r.thumbnailJpeg.isEmpty() ? QVariant() : QVariant(r.thumbnailJpeg),
+                               r.stage.isEmpty() ? QVariant() : QVariant(r.stage),
+                               r.cci ? QVariant(*r.cci) : QVariant()};
     for (const QVariant& v : values)
         q.addBindValue(v);
     bool ok = q.exec();
@@ -447,8 +455,8 @@ Result<std::vector<FruitRecord>> RecordStore::records(qint64 lotId, int newest) 
     q.prepare(QStringLiteral(
                   "SELECT lot_id, time_utc, cell, sequence, x_mm, y_mm, diameter_mm, flattening, "
                   "grade, grade_name, bin, outcome, reason, attempts, cycle_s, simulated, "
-                  "true_diameter_mm, true_bin, hue_deg, chroma, colour_share FROM records WHERE "
-                  "lot_id = ? "
+                  "true_diameter_mm, true_bin, hue_deg, chroma, colour_share, stage, cci FROM "
+                  "records WHERE lot_id = ? "
                   "ORDER BY id%1")
                   .arg(newest > 0 ? QStringLiteral(" DESC LIMIT %1").arg(newest) : QString()));
     q.addBindValue(lotId);
@@ -475,8 +483,9 @@ Result<std::vector<FruitRecord>> RecordStore::outbox(int limit) const {
     q.prepare(QStringLiteral(
         "SELECT r.lot_id, r.time_utc, r.cell, r.sequence, r.x_mm, r.y_mm, r.diameter_mm, "
         "r.flattening, r.grade, r.grade_name, r.bin, r.outcome, r.reason, r.attempts, r.cycle_s, "
-        "r.simulated, r.true_diameter_mm, r.true_bin, r.hue_deg, r.chroma, r.colour_share FROM "
-        "outbox o JOIN records r ON r.id = o.record_id ORDER BY o.record_id LIMIT ?"));
+        "r.simulated, r.true_diameter_mm, r.true_bin, r.hue_deg, r.chroma, r.colour_share, "
+        "r.stage, r.cci FROM outbox o JOIN records r ON r.id = o.record_id ORDER BY o.record_id "
+        "LIMIT ?"));
     q.addBindValue(limit);
     if (!q.exec())
         return fail<std::vector<FruitRecord>>(
@@ -546,6 +555,8 @@ FruitRecord RecordStore::recordFrom(const QSqlQuery& q) {
     r.hueDeg = number(18);
     r.chroma = number(19);
     r.colourShare = number(20);
+    r.stage = q.value(21).isNull() ? QString() : q.value(21).toString();
+    r.cci = number(22);
     return r;
 }
 
@@ -607,7 +618,7 @@ QString defaultRecordsPath() {
 QString csvHeader() {
     return QStringLiteral("time_utc,lot,cell,sequence,x_mm,y_mm,diameter_mm,flattening,grade,"
                           "grade_name,bin,outcome,reason,attempts,cycle_s,simulated,"
-                          "true_diameter_mm,true_bin,hue_deg,chroma,colour_share");
+                          "true_diameter_mm,true_bin,hue_deg,chroma,colour_share,stage,cci");
 }
 
 namespace {
@@ -649,7 +660,9 @@ QString csvRow(const FruitRecord& r) {
                              r.trueBin ? QString::number(*r.trueBin) : QString(),
                              r.hueDeg ? number(*r.hueDeg, 2) : QString(),
                              r.chroma ? number(*r.chroma, 2) : QString(),
-                             r.colourShare ? number(*r.colourShare, 4) : QString()};
+                             r.colourShare ? number(*r.colourShare, 4) : QString(),
+                             csvField(r.stage),
+                             r.cci ? number(*r.cci, 2) : QString()};
     return fields.join(QLatin1Char(','));
 }
 

@@ -18,7 +18,7 @@ namespace sorter {
 
 class RecordStore {
   public:
-    static constexpr int kSchemaVersion = 3;
+    static constexpr int kSchemaVersion = 4;
 
     RecordStore();
     ~RecordStore();

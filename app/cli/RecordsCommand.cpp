@@ -54,6 +54,10 @@ QJsonObject recordJson(const FruitRecord& r) {
         o.insert(QStringLiteral("chroma"), *r.chroma);
     if (r.colourShare)
         o.insert(QStringLiteral("colour_share"), *r.colourShare);
+    if (!r.stage.isEmpty())
+        o.insert(QStringLiteral("stage"), r.stage);
+    if (r.cci)
+        o.insert(QStringLiteral("cci"), *r.cci);
     return o;
 }
 

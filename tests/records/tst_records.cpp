@@ -39,6 +39,8 @@ FruitRecord fruit(const QString& outcome, double diameter, int grade, const QStr
     r.hueDeg = 31.5;
     r.chroma = 58.25;
     r.colourShare = 0.875;
+    r.stage = QStringLiteral("light_red");
+    r.cci = 12.25;
     return r;
 }
 
@@ -102,6 +104,8 @@ void TestRecords::recordsGoIntoLotsAndReadBackWhole() {
         QCOMPARE(r.hueDeg.value_or(-1), 31.5);
         QCOMPARE(r.chroma.value_or(-1), 58.25);
         QCOMPARE(r.colourShare.value_or(-1), 0.875);
+        QCOMPARE(r.stage, QStringLiteral("light_red"));
+        QCOMPARE(r.cci.value_or(-1), 12.25);
         QVERIFY(r.thumbnailJpeg.isEmpty()); // records() leaves the pictures out
         QCOMPARE(store.thumbnail(r.cell, r.sequence).value(), missed.thumbnailJpeg);
         QVERIFY(r.thumbnailJpeg.isEmpty()); // records() leaves the pictures out
@@ -175,8 +179,8 @@ void TestRecords::csvQuotesAsRfc4180Asks() {
     const QString row = csvRow(r);
     QVERIFY2(row.contains(QStringLiteral("\"small, \"\"A\"\"\"")), qPrintable(row));
     QVERIFY(row.contains(QStringLiteral("\"line one\nline two\"")));
-    QCOMPARE(csvHeader().count(QLatin1Char(',')), 20);
-    QVERIFY2(row.endsWith(QLatin1String(",31.50,58.25,0.8750")), qPrintable(row));
+    QCOMPARE(csvHeader().count(QLatin1Char(',')), 22);
+    QVERIFY2(row.endsWith(QLatin1String(",31.50,58.25,0.8750,light_red,12.25")), qPrintable(row));
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("lot.csv"));
     QCOMPARE(
@@ -280,6 +284,7 @@ void TestRecords::aVersionOneFileMigratesAndKeepsItsRecords() {
     QCOMPARE(int(old->size()), 1);
     QCOMPARE(old.value()[0].diameterMm, 57.5);
     QVERIFY(!old.value()[0].hueDeg && !old.value()[0].colourShare); // not measured then
+    QVERIFY(old.value()[0].stage.isEmpty() && !old.value()[0].cci);
     QCOMPARE(store.outboxSize().value(), 0); // made before there was an outbox: not queued
     // A record appended now continues the cell's sequence.
     store.setOutbox(true);
