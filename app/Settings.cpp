@@ -13,6 +13,14 @@ void saveGrading(QSettings& s, const DetectorConfig& c) {
     // The whole grade table, as its file would hold it.
     s.setValue(QStringLiteral("grade_table"),
                QString::fromStdString(gradeTableToYaml(c.grading.table)));
+    // The table's colour at calibration (linear sRGB), for the white balance.
+    if (c.colour.tableWhite)
+        s.setValue(QStringLiteral("table_white"), QStringLiteral("%1 %2 %3")
+                                                      .arg(c.colour.tableWhite->x(), 0, 'g', 9)
+                                                      .arg(c.colour.tableWhite->y(), 0, 'g', 9)
+                                                      .arg(c.colour.tableWhite->z(), 0, 'g', 9));
+    else
+        s.remove(QStringLiteral("table_white"));
     s.remove(QStringLiteral("small_below_mm")); // the three-class keys of earlier versions
     s.remove(QStringLiteral("large_from_mm"));
     s.endGroup();
@@ -36,7 +44,17 @@ DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base, QString* wh
     const double small = s.value(QStringLiteral("small_below_mm")).toDouble(&okS);
     const double large = s.value(QStringLiteral("large_from_mm")).toDouble(&okL);
     const QString table = s.value(QStringLiteral("grade_table")).toString();
+    const QStringList white = s.value(QStringLiteral("table_white"))
+                                  .toString()
+                                  .split(QLatin1Char(' '), Qt::SkipEmptyParts);
     s.endGroup();
+    if (white.size() == 3) {
+        bool ok[3] = {false, false, false};
+        const Eigen::Vector3d w(white[0].toDouble(&ok[0]), white[1].toDouble(&ok[1]),
+                                white[2].toDouble(&ok[2]));
+        if (ok[0] && ok[1] && ok[2])
+            c.colour.tableWhite = w;
+    }
     if (!table.isEmpty()) {
         const Result<GradeTable> t = gradeTableFromYaml(table.toStdString(), "grade table setting");
         if (!t) { // damaged: the defaults, not half of it

@@ -70,6 +70,7 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
         emit loopStateChanged(st, m);
     });
     connect(loop_, &SortingLoop::liveFrame, this, &Cell::liveFrame);
+    connect(loop_, &SortingLoop::tableColourMeasured, this, &Cell::tableColourMeasured);
     connect(loop_, &SortingLoop::cycleFinished, this, [this](const CycleReport& r) {
         emit cycleFinished(r);
         recordCycle(r);
@@ -470,6 +471,10 @@ void Cell::setCameraModel(const CameraModel& camera) {
 void Cell::setFruitKind(FruitKind kind) {
     config_.batchSpec.kind = kind;
     toLoop([l = loop_, kind] { l->setFruitKind(kind); });
+}
+
+void Cell::measureTableColour() {
+    toLoop([l = loop_] { l->measureTableColour(); });
 }
 
 void Cell::grabFrame() {

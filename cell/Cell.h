@@ -137,6 +137,8 @@ class Cell : public QObject {
     void setCameraModel(const sorter::CameraModel& camera);
     void setFruitKind(sorter::FruitKind kind);
     void grabFrame(); // one frame for the view now
+    // The table's colour now, to keep as its calibrated colour (tableColourMeasured()).
+    void measureTableColour();
     // Lots and the records' files (answered by recordsChanged() and recordsSaved()).
     void openLot(const QString& name, const QString& grower, const QString& variety,
                  const QString& note);
@@ -158,6 +160,7 @@ class Cell : public QObject {
     Result<CellFile> applyArmCalibration(const ArmRunReport& report, const QString& dateUtc);
 
   signals:
+    void tableColourMeasured(bool ok, double r, double g, double b, const QString& why);
     void loopStateChanged(sorter::LoopState state, const QString& message);
     void servoStateChanged(sorter::ServoState state, const QString& message);
     void liveFrame(const sorter::LiveFrame& frame);

@@ -454,10 +454,48 @@ bool SortingLoop::grab(double& detectMs, const std::optional<ServoPulses>& armAt
         setState(LoopState::Faulted, tr("the frame cannot be processed: %1").arg(e.c_str()));
         return false;
     }
+    warnOfTableDrift();
     const LoopState s = state();
     if (config_.learnEmptyTable && (s == LoopState::Idle || s == LoopState::Detecting))
         learnEmptyTable();
     return true;
+}
+
+void SortingLoop::measureTableColour() {
+    if (frame_.bgr.empty()) {
+        emit tableColourMeasured(false, 0, 0, 0, tr("no frame yet: connect the camera first"));
+        return;
+    }
+    const auto white = detector_.measureTableWhite(frame_.bgr);
+    if (!white) {
+        emit tableColourMeasured(false, 0, 0, 0,
+                                 tr("the table's colour cannot be read from the frame"));
+        return;
+    }
+    tableDriftWarned_ = false;
+    emit tableColourMeasured(true, white->x(), white->y(), white->z(), QString());
+}
+
+void SortingLoop::warnOfTableDrift() {
+    // Once when the table's colour leaves its calibrated colour, and again only after it has come
+    // back within two thirds of the limit: a light near the limit does not fill the log.
+    const WhiteBalance& wb = detector_.whiteBalance();
+    if (!wb.fromReference)
+        return;
+    const double limit = config_.detector.colour.driftWarnDeltaE;
+    if (!tableDriftWarned_ && wb.driftDeltaE > limit) {
+        tableDriftWarned_ = true;
+        log(LogLevel::Warning,
+            tr("the table's colour is %1 Delta E from its calibrated colour: the light has "
+               "changed. Colours are balanced from the table; calibrate the table's colour again "
+               "if the new light stays")
+                .arg(wb.driftDeltaE, 0, 'f', 1));
+    } else if (tableDriftWarned_ && wb.driftDeltaE < 2.0 / 3.0 * limit) {
+        tableDriftWarned_ = false;
+        log(LogLevel::Info, tr("the table's colour is back within %1 Delta E of its calibrated "
+                               "colour")
+                                .arg(wb.driftDeltaE, 0, 'f', 1));
+    }
 }
 
 void SortingLoop::learnEmptyTable() {

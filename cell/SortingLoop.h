@@ -70,6 +70,9 @@ class SortingLoop : public QObject {
     // Simulation: the fruit of the batches to come (a profile change).
     void setFruitKind(sorter::FruitKind kind);
     void grabLiveFrame(); // one frame for the view now
+    // The table's colour in the last frame, as the white balance reads it: what to keep as its
+    // calibrated colour (answered by tableColourMeasured()).
+    void measureTableColour();
     // Another camera (the service's source from now on) or controller, while at rest (atRest()).
     // Another camera ends the simulation of the cell's physics (it rendered the simulated table),
     // and so does a controller the environment cannot follow.
@@ -87,6 +90,8 @@ class SortingLoop : public QObject {
     void addFruit(int count);
 
   signals:
+    // The table's mean colour (linear sRGB, r, g, b) in the last frame, or why there is none.
+    void tableColourMeasured(bool ok, double r, double g, double b, const QString& why);
     void stateChanged(sorter::LoopState state, const QString& message);
     void liveFrame(const sorter::LiveFrame& frame);
     void cycleFinished(const sorter::CycleReport& report);
@@ -198,6 +203,8 @@ class SortingLoop : public QObject {
     EmptyTableLearner emptyTable_;
     QElapsedTimer emptyTableClock_;
     std::vector<Detection> tableCheck_; // detections without the empty table (see grab)
+    // Tells the operator when the table's colour drifts from its calibration (the light).
+    void warnOfTableDrift();
     void learnEmptyTable();
     void forgetEmptyTable();
     QTimer* liveTimer_ = nullptr;
@@ -249,6 +256,8 @@ class SortingLoop : public QObject {
     // Where fruit were reported left flagged (merged, cut by the arm's outline...): one taken
     // there later is the same fruit, its report withdrawn.
     std::vector<CycleReport> leftFlagged_;
+    // The table's colour far from its calibrated colour has been told (warnOfTableDrift).
+    bool tableDriftWarned_ = false;
 };
 
 } // namespace sorter

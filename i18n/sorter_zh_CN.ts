@@ -1941,6 +1941,22 @@
         <source>paused; Start resumes</source>
         <translation>已暂停；按“开始”继续</translation>
     </message>
+    <message>
+        <source>no frame yet: connect the camera first</source>
+        <translation>尚无画面：请先连接相机</translation>
+    </message>
+    <message>
+        <source>the table&apos;s colour cannot be read from the frame</source>
+        <translation>无法从画面读出台面颜色</translation>
+    </message>
+    <message>
+        <source>the table&apos;s colour is %1 Delta E from its calibrated colour: the light has changed. Colours are balanced from the table; calibrate the table&apos;s colour again if the new light stays</source>
+        <translation>台面颜色与标定时相差 %1 Delta E：光照已改变。颜色已按台面做白平衡；若新光照持续，请重新标定台面颜色</translation>
+    </message>
+    <message>
+        <source>the table&apos;s colour is back within %1 Delta E of its calibrated colour</source>
+        <translation>台面颜色已回到标定颜色的 %1 Delta E 以内</translation>
+    </message>
 </context>
 <context>
     <name>sorter::Ssc32Controller</name>
@@ -3249,6 +3265,18 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
     <message>
         <source>Save the lot&apos;s report...</source>
         <translation>保存批次报告…</translation>
+    </message>
+    <message>
+        <source>the table&apos;s colour was not calibrated: %1</source>
+        <translation>台面颜色未标定：%1</translation>
+    </message>
+    <message>
+        <source>the table&apos;s colour is calibrated: L*a*b* %1, %2, %3; colours are read as under this light from now on</source>
+        <translation>台面颜色已标定：L*a*b* %1, %2, %3；此后的颜色均按此光照读取</translation>
+    </message>
+    <message>
+        <source>Calibrate the table&apos;s colour</source>
+        <translation>标定台面颜色</translation>
     </message>
 </context>
 <context>

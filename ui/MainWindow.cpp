@@ -205,6 +205,26 @@ void MainWindow::connectPanels() {
     connect(jog_, &JogPanel::jogRequested, c_, &Cell::jog);
     connect(jog_, &JogPanel::cartesianJogRequested, c_, &Cell::jogCartesian);
     connect(c_, &Cell::jogAnswered, jog_, &JogPanel::showCartesianAnswer);
+    connect(c_, &Cell::tableColourMeasured, this,
+            [this](bool ok, double r, double g, double b, const QString& why) {
+                if (!ok) {
+                    log_->append(LogLevel::Warning,
+                                 tr("the table's colour was not calibrated: %1").arg(why));
+                    return;
+                }
+                // Kept with the grading (and its settings): every frame is balanced back to it.
+                DetectorConfig c = grading_->config();
+                c.colour.tableWhite = Eigen::Vector3d(r, g, b);
+                setGrading(c);
+                emit gradingChanged(c);
+                const Lab lab = linearRgbToLab(r, g, b);
+                log_->append(LogLevel::Info,
+                             tr("the table's colour is calibrated: L*a*b* %1, %2, %3; colours "
+                                "are read as under this light from now on")
+                                 .arg(lab.L, 0, 'f', 1)
+                                 .arg(lab.a, 0, 'f', 1)
+                                 .arg(lab.b, 0, 'f', 1));
+            });
     connect(c_, &Cell::poseChanged, jog_, &JogPanel::setPose);
     connect(grading_, &GradingPanel::profileRequested, this, &MainWindow::loadProfileFile);
     connect(grading_, &GradingPanel::saveProfileRequested, this, &MainWindow::saveProfileAs);

@@ -125,6 +125,7 @@ void MainWindow::buildMenus() {
     cell->addSeparator();
     action(cell, tr("Calibrate camera..."), {}, [this] { openCalibrationWizard(); });
     action(cell, tr("Locate the arm..."), {}, [this] { openArmCalibration(); });
+    action(cell, tr("Calibrate the table's colour"), {}, [this] { c_->measureTableColour(); });
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     for (int i = 0; i < tabs_->count(); ++i)

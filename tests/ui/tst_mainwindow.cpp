@@ -152,6 +152,7 @@ class TestMainWindow : public QObject {
   private slots:
     void showsTheHardwareModel();
     void gradingSlidersRegradeTheLiveOverlay();
+    void theTableColourIsCalibratedFromTheCellMenu();
     void gradeTableEditorRegradesTheLiveOverlay();
     void jogSliderMovesTheSimulatedJoint();
     void unreachableCartesianJogShowsTheReason();
@@ -723,6 +724,31 @@ void TestMainWindow::showsTheHardwareModel() {
     QCOMPARE(table->item(2, 0)->text(), QStringLiteral("91.92"));
     QCOMPARE(table->item(0, 1)->text(), QStringLiteral("95.00"));
     QCOMPARE(table->item(1, 4)->text(), QStringLiteral("-90.0"));
+}
+
+void TestMainWindow::theTableColourIsCalibratedFromTheCellMenu() {
+    Rig rig(4);
+    ui::LiveView* view = rig.window->liveView();
+    QVERIFY(rig.waitFor([&] { return view->frame().detections.size() >= 4; }, 5000));
+    QVERIFY(!rig.runtime->cell()->config().detector.colour.tableWhite);
+    QMenu* cell = rig.window->menuBar()->actions().value(1)->menu(); // Cell
+    QVERIFY(cell);
+    QAction* calibrate = nullptr;
+    for (QAction* a : cell->actions())
+        if (a->text() == QLatin1String("Calibrate the table's colour"))
+            calibrate = a;
+    QVERIFY(calibrate);
+    calibrate->trigger();
+    // Read off the frame by the loop, kept with the cell's grading: the simulated table is a
+    // warm grey (its blue 10 levels below its red at about 170: 1.14 in linear light), red the
+    // strongest.
+    QVERIFY(rig.waitFor(
+        [&] { return rig.runtime->cell()->config().detector.colour.tableWhite.has_value(); },
+        5000));
+    const Eigen::Vector3d w = *rig.runtime->cell()->config().detector.colour.tableWhite;
+    QVERIFY2(w.minCoeff() > 0.2 && w.maxCoeff() < 1.0 && w.x() > w.y() && w.y() > w.z() &&
+                 w.x() / w.z() < 1.2,
+             qPrintable(QStringLiteral("%1 %2 %3").arg(w.x()).arg(w.y()).arg(w.z())));
 }
 
 void TestMainWindow::gradingSlidersRegradeTheLiveOverlay() {
