@@ -1325,8 +1325,15 @@ void TestMainWindow::aCameraThatStopsSaysForHowLongInsteadOfARate() {
     QVERIFY(rig.waitFor(
         [&] { return live->staleNotice().startsWith(QLatin1String("no frames for")); }, 5000));
     const int shown = live->framesShown();
-    QVERIFY(rig.waitFor([&] { return live->staleNotice() == QLatin1String("no frames for 3 s"); },
-                        3000));
+    // The count goes on in whole seconds, told once a second: it passes 3 s (a late tick may
+    // step from "2 s" straight to "4 s").
+    QVERIFY(rig.waitFor(
+        [&] {
+            const QString n = live->staleNotice();
+            return n.startsWith(QLatin1String("no frames for ")) &&
+                   n.mid(14).section(QLatin1Char(' '), 0, 0).toInt() >= 3;
+        },
+        3000));
     QCOMPARE(live->framesShown(), shown);
     auto labels = rig.window->findChildren<QLabel*>();
     const bool rateSaysIt = std::any_of(labels.begin(), labels.end(), [](const QLabel* l) {
