@@ -2505,6 +2505,47 @@
     </message>
 </context>
 <context>
+    <name>sorter::ui::ColourTeacher</name>
+    <message>
+        <source>Colour classes, taught by example</source>
+        <translation>颜色类别（示例教学）</translation>
+    </message>
+    <message>
+        <source>Label fruit by clicking</source>
+        <translation>点击水果进行标注</translation>
+    </message>
+    <message>
+        <source>While on, a click on a fruit in the live view labels it with the class chosen here</source>
+        <translation>开启时，在实时画面中点击水果，即以此处所选类别标注该水果</translation>
+    </message>
+    <message>
+        <source>Apply the fitted bounds</source>
+        <translation>应用拟合的边界</translation>
+    </message>
+    <message>
+        <source>Clear the samples</source>
+        <translation>清除样本</translation>
+    </message>
+    <message>
+        <source>That fruit&apos;s skin could not be measured: click another</source>
+        <translation>无法测量该水果的表皮：请点击另一个</translation>
+    </message>
+    <message>
+        <source>Labelled %1: its skin&apos;s hue %2 deg</source>
+        <translation>已标注为%1：其表皮色相 %2 deg</translation>
+    </message>
+    <message>
+        <source>Samples: %1</source>
+        <translation>样本：%1</translation>
+    </message>
+    <message>
+        <source>In use: %1
+Fitted: %2</source>
+        <translation>使用中：%1
+拟合：%2</translation>
+    </message>
+</context>
+<context>
     <name>sorter::ui::ConnectionPanel</name>
     <message>
         <source>simulated controller</source>

@@ -61,6 +61,16 @@ Result<Profile> loadProfile(const std::string& path) {
             return Result<Profile>::failure(path + ": max_aspect must be between 1 and 10");
         if (!(p.minConfidence >= 0 && p.minConfidence < 1))
             return Result<Profile>::failure(path + ": min_confidence must be in [0, 1)");
+        if (const cv::FileNode bounds = root["colour_bounds_deg"]; !bounds.empty()) {
+            std::vector<double> b;
+            if (!yaml::numbers(bounds, kColourClasses - 1, b, path + ": colour_bounds_deg", err))
+                return Result<Profile>::failure(err);
+            ColourConfig check;
+            std::copy(b.begin(), b.end(), check.hueBoundsDeg.begin());
+            if (const std::string bad = check.validate(); !bad.empty())
+                return Result<Profile>::failure(path + ": colour_bounds_deg: " + bad);
+            p.colourBoundsDeg = check.hueBoundsDeg;
+        }
         if (const cv::FileNode colours = root["colours"]; !colours.empty()) {
             if (!colours.isSeq() || colours.size() == 0)
                 return Result<Profile>::failure(
@@ -119,6 +129,8 @@ std::string saveProfile(const Profile& p, const std::string& path) {
     fs << "centre_height_sigma" << p.shape.sigma;
     fs << "max_aspect" << p.maxAspect;
     fs << "min_confidence" << p.minConfidence;
+    fs << "colour_bounds_deg"
+       << "[:" << p.colourBoundsDeg[0] << p.colourBoundsDeg[1] << p.colourBoundsDeg[2] << "]";
     fs << "colours"
        << "[";
     for (const FruitColour& c : p.colours)

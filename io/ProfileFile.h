@@ -10,6 +10,7 @@
 #include "core/vision/Detector.h"
 #include "core/vision/SyntheticScene.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct Profile {
     double maxAspect = DetectorConfig{}.maxAspect;
     double minConfidence = DetectorConfig{}.minConfidence;
     std::string gradeTableFile; // as written in the profile (relative to its folder)
+    // The colour classes' hue bounds (red | pink, pink | yellow, yellow | green, deg) as taught
+    // by example (`colour_bounds_deg`, optional: the defaults when absent).
+    std::array<double, kColourClasses - 1> colourBoundsDeg = ColourConfig{}.hueBoundsDeg;
 };
 
 Result<Profile> loadProfile(const std::string& path);

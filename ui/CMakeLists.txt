@@ -10,6 +10,7 @@ add_library(sorter_ui STATIC
   ConnectionPanel.h ConnectionPanel.cpp
   GradeTableEditor.h GradeTableEditor.cpp
   GradingPanel.h GradingPanel.cpp
+  ColourTeacher.h ColourTeacher.cpp
   JogPanel.h JogPanel.cpp
   LabelLayout.h LabelLayout.cpp
   LiveView.h LiveView.cpp

@@ -1,6 +1,8 @@
 // Grading panel: the grading in use, and the widgets that edit it.
 #include "GradingPanel.h"
 
+#include "ColourTeacher.h"
+
 #include "cell/CellTypes.h"
 
 #include "GradeTableEditor.h"
@@ -41,6 +43,15 @@ GradingPanel::GradingPanel(const DetectorConfig& initial, QWidget* parent)
     layout->addWidget(note_);
     histogram_ = new SizeHistogram(this);
     layout->addWidget(histogram_, 1);
+    teacher_ = new ColourTeacher(this);
+    teacher_->setObjectName(QStringLiteral("colourTeacher"));
+    layout->addWidget(teacher_);
+    connect(teacher_, &ColourTeacher::boundsChosen, this,
+            [this](const std::array<double, kColourClasses - 1>& bounds) {
+                config_.colour.hueBoundsDeg = bounds;
+                showConfig();
+                emit configChanged(config_);
+            });
 
     connect(profiles_, &ProfileChooser::profileRequested, this, &GradingPanel::profileRequested);
     connect(profiles_, &ProfileChooser::saveRequested, this, &GradingPanel::saveProfileRequested);
@@ -129,6 +140,7 @@ void GradingPanel::showConfig() {
     paper_->setValues(config_.grading.paper.gMm2, config_.grading.paper.mMm2);
     updating_ = false;
     table_->setTable(config_.grading.table);
+    teacher_->setConfig(config_.colour);
     clearProblem();
     showModeNote();
     drawThresholds();

@@ -14,6 +14,7 @@ class QLabel;
 
 namespace sorter::ui {
 
+class ColourTeacher;
 class GradeTableEditor;
 class PaperThresholds;
 class ProfileChooser;
@@ -29,6 +30,8 @@ class GradingPanel : public QWidget {
 
     const DetectorConfig& config() const { return config_; }
     const SizeHistogram* histogram() const { return histogram_; }
+    // Where clicked fruit are labelled with a colour class while the operator teaches them.
+    ColourTeacher* colourTeacher() const { return teacher_; }
     void setConfig(const DetectorConfig& config);
     // The histogram counts each fruit once: those the loop has handled (the last 300), and those
     // in the current frame.
@@ -77,6 +80,7 @@ class GradingPanel : public QWidget {
     PaperThresholds* paper_ = nullptr;
     GradeTableEditor* table_ = nullptr;
     SizeHistogram* histogram_ = nullptr;
+    ColourTeacher* teacher_ = nullptr;
     QLabel* note_ = nullptr;
     QString problem_;
     bool updating_ = false;

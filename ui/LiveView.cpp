@@ -228,6 +228,40 @@ void LiveView::wheelEvent(QWheelEvent* e) {
 
 void LiveView::mousePressEvent(QMouseEvent* e) {
     lastMouse_ = e->position().toPoint();
+    pressedAt_ = lastMouse_;
+}
+
+void LiveView::mouseReleaseEvent(QMouseEvent* e) {
+    if (e->button() != Qt::LeftButton ||
+        (e->position().toPoint() - pressedAt_).manhattanLength() > 4)
+        return; // a pan
+    if (const int i = detectionAt(e->position()); i >= 0)
+        emit fruitClicked(frame_.detections[std::size_t(i)]);
+}
+
+int LiveView::detectionAt(const QPointF& widgetPoint) const {
+    if (image_.isNull())
+        return -1;
+    const double k = frame_.displayScale > 0 ? frame_.displayScale : 1.0;
+    bool invertible = false;
+    const QTransform toFrame =
+        (QTransform::fromScale(k, k) * imageToWidget()).inverted(&invertible);
+    if (!invertible)
+        return -1;
+    const QPointF q = toFrame.map(widgetPoint);
+    int best = -1;
+    double bestD = 0;
+    for (int i = 0; i < int(frame_.detections.size()); ++i) {
+        if (underArm(i))
+            continue;
+        const Detection& d = frame_.detections[std::size_t(i)];
+        const double dist = std::hypot(q.x() - d.centroidPx.x(), q.y() - d.centroidPx.y());
+        if (dist <= d.diameterPx / 2 && (best < 0 || dist < bestD)) {
+            best = i;
+            bestD = dist;
+        }
+    }
+    return best;
 }
 
 void LiveView::mouseMoveEvent(QMouseEvent* e) {

@@ -36,6 +36,13 @@ class LiveView : public QWidget {
     const QString& staleNotice() const { return stale_; }
 
     QSize sizeHint() const override { return {640, 480}; }
+    // The detection of the shown frame under a widget point (the nearest whose disc holds it), or
+    // -1.
+    int detectionAt(const QPointF& widgetPoint) const;
+
+  signals:
+    // A click (not a drag) on a fruit of the shown frame.
+    void fruitClicked(const sorter::Detection& detection);
 
   protected:
     void paintEvent(QPaintEvent*) override;
@@ -43,6 +50,7 @@ class LiveView : public QWidget {
     void mousePressEvent(QMouseEvent* e) override;
     void mouseMoveEvent(QMouseEvent* e) override;
     void mouseDoubleClickEvent(QMouseEvent*) override;
+    void mouseReleaseEvent(QMouseEvent* e) override;
 
   private:
     // The paint in layers: outlines and the target (in frame pixels, through T), the labels and
@@ -60,7 +68,7 @@ class LiveView : public QWidget {
     FruitKind kind_ = FruitKind::Tomato;
     double zoom_ = 1.0;
     QPointF pan_;
-    QPoint lastMouse_;
+    QPoint lastMouse_, pressedAt_;
     int shown_ = 0;
     QString stale_;
 };

@@ -1,6 +1,8 @@
 // Main window: layout and wiring. Everything that reaches a worker goes through a queued call.
 #include "MainWindow.h"
 
+#include "ColourTeacher.h"
+
 #include "ArmCalibrationDialog.h"
 #include "CalibrationWizard.h"
 #include "CellPanel.h"
@@ -205,6 +207,11 @@ void MainWindow::connectPanels() {
     connect(jog_, &JogPanel::jogRequested, c_, &Cell::jog);
     connect(jog_, &JogPanel::cartesianJogRequested, c_, &Cell::jogCartesian);
     connect(c_, &Cell::jogAnswered, jog_, &JogPanel::showCartesianAnswer);
+    // A fruit clicked while the operator teaches colours is a sample of the chosen class.
+    connect(live_, &LiveView::fruitClicked, this, [this](const Detection& d) {
+        if (grading_->colourTeacher()->teaching())
+            grading_->colourTeacher()->addSample(d);
+    });
     connect(c_, &Cell::tableColourMeasured, this,
             [this](bool ok, double r, double g, double b, const QString& why) {
                 if (!ok) {
@@ -442,6 +449,7 @@ void MainWindow::applyProfile(const Profile& p) {
     const auto tableWhite = c.colour.tableWhite;
     c.colour = p.fruit == FruitKind::Orange ? ColourConfig::forOranges() : ColourConfig{};
     c.colour.tableWhite = tableWhite;
+    c.colour.hueBoundsDeg = p.colourBoundsDeg;
     setGrading(c);
     live_->setFruitKind(p.fruit);
     profileName_ = QString::fromStdString(p.name);
@@ -470,6 +478,7 @@ void MainWindow::saveProfileAs(const QString& name) {
     p.colours = cfg.detector.colours;
     p.maxAspect = cfg.detector.maxAspect;
     p.minConfidence = cfg.detector.minConfidence;
+    p.colourBoundsDeg = cfg.detector.colour.hueBoundsDeg;
     p.fruit = cfg.batchSpec.kind;
     c_->documents()->writeProfile(p, cell_.profileFolders.last(),
                                   QString(name).replace(QLatin1Char(' '), QLatin1Char('_')) +

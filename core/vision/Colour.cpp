@@ -182,6 +182,33 @@ ColourConfig ColourConfig::forOranges() {
     return c;
 }
 
+std::array<double, kColourClasses - 1>
+fitHueBounds(const std::vector<ColourSample>& samples,
+             const std::array<double, kColourClasses - 1>& current) {
+    std::array<std::vector<double>, kColourClasses> hues;
+    for (const ColourSample& s : samples)
+        if (s.colourClass >= 0 && s.colourClass < kColourClasses && std::isfinite(s.hueDeg))
+            hues[std::size_t(s.colourClass)].push_back(s.hueDeg >= 300 ? s.hueDeg - 360 : s.hueDeg);
+    std::array<double, kColourClasses - 1> out = current;
+    auto mean = [](const std::vector<double>& v) {
+        double sum = 0;
+        for (double x : v)
+            sum += x;
+        return sum / double(v.size());
+    };
+    for (int k = 0; k + 1 < kColourClasses; ++k) {
+        const std::vector<double>&lo = hues[std::size_t(k)], &hi = hues[std::size_t(k + 1)];
+        if (lo.empty() || hi.empty())
+            continue;
+        const double top = *std::max_element(lo.begin(), lo.end());
+        const double bottom = *std::min_element(hi.begin(), hi.end());
+        out[std::size_t(k)] = top < bottom ? 0.5 * (top + bottom) : 0.5 * (mean(lo) + mean(hi));
+    }
+    ColourConfig check;
+    check.hueBoundsDeg = out;
+    return check.validate().empty() ? out : current;
+}
+
 StageShares stageShares(const std::array<double, kColourClasses>& share) {
     StageShares s;
     s.red = share[kClassRed];

@@ -77,6 +77,20 @@ struct ColourConfig {
     static ColourConfig forOranges(); // the same bands named red, orange, yellow, green
 };
 
+// Teaching the classes by example: fruit an operator labelled with a class, by their skin's hue.
+struct ColourSample {
+    double hueDeg = 0;
+    int colourClass = 0; // ColourClassIndex
+};
+// The hue bounds the samples give: between two neighbouring classes, midway between the last
+// sample of the redder and the first of the greener where they stand apart, else midway between
+// their means. A bound whose classes lack samples stays as in `current`; bounds that would not
+// rise from red to green leave all of `current` as it is. Hues of 300 deg and more count as red
+// below 0.
+std::array<double, kColourClasses - 1>
+fitHueBounds(const std::vector<ColourSample>& samples,
+             const std::array<double, kColourClasses - 1>& current);
+
 // The standard's shares of a skin from the share of each class among the counted colours.
 struct StageShares {
     double changed = 0; // not green: yellow, pink or red

@@ -64,6 +64,7 @@ class TestColour : public QObject {
     void aPaintedFruitGivesItsShares();
     void aPaintedFruitKeepsItsSharesUnderWarmLight();
     void syntheticSkinsAreOfTheirStage();
+    void boundsAreFittedToLabelledFruit();
     void theDetectorTellsStagesUnderWarmLight();
 };
 
@@ -260,6 +261,26 @@ void TestColour::syntheticSkinsAreOfTheirStage() {
         lastCci = t.cci;
     }
     QVERIFY(lastCci > 5);
+}
+
+void TestColour::boundsAreFittedToLabelledFruit() {
+    const std::array<double, 3> current = ColourConfig{}.hueBoundsDeg;
+    // Red fruit at 38 - 44 deg (one at 355: red seen through a cool light), pink at 52 - 60:
+    // apart, the bound is midway between 44 and 52; the others keep theirs.
+    std::vector<ColourSample> s = {
+        {38, kClassRed}, {44, kClassRed}, {355, kClassRed}, {52, kClassPink}, {60, kClassPink}};
+    std::array<double, 3> b = fitHueBounds(s, current);
+    QCOMPARE(b[0], 48.0);
+    QCOMPARE(b[1], current[1]);
+    QCOMPARE(b[2], current[2]);
+    // Overlapping: midway between the classes' means (yellow 80, 90 -> 85; green 88, 120 -> 104).
+    s = {{80, kClassYellow}, {90, kClassYellow}, {88, kClassGreen}, {120, kClassGreen}};
+    b = fitHueBounds(s, current);
+    QCOMPARE(b[2], 94.5);
+    // Bounds that would not rise from red to green change nothing.
+    s = {{80, kClassRed}, {76, kClassPink}}; // red above 70: the pink bound would fall below it
+    QCOMPARE(fitHueBounds(s, current), current);
+    QCOMPARE(fitHueBounds({}, current), current);
 }
 
 void TestColour::theDetectorTellsStagesUnderWarmLight() {

@@ -373,6 +373,8 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     p.grading.table = GradeTable::threeClass(62, 71);
     p.grading.paper = {0.06, 0.08};
     p.shape = {0.9, 0.03};
+    QCOMPARE(orange->colourBoundsDeg, ColourConfig{}.hueBoundsDeg); // none taught: the defaults
+    p.colourBoundsDeg = {41.5, 66.25, 99.0};                        // as taught by example
     const std::string path = dir.filePath(QStringLiteral("big_oranges.yaml")).toStdString();
     QCOMPARE(saveProfile(p, path), std::string());
     QVERIFY(QFile::exists(dir.filePath(QStringLiteral("big_oranges-grades.yaml"))));
@@ -383,6 +385,16 @@ void TestConfigFiles::shippedProfilesLoadAndRoundTrip() {
     QCOMPARE(back->grading.table.grades[2].minMm, 71.0);
     QCOMPARE(back->shape.mean, 0.9);
     QCOMPARE(back->shape.sigma, 0.03);
+    QCOMPARE(back->colourBoundsDeg, p.colourBoundsDeg);
+    // Bounds that do not rise from red to green are refused with the key named.
+    const std::string falling =
+        writeTemp(dir, "falling.yaml",
+                  "name: f\nfruit: tomato\nmode: paper\ng_mm2: 0.05\nm_mm2: 0.07\n"
+                  "grade_table: big_oranges-grades.yaml\ncolour_bounds_deg: [ 70, 50, 100 ]\n");
+    const auto refused = loadProfile(falling);
+    QVERIFY(!refused.ok());
+    QVERIFY2(QString::fromStdString(refused.error()).contains(QLatin1String("colour_bounds_deg")),
+             refused.error().c_str());
     // What an orange can look like travels with it.
     QCOMPARE(orange->maxAspect, 1.5);
     QCOMPARE(int(back->colours.size()), int(orange->colours.size()));

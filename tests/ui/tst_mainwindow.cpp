@@ -14,6 +14,7 @@
 #include "ui/CalibrationWizard.h"
 #include "ui/CellPanel.h"
 #include "ui/CellView.h"
+#include "ui/ColourTeacher.h"
 #include "ui/GradingPanel.h"
 #include "ui/JogPanel.h"
 #include "ui/LiveView.h"
@@ -153,6 +154,7 @@ class TestMainWindow : public QObject {
     void showsTheHardwareModel();
     void gradingSlidersRegradeTheLiveOverlay();
     void theTableColourIsCalibratedFromTheCellMenu();
+    void colourClassesAreTaughtByClickingFruit();
     void gradeTableEditorRegradesTheLiveOverlay();
     void jogSliderMovesTheSimulatedJoint();
     void unreachableCartesianJogShowsTheReason();
@@ -749,6 +751,49 @@ void TestMainWindow::theTableColourIsCalibratedFromTheCellMenu() {
     QVERIFY2(w.minCoeff() > 0.2 && w.maxCoeff() < 1.0 && w.x() > w.y() && w.y() > w.z() &&
                  w.x() / w.z() < 1.2,
              qPrintable(QStringLiteral("%1 %2 %3").arg(w.x()).arg(w.y()).arg(w.z())));
+}
+
+void TestMainWindow::colourClassesAreTaughtByClickingFruit() {
+    // The simulated tomatoes are all red (about 37 deg): three labelled pink and one red by
+    // clicks, the red | pink bound is fitted between their hues, away from the default, and
+    // applied to the cell's grading.
+    Rig rig(4);
+    ui::LiveView* view = rig.window->liveView();
+    QVERIFY(rig.waitFor([&] { return view->frame().detections.size() >= 4; }, 5000));
+    rig.window->showPanel(QStringLiteral("grading"));
+    auto* teach = rig.find<QPushButton>(QStringLiteral("teachByClicking"));
+    auto* cls = rig.find<QComboBox>(QStringLiteral("teachClass"));
+    // A click on fruit i: at a widget point the view puts over it.
+    auto clickFruit = [&](int i) {
+        for (int y = 0; y < view->height(); y += 3)
+            for (int x = 0; x < view->width(); x += 3)
+                if (view->detectionAt(QPointF(x, y)) == i) {
+                    QTest::mouseClick(view, Qt::LeftButton, {}, QPoint(x, y));
+                    return true;
+                }
+        return false;
+    };
+    // Clicks while not teaching label nothing.
+    QVERIFY(clickFruit(0));
+    auto* teacher = rig.window->findChild<ui::ColourTeacher*>(QStringLiteral("colourTeacher"));
+    QVERIFY(teacher);
+    QCOMPARE(teacher->samples().size(), std::size_t(0));
+    teach->setChecked(true);
+    cls->setCurrentIndex(kClassPink);
+    for (int i = 0; i < 3; ++i)
+        QVERIFY(clickFruit(i));
+    QCOMPARE(teacher->samples().size(), std::size_t(3));
+    for (const ColourSample& s : teacher->samples())
+        QCOMPARE(s.colourClass, int(kClassPink));
+    // No red sample: the red | pink bound cannot be fitted and stays; label one red fruit red.
+    cls->setCurrentIndex(kClassRed);
+    QVERIFY(clickFruit(3));
+    const auto fitted = teacher->fitted();
+    QVERIFY(fitted[0] != ColourConfig{}.hueBoundsDeg[0]);
+    rig.find<QPushButton>(QStringLiteral("applyColourBounds"))->click();
+    QVERIFY(rig.waitFor(
+        [&] { return rig.runtime->cell()->config().detector.colour.hueBoundsDeg == fitted; },
+        2000));
 }
 
 void TestMainWindow::gradingSlidersRegradeTheLiveOverlay() {
