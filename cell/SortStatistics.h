@@ -40,7 +40,7 @@ struct CycleReport {
     // and CCI.
     bool colourMeasured = false;
     int stage = 0;
-    double cci = 0;
+    double cci = 0, skinHueDeg = 0;
     std::vector<std::uint8_t> thumbnailJpeg; // the fruit as chosen, when thumbnails are kept
     Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
     int attempt = 1;

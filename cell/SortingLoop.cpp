@@ -1356,6 +1356,7 @@ CycleReport SortingLoop::finishTest(const Target& t, bool grasped, int bin,
     r.colourMeasured = t.detection.colour.measured;
     r.stage = int(t.detection.colour.stage);
     r.cci = t.detection.colour.cci;
+    r.skinHueDeg = t.detection.colour.hueDeg;
     r.thumbnailJpeg = t.thumbnailJpeg;
     r.tableMm = t.detection.tableMm;
     r.attempt = t.attempt;

@@ -2827,6 +2827,18 @@ Warning: %2</source>
         <source>diameter (mm); G and M at %1 mm</source>
         <translation>直径（mm）；G 和 M 按 %1 mm 高度</translation>
     </message>
+    <message>
+        <source>Histogram of the fruit&apos;s diameter</source>
+        <translation>直方图：水果直径</translation>
+    </message>
+    <message>
+        <source>Histogram of the skin&apos;s hue (colour classes)</source>
+        <translation>直方图：表皮色相（颜色类别）</translation>
+    </message>
+    <message>
+        <source>skin hue (deg): the colour classes&apos; bounds</source>
+        <translation>表皮色相（deg）：颜色类别的边界</translation>
+    </message>
 </context>
 <context>
     <name>sorter::ui::JogPanel</name>

@@ -41,8 +41,18 @@ GradingPanel::GradingPanel(const DetectorConfig& initial, QWidget* parent)
     note_->setObjectName(QStringLiteral("gradingNote"));
     note_->setWordWrap(true);
     layout->addWidget(note_);
+    measure_ = new QComboBox(this);
+    measure_->setObjectName(QStringLiteral("histogramMeasure"));
+    measure_->addItem(tr("Histogram of the fruit's diameter"));
+    measure_->addItem(tr("Histogram of the skin's hue (colour classes)"));
+    layout->addWidget(measure_);
     histogram_ = new SizeHistogram(this);
     layout->addWidget(histogram_, 1);
+    connect(measure_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        histogram_->setMeasure(i == 1 ? SizeHistogram::Measure::Hue
+                                      : SizeHistogram::Measure::Diameter);
+        drawThresholds();
+    });
     teacher_ = new ColourTeacher(this);
     teacher_->setObjectName(QStringLiteral("colourTeacher"));
     layout->addWidget(teacher_);
@@ -218,6 +228,22 @@ void GradingPanel::drawThresholds() {
     std::vector<SizeHistogram::Threshold> lines;
     std::vector<SizeHistogram::Band> bands;
     QString title = tr("diameter (mm)");
+    if (histogram_->measure() == SizeHistogram::Measure::Hue) {
+        // The colour classes by hue, each band in its colour, the bounds in use drawn.
+        const ColourConfig& c = config_.colour;
+        const std::array<QColor, kColourClasses> colours{QColor(200, 30, 30), QColor(240, 130, 110),
+                                                         QColor(220, 190, 60), QColor(80, 160, 60)};
+        double from = -60;
+        for (int k = 0; k < kColourClasses; ++k) {
+            const double to = k + 1 < kColourClasses ? c.hueBoundsDeg[std::size_t(k)] : 200.0;
+            bands.push_back({from, to, colours[std::size_t(k)]});
+            if (k + 1 < kColourClasses)
+                lines.push_back({to, colours[std::size_t(k)].darker(140)});
+            from = to;
+        }
+        histogram_->setGrading(lines, bands, tr("skin hue (deg): the colour classes' bounds"));
+        return;
+    }
     if (config_.grading.mode == GradingMode::Paper) {
         // G and M as the diameters of a fruit on the optical axis at the camera's height.
         const double f =
@@ -247,8 +273,8 @@ void GradingPanel::drawThresholds() {
     histogram_->setGrading(lines, bands, title);
 }
 
-void GradingPanel::addHandled(double diameterMm) {
-    histogram_->addHandled(diameterMm);
+void GradingPanel::addHandled(double diameterMm, double hueDeg) {
+    histogram_->addHandled(diameterMm, hueDeg);
 }
 
 void GradingPanel::setCurrent(const std::vector<Detection>& detections) {

@@ -35,7 +35,7 @@ class GradingPanel : public QWidget {
     void setConfig(const DetectorConfig& config);
     // The histogram counts each fruit once: those the loop has handled (the last 300), and those
     // in the current frame.
-    void addHandled(double diameterMm);
+    void addHandled(double diameterMm, double hueDeg);
     // The camera whose height turns the paper's areas into the histogram's diameters.
     void setCamera(const CameraModel& camera);
     void setCurrent(const std::vector<Detection>& detections);
@@ -81,6 +81,7 @@ class GradingPanel : public QWidget {
     GradeTableEditor* table_ = nullptr;
     SizeHistogram* histogram_ = nullptr;
     ColourTeacher* teacher_ = nullptr;
+    QComboBox* measure_ = nullptr; // what the histogram counts
     QLabel* note_ = nullptr;
     QString problem_;
     bool updating_ = false;

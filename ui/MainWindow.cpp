@@ -170,8 +170,11 @@ void MainWindow::connectCell() {
     connect(c_, &Cell::loopStateChanged, this, &MainWindow::onLoopState);
     connect(c_, &Cell::servoStateChanged, this, &MainWindow::onServoState);
     connect(c_, &Cell::statisticsChanged, stats_, &StatisticsPanel::setStatistics);
-    connect(c_, &Cell::cycleFinished, this,
-            [this](const CycleReport& r) { grading_->addHandled(r.diameterMm); });
+    connect(c_, &Cell::cycleFinished, this, [this](const CycleReport& r) {
+        grading_->addHandled(r.diameterMm, r.colourMeasured
+                                               ? r.skinHueDeg
+                                               : std::numeric_limits<double>::quiet_NaN());
+    });
     connect(c_, &Cell::cellChanged, cellView_, &CellView::setSnapshot);
     connect(c_, &Cell::recordsChanged, records_, &RecordsPanel::show);
     connect(c_, &Cell::recordsSaved, records_, &RecordsPanel::showSaved);

@@ -52,8 +52,20 @@ SizeHistogram::SizeHistogram(QWidget* parent) : QChartView(parent) {
     connect(replotTimer_, &QTimer::timeout, this, &SizeHistogram::replot);
 }
 
-void SizeHistogram::addHandled(double diameterMm) {
-    handled_.push_back(diameterMm);
+void SizeHistogram::setMeasure(Measure m) {
+    measure_ = m;
+    replot();
+}
+
+double SizeHistogram::valueOf(const Fruit& f) const {
+    if (measure_ == Measure::Diameter)
+        return f.diameterMm;
+    // Red runs on through 0: a hue of 350 deg is drawn at -10.
+    return f.hueDeg >= 300 ? f.hueDeg - 360 : f.hueDeg;
+}
+
+void SizeHistogram::addHandled(double diameterMm, double hueDeg) {
+    handled_.push_back({diameterMm, hueDeg});
     while (handled_.size() > 300)
         handled_.pop_front();
     replotSoon();
@@ -63,7 +75,9 @@ void SizeHistogram::setCurrent(const std::vector<Detection>& detections) {
     current_.clear();
     for (const Detection& d : detections)
         if (d.usable())
-            current_.push_back(d.diameterMm);
+            current_.push_back({d.diameterMm, d.colour.measured
+                                                  ? d.colour.hueDeg
+                                                  : std::numeric_limits<double>::quiet_NaN()});
     replotSoon();
 }
 
@@ -100,30 +114,36 @@ void SizeHistogram::diameterRange(double& lo, double& hi) const {
     };
     for (const Threshold& t : thresholds_)
         widen(t.at);
-    for (const double d : handled_)
-        widen(d);
-    for (const double d : current_)
-        widen(d);
-    lo = std::max(lo, 0.0);
-    hi = std::min(hi, kMaxDiameterMm);
+    for (const Fruit& f : handled_)
+        widen(valueOf(f));
+    for (const Fruit& f : current_)
+        widen(valueOf(f));
+    lo = std::max(lo, measure_ == Measure::Diameter ? 0.0 : -60.0);
+    hi = std::min(hi, measure_ == Measure::Diameter ? kMaxDiameterMm : 200.0);
 }
 
 void SizeHistogram::replot() {
     double lo = 30, hi = 80;
+    if (measure_ == Measure::Hue) { // red to green, whatever the fruit
+        lo = 0;
+        hi = 140;
+    }
     diameterRange(lo, hi);
     // Bars of 1, 2, 5 or 10 mm: at most 60 of them.
     const double w = stepFor(hi - lo, 60, {1.0, 2.0, 5.0, 10.0});
     const int bins = std::max(1, int(std::lround((hi - lo) / w)));
     std::vector<int> counts(std::size_t(bins), 0);
     auto count = [&](double d) {
+        if (!std::isfinite(d))
+            return; // a skin not measured
         const int b = int(std::floor((d - lo) / w));
         if (b >= 0 && b < bins)
             ++counts[std::size_t(b)];
     };
-    for (const double d : handled_)
-        count(d);
-    for (const double d : current_)
-        count(d);
+    for (const Fruit& f : handled_)
+        count(valueOf(f));
+    for (const Fruit& f : current_)
+        count(valueOf(f));
     // A step outline per colour: its bars up, zero elsewhere.
     std::map<QRgb, QList<QPointF>> outlines;
     int top = 1;

@@ -11,6 +11,7 @@
 #include <QColor>
 
 #include <deque>
+#include <limits>
 #include <vector>
 
 class QAreaSeries;
@@ -35,7 +36,13 @@ class SizeHistogram : public QChartView {
     };
     explicit SizeHistogram(QWidget* parent = nullptr);
 
-    void addHandled(double diameterMm);
+    // What the bars count: the fruit's diameter (mm), or its skin's hue (deg, after white
+    // balance; fruit whose skin was not measured are left out).
+    enum class Measure { Diameter, Hue };
+    void setMeasure(Measure m);
+    Measure measure() const { return measure_; }
+
+    void addHandled(double diameterMm, double hueDeg = std::numeric_limits<double>::quiet_NaN());
     void setCurrent(const std::vector<Detection>& detections);
     // The grading drawn: its thresholds, its grades' bands and the axis title; drawn at once.
     void setGrading(const std::vector<Threshold>& thresholds, const std::vector<Band>& bands,
@@ -52,8 +59,13 @@ class SizeHistogram : public QChartView {
     // The axis: wide enough for every threshold and every fruit seen, in whole 5 mm.
     void diameterRange(double& lo, double& hi) const;
 
-    std::deque<double> handled_;
-    std::vector<double> current_;
+    struct Fruit {
+        double diameterMm, hueDeg;
+    };
+    double valueOf(const Fruit& f) const;
+    std::deque<Fruit> handled_;
+    std::vector<Fruit> current_;
+    Measure measure_ = Measure::Diameter;
     std::vector<Threshold> thresholds_;
     std::vector<Band> bands_;
     std::vector<QAreaSeries*> bars_; // one per colour drawn, reused

@@ -898,6 +898,18 @@ void TestMainWindow::gradeTableEditorRegradesTheLiveOverlay() {
         QCOMPARE(h->barColorAt(codes->grades.front().minMm - 1), QColor(150, 150, 150));
         QCOMPARE(std::fmod(h->tickStepMm(), 5.0), 0.0);
         QCOMPARE(h->axisTitle(), QStringLiteral("diameter (mm)"));
+        // Of the skin's hue: the colour classes' bands and their three bounds; back again.
+        auto* measure = rig.find<QComboBox>(QStringLiteral("histogramMeasure"));
+        measure->setCurrentIndex(1);
+        QCOMPARE(h->measure(), ui::SizeHistogram::Measure::Hue);
+        QCOMPARE(h->thresholds().size(), std::size_t(3));
+        const std::array<double, 3> bounds = ColourConfig{}.hueBoundsDeg;
+        for (std::size_t k = 0; k < 3; ++k)
+            QCOMPARE(h->thresholds()[k].at, bounds[k]);
+        QVERIFY(h->barColorAt(37) != h->barColorAt(58)); // red and pink bars apart
+        QVERIFY(h->axisTitle().contains(QLatin1String("hue")));
+        measure->setCurrentIndex(0);
+        QCOMPARE(h->axisTitle(), QStringLiteral("diameter (mm)"));
     }
     // The fruit of this seed's table lie between 43 and 68 mm: some in code 4 (57 - 67 mm).
     auto count = [&](const GradeTable& t, const char* name) {
