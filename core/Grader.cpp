@@ -1,4 +1,5 @@
-// The two size graders and the configuration that chooses between them.
+// The graders (by the paper's areas, a grade table by size, or by colour and size) and the
+// configuration that chooses between them.
 #include "core/Grader.h"
 
 namespace sorter {
@@ -17,32 +18,16 @@ std::string PaperAreaGrader::gradeName(int grade, bool) const {
     return grade >= 0 && grade < kBinCount ? toString(SizeClass(grade)) : "ungraded";
 }
 
-GradeResult DiameterTableGrader::grade(const Measurement& m) const {
+GradeResult GradeTableGrader::grade(const Measurement& m) const {
     if (!m.located)
         return {}; // no size in mm to grade by
-    const int g = t_.classify(m.diameterMm);
+    const int g = classify(m);
     if (g < 0)
         return {};
     return {g, t_.grades[std::size_t(g)].color};
 }
 
-std::string DiameterTableGrader::gradeName(int grade, bool located) const {
-    if (!located)
-        return "ungraded";
-    return grade >= 0 && grade < int(t_.grades.size()) ? t_.grades[std::size_t(grade)].name
-                                                       : "out_of_grade";
-}
-
-GradeResult ColourGrader::grade(const Measurement& m) const {
-    if (!m.located)
-        return {};
-    const int g = t_.classify(m.diameterMm, m.colourMeasured, m.stage, m.cci);
-    if (g < 0)
-        return {};
-    return {g, t_.grades[std::size_t(g)].color};
-}
-
-std::string ColourGrader::gradeName(int grade, bool located) const {
+std::string GradeTableGrader::gradeName(int grade, bool located) const {
     if (!located)
         return "ungraded";
     return grade >= 0 && grade < int(t_.grades.size()) ? t_.grades[std::size_t(grade)].name

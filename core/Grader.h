@@ -58,32 +58,42 @@ class PaperAreaGrader final : public Grader {
     PaperThresholds t_;
 };
 
-// By equatorial diameter, through a grade table (each grade its range, colour and bin).
-class DiameterTableGrader final : public Grader {
+// Through a grade table (each grade its range, colour and bin), by what `classify` reads of the
+// measurement; nothing without a size in mm.
+class GradeTableGrader : public Grader {
   public:
-    explicit DiameterTableGrader(const GradeTable& t) : t_(t) {}
+    explicit GradeTableGrader(const GradeTable& t) : t_(t) {}
     GradeResult grade(const Measurement& m) const override;
     int binOf(int grade) const override { return t_.binOf(grade); }
     std::string gradeName(int grade, bool located) const override;
     int gradeCount() const override { return int(t_.grades.size()); }
 
-  private:
+  protected:
+    // The grade of the table that holds the fruit, or -1.
+    virtual int classify(const Measurement& m) const = 0;
     GradeTable t_;
+};
+
+// By equatorial diameter.
+class DiameterTableGrader final : public GradeTableGrader {
+  public:
+    using GradeTableGrader::GradeTableGrader;
+
+  private:
+    int classify(const Measurement& m) const override { return t_.classify(m.diameterMm); }
 };
 
 // By colour, and by size where a grade gives one: the grade table's colour ranges (USDA tomato
 // stages, or orange CCI ranges) with its diameter ranges. A fruit whose colour could not be
 // measured is of no grade that asks for one.
-class ColourGrader final : public Grader {
+class ColourGrader final : public GradeTableGrader {
   public:
-    explicit ColourGrader(const GradeTable& t) : t_(t) {}
-    GradeResult grade(const Measurement& m) const override;
-    int binOf(int grade) const override { return t_.binOf(grade); }
-    std::string gradeName(int grade, bool located) const override;
-    int gradeCount() const override { return int(t_.grades.size()); }
+    using GradeTableGrader::GradeTableGrader;
 
   private:
-    GradeTable t_;
+    int classify(const Measurement& m) const override {
+        return t_.classify(m.diameterMm, m.colourMeasured, m.stage, m.cci);
+    }
 };
 
 struct GradingConfig {

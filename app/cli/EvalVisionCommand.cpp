@@ -533,17 +533,8 @@ std::optional<EvalVisionOptions> evalVisionOptions(Command& cmd) {
             return std::nullopt;
         }
     }
-    if (cmd.isSet(QStringLiteral("light-kelvin"))) {
-        const auto k =
-            cmd.number(cmd.value(QStringLiteral("light-kelvin")), QStringLiteral("--light-kelvin"));
-        if (!k)
-            return std::nullopt;
-        if (*k < 2000 || *k > 10000) {
-            cmd.usageError(QStringLiteral("--light-kelvin must be between 2000 and 10000"));
-            return std::nullopt;
-        }
-        o.lightKelvin = *k;
-    }
+    if (!lightKelvinFromOptions(cmd, o.lightKelvin))
+        return std::nullopt;
     if (cmd.isSet(QStringLiteral("outliers"))) {
         o.outlierMm =
             cmd.number(cmd.value(QStringLiteral("outliers")), QStringLiteral("--outliers"));
@@ -582,10 +573,7 @@ int runEvalVision(const QStringList& args) {
                    QStringLiteral("Tomatoes of every USDA colour stage, mottled as they ripen, and "
                                   "oranges green to deep orange; colour stage accuracy and CCI "
                                   "error reported.")});
-    cmd.addOption({QStringLiteral("light-kelvin"),
-                   QStringLiteral("The light's colour temperature, 2000 - 10000 K (default: the "
-                                  "daylight the camera is balanced for)."),
-                   QStringLiteral("K")});
+    addLightKelvinOption(cmd);
     cmd.addOption({QStringLiteral("outliers"),
                    QStringLiteral("List fruit whose centre is off by more than MM, with the "
                                   "render-scene line of their scene."),

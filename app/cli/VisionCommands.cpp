@@ -69,10 +69,7 @@ void addRenderSceneOptions(Command& cmd) {
     cmd.addOption({QStringLiteral("vary-ripeness"),
                    QStringLiteral("Tomatoes of the six USDA colour stages with mottled skins, "
                                   "oranges green to deep orange; their colour in the truth.")});
-    cmd.addOption({QStringLiteral("light-kelvin"),
-                   QStringLiteral("The light's colour temperature, 2000 - 10000 K (default: the "
-                                  "daylight the camera is balanced for)."),
-                   QStringLiteral("K")});
+    addLightKelvinOption(cmd);
     cmd.addOption({QStringLiteral("out"), QStringLiteral("Image file to write (PNG)."),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("truth"), QStringLiteral("Ground truth JSON to write."),
@@ -120,17 +117,8 @@ std::optional<SceneSpec> sceneSpecFromOptions(Command& cmd) {
     spec.shadows = cmd.isSet(QStringLiteral("shadows"));
     spec.anyRipeness = cmd.isSet(QStringLiteral("ripeness"));
     spec.varyRipeness = cmd.isSet(QStringLiteral("vary-ripeness"));
-    if (cmd.isSet(QStringLiteral("light-kelvin"))) {
-        const auto k =
-            cmd.number(cmd.value(QStringLiteral("light-kelvin")), QStringLiteral("--light-kelvin"));
-        if (!k)
-            return std::nullopt;
-        if (*k < 2000 || *k > 10000) {
-            cmd.usageError(QStringLiteral("--light-kelvin must be between 2000 and 10000"));
-            return std::nullopt;
-        }
-        spec.lightKelvin = *k;
-    }
+    if (!lightKelvinFromOptions(cmd, spec.lightKelvin))
+        return std::nullopt;
     if (cmd.isSet(QStringLiteral("surface"))) {
         const QString surface = cmd.value(QStringLiteral("surface"));
         if (surface == QLatin1String("plain"))

@@ -131,6 +131,28 @@ QJsonObject photoCameraJson(const PhotoCamera& c) {
     return o;
 }
 
+void addLightKelvinOption(Command& cmd) {
+    cmd.addOption({QStringLiteral("light-kelvin"),
+                   QStringLiteral("The light's colour temperature, 2000 - 10000 K (default: the "
+                                  "daylight the camera is balanced for)."),
+                   QStringLiteral("K")});
+}
+
+bool lightKelvinFromOptions(Command& cmd, double& kelvin) {
+    if (!cmd.isSet(QStringLiteral("light-kelvin")))
+        return true;
+    const auto k =
+        cmd.number(cmd.value(QStringLiteral("light-kelvin")), QStringLiteral("--light-kelvin"));
+    if (!k)
+        return false;
+    if (*k < 2000 || *k > 10000) {
+        cmd.usageError(QStringLiteral("--light-kelvin must be between 2000 and 10000"));
+        return false;
+    }
+    kelvin = *k;
+    return true;
+}
+
 QJsonValue colourJson(const ColourMeasurement& c, const ColourConfig& config) {
     if (!c.measured)
         return QJsonValue();

@@ -34,6 +34,10 @@ std::optional<PhotoCamera> photoCameraFromOptions(Command& cmd, const cv::Size& 
 QJsonObject photoCameraJson(const PhotoCamera& camera);
 
 QJsonObject detectionJson(const Detection& d, const Detector& detector);
+// --light-kelvin K: the light of a black body of K (2000 - 10000 K); `kelvin` is left as it is
+// without the option. False after a usage error has been reported.
+void addLightKelvinOption(Command& cmd);
+bool lightKelvinFromOptions(Command& cmd, double& kelvin);
 // A fruit's colour: lab, hue_deg, chroma, share per class, stage, cci, samples (null when its
 // skin could not be measured).
 QJsonValue colourJson(const ColourMeasurement& c, const ColourConfig& config);
