@@ -781,30 +781,6 @@
 <context>
     <name>GradeTableEditor</name>
     <message>
-        <source>green</source>
-        <translation>绿熟</translation>
-    </message>
-    <message>
-        <source>breakers</source>
-        <translation>破色</translation>
-    </message>
-    <message>
-        <source>turning</source>
-        <translation>转色</translation>
-    </message>
-    <message>
-        <source>pink</source>
-        <translation>粉红</translation>
-    </message>
-    <message>
-        <source>light red</source>
-        <translation>浅红</translation>
-    </message>
-    <message>
-        <source>red</source>
-        <translation>红熟</translation>
-    </message>
-    <message>
         <source>any</source>
         <translation>任意</translation>
     </message>

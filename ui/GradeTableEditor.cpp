@@ -1,6 +1,8 @@
 // The grade table editor: slider units are 0.5 mm.
 #include "GradeTableEditor.h"
 
+#include "LiveView.h"
+
 #include <QColorDialog>
 #include <QCoreApplication>
 #include <QDoubleSpinBox>
@@ -27,15 +29,7 @@ enum Column { kName, kFrom, kTo, kRipeness, kBin, kColour, kColumns };
 
 // A grade's colour range in the operator's words.
 QString ripenessText(const ColourRange& c) {
-    static const char* const kStages[] = {QT_TRANSLATE_NOOP("GradeTableEditor", "green"),
-                                          QT_TRANSLATE_NOOP("GradeTableEditor", "breakers"),
-                                          QT_TRANSLATE_NOOP("GradeTableEditor", "turning"),
-                                          QT_TRANSLATE_NOOP("GradeTableEditor", "pink"),
-                                          QT_TRANSLATE_NOOP("GradeTableEditor", "light red"),
-                                          QT_TRANSLATE_NOOP("GradeTableEditor", "red")};
-    auto stage = [](int s) {
-        return QCoreApplication::translate("GradeTableEditor", kStages[std::clamp(s, 0, 5)]);
-    };
+    auto stage = [](int st) { return LiveView::stageWord(TomatoStage(std::clamp(st, 0, 5))); };
     switch (c.kind) {
     case ColourRange::Kind::Any:
         return QCoreApplication::translate("GradeTableEditor", "any");
