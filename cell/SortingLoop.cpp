@@ -313,6 +313,8 @@ void SortingLoop::resetStatistics() {
 void SortingLoop::setDetectorConfig(const DetectorConfig& config) {
     if (!config.validate().empty())
         return;
+    if (config.colour.tableWhite != config_.detector.colour.tableWhite)
+        tableDriftWarned_ = false; // against the new calibration from now on
     config_.detector = config;
     detector_.setConfig(config);
     // Graded by colour, the simulation's next batches are of every ripeness (as run-sim's).
@@ -472,7 +474,6 @@ void SortingLoop::measureTableColour() {
                                  tr("the table's colour cannot be read from the frame"));
         return;
     }
-    tableDriftWarned_ = false;
     emit tableColourMeasured(true, white->x(), white->y(), white->z(), QString());
 }
 
@@ -721,7 +722,10 @@ void SortingLoop::beginCycle() {
             goHome(Then::Cycle);
             return;
         }
-        if (env_->clearLeftovers(picker_) && refill()) {
+        const bool cleared = env_->clearLeftovers(picker_);
+        if (cleared) // what was left is gone: no report of it to take back
+            leftFlagged_.clear();
+        if (cleared && refill()) {
             QMetaObject::invokeMethod(this, &SortingLoop::beginCycle, Qt::QueuedConnection);
             return;
         }
@@ -1118,7 +1122,7 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
         t.timing = CycleTiming{};
         const CycleReport report = finishTest(t, false, -1, left.reason);
         if (left.why == LeftFruit::Why::Flagged)
-            leftFlagged_.push_back(report);
+            leftFlagged_.push_back({report, 0});
     }
     if (!choice.target)
         return std::nullopt;
@@ -1132,15 +1136,22 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     t.heightOffsetMm = p.heightOffsetMm;
     // A fruit reported left flagged, clear now: the same fruit, its report withdrawn.
     for (auto it = leftFlagged_.begin(); it != leftFlagged_.end(); ++it)
-        if ((it->tableMm.head<2>() - p.detection.tableMm.head<2>()).norm() <
+        if ((it->report.tableMm.head<2>() - p.detection.tableMm.head<2>()).norm() <
             config_.matchRadiusMm) {
+            SortStatistics copy;
             {
                 QMutexLocker lock(&statsMutex_);
-                stats_.withdraw(*it);
+                stats_.withdraw(it->report);
+                copy = stats_;
             }
             leftFlagged_.erase(it);
+            emit statisticsChanged(copy);
             break;
         }
+    for (LeftFlagged& l : leftFlagged_)
+        ++l.targetsSince;
+    std::erase_if(leftFlagged_,
+                  [](const LeftFlagged& l) { return l.targetsSince > kFlaggedMemory; });
     if (p.isRetry && retry_) {
         t.fruitId = retry_->fruitId;
         t.trueDiameterMm = retry_->trueDiameterMm;

@@ -254,8 +254,14 @@ class SortingLoop : public QObject {
     mutable QMutex statsMutex_;
     SortStatistics stats_;
     // Where fruit were reported left flagged (merged, cut by the arm's outline...): one taken
-    // there later is the same fruit, its report withdrawn.
-    std::vector<CycleReport> leftFlagged_;
+    // there within the next kFlaggedMemory targets is the same fruit, its report withdrawn; one
+    // later, or after the operator has cleared the table, is another.
+    struct LeftFlagged {
+        CycleReport report;
+        int targetsSince = 0;
+    };
+    std::vector<LeftFlagged> leftFlagged_;
+    static constexpr int kFlaggedMemory = 10;
     // The table's colour far from its calibrated colour has been told (warnOfTableDrift).
     bool tableDriftWarned_ = false;
 };

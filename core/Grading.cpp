@@ -109,8 +109,11 @@ std::string GradeTable::validate() const {
                         {g.name});
         if (g.colour.kind == ColourRange::Kind::Cci &&
             (std::isnan(g.colour.cciMin) || std::isnan(g.colour.cciMax) ||
-             !(g.colour.cciMax > g.colour.cciMin)))
-            return said(kWords, QT_TRANSLATE_NOOP("Grading", "grade '%1': need cci_min < cci_max"),
+             !(g.colour.cciMax > g.colour.cciMin) ||
+             (std::isinf(g.colour.cciMin) && std::isinf(g.colour.cciMax))))
+            return said(kWords,
+                        QT_TRANSLATE_NOOP("Grading", "grade '%1': need cci_min < cci_max, one of "
+                                                     "them given"),
                         {g.name});
         if (byColour()) {
             for (std::size_t j = 0; j < i; ++j) {

@@ -820,12 +820,12 @@
         <translation>等级“%1”：其成熟阶段必须从绿到红排列（green、breakers、turning、pink、light_red、red）</translation>
     </message>
     <message>
-        <source>grade &apos;%1&apos;: need cci_min &lt; cci_max</source>
-        <translation>等级“%1”：需要 cci_min &lt; cci_max</translation>
-    </message>
-    <message>
         <source>grade &apos;%1&apos; overlaps grade &apos;%2&apos; (a fruit may be of one grade only: part them by size or by colour)</source>
         <translation>等级“%1”与等级“%2”重叠（一个水果只能属于一个等级：请按尺寸或颜色将它们分开）</translation>
+    </message>
+    <message>
+        <source>grade &apos;%1&apos;: need cci_min &lt; cci_max, one of them given</source>
+        <translation>等级“%1”：需要 cci_min &lt; cci_max，且至少给出其中之一</translation>
     </message>
 </context>
 <context>

@@ -48,8 +48,8 @@ void CellView::setGrading(const DetectorConfig& grading) {
     update();
 }
 
-QColor CellView::fruitColor(double diameterMm) const {
-    const int g = table_.classify(diameterMm);
+QColor CellView::fruitColor(const SceneFruit& f) const {
+    const int g = trueGrade(f, table_); // by its size, and by its skin's colour where asked
     return shade(g >= 0 ? table_.grades[std::size_t(g)].color : kUngradedColor);
 }
 
@@ -108,7 +108,7 @@ void CellView::paintEvent(QPaintEvent*) {
     }
     for (const SceneFruit& f : snapshot_.onTable) {
         p.setPen(Qt::black);
-        p.setBrush(fruitColor(f.diameterMm()));
+        p.setBrush(fruitColor(f));
         p.drawEllipse(toTop({f.xyMm.x(), f.xyMm.y(), 0}), f.radiusMm * s, f.radiusMm * s);
     }
     const std::vector<Eigen::Vector3d> pts = chain(arm_, angles_.jointsRad);
@@ -121,7 +121,7 @@ void CellView::paintEvent(QPaintEvent*) {
     p.drawEllipse(arm.front(), 8, 8);
     if (snapshot_.held) {
         p.setPen(Qt::black);
-        p.setBrush(fruitColor(snapshot_.held->diameterMm()));
+        p.setBrush(fruitColor(*snapshot_.held));
         p.drawEllipse(arm.back(), snapshot_.held->radiusMm * s, snapshot_.held->radiusMm * s);
     }
 

@@ -39,7 +39,7 @@ class CellView : public QWidget {
     ServoAngles angles_;
     GradeTable table_ = GradeTable::threeClass();
 
-    QColor fruitColor(double diameterMm) const;
+    QColor fruitColor(const SceneFruit& fruit) const;
     QColor binColor(int bin) const;
 };
 

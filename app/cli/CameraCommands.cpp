@@ -142,6 +142,10 @@ int reportPhysicalGrade(Command& cmd, QJsonObject o, double pixels, const Camera
                 .arg(pixels)
                 .arg(at.x())
                 .arg(at.y()));
+    if (table.byColour())
+        return cmd.usageError(QStringLiteral(
+            "grade measures a size from pixels, not a colour: the grade table asks for colour "
+            "(use detect on a photo, or a table by size)"));
     const int index = table.classify(fruit->diameterMm);
     const QString name = index >= 0 ? QString::fromStdString(table.grades[index].name)
                                     : QStringLiteral("out_of_grade");

@@ -108,22 +108,26 @@ std::pair<std::vector<int>, std::vector<int>> matchOneToOne(const std::vector<Fr
 // A fruit located worse than --outliers: how to render its scene again, and the error.
 QJsonObject outlierEntry(int scene, const SceneSpec& spec, const CameraModel& camera,
                          const FruitTruth& truth, double errorMm) {
-    return QJsonObject{{QStringLiteral("scene"), scene},
-                       {QStringLiteral("render"),
-                        QStringLiteral("render-scene --seed %1 --fruits %2 --touching %3 --fruit "
-                                       "%4 --flattening %5 --size %6x%7%8")
-                            .arg(spec.seed)
-                            .arg(spec.fruits)
-                            .arg(spec.touchingPairs)
-                            .arg(QString::fromLatin1(toString(spec.kind)))
-                            .arg(spec.maxFlattening)
-                            .arg(camera.imageWidth)
-                            .arg(camera.imageHeight)
-                            .arg(spec.varyLighting ? QStringLiteral(" --vary") : QString())},
-                       {QStringLiteral("fruit_id"), truth.id},
-                       {QStringLiteral("error_mm"), errorMm},
-                       {QStringLiteral("diameter_mm"), truth.diameterMm},
-                       {QStringLiteral("centroid_px"), toJson(truth.centroidPx)}};
+    return QJsonObject{
+        {QStringLiteral("scene"), scene},
+        {QStringLiteral("render"),
+         QStringLiteral("render-scene --seed %1 --fruits %2 --touching %3 --fruit "
+                        "%4 --flattening %5 --size %6x%7%8")
+             .arg(spec.seed)
+             .arg(spec.fruits)
+             .arg(spec.touchingPairs)
+             .arg(QString::fromLatin1(toString(spec.kind)))
+             .arg(spec.maxFlattening)
+             .arg(camera.imageWidth)
+             .arg(camera.imageHeight)
+             .arg((spec.varyLighting ? QStringLiteral(" --vary") : QString()) +
+                  (spec.varyRipeness ? QStringLiteral(" --vary-ripeness") : QString()) +
+                  (spec.lightKelvin > 0 ? QStringLiteral(" --light-kelvin %1").arg(spec.lightKelvin)
+                                        : QString()))},
+        {QStringLiteral("fruit_id"), truth.id},
+        {QStringLiteral("error_mm"), errorMm},
+        {QStringLiteral("diameter_mm"), truth.diameterMm},
+        {QStringLiteral("centroid_px"), toJson(truth.centroidPx)}};
 }
 // What eval-vision counts over its scenes.
 struct VisionTally {

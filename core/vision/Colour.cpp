@@ -372,7 +372,8 @@ ColourMeasurement measureSkinColour(const cv::Mat& bgr, const cv::Mat& mask, con
             ++coloured;
         }
     }
-    if (counted == 0)
+    // A skin of no colour class at all (grey, white, blue, or too dark to tell) has no stage.
+    if (counted == 0 || coloured == 0)
         return out;
     out.measured = true;
     out.samples = counted;

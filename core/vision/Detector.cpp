@@ -529,7 +529,14 @@ std::string Detector::detectInto(const cv::Mat& input, std::vector<Detection>& o
     valid_ = pictureArea(input, factor);
     fitTableColours(input, factor);
     whiteBalance_ = whiteBalanceFor(tableMeanLinear(), config_.colour);
-    const cv::Mat& bgr = balanceFrame(input, factor);
+    // Against a learned empty table each pixel is compared with the same pixel as the camera saw
+    // it: that frame is not balanced (the colour measurement takes the whole balance).
+    const bool againstBackground = useBackground_ && background_.size() == input.size();
+    if (config_.colour.tableWhite && !againstBackground)
+        balanced_.create(input.size(), CV_8UC3); // in the first frame, not when the light turns
+    const cv::Mat& bgr = againstBackground ? input : balanceFrame(input, factor);
+    if (againstBackground)
+        frameGains_ = Eigen::Vector3d::Ones();
     // The colour feature of every factor-th pixel of every factor-th row, in one pass:
     // segmentation only has to find the blobs (the median filter takes the sampling noise);
     // measuring happens at full resolution. Averaging would read every pixel.
@@ -661,8 +668,12 @@ void Detector::measureSkin(BlobWork& w, Detection& d, const cv::Mat& bgr, const 
         if (const auto p = camera_.tableToPixel(top))
             region.stemPx = *p;
     }
-    region.stemRadiusPx = SkinRegion::kStemFraction * region.radiusPx;
+    // Located, the top is where a stem-up calyx shows: the green about it is left out too. Not
+    // located, the middle stands in for the top, and only its core is left out (leaving out the
+    // green of a ring about a guessed place would read a mottled fruit riper than it is).
     region.stemCoreRadiusPx = SkinRegion::kStemCoreFraction * region.radiusPx;
+    region.stemRadiusPx =
+        d.located ? SkinRegion::kStemFraction * region.radiusPx : region.stemCoreRadiusPx;
     // What is left of the balance after the frame's own (its level, or all of it).
     WhiteBalance rest = whiteBalance_;
     rest.gains = whiteBalance_.gains.cwiseQuotient(frameGains_);

@@ -196,6 +196,11 @@ void TestColour::aPaintedFruitGivesItsShares() {
     const ColourMeasurement withCalyx =
         measureSkinColour(bgr, mask, cv::Rect(0, 0, 200, 200), noStem, wb, config, scratch);
     QVERIFY(withCalyx.share[kClassGreen] > 0.3);
+    // A grey thing (a stone, a ball) has no colour class: no stage, not "green".
+    cv::Mat grey(200, 200, CV_8UC3, cv::Scalar(120, 121, 122));
+    const ColourMeasurement none =
+        measureSkinColour(grey, mask, cv::Rect(0, 0, 200, 200), region, wb, config, scratch);
+    QVERIFY(!none.measured);
 }
 
 void TestColour::aPaintedFruitKeepsItsSharesUnderWarmLight() {

@@ -520,6 +520,11 @@ void TestGrading::colourGraderTakesStagesAndCciWithSizes() {
     QCOMPARE(cci.classify(70, false, 0, 1.0), -1);
     cci.grades[1].colour.cciMax = 6; // now overlapping the orange grade
     QVERIFY(!cci.validate().empty());
+    // A CCI range open at both ends is no range (a file could not even say it): refused.
+    GradeTable open = cci;
+    open.grades.resize(1);
+    open.grades[0].colour = {ColourRange::Kind::Cci, 0, 5, -inf, inf};
+    QVERIFY(!open.validate().empty());
     // A table by size alone keeps its old rule and its grader.
     QVERIFY(!GradeTable::threeClass().byColour());
     QCOMPARE(GradeTable::threeClass().classify(55, false, 0, 0), 1);
