@@ -21,6 +21,8 @@
 #include <QSysInfo>
 #include <QTimer>
 
+#include <utility>
+
 namespace sorter {
 
 template <class F> void Cell::toLoop(F f) {
@@ -57,7 +59,6 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     loop_->setEnvironment(std::make_unique<CellSimulation>(loop_->config(), rendered, setup.camera,
                                                            simulated_, ClawModel{}, setup.worldSeed,
                                                            armStands_));
-    loop_->addFruit(setup.initialFruit);
     loop_->moveToThread(&loopThread_);
     connect(&loopThread_, &QThread::finished, loop_, &QObject::deleteLater);
     jogSolver_ = new JogSolver(config_.arm, config_.map);
@@ -225,6 +226,7 @@ ServoPulses Cell::simulatedPulses() const {
 }
 
 void Cell::begin() {
+    addFruit(std::exchange(setup_.initialFruit, 0));
     grabFrame();
     connectController();
 }

@@ -44,6 +44,8 @@ struct CellSetup {
     // from `seed`); the arm's calibration finds it.
     double baseErrorMm = 0, baseErrorDeg = 0;
     double timeScale = 1.0; // the simulated servos' clock
+    // The simulation's first batch, put on the table by begin(): after the grading the window
+    // restores or is given, so a table grading by colour has fruit of every ripeness at once.
     int initialFruit = 0;
     // Simulated controller: enable it as soon as it has connected, and start sorting the first
     // time it is enabled.
@@ -112,7 +114,8 @@ class Cell : public QObject {
     Documents* documents() const { return documents_; }
 
   public slots:
-    // Connects the controller and takes a first frame for the view.
+    // Puts the first batch on the simulated table, connects the controller and takes a first
+    // frame for the view.
     void begin();
     void start();
     void pause();

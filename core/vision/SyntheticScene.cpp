@@ -86,6 +86,9 @@ struct Placer {
             // From a generator of its own: the fruit lie where they would without it.
             std::mt19937_64 ripe(f.textureSeed ^ 0xC2B2AE3D27D4EB4Full);
             drawRipeness(f, ripe);
+        } else {
+            // A skin of one colour has a true colour too: a table grading by colour judges it.
+            f.skinTruth = skinTruthOf(f);
         }
         return f;
     }

@@ -78,7 +78,6 @@ struct Rig {
         setup.seed = setup.worldSeed = seed;
         setup.servoErrorDeg = servoErrorDeg;
         setup.timeScale = timeScale;
-        setup.initialFruit = fruits;
         setup.autoEnable = true;
         setup.recordsPath = recordsPath;
         setup.cellName = QStringLiteral("test cell");
@@ -87,6 +86,7 @@ struct Rig {
         cell = std::make_unique<sorter::Cell>(setup);
         cycles = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::cycleFinished);
         states = std::make_unique<QSignalSpy>(cell.get(), &sorter::Cell::loopStateChanged);
+        cell->addFruit(fruits);
         cell->connectController();
     }
     bool waitServo(ServoState s, int ms = 3000) {

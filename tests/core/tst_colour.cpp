@@ -64,6 +64,7 @@ class TestColour : public QObject {
     void aPaintedFruitGivesItsShares();
     void aPaintedFruitKeepsItsSharesUnderWarmLight();
     void syntheticSkinsAreOfTheirStage();
+    void plainSkinsHaveATrueColourToo();
     void boundsAreFittedToLabelledFruit();
     void theDetectorTellsStagesUnderWarmLight();
 };
@@ -266,6 +267,30 @@ void TestColour::syntheticSkinsAreOfTheirStage() {
         lastCci = t.cci;
     }
     QVERIFY(lastCci > 5);
+}
+
+void TestColour::plainSkinsHaveATrueColourToo() {
+    // Without varied ripeness the scene's tomatoes are of one plain red and its oranges of one
+    // orange: a table grading by colour still has a truth to judge them by (without one every
+    // fruit of the window's first batch belonged in no bin).
+    const CameraModel camera = CameraModel::paper().scaledTo(1000, 750);
+    SceneSpec tomatoes, oranges;
+    tomatoes.seed = oranges.seed = 4;
+    tomatoes.fruits = oranges.fruits = 8;
+    oranges.kind = FruitKind::Orange;
+    for (const Scene& scene : {generateScene(tomatoes, camera), generateScene(oranges, camera)}) {
+        QVERIFY(!scene.fruits.empty());
+        for (const SceneFruit& f : scene.fruits) {
+            QCOMPARE(f.skin.kind, SkinPattern::Kind::Plain);
+            QVERIFY(f.skinTruth.known);
+            if (f.kind == FruitKind::Tomato) {
+                QCOMPARE(f.skinTruth.stage, int(TomatoStage::Red));
+                QVERIFY(f.skinTruth.share[kClassRed] > 0.99);
+            } else {
+                QVERIFY2(f.skinTruth.cci > 2, qPrintable(QString::number(f.skinTruth.cci)));
+            }
+        }
+    }
 }
 
 void TestColour::boundsAreFittedToLabelledFruit() {
