@@ -18,7 +18,28 @@ double nearestRank(std::vector<double> v, double p) {
 }
 } // namespace
 
+void SortStatistics::countColour(const CycleReport& r, int sign) {
+    if (!r.colourMeasured || (r.flagged && r.simulated && r.fruitId < 0))
+        return;
+    colourMeasured += sign;
+    if (r.stage >= 0 && r.stage < kTomatoStages) {
+        StageCounts& s = perStage[std::size_t(r.stage)];
+        s.fruit += sign;
+        s.sorted += r.sorted ? sign : 0;
+        if (r.simulated && r.trueColourKnown) {
+            s.stageKnown += sign;
+            s.stageRight += r.stage == r.trueStage ? sign : 0;
+        }
+    }
+    if (std::isfinite(r.cci)) {
+        cciCount += sign;
+        cciSum += sign * r.cci;
+        cciSumSq += sign * r.cci * r.cci;
+    }
+}
+
 void SortStatistics::addTest(const CycleReport& r) {
+    countColour(r, +1);
     if (r.countedBin < 0 || r.countedBin >= kBinCount) {
         if (r.flagged && r.simulated && r.fruitId < 0)
             ++flaggedNoFruit;
@@ -38,6 +59,7 @@ void SortStatistics::addTest(const CycleReport& r) {
 
 void SortStatistics::withdraw(const CycleReport& r) {
     --skipped;
+    countColour(r, -1);
     if (r.countedBin < 0 || r.countedBin >= kBinCount) {
         --(r.flagged && r.simulated && r.fruitId < 0 ? flaggedNoFruit
            : r.flagged                               ? flagged
@@ -103,6 +125,17 @@ double SortStatistics::percentile(double CycleTiming::*part, double p) const {
     for (const CycleTiming& t : timings)
         v.push_back(t.*part);
     return nearestRank(std::move(v), p);
+}
+
+double SortStatistics::meanCci() const {
+    return cciCount > 0 ? cciSum / cciCount : 0;
+}
+
+double SortStatistics::sdCci() const {
+    if (cciCount < 2)
+        return 0;
+    const double m = meanCci();
+    return std::sqrt(std::max(0.0, (cciSumSq - cciCount * m * m) / (cciCount - 1)));
 }
 
 double SortStatistics::fruitPerMinute() const {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/Grading.h"
+#include "core/vision/Colour.h"
 
 #include <Eigen/Core>
 
@@ -41,6 +42,8 @@ struct CycleReport {
     bool colourMeasured = false;
     int stage = 0;
     double cci = 0, skinHueDeg = 0;
+    bool trueColourKnown = false; // simulation: the skin's true stage below holds
+    int trueStage = 0;
     std::vector<std::uint8_t> thumbnailJpeg; // the fruit as chosen, when thumbnails are kept
     Eigen::Vector3d tableMm = Eigen::Vector3d::Zero();
     int attempt = 1;
@@ -66,8 +69,21 @@ struct ClassCounts {
     int tests = 0, positioned = 0, grasped = 0, sorted = 0, classified = 0;
 };
 
+// The fruit at one tomato stage, as measured: finished tests (sorted or left), those sorted, and
+// in simulation those whose measured stage was the true one (of those whose truth is known).
+struct StageCounts {
+    int fruit = 0, sorted = 0, stageKnown = 0, stageRight = 0;
+};
+
 struct SortStatistics {
     std::array<ClassCounts, kBinCount> perClass{};
+    // By the skin's colour as measured, over every finished test whose colour was measured
+    // (flagged detections where no fruit lay aside): per tomato stage, and the colour index's
+    // sum and sum of squares (its mean and spread; kept as sums so a withdrawn test can be
+    // taken out).
+    std::array<StageCounts, kTomatoStages> perStage{};
+    int colourMeasured = 0, cciCount = 0;
+    double cciSum = 0, cciSumSq = 0;
     std::vector<double> cycleTimesS;  // every cycle, failed attempts included
     std::vector<CycleTiming> timings; // the same cycles, in parts
     int attempts = 0, firstAttemptGrasps = 0, skipped = 0;
@@ -102,6 +118,11 @@ struct SortStatistics {
     double mean(double CycleTiming::*part) const;
     double percentile(double CycleTiming::*part, double p) const;
     double fruitPerMinute() const; // sorted fruit over the time of all cycles
+    double meanCci() const;        // 0 without a measured CCI
+    double sdCci() const;          // sample standard deviation; 0 under two
+
+  private:
+    void countColour(const CycleReport& r, int sign); // sign +1: add, -1: withdraw
 };
 
 } // namespace sorter

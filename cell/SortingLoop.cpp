@@ -1368,6 +1368,8 @@ CycleReport SortingLoop::finishTest(const Target& t, bool grasped, int bin,
     r.stage = int(t.detection.colour.stage);
     r.cci = t.detection.colour.cci;
     r.skinHueDeg = t.detection.colour.hueDeg;
+    r.trueColourKnown = t.trueColourKnown;
+    r.trueStage = t.trueStage;
     r.thumbnailJpeg = t.thumbnailJpeg;
     r.tableMm = t.detection.tableMm;
     r.attempt = t.attempt;

@@ -3892,6 +3892,22 @@ RMS %10 px（显示 3 σ）</translation>
         <source>Cycle time: last %1 s, mean %2 s, p95 %3 s.  %4 fruit/min.  Attempts %5, skipped %6 (%8 outside every grade, %9 flagged), grasp height correction %7 mm.</source>
         <translation>周期时间：最近 %1 s，平均 %2 s，p95 %3 s。  %4 个水果/min。  尝试次数 %5，跳过 %6（%8 个超出所有等级，%9 个已标记），抓取高度修正 %7 mm。</translation>
     </message>
+    <message>
+        <source>%1 %2 (%3 sorted, stage right %4/%5)</source>
+        <translation>%1 %2 个（已分拣 %3，阶段正确 %4/%5）</translation>
+    </message>
+    <message>
+        <source>%1 %2 (%3 sorted)</source>
+        <translation>%1 %2 个（已分拣 %3）</translation>
+    </message>
+    <message>
+        <source>By stage as measured: %1.</source>
+        <translation>按测得的成熟阶段：%1。</translation>
+    </message>
+    <message>
+        <source>Colour index as measured: mean %1, sd %2 over %3 fruit.</source>
+        <translation>测得的色泽指数：%3 个果实，均值 %1，标准差 %2。</translation>
+    </message>
 </context>
 <context>
     <name>sorter::ui::TablePage</name>

@@ -455,6 +455,7 @@ void MainWindow::applyProfile(const Profile& p) {
     c.colour.hueBoundsDeg = p.colourBoundsDeg;
     setGrading(c);
     live_->setFruitKind(p.fruit);
+    stats_->setFruitKind(p.fruit);
     profileName_ = QString::fromStdString(p.name);
     c_->setFruitKind(p.fruit);
     refreshProfiles();

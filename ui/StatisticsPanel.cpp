@@ -1,6 +1,8 @@
 // Statistics panel.
 #include "StatisticsPanel.h"
 
+#include "LiveView.h"
+
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
@@ -34,6 +36,11 @@ StatisticsPanel::StatisticsPanel(QWidget* parent) : QWidget(parent) {
     legend_->setWordWrap(true);
     legend_->hide();
     layout->addWidget(legend_);
+    colour_ = new QLabel(this);
+    colour_->setObjectName(QStringLiteral("statisticsColour"));
+    colour_->setWordWrap(true);
+    colour_->hide();
+    layout->addWidget(colour_);
     summary_ = new QLabel(this);
     summary_->setObjectName(QStringLiteral("statisticsSummary"));
     summary_->setWordWrap(true);
@@ -57,7 +64,13 @@ void StatisticsPanel::setBins(const QStringList& labels, const QString& legend) 
     legend_->setVisible(!legend.isEmpty());
 }
 
+void StatisticsPanel::setFruitKind(FruitKind kind) {
+    kind_ = kind;
+    setStatistics(last_);
+}
+
 void StatisticsPanel::setStatistics(const SortStatistics& s) {
+    last_ = s;
     auto put = [&](int r, int c, const QString& text) {
         auto* item = new QTableWidgetItem(text);
         item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
@@ -83,6 +96,36 @@ void StatisticsPanel::setStatistics(const SortStatistics& s) {
     put(kBinCount + 1, 2, rate(t.grasped));
     put(kBinCount + 1, 3, rate(t.sorted));
     put(kBinCount + 1, 4, s.simulated ? rate(t.classified) : QStringLiteral("-"));
+    // By colour as measured: each stage's fruit and those sorted (in simulation, how many of
+    // them were at that stage in truth); an orange's colour index.
+    QString colour;
+    if (s.colourMeasured > 0 && kind_ == FruitKind::Tomato) {
+        QStringList stages;
+        for (int k = 0; k < kTomatoStages; ++k) {
+            const StageCounts& c = s.perStage[std::size_t(k)];
+            if (c.fruit == 0)
+                continue;
+            stages << (s.simulated && c.stageKnown > 0
+                           ? tr("%1 %2 (%3 sorted, stage right %4/%5)")
+                                 .arg(LiveView::stageWord(TomatoStage(k)))
+                                 .arg(c.fruit)
+                                 .arg(c.sorted)
+                                 .arg(c.stageRight)
+                                 .arg(c.stageKnown)
+                           : tr("%1 %2 (%3 sorted)")
+                                 .arg(LiveView::stageWord(TomatoStage(k)))
+                                 .arg(c.fruit)
+                                 .arg(c.sorted));
+        }
+        colour = tr("By stage as measured: %1.").arg(stages.join(QStringLiteral("; ")));
+    } else if (s.cciCount > 0) {
+        colour = tr("Colour index as measured: mean %1, sd %2 over %3 fruit.")
+                     .arg(s.meanCci(), 0, 'f', 1)
+                     .arg(s.sdCci(), 0, 'f', 1)
+                     .arg(s.cciCount);
+    }
+    colour_->setText(colour);
+    colour_->setVisible(!colour.isEmpty());
     const double last = s.cycleTimesS.empty() ? 0 : s.cycleTimesS.back();
     summary_->setText(tr("Cycle time: last %1 s, mean %2 s, p95 %3 s.  %4 fruit/min.  Attempts "
                          "%5, skipped %6 (%8 outside every grade, %9 flagged), grasp height "

@@ -1,5 +1,6 @@
 // Statistics as in the paper's Table 5: per bin (small, medium, large) the tests, positioned,
-// grasped and sorted counts, the rates, cycle times (last, mean) and fruit per minute; Reset.
+// grasped and sorted counts, the rates, cycle times (last, mean) and fruit per minute; the fruit
+// by colour as measured (tomatoes per stage, oranges' colour index); Reset.
 #pragma once
 
 #include "cell/CellTypes.h"
@@ -20,13 +21,17 @@ class StatisticsPanel : public QWidget {
     // share bins (empty when not).
     void setBins(const QStringList& labels, const QString& legend);
     int tableValue(int row, int column) const; // for tests: the shown count
+    // Tomatoes are counted by stage, oranges by colour index.
+    void setFruitKind(FruitKind kind);
 
   signals:
     void resetRequested();
 
   private:
     QTableWidget* table_ = nullptr;
-    QLabel *summary_ = nullptr, *legend_ = nullptr;
+    QLabel *summary_ = nullptr, *legend_ = nullptr, *colour_ = nullptr;
+    FruitKind kind_ = FruitKind::Tomato;
+    SortStatistics last_;
 };
 
 } // namespace sorter::ui

@@ -543,6 +543,24 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
                                     {QStringLiteral("sorted"), k.sorted},
                                     {QStringLiteral("classified"), k.classified}});
     }
+    // By the skin's colour as measured: the fruit per tomato stage (tomatoes only: an orange has
+    // no USDA stage), and the colour index.
+    QJsonObject perStage;
+    for (int k = 0; k < kTomatoStages && run.config.batchSpec.kind == FruitKind::Tomato; ++k) {
+        const StageCounts& s = stats.perStage[std::size_t(k)];
+        QJsonObject counts{{QStringLiteral("fruit"), s.fruit},
+                           {QStringLiteral("sorted"), s.sorted}};
+        if (stats.simulated)
+            counts.insert(QStringLiteral("stage_right"),
+                          s.stageKnown > 0 ? QJsonValue(round4(rate(s.stageRight, s.stageKnown)))
+                                           : QJsonValue());
+        perStage.insert(QLatin1String(toString(TomatoStage(k))), counts);
+    }
+    const QJsonObject cci{{QStringLiteral("fruit"), stats.cciCount},
+                          {QStringLiteral("mean"),
+                           stats.cciCount > 0 ? QJsonValue(round4(stats.meanCci())) : QJsonValue()},
+                          {QStringLiteral("sd"),
+                           stats.cciCount > 1 ? QJsonValue(round4(stats.sdCci())) : QJsonValue()}};
     const QJsonObject rates{{QStringLiteral("positioning"), round4(rate(t.positioned, t.tests))},
                             {QStringLiteral("grasping"), round4(rate(t.grasped, t.tests))},
                             {QStringLiteral("sorting"), round4(rate(t.sorted, t.tests))},
@@ -551,6 +569,9 @@ QJsonObject reportJson(const Run& run, const Outcome& o) {
                              round4(rate(stats.firstAttemptGrasps, t.tests))}};
     QJsonObject out{
         {QStringLiteral("per_class"), perClass},
+        {QStringLiteral("per_stage"), perStage},
+        {QStringLiteral("colour_measured"), stats.colourMeasured},
+        {QStringLiteral("cci"), cci},
         {QStringLiteral("rates"), rates},
         {QStringLiteral("cycle_time_s"),
          QJsonObject{{QStringLiteral("mean"), round4(stats.meanCycleS())},
@@ -631,6 +652,24 @@ QString reportText(const Run& run, const Outcome& o) {
                     .arg(k.grasped, 8)
                     .arg(k.sorted, 7)
                     .arg(takes.isEmpty() ? QStringLiteral("no grade") : takes.join(", "));
+    }
+    if (stats.colourMeasured > 0) {
+        // Tomatoes by stage; oranges by colour index.
+        if (run.config.batchSpec.kind == FruitKind::Tomato) {
+            QStringList stages;
+            for (int k = 0; k < kTomatoStages; ++k)
+                if (const StageCounts& s = stats.perStage[std::size_t(k)]; s.fruit > 0)
+                    stages << QStringLiteral("%1 %2 (%3 sorted)")
+                                  .arg(QLatin1String(toString(TomatoStage(k))))
+                                  .arg(s.fruit)
+                                  .arg(s.sorted);
+            text += QStringLiteral("stages as measured: %1\n").arg(stages.join(", "));
+        } else if (stats.cciCount > 0) {
+            text += QStringLiteral("colour index as measured: mean %1, sd %2 over %3 fruit\n")
+                        .arg(stats.meanCci(), 0, 'f', 2)
+                        .arg(stats.sdCci(), 0, 'f', 2)
+                        .arg(stats.cciCount);
+        }
     }
     if (stats.outOfGrade > 0)
         text += QStringLiteral("%1 fruit outside every grade left on the table\n")

@@ -89,6 +89,7 @@ class TestCli : public QObject {
     void evalRealRefusesAFolderWithoutTruth();
     void evalVisionReportsTheContract();
     void colourIsMeasuredUnderAnyLightAsTheContractSays();
+    void runSimCountsTheFruitByColour();
     void calibrateSamplePhotosAndWriteTheFile();
     void calibrateRefusesBadInputAndWritesNothing();
     void boardsCalibrationTablePoseAndLocate();
@@ -738,6 +739,51 @@ void TestCli::colourIsMeasuredUnderAnyLightAsTheContractSays() {
     r = cli({"detect", lamp, "--camera", "paper", "--white-from", table});
     QVERIFY2(r.out.contains("the light has changed"), r.out.constData());
     QCOMPARE(cli({"detect", lamp, "--white-from", dir.filePath("none.png")}).exitCode, 1);
+}
+
+void TestCli::runSimCountsTheFruitByColour() {
+    // Tomatoes of every stage sorted by stage: each measured fruit under the stage it was
+    // measured at, sorted or not, with how many of those were at that stage in truth.
+    const QString resources = QStringLiteral(SORTER_RESOURCES);
+    Run r = cli({"run-sim", "--fruits", "30", "--seed", "2", "--grade-table",
+                 resources + "/grades/tomato-stages.yaml", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    QJsonObject o = r.json();
+    const QJsonObject stages = o.value("per_stage").toObject();
+    QCOMPARE(stages.keys(),
+             (QStringList{"breakers", "green", "light_red", "pink", "red", "turning"}));
+    int fruit = 0, sorted = 0, used = 0, right = 0;
+    for (const QJsonValue& v : stages) {
+        const QJsonObject s = v.toObject();
+        fruit += s.value("fruit").toInt();
+        sorted += s.value("sorted").toInt();
+        QVERIFY(s.value("sorted").toInt() <= s.value("fruit").toInt());
+        used += s.value("fruit").toInt() > 0;
+        if (s.value("fruit").toInt() > 0)
+            right += s.value("stage_right").toDouble() >= 0.5;
+        else
+            QVERIFY(s.value("stage_right").isNull()); // none at it: no rate
+    }
+    QCOMPARE(fruit, o.value("colour_measured").toInt());
+    QCOMPARE(fruit, 30); // every fruit measured: all are clear, lit tomatoes
+    QVERIFY(sorted <= o.value("fruits").toInt());
+    QVERIFY2(used >= 4, r.out.constData()); // the simulation drew the stages evenly
+    QVERIFY2(right >= used - 1, r.out.constData());
+    QVERIFY(o.value("rates").toObject().value("sorting").toDouble() >= 0.8);
+    // Oranges have no USDA stage: their colour index instead.
+    r = cli({"run-sim", "--fruits", "20", "--seed", "3", "--fruit", "orange", "--grade-table",
+             resources + "/grades/orange-cci.yaml", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    o = r.json();
+    QVERIFY(o.value("per_stage").toObject().isEmpty());
+    const QJsonObject cci = o.value("cci").toObject();
+    QCOMPARE(cci.value("fruit").toInt(), 20);
+    // The simulation's oranges run from green (CCI about -10) to deep orange (about +10).
+    QVERIFY2(std::abs(cci.value("mean").toDouble()) < 10 && cci.value("sd").toDouble() > 1,
+             r.out.constData());
+    r = cli({"run-sim", "--fruits", "20", "--seed", "3", "--fruit", "orange", "--grade-table",
+             resources + "/grades/orange-cci.yaml"});
+    QVERIFY2(r.out.contains("colour index as measured: mean"), r.out.constData());
 }
 
 // The fields of one CSV line as RFC 4180 writes them (quotes doubled inside quoted fields).

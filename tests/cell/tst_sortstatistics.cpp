@@ -28,6 +28,8 @@ class TestSortStatistics : public QObject {
     void outsideEveryGradeIsCountedApartAndJudgedAgain();
     void flaggedFruitCountInTheirBinOrApart();
     void aFlaggedReportTakenBackLeavesNoTrace();
+    void fruitAreCountedByTheirMeasuredStageAndColourIndex();
+    void aWithdrawnReportLeavesTheColourCountsAsTheyWere();
     void eachEndOfATestHasItsOutcomeOnFile();
     void attemptsGiveTheFirstAttemptRateAndCycleTimes();
     void percentilesAreNearestRank();
@@ -118,6 +120,73 @@ void TestSortStatistics::aFlaggedReportTakenBackLeavesNoTrace() {
     }
 }
 
+namespace {
+CycleReport coloured(int bin, bool sorted, TomatoStage stage, double cci, int trueStage = -1) {
+    CycleReport r = test(bin, true, sorted, sorted, true);
+    r.colourMeasured = true;
+    r.stage = int(stage);
+    r.cci = cci;
+    if (trueStage >= 0) {
+        r.simulated = true;
+        r.fruitId = 1;
+        r.trueColourKnown = true;
+        r.trueStage = trueStage;
+    }
+    return r;
+}
+} // namespace
+
+void TestSortStatistics::fruitAreCountedByTheirMeasuredStageAndColourIndex() {
+    SortStatistics s;
+    s.addTest(coloured(2, true, TomatoStage::Red, 10, int(TomatoStage::Red)));
+    s.addTest(coloured(2, false, TomatoStage::Red, 20, int(TomatoStage::LightRed)));
+    s.addTest(coloured(-1, false, TomatoStage::Green, -6));        // left outside every grade
+    s.addTest(coloured(1, true, TomatoStage::Pink, std::nan(""))); // no CCI (L* b* near 0)
+    CycleReport grey = test(0, true, true, true, true);            // its colour not measured
+    s.addTest(grey);
+    const StageCounts& red = s.perStage[std::size_t(TomatoStage::Red)];
+    QCOMPARE(red.fruit, 2);
+    QCOMPARE(red.sorted, 1);
+    QCOMPARE(red.stageKnown, 2); // simulated, truth known: one at the stage, one light red
+    QCOMPARE(red.stageRight, 1);
+    QCOMPARE(s.perStage[std::size_t(TomatoStage::Green)].fruit, 1);      // counted, though left
+    QCOMPARE(s.perStage[std::size_t(TomatoStage::Green)].stageKnown, 0); // hardware: no truth
+    QCOMPARE(s.perStage[std::size_t(TomatoStage::Pink)].sorted, 1);
+    QCOMPARE(s.perStage[std::size_t(TomatoStage::Breakers)].fruit, 0);
+    QCOMPARE(s.colourMeasured, 4);
+    // The colour index over the three that have one: 10, 20, -6.
+    QCOMPARE(s.cciCount, 3);
+    QCOMPARE(s.meanCci(), 8.0);
+    // Sample sd: deviations 2, 12, -14; (4 + 144 + 196) / 2 = 172.
+    QVERIFY(std::abs(s.sdCci() - std::sqrt(172.0)) < 1e-12);
+}
+
+void TestSortStatistics::aWithdrawnReportLeavesTheColourCountsAsTheyWere() {
+    SortStatistics s;
+    s.addTest(coloured(2, true, TomatoStage::Red, 10, int(TomatoStage::Red)));
+    const SortStatistics before = s;
+    CycleReport left = coloured(1, false, TomatoStage::Turning, 4, int(TomatoStage::Turning));
+    left.flagged = true;
+    CycleReport noFruit = left; // simulation: nothing lay there
+    noFruit.fruitId = -1;
+    noFruit.countedBin = -1;
+    for (const CycleReport& r : {left, noFruit}) {
+        s.addSkipped();
+        s.addTest(r);
+    }
+    QCOMPARE(s.perStage[std::size_t(TomatoStage::Turning)].fruit, 1); // not the piece
+    for (const CycleReport& r : {left, noFruit})
+        s.withdraw(r);
+    for (int k = 0; k < kTomatoStages; ++k) {
+        QCOMPARE(s.perStage[std::size_t(k)].fruit, before.perStage[std::size_t(k)].fruit);
+        QCOMPARE(s.perStage[std::size_t(k)].stageRight, before.perStage[std::size_t(k)].stageRight);
+    }
+    QCOMPARE(s.colourMeasured, before.colourMeasured);
+    QCOMPARE(s.cciCount, 1);
+    QCOMPARE(s.meanCci(), 10.0);
+    QCOMPARE(s.sdCci(), 0.0); // one value: no spread
+}
+
 void TestSortStatistics::eachEndOfATestHasItsOutcomeOnFile() {
     CycleReport r = test(0, true, true, true, true);
     r.grade = 0;
@@ -191,6 +260,8 @@ void TestSortStatistics::emptyStatisticsAreZeroNotNan() {
     QCOMPARE(s.percentileCycleS(95), 0.0);
     QCOMPARE(s.fruitPerMinute(), 0.0);
     QCOMPARE(s.total().tests, 0);
+    QCOMPARE(s.meanCci(), 0.0);
+    QCOMPARE(s.sdCci(), 0.0);
 }
 
 QTEST_GUILESS_MAIN(TestSortStatistics)

@@ -75,7 +75,7 @@ struct Rig {
 
     explicit Rig(int fruits, bool autoStart = false, double timeScale = 20, double baseErrorMm = 0,
                  double baseErrorDeg = 0, const QString& cellPath = {},
-                 const QString& recordsPath = {}) {
+                 const QString& recordsPath = {}, const QString& gradeTablePath = {}) {
         app::RuntimeOptions o;
         o.recordsPath = recordsPath;
         o.cellName = QStringLiteral("window test");
@@ -98,6 +98,12 @@ struct Rig {
         window->resize(1366, 768);
         window->show();
         runtime->attach(window.get());
+        if (!gradeTablePath.isEmpty()) { // as --grade-table gives it: before the cell begins
+            const Result<GradeTable> t = loadGradeTable(gradeTablePath.toStdString());
+            if (!t)
+                qFatal("%s", t.error().c_str());
+            window->applyGradeTable(gradeTablePath, t.value());
+        }
         runtime->start();
     }
     ~Rig() {
@@ -160,6 +166,7 @@ class TestMainWindow : public QObject {
     void unreachableCartesianJogShowsTheReason();
     void eStopStopsARunningSortAndNeedsRearming();
     void startSortsTheTableAndTheStatisticsMatchTheBins();
+    void aTableByColourSortsEveryRipenessAndCountsItByStage();
     void wizardRunsStartToSaveAndTheFileLoads();
     void wizardCalibratesFromAFolderOfPhotographs();
     void locateTheArmMeasuresAppliesAndTheModelTabShowsIt();
@@ -1126,6 +1133,34 @@ void TestMainWindow::startSortsTheTableAndTheStatisticsMatchTheBins() {
              qPrintable(QStringLiteral("%1 px for %2 px of rows")
                             .arg(table->viewport()->height() + table->horizontalHeader()->height())
                             .arg(rows)));
+}
+
+void TestMainWindow::aTableByColourSortsEveryRipenessAndCountsItByStage() {
+    // Given a table grading by stage before the cell begins, the simulation's first batch is of
+    // every ripeness (not the plain red of a table by size), and the statistics count each fruit
+    // under the stage it was measured at.
+    Rig rig(6, false, 30, 0, 0, {}, {},
+            QStringLiteral(SORTER_RESOURCES "/grades/tomato-stages.yaml"));
+    QVERIFY(rig.armEnabled());
+    auto* start = rig.find<QPushButton>(QStringLiteral("startButton"));
+    QTRY_VERIFY(start->isEnabled());
+    start->click();
+    Cell* cell = rig.runtime->cell();
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
+    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 90000));
+    QTest::qWait(100); // the last statistics signal
+    auto* colour = rig.find<QLabel>(QStringLiteral("statisticsColour"));
+    QVERIFY(colour->isVisible());
+    const QString text = colour->text();
+    QVERIFY2(text.startsWith(QLatin1String("By stage as measured:")), qPrintable(text));
+    // Each stage listed once with its fruit: six fruit, of more than one stage.
+    int fruit = 0, stages = 0;
+    const QRegularExpression entry(QStringLiteral(R"(([a-z ]+) (\d+) \((\d+) sorted)"));
+    for (auto m = entry.globalMatch(text); m.hasNext(); ++stages)
+        fruit += m.next().captured(2).toInt();
+    QCOMPARE(fruit, 6);
+    QVERIFY2(stages >= 2, qPrintable(text));
+    QVERIFY2(text.contains(QLatin1String("stage right")), qPrintable(text)); // simulation: truth
 }
 
 namespace {
