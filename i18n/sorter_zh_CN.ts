@@ -574,6 +574,22 @@
         <source>every colour class needs a name</source>
         <translation>每个颜色类别都需要名称</translation>
     </message>
+    <message>
+        <source>the grey card&apos;s rectangle must lie in the picture, at least 4 x 4 pixels</source>
+        <translation>灰卡的矩形必须在画面内，至少 4 x 4 像素</translation>
+    </message>
+    <message>
+        <source>the grey card&apos;s rectangle leaves the picture: set it again</source>
+        <translation>灰卡的矩形超出画面：请重新设定</translation>
+    </message>
+    <message>
+        <source>the grey card is clipped (too dark or too bright): check the exposure</source>
+        <translation>灰卡过暗或过亮（被截断）：请检查曝光</translation>
+    </message>
+    <message>
+        <source>the grey card is not clear (something lies on it, or it was moved): the table&apos;s colour is used meanwhile</source>
+        <translation>灰卡被遮挡（上面有东西，或被移动了）：暂时改用桌面的颜色</translation>
+    </message>
 </context>
 <context>
     <name>ControllerFactory</name>

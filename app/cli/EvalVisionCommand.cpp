@@ -36,6 +36,7 @@ struct EvalVisionOptions {
     std::optional<FruitKind> fruit; // one kind only (default: tomatoes and oranges in turn)
     bool varyRipeness = false;
     double lightKelvin = 0; // 0: the daylight the camera is balanced for
+    bool greyCard = false;  // a grey card on the table, the skin's colour balanced from it
 };
 
 // The scene variety of eval-vision: lighting and noise drawn per scene, 4 to 10 fruit, every third
@@ -64,6 +65,7 @@ SceneSpec evalSpec(const EvalVisionOptions& o, int index) {
     s.varyNoise = o.vary;
     s.varyRipeness = o.varyRipeness;
     s.lightKelvin = o.lightKelvin;
+    s.greyCard = o.greyCard;
     return s;
 }
 
@@ -123,7 +125,8 @@ QJsonObject outlierEntry(int scene, const SceneSpec& spec, const CameraModel& ca
              .arg((spec.varyLighting ? QStringLiteral(" --vary") : QString()) +
                   (spec.varyRipeness ? QStringLiteral(" --vary-ripeness") : QString()) +
                   (spec.lightKelvin > 0 ? QStringLiteral(" --light-kelvin %1").arg(spec.lightKelvin)
-                                        : QString()))},
+                                        : QString()) +
+                  (spec.greyCard ? QStringLiteral(" --grey-card") : QString()))},
         {QStringLiteral("fruit_id"), truth.id},
         {QStringLiteral("error_mm"), errorMm},
         {QStringLiteral("diameter_mm"), truth.diameterMm},
@@ -178,7 +181,7 @@ class VisionEvaluation {
     std::string run(int index) {
         const SceneSpec spec = evalSpec(options_, index);
         const Scene scene = generateScene(spec, camera_);
-        if (std::string err = calibrateWhite(scene.surface); !err.empty())
+        if (std::string err = calibrateWhite(scene); !err.empty())
             return err;
         renderer_.render(scene, image_, &labels_, &truth_);
         if (std::string err = detector_.detect(image_, detections_); !err.empty())
@@ -200,7 +203,9 @@ class VisionEvaluation {
     // As an engineer does when setting up the cell: the table's colour under the light the
     // camera is balanced for (an empty table of the scene's surface, at the default level), kept
     // for the white balance of every frame on that table.
-    std::string calibrateWhite(TableSurface surface) {
+    // With a grey card, where the camera sees it in this scene, as an engineer sets it.
+    std::string calibrateWhite(const Scene& scene) {
+        const TableSurface surface = scene.surface;
         auto it = tableWhite_.find(int(surface));
         if (it == tableWhite_.end()) {
             Scene empty;
@@ -213,6 +218,14 @@ class VisionEvaluation {
         }
         DetectorConfig c = detector_.config();
         c.colour.tableWhite = it->second;
+        c.colour.greyCardPx.reset();
+        if (options_.greyCard) {
+            const Eigen::AlignedBox2i card = greyCardPixels(scene, camera_);
+            if (card.isEmpty())
+                return "the grey card is out of view";
+            c.colour.greyCardPx =
+                cv::Rect(card.min().x(), card.min().y(), card.sizes().x(), card.sizes().y());
+        }
         detector_.setConfig(c);
         return {};
     }
@@ -459,6 +472,8 @@ QJsonObject visionJson(const VisionTally& t, const VisionSummary& s,
     const QJsonObject colour{
         {QStringLiteral("light_kelvin"),
          options.lightKelvin > 0 ? QJsonValue(options.lightKelvin) : QJsonValue()},
+        {QStringLiteral("white_from"),
+         options.greyCard ? QStringLiteral("grey_card") : QStringLiteral("table")},
         {QStringLiteral("stage_tests"), s.stageTests},
         {QStringLiteral("stage_correct"), s.stageCorrect},
         {QStringLiteral("near_bound"), t.stageNearBound},
@@ -530,6 +545,7 @@ std::optional<EvalVisionOptions> evalVisionOptions(Command& cmd) {
     o.vary = !cmd.isSet(QStringLiteral("steady"));
     o.realistic = cmd.isSet(QStringLiteral("realistic"));
     o.varyRipeness = cmd.isSet(QStringLiteral("vary-ripeness"));
+    o.greyCard = cmd.isSet(QStringLiteral("grey-card"));
     if (cmd.isSet(QStringLiteral("fruit"))) {
         o.fruit = fruitKindFromString(cmd.value(QStringLiteral("fruit")).toStdString());
         if (!o.fruit) {
@@ -578,6 +594,9 @@ int runEvalVision(const QStringList& args) {
                                   "oranges green to deep orange; colour stage accuracy and CCI "
                                   "error reported.")});
     addLightKelvinOption(cmd);
+    cmd.addOption({QStringLiteral("grey-card"),
+                   QStringLiteral("A grey card on each scene's table: the skin's colour is "
+                                  "balanced from it.")});
     cmd.addOption({QStringLiteral("outliers"),
                    QStringLiteral("List fruit whose centre is off by more than MM, with the "
                                   "render-scene line of their scene."),

@@ -70,6 +70,9 @@ void addRenderSceneOptions(Command& cmd) {
                    QStringLiteral("Tomatoes of the six USDA colour stages with mottled skins, "
                                   "oranges green to deep orange; their colour in the truth.")});
     addLightKelvinOption(cmd);
+    cmd.addOption({QStringLiteral("grey-card"),
+                   QStringLiteral("A 60 x 60 mm neutral grey card in a corner of the table (its "
+                                  "pixels in the truth as grey_card_px).")});
     cmd.addOption({QStringLiteral("out"), QStringLiteral("Image file to write (PNG)."),
                    QStringLiteral("FILE")});
     cmd.addOption({QStringLiteral("truth"), QStringLiteral("Ground truth JSON to write."),
@@ -117,6 +120,7 @@ std::optional<SceneSpec> sceneSpecFromOptions(Command& cmd) {
     spec.shadows = cmd.isSet(QStringLiteral("shadows"));
     spec.anyRipeness = cmd.isSet(QStringLiteral("ripeness"));
     spec.varyRipeness = cmd.isSet(QStringLiteral("vary-ripeness"));
+    spec.greyCard = cmd.isSet(QStringLiteral("grey-card"));
     if (!lightKelvinFromOptions(cmd, spec.lightKelvin))
         return std::nullopt;
     if (cmd.isSet(QStringLiteral("surface"))) {
@@ -221,7 +225,12 @@ QJsonObject sceneTruthJson(const Scene& scene, const std::vector<FruitTruth>& tr
             {QStringLiteral("width_mm"), d.widthMm},
             {QStringLiteral("centroid_px"), px ? QJsonValue(toJson(*px)) : QJsonValue()}});
     }
+    const Eigen::AlignedBox2i card = greyCardPixels(scene, camera);
     return QJsonObject{{QStringLiteral("distractors"), distractorsJson},
+                       {QStringLiteral("grey_card_px"),
+                        card.isEmpty() ? QJsonValue()
+                                       : QJsonArray{card.min().x(), card.min().y(),
+                                                    card.sizes().x(), card.sizes().y()}},
                        {QStringLiteral("surface"), QString::fromLatin1(toString(scene.surface))},
                        {QStringLiteral("seed"), double(spec.seed)},
                        {QStringLiteral("image"), out},
@@ -301,6 +310,15 @@ QString detectText(const DetectedImage& r, const Detector& detector) {
             ts << " [" << QString::fromStdString(f) << "]";
         ts << '\n';
     }
+    if (detector.config().colour.greyCardPx) {
+        const WhiteBalance& wb = detector.whiteBalance();
+        if (wb.fromCard)
+            ts << "white balance: from the grey card (L* " << formatNumber(wb.card.lab.L, 1)
+               << ", a* " << formatNumber(wb.card.lab.a, 1) << ", b* "
+               << formatNumber(wb.card.lab.b, 1) << " as seen)\n";
+        else
+            ts << "warning: " << QString::fromStdString(wb.card.reason) << '\n';
+    }
     if (detector.whiteBalance().fromReference &&
         detector.whiteBalance().driftDeltaE > detector.config().colour.driftWarnDeltaE)
         ts << "warning: the table's colour is "
@@ -328,7 +346,8 @@ QJsonObject detectJson(const DetectedImage& r, const Detector& detector,
          detector.usedBackground() ? QStringLiteral("learned") : QStringLiteral("table_colours")},
         {QStringLiteral("camera_model"), photoCameraJson(r.camera)},
         {QStringLiteral("mode"), QString::fromLatin1(toString(config.grading.mode))},
-        {QStringLiteral("white_balance"), whiteBalanceJson(detector.whiteBalance())},
+        {QStringLiteral("white_balance"),
+         whiteBalanceJson(detector.whiteBalance(), config.colour.greyCardPx.has_value())},
         {QStringLiteral("detections"), list},
         {QStringLiteral("elapsed_ms"), r.elapsedMs},
         {QStringLiteral("runs"), r.runs},
@@ -417,12 +436,27 @@ int runDetect(const QStringList& args) {
                                   "read in (at calibration): the frame is white-balanced back to "
                                   "the table's colour in it."),
                    QStringLiteral("PHOTO")});
+    cmd.addOption({QStringLiteral("grey-card"),
+                   QStringLiteral("A neutral grey card lies on the table, within this rectangle "
+                                  "(pixels x,y,w,h): the skin's colour is balanced from it."),
+                   QStringLiteral("X,Y,W,H")});
     if (!cmd.parse(1, 1))
         return cmd.helpRequested() ? kExitOk : kExitUsage;
     int code = kExitOk;
-    const auto config = detectorFromOptions(cmd, GradingMode::Paper, code);
+    auto config = detectorFromOptions(cmd, GradingMode::Paper, code);
     if (!config)
         return code;
+    if (cmd.isSet(QStringLiteral("grey-card"))) {
+        const QStringList parts = cmd.value(QStringLiteral("grey-card")).split(QLatin1Char(','));
+        std::array<int, 4> v{};
+        bool ok = parts.size() == 4;
+        for (int i = 0; ok && i < 4; ++i)
+            v[std::size_t(i)] = parts[i].trimmed().toInt(&ok);
+        if (!ok || v[0] < 0 || v[1] < 0 || v[2] < 4 || v[3] < 4)
+            return cmd.usageError(QStringLiteral("--grey-card must be x,y,w,h in pixels, x and y "
+                                                 "at least 0, w and h at least 4"));
+        config->colour.greyCardPx = cv::Rect(v[0], v[1], v[2], v[3]);
+    }
     const auto repeat = cmd.optionNumber(QStringLiteral("repeat"), 1);
     if (!repeat)
         return kExitUsage;
@@ -437,6 +471,16 @@ int runDetect(const QStringList& args) {
     const auto camera = photoCameraFromOptions(cmd, image->size(), exif, code);
     if (!camera)
         return code;
+    if (const auto& card = config->colour.greyCardPx;
+        card && (*card & cv::Rect(0, 0, image->cols, image->rows)) != *card)
+        return cmd.failure(QStringLiteral("the grey card's rectangle %1,%2,%3,%4 leaves the %5 x "
+                                          "%6 picture: give one inside it")
+                               .arg(card->x)
+                               .arg(card->y)
+                               .arg(card->width)
+                               .arg(card->height)
+                               .arg(image->cols)
+                               .arg(image->rows));
 
     Detector detector(camera->model, *config);
     if (cmd.isSet(QStringLiteral("background")))

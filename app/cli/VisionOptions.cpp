@@ -170,16 +170,33 @@ QJsonValue colourJson(const ColourMeasurement& c, const ColourConfig& config) {
         {QStringLiteral("samples"), c.samples}};
 }
 
-QJsonObject whiteBalanceJson(const WhiteBalance& wb) {
+QJsonObject whiteBalanceJson(const WhiteBalance& wb, bool cardSet) {
+    const QJsonValue card =
+        cardSet ? QJsonValue(QJsonObject{
+                      {QStringLiteral("usable"), wb.card.usable},
+                      {QStringLiteral("lab"),
+                       wb.card.samples > 0
+                           ? QJsonValue(QJsonArray{wb.card.lab.L, wb.card.lab.a, wb.card.lab.b})
+                           : QJsonValue()},
+                      {QStringLiteral("spread"), wb.card.spread},
+                      {QStringLiteral("samples"), wb.card.samples},
+                      {QStringLiteral("reason"),
+                       wb.card.usable ? QJsonValue()
+                                      : QJsonValue(QString::fromStdString(wb.card.reason))}})
+                : QJsonValue();
     if (!wb.valid)
-        return QJsonObject{{QStringLiteral("valid"), false}};
+        return QJsonObject{{QStringLiteral("valid"), false}, {QStringLiteral("grey_card"), card}};
     return QJsonObject{
         {QStringLiteral("valid"), true},
+        {QStringLiteral("source"), wb.fromCard        ? QStringLiteral("grey_card")
+                                   : wb.fromReference ? QStringLiteral("table_calibration")
+                                                      : QStringLiteral("table")},
         {QStringLiteral("gains"), QJsonArray{wb.gains.x(), wb.gains.y(), wb.gains.z()}},
         {QStringLiteral("table_lab"), QJsonArray{wb.table.L, wb.table.a, wb.table.b}},
         {QStringLiteral("from_reference"), wb.fromReference},
         {QStringLiteral("drift_delta_e"),
-         wb.fromReference ? QJsonValue(wb.driftDeltaE) : QJsonValue()}};
+         wb.fromReference ? QJsonValue(wb.driftDeltaE) : QJsonValue()},
+        {QStringLiteral("grey_card"), card}};
 }
 
 QJsonObject detectionJson(const Detection& d, const Detector& detector) {

@@ -42,6 +42,7 @@ bool lightKelvinFromOptions(Command& cmd, double& kelvin);
 // skin could not be measured).
 QJsonValue colourJson(const ColourMeasurement& c, const ColourConfig& config);
 // The frame's white balance from the table: gains, table_lab, from_reference, drift_delta_e.
-QJsonObject whiteBalanceJson(const WhiteBalance& wb);
+// `cardSet`: a grey card was set (its reading under "grey_card", else null).
+QJsonObject whiteBalanceJson(const WhiteBalance& wb, bool cardSet);
 
 } // namespace sorter::cli

@@ -151,6 +151,10 @@ std::string ColourConfig::validate() const {
         return said("Colour",
                     QT_TRANSLATE_NOOP(
                         "Colour", "the table's calibrated colour must be linear sRGB in (0, 1]"));
+    if (greyCardPx && !(greyCardPx->width >= 4 && greyCardPx->height >= 4 && greyCardPx->x >= 0 &&
+                        greyCardPx->y >= 0))
+        return said("Colour", QT_TRANSLATE_NOOP("Colour", "the grey card's rectangle must lie in "
+                                                          "the picture, at least 4 x 4 pixels"));
     if (!(driftWarnDeltaE > 0))
         return said(
             "Colour",
@@ -241,25 +245,98 @@ double stageMargin(const StageShares& s, double breakShare) {
     return m;
 }
 
-WhiteBalance whiteBalanceFor(const Eigen::Vector3d& tableLinear, const ColourConfig& config) {
+namespace {
+double luminance(const Eigen::Vector3d& linear) {
+    return 0.2126729 * linear.x() + 0.7151522 * linear.y() + 0.0721750 * linear.z();
+}
+} // namespace
+
+GreyCardReading readGreyCard(const cv::Mat& bgr, const cv::Rect& cardPx) {
+    GreyCardReading out;
+    if (bgr.empty() || bgr.type() != CV_8UC3 || cardPx.width < 4 || cardPx.height < 4 ||
+        (cardPx & cv::Rect(0, 0, bgr.cols, bgr.rows)) != cardPx) {
+        out.reason = said("Colour", QT_TRANSLATE_NOOP("Colour", "the grey card's rectangle leaves "
+                                                                "the picture: set it again"));
+        return out;
+    }
+    const int dx = cardPx.width / 10, dy = cardPx.height / 10;
+    const cv::Rect inner(cardPx.x + dx, cardPx.y + dy, cardPx.width - 2 * dx,
+                         cardPx.height - 2 * dy);
+    // At most about 2000 pixels, evenly spread.
+    const int stride = std::max(1, int(std::sqrt(double(inner.area()) / 2000.0)));
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double labSum[3] = {0, 0, 0}, labSq[3] = {0, 0, 0};
+    int total = 0;
+    for (int y = inner.y; y < inner.y + inner.height; y += stride) {
+        const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+        for (int x = inner.x; x < inner.x + inner.width; x += stride) {
+            ++total;
+            const cv::Vec3b& p = row[x];
+            if (std::min({p[0], p[1], p[2]}) == 0 || std::max({p[0], p[1], p[2]}) == 255)
+                continue;
+            const Eigen::Vector3d lin(srgbToLinear(p[2]), srgbToLinear(p[1]), srgbToLinear(p[0]));
+            sum += lin;
+            const Lab c = linearRgbToLab(lin.x(), lin.y(), lin.z());
+            const double v[3] = {c.L, c.a, c.b};
+            for (int k = 0; k < 3; ++k) {
+                labSum[k] += v[k];
+                labSq[k] += v[k] * v[k];
+            }
+            ++out.samples;
+        }
+    }
+    if (out.samples < 16 || 2 * out.samples < total) {
+        out.reason =
+            said("Colour", QT_TRANSLATE_NOOP("Colour", "the grey card is clipped (too dark or too "
+                                                       "bright): check the exposure"));
+        return out;
+    }
+    const double n = out.samples;
+    for (int k = 0; k < 3; ++k) {
+        const double m = labSum[k] / n;
+        out.spread = std::max(out.spread, std::sqrt(std::max(0.0, labSq[k] / n - m * m)));
+    }
+    out.linear = sum / n;
+    out.lab = linearRgbToLab(out.linear.x(), out.linear.y(), out.linear.z());
+    if (out.spread > GreyCardReading::kMaxSpread) {
+        out.reason = said("Colour",
+                          QT_TRANSLATE_NOOP("Colour", "the grey card is not clear (something lies "
+                                                      "on it, or it was moved): the table's colour "
+                                                      "is used meanwhile"));
+        return out;
+    }
+    out.usable = out.linear.minCoeff() > 1e-4;
+    return out;
+}
+
+WhiteBalance whiteBalanceFor(const Eigen::Vector3d& tableLinear, const ColourConfig& config,
+                             const GreyCardReading* card) {
     WhiteBalance wb;
+    if (card)
+        wb.card = *card;
+    if (card && card->usable) {
+        // The card is neutral: the gains bring it to a grey of its own luminance.
+        wb.fromCard = wb.valid = true;
+        wb.gains = Eigen::Vector3d::Constant(luminance(card->linear)).cwiseQuotient(card->linear);
+    }
     if (!(tableLinear.minCoeff() > 1e-4) || !tableLinear.allFinite())
         return wb; // no table seen (or black): leave the colours as they are
     wb.valid = true;
     wb.table = linearRgbToLab(tableLinear.x(), tableLinear.y(), tableLinear.z());
     if (config.tableWhite) {
         wb.fromReference = true;
-        wb.gains = config.tableWhite->cwiseQuotient(tableLinear);
+        wb.tableGains = config.tableWhite->cwiseQuotient(tableLinear);
         const Eigen::Vector3d& w = *config.tableWhite;
         const Lab ref = linearRgbToLab(w.x(), w.y(), w.z());
         wb.driftDeltaE = std::sqrt(double(wb.table.L - ref.L) * (wb.table.L - ref.L) +
                                    double(wb.table.a - ref.a) * (wb.table.a - ref.a) +
                                    double(wb.table.b - ref.b) * (wb.table.b - ref.b));
     } else {
-        const double y =
-            0.2126729 * tableLinear.x() + 0.7151522 * tableLinear.y() + 0.0721750 * tableLinear.z();
-        wb.gains = Eigen::Vector3d::Constant(y).cwiseQuotient(tableLinear);
+        wb.tableGains =
+            Eigen::Vector3d::Constant(luminance(tableLinear)).cwiseQuotient(tableLinear);
     }
+    if (!wb.fromCard)
+        wb.gains = wb.tableGains;
     return wb;
 }
 

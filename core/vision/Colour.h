@@ -70,6 +70,11 @@ struct ColourConfig {
     std::optional<Eigen::Vector3d> tableWhite;
     // The table's colour drifting further than this from calibration (Delta E) is reported.
     double driftWarnDeltaE = 5.0;
+    // A neutral grey card lying on the table, where the camera sees it (full-frame pixels, the
+    // rectangle inside its edges): while it shows clear, the skin's colour is balanced so that the
+    // card is neutral (the table's calibrated colour still balances the frame for detection, and
+    // its drift is still reported). The card is left out of detection.
+    std::optional<cv::Rect> greyCardPx;
 
     std::string validate() const; // empty when usable
     // The class of a white-balanced colour, -1 for none.
@@ -103,16 +108,36 @@ TomatoStage tomatoStage(const StageShares& s, double breakShare);
 // about 0.03 the stage is a matter of measurement noise.
 double stageMargin(const StageShares& s, double breakShare);
 
+// A grey card as a frame shows it: the mean linear sRGB of its rectangle's inner part (a tenth in
+// from each side), clipped pixels (a channel at 0 or 255) left out. Not usable when the rectangle
+// leaves the frame, under half of it is unclipped, or it is not of one colour (something lies on
+// it, or it is not where it was set): a spread of L*, a* or b* over kMaxSpread.
+struct GreyCardReading {
+    static constexpr double kMaxSpread = 4.0; // standard deviation; sensor noise gives about 1
+    bool usable = false;
+    Eigen::Vector3d linear = Eigen::Vector3d::Zero(); // r, g, b
+    Lab lab;                                          // of the mean, before any balance
+    double spread = 0;  // the largest of L*, a*, b*'s standard deviations
+    int samples = 0;    // pixels read
+    std::string reason; // why it is not usable
+};
+GreyCardReading readGreyCard(const cv::Mat& bgr, const cv::Rect& cardPx);
+
 // The frame's white balance: gains of linear sRGB that bring the table's colour back to its
-// calibrated colour (or, without one, to a neutral grey of its own luminance).
+// calibrated colour (or, without one, to a neutral grey of its own luminance); with a grey card
+// in view, those that make the card neutral.
 struct WhiteBalance {
-    Eigen::Vector3d gains = Eigen::Vector3d::Ones(); // r, g, b
+    Eigen::Vector3d gains = Eigen::Vector3d::Ones();      // r, g, b: for the skin's colour
+    Eigen::Vector3d tableGains = Eigen::Vector3d::Ones(); // the table's alone (the frame's)
     Lab table;                  // the table as this frame shows it (before the gains)
     double driftDeltaE = 0;     // from its calibrated colour (0 without one)
-    bool fromReference = false; // against a calibrated table colour
-    bool valid = false;         // a table was seen
+    bool fromReference = false; // the table against its calibrated colour
+    bool fromCard = false;      // the gains from a grey card
+    GreyCardReading card;       // when a card is set
+    bool valid = false;         // a table (or a card) was seen
 };
-WhiteBalance whiteBalanceFor(const Eigen::Vector3d& tableLinear, const ColourConfig& config);
+WhiteBalance whiteBalanceFor(const Eigen::Vector3d& tableLinear, const ColourConfig& config,
+                             const GreyCardReading* card = nullptr);
 
 // A fruit's colour, measured on its visible skin.
 struct ColourMeasurement {

@@ -528,7 +528,13 @@ std::string Detector::detectInto(const cv::Mat& input, std::vector<Detection>& o
     // frame white-balanced against the table's calibrated colour when the light has changed.
     valid_ = pictureArea(input, factor);
     fitTableColours(input, factor);
-    whiteBalance_ = whiteBalanceFor(tableMeanLinear(), config_.colour);
+    // A grey card, where one is set, is read as the camera saw it.
+    if (config_.colour.greyCardPx) {
+        const GreyCardReading card = readGreyCard(input, *config_.colour.greyCardPx);
+        whiteBalance_ = whiteBalanceFor(tableMeanLinear(), config_.colour, &card);
+    } else {
+        whiteBalance_ = whiteBalanceFor(tableMeanLinear(), config_.colour);
+    }
     // Against a learned empty table each pixel is compared with the same pixel as the camera saw
     // it: that frame is not balanced (the colour measurement takes the whole balance).
     const bool againstBackground = useBackground_ && background_.size() == input.size();
@@ -549,6 +555,18 @@ std::string Detector::detectInto(const cv::Mat& input, std::vector<Detection>& o
         backgroundFeature(*pool_, bgr, background_, factor, valid_, feature_);
     else
         colourFeature(*pool_, bgr, factor, table_, valid_, feature_);
+    // The grey card is no fruit: as if outside the picture.
+    cardCells_ = 0;
+    if (const auto& card = config_.colour.greyCardPx) {
+        const cv::Rect cells =
+            cv::Rect(card->x / factor, card->y / factor, (card->width + factor - 1) / factor,
+                     (card->height + factor - 1) / factor) &
+            valid_;
+        if (!cells.empty()) {
+            feature_(cells).setTo(0);
+            cardCells_ = cells.area();
+        }
+    }
     timings_.featureMs = msSince(t);
 
     const cv::Mat& raw = filterFeature();
@@ -600,7 +618,7 @@ const cv::Mat& Detector::balanceFrame(const cv::Mat& input, int factor) {
     // the table), the colour measurement takes it.
     const Eigen::Vector3d table = labToLinearRgb(whiteBalance_.table);
     const Eigen::Vector3d luma(0.2126729, 0.7151522, 0.0721750);
-    const Eigen::Vector3d& g = whiteBalance_.gains;
+    const Eigen::Vector3d& g = whiteBalance_.tableGains;
     const Eigen::Vector3d chroma = g * (luma.dot(table) / luma.dot(table.cwiseProduct(g)));
     if ((chroma - Eigen::Vector3d::Ones()).cwiseAbs().maxCoeff() <= kBalanceTolerance)
         return input;
@@ -713,7 +731,8 @@ double Detector::segment(const cv::Mat& raw, std::chrono::steady_clock::time_poi
     if (config_.equalization != Equalization::Clahe) {
         std::array<double, 256>& hist = histogram(*pool_, raw, histChunks_);
         // Outside the picture the feature is 0 by decree, not table: not counted.
-        hist[0] = std::max(0.0, hist[0] - (double(raw.total()) - double(valid_.area())));
+        hist[0] = std::max(0.0, hist[0] - (double(raw.total()) - double(valid_.area())) -
+                                    double(cardCells_));
         std::array<uchar, 256> table{};
         for (int v = 0; v < 256; ++v)
             table[v] = uchar(v);

@@ -299,6 +299,7 @@ class Detector {
     static constexpr int kSkinSamples = 3000; // of a fruit's skin, for its colour
     // The table's mean linear colour from the border samples near its main colour.
     Eigen::Vector3d tableMeanLinear() const;
+    int cardCells_ = 0; // working-resolution cells of the grey card, left out of the feature
     // The flag of a suspicious blob left whole: not round when its outline is no fruit's, else
     // merged (fruit that could not be told apart).
     // `onePeak`: its distance transform has a single peak, so no split was possible.

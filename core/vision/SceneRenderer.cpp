@@ -186,6 +186,8 @@ void SceneRenderer::renderTable(const Scene& scene, cv::Mat& bgr) const {
                 if (scene.shadows)
                     lit *= shadowFactor(scene, L, X, Y);
                 const Eigen::Vector2d at(X, Y);
+                if (scene.greyCardMm && scene.greyCardMm->contains(at))
+                    c[0] = c[1] = c[2] = float(Scene::kGreyCardLevel); // matte, neutral
                 for (const SceneDistractor& dis : scene.distractors)
                     if (const auto cover = dis.coverAt(at)) {
                         const float grain =

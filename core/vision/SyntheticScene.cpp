@@ -18,8 +18,11 @@ struct Placer {
     std::mt19937_64& rng;
     double minX = 0, maxX = 0, minY = 0, maxY = 0;
 
-    Placer(const CameraModel& cam, const SceneSpec& s, std::mt19937_64& r)
-        : camera(cam), spec(s), rng(r) {
+    std::optional<Eigen::AlignedBox2d> keepClear; // the grey card
+
+    Placer(const CameraModel& cam, const SceneSpec& s, std::mt19937_64& r,
+           std::optional<Eigen::AlignedBox2d> clear = std::nullopt)
+        : camera(cam), spec(s), rng(r), keepClear(clear) {
         const Eigen::AlignedBox2d area = visibleTableArea(cam, 80.0);
         minX = area.min().x();
         maxX = area.max().x();
@@ -49,6 +52,8 @@ struct Placer {
     bool fits(const SceneFruit& f, const std::vector<SceneFruit>& others, int exceptId) const {
         // The cheap tests first: `placeable` may plan a grasp.
         if (!fullyVisible(f))
+            return false;
+        if (keepClear && keepClear->exteriorDistance(f.xyMm) < f.radiusMm + spec.marginMm)
             return false;
         for (const SceneFruit& o : others)
             if (o.id != exceptId && overlaps(f, o, spec.marginMm))
@@ -183,6 +188,16 @@ Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
     if (spec.varyNoise) {
         scene.noiseSigma = 6.0 * u01(rng);
         scene.blurSigmaPx = 0.4 + 0.8 * u01(rng);
+    }
+    if (spec.greyCard) {
+        // In the view's first corner, 15 mm in (further while a corner of it is out of view).
+        const Eigen::AlignedBox2d view = visibleTableArea(camera, 0.0);
+        for (double inset = 15; inset < 200 && !scene.greyCardMm; inset += 10) {
+            const Eigen::Vector2d lo = view.min() + Eigen::Vector2d::Constant(inset);
+            scene.greyCardMm = Eigen::AlignedBox2d(lo, lo + Eigen::Vector2d::Constant(60));
+            if (greyCardPixels(scene, camera).isEmpty())
+                scene.greyCardMm.reset();
+        }
     }
     addRandomFruit(scene, spec, camera, spec.fruits);
     scene.surface = spec.surface;
@@ -334,7 +349,7 @@ int addRandomFruit(Scene& scene, const SceneSpec& spec, const CameraModel& camer
     // A stream of its own per call, so adding fruit to a scene is as deterministic as the scene.
     std::mt19937_64 rng(spec.seed ^
                         (0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(scene.nextId)));
-    Placer placer(camera, spec, rng);
+    Placer placer(camera, spec, rng, scene.greyCardMm);
     std::vector<int> classes(count);
     for (int i = 0; i < count; ++i)
         classes[i] = i % 3;
@@ -365,7 +380,7 @@ int addFruitOfClasses(Scene& scene, const SceneSpec& spec, const CameraModel& ca
                       std::vector<int>& classes) {
     std::mt19937_64 rng(spec.seed ^
                         (0xD1B54A32D192ED03ull * static_cast<std::uint64_t>(scene.nextId)));
-    Placer placer(camera, spec, rng);
+    Placer placer(camera, spec, rng, scene.greyCardMm);
     std::vector<int> left;
     int placed = 0;
     for (const int c : classes) {
@@ -389,6 +404,43 @@ Eigen::AlignedBox2d visibleTableArea(const CameraModel& camera, double upToHeigh
             for (double h : {0.0, upToHeightMm})
                 if (const auto p = camera.pixelToTable(u, v, h))
                     box.extend(p->head<2>());
+    return box;
+}
+
+Eigen::AlignedBox2i greyCardPixels(const Scene& scene, const CameraModel& camera) {
+    Eigen::AlignedBox2i box; // empty
+    if (!scene.greyCardMm)
+        return box;
+    const Eigen::AlignedBox2d& c = *scene.greyCardMm;
+    // The rectangle inside the four corners' images: left of the right corners, right of the
+    // left ones, and so on.
+    const auto mid = camera.tableToPixel({c.center().x(), c.center().y(), 0.0});
+    if (!mid)
+        return box;
+    double u0 = -1e9, u1 = 1e9, v0 = -1e9, v1 = 1e9;
+    for (const auto corner : {Eigen::AlignedBox2d::BottomLeft, Eigen::AlignedBox2d::BottomRight,
+                              Eigen::AlignedBox2d::TopLeft, Eigen::AlignedBox2d::TopRight}) {
+        const Eigen::Vector2d xy = c.corner(corner);
+        const auto p = camera.tableToPixel({xy.x(), xy.y(), 0.0});
+        if (!p)
+            return box;
+        // Which side of the card the corner is on, as the image has it: by the centre's image.
+        if (p->x() < mid->x())
+            u0 = std::max(u0, p->x());
+        else
+            u1 = std::min(u1, p->x());
+        if (p->y() < mid->y())
+            v0 = std::max(v0, p->y());
+        else
+            v1 = std::min(v1, p->y());
+    }
+    const Eigen::Vector2i lo(int(std::ceil(u0)), int(std::ceil(v0)));
+    const Eigen::Vector2i hi(int(std::floor(u1)), int(std::floor(v1)));
+    if (lo.x() < 0 || lo.y() < 0 || hi.x() >= camera.imageWidth || hi.y() >= camera.imageHeight ||
+        hi.x() - lo.x() < 4 || hi.y() - lo.y() < 4)
+        return box;
+    box.extend(lo);
+    box.extend(hi);
     return box;
 }
 

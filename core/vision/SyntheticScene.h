@@ -121,6 +121,10 @@ struct Scene {
     std::vector<Eigen::Vector3d> lampReflections;
     std::vector<SceneBall> balls;
     std::vector<SceneCapsule> arm; // the arm where it really is (empty: out of the picture)
+    // A neutral grey card lying on the table (mm), the white balance's reference; fruit are
+    // placed clear of it.
+    std::optional<Eigen::AlignedBox2d> greyCardMm;
+    static constexpr double kGreyCardLevel = 128; // its sRGB level under the camera's daylight
 
     const SceneFruit* find(int id) const;
     bool remove(int id);
@@ -158,6 +162,7 @@ struct SceneSpec {
     // balanced for), and whether each scene draws its own from 3000 - 6500 K.
     double lightKelvin = 0;
     bool varyLightColour = false;
+    bool greyCard = false; // a 60 x 60 mm grey card in the view's first corner
     // Where fruit may lie besides in view (the cell simulation: within the arm's reach, clear of
     // the bins). Empty: anywhere in view.
     std::function<bool(const SceneFruit&)> placeable;
@@ -182,6 +187,10 @@ int addFruitOfClasses(Scene& scene, const SceneSpec& spec, const CameraModel& ca
 
 // The part of the table the image's corners see, from table level up to `upToHeightMm` above it.
 Eigen::AlignedBox2d visibleTableArea(const CameraModel& camera, double upToHeightMm);
+
+// Where the camera sees a scene's grey card: the pixel rectangle within its four corners' images
+// (empty without a card, or when part of it is out of view).
+Eigen::AlignedBox2i greyCardPixels(const Scene& scene, const CameraModel& camera);
 
 // The class of a fruit's true diameter under a grade table (-1: outside every grade).
 int trueGrade(const SceneFruit& fruit, const GradeTable& table);

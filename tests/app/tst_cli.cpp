@@ -90,6 +90,7 @@ class TestCli : public QObject {
     void evalVisionReportsTheContract();
     void colourIsMeasuredUnderAnyLightAsTheContractSays();
     void runSimCountsTheFruitByColour();
+    void detectBalancesFromAGreyCard();
     void calibrateSamplePhotosAndWriteTheFile();
     void calibrateRefusesBadInputAndWritesNothing();
     void boardsCalibrationTablePoseAndLocate();
@@ -739,6 +740,80 @@ void TestCli::colourIsMeasuredUnderAnyLightAsTheContractSays() {
     r = cli({"detect", lamp, "--camera", "paper", "--white-from", table});
     QVERIFY2(r.out.contains("the light has changed"), r.out.constData());
     QCOMPARE(cli({"detect", lamp, "--white-from", dir.filePath("none.png")}).exitCode, 1);
+}
+
+void TestCli::detectBalancesFromAGreyCard() {
+    // A grey card in the scene's corner under a 3000 K lamp, the table's colour calibrated in
+    // daylight (for the detection): render-scene tells where the card shows, detect balances the
+    // skin's colour from it, leaves it out of the fruit and tells each fruit's stage.
+    QTemporaryDir dir;
+    const QString lamp = dir.filePath("lamp.png"), table = dir.filePath("table.png");
+    QCOMPARE(cli({"render-scene", "--seed", "7", "--fruits", "0", "--out", table}).exitCode, 0);
+    Run r = cli({"render-scene", "--seed", "7", "--fruits", "6", "--vary-ripeness",
+                 "--light-kelvin", "3000", "--grey-card", "--out", lamp, "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonArray px = r.json().value("grey_card_px").toArray();
+    QCOMPARE(px.size(), 4);
+    const QJsonArray truth = r.json().value("fruits").toArray();
+    const QString rect = QStringLiteral("%1,%2,%3,%4")
+                             .arg(px[0].toInt())
+                             .arg(px[1].toInt())
+                             .arg(px[2].toInt())
+                             .arg(px[3].toInt());
+    r = cli({"detect", lamp, "--camera", "paper", "--white-from", table, "--grey-card", rect,
+             "--json"});
+    QCOMPARE(r.exitCode, 0);
+    const QJsonObject o = r.json();
+    const QJsonObject wb = o.value("white_balance").toObject();
+    QCOMPARE(wb.value("source").toString(), QStringLiteral("grey_card"));
+    const QJsonObject card = wb.value("grey_card").toObject();
+    QVERIFY(card.value("usable").toBool());
+    // Seen under the lamp the card is orange (b* well above 0); balanced it is grey.
+    QVERIFY(card.value("lab").toArray()[2].toDouble() > 15);
+    int same = 0;
+    for (const QJsonValue& d : o.value("detections").toArray()) {
+        const QJsonArray c = d.toObject().value("centroid_px").toArray();
+        QVERIFY(!(c[0].toDouble() >= px[0].toInt() &&
+                  c[0].toDouble() < px[0].toInt() + px[2].toInt() &&
+                  c[1].toDouble() >= px[1].toInt() &&
+                  c[1].toDouble() < px[1].toInt() + px[3].toInt())); // not the card
+        for (const QJsonValue& t : truth) {
+            const QJsonArray tc = t.toObject().value("centroid_px").toArray();
+            if (std::hypot(c[0].toDouble() - tc[0].toDouble(), c[1].toDouble() - tc[1].toDouble()) <
+                5)
+                same += d.toObject().value("colour").toObject().value("stage") ==
+                        t.toObject().value("colour").toObject().value("stage");
+        }
+    }
+    QVERIFY2(same >= 5, qPrintable(QString::number(same))); // of 6; one may lie near a bound
+    r = cli({"detect", lamp, "--camera", "paper", "--grey-card", rect});
+    QVERIFY2(r.out.contains("white balance: from the grey card"), r.out.constData());
+    // Not x,y,w,h: bad usage. Outside the picture: a failure that says so.
+    QCOMPARE(cli({"detect", lamp, "--grey-card", "10,10,50"}).exitCode, 2);
+    QCOMPARE(cli({"detect", lamp, "--grey-card", "10,10,2,50"}).exitCode, 2);
+    r = cli({"detect", lamp, "--grey-card", "980,700,60,60", "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.json().value("error").toString().contains(QLatin1String("leaves the 1000 x 750")));
+    // A card covered (here: the rectangle set over a fruit) is not used: the table balances.
+    const QJsonArray firstFruit = truth[0].toObject().value("bbox_px").toArray();
+    r = cli({"detect", lamp, "--camera", "paper", "--grey-card",
+             QStringLiteral("%1,%2,%3,%4")
+                 .arg(firstFruit[0].toInt() - 10)
+                 .arg(firstFruit[1].toInt() - 10)
+                 .arg(firstFruit[2].toInt() + 20)
+                 .arg(firstFruit[3].toInt() + 20),
+             "--json"});
+    QCOMPARE(r.exitCode, 0);
+    QCOMPARE(r.json().value("white_balance").toObject().value("source").toString(),
+             QStringLiteral("table")); // the table taken for grey: no calibration given
+    QVERIFY(r.json()
+                .value("white_balance")
+                .toObject()
+                .value("grey_card")
+                .toObject()
+                .value("reason")
+                .toString()
+                .contains(QLatin1String("not clear")));
 }
 
 void TestCli::runSimCountsTheFruitByColour() {

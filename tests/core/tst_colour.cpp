@@ -63,6 +63,9 @@ class TestColour : public QObject {
     void whiteBalanceRestoresTheCalibratedTable();
     void aPaintedFruitGivesItsShares();
     void aPaintedFruitKeepsItsSharesUnderWarmLight();
+    void aGreyCardBalancesWhereTheTableIsColoured();
+    void aGreyCardNotClearIsNotUsed();
+    void theDetectorBalancesFromTheCardAndLeavesItOut();
     void syntheticSkinsAreOfTheirStage();
     void plainSkinsHaveATrueColourToo();
     void boundsAreFittedToLabelledFruit();
@@ -231,6 +234,126 @@ void TestColour::aPaintedFruitKeepsItsSharesUnderWarmLight() {
     QVERIFY(std::abs(m.share[kClassRed] - 0.5) < 0.01);
     QVERIFY(std::abs(m.share[kClassYellow] - 0.3) < 0.01);
     QVERIFY(std::abs(m.share[kClassGreen] - 0.2) < 0.01);
+}
+
+void TestColour::aGreyCardBalancesWhereTheTableIsColoured() {
+    // A green mat for a table, a grey card on it, a painted fruit, all under a 3000 K lamp and
+    // no calibration: taken for grey, the mat turns every hue towards magenta; the card, which
+    // is grey, gives the shares as under daylight.
+    cv::Mat bgr(200, 260, CV_8UC3, cv::Scalar(70, 160, 60)), mask(200, 260, CV_8U, cv::Scalar(0));
+    paintSectors(bgr, mask, 100, 100, 70);
+    const cv::Rect card(195, 20, 50, 50);
+    bgr(card).setTo(cv::Scalar(128, 128, 128));
+    underLight(bgr, 3000);
+    const cv::Vec3b t = bgr.at<cv::Vec3b>(190, 250);
+    const Eigen::Vector3d mat(srgbToLinear(t[2]), srgbToLinear(t[1]), srgbToLinear(t[0]));
+    SkinRegion region;
+    region.centrePx = {100, 100};
+    region.radiusPx = 70;
+    ColourConfig config;
+    ColourScratch scratch;
+    const cv::Rect all(0, 0, 200, 200);
+    const ColourMeasurement byMat =
+        measureSkinColour(bgr, mask, all, region, whiteBalanceFor(mat, config), config, scratch);
+    const double off = std::abs(byMat.share[kClassRed] - 0.5) + byMat.share[kClassPink] +
+                       std::abs(byMat.share[kClassYellow] - 0.3) +
+                       std::abs(byMat.share[kClassGreen] - 0.2);
+    QVERIFY2(off > 0.2, qPrintable(QString::number(off)));
+    const GreyCardReading reading = readGreyCard(bgr, card);
+    QVERIFY2(reading.usable, reading.reason.c_str());
+    QVERIFY(reading.spread < 0.5); // one level, unrounded but for 8 bits
+    QVERIFY(reading.samples > 16);
+    const WhiteBalance wb = whiteBalanceFor(mat, config, &reading);
+    QVERIFY(wb.fromCard && wb.valid);
+    // The card comes out neutral; the table's own gains are those of the mat, kept apart.
+    const Eigen::Vector3d neutral = reading.linear.cwiseProduct(wb.gains);
+    QVERIFY(std::abs(neutral.x() - neutral.y()) < 1e-12 &&
+            std::abs(neutral.y() - neutral.z()) < 1e-12);
+    QVERIFY((wb.tableGains - whiteBalanceFor(mat, config).gains).norm() < 1e-12);
+    const ColourMeasurement m = measureSkinColour(bgr, mask, all, region, wb, config, scratch);
+    // The 8-bit rounding of the card and the fruit under the lamp: within 0.01.
+    QVERIFY(std::abs(m.share[kClassRed] - 0.5) < 0.01);
+    QVERIFY(std::abs(m.share[kClassYellow] - 0.3) < 0.01);
+    QVERIFY(std::abs(m.share[kClassGreen] - 0.2) < 0.01);
+}
+
+void TestColour::aGreyCardNotClearIsNotUsed() {
+    cv::Mat bgr(100, 100, CV_8UC3, cv::Scalar(128, 128, 128));
+    const cv::Rect card(10, 10, 60, 60);
+    QVERIFY(readGreyCard(bgr, card).usable);
+    // A fruit rolled onto a corner of it: not of one colour.
+    cv::Mat covered = bgr.clone();
+    cv::circle(covered, cv::Point(55, 55), 15, cv::Scalar(30, 40, 200), cv::FILLED);
+    GreyCardReading r = readGreyCard(covered, card);
+    QVERIFY(!r.usable);
+    QVERIFY(r.spread > GreyCardReading::kMaxSpread);
+    QVERIFY(QString::fromStdString(r.reason).contains(QLatin1String("not clear")));
+    // Overexposed: clipped.
+    cv::Mat white(100, 100, CV_8UC3, cv::Scalar(255, 255, 255));
+    r = readGreyCard(white, card);
+    QVERIFY(!r.usable);
+    QVERIFY(QString::fromStdString(r.reason).contains(QLatin1String("exposure")));
+    // Out of the picture (a camera of another size).
+    r = readGreyCard(bgr, cv::Rect(80, 80, 40, 40));
+    QVERIFY(!r.usable);
+    QVERIFY(QString::fromStdString(r.reason).contains(QLatin1String("leaves the picture")));
+    // Not usable, the card does not balance: the table does.
+    const Eigen::Vector3d table(0.3, 0.3, 0.3);
+    const WhiteBalance wb = whiteBalanceFor(table, ColourConfig{}, &r);
+    QVERIFY(!wb.fromCard && wb.valid);
+    QVERIFY((wb.gains - wb.tableGains).norm() < 1e-12);
+    // A rectangle of less than 4 x 4 px is refused in the configuration.
+    ColourConfig config;
+    config.greyCardPx = cv::Rect(0, 0, 3, 10);
+    QVERIFY(!config.validate().empty());
+}
+
+void TestColour::theDetectorBalancesFromTheCardAndLeavesItOut() {
+    // A simulated table with a grey card in its corner, tomatoes of every stage under a 3000 K
+    // lamp and no calibration of the table's colour: the card balances, is found in no
+    // detection, and the stages (clear of a bound) are as the truth's.
+    const CameraModel camera = CameraModel::paper().scaledTo(1000, 750);
+    SceneRenderer renderer(camera);
+    cv::Mat frame, labels;
+    std::vector<FruitTruth> truth;
+    std::vector<Detection> found;
+    int tests = 0, correct = 0;
+    for (int i = 0; i < 6; ++i) {
+        SceneSpec spec;
+        spec.seed = 300 + std::uint64_t(i);
+        spec.fruits = 8;
+        spec.varyRipeness = true;
+        spec.lightKelvin = 3000;
+        spec.greyCard = true;
+        const Scene scene = generateScene(spec, camera);
+        QVERIFY(scene.greyCardMm);
+        const Eigen::AlignedBox2i px = greyCardPixels(scene, camera);
+        QVERIFY(!px.isEmpty());
+        DetectorConfig config;
+        config.colour.greyCardPx =
+            cv::Rect(px.min().x(), px.min().y(), px.sizes().x(), px.sizes().y());
+        Detector detector(camera, config);
+        renderer.render(scene, frame, &labels, &truth);
+        QCOMPARE(detector.detect(frame, found), std::string());
+        QVERIFY(detector.whiteBalance().fromCard);
+        for (const Detection& d : found)
+            QVERIFY(!config.colour.greyCardPx->contains(
+                cv::Point(int(d.centroidPx.x()), int(d.centroidPx.y()))));
+        for (const FruitTruth& t : truth) {
+            QVERIFY(!scene.greyCardMm->contains(t.centreTableMm.head<2>()));
+            if (stageMargin(stageShares(t.skin.share), ColourConfig{}.breakShare) < 0.03)
+                continue;
+            for (const Detection& d : found)
+                if ((d.centroidPx - t.centroidPx).norm() < 5 && d.colour.measured) {
+                    ++tests;
+                    correct += int(d.colour.stage) == t.skin.stage;
+                }
+        }
+    }
+    // About 30 fruit clear of a bound; eval-vision over 300 scenes gives 0.977 this way.
+    QVERIFY(tests >= 25);
+    QVERIFY2(correct >= 0.85 * tests,
+             qPrintable(QStringLiteral("%1 of %2").arg(correct).arg(tests)));
 }
 
 void TestColour::syntheticSkinsAreOfTheirStage() {
