@@ -21,6 +21,15 @@ void saveGrading(QSettings& s, const DetectorConfig& c) {
                                                       .arg(c.colour.tableWhite->z(), 0, 'g', 9));
     else
         s.remove(QStringLiteral("table_white"));
+    // The grey card's rectangle (frame pixels: x y w h).
+    if (const auto& card = c.colour.greyCardPx)
+        s.setValue(QStringLiteral("grey_card"), QStringLiteral("%1 %2 %3 %4")
+                                                    .arg(card->x)
+                                                    .arg(card->y)
+                                                    .arg(card->width)
+                                                    .arg(card->height));
+    else
+        s.remove(QStringLiteral("grey_card"));
     s.remove(QStringLiteral("small_below_mm")); // the three-class keys of earlier versions
     s.remove(QStringLiteral("large_from_mm"));
     s.endGroup();
@@ -47,7 +56,17 @@ DetectorConfig loadGrading(QSettings& s, const DetectorConfig& base, QString* wh
     const QStringList white = s.value(QStringLiteral("table_white"))
                                   .toString()
                                   .split(QLatin1Char(' '), Qt::SkipEmptyParts);
+    const QStringList card =
+        s.value(QStringLiteral("grey_card")).toString().split(QLatin1Char(' '), Qt::SkipEmptyParts);
     s.endGroup();
+    if (card.size() == 4) {
+        std::array<int, 4> v{};
+        bool ok = true;
+        for (int i = 0; ok && i < 4; ++i)
+            v[std::size_t(i)] = card[i].toInt(&ok);
+        if (ok)
+            c.colour.greyCardPx = cv::Rect(v[0], v[1], v[2], v[3]);
+    }
     if (white.size() == 3) {
         bool ok[3] = {false, false, false};
         const Eigen::Vector3d w(white[0].toDouble(&ok[0]), white[1].toDouble(&ok[1]),

@@ -479,6 +479,10 @@ void Cell::measureTableColour() {
     toLoop([l = loop_] { l->measureTableColour(); });
 }
 
+void Cell::layGreyCard(bool lay) {
+    toLoop([l = loop_, lay] { l->layGreyCard(lay); });
+}
+
 void Cell::grabFrame() {
     toLoop([l = loop_] { l->grabLiveFrame(); });
 }

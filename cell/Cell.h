@@ -142,6 +142,8 @@ class Cell : public QObject {
     void grabFrame(); // one frame for the view now
     // The table's colour now, to keep as its calibrated colour (tableColourMeasured()).
     void measureTableColour();
+    // Simulation: lay a grey card on the simulated table (or take it away); on hardware nothing.
+    void layGreyCard(bool lay);
     // Lots and the records' files (answered by recordsChanged() and recordsSaved()).
     void openLot(const QString& name, const QString& grower, const QString& variety,
                  const QString& note);

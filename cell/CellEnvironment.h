@@ -93,6 +93,9 @@ class CellEnvironment {
 
     // Feeding the table (simulation). The number placed.
     virtual int addFruit(int /*count*/) { return 0; }
+    // A grey card laid on the table (simulation: in a corner of the view clear of fruit; where,
+    // in mm) or taken away; nullopt on hardware or without room.
+    virtual std::optional<Eigen::AlignedBox2d> layGreyCard(bool /*lay*/) { return std::nullopt; }
     // The next batch of the run: true if fruit came.
     virtual bool refill() { return false; }
     // The operator takes away what the arm left (the picker's places), for room: true if any.

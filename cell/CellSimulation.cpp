@@ -222,6 +222,34 @@ int CellSimulation::addFruit(int count) {
     return placed;
 }
 
+std::optional<Eigen::AlignedBox2d> CellSimulation::layGreyCard(bool lay) {
+    scene_.greyCardMm.reset();
+    if (!lay)
+        return std::nullopt;
+    // A 60 mm card in the first corner of the view with no fruit on it, 15 mm in.
+    const Eigen::AlignedBox2d view = visibleTableArea(camera_, 0.0);
+    const Eigen::Vector2d size = Eigen::Vector2d::Constant(60),
+                          inset = Eigen::Vector2d::Constant(15);
+    for (const auto corner : {Eigen::AlignedBox2d::BottomLeft, Eigen::AlignedBox2d::BottomRight,
+                              Eigen::AlignedBox2d::TopLeft, Eigen::AlignedBox2d::TopRight}) {
+        const Eigen::Vector2d c = view.corner(corner);
+        const Eigen::Vector2d towards = (view.center() - c).cwiseSign();
+        const Eigen::Vector2d a = c + towards.cwiseProduct(inset);
+        const Eigen::Vector2d b = a + towards.cwiseProduct(size);
+        const Eigen::AlignedBox2d card(a.cwiseMin(b), a.cwiseMax(b));
+        bool clear = true;
+        for (const SceneFruit& f : scene_.fruits)
+            clear = clear && card.exteriorDistance(f.xyMm) > f.radiusMm;
+        Scene probe;
+        probe.greyCardMm = card;
+        if (clear && !greyCardPixels(probe, camera_).isEmpty()) {
+            scene_.greyCardMm = card;
+            return card;
+        }
+    }
+    return std::nullopt;
+}
+
 bool CellSimulation::refill() {
     if (config_.totalFruit <= 0)
         return false;

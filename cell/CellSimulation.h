@@ -57,6 +57,7 @@ class CellSimulation final : public CellEnvironment {
     bool returnHeld() override;
 
     int addFruit(int count) override;
+    std::optional<Eigen::AlignedBox2d> layGreyCard(bool lay) override;
     bool refill() override;
     bool clearLeftovers(TargetPicker& picker) override;
     bool runOver() const override;

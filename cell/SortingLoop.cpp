@@ -457,6 +457,7 @@ bool SortingLoop::grab(double& detectMs, const std::optional<ServoPulses>& armAt
         return false;
     }
     warnOfTableDrift();
+    warnOfGreyCard();
     const LoopState s = state();
     if (config_.learnEmptyTable && (s == LoopState::Idle || s == LoopState::Detecting))
         learnEmptyTable();
@@ -497,6 +498,44 @@ void SortingLoop::warnOfTableDrift() {
                                "colour")
                                 .arg(wb.driftDeltaE, 0, 'f', 1));
     }
+}
+
+void SortingLoop::warnOfGreyCard() {
+    // Once when the grey card has not been usable for kCardFrames frames in a row (the arm passing
+    // over it is no news), and once when it has been clear as long again.
+    if (!config_.detector.colour.greyCardPx) {
+        cardBadFrames_ = cardGoodFrames_ = 0;
+        cardWarned_ = false;
+        return;
+    }
+    const WhiteBalance& wb = detector_.whiteBalance();
+    if (wb.fromCard) {
+        cardBadFrames_ = 0;
+        if (cardWarned_ && ++cardGoodFrames_ >= kCardFrames) {
+            cardWarned_ = false;
+            log(LogLevel::Info, tr("the grey card is clear again: colours are balanced from it"));
+        }
+        return;
+    }
+    cardGoodFrames_ = 0;
+    if (!cardWarned_ && ++cardBadFrames_ >= kCardFrames) {
+        cardWarned_ = true;
+        log(LogLevel::Warning, tr("grey card: %1").arg(QString::fromStdString(wb.card.reason)));
+    }
+}
+
+void SortingLoop::layGreyCard(bool lay) {
+    const std::optional<Eigen::AlignedBox2d> card = env_->layGreyCard(lay);
+    if (lay && card)
+        log(LogLevel::Info,
+            tr("simulation: a grey card lies on the table at (%1, %2) - (%3, %4) mm")
+                .arg(card->min().x(), 0, 'f', 0)
+                .arg(card->min().y(), 0, 'f', 0)
+                .arg(card->max().x(), 0, 'f', 0)
+                .arg(card->max().y(), 0, 'f', 0));
+    else if (lay && env_->knowsTruth())
+        log(LogLevel::Warning, tr("simulation: no room for a grey card in a corner of the table: "
+                                  "take some fruit away"));
 }
 
 void SortingLoop::learnEmptyTable() {

@@ -73,6 +73,8 @@ class SortingLoop : public QObject {
     // The table's colour in the last frame, as the white balance reads it: what to keep as its
     // calibrated colour (answered by tableColourMeasured()).
     void measureTableColour();
+    // Simulation: a grey card laid on the table's free corner, or taken away (logged).
+    void layGreyCard(bool lay);
     // Another camera (the service's source from now on) or controller, while at rest (atRest()).
     // Another camera ends the simulation of the cell's physics (it rendered the simulated table),
     // and so does a controller the environment cannot follow.
@@ -205,6 +207,7 @@ class SortingLoop : public QObject {
     std::vector<Detection> tableCheck_; // detections without the empty table (see grab)
     // Tells the operator when the table's colour drifts from its calibration (the light).
     void warnOfTableDrift();
+    void warnOfGreyCard();
     void learnEmptyTable();
     void forgetEmptyTable();
     QTimer* liveTimer_ = nullptr;
@@ -264,6 +267,10 @@ class SortingLoop : public QObject {
     static constexpr int kFlaggedMemory = 10;
     // The table's colour far from its calibrated colour has been told (warnOfTableDrift).
     bool tableDriftWarned_ = false;
+    // The grey card's state as told in the log.
+    static constexpr int kCardFrames = 20;
+    int cardBadFrames_ = 0, cardGoodFrames_ = 0;
+    bool cardWarned_ = false;
 };
 
 } // namespace sorter

@@ -1949,6 +1949,22 @@
         <source>the table&apos;s colour is back within %1 Delta E of its calibrated colour</source>
         <translation>台面颜色已回到标定颜色的 %1 Delta E 以内</translation>
     </message>
+    <message>
+        <source>the grey card is clear again: colours are balanced from it</source>
+        <translation>灰卡已无遮挡：颜色按灰卡校正</translation>
+    </message>
+    <message>
+        <source>grey card: %1</source>
+        <translation>灰卡：%1</translation>
+    </message>
+    <message>
+        <source>simulation: a grey card lies on the table at (%1, %2) - (%3, %4) mm</source>
+        <translation>模拟：桌上放了一张灰卡，位于 (%1, %2) - (%3, %4) mm</translation>
+    </message>
+    <message>
+        <source>simulation: no room for a grey card in a corner of the table: take some fruit away</source>
+        <translation>模拟：桌角没有空位放灰卡：请拿走一些果实</translation>
+    </message>
 </context>
 <context>
     <name>sorter::Ssc32Controller</name>
@@ -2947,6 +2963,10 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
         <source>red</source>
         <translation>红熟</translation>
     </message>
+    <message>
+        <source>grey card</source>
+        <translation>灰卡</translation>
+    </message>
 </context>
 <context>
     <name>sorter::ui::LogPanel</name>
@@ -3322,6 +3342,38 @@ Tool at (%6, %7, %8) mm, pitch %9 deg</source>
     <message>
         <source>Calibrate the table&apos;s colour</source>
         <translation>标定台面颜色</translation>
+    </message>
+    <message>
+        <source>grey card not set: %1</source>
+        <translation>未设定灰卡：%1</translation>
+    </message>
+    <message>
+        <source>grey card set at (%1, %2), %3 x %4 px: the fruit&apos;s colours are balanced from it while it shows clear</source>
+        <translation>灰卡设定在 (%1, %2)，%3 x %4 像素：灰卡无遮挡时，果实的颜色按它校正</translation>
+    </message>
+    <message>
+        <source>grey card not chosen</source>
+        <translation>未选择灰卡</translation>
+    </message>
+    <message>
+        <source>Drag a rectangle inside the grey card lying on the table (a right click cancels)</source>
+        <translation>在桌上的灰卡内拖出一个矩形（右键取消）</translation>
+    </message>
+    <message>
+        <source>grey card: drag a rectangle inside it in the live view</source>
+        <translation>灰卡：在实时画面中于其内拖出一个矩形</translation>
+    </message>
+    <message>
+        <source>the grey card is no longer used: colours are balanced from the table</source>
+        <translation>不再使用灰卡：颜色按桌面校正</translation>
+    </message>
+    <message>
+        <source>Use a grey card...</source>
+        <translation>使用灰卡...</translation>
+    </message>
+    <message>
+        <source>Stop using the grey card</source>
+        <translation>停止使用灰卡</translation>
     </message>
 </context>
 <context>

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace sorter::ui {
 
@@ -70,6 +71,38 @@ void LiveView::paintEvent(QPaintEvent*) {
     p.setFont(font);
     drawLabels(p, T);
     drawHud(p);
+    drawChoosing(p, T);
+}
+
+void LiveView::drawChoosing(QPainter& p, const QTransform& T) const {
+    // The grey card where it is set; while choosing, the rectangle dragged and what to do.
+    if (!greyCard_.isEmpty()) {
+        const QRectF r = T.mapRect(QRectF(greyCard_));
+        p.setPen(QPen(QColor(255, 255, 255), 1.5, Qt::DashLine));
+        p.setBrush(Qt::NoBrush);
+        p.drawRect(r);
+        const QString label = tr("grey card");
+        const QFontMetrics fm(p.font());
+        const QRectF box(r.left(), r.top() - fm.height() - 4, fm.horizontalAdvance(label) + 8,
+                         fm.height() + 2);
+        p.fillRect(box, QColor(0, 0, 0, 150));
+        p.setPen(Qt::white);
+        p.drawText(box, Qt::AlignCenter, label);
+    }
+    if (!choosing_)
+        return;
+    if (dragFrom_ && dragTo_) {
+        p.setPen(QPen(QColor(255, 220, 0), 2, Qt::DashLine));
+        p.setBrush(QColor(255, 220, 0, 40));
+        p.drawRect(T.mapRect(QRectF(*dragFrom_, *dragTo_).normalized()));
+    }
+    const QFontMetrics fm(p.font());
+    // Under the HUD, clear of the table's corners where a card is likely to lie.
+    const double w = fm.horizontalAdvance(prompt_) + 16;
+    const QRectF box((width() - w) / 2, fm.height() + 18, w, fm.height() + 8);
+    p.fillRect(box, QColor(120, 90, 0, 220));
+    p.setPen(Qt::white);
+    p.drawText(box, Qt::AlignCenter, prompt_);
 }
 
 void LiveView::drawOutlines(QPainter& p, const QTransform& T) const {
@@ -226,12 +259,79 @@ void LiveView::wheelEvent(QWheelEvent* e) {
     update();
 }
 
+void LiveView::chooseRegion(const QString& prompt) {
+    choosing_ = true;
+    prompt_ = prompt;
+    dragFrom_.reset();
+    dragTo_.reset();
+    setCursor(Qt::CrossCursor);
+    update();
+}
+
+void LiveView::cancelChoosing() {
+    if (!choosing_)
+        return;
+    choosing_ = false;
+    dragFrom_.reset();
+    dragTo_.reset();
+    unsetCursor();
+    update();
+    emit choosingCancelled();
+}
+
+void LiveView::setGreyCard(const QRect& framePx) {
+    greyCard_ = framePx;
+    update();
+}
+
+std::optional<QPointF> LiveView::toFramePixels(const QPointF& widgetPoint) const {
+    if (image_.isNull())
+        return std::nullopt;
+    const double k = frame_.displayScale > 0 ? frame_.displayScale : 1.0;
+    bool invertible = false;
+    const QTransform toFrame =
+        (QTransform::fromScale(k, k) * imageToWidget()).inverted(&invertible);
+    if (!invertible)
+        return std::nullopt;
+    return toFrame.map(widgetPoint);
+}
+
 void LiveView::mousePressEvent(QMouseEvent* e) {
     lastMouse_ = e->position().toPoint();
     pressedAt_ = lastMouse_;
+    if (choosing_ && e->button() == Qt::RightButton) {
+        cancelChoosing();
+        return;
+    }
+    if (choosing_ && e->button() == Qt::LeftButton) {
+        dragFrom_ = toFramePixels(e->position());
+        dragTo_ = dragFrom_;
+        update();
+    }
 }
 
 void LiveView::mouseReleaseEvent(QMouseEvent* e) {
+    if (choosing_ && e->button() == Qt::LeftButton && dragFrom_) {
+        dragTo_ = toFramePixels(e->position());
+        // Within the frame, whole pixels inside the dragged corners.
+        const double k = frame_.displayScale > 0 ? frame_.displayScale : 1.0;
+        const QRect frame(0, 0, int(std::lround(image_.width() / k)),
+                          int(std::lround(image_.height() / k)));
+        const QRectF dragged = QRectF(*dragFrom_, *dragTo_).normalized();
+        const QRect r = QRect(QPoint(int(std::ceil(dragged.left())), int(std::ceil(dragged.top()))),
+                              QPoint(int(std::floor(dragged.right())) - 1,
+                                     int(std::floor(dragged.bottom())) - 1)) &
+                        frame;
+        dragFrom_.reset();
+        dragTo_.reset();
+        update();
+        if (r.width() < 4 || r.height() < 4)
+            return; // a click or a sliver: still choosing
+        choosing_ = false;
+        unsetCursor();
+        emit regionChosen(r);
+        return;
+    }
     if (e->button() != Qt::LeftButton ||
         (e->position().toPoint() - pressedAt_).manhattanLength() > 4)
         return; // a pan
@@ -240,15 +340,10 @@ void LiveView::mouseReleaseEvent(QMouseEvent* e) {
 }
 
 int LiveView::detectionAt(const QPointF& widgetPoint) const {
-    if (image_.isNull())
+    const std::optional<QPointF> at = toFramePixels(widgetPoint);
+    if (!at)
         return -1;
-    const double k = frame_.displayScale > 0 ? frame_.displayScale : 1.0;
-    bool invertible = false;
-    const QTransform toFrame =
-        (QTransform::fromScale(k, k) * imageToWidget()).inverted(&invertible);
-    if (!invertible)
-        return -1;
-    const QPointF q = toFrame.map(widgetPoint);
+    const QPointF q = *at;
     int best = -1;
     double bestD = 0;
     for (int i = 0; i < int(frame_.detections.size()); ++i) {
@@ -265,6 +360,11 @@ int LiveView::detectionAt(const QPointF& widgetPoint) const {
 }
 
 void LiveView::mouseMoveEvent(QMouseEvent* e) {
+    if (choosing_ && (e->buttons() & Qt::LeftButton) && dragFrom_) {
+        dragTo_ = toFramePixels(e->position());
+        update();
+        return;
+    }
     if (e->buttons() & Qt::LeftButton && zoom_ > 1.0) {
         pan_ += e->position() - QPointF(lastMouse_);
         lastMouse_ = e->position().toPoint();

@@ -8,6 +8,8 @@
 #include <QImage>
 #include <QWidget>
 
+#include <optional>
+
 class QPainter;
 class QTransform;
 
@@ -39,10 +41,23 @@ class LiveView : public QWidget {
     // The detection of the shown frame under a widget point (the nearest whose disc holds it), or
     // -1.
     int detectionAt(const QPointF& widgetPoint) const;
+    // A widget point in full-resolution frame pixels (nullopt before the first frame).
+    std::optional<QPointF> toFramePixels(const QPointF& widgetPoint) const;
+
+    // Choosing a rectangle of the frame (the grey card): the next drag draws it, and its
+    // release emits regionChosen (in frame pixels); a right click or cancelChoosing() ends it
+    // unchosen (Esc stays the E-STOP).
+    void chooseRegion(const QString& prompt);
+    void cancelChoosing();
+    bool choosing() const { return choosing_; }
+    // The grey card's rectangle, drawn dashed and labelled (empty: none).
+    void setGreyCard(const QRect& framePx);
 
   signals:
     // A click (not a drag) on a fruit of the shown frame.
     void fruitClicked(const sorter::Detection& detection);
+    void regionChosen(const QRect& framePx);
+    void choosingCancelled();
 
   protected:
     void paintEvent(QPaintEvent*) override;
@@ -58,6 +73,7 @@ class LiveView : public QWidget {
     void drawOutlines(QPainter& p, const QTransform& T) const;
     void drawLabels(QPainter& p, const QTransform& T) const;
     void drawHud(QPainter& p) const;
+    void drawChoosing(QPainter& p, const QTransform& T) const; // the grey card, the drag
     // Under the arm's outline in this frame: drawn faintly, not labelled (not trusted).
     bool underArm(int index) const;
     QTransform imageToWidget() const;
@@ -71,6 +87,10 @@ class LiveView : public QWidget {
     QPoint lastMouse_, pressedAt_;
     int shown_ = 0;
     QString stale_;
+    bool choosing_ = false;
+    QString prompt_;
+    std::optional<QPointF> dragFrom_, dragTo_; // frame pixels, while choosing
+    QRect greyCard_;
 };
 
 } // namespace sorter::ui

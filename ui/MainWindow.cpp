@@ -215,6 +215,29 @@ void MainWindow::connectPanels() {
         if (grading_->colourTeacher()->teaching())
             grading_->colourTeacher()->addSample(d);
     });
+    connect(live_, &LiveView::regionChosen, this, [this](const QRect& r) {
+        DetectorConfig c = grading_->config();
+        c.colour.greyCardPx = cv::Rect(r.x(), r.y(), r.width(), r.height());
+        if (const std::string bad = c.validate(); !bad.empty()) {
+            log_->append(LogLevel::Warning,
+                         tr("grey card not set: %1").arg(QString::fromStdString(bad)));
+            return;
+        }
+        setGrading(c);
+        emit gradingChanged(c);
+        log_->append(LogLevel::Info,
+                     tr("grey card set at (%1, %2), %3 x %4 px: the fruit's colours are balanced "
+                        "from it while it shows clear")
+                         .arg(r.x())
+                         .arg(r.y())
+                         .arg(r.width())
+                         .arg(r.height()));
+    });
+    connect(live_, &LiveView::choosingCancelled, this, [this] {
+        log_->append(LogLevel::Info, tr("grey card not chosen"));
+        if (!grading_->config().colour.greyCardPx)
+            c_->layGreyCard(false);
+    });
     connect(c_, &Cell::tableColourMeasured, this,
             [this](bool ok, double r, double g, double b, const QString& why) {
                 if (!ok) {
@@ -448,10 +471,13 @@ void MainWindow::applyProfile(const Profile& p) {
     c.colours = p.colours;
     c.maxAspect = p.maxAspect;
     c.minConfidence = p.minConfidence;
-    // The colour classes named for the fruit; the table's calibrated colour stays.
+    // The colour classes named for the fruit; the table's calibrated colour and the grey card
+    // stay (they belong to the cell, not the fruit).
     const auto tableWhite = c.colour.tableWhite;
+    const auto greyCard = c.colour.greyCardPx;
     c.colour = p.fruit == FruitKind::Orange ? ColourConfig::forOranges() : ColourConfig{};
     c.colour.tableWhite = tableWhite;
+    c.colour.greyCardPx = greyCard;
     c.colour.hueBoundsDeg = p.colourBoundsDeg;
     setGrading(c);
     live_->setFruitKind(p.fruit);
@@ -507,6 +533,30 @@ void MainWindow::setGrading(const DetectorConfig& config) {
     c_->setGrading(config);
     grading_->setConfig(config);
     showGrading();
+    const auto& card = config.colour.greyCardPx;
+    live_->setGreyCard(card ? QRect(card->x, card->y, card->width, card->height) : QRect());
+    if (greyCardOff_)
+        greyCardOff_->setEnabled(card.has_value());
+}
+
+void MainWindow::chooseGreyCard() {
+    c_->layGreyCard(true); // in simulation; on hardware the operator lays it
+    live_->chooseRegion(tr("Drag a rectangle inside the grey card lying on the table (a "
+                           "right click cancels)"));
+    log_->append(LogLevel::Info, tr("grey card: drag a rectangle inside it in the live view"));
+}
+
+void MainWindow::stopUsingGreyCard() {
+    live_->cancelChoosing();
+    DetectorConfig c = grading_->config();
+    if (!c.colour.greyCardPx)
+        return;
+    c.colour.greyCardPx.reset();
+    setGrading(c);
+    emit gradingChanged(c);
+    c_->layGreyCard(false);
+    log_->append(LogLevel::Info, tr("the grey card is no longer used: colours are balanced from "
+                                    "the table"));
 }
 
 CalibrationWizard* MainWindow::openCalibrationWizard() {

@@ -76,6 +76,10 @@ class MainWindow : public QMainWindow {
     CalibrationWizard* openCalibrationWizard();
     // "Locate the arm": the arm's camera-based calibration (one dialog at a time).
     ArmCalibrationDialog* openArmCalibration();
+    // "Use a grey card": (in simulation, one is laid on the table) the operator drags a
+    // rectangle inside it in the live view; the grading keeps it. "Stop using the grey card".
+    void chooseGreyCard();
+    void stopUsingGreyCard();
     // Restored settings: the grading shown and sent to the loop.
     void setGrading(const DetectorConfig& config);
     // Files, read by the cell's documents off this thread; the answer comes later: applied
@@ -161,7 +165,7 @@ class MainWindow : public QMainWindow {
     // The tool bar's loop buttons and their menu actions (Start, Pause, Stop, Step, Re-arm):
     // one list for the tooltips that name the keys and for the enables the actions follow.
     std::vector<std::pair<QPushButton*, QAction*>> loopControls_;
-    QAction *exportAct_ = nullptr, *reportAct_ = nullptr;
+    QAction *exportAct_ = nullptr, *reportAct_ = nullptr, *greyCardOff_ = nullptr;
     QElapsedTimer lastFrame_, quitClock_;
     bool quitting_ = false;
     QPointer<CalibrationWizard> wizard_;

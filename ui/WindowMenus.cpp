@@ -126,6 +126,10 @@ void MainWindow::buildMenus() {
     action(cell, tr("Calibrate camera..."), {}, [this] { openCalibrationWizard(); });
     action(cell, tr("Locate the arm..."), {}, [this] { openArmCalibration(); });
     action(cell, tr("Calibrate the table's colour"), {}, [this] { c_->measureTableColour(); });
+    action(cell, tr("Use a grey card..."), {}, [this] { chooseGreyCard(); });
+    greyCardOff_ =
+        action(cell, tr("Stop using the grey card"), {}, [this] { stopUsingGreyCard(); });
+    greyCardOff_->setEnabled(false);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     for (int i = 0; i < tabs_->count(); ++i)

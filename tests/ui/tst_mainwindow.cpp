@@ -167,6 +167,7 @@ class TestMainWindow : public QObject {
     void eStopStopsARunningSortAndNeedsRearming();
     void startSortsTheTableAndTheStatisticsMatchTheBins();
     void aTableByColourSortsEveryRipenessAndCountsItByStage();
+    void aGreyCardIsChosenByDraggingInsideIt();
     void wizardRunsStartToSaveAndTheFileLoads();
     void wizardCalibratesFromAFolderOfPhotographs();
     void locateTheArmMeasuresAppliesAndTheModelTabShowsIt();
@@ -275,6 +276,8 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     c.grading.mode = GradingMode::Physical;
     c.grading.paper = {0.052, 0.074};
     c.grading.table = GradeTable::threeClass(48.5, 61.0);
+    c.colour.tableWhite = Eigen::Vector3d(0.41, 0.40, 0.37);
+    c.colour.greyCardPx = cv::Rect(16, 675, 53, 52);
     app::saveGrading(s, c);
     ui::ConnectionSettings k;
     k.camera = ui::ConnectionSettings::Camera::ImageFolder;
@@ -291,6 +294,14 @@ void TestMainWindow::settingsRoundTripAndDamagedEntriesFallBack() {
     QCOMPARE(back.grading.paper.gMm2, 0.052);
     QCOMPARE(back.grading.table.grades[1].minMm, 48.5);
     QCOMPARE(back.grading.table.grades[2].minMm, 61.0);
+    QVERIFY(back.colour.tableWhite &&
+            (*back.colour.tableWhite - *c.colour.tableWhite).norm() < 1e-9);
+    QVERIFY(back.colour.greyCardPx && *back.colour.greyCardPx == *c.colour.greyCardPx);
+    // No card: the key goes, and none comes back.
+    c.colour.greyCardPx.reset();
+    app::saveGrading(s, c);
+    QVERIFY(!app::loadGrading(s, DetectorConfig{}).colour.greyCardPx);
+    app::saveGrading(s, back);
     const ui::ConnectionSettings kb = app::loadConnection(s);
     QCOMPARE(int(kb.camera), int(k.camera));
     QCOMPARE(kb.cameraPath, k.cameraPath);
@@ -1161,6 +1172,102 @@ void TestMainWindow::aTableByColourSortsEveryRipenessAndCountsItByStage() {
     QCOMPARE(fruit, 6);
     QVERIFY2(stages >= 2, qPrintable(text));
     QVERIFY2(text.contains(QLatin1String("stage right")), qPrintable(text)); // simulation: truth
+}
+
+void TestMainWindow::aGreyCardIsChosenByDraggingInsideIt() {
+    // Cell > Use a grey card: the simulation lays one on the table, the operator drags a
+    // rectangle inside it, the grading keeps it (and the window draws it). A rectangle over a
+    // fruit is no card: the log says so once it has not been clear for a while.
+    Rig rig(3);
+    ui::LiveView* view = rig.window->liveView();
+    QVERIFY(rig.waitFor([&] { return view->frame().detections.size() >= 3; }, 5000));
+    const cv::Mat before = view->frame().bgr.clone();
+    rig.window->chooseGreyCard();
+    QVERIFY(view->choosing());
+    QVERIFY(rig.waitFor(
+        [&] {
+            return rig.window->logPanel()->text().contains(
+                QLatin1String("simulation: a grey card lies on the table"));
+        },
+        3000));
+    // The card in a frame taken after it was laid: what turned to its neutral grey.
+    const std::int64_t laidBy = view->frame().sequence;
+    QVERIFY(rig.waitFor([&] { return view->frame().sequence > laidBy + 1; }, 3000));
+    if (qEnvironmentVariableIsSet("SORTER_SHOTS"))
+        rig.window->grab().save(qEnvironmentVariable("SORTER_SHOTS") + "/grey-card-choosing.png");
+    QRect card;
+    {
+        const cv::Mat& bgr = view->frame().bgr;
+        QCOMPARE(bgr.size(), before.size());
+        int x0 = bgr.cols, y0 = bgr.rows, x1 = -1, y1 = -1;
+        for (int y = 0; y < bgr.rows; ++y)
+            for (int x = 0; x < bgr.cols; ++x) {
+                const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x), q = before.at<cv::Vec3b>(y, x);
+                if (std::abs(p[1] - q[1]) > 20 && std::abs(p[0] - 128) < 12 &&
+                    std::abs(p[1] - 128) < 12 && std::abs(p[2] - 128) < 12) {
+                    x0 = std::min(x0, x), y0 = std::min(y0, y);
+                    x1 = std::max(x1, x), y1 = std::max(y1, y);
+                }
+            }
+        QVERIFY(x1 - x0 > 20 && y1 - y0 > 20);
+        const double k = view->frame().displayScale;
+        card = QRect(QPoint(int(x0 / k), int(y0 / k)), QPoint(int(x1 / k), int(y1 / k)));
+        // The simulation's card is 60 x 60 mm: about 80 px across at this camera's scale.
+        QVERIFY2(card.width() < 120 && card.height() < 120,
+                 qPrintable(QStringLiteral("%1 x %2").arg(card.width()).arg(card.height())));
+    }
+    // A drag from 5 px inside one corner to 5 px inside the other, in widget coordinates.
+    auto widgetAt = [&](QPointF framePx) {
+        for (int y = 0; y < view->height(); ++y)
+            for (int x = 0; x < view->width(); ++x)
+                if (const auto q = view->toFramePixels(QPointF(x, y));
+                    q && std::abs(q->x() - framePx.x()) < 1.5 &&
+                    std::abs(q->y() - framePx.y()) < 1.5)
+                    return QPoint(x, y);
+        return QPoint(-1, -1);
+    };
+    auto drag = [&](QPoint from, QPoint to) {
+        QTest::mousePress(view, Qt::LeftButton, {}, from);
+        QTest::mouseMove(view, (from + to) / 2);
+        QTest::mouseMove(view, to);
+        QTest::mouseRelease(view, Qt::LeftButton, {}, to);
+    };
+    const QPoint from = widgetAt(card.topLeft() + QPointF(5, 5)),
+                 to = widgetAt(card.bottomRight() - QPointF(5, 5));
+    QVERIFY(from.x() >= 0 && to.x() >= 0);
+    drag(from, to);
+    QVERIFY(!view->choosing());
+    Cell* cell = rig.runtime->cell();
+    QVERIFY(
+        rig.waitFor([&] { return cell->config().detector.colour.greyCardPx.has_value(); }, 2000));
+    const cv::Rect chosen = *cell->config().detector.colour.greyCardPx;
+    QVERIFY2(card.contains(QRect(chosen.x, chosen.y, chosen.width, chosen.height)),
+             qPrintable(QStringLiteral("%1,%2 %3x%4")
+                            .arg(chosen.x)
+                            .arg(chosen.y)
+                            .arg(chosen.width)
+                            .arg(chosen.height)));
+    QVERIFY(chosen.width >= card.width() - 14 && chosen.height >= card.height() - 14);
+    if (qEnvironmentVariableIsSet("SORTER_SHOTS"))
+        rig.window->grab().save(qEnvironmentVariable("SORTER_SHOTS") + "/grey-card.png");
+    // Clear for 3 s (30 frames): no word of it in the log.
+    QTest::qWait(scaledMs(3000));
+    QVERIFY2(!rig.window->logPanel()->text().contains(QLatin1String("grey card: the")),
+             qPrintable(rig.window->logPanel()->text()));
+    // Over a fruit instead: not of one colour, said in the log.
+    rig.window->chooseGreyCard();
+    const Detection d = view->frame().detections[0];
+    const QPointF c(d.centroidPx.x(), d.centroidPx.y());
+    drag(widgetAt(c - QPointF(d.diameterPx / 2 + 4, d.diameterPx / 2 + 4)),
+         widgetAt(c + QPointF(d.diameterPx / 2 + 4, d.diameterPx / 2 + 4)));
+    QVERIFY(rig.waitFor(
+        [&] {
+            return rig.window->logPanel()->text().contains(QLatin1String("grey card is not clear"));
+        },
+        8000));
+    // Stopped: no card in the grading.
+    rig.window->stopUsingGreyCard();
+    QVERIFY(rig.waitFor([&] { return !cell->config().detector.colour.greyCardPx; }, 2000));
 }
 
 namespace {
