@@ -2769,8 +2769,44 @@ Warning: %2</source>
         <translation>成熟度</translation>
     </message>
     <message>
-        <source>The colour this grade takes: set in the grade table&apos;s file (stage, or cci_min and cci_max)</source>
-        <translation>此等级接受的颜色：在等级表文件中设置（stage，或 cci_min 与 cci_max）</translation>
+        <source>The colour this grade takes: any, a run of USDA stages (tomatoes) or a range of the colour index CCI (oranges). Click to change.</source>
+        <translation>此等级所取的颜色：任意、一段 USDA 成熟阶段（番茄）或一段色泽指数 CCI（橙子）。点击修改。</translation>
+    </message>
+    <message>
+        <source>Ripeness of &apos;%1&apos;</source>
+        <translation>“%1”的成熟度</translation>
+    </message>
+    <message>
+        <source>Any colour (by size alone)</source>
+        <translation>任意颜色（只按大小）</translation>
+    </message>
+    <message>
+        <source>USDA stages from</source>
+        <translation>USDA 成熟阶段从</translation>
+    </message>
+    <message>
+        <source>Colour index (CCI) from</source>
+        <translation>色泽指数（CCI）从</translation>
+    </message>
+    <message>
+        <source>to</source>
+        <translation>到</translation>
+    </message>
+    <message>
+        <source>below</source>
+        <translation>低于</translation>
+    </message>
+    <message>
+        <source>the first stage must not be riper than the last</source>
+        <translation>起始阶段不能比结束阶段更熟</translation>
+    </message>
+    <message>
+        <source>the lower CCI bound must be below the upper</source>
+        <translation>CCI 下限必须低于上限</translation>
+    </message>
+    <message>
+        <source>Takes: %1</source>
+        <translation>取：%1</translation>
     </message>
 </context>
 <context>

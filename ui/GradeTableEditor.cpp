@@ -3,14 +3,21 @@
 
 #include "LiveView.h"
 
+#include <QButtonGroup>
 #include <QColorDialog>
+#include <QComboBox>
 #include <QCoreApplication>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFormLayout>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QRadioButton>
 #include <QSlider>
 #include <QSpinBox>
 #include <QTableWidget>
@@ -224,8 +231,13 @@ void GradeTableEditor::addRow(int r, int n) {
     auto* colour = new QPushButton(grades_);
     colour->setObjectName(QStringLiteral("gradeColour%1").arg(r));
     colour->setMinimumWidth(36);
+    auto* ripeness = new QPushButton(grades_);
+    ripeness->setObjectName(QStringLiteral("gradeRipeness%1").arg(r));
+    ripeness->setToolTip(tr("The colour this grade takes: any, a run of USDA stages (tomatoes) "
+                            "or a range of the colour index CCI (oranges). Click to change."));
     grades_->setCellWidget(r, kFrom, from);
     grades_->setCellWidget(r, kTo, to);
+    grades_->setCellWidget(r, kRipeness, ripeness);
     grades_->setCellWidget(r, kBin, bin);
     grades_->setCellWidget(r, kColour, colour);
     connect(from, &QDoubleSpinBox::valueChanged, this, [this, r](double v) {
@@ -245,6 +257,10 @@ void GradeTableEditor::addRow(int r, int n) {
             return;
         grades_->selectRow(r);
         edit([&](GradeTable& t) { t.grades[std::size_t(r)].bin = v - 1; });
+    });
+    connect(ripeness, &QPushButton::clicked, this, [this, r] {
+        grades_->selectRow(r);
+        editRipeness(r);
     });
     connect(colour, &QPushButton::clicked, this, [this, r] {
         grades_->selectRow(r);
@@ -277,10 +293,8 @@ void GradeTableEditor::showValues() {
         static_cast<QDoubleSpinBox*>(grades_->cellWidget(r, kTo))
             ->setValue(std::isinf(g.maxMm) ? 0.0 : g.maxMm);
         static_cast<QSpinBox*>(grades_->cellWidget(r, kBin))->setValue(g.bin + 1);
-        grades_->item(r, kRipeness)->setText(ripenessText(g.colour));
-        grades_->item(r, kRipeness)
-            ->setToolTip(tr("The colour this grade takes: set in the grade table's file (stage, "
-                            "or cci_min and cci_max)"));
+        static_cast<QPushButton*>(grades_->cellWidget(r, kRipeness))
+            ->setText(ripenessText(g.colour));
         paintSwatch(static_cast<QPushButton*>(grades_->cellWidget(r, kColour)), g.color);
     }
     showSelected();
@@ -338,6 +352,116 @@ void GradeTableEditor::moveUpperBound(int row, double mm) {
             t.grades[std::size_t(row) + 1].minMm = to;
         t.grades[std::size_t(row)].maxMm = to;
     });
+}
+
+void GradeTableEditor::editRipeness(int row) {
+    if (row < 0 || std::size_t(row) >= draft_.grades.size())
+        return;
+    const Grade& g = draft_.grades[std::size_t(row)];
+    auto* d = new QDialog(this);
+    d->setObjectName(QStringLiteral("ripenessDialog"));
+    d->setAttribute(Qt::WA_DeleteOnClose);
+    d->setWindowTitle(tr("Ripeness of '%1'").arg(QString::fromStdString(g.name)));
+    auto* layout = new QGridLayout(d);
+    auto* any = new QRadioButton(tr("Any colour (by size alone)"), d);
+    any->setObjectName(QStringLiteral("ripenessAny"));
+    auto* stages = new QRadioButton(tr("USDA stages from"), d);
+    stages->setObjectName(QStringLiteral("ripenessStages"));
+    auto* cci = new QRadioButton(tr("Colour index (CCI) from"), d);
+    cci->setObjectName(QStringLiteral("ripenessCci"));
+    auto* group = new QButtonGroup(d);
+    for (QRadioButton* b : {any, stages, cci})
+        group->addButton(b);
+    auto stageBox = [d](const QString& name, int value) {
+        auto* c = new QComboBox(d);
+        c->setObjectName(name);
+        for (int k = 0; k < kTomatoStages; ++k)
+            c->addItem(LiveView::stageWord(TomatoStage(k)));
+        c->setCurrentIndex(std::clamp(value, 0, kTomatoStages - 1));
+        return c;
+    };
+    QComboBox* stageFrom = stageBox(QStringLiteral("ripenessStageFrom"), g.colour.stageFrom);
+    QComboBox* stageTo = stageBox(QStringLiteral("ripenessStageTo"), g.colour.stageTo);
+    // CCI bounds, open where "no limit": the lowest value of the box stands for it.
+    auto cciBox = [d](const QString& name, double value) {
+        auto* s = new QDoubleSpinBox(d);
+        s->setObjectName(name);
+        s->setRange(-100.5, 100);
+        s->setDecimals(1);
+        s->setSingleStep(0.5);
+        s->setSpecialValueText(tr("no limit"));
+        s->setValue(std::isfinite(value) ? value : -100.5);
+        return s;
+    };
+    QDoubleSpinBox* cciMin = cciBox(QStringLiteral("ripenessCciMin"), g.colour.cciMin);
+    QDoubleSpinBox* cciMax = cciBox(QStringLiteral("ripenessCciMax"), g.colour.cciMax);
+    (g.colour.kind == ColourRange::Kind::Stages ? stages
+     : g.colour.kind == ColourRange::Kind::Cci  ? cci
+                                                : any)
+        ->setChecked(true);
+    auto* note = new QLabel(d);
+    note->setObjectName(QStringLiteral("ripenessNote"));
+    note->setWordWrap(true);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, d);
+    layout->addWidget(any, 0, 0, 1, 4);
+    layout->addWidget(stages, 1, 0);
+    layout->addWidget(stageFrom, 1, 1);
+    layout->addWidget(new QLabel(tr("to"), d), 1, 2);
+    layout->addWidget(stageTo, 1, 3);
+    layout->addWidget(cci, 2, 0);
+    layout->addWidget(cciMin, 2, 1);
+    layout->addWidget(new QLabel(tr("below"), d), 2, 2);
+    layout->addWidget(cciMax, 2, 3);
+    layout->addWidget(note, 3, 0, 1, 4);
+    layout->addWidget(buttons, 4, 0, 1, 4);
+    // The range as the dialog has it now, and whether it can be used.
+    auto range = [=] {
+        ColourRange c;
+        if (stages->isChecked()) {
+            c.kind = ColourRange::Kind::Stages;
+            c.stageFrom = stageFrom->currentIndex();
+            c.stageTo = stageTo->currentIndex();
+        } else if (cci->isChecked()) {
+            c.kind = ColourRange::Kind::Cci;
+            const double inf = std::numeric_limits<double>::infinity();
+            c.cciMin = cciMin->value() == cciMin->minimum() ? -inf : cciMin->value();
+            c.cciMax = cciMax->value() == cciMax->minimum() ? inf : cciMax->value();
+        }
+        return c;
+    };
+    auto check = [=] {
+        const ColourRange c = range();
+        stageFrom->setEnabled(stages->isChecked());
+        stageTo->setEnabled(stages->isChecked());
+        cciMin->setEnabled(cci->isChecked());
+        cciMax->setEnabled(cci->isChecked());
+        QString why;
+        if (c.kind == ColourRange::Kind::Stages && c.stageFrom > c.stageTo)
+            why = tr("the first stage must not be riper than the last");
+        else if (c.kind == ColourRange::Kind::Cci && !(c.cciMin < c.cciMax))
+            why = tr("the lower CCI bound must be below the upper");
+        note->setText(why.isEmpty() ? tr("Takes: %1").arg(ripenessText(c)) : why);
+        buttons->button(QDialogButtonBox::Ok)->setEnabled(why.isEmpty());
+    };
+    for (QRadioButton* b : {any, stages, cci})
+        connect(b, &QRadioButton::toggled, d, check);
+    connect(stageFrom, &QComboBox::currentIndexChanged, d, check);
+    connect(stageTo, &QComboBox::currentIndexChanged, d, check);
+    connect(cciMin, &QDoubleSpinBox::valueChanged, d, check);
+    connect(cciMax, &QDoubleSpinBox::valueChanged, d, check);
+    connect(buttons, &QDialogButtonBox::rejected, d, &QDialog::reject);
+    connect(buttons, &QDialogButtonBox::accepted, d, &QDialog::accept);
+    connect(d, &QDialog::accepted, this, [this, row, range] {
+        if (std::size_t(row) >= draft_.grades.size())
+            return;
+        const ColourRange c = range();
+        const bool wasByColour = draft_.byColour();
+        edit([&](GradeTable& t) { t.grades[std::size_t(row)].colour = c; });
+        if (draft_.byColour() != wasByColour)
+            buildRows(); // the upper bounds' "no limit" and the shared bounds change with it
+    });
+    check();
+    d->open();
 }
 
 QString GradeTableEditor::problemOf(const GradeTable& t) {

@@ -1,4 +1,5 @@
-// The grade table editor (physical mode): each grade's name, diameter range, bin and colour, a
+// The grade table editor (physical mode): each grade's name, diameter range, ripeness (any, a run
+// of USDA stages or a CCI range, set in a small dialog from the row's button), bin and colour, a
 // slider for the lower bound of the selected grade (moving the grade below's upper bound with it
 // where they meet), Add, Remove and Open table... Every edit is a draft, reported by edited();
 // the owner checks it (problemOf) and, when it is usable, makes it the table in use
@@ -11,6 +12,7 @@
 
 #include <functional>
 
+class QDialog;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
@@ -49,6 +51,8 @@ class GradeTableEditor : public QWidget {
     void moveUpperBound(int row, double mm);
     bool sharedBound(int lower) const;
     int selected() const;
+    // The ripeness dialog of grade `row` (open, not modal: answered by its accepted()).
+    void editRipeness(int row);
 
     GradeTable inUse_, draft_;
     QString folder_;

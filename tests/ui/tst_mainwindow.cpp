@@ -33,6 +33,8 @@
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QHeaderView>
@@ -44,6 +46,7 @@
 #include <QPlainTextEdit>
 #include <QPointer>
 #include <QPushButton>
+#include <QRadioButton>
 #include <QScrollBar>
 #include <QSettings>
 #include <QSignalSpy>
@@ -168,6 +171,7 @@ class TestMainWindow : public QObject {
     void startSortsTheTableAndTheStatisticsMatchTheBins();
     void aTableByColourSortsEveryRipenessAndCountsItByStage();
     void aGreyCardIsChosenByDraggingInsideIt();
+    void aGradesRipenessIsEditedInTheTable();
     void wizardRunsStartToSaveAndTheFileLoads();
     void wizardCalibratesFromAFolderOfPhotographs();
     void locateTheArmMeasuresAppliesAndTheModelTabShowsIt();
@@ -1172,6 +1176,63 @@ void TestMainWindow::aTableByColourSortsEveryRipenessAndCountsItByStage() {
     QCOMPARE(fruit, 6);
     QVERIFY2(stages >= 2, qPrintable(text));
     QVERIFY2(text.contains(QLatin1String("stage right")), qPrintable(text)); // simulation: truth
+}
+
+void TestMainWindow::aGradesRipenessIsEditedInTheTable() {
+    // The large grade made "light red to red" from its row's Ripeness button: the cell grades by
+    // it at once; a CCI range upside down cannot be accepted.
+    Rig rig(2);
+    rig.window->showPanel(QStringLiteral("grading"));
+    rig.find<QComboBox>(QStringLiteral("gradingMode"))->setCurrentIndex(1); // physical
+    Cell* cell = rig.runtime->cell();
+    QVERIFY(rig.waitFor(
+        [&] { return cell->config().detector.grading.mode == GradingMode::Physical; }, 2000));
+    auto* button = rig.find<QPushButton>(QStringLiteral("gradeRipeness2"));
+    QCOMPARE(button->text(), QStringLiteral("any"));
+    button->click();
+    auto* dialog = rig.window->findChild<QDialog*>(QStringLiteral("ripenessDialog"));
+    QVERIFY(dialog && dialog->isVisible());
+    dialog->findChild<QRadioButton*>(QStringLiteral("ripenessStages"))->setChecked(true);
+    dialog->findChild<QComboBox*>(QStringLiteral("ripenessStageFrom"))->setCurrentIndex(4);
+    dialog->findChild<QComboBox*>(QStringLiteral("ripenessStageTo"))->setCurrentIndex(5);
+    auto* ok = dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok);
+    QVERIFY(ok->isEnabled());
+    if (qEnvironmentVariableIsSet("SORTER_SHOTS"))
+        dialog->grab().save(qEnvironmentVariable("SORTER_SHOTS") + "/ripeness.png");
+    ok->click();
+    QVERIFY(rig.waitFor(
+        [&] {
+            const GradeTable& t = cell->config().detector.grading.table;
+            return t.grades.size() == 3 && t.grades[2].colour.kind == ColourRange::Kind::Stages;
+        },
+        2000));
+    const ColourRange& large = cell->config().detector.grading.table.grades[2].colour;
+    QCOMPARE(large.stageFrom, int(TomatoStage::LightRed));
+    QCOMPARE(large.stageTo, int(TomatoStage::Red));
+    QCOMPARE(rig.find<QPushButton>(QStringLiteral("gradeRipeness2"))->text(),
+             QStringLiteral("light red \u2013 red"));
+    QCOMPARE(rig.window->gradingProblem(), QString());
+    // CCI from 5 below 2: refused in the dialog, said why; Cancel changes nothing.
+    rig.find<QPushButton>(QStringLiteral("gradeRipeness0"))->click();
+    dialog = nullptr;
+    for (QDialog* d : rig.window->findChildren<QDialog*>(QStringLiteral("ripenessDialog")))
+        if (d->isVisible())
+            dialog = d;
+    QVERIFY(dialog);
+    dialog->findChild<QRadioButton*>(QStringLiteral("ripenessCci"))->setChecked(true);
+    dialog->findChild<QDoubleSpinBox*>(QStringLiteral("ripenessCciMin"))->setValue(5);
+    dialog->findChild<QDoubleSpinBox*>(QStringLiteral("ripenessCciMax"))->setValue(2);
+    QVERIFY(!dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->isEnabled());
+    QVERIFY(dialog->findChild<QLabel*>(QStringLiteral("ripenessNote"))
+                ->text()
+                .contains(QLatin1String("below the upper")));
+    dialog->findChild<QDoubleSpinBox*>(QStringLiteral("ripenessCciMin"))->setValue(-100.5);
+    QVERIFY(dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->isEnabled());
+    QCOMPARE(dialog->findChild<QLabel*>(QStringLiteral("ripenessNote"))->text(),
+             QStringLiteral("Takes: CCI < 2"));
+    dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Cancel)->click();
+    QTest::qWait(200);
+    QCOMPARE(cell->config().detector.grading.table.grades[0].colour.kind, ColourRange::Kind::Any);
 }
 
 void TestMainWindow::aGreyCardIsChosenByDraggingInsideIt() {
