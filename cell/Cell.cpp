@@ -72,8 +72,9 @@ Cell::Cell(const CellSetup& setup, QObject* parent)
     });
     connect(loop_, &SortingLoop::liveFrame, this, &Cell::liveFrame);
     connect(loop_, &SortingLoop::tableColourMeasured, this, &Cell::tableColourMeasured);
-    connect(loop_, &SortingLoop::cycleFinished, this, [this](const CycleReport& r) {
-        emit cycleFinished(r);
+    connect(loop_, &SortingLoop::cycleFinished, this, &Cell::cycleFinished);
+    connect(loop_, &SortingLoop::testRecorded, this, [this](const CycleReport& r) {
+        emit testRecorded(r);
         recordCycle(r);
     });
     connect(loop_, &SortingLoop::statisticsChanged, this, &Cell::statisticsChanged);

@@ -170,6 +170,9 @@ class Cell : public QObject {
     void servoStateChanged(sorter::ServoState state, const QString& message);
     void liveFrame(const sorter::LiveFrame& frame);
     void cycleFinished(const sorter::CycleReport& report);
+    // The same for the records: a fruit left flagged only once it stays left (see
+    // SortingLoop::testRecorded).
+    void testRecorded(const sorter::CycleReport& report);
     void statisticsChanged(const sorter::SortStatistics& statistics);
     void cellChanged(const sorter::CellSnapshot& snapshot);
     void logMessage(sorter::LogLevel level, const QString& text);

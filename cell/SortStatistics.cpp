@@ -143,4 +143,34 @@ double SortStatistics::fruitPerMinute() const {
     return t > 0 ? total().sorted * 60.0 / t : 0;
 }
 
+std::optional<CycleReport> FlaggedReports::target(const Eigen::Vector2d& tableXy,
+                                                  double matchRadiusMm,
+                                                  std::vector<CycleReport>& released) {
+    std::optional<CycleReport> taken;
+    for (auto it = held_.begin(); it != held_.end(); ++it)
+        if ((it->report.tableMm.head<2>() - tableXy).norm() < matchRadiusMm) {
+            taken = std::move(it->report);
+            held_.erase(it);
+            break;
+        }
+    for (Held& h : held_)
+        ++h.targetsSince;
+    std::erase_if(held_, [&](Held& h) {
+        if (h.targetsSince <= kMemory)
+            return false;
+        released.push_back(std::move(h.report));
+        return true;
+    });
+    return taken;
+}
+
+std::vector<CycleReport> FlaggedReports::releaseAll() {
+    std::vector<CycleReport> out;
+    out.reserve(held_.size());
+    for (Held& h : held_)
+        out.push_back(std::move(h.report));
+    held_.clear();
+    return out;
+}
+
 } // namespace sorter

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,29 @@ struct SortStatistics {
 
   private:
     void countColour(const CycleReport& r, int sign); // sign +1: add, -1: withdraw
+};
+
+// Reports of fruit left flagged (merged, cut by the arm's outline...), held while the same fruit
+// may yet be taken: a target within the match radius of one, within the next kMemory targets, is
+// that fruit (its report is taken back); one not taken since is left for good (released: for
+// the records). A table cleared, the statistics reset or the loop at rest release them all.
+class FlaggedReports {
+  public:
+    static constexpr int kMemory = 10;
+    void hold(const CycleReport& report) { held_.push_back({report, 0}); }
+    // A target chosen at `tableXy`: the held report it takes back, if any. Each other held
+    // report ages by one target; those older than kMemory are appended to `released`.
+    std::optional<CycleReport> target(const Eigen::Vector2d& tableXy, double matchRadiusMm,
+                                      std::vector<CycleReport>& released);
+    std::vector<CycleReport> releaseAll();
+    std::size_t size() const { return held_.size(); }
+
+  private:
+    struct Held {
+        CycleReport report;
+        int targetsSince = 0;
+    };
+    std::vector<Held> held_;
 };
 
 } // namespace sorter

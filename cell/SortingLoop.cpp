@@ -160,8 +160,10 @@ SortStatistics SortingLoop::statistics() const {
 
 void SortingLoop::setState(LoopState s, const QString& message) {
     state_ = s;
-    if (atRest(s))
+    if (atRest(s)) {
         camera_->endExclusive(); // the wizard may read it again
+        recordLeftFlagged();     // before the state: a run ended is recorded whole
+    }
     emit stateChanged(s, message);
     if (!message.isEmpty())
         log(s == LoopState::Faulted || s == LoopState::EStopped ? LogLevel::Error : LogLevel::Info,
@@ -303,7 +305,7 @@ void SortingLoop::resetStatistics() {
         stats_ = SortStatistics{};
         stats_.simulated = sim;
     }
-    leftFlagged_.clear();
+    recordLeftFlagged(); // they stay in the records, which a reset does not touch
     // Fruit left outside every grade are counted again in the new statistics (and are never
     // taken off counts they were not in).
     picker_.forgetOutOfGrade();
@@ -763,7 +765,7 @@ void SortingLoop::beginCycle() {
         }
         const bool cleared = env_->clearLeftovers(picker_);
         if (cleared) // what was left is gone: no report of it to take back
-            leftFlagged_.clear();
+            recordLeftFlagged();
         if (cleared && refill()) {
             QMetaObject::invokeMethod(this, &SortingLoop::beginCycle, Qt::QueuedConnection);
             return;
@@ -1159,9 +1161,10 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
             t.unreachable = true;
         }
         t.timing = CycleTiming{};
-        const CycleReport report = finishTest(t, false, -1, left.reason);
-        if (left.why == LeftFruit::Why::Flagged)
-            leftFlagged_.push_back({report, 0});
+        const bool flagged = left.why == LeftFruit::Why::Flagged;
+        const CycleReport report = finishTest(t, false, -1, left.reason, !flagged);
+        if (flagged)
+            leftFlagged_.hold(report);
     }
     if (!choice.target)
         return std::nullopt;
@@ -1173,24 +1176,21 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     t.attempt = p.attempt;
     t.bin = p.bin;
     t.heightOffsetMm = p.heightOffsetMm;
-    // A fruit reported left flagged, clear now: the same fruit, its report withdrawn.
-    for (auto it = leftFlagged_.begin(); it != leftFlagged_.end(); ++it)
-        if ((it->report.tableMm.head<2>() - p.detection.tableMm.head<2>()).norm() <
-            config_.matchRadiusMm) {
-            SortStatistics copy;
-            {
-                QMutexLocker lock(&statsMutex_);
-                stats_.withdraw(it->report);
-                copy = stats_;
-            }
-            leftFlagged_.erase(it);
-            emit statisticsChanged(copy);
-            break;
+    // A fruit reported left flagged, clear now: the same fruit, its report withdrawn; those not
+    // taken for long are left for good.
+    std::vector<CycleReport> released;
+    if (const std::optional<CycleReport> back =
+            leftFlagged_.target(p.detection.tableMm.head<2>(), config_.matchRadiusMm, released)) {
+        SortStatistics copy;
+        {
+            QMutexLocker lock(&statsMutex_);
+            stats_.withdraw(*back);
+            copy = stats_;
         }
-    for (LeftFlagged& l : leftFlagged_)
-        ++l.targetsSince;
-    std::erase_if(leftFlagged_,
-                  [](const LeftFlagged& l) { return l.targetsSince > kFlaggedMemory; });
+        emit statisticsChanged(copy);
+    }
+    for (const CycleReport& r : released)
+        emit testRecorded(r);
     if (p.isRetry && retry_) {
         t.fruitId = retry_->fruitId;
         t.trueDiameterMm = retry_->trueDiameterMm;
@@ -1390,8 +1390,13 @@ void SortingLoop::verify(const std::vector<Detection>& detections) {
     record(p.target, j, p.world);
 }
 
+void SortingLoop::recordLeftFlagged() {
+    for (const CycleReport& r : leftFlagged_.releaseAll())
+        emit testRecorded(r);
+}
+
 CycleReport SortingLoop::finishTest(const Target& t, bool grasped, int bin,
-                                    const std::string& reason) {
+                                    const std::string& reason, bool final) {
     CycleReport r;
     r.fruitId = t.fruitId;
     r.trueGrade = t.trueGrade;
@@ -1440,6 +1445,8 @@ CycleReport SortingLoop::finishTest(const Target& t, bool grasped, int bin,
                                    .arg(r.tableMm.y(), 0, 'f', 1)
                                    .arg(QString::fromStdString(reason)));
     emit cycleFinished(r);
+    if (final)
+        emit testRecorded(r);
     emit statisticsChanged(copy);
     return r;
 }

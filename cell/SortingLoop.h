@@ -97,6 +97,11 @@ class SortingLoop : public QObject {
     void stateChanged(sorter::LoopState state, const QString& message);
     void liveFrame(const sorter::LiveFrame& frame);
     void cycleFinished(const sorter::CycleReport& report);
+    // A finished test as it stands for good, for the records: at once, but for a fruit left
+    // flagged, which is held while the same fruit may yet be taken (withdrawn then, never
+    // recorded): until FlaggedReports::kMemory targets later, the table cleared, the statistics
+    // reset or the loop at rest.
+    void testRecorded(const sorter::CycleReport& report);
     void statisticsChanged(const sorter::SortStatistics& statistics);
     void cellChanged(const sorter::CellSnapshot& snapshot);
     void logMessage(sorter::LogLevel level, const QString& text);
@@ -163,7 +168,11 @@ class SortingLoop : public QObject {
     void settle(const Target& t, const Judged& j, const std::vector<Detection>& detections);
     void record(const Target& t, const Judged& j, const CycleOutcome& world);
     void verify(const std::vector<Detection>& detections); // pending_, from this frame
-    CycleReport finishTest(const Target& t, bool grasped, int bin, const std::string& reason);
+    // `final`: recorded at once (else held in leftFlagged_ by the caller).
+    CycleReport finishTest(const Target& t, bool grasped, int bin, const std::string& reason,
+                           bool final = true);
+    // The held reports of fruit left flagged, recorded now, and forgotten.
+    void recordLeftFlagged();
     std::optional<Target> chooseTarget(const std::vector<Detection>& detections,
                                        const ServoAngles& from, int& chosen);
     void identify(Target& t) const; // the environment's fruit behind a detection
@@ -256,15 +265,8 @@ class SortingLoop : public QObject {
 
     mutable QMutex statsMutex_;
     SortStatistics stats_;
-    // Where fruit were reported left flagged (merged, cut by the arm's outline...): one taken
-    // there within the next kFlaggedMemory targets is the same fruit, its report withdrawn; one
-    // later, or after the operator has cleared the table, is another.
-    struct LeftFlagged {
-        CycleReport report;
-        int targetsSince = 0;
-    };
-    std::vector<LeftFlagged> leftFlagged_;
-    static constexpr int kFlaggedMemory = 10;
+    // Fruit reported left flagged, while the same fruit may yet be taken (see FlaggedReports).
+    FlaggedReports leftFlagged_;
     // The table's colour far from its calibrated colour has been told (warnOfTableDrift).
     bool tableDriftWarned_ = false;
     // The grey card's state as told in the log.

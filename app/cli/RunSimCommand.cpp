@@ -469,6 +469,8 @@ Outcome sortInCell(const Run& run, bool verbose) {
     QObject::connect(&cell, &Cell::cycleFinished, qApp, [&](const CycleReport& r) {
         o.cycleLines << cycleLine(r, table);
         progress.update(int(o.cycleLines.size()));
+    });
+    QObject::connect(&cell, &Cell::testRecorded, qApp, [&](const CycleReport& r) {
         if (!records.isOpen())
             return;
         const Result<FruitRecord> written = records.append(recordOf(r, table, run.cellName));

@@ -30,6 +30,7 @@ class TestSortStatistics : public QObject {
     void aFlaggedReportTakenBackLeavesNoTrace();
     void fruitAreCountedByTheirMeasuredStageAndColourIndex();
     void aWithdrawnReportLeavesTheColourCountsAsTheyWere();
+    void flaggedReportsAreTakenBackOrReleasedForTheRecords();
     void eachEndOfATestHasItsOutcomeOnFile();
     void attemptsGiveTheFirstAttemptRateAndCycleTimes();
     void percentilesAreNearestRank();
@@ -185,6 +186,40 @@ void TestSortStatistics::aWithdrawnReportLeavesTheColourCountsAsTheyWere() {
     QCOMPARE(s.cciCount, 1);
     QCOMPARE(s.meanCci(), 10.0);
     QCOMPARE(s.sdCci(), 0.0); // one value: no spread
+}
+
+void TestSortStatistics::flaggedReportsAreTakenBackOrReleasedForTheRecords() {
+    // Two fruit left flagged: one taken three targets later where it lay (taken back: never
+    // recorded), the other not taken in kMemory targets (released: recorded once).
+    FlaggedReports held;
+    CycleReport a = test(-1, false, false, false, false), b = a;
+    a.flagged = b.flagged = true;
+    a.tableMm = {100, 50, 20};
+    b.tableMm = {-80, 10, 20};
+    held.hold(a);
+    held.hold(b);
+    std::vector<CycleReport> released;
+    const double radius = 15;
+    for (int k = 0; k < 2; ++k)
+        QVERIFY(!held.target({0, -100}, radius, released));                           // other fruit
+    const std::optional<CycleReport> back = held.target({104, 47}, radius, released); // 5 mm off
+    QVERIFY(back);
+    QCOMPARE(back->tableMm.x(), 100.0);
+    QCOMPARE(held.size(), std::size_t(1));
+    QVERIFY(released.empty());
+    // b has aged 3 targets; 7 more keep it, the 8th releases it (older than kMemory = 10).
+    for (int k = 0; k < FlaggedReports::kMemory - 3; ++k)
+        QVERIFY(!held.target({0, -100}, radius, released));
+    QVERIFY(released.empty());
+    QVERIFY(!held.target({-80, 10}, 0.0, released)); // a radius of 0 matches nothing
+    QCOMPARE(released.size(), std::size_t(1));
+    QCOMPARE(released[0].tableMm.x(), -80.0);
+    QCOMPARE(held.size(), std::size_t(0));
+    // Released all at once (the table cleared, the loop at rest): each once.
+    held.hold(a);
+    held.hold(b);
+    QCOMPARE(held.releaseAll().size(), std::size_t(2));
+    QCOMPARE(held.releaseAll().size(), std::size_t(0));
 }
 
 void TestSortStatistics::eachEndOfATestHasItsOutcomeOnFile() {
