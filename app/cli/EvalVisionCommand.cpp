@@ -35,8 +35,9 @@ struct EvalVisionOptions {
     std::optional<double> outlierMm;
     std::optional<FruitKind> fruit; // one kind only (default: tomatoes and oranges in turn)
     bool varyRipeness = false;
-    double lightKelvin = 0; // 0: the daylight the camera is balanced for
-    bool greyCard = false;  // a grey card on the table, the skin's colour balanced from it
+    double lightKelvin = 0;       // 0: the daylight the camera is balanced for
+    bool varyLightColour = false; // each scene's light of its own, 3000 - 6500 K
+    bool greyCard = false;        // a grey card on the table, the skin's colour balanced from it
 };
 
 // The scene variety of eval-vision: lighting and noise drawn per scene, 4 to 10 fruit, every third
@@ -65,6 +66,7 @@ SceneSpec evalSpec(const EvalVisionOptions& o, int index) {
     s.varyNoise = o.vary;
     s.varyRipeness = o.varyRipeness;
     s.lightKelvin = o.lightKelvin;
+    s.varyLightColour = o.varyLightColour;
     s.greyCard = o.greyCard;
     return s;
 }
@@ -192,8 +194,12 @@ class VisionEvaluation {
         tally_.totalTruth += int(truth_.size());
         tally_.totalDetections += int(detections_.size());
         countCases(scene, truthTo, detTo);
+        // The scene as render-scene draws it again: with the light it drew.
+        SceneSpec shown = spec;
+        shown.lightKelvin = scene.lighting.kelvin;
+        shown.varyLightColour = false;
         for (std::size_t t = 0; t < truth_.size(); ++t)
-            countFruit(index, spec, truth_[t], truthTo[t]);
+            countFruit(index, shown, truth_[t], truthTo[t]);
         return {};
     }
 
@@ -472,6 +478,8 @@ QJsonObject visionJson(const VisionTally& t, const VisionSummary& s,
     const QJsonObject colour{
         {QStringLiteral("light_kelvin"),
          options.lightKelvin > 0 ? QJsonValue(options.lightKelvin) : QJsonValue()},
+        {QStringLiteral("light_kelvin_range"),
+         options.varyLightColour ? QJsonValue(QJsonArray{3000, 6500}) : QJsonValue()},
         {QStringLiteral("white_from"),
          options.greyCard ? QStringLiteral("grey_card") : QStringLiteral("table")},
         {QStringLiteral("stage_tests"), s.stageTests},
@@ -555,6 +563,11 @@ std::optional<EvalVisionOptions> evalVisionOptions(Command& cmd) {
     }
     if (!lightKelvinFromOptions(cmd, o.lightKelvin))
         return std::nullopt;
+    o.varyLightColour = cmd.isSet(QStringLiteral("vary-light-colour"));
+    if (o.varyLightColour && o.lightKelvin > 0) {
+        cmd.usageError(QStringLiteral("give --light-kelvin or --vary-light-colour, not both"));
+        return std::nullopt;
+    }
     if (cmd.isSet(QStringLiteral("outliers"))) {
         o.outlierMm =
             cmd.number(cmd.value(QStringLiteral("outliers")), QStringLiteral("--outliers"));
@@ -594,6 +607,9 @@ int runEvalVision(const QStringList& args) {
                                   "oranges green to deep orange; colour stage accuracy and CCI "
                                   "error reported.")});
     addLightKelvinOption(cmd);
+    cmd.addOption({QStringLiteral("vary-light-colour"),
+                   QStringLiteral("Each scene lit by a black body of its own temperature, drawn "
+                                  "from 3000 - 6500 K.")});
     cmd.addOption({QStringLiteral("grey-card"),
                    QStringLiteral("A grey card on each scene's table: the skin's colour is "
                                   "balanced from it.")});

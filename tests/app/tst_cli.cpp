@@ -705,6 +705,23 @@ void TestCli::colourIsMeasuredUnderAnyLightAsTheContractSays() {
     QCOMPARE(cli({"eval-vision", "--scenes", "2", "--seed", "2", "--fruit", "plum"}).exitCode, 2);
     QCOMPARE(cli({"eval-vision", "--scenes", "2", "--seed", "2", "--light-kelvin", "900"}).exitCode,
              2);
+    QCOMPARE(cli({"eval-vision", "--scenes", "2", "--seed", "2", "--light-kelvin", "3000",
+                  "--vary-light-colour"})
+                 .exitCode,
+             2);
+    // Each scene's own light: said as a range, and each outlier's line renders it again.
+    r = cli({"eval-vision", "--scenes", "2", "--seed", "2", "--fruit", "tomato", "--vary-ripeness",
+             "--vary-light-colour", "--outliers", "0", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    QCOMPARE(r.json().value("colour").toObject().value("light_kelvin_range").toArray(),
+             (QJsonArray{3000, 6500}));
+    for (const QJsonValue& v : r.json().value("outliers").toArray()) {
+        const QString line = v.toObject().value("render").toString();
+        const qsizetype at = line.indexOf(QLatin1String("--light-kelvin "));
+        QVERIFY2(at > 0, qPrintable(line));
+        const double k = line.mid(at + 15).section(QLatin1Char(' '), 0, 0).toDouble();
+        QVERIFY2(k >= 3000 && k <= 6500, qPrintable(line));
+    }
 
     // A table photographed in daylight, then fruit under a 3000 K lamp: detect balances the frame
     // back to the table's colour, warns of the change, and tells each fruit's stage as the truth.
