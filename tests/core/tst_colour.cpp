@@ -52,6 +52,52 @@ void underLight(cv::Mat& bgr, double kelvin) {
         }
 }
 
+// Tomatoes of every stage under a 3000 K lamp.
+SceneSpec ripenessUnderALamp(std::uint64_t seed, int fruits) {
+    SceneSpec spec;
+    spec.seed = seed;
+    spec.fruits = fruits;
+    spec.varyRipeness = true;
+    spec.lightKelvin = 3000;
+    return spec;
+}
+
+// A pixel's linear sRGB (r, g, b).
+Eigen::Vector3d linearAt(const cv::Mat& bgr, int y, int x) {
+    const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+    return {srgbToLinear(p[2]), srgbToLinear(p[1]), srgbToLinear(p[0])};
+}
+
+// The disc of the painted sectors, no stem left out.
+SkinRegion paintedDisc() {
+    SkinRegion region;
+    region.centrePx = {100, 100};
+    region.radiusPx = 70;
+    return region;
+}
+
+// The painted sectors' shares as under daylight, to the 8-bit rounding of the frame: within 0.01.
+bool hasPaintedShares(const ColourMeasurement& m) {
+    return std::abs(m.share[kClassRed] - 0.5) < 0.01 &&
+           std::abs(m.share[kClassYellow] - 0.3) < 0.01 &&
+           std::abs(m.share[kClassGreen] - 0.2) < 0.01;
+}
+
+// The fruit clear of a stage's bound by 0.03 (of the scene's truth), each found and measured:
+// counted in `tests`, and in `correct` when its stage is the truth's.
+void countStages(const std::vector<FruitTruth>& truth, const std::vector<Detection>& found,
+                 double breakShare, int& tests, int& correct) {
+    for (const FruitTruth& t : truth) {
+        if (stageMargin(stageShares(t.skin.share), breakShare) < 0.03)
+            continue;
+        for (const Detection& d : found)
+            if ((d.centroidPx - t.centroidPx).norm() < 5 && d.colour.measured) {
+                ++tests;
+                correct += int(d.colour.stage) == t.skin.stage;
+            }
+    }
+}
+
 } // namespace
 
 class TestColour : public QObject {
@@ -212,11 +258,8 @@ void TestColour::aPaintedFruitKeepsItsSharesUnderWarmLight() {
     paintSectors(bgr, mask, 100, 100, 70);
     const Eigen::Vector3d tableWhite(srgbToLinear(190), srgbToLinear(188), srgbToLinear(182));
     underLight(bgr, 3000);
-    const cv::Vec3b t = bgr.at<cv::Vec3b>(5, 5);
-    const Eigen::Vector3d table(srgbToLinear(t[2]), srgbToLinear(t[1]), srgbToLinear(t[0]));
-    SkinRegion region;
-    region.centrePx = {100, 100};
-    region.radiusPx = 70;
+    const Eigen::Vector3d table = linearAt(bgr, 5, 5);
+    const SkinRegion region = paintedDisc();
     ColourConfig config;
     ColourScratch scratch;
     // Uncorrected, the warm light moves every hue towards red: the yellow is read as pink, the
@@ -230,10 +273,7 @@ void TestColour::aPaintedFruitKeepsItsSharesUnderWarmLight() {
     QVERIFY(wb.driftDeltaE > 10); // the light has changed
     const ColourMeasurement m =
         measureSkinColour(bgr, mask, cv::Rect(0, 0, 200, 200), region, wb, config, scratch);
-    // Balanced: the shares as under daylight, to the 8-bit rounding of the table and the fruit.
-    QVERIFY(std::abs(m.share[kClassRed] - 0.5) < 0.01);
-    QVERIFY(std::abs(m.share[kClassYellow] - 0.3) < 0.01);
-    QVERIFY(std::abs(m.share[kClassGreen] - 0.2) < 0.01);
+    QVERIFY(hasPaintedShares(m)); // balanced: as under daylight
 }
 
 void TestColour::aGreyCardBalancesWhereTheTableIsColoured() {
@@ -245,11 +285,8 @@ void TestColour::aGreyCardBalancesWhereTheTableIsColoured() {
     const cv::Rect card(195, 20, 50, 50);
     bgr(card).setTo(cv::Scalar(128, 128, 128));
     underLight(bgr, 3000);
-    const cv::Vec3b t = bgr.at<cv::Vec3b>(190, 250);
-    const Eigen::Vector3d mat(srgbToLinear(t[2]), srgbToLinear(t[1]), srgbToLinear(t[0]));
-    SkinRegion region;
-    region.centrePx = {100, 100};
-    region.radiusPx = 70;
+    const Eigen::Vector3d mat = linearAt(bgr, 190, 250);
+    const SkinRegion region = paintedDisc();
     ColourConfig config;
     ColourScratch scratch;
     const cv::Rect all(0, 0, 200, 200);
@@ -271,10 +308,7 @@ void TestColour::aGreyCardBalancesWhereTheTableIsColoured() {
             std::abs(neutral.y() - neutral.z()) < 1e-12);
     QVERIFY((wb.tableGains - whiteBalanceFor(mat, config).gains).norm() < 1e-12);
     const ColourMeasurement m = measureSkinColour(bgr, mask, all, region, wb, config, scratch);
-    // The 8-bit rounding of the card and the fruit under the lamp: within 0.01.
-    QVERIFY(std::abs(m.share[kClassRed] - 0.5) < 0.01);
-    QVERIFY(std::abs(m.share[kClassYellow] - 0.3) < 0.01);
-    QVERIFY(std::abs(m.share[kClassGreen] - 0.2) < 0.01);
+    QVERIFY(hasPaintedShares(m));
 }
 
 void TestColour::aGreyCardNotClearIsNotUsed() {
@@ -319,11 +353,7 @@ void TestColour::theDetectorBalancesFromTheCardAndLeavesItOut() {
     std::vector<Detection> found;
     int tests = 0, correct = 0;
     for (int i = 0; i < 6; ++i) {
-        SceneSpec spec;
-        spec.seed = 300 + std::uint64_t(i);
-        spec.fruits = 8;
-        spec.varyRipeness = true;
-        spec.lightKelvin = 3000;
+        SceneSpec spec = ripenessUnderALamp(300 + std::uint64_t(i), 8);
         spec.greyCard = true;
         const Scene scene = generateScene(spec, camera);
         QVERIFY(scene.greyCardMm);
@@ -339,16 +369,9 @@ void TestColour::theDetectorBalancesFromTheCardAndLeavesItOut() {
         for (const Detection& d : found)
             QVERIFY(!config.colour.greyCardPx->contains(
                 cv::Point(int(d.centroidPx.x()), int(d.centroidPx.y()))));
-        for (const FruitTruth& t : truth) {
+        for (const FruitTruth& t : truth)
             QVERIFY(!scene.greyCardMm->contains(t.centreTableMm.head<2>()));
-            if (stageMargin(stageShares(t.skin.share), ColourConfig{}.breakShare) < 0.03)
-                continue;
-            for (const Detection& d : found)
-                if ((d.centroidPx - t.centroidPx).norm() < 5 && d.colour.measured) {
-                    ++tests;
-                    correct += int(d.colour.stage) == t.skin.stage;
-                }
-        }
+        countStages(truth, found, ColourConfig{}.breakShare, tests, correct);
     }
     // About 30 fruit clear of a bound; eval-vision over 300 scenes gives 0.977 this way.
     QVERIFY(tests >= 25);
@@ -455,24 +478,12 @@ void TestColour::theDetectorTellsStagesUnderWarmLight() {
     std::vector<FruitTruth> truth;
     std::vector<Detection> found;
     for (int i = 0; i < 20; ++i) {
-        SceneSpec spec;
-        spec.seed = 100 + std::uint64_t(i);
-        spec.fruits = 6;
-        spec.varyRipeness = true;
-        spec.lightKelvin = 3000;
+        const SceneSpec spec = ripenessUnderALamp(100 + std::uint64_t(i), 6);
         const Scene scene = generateScene(spec, camera);
         renderer.render(scene, frame, &labels, &truth);
         QCOMPARE(detector.detect(frame, found), std::string());
         QVERIFY(detector.whiteBalance().driftDeltaE > config.colour.driftWarnDeltaE);
-        for (const FruitTruth& t : truth) {
-            if (stageMargin(stageShares(t.skin.share), config.colour.breakShare) < 0.03)
-                continue;
-            for (const Detection& d : found)
-                if ((d.centroidPx - t.centroidPx).norm() < 5 && d.colour.measured) {
-                    ++tests;
-                    correct += int(d.colour.stage) == t.skin.stage;
-                }
-        }
+        countStages(truth, found, config.colour.breakShare, tests, correct);
     }
     QVERIFY(tests >= 80);
     QVERIFY2(correct >= 0.9 * tests,

@@ -129,6 +129,19 @@ struct Rig {
     bool armEnabled(int ms = 3000) {
         return waitFor([&] { return runtime->cell()->servoState() == ServoState::Enabled; }, ms);
     }
+    // Start pressed once the arm is enabled; true once the loop has picked and is idle again
+    // (the whole table sorted).
+    bool sortTheTable() {
+        if (!armEnabled())
+            return false;
+        auto* start = find<QPushButton>(QStringLiteral("startButton"));
+        if (!waitFor([&] { return start->isEnabled(); }, 5000))
+            return false;
+        start->click();
+        Cell* cell = runtime->cell();
+        return waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000) &&
+               waitFor([&] { return cell->loopState() == LoopState::Idle; }, 90000);
+    }
 };
 
 // What Finish on the wizard's save page came to: the file read back, the path the wizard said
@@ -1110,13 +1123,8 @@ void TestMainWindow::eStopStopsARunningSortAndNeedsRearming() {
 
 void TestMainWindow::startSortsTheTableAndTheStatisticsMatchTheBins() {
     Rig rig(5, false, 30);
-    QVERIFY(rig.armEnabled());
-    auto* start = rig.find<QPushButton>(QStringLiteral("startButton"));
-    QTRY_VERIFY(start->isEnabled());
-    start->click();
+    QVERIFY(rig.sortTheTable());
     Cell* cell = rig.runtime->cell();
-    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
-    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 90000));
     const std::optional<CellSnapshot> world = cell->simulationSnapshot();
     QVERIFY(world);
     QVERIFY(world->onTable.empty());
@@ -1156,13 +1164,7 @@ void TestMainWindow::aTableByColourSortsEveryRipenessAndCountsItByStage() {
     // under the stage it was measured at.
     Rig rig(6, false, 30, 0, 0, {}, {},
             QStringLiteral(SORTER_RESOURCES "/grades/tomato-stages.yaml"));
-    QVERIFY(rig.armEnabled());
-    auto* start = rig.find<QPushButton>(QStringLiteral("startButton"));
-    QTRY_VERIFY(start->isEnabled());
-    start->click();
-    Cell* cell = rig.runtime->cell();
-    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Picking; }, 5000));
-    QVERIFY(rig.waitFor([&] { return cell->loopState() == LoopState::Idle; }, 90000));
+    QVERIFY(rig.sortTheTable());
     QTest::qWait(100); // the last statistics signal
     auto* colour = rig.find<QLabel>(QStringLiteral("statisticsColour"));
     QVERIFY(colour->isVisible());
