@@ -2808,6 +2808,10 @@ Warning: %2</source>
         <source>Takes: %1</source>
         <translation>取：%1</translation>
     </message>
+    <message>
+        <source>give at least one CCI bound (or choose Any colour)</source>
+        <translation>请至少给出一个 CCI 界限（或选择任意颜色）</translation>
+    </message>
 </context>
 <context>
     <name>sorter::ui::GradingPanel</name>

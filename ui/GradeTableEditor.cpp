@@ -440,6 +440,8 @@ void GradeTableEditor::editRipeness(int row) {
             why = tr("the first stage must not be riper than the last");
         else if (c.kind == ColourRange::Kind::Cci && !(c.cciMin < c.cciMax))
             why = tr("the lower CCI bound must be below the upper");
+        else if (c.kind == ColourRange::Kind::Cci && std::isinf(c.cciMin) && std::isinf(c.cciMax))
+            why = tr("give at least one CCI bound (or choose Any colour)");
         note->setText(why.isEmpty() ? tr("Takes: %1").arg(ripenessText(c)) : why);
         buttons->button(QDialogButtonBox::Ok)->setEnabled(why.isEmpty());
     };

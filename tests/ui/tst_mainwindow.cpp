@@ -1232,6 +1232,12 @@ void TestMainWindow::aGradesRipenessIsEditedInTheTable() {
     QVERIFY(dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->isEnabled());
     QCOMPARE(dialog->findChild<QLabel*>(QStringLiteral("ripenessNote"))->text(),
              QStringLiteral("Takes: CCI < 2"));
+    // Both bounds open is no range (the table would refuse it): said, not accepted.
+    dialog->findChild<QDoubleSpinBox*>(QStringLiteral("ripenessCciMax"))->setValue(-100.5);
+    QVERIFY(!dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->isEnabled());
+    QVERIFY(dialog->findChild<QLabel*>(QStringLiteral("ripenessNote"))
+                ->text()
+                .contains(QLatin1String("at least one CCI bound")));
     dialog->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Cancel)->click();
     QTest::qWait(200);
     QCOMPARE(cell->config().detector.grading.table.grades[0].colour.kind, ColourRange::Kind::Any);
