@@ -21,7 +21,9 @@ QString outcomeOf(const CycleReport& r) {
 
 FruitRecord recordOf(const CycleReport& r, const GradeTable& table, const QString& cell) {
     FruitRecord out;
-    out.timeUtc = QDateTime::currentDateTimeUtc();
+    // When the test ended (a fruit left flagged is recorded later, once it stays left).
+    out.timeUtc = r.endedMsUtc > 0 ? QDateTime::fromMSecsSinceEpoch(r.endedMsUtc, Qt::UTC)
+                                   : QDateTime::currentDateTimeUtc();
     out.cell = cell;
     out.xMm = r.tableMm.x();
     out.yMm = r.tableMm.y();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 namespace sorter {
 
@@ -143,13 +144,13 @@ double SortStatistics::fruitPerMinute() const {
     return t > 0 ? total().sorted * 60.0 / t : 0;
 }
 
-std::optional<CycleReport> FlaggedReports::target(const Eigen::Vector2d& tableXy,
-                                                  double matchRadiusMm,
-                                                  std::vector<CycleReport>& released) {
-    std::optional<CycleReport> taken;
+std::optional<FlaggedReports::Taken> FlaggedReports::target(const Eigen::Vector2d& tableXy,
+                                                            double matchRadiusMm,
+                                                            std::vector<CycleReport>& released) {
+    std::optional<Taken> taken;
     for (auto it = held_.begin(); it != held_.end(); ++it)
         if ((it->report.tableMm.head<2>() - tableXy).norm() < matchRadiusMm) {
-            taken = std::move(it->report);
+            taken = Taken{std::move(it->report), it->recorded};
             held_.erase(it);
             break;
         }
@@ -158,17 +159,23 @@ std::optional<CycleReport> FlaggedReports::target(const Eigen::Vector2d& tableXy
     std::erase_if(held_, [&](Held& h) {
         if (h.targetsSince <= kMemory)
             return false;
-        released.push_back(std::move(h.report));
+        if (!h.recorded)
+            released.push_back(std::move(h.report));
         return true;
     });
     return taken;
 }
 
-std::vector<CycleReport> FlaggedReports::releaseAll() {
+std::vector<CycleReport> FlaggedReports::recordAll() {
     std::vector<CycleReport> out;
-    out.reserve(held_.size());
     for (Held& h : held_)
-        out.push_back(std::move(h.report));
+        if (!std::exchange(h.recorded, true))
+            out.push_back(h.report);
+    return out;
+}
+
+std::vector<CycleReport> FlaggedReports::releaseAll() {
+    std::vector<CycleReport> out = recordAll();
     held_.clear();
     return out;
 }

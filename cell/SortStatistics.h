@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,7 @@ struct CycleReport {
     std::string reason;
     double cycleTimeS = 0; // timing.cycleS()
     CycleTiming timing;
+    std::int64_t endedMsUtc = 0; // when the test ended, ms since 1970 UTC (0: not known)
 };
 
 struct ClassCounts {
@@ -129,15 +131,25 @@ struct SortStatistics {
 // Reports of fruit left flagged (merged, cut by the arm's outline...), held while the same fruit
 // may yet be taken: a target within the match radius of one, within the next kMemory targets, is
 // that fruit (its report is taken back); one not taken since is left for good (released: for
-// the records). A table cleared, the statistics reset or the loop at rest release them all.
+// the records). The loop at rest records them all but keeps them (after a Stop the fruit may
+// still be taken: its report then comes out of the statistics, its record stays); a table
+// cleared or the statistics reset release and forget them.
 class FlaggedReports {
   public:
     static constexpr int kMemory = 10;
-    void hold(const CycleReport& report) { held_.push_back({report, 0}); }
+    void hold(const CycleReport& report) { held_.push_back({report, 0, false}); }
+    struct Taken {
+        CycleReport report;
+        bool recorded = false; // its record was written already (at rest)
+    };
     // A target chosen at `tableXy`: the held report it takes back, if any. Each other held
-    // report ages by one target; those older than kMemory are appended to `released`.
-    std::optional<CycleReport> target(const Eigen::Vector2d& tableXy, double matchRadiusMm,
-                                      std::vector<CycleReport>& released);
+    // report ages by one target; those older than kMemory leave, the unrecorded ones appended
+    // to `released`.
+    std::optional<Taken> target(const Eigen::Vector2d& tableXy, double matchRadiusMm,
+                                std::vector<CycleReport>& released);
+    // The reports not yet recorded, now marked recorded; all stay held.
+    std::vector<CycleReport> recordAll();
+    // The reports not yet recorded; none stays held.
     std::vector<CycleReport> releaseAll();
     std::size_t size() const { return held_.size(); }
 
@@ -145,6 +157,7 @@ class FlaggedReports {
     struct Held {
         CycleReport report;
         int targetsSince = 0;
+        bool recorded = false;
     };
     std::vector<Held> held_;
 };

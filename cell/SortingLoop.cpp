@@ -8,6 +8,7 @@
 #include "core/Text.h"
 
 #include <QCoreApplication>
+#include <QDateTime>
 #include <QMetaObject>
 #include <QMutexLocker>
 #include <QScopeGuard>
@@ -162,7 +163,10 @@ void SortingLoop::setState(LoopState s, const QString& message) {
     state_ = s;
     if (atRest(s)) {
         camera_->endExclusive(); // the wizard may read it again
-        recordLeftFlagged();     // before the state: a run ended is recorded whole
+        // Before the state: a run ended is recorded whole. Still held: after a Stop the fruit
+        // may yet be taken, and its report comes out of the statistics.
+        for (const CycleReport& r : leftFlagged_.recordAll())
+            emit testRecorded(r);
     }
     emit stateChanged(s, message);
     if (!message.isEmpty())
@@ -1179,15 +1183,21 @@ std::optional<SortingLoop::Target> SortingLoop::chooseTarget(const std::vector<D
     // A fruit reported left flagged, clear now: the same fruit, its report withdrawn; those not
     // taken for long are left for good.
     std::vector<CycleReport> released;
-    if (const std::optional<CycleReport> back =
+    if (const std::optional<FlaggedReports::Taken> back =
             leftFlagged_.target(p.detection.tableMm.head<2>(), config_.matchRadiusMm, released)) {
         SortStatistics copy;
         {
             QMutexLocker lock(&statsMutex_);
-            stats_.withdraw(*back);
+            stats_.withdraw(back->report);
             copy = stats_;
         }
         emit statisticsChanged(copy);
+        if (back->recorded)
+            log(LogLevel::Info,
+                tr("the fruit at (%1, %2) mm, recorded as left flagged before the sort stopped, is "
+                   "taken now: the statistics count it once, the records keep both")
+                    .arg(back->report.tableMm.x(), 0, 'f', 1)
+                    .arg(back->report.tableMm.y(), 0, 'f', 1));
     }
     for (const CycleReport& r : released)
         emit testRecorded(r);
@@ -1431,6 +1441,7 @@ CycleReport SortingLoop::finishTest(const Target& t, bool grasped, int bin,
     r.flagged = !grasped && t.detection.flags != kFlagNone;
     r.unreachable = !grasped && t.unreachable;
     r.reason = reason;
+    r.endedMsUtc = QDateTime::currentMSecsSinceEpoch();
     r.timing = t.timing;
     r.cycleTimeS = t.timing.cycleS();
     SortStatistics copy;

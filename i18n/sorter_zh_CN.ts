@@ -1972,6 +1972,14 @@
         <source>settings changed (%1 at %2 baud): Connect to use them</source>
         <translation>设置已更改（%1，%2 baud）：按“连接”以使用</translation>
     </message>
+    <message>
+        <source>the table&apos;s colour is %1 Delta E from its calibrated colour: the light has changed. Colours are balanced from the grey card; calibrate the table&apos;s colour again if the new light stays</source>
+        <translation>桌面颜色与校准时相差 %1 Delta E：光线变了。颜色按灰卡校正；如新光线保持不变，请重新校准桌面颜色</translation>
+    </message>
+    <message>
+        <source>the fruit at (%1, %2) mm, recorded as left flagged before the sort stopped, is taken now: the statistics count it once, the records keep both</source>
+        <translation>位于 (%1, %2) mm 的果实在分拣停止前已记录为标记留下，现在被取走：统计只计一次，记录保留两条</translation>
+    </message>
 </context>
 <context>
     <name>sorter::ui::ArmCalibrationDialog</name>

@@ -31,6 +31,7 @@ class TestSortStatistics : public QObject {
     void fruitAreCountedByTheirMeasuredStageAndColourIndex();
     void aWithdrawnReportLeavesTheColourCountsAsTheyWere();
     void flaggedReportsAreTakenBackOrReleasedForTheRecords();
+    void flaggedReportsRecordedAtRestCanStillBeTakenBack();
     void eachEndOfATestHasItsOutcomeOnFile();
     void attemptsGiveTheFirstAttemptRateAndCycleTimes();
     void percentilesAreNearestRank();
@@ -201,10 +202,11 @@ void TestSortStatistics::flaggedReportsAreTakenBackOrReleasedForTheRecords() {
     std::vector<CycleReport> released;
     const double radius = 15;
     for (int k = 0; k < 2; ++k)
-        QVERIFY(!held.target({0, -100}, radius, released));                           // other fruit
-    const std::optional<CycleReport> back = held.target({104, 47}, radius, released); // 5 mm off
+        QVERIFY(!held.target({0, -100}, radius, released));     // other fruit
+    const auto back = held.target({104, 47}, radius, released); // 5 mm off
     QVERIFY(back);
-    QCOMPARE(back->tableMm.x(), 100.0);
+    QCOMPARE(back->report.tableMm.x(), 100.0);
+    QVERIFY(!back->recorded);
     QCOMPARE(held.size(), std::size_t(1));
     QVERIFY(released.empty());
     // b has aged 3 targets; 7 more keep it, the 8th releases it (older than kMemory = 10).
@@ -215,11 +217,35 @@ void TestSortStatistics::flaggedReportsAreTakenBackOrReleasedForTheRecords() {
     QCOMPARE(released.size(), std::size_t(1));
     QCOMPARE(released[0].tableMm.x(), -80.0);
     QCOMPARE(held.size(), std::size_t(0));
-    // Released all at once (the table cleared, the loop at rest): each once.
+    // Released all at once (the table cleared): each once.
     held.hold(a);
     held.hold(b);
     QCOMPARE(held.releaseAll().size(), std::size_t(2));
     QCOMPARE(held.releaseAll().size(), std::size_t(0));
+}
+
+void TestSortStatistics::flaggedReportsRecordedAtRestCanStillBeTakenBack() {
+    // The loop at rest (a Stop): both recorded, both still held. Started again, a is taken: its
+    // report comes out of the statistics and it says it was recorded; b ages out without being
+    // recorded a second time.
+    FlaggedReports held;
+    CycleReport a = test(-1, false, false, false, false), b = a;
+    a.flagged = b.flagged = true;
+    a.tableMm = {100, 50, 20};
+    b.tableMm = {-80, 10, 20};
+    held.hold(a);
+    held.hold(b);
+    QCOMPARE(held.recordAll().size(), std::size_t(2));
+    QCOMPARE(held.recordAll().size(), std::size_t(0)); // once
+    QCOMPARE(held.size(), std::size_t(2));
+    held.hold(a); // a third, left after the Stop: not yet recorded
+    std::vector<CycleReport> released;
+    const auto back = held.target({100, 50}, 15, released);
+    QVERIFY(back && back->recorded); // the first match: the one recorded at rest
+    for (int k = 0; k <= FlaggedReports::kMemory; ++k)
+        held.target({0, -100}, 15, released);
+    QCOMPARE(released.size(), std::size_t(1)); // the third only: b was recorded at rest
+    QCOMPARE(held.size(), std::size_t(0));
 }
 
 void TestSortStatistics::eachEndOfATestHasItsOutcomeOnFile() {
