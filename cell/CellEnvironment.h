@@ -96,6 +96,9 @@ class CellEnvironment {
     // A grey card laid on the table (simulation: in a corner of the view clear of fruit; where,
     // in mm) or taken away; nullopt on hardware or without room.
     virtual std::optional<Eigen::AlignedBox2d> layGreyCard(bool /*lay*/) { return std::nullopt; }
+    // The grading's grey card, where it is set (simulation: a card is laid under it if none
+    // lies on the table, as the operator left it).
+    virtual void keepGreyCardUnder(const std::optional<cv::Rect>& /*framePx*/) {}
     // The next batch of the run: true if fruit came.
     virtual bool refill() { return false; }
     // The operator takes away what the arm left (the picker's places), for room: true if any.

@@ -223,9 +223,12 @@ int CellSimulation::addFruit(int count) {
 }
 
 std::optional<Eigen::AlignedBox2d> CellSimulation::layGreyCard(bool lay) {
-    scene_.greyCardMm.reset();
-    if (!lay)
+    if (!lay) {
+        scene_.greyCardMm.reset();
         return std::nullopt;
+    }
+    if (scene_.greyCardMm) // one lies there already: where the operator may have set it
+        return scene_.greyCardMm;
     // A 60 mm card in the first corner of the view with no fruit on it, 15 mm in.
     const Eigen::AlignedBox2d view = visibleTableArea(camera_, 0.0);
     const Eigen::Vector2d size = Eigen::Vector2d::Constant(60),
@@ -239,15 +242,33 @@ std::optional<Eigen::AlignedBox2d> CellSimulation::layGreyCard(bool lay) {
         const Eigen::AlignedBox2d card(a.cwiseMin(b), a.cwiseMax(b));
         bool clear = true;
         for (const SceneFruit& f : scene_.fruits)
-            clear = clear && card.exteriorDistance(f.xyMm) > f.radiusMm;
+            clear = clear && !coversGreyCard(f, card, camera_, 0.0);
         Scene probe;
         probe.greyCardMm = card;
-        if (clear && !greyCardPixels(probe, camera_).isEmpty()) {
+        if (clear && greyCardPixels(probe, camera_)) {
             scene_.greyCardMm = card;
             return card;
         }
     }
     return std::nullopt;
+}
+
+void CellSimulation::keepGreyCardUnder(const std::optional<cv::Rect>& px) {
+    // A card set before (restored with the grading) lies where its rectangle is: the table
+    // under the rectangle's corners, 5 mm more each way.
+    if (!px || scene_.greyCardMm)
+        return;
+    Eigen::AlignedBox2d card;
+    for (const auto& [u, v] :
+         {std::pair{px->x, px->y}, std::pair{px->x + px->width, px->y},
+          std::pair{px->x, px->y + px->height}, std::pair{px->x + px->width, px->y + px->height}}) {
+        const auto at = camera_.pixelToTable(u, v, 0.0);
+        if (!at)
+            return;
+        card.extend(at->head<2>());
+    }
+    scene_.greyCardMm = Eigen::AlignedBox2d(card.min() - Eigen::Vector2d::Constant(5),
+                                            card.max() + Eigen::Vector2d::Constant(5));
 }
 
 bool CellSimulation::refill() {

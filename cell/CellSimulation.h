@@ -58,6 +58,7 @@ class CellSimulation final : public CellEnvironment {
 
     int addFruit(int count) override;
     std::optional<Eigen::AlignedBox2d> layGreyCard(bool lay) override;
+    void keepGreyCardUnder(const std::optional<cv::Rect>& px) override;
     bool refill() override;
     bool clearLeftovers(TargetPicker& picker) override;
     bool runOver() const override;

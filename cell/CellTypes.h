@@ -90,6 +90,7 @@ struct LiveFrame {
     static constexpr int kMaxDisplayWidth = 1600;
     cv::Mat bgr;
     double displayScale = 1.0; // display pixels per frame pixel
+    cv::Size frameSize;        // the full frame's (empty: that of bgr)
     std::vector<Detection> detections;
     int targetIndex = -1;
     std::int64_t sequence = -1;

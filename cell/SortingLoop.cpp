@@ -321,6 +321,11 @@ void SortingLoop::setDetectorConfig(const DetectorConfig& config) {
         return;
     if (config.colour.tableWhite != config_.detector.colour.tableWhite)
         tableDriftWarned_ = false; // against the new calibration from now on
+    if (config.colour.greyCardPx != config_.detector.colour.greyCardPx) {
+        cardWarned_ = false; // another card: told afresh
+        cardBadFrames_ = cardGoodFrames_ = 0;
+        env_->keepGreyCardUnder(config.colour.greyCardPx);
+    }
     config_.detector = config;
     detector_.setConfig(config);
     // Graded by colour, the simulation's next batches are of every ripeness (as run-sim's).
@@ -494,10 +499,15 @@ void SortingLoop::warnOfTableDrift() {
     if (!tableDriftWarned_ && wb.driftDeltaE > limit) {
         tableDriftWarned_ = true;
         log(LogLevel::Warning,
-            tr("the table's colour is %1 Delta E from its calibrated colour: the light has "
-               "changed. Colours are balanced from the table; calibrate the table's colour again "
-               "if the new light stays")
-                .arg(wb.driftDeltaE, 0, 'f', 1));
+            wb.fromCard
+                ? tr("the table's colour is %1 Delta E from its calibrated colour: the light has "
+                     "changed. Colours are balanced from the grey card; calibrate the table's "
+                     "colour again if the new light stays")
+                      .arg(wb.driftDeltaE, 0, 'f', 1)
+                : tr("the table's colour is %1 Delta E from its calibrated colour: the light has "
+                     "changed. Colours are balanced from the table; calibrate the table's colour "
+                     "again if the new light stays")
+                      .arg(wb.driftDeltaE, 0, 'f', 1));
     } else if (tableDriftWarned_ && wb.driftDeltaE < 2.0 / 3.0 * limit) {
         tableDriftWarned_ = false;
         log(LogLevel::Info, tr("the table's colour is back within %1 Delta E of its calibrated "
@@ -598,6 +608,7 @@ void SortingLoop::publishFrame(const std::vector<Detection>& detections, int tar
     if (dt > 0)
         fps_ = fps_ > 0 ? 0.8 * fps_ + 0.2 / dt : 1.0 / dt;
     LiveFrame f;
+    f.frameSize = frame_.bgr.size();
     if (frame_.bgr.cols > LiveFrame::kMaxDisplayWidth) {
         f.displayScale = double(LiveFrame::kMaxDisplayWidth) / frame_.bgr.cols;
         cv::resize(frame_.bgr, f.bgr, cv::Size(), f.displayScale, f.displayScale, cv::INTER_AREA);

@@ -590,6 +590,14 @@
         <source>the grey card is not clear (something lies on it, or it was moved): the table&apos;s colour is used meanwhile</source>
         <translation>灰卡被遮挡（上面有东西，或被移动了）：暂时改用桌面的颜色</translation>
     </message>
+    <message>
+        <source>the grey card is black (a channel at 0): check the exposure</source>
+        <translation>灰卡是黑的（某通道为 0）：请检查曝光</translation>
+    </message>
+    <message>
+        <source>the grey card&apos;s rectangle shows the table&apos;s own colour (the card was moved, or it is of the table&apos;s grey): the table balances; lay the card back, or use one that stands out from the table</source>
+        <translation>灰卡的矩形里是桌面本身的颜色（灰卡被移动了，或与桌面同样灰）：改用桌面校正；请放回灰卡，或换一张与桌面有区别的灰卡</translation>
+    </message>
 </context>
 <context>
     <name>ControllerFactory</name>
@@ -1965,13 +1973,6 @@
         <source>simulation: no room for a grey card in a corner of the table: take some fruit away</source>
         <translation>模拟：桌角没有空位放灰卡：请拿走一些果实</translation>
     </message>
-</context>
-<context>
-    <name>sorter::Ssc32Controller</name>
-    <message>
-        <source>settings changed (%1 at %2 baud): Connect to use them</source>
-        <translation>设置已更改（%1，%2 baud）：按“连接”以使用</translation>
-    </message>
     <message>
         <source>the table&apos;s colour is %1 Delta E from its calibrated colour: the light has changed. Colours are balanced from the grey card; calibrate the table&apos;s colour again if the new light stays</source>
         <translation>桌面颜色与校准时相差 %1 Delta E：光线变了。颜色按灰卡校正；如新光线保持不变，请重新校准桌面颜色</translation>
@@ -1979,6 +1980,13 @@
     <message>
         <source>the fruit at (%1, %2) mm, recorded as left flagged before the sort stopped, is taken now: the statistics count it once, the records keep both</source>
         <translation>位于 (%1, %2) mm 的果实在分拣停止前已记录为标记留下，现在被取走：统计只计一次，记录保留两条</translation>
+    </message>
+</context>
+<context>
+    <name>sorter::Ssc32Controller</name>
+    <message>
+        <source>settings changed (%1 at %2 baud): Connect to use them</source>
+        <translation>设置已更改（%1，%2 baud）：按“连接”以使用</translation>
     </message>
 </context>
 <context>

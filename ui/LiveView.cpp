@@ -314,9 +314,8 @@ void LiveView::mouseReleaseEvent(QMouseEvent* e) {
     if (choosing_ && e->button() == Qt::LeftButton && dragFrom_) {
         dragTo_ = toFramePixels(e->position());
         // Within the frame, whole pixels inside the dragged corners.
-        const double k = frame_.displayScale > 0 ? frame_.displayScale : 1.0;
-        const QRect frame(0, 0, int(std::lround(image_.width() / k)),
-                          int(std::lround(image_.height() / k)));
+        const cv::Size full = frame_.frameSize.empty() ? frame_.bgr.size() : frame_.frameSize;
+        const QRect frame(0, 0, full.width, full.height);
         const QRectF dragged = QRectF(*dragFrom_, *dragTo_).normalized();
         const QRect r = QRect(QPoint(int(std::ceil(dragged.left())), int(std::ceil(dragged.top()))),
                               QPoint(int(std::floor(dragged.right())) - 1,

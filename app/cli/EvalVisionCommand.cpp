@@ -145,6 +145,7 @@ struct VisionTally {
     std::vector<ClassCount> perClass;
     int totalTruth = 0, totalDetections = 0, matched = 0, gradedOk = 0, paperOk = 0,
         touchingScenes = 0;
+    int cardScenes = 0; // scenes whose skin colours were balanced from the grey card
     double posSq = 0, posMax = 0, diaSq = 0, diaMax = 0, diaSum = 0, xySq = 0, xyMax = 0;
     Eigen::Vector3d posSum = Eigen::Vector3d::Zero();
     std::vector<double> times;
@@ -190,6 +191,7 @@ class VisionEvaluation {
             return err;
         tally_.times.push_back(detector_.timings().totalMs);
         tally_.touchingScenes += anyTouching(scene);
+        tally_.cardScenes += detector_.whiteBalance().fromCard;
         const auto [truthTo, detTo] = matchOneToOne(truth_, detections_);
         tally_.totalTruth += int(truth_.size());
         tally_.totalDetections += int(detections_.size());
@@ -226,11 +228,10 @@ class VisionEvaluation {
         c.colour.tableWhite = it->second;
         c.colour.greyCardPx.reset();
         if (options_.greyCard) {
-            const Eigen::AlignedBox2i card = greyCardPixels(scene, camera_);
-            if (card.isEmpty())
+            const auto card = greyCardPixels(scene, camera_);
+            if (!card)
                 return "the grey card is out of view";
-            c.colour.greyCardPx =
-                cv::Rect(card.min().x(), card.min().y(), card.sizes().x(), card.sizes().y());
+            c.colour.greyCardPx = cv::Rect((*card)[0], (*card)[1], (*card)[2], (*card)[3]);
         }
         detector_.setConfig(c);
         return {};
@@ -482,6 +483,7 @@ QJsonObject visionJson(const VisionTally& t, const VisionSummary& s,
          options.varyLightColour ? QJsonValue(QJsonArray{3000, 6500}) : QJsonValue()},
         {QStringLiteral("white_from"),
          options.greyCard ? QStringLiteral("grey_card") : QStringLiteral("table")},
+        {QStringLiteral("grey_card_scenes"), t.cardScenes},
         {QStringLiteral("stage_tests"), s.stageTests},
         {QStringLiteral("stage_correct"), s.stageCorrect},
         {QStringLiteral("near_bound"), t.stageNearBound},

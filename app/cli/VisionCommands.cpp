@@ -225,12 +225,12 @@ QJsonObject sceneTruthJson(const Scene& scene, const std::vector<FruitTruth>& tr
             {QStringLiteral("width_mm"), d.widthMm},
             {QStringLiteral("centroid_px"), px ? QJsonValue(toJson(*px)) : QJsonValue()}});
     }
-    const Eigen::AlignedBox2i card = greyCardPixels(scene, camera);
+    const auto card = greyCardPixels(scene, camera);
     return QJsonObject{{QStringLiteral("distractors"), distractorsJson},
                        {QStringLiteral("grey_card_px"),
-                        card.isEmpty() ? QJsonValue()
-                                       : QJsonArray{card.min().x(), card.min().y(),
-                                                    card.sizes().x(), card.sizes().y()}},
+                        card
+                            ? QJsonValue(QJsonArray{(*card)[0], (*card)[1], (*card)[2], (*card)[3]})
+                            : QJsonValue()},
                        {QStringLiteral("surface"), QString::fromLatin1(toString(scene.surface))},
                        {QStringLiteral("seed"), double(spec.seed)},
                        {QStringLiteral("image"), out},

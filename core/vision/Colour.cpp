@@ -152,7 +152,8 @@ std::string ColourConfig::validate() const {
                     QT_TRANSLATE_NOOP(
                         "Colour", "the table's calibrated colour must be linear sRGB in (0, 1]"));
     if (greyCardPx && !(greyCardPx->width >= 4 && greyCardPx->height >= 4 && greyCardPx->x >= 0 &&
-                        greyCardPx->y >= 0))
+                        greyCardPx->y >= 0 && greyCardPx->x <= 100000 && greyCardPx->y <= 100000 &&
+                        greyCardPx->width <= 100000 && greyCardPx->height <= 100000))
         return said("Colour", QT_TRANSLATE_NOOP("Colour", "the grey card's rectangle must lie in "
                                                           "the picture, at least 4 x 4 pixels"));
     if (!(driftWarnDeltaE > 0))
@@ -262,28 +263,37 @@ GreyCardReading readGreyCard(const cv::Mat& bgr, const cv::Rect& cardPx) {
     const int dx = cardPx.width / 10, dy = cardPx.height / 10;
     const cv::Rect inner(cardPx.x + dx, cardPx.y + dy, cardPx.width - 2 * dx,
                          cardPx.height - 2 * dy);
-    // At most about 2000 pixels, evenly spread.
+    // At most about 2000 pixels, evenly spread, summed in linear light over a grid of 6 x 6
+    // cells: whether the card is of one colour is told by the cells' means (sensor noise
+    // averages out in a cell; a fruit or a hand on the card shifts whole cells).
+    constexpr int kCells = 6;
     const int stride = std::max(1, int(std::sqrt(double(inner.area()) / 2000.0)));
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double labSum[3] = {0, 0, 0}, labSq[3] = {0, 0, 0};
+    std::array<Eigen::Vector3d, kCells * kCells> cellSum;
+    std::array<int, kCells * kCells> cellCount{};
+    cellSum.fill(Eigen::Vector3d::Zero());
     int total = 0;
     for (int y = inner.y; y < inner.y + inner.height; y += stride) {
         const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
+        const int cy = std::min(kCells - 1, (y - inner.y) * kCells / inner.height);
         for (int x = inner.x; x < inner.x + inner.width; x += stride) {
             ++total;
             const cv::Vec3b& p = row[x];
             if (std::min({p[0], p[1], p[2]}) == 0 || std::max({p[0], p[1], p[2]}) == 255)
                 continue;
-            const Eigen::Vector3d lin(srgbToLinear(p[2]), srgbToLinear(p[1]), srgbToLinear(p[0]));
-            sum += lin;
-            const Lab c = linearRgbToLab(lin.x(), lin.y(), lin.z());
-            const double v[3] = {c.L, c.a, c.b};
-            for (int k = 0; k < 3; ++k) {
-                labSum[k] += v[k];
-                labSq[k] += v[k] * v[k];
-            }
+            const int cell =
+                cy * kCells + std::min(kCells - 1, (x - inner.x) * kCells / inner.width);
+            cellSum[std::size_t(cell)] +=
+                Eigen::Vector3d(srgbToLinear(p[2]), srgbToLinear(p[1]), srgbToLinear(p[0]));
+            ++cellCount[std::size_t(cell)];
             ++out.samples;
         }
+    }
+    if (out.samples > 0) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& c : cellSum)
+            sum += c;
+        out.linear = sum / double(out.samples);
+        out.lab = linearRgbToLab(out.linear.x(), out.linear.y(), out.linear.z());
     }
     if (out.samples < 16 || 2 * out.samples < total) {
         out.reason =
@@ -291,13 +301,30 @@ GreyCardReading readGreyCard(const cv::Mat& bgr, const cv::Rect& cardPx) {
                                                        "bright): check the exposure"));
         return out;
     }
-    const double n = out.samples;
-    for (int k = 0; k < 3; ++k) {
-        const double m = labSum[k] / n;
-        out.spread = std::max(out.spread, std::sqrt(std::max(0.0, labSq[k] / n - m * m)));
+    if (!(out.linear.minCoeff() > 1e-4)) {
+        out.reason = said("Colour", QT_TRANSLATE_NOOP("Colour", "the grey card is black (a channel "
+                                                                "at 0): check the exposure"));
+        return out;
     }
-    out.linear = sum / n;
-    out.lab = linearRgbToLab(out.linear.x(), out.linear.y(), out.linear.z());
+    // The spread of the cells' colours about their mean.
+    double labSum[3] = {0, 0, 0}, labSq[3] = {0, 0, 0};
+    int cells = 0;
+    for (std::size_t c = 0; c < cellSum.size(); ++c) {
+        if (cellCount[c] == 0)
+            continue;
+        const Eigen::Vector3d m = cellSum[c] / double(cellCount[c]);
+        const Lab lab = linearRgbToLab(m.x(), m.y(), m.z());
+        const double v[3] = {lab.L, lab.a, lab.b};
+        for (int k = 0; k < 3; ++k) {
+            labSum[k] += v[k];
+            labSq[k] += v[k] * v[k];
+        }
+        ++cells;
+    }
+    for (int k = 0; k < 3; ++k) {
+        const double m = labSum[k] / cells;
+        out.spread = std::max(out.spread, std::sqrt(std::max(0.0, labSq[k] / cells - m * m)));
+    }
     if (out.spread > GreyCardReading::kMaxSpread) {
         out.reason = said("Colour",
                           QT_TRANSLATE_NOOP("Colour", "the grey card is not clear (something lies "
@@ -305,7 +332,7 @@ GreyCardReading readGreyCard(const cv::Mat& bgr, const cv::Rect& cardPx) {
                                                       "is used meanwhile"));
         return out;
     }
-    out.usable = out.linear.minCoeff() > 1e-4;
+    out.usable = true;
     return out;
 }
 
@@ -314,7 +341,23 @@ WhiteBalance whiteBalanceFor(const Eigen::Vector3d& tableLinear, const ColourCon
     WhiteBalance wb;
     if (card)
         wb.card = *card;
-    if (card && card->usable) {
+    // A "card" of the table's own colour is the table: the card was moved off its rectangle (or
+    // the rectangle was set beside it). Using the table then is what would happen anyway.
+    if (card && card->usable && tableLinear.allFinite() && tableLinear.minCoeff() > 1e-4) {
+        const Lab t = linearRgbToLab(tableLinear.x(), tableLinear.y(), tableLinear.z());
+        const double dL = card->lab.L - t.L, da = card->lab.a - t.a, db = card->lab.b - t.b;
+        if (std::sqrt(dL * dL + da * da + db * db) < GreyCardReading::kMinFromTable) {
+            wb.card.usable = false;
+            wb.card.reason =
+                said("Colour",
+                     QT_TRANSLATE_NOOP("Colour",
+                                       "the grey card's rectangle shows the table's own colour "
+                                       "(the card was moved, or it is of the table's grey): "
+                                       "the table balances; lay the card back, or use one "
+                                       "that stands out from the table"));
+        }
+    }
+    if (card && wb.card.usable) {
         // The card is neutral: the gains bring it to a grey of its own luminance.
         wb.fromCard = wb.valid = true;
         wb.gains = Eigen::Vector3d::Constant(luminance(card->linear)).cwiseQuotient(card->linear);

@@ -110,10 +110,12 @@ double stageMargin(const StageShares& s, double breakShare);
 
 // A grey card as a frame shows it: the mean linear sRGB of its rectangle's inner part (a tenth in
 // from each side), clipped pixels (a channel at 0 or 255) left out. Not usable when the rectangle
-// leaves the frame, under half of it is unclipped, or it is not of one colour (something lies on
-// it, or it is not where it was set): a spread of L*, a* or b* over kMaxSpread.
+// leaves the frame, half of it or more is clipped, or it is not of one colour (something lies on
+// it): the colours of a 6 x 6 grid of cells spread by more than kMaxSpread in L*, a* or b*; and
+// (whiteBalanceFor) when it shows the table's own colour (the card was moved off it).
 struct GreyCardReading {
-    static constexpr double kMaxSpread = 4.0; // standard deviation; sensor noise gives about 1
+    static constexpr double kMaxSpread = 4.0;    // standard deviation of the cells' means
+    static constexpr double kMinFromTable = 3.0; // Delta E from the table's colour
     bool usable = false;
     Eigen::Vector3d linear = Eigen::Vector3d::Zero(); // r, g, b
     Lab lab;                                          // of the mean, before any balance

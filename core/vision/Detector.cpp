@@ -558,10 +558,11 @@ std::string Detector::detectInto(const cv::Mat& input, std::vector<Detection>& o
     // The grey card is no fruit: as if outside the picture.
     cardCells_ = 0;
     if (const auto& card = config_.colour.greyCardPx) {
-        const cv::Rect cells =
-            cv::Rect(card->x / factor, card->y / factor, (card->width + factor - 1) / factor,
-                     (card->height + factor - 1) / factor) &
-            valid_;
+        // Every cell a pixel of the card falls in.
+        const int x0 = card->x / factor, y0 = card->y / factor;
+        const int x1 = (card->x + card->width + factor - 1) / factor;
+        const int y1 = (card->y + card->height + factor - 1) / factor;
+        const cv::Rect cells = cv::Rect(x0, y0, x1 - x0, y1 - y0) & valid_;
         if (!cells.empty()) {
             feature_(cells).setTo(0);
             cardCells_ = cells.area();

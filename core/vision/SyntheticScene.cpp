@@ -53,7 +53,7 @@ struct Placer {
         // The cheap tests first: `placeable` may plan a grasp.
         if (!fullyVisible(f))
             return false;
-        if (keepClear && keepClear->exteriorDistance(f.xyMm) < f.radiusMm + spec.marginMm)
+        if (keepClear && coversGreyCard(f, *keepClear, camera, spec.marginMm))
             return false;
         for (const SceneFruit& o : others)
             if (o.id != exceptId && overlaps(f, o, spec.marginMm))
@@ -118,7 +118,9 @@ struct Placer {
         for (int attempt = 0; attempt < 200; ++attempt) {
             const double t = angle(rng);
             b.xyMm = a.xyMm + dist * Eigen::Vector2d(std::cos(t), std::sin(t));
-            if (!fullyVisible(b) || (spec.placeable && !spec.placeable(b)))
+            if (!fullyVisible(b) ||
+                (keepClear && coversGreyCard(b, *keepClear, camera, spec.marginMm)) ||
+                (spec.placeable && !spec.placeable(b)))
                 continue;
             bool clear = true;
             for (const SceneFruit& o : others)
@@ -195,7 +197,7 @@ Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
         for (double inset = 15; inset < 200 && !scene.greyCardMm; inset += 10) {
             const Eigen::Vector2d lo = view.min() + Eigen::Vector2d::Constant(inset);
             scene.greyCardMm = Eigen::AlignedBox2d(lo, lo + Eigen::Vector2d::Constant(60));
-            if (greyCardPixels(scene, camera).isEmpty())
+            if (!greyCardPixels(scene, camera))
                 scene.greyCardMm.reset();
         }
     }
@@ -206,10 +208,18 @@ Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
     std::mt19937_64 extra(spec.seed ^ 0x5DEECE66Dull);
     std::uniform_real_distribution<double> e01(0.0, 1.0);
     const Eigen::AlignedBox2d view = visibleTableArea(camera, 0.0);
-    for (int i = 0; i < spec.lampReflections; ++i)
-        scene.lampReflections.emplace_back(view.min().x() + view.sizes().x() * e01(extra),
-                                           view.min().y() + view.sizes().y() * e01(extra),
-                                           15.0 + 30.0 * e01(extra));
+    for (int i = 0; i < spec.lampReflections; ++i) {
+        Eigen::Vector3d lamp(view.min().x() + view.sizes().x() * e01(extra),
+                             view.min().y() + view.sizes().y() * e01(extra),
+                             15.0 + 30.0 * e01(extra));
+        // Off the grey card (its glow reaches two radii): an engineer lays it out of the glare.
+        for (int attempt = 0; attempt < 100 && scene.greyCardMm &&
+                              scene.greyCardMm->exteriorDistance(lamp.head<2>()) < 2 * lamp.z();
+             ++attempt)
+            lamp.head<2>() = Eigen::Vector2d(view.min().x() + view.sizes().x() * e01(extra),
+                                             view.min().y() + view.sizes().y() * e01(extra));
+        scene.lampReflections.push_back(lamp);
+    }
     for (int i = 0; i < spec.distractors; ++i) {
         SceneDistractor d;
         d.kind = DistractorKind((spec.firstDistractor + i) % 5);
@@ -252,6 +262,8 @@ Scene generateScene(const SceneSpec& spec, const CameraModel& camera) {
                 placed = placed && (f.xyMm - d.xyMm).norm() > f.radiusMm + r + spec.marginMm;
             for (const SceneDistractor& o : scene.distractors)
                 placed = placed && (o.xyMm - d.xyMm).norm() > o.boundingRadiusMm() + r;
+            if (scene.greyCardMm)
+                placed = placed && scene.greyCardMm->exteriorDistance(d.xyMm) > r;
             for (double sx : {-1.0, 1.0})
                 for (double sy : {-1.0, 1.0}) {
                     const auto px =
@@ -407,23 +419,32 @@ Eigen::AlignedBox2d visibleTableArea(const CameraModel& camera, double upToHeigh
     return box;
 }
 
-Eigen::AlignedBox2i greyCardPixels(const Scene& scene, const CameraModel& camera) {
-    Eigen::AlignedBox2i box; // empty
+bool coversGreyCard(const SceneFruit& f, const Eigen::AlignedBox2d& card, const CameraModel& camera,
+                    double marginMm) {
+    const double r = f.radiusMm + marginMm;
+    if (card.exteriorDistance(f.xyMm) < r)
+        return true;
+    const auto top = camera.tableToPixel({f.xyMm.x(), f.xyMm.y(), 2.0 * f.centreHeightMm()});
+    const auto seen = top ? camera.pixelToTable(top->x(), top->y(), 0.0) : std::nullopt;
+    return seen && card.exteriorDistance(seen->head<2>()) < r;
+}
+
+std::optional<std::array<int, 4>> greyCardPixels(const Scene& scene, const CameraModel& camera) {
     if (!scene.greyCardMm)
-        return box;
+        return std::nullopt;
     const Eigen::AlignedBox2d& c = *scene.greyCardMm;
     // The rectangle inside the four corners' images: left of the right corners, right of the
     // left ones, and so on.
     const auto mid = camera.tableToPixel({c.center().x(), c.center().y(), 0.0});
     if (!mid)
-        return box;
+        return std::nullopt;
     double u0 = -1e9, u1 = 1e9, v0 = -1e9, v1 = 1e9;
     for (const auto corner : {Eigen::AlignedBox2d::BottomLeft, Eigen::AlignedBox2d::BottomRight,
                               Eigen::AlignedBox2d::TopLeft, Eigen::AlignedBox2d::TopRight}) {
         const Eigen::Vector2d xy = c.corner(corner);
         const auto p = camera.tableToPixel({xy.x(), xy.y(), 0.0});
         if (!p)
-            return box;
+            return std::nullopt;
         // Which side of the card the corner is on, as the image has it: by the centre's image.
         if (p->x() < mid->x())
             u0 = std::max(u0, p->x());
@@ -438,10 +459,8 @@ Eigen::AlignedBox2i greyCardPixels(const Scene& scene, const CameraModel& camera
     const Eigen::Vector2i hi(int(std::floor(u1)), int(std::floor(v1)));
     if (lo.x() < 0 || lo.y() < 0 || hi.x() >= camera.imageWidth || hi.y() >= camera.imageHeight ||
         hi.x() - lo.x() < 4 || hi.y() - lo.y() < 4)
-        return box;
-    box.extend(lo);
-    box.extend(hi);
-    return box;
+        return std::nullopt;
+    return std::array<int, 4>{lo.x(), lo.y(), hi.x() - lo.x() + 1, hi.y() - lo.y() + 1};
 }
 
 int trueGrade(const SceneFruit& fruit, const GradeTable& table) {

@@ -188,9 +188,15 @@ int addFruitOfClasses(Scene& scene, const SceneSpec& spec, const CameraModel& ca
 // The part of the table the image's corners see, from table level up to `upToHeightMm` above it.
 Eigen::AlignedBox2d visibleTableArea(const CameraModel& camera, double upToHeightMm);
 
-// Where the camera sees a scene's grey card: the pixel rectangle within its four corners' images
-// (empty without a card, or when part of it is out of view).
-Eigen::AlignedBox2i greyCardPixels(const Scene& scene, const CameraModel& camera);
+// Whether a fruit lies on a grey card or, seen from the camera, over it: its footprint, or its top
+// where the camera sees it against the table (a fruit off the axis leans outwards in the image),
+// within `marginMm` of the card.
+bool coversGreyCard(const SceneFruit& f, const Eigen::AlignedBox2d& card, const CameraModel& camera,
+                    double marginMm);
+
+// Where the camera sees a scene's grey card: the rectangle of whole pixels within its four corners'
+// images, {x, y, width, height} (nullopt without a card, or when part of it is out of view).
+std::optional<std::array<int, 4>> greyCardPixels(const Scene& scene, const CameraModel& camera);
 
 // The class of a fruit's true diameter under a grade table (-1: outside every grade).
 int trueGrade(const SceneFruit& fruit, const GradeTable& table);

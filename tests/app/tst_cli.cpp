@@ -715,6 +715,12 @@ void TestCli::colourIsMeasuredUnderAnyLightAsTheContractSays() {
     QCOMPARE(r.exitCode, 0);
     QCOMPARE(r.json().value("colour").toObject().value("light_kelvin_range").toArray(),
              (QJsonArray{3000, 6500}));
+    QCOMPARE(r.json().value("colour").toObject().value("grey_card_scenes").toInt(), 0);
+    r = cli({"eval-vision", "--scenes", "3", "--seed", "2", "--fruit", "tomato", "--vary-ripeness",
+             "--grey-card", "--realistic", "--json"});
+    QCOMPARE(r.exitCode, 0);
+    // Distractors, lamps and fruit are kept off the card: every scene balances from it.
+    QCOMPARE(r.json().value("colour").toObject().value("grey_card_scenes").toInt(), 3);
     for (const QJsonValue& v : r.json().value("outliers").toArray()) {
         const QString line = v.toObject().value("render").toString();
         const qsizetype at = line.indexOf(QLatin1String("--light-kelvin "));

@@ -327,6 +327,20 @@ void TestColour::aGreyCardNotClearIsNotUsed() {
     r = readGreyCard(white, card);
     QVERIFY(!r.usable);
     QVERIFY(QString::fromStdString(r.reason).contains(QLatin1String("exposure")));
+    // Noisy (a sensor noise of 6 levels), yet of one colour: the cells' means tell.
+    cv::Mat noisy = bgr.clone();
+    cv::Mat noise(noisy.size(), CV_16SC3);
+    cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(6));
+    cv::Mat wide;
+    noisy.convertTo(wide, CV_16SC3);
+    wide += noise;
+    wide.convertTo(noisy, CV_8UC3);
+    r = readGreyCard(noisy, card);
+    QVERIFY2(r.usable, qPrintable(QString::number(r.spread)));
+    // Its rectangle showing the table's own colour: the card was moved off it.
+    const WhiteBalance moved = whiteBalanceFor(r.linear, ColourConfig{}, &r);
+    QVERIFY(!moved.fromCard && !moved.card.usable);
+    QVERIFY(QString::fromStdString(moved.card.reason).contains(QLatin1String("shows the table")));
     // Out of the picture (a camera of another size).
     r = readGreyCard(bgr, cv::Rect(80, 80, 40, 40));
     QVERIFY(!r.usable);
@@ -355,13 +369,14 @@ void TestColour::theDetectorBalancesFromTheCardAndLeavesItOut() {
     for (int i = 0; i < 6; ++i) {
         SceneSpec spec = ripenessUnderALamp(300 + std::uint64_t(i), 8);
         spec.greyCard = true;
+        spec.touchingPairs = 2; // placed beside another, clear of the card too
+        spec.distractors = 2;
         const Scene scene = generateScene(spec, camera);
         QVERIFY(scene.greyCardMm);
-        const Eigen::AlignedBox2i px = greyCardPixels(scene, camera);
-        QVERIFY(!px.isEmpty());
+        const auto px = greyCardPixels(scene, camera);
+        QVERIFY(px);
         DetectorConfig config;
-        config.colour.greyCardPx =
-            cv::Rect(px.min().x(), px.min().y(), px.sizes().x(), px.sizes().y());
+        config.colour.greyCardPx = cv::Rect((*px)[0], (*px)[1], (*px)[2], (*px)[3]);
         Detector detector(camera, config);
         renderer.render(scene, frame, &labels, &truth);
         QCOMPARE(detector.detect(frame, found), std::string());
@@ -370,7 +385,7 @@ void TestColour::theDetectorBalancesFromTheCardAndLeavesItOut() {
             QVERIFY(!config.colour.greyCardPx->contains(
                 cv::Point(int(d.centroidPx.x()), int(d.centroidPx.y()))));
         for (const FruitTruth& t : truth)
-            QVERIFY(!scene.greyCardMm->contains(t.centreTableMm.head<2>()));
+            QVERIFY((t.boundingBox & *config.colour.greyCardPx).empty()); // not even its top
         countStages(truth, found, ColourConfig{}.breakShare, tests, correct);
     }
     // About 30 fruit clear of a bound; eval-vision over 300 scenes gives 0.977 this way.
