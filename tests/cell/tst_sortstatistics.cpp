@@ -189,14 +189,23 @@ void TestSortStatistics::aWithdrawnReportLeavesTheColourCountsAsTheyWere() {
     QCOMPARE(s.sdCci(), 0.0); // one value: no spread
 }
 
+namespace {
+// Two fruit left flagged, at (100, 50) and (-80, 10) mm.
+std::pair<CycleReport, CycleReport> twoLeftFlagged() {
+    CycleReport a = test(-1, false, false, false, false);
+    a.flagged = true;
+    CycleReport b = a;
+    a.tableMm = {100, 50, 20};
+    b.tableMm = {-80, 10, 20};
+    return {a, b};
+}
+} // namespace
+
 void TestSortStatistics::flaggedReportsAreTakenBackOrReleasedForTheRecords() {
     // Two fruit left flagged: one taken three targets later where it lay (taken back: never
     // recorded), the other not taken in kMemory targets (released: recorded once).
+    const auto [a, b] = twoLeftFlagged();
     FlaggedReports held;
-    CycleReport a = test(-1, false, false, false, false), b = a;
-    a.flagged = b.flagged = true;
-    a.tableMm = {100, 50, 20};
-    b.tableMm = {-80, 10, 20};
     held.hold(a);
     held.hold(b);
     std::vector<CycleReport> released;
@@ -228,11 +237,8 @@ void TestSortStatistics::flaggedReportsRecordedAtRestCanStillBeTakenBack() {
     // The loop at rest (a Stop): both recorded, both still held. Started again, a is taken: its
     // report comes out of the statistics and it says it was recorded; b ages out without being
     // recorded a second time.
+    const auto [a, b] = twoLeftFlagged();
     FlaggedReports held;
-    CycleReport a = test(-1, false, false, false, false), b = a;
-    a.flagged = b.flagged = true;
-    a.tableMm = {100, 50, 20};
-    b.tableMm = {-80, 10, 20};
     held.hold(a);
     held.hold(b);
     QCOMPARE(held.recordAll().size(), std::size_t(2));
